@@ -1,0 +1,49 @@
+#pragma once
+/// \file
+/// Progress reports of long steps (grasp generation, rendering, ...). The core counts work done; one global
+/// handler (the CLI's progress bar) is told about it, from the thread that started the step only.
+
+#include <atomic>
+#include <chrono>
+#include <cstdint>
+#include <functional>
+#include <string>
+#include <thread>
+
+namespace bestpick {
+
+/// Called with the step's name, the work done so far and the total (same unit). The last call of a step has
+/// done == total. Never called concurrently.
+using ProgressHandler = std::function<void(const std::string& stage, std::int64_t done, std::int64_t total)>;
+
+/// Replaces the handler; an empty one (the default) turns reports off.
+void SetProgressHandler(ProgressHandler handler);
+
+/// Counts the work of one step. Advance() may be called from any thread (an atomic add); the handler is called
+/// only on the thread that made the reporter, at most every 50 ms, and once at the end (Finish or destruction).
+class ProgressReporter {
+ public:
+  ProgressReporter(std::string stage, std::int64_t total);
+  ~ProgressReporter();
+  ProgressReporter(const ProgressReporter&) = delete;
+  ProgressReporter& operator=(const ProgressReporter&) = delete;
+
+  void Advance(std::int64_t amount = 1);
+  /// Reports done == total now (idempotent).
+  void Finish();
+
+  std::int64_t done() const { return done_.load(std::memory_order_relaxed); }
+  std::int64_t total() const { return total_; }
+
+ private:
+  void Report(std::int64_t done);
+
+  std::string stage_;
+  std::int64_t total_;
+  std::atomic<std::int64_t> done_{0};
+  std::thread::id owner_;
+  std::chrono::steady_clock::time_point last_report_;
+  bool finished_ = false;
+};
+
+}  // namespace bestpick
