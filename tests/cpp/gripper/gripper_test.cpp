@@ -1,0 +1,88 @@
+#include <gtest/gtest.h>
+
+#include "bestpick/core/error.hpp"
+#include "bestpick/gripper/gripper.hpp"
+#include "bestpick/io/gripper_json.hpp"
+#include "test_util.hpp"
+
+namespace bestpick::gripper {
+namespace {
+
+TEST(Gripper, DefaultGeometryFollowsDesign) {
+  const Gripper g = Gripper::Default();
+  EXPECT_DOUBLE_EQ(g.opening(), 0.08);
+  const Box right = g.Finger(+1), left = g.Finger(-1), palm = g.Palm();
+  // Inner faces at x = ±w/2, tips at z = +tip.
+  EXPECT_DOUBLE_EQ(right.X_GB.translation().x() - right.size.x() / 2, 0.04);
+  EXPECT_DOUBLE_EQ(left.X_GB.translation().x() + left.size.x() / 2, -0.04);
+  EXPECT_NEAR(right.X_GB.translation().z() + right.size.z() / 2, g.params().tip, 1e-15);
+  // The palm sits right behind the fingers.
+  EXPECT_NEAR(palm.X_GB.translation().z() + palm.size.z() / 2, right.X_GB.translation().z() - right.size.z() / 2, 1e-15);
+  EXPECT_EQ(g.Bodies().size(), 3u);
+  EXPECT_EQ(g.psi_half_extents(), Eigen::Vector2d(0.04, 0.01));
+}
+
+TEST(Gripper, ClearanceLevelsScaleFingersAboutTheirCentres) {
+  const Gripper g = Gripper::Default();
+  const Box base = g.Finger(+1);
+  const Box level3 = g.Finger(+1, Clearance::Level(3));
+  EXPECT_EQ(level3.X_GB.translation(), base.X_GB.translation());
+  EXPECT_NEAR(level3.size.x(), 1.4 * base.size.x(), 1e-15);
+  EXPECT_NEAR(level3.size.y(), 1.4 * base.size.y(), 1e-15);
+  EXPECT_NEAR(level3.size.z(), 1.07 * base.size.z(), 1e-15);
+  const Box level2 = g.Finger(-1, Clearance::Level(2));
+  EXPECT_NEAR(level2.size.z(), 1.035 * base.size.z(), 1e-15);
+  const Box margin = g.Finger(+1, Clearance::Margin(0.002));
+  EXPECT_NEAR(margin.size.x(), base.size.x() + 0.004, 1e-15);
+  // The palm is never enlarged.
+  EXPECT_EQ(g.Bodies(Clearance::Level(3))[2].size, g.Palm().size);
+  BESTPICK_EXPECT_THROWS_MESSAGE(Clearance::Level(4), InputError, "clearance level: expected 1, 2 or 3, got 4");
+  BESTPICK_EXPECT_THROWS_MESSAGE(Clearance::Margin(-1), InputError, "margin must be finite and >= 0");
+}
+
+TEST(Gripper, BadDimensions) {
+  ParallelGripperParams p;
+  p.opening = -0.01;
+  BESTPICK_EXPECT_THROWS_MESSAGE(Gripper::Parallel(p), InputError, "opening must be finite and > 0");
+  p = {};
+  p.palm_size.x() = 0.05;
+  BESTPICK_EXPECT_THROWS_MESSAGE(Gripper::Parallel(p), InputError, "palm size x .* must span the open fingers");
+  p = {};
+  p.tip = p.finger_length;
+  BESTPICK_EXPECT_THROWS_MESSAGE(Gripper::Parallel(p), InputError, "tip must be in");
+}
+
+TEST(GripperJson, RoundTripAndShippedDefault) {
+  testing::ScratchDir dir;
+  const Gripper g = Gripper::Default();
+  io::SaveGripper(g, dir.file("g.json"));
+  EXPECT_EQ(io::GripperToJson(io::LoadGripper(dir.file("g.json"))), io::GripperToJson(g));
+  // data/grippers/default.json is Gripper::Default() written out.
+  EXPECT_EQ(io::GripperToJson(io::LoadGripper(testing::ProjectData("grippers/default.json"))), io::GripperToJson(g));
+}
+
+TEST(GripperJson, BadFiles) {
+  testing::ScratchDir dir;
+  BESTPICK_EXPECT_THROWS_MESSAGE(io::LoadGripper(dir.file("none.json")), InputError, "none.json: no such file");
+  dir.write("bad.json", "{\"format\": \"bestpick.gripper\", ");
+  BESTPICK_EXPECT_THROWS_MESSAGE(io::LoadGripper(dir.file("bad.json")), InputError, "bad.json: not valid JSON");
+  std::string text = io::GripperToJson(Gripper::Default());
+  auto replaced = [&](const std::string& from, const std::string& to) {
+    std::string t = text;
+    t.replace(t.find(from), from.size(), to);
+    return t;
+  };
+  BESTPICK_EXPECT_THROWS_MESSAGE(io::GripperFromJson(replaced("\"version\": 1", "\"version\": 9"), "g.json"), InputError,
+                                 "g.json: field 'version': this bestpick reads version 1, the file has version 9");
+  BESTPICK_EXPECT_THROWS_MESSAGE(io::GripperFromJson(replaced("\"opening\": 0.08", "\"opening\": \"wide\""), "g.json"),
+                                 InputError, "g.json: field 'opening': expected a number");
+  BESTPICK_EXPECT_THROWS_MESSAGE(io::GripperFromJson(replaced("\"opening\": 0.08", "\"opening\": -0.08"), "g.json"),
+                                 InputError, "g.json: field 'opening': expected a number > 0");
+  BESTPICK_EXPECT_THROWS_MESSAGE(io::GripperFromJson(replaced("\"opening\": 0.08,", ""), "g.json"), InputError,
+                                 "g.json: field 'opening' is missing");
+  BESTPICK_EXPECT_THROWS_MESSAGE(io::GripperFromJson(replaced("\"parallel\"", "\"vacuum\""), "g.json"), InputError,
+                                 "g.json: field 'type': expected 'parallel'");
+}
+
+}  // namespace
+}  // namespace bestpick::gripper

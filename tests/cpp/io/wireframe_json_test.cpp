@@ -1,0 +1,37 @@
+#include <gtest/gtest.h>
+
+#include "bestpick/core/error.hpp"
+#include "bestpick/io/wireframe_json.hpp"
+#include "test_util.hpp"
+
+namespace bestpick::io {
+namespace {
+
+TEST(WireframeJson, RoundTripIsExact) {
+  testing::ScratchDir dir;
+  const mesh::Wireframe w({{Eigen::Vector3d(0.1, 0.2, 0.3), Eigen::Vector3d(0.1, 0.2, 0.7)},
+                           {Eigen::Vector3d(1.0 / 3, 0, 0), Eigen::Vector3d(0, 2.0 / 3, 0)}});
+  SaveWireframe(w, dir.file("w.json"));
+  const mesh::Wireframe back = LoadWireframe(dir.file("w.json"));
+  ASSERT_EQ(back.num_segments(), 2);
+  EXPECT_EQ(back.segments()[1].a, w.segments()[1].a);
+  EXPECT_EQ(back.segments()[1].b, w.segments()[1].b);
+  EXPECT_NEAR(back.total_length(), 0.4 + std::sqrt(5.0) / 3, 1e-15);
+}
+
+TEST(WireframeJson, BadFiles) {
+  const std::string head = R"({"format": "bestpick.wireframe", "version": 1, "segments": )";
+  BESTPICK_EXPECT_THROWS_MESSAGE(WireframeFromJson(head + "[]}", "w.json"), InputError,
+                                 "w.json: field 'segments': expected a non-empty array");
+  BESTPICK_EXPECT_THROWS_MESSAGE(WireframeFromJson(head + R"([{"a": [0, 0, 0], "b": [0, 0]}]})", "w.json"),
+                                 InputError, "w.json: segments\\[0\\]: field 'b': expected an array of 3");
+  BESTPICK_EXPECT_THROWS_MESSAGE(WireframeFromJson(head + R"([{"a": [0, 0, 0], "b": [0, 0, 0]}]})", "w.json"),
+                                 InputError, "w.json: wire-frame: segment 0 has zero length");
+  BESTPICK_EXPECT_THROWS_MESSAGE(WireframeFromJson(R"({"format": "bestpick.gripper", "version": 1})", "w.json"),
+                                 InputError, "field 'format': expected 'bestpick.wireframe'");
+  BESTPICK_EXPECT_THROWS_MESSAGE(WireframeFromJson(head + R"([{"a": [0, 0, 0], "b": [0, 0, 1]})", "w.json"),
+                                 InputError, "w.json: not valid JSON");  // truncated
+}
+
+}  // namespace
+}  // namespace bestpick::io
