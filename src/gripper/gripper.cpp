@@ -42,7 +42,7 @@ Gripper Gripper::Parallel(const ParallelGripperParams& p) {
   CheckDimension(p.palm_size.z(), "palm size z");
   if (!std::isfinite(p.tip) || p.tip < 0 || p.tip >= p.finger_length)
     throw InputError("gripper: tip must be in [0, finger length) [m], got " + std::to_string(p.tip));
-  if (p.palm_size.x() < p.opening + 2 * p.finger_thickness)
+  if (p.palm_size.x() < p.opening + 2 * p.finger_thickness - 1e-12)  // tolerance: 0.1 + 2 × 0.01 > 0.12 in doubles
     throw InputError("gripper: palm size x (" + std::to_string(p.palm_size.x()) +
                      ") must span the open fingers, opening + 2 × finger thickness = " +
                      std::to_string(p.opening + 2 * p.finger_thickness));

@@ -1,0 +1,66 @@
+"""bestpick: grasp planning for vision-guided randomized bin-picking with a two-fingered gripper.
+
+The C++ core is ``bestpick._core``; this package re-exports it. Units are SI (metres, radians); poses are 4x4
+float64 arrays. Bad input raises :class:`InputError` (a :class:`ValueError`).
+"""
+
+import atexit as _atexit
+import logging as _logging
+from pathlib import Path as _Path
+
+from . import _core
+from ._core import (  # noqa: F401  (the public API)
+    ConrodParams,
+    Error,
+    Gripper,
+    InputError,
+    LogLevel,
+    Mesh,
+    Wireframe,
+    conrod_wireframe,
+    make_conrod,
+    pose_from_json,
+    pose_from_matrix,
+    pose_to_json,
+    set_log_threshold,
+    set_progress_handler,
+    unit_scale,
+)
+
+__version__ = _core.__version__
+
+_log = _logging.getLogger("bestpick")
+_LEVELS = {
+    LogLevel.DEBUG: _logging.DEBUG,
+    LogLevel.INFO: _logging.INFO,
+    LogLevel.WARNING: _logging.WARNING,
+    LogLevel.ERROR: _logging.ERROR,
+}
+
+
+def _forward_log(level, message):
+    _log.log(_LEVELS.get(level, _logging.WARNING), message)
+
+
+# The core's warnings (an open mesh, a repaired one) go to the "bestpick" logger.
+_core.set_log_handler(_forward_log)
+# Hand the handlers back to C++ before the interpreter goes away.
+_atexit.register(_core.set_log_handler, None)
+_atexit.register(_core.set_progress_handler, None)
+
+
+def data_dir() -> _Path:
+    """The folder of the data bestpick ships (the demo con-rod, its wire-frame, the default gripper)."""
+    installed = _Path(__file__).resolve().parent / "data"
+    if installed.is_dir():
+        return installed
+    # Running from a source tree (PYTHONPATH=python): the repository's data/.
+    return _Path(__file__).resolve().parents[2] / "data"
+
+
+def data_path(name: str) -> _Path:
+    """A file of :func:`data_dir`, e.g. ``data_path("conrod/conrod.ply")``."""
+    path = data_dir() / name
+    if not path.exists():
+        raise InputError(f"{name}: no such file in the bestpick data folder {data_dir()}")
+    return path

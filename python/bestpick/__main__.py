@@ -1,0 +1,5 @@
+import sys
+
+from bestpick.cli import main
+
+sys.exit(main())

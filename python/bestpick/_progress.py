@@ -1,0 +1,40 @@
+"""A terminal progress bar for the core's long steps: drawn only once a step has run for more than a second."""
+
+import sys
+import time
+
+
+class ProgressBar:
+    """A handler for ``bestpick.set_progress_handler``: one bar per stage on stderr."""
+
+    def __init__(self, stream=None, delay=1.0, width=30):
+        self.stream = stream if stream is not None else sys.stderr
+        self.delay = delay
+        self.width = width
+        self._stage = None
+        self._start = 0.0
+        self._drawn = False
+
+    def __call__(self, stage, done, total):
+        now = time.monotonic()
+        if stage != self._stage:
+            self._end_line()
+            self._stage, self._start, self._drawn = stage, now, False
+        finished = total > 0 and done >= total
+        if now - self._start < self.delay and not self._drawn:
+            return  # short steps show nothing
+        fraction = done / total if total > 0 else 0.0
+        filled = int(round(self.width * fraction))
+        bar = "#" * filled + "-" * (self.width - filled)
+        self.stream.write(f"\r{stage}: [{bar}] {100 * fraction:5.1f}%  {now - self._start:6.1f} s")
+        self.stream.flush()
+        self._drawn = True
+        if finished:
+            self._end_line()
+            self._stage = None
+
+    def _end_line(self):
+        if self._drawn:
+            self.stream.write("\n")
+            self.stream.flush()
+            self._drawn = False

@@ -1,0 +1,12 @@
+#pragma once
+// One Define<Module>() per binding file, called from module.cpp. The bindings are thin: convert, call, return.
+
+#include <pybind11/pybind11.h>
+
+namespace bestpick::python {
+
+void DefineCore(pybind11::module_& m);
+void DefineMesh(pybind11::module_& m);
+void DefineGripper(pybind11::module_& m);
+
+}  // namespace bestpick::python

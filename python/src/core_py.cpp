@@ -1,0 +1,108 @@
+#include <pybind11/eigen.h>
+#include <pybind11/functional.h>
+#include <pybind11/stl.h>
+
+#include "bestpick/core/error.hpp"
+#include "bestpick/core/log.hpp"
+#include "bestpick/core/pose.hpp"
+#include "bestpick/core/progress.hpp"
+#include "bestpick/core/units.hpp"
+#include "bindings.hpp"
+
+namespace py = pybind11;
+
+namespace bestpick::python {
+
+namespace {
+// A Python callable kept by a C++ handler. It is released with the GIL held, or leaked when the interpreter is
+// already gone (a handler destroyed by the C++ static destructors at exit must not touch Python).
+std::shared_ptr<py::object> HoldPython(py::object callable) {
+  return std::shared_ptr<py::object>(new py::object(std::move(callable)), [](py::object* o) {
+#if PY_VERSION_HEX >= 0x030D0000
+    if (!Py_IsInitialized() || Py_IsFinalizing()) return;
+#else
+    if (!Py_IsInitialized() || _Py_IsFinalizing()) return;
+#endif
+    py::gil_scoped_acquire gil;
+    delete o;
+  });
+}
+}  // namespace
+
+void DefineCore(py::module_& m) {
+  // bestpick.Error (a RuntimeError) and bestpick.InputError (both a bestpick.Error and a ValueError).
+  static py::exception<Error> error(m, "Error", PyExc_RuntimeError);
+  static py::exception<InputError> input_error(m, "InputError", py::make_tuple(error, py::handle(PyExc_ValueError)));
+  error.attr("__module__") = "bestpick";
+  input_error.attr("__module__") = "bestpick";
+  py::register_exception_translator([](std::exception_ptr p) {
+    try {
+      if (p) std::rethrow_exception(p);
+    } catch (const InputError& e) {
+      PyErr_SetString(input_error.ptr(), e.what());
+    } catch (const Error& e) {
+      PyErr_SetString(error.ptr(), e.what());
+    }
+  });
+
+  py::enum_<LogLevel>(m, "LogLevel")
+      .value("DEBUG", LogLevel::kDebug)
+      .value("INFO", LogLevel::kInfo)
+      .value("WARNING", LogLevel::kWarning)
+      .value("ERROR", LogLevel::kError);
+
+  m.def(
+      "set_log_handler",
+      [](py::object handler) {
+        if (handler.is_none()) {
+          SetLogHandler(nullptr);
+          return;
+        }
+        // Held in a shared_ptr so the Python object is released with the GIL held.
+        auto callable = HoldPython(handler);
+        SetLogHandler([callable](LogLevel level, const std::string& message) {
+          py::gil_scoped_acquire gil;
+          try {
+            (*callable)(level, message);
+          } catch (py::error_already_set& e) {
+            e.discard_as_unraisable("bestpick log handler");
+          }
+        });
+      },
+      py::arg("handler"),
+      "Sends the core's log messages to handler(level: LogLevel, message: str); None restores the default "
+      "(warnings to stderr).");
+  m.def("set_log_threshold", &SetLogThreshold, py::arg("level"), "Drops messages below level (default WARNING).");
+
+  m.def(
+      "set_progress_handler",
+      [](py::object handler) {
+        if (handler.is_none()) {
+          SetProgressHandler(nullptr);
+          return;
+        }
+        auto callable = HoldPython(handler);
+        SetProgressHandler([callable](const std::string& stage, std::int64_t done, std::int64_t total) {
+          py::gil_scoped_acquire gil;
+          (*callable)(stage, done, total);  // a Python error propagates and the core drops the handler
+        });
+      },
+      py::arg("handler"),
+      "Calls handler(stage: str, done: int, total: int) as long steps advance (from the calling thread only); "
+      "None turns reports off.");
+
+  m.def("unit_scale", &UnitScale, py::arg("unit"), "Metres per unit: 'm', 'cm', 'mm' or 'inch'.");
+
+  m.def(
+      "pose_from_matrix", [](const Eigen::Matrix4d& matrix) { return PoseFromMatrix(matrix, "matrix").matrix(); },
+      py::arg("matrix"), "Checks a 4x4 pose (orthonormal rotation, last row 0 0 0 1) and returns it as float64.");
+  m.def(
+      "pose_from_json", [](const std::string& text) { return PoseFromJson(text, "pose").matrix(); }, py::arg("text"),
+      "Parses '{\"position\": [x, y, z], \"quaternion\": [x, y, z, w]}' into a 4x4 float64 array.");
+  m.def(
+      "pose_to_json",
+      [](const Eigen::Matrix4d& matrix) { return PoseToJson(PoseFromMatrix(matrix, "matrix")); },
+      py::arg("matrix"), "The JSON text of a 4x4 pose (position and quaternion x, y, z, w).");
+}
+
+}  // namespace bestpick::python

@@ -1,0 +1,11 @@
+#include "bindings.hpp"
+
+namespace py = pybind11;
+
+PYBIND11_MODULE(_core, m) {
+  m.doc() = "bestpick C++ core: grasp planning for randomized bin-picking with a two-fingered gripper.";
+  m.attr("__version__") = BESTPICK_VERSION;
+  bestpick::python::DefineCore(m);
+  bestpick::python::DefineMesh(m);
+  bestpick::python::DefineGripper(m);
+}
