@@ -1,0 +1,13 @@
+#!/usr/bin/env bash
+# The C++ suite under AddressSanitizer + UndefinedBehaviorSanitizer (any report fails the run).
+set -euo pipefail
+cd "$(dirname "$0")/.."
+bash scripts/install-deps.sh
+
+jobs=$(nproc)
+cmake -S . -B build/asan -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g" \
+  -DBESTPICK_SANITIZE="address;undefined" -DBESTPICK_BUILD_TESTS=ON -DBESTPICK_BUILD_BENCH=OFF
+cmake --build build/asan -j "$jobs"
+export ASAN_OPTIONS="detect_leaks=1:abort_on_error=1:strict_string_checks=1"
+export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1"
+ctest --test-dir build/asan --output-on-failure -j "$jobs"
