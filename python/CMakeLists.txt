@@ -2,11 +2,9 @@ find_package(Python 3.9 REQUIRED COMPONENTS Interpreter Development.Module)
 # 2.12 or newer: older pybind11 (Debian 12 has 2.10) crashes converting arrays under numpy 2.
 find_package(pybind11 2.12 CONFIG REQUIRED)
 
-pybind11_add_module(_core
-  src/module.cpp
-  src/core_py.cpp
-  src/mesh_py.cpp
-  src/gripper_py.cpp)
+# One <module>_py.cpp per module (STYLE.md), each with a Define<Module>() called from module.cpp.
+file(GLOB BESTPICK_BINDING_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
+pybind11_add_module(_core ${BESTPICK_BINDING_SOURCES})
 target_link_libraries(_core PRIVATE bestpick)
 target_compile_definitions(_core PRIVATE BESTPICK_VERSION="${PROJECT_VERSION}")
 

@@ -1,22 +1,14 @@
-add_library(bestpick
-  core/error.cpp
-  core/log.cpp
-  core/progress.cpp
-  core/pose.cpp
-  core/units.cpp
-  core/file_io.cpp
-  core/json.cpp
-  mesh/triangle_mesh.cpp
-  mesh/mesh_io.cpp
-  mesh/topology.cpp
-  mesh/repair.cpp
-  mesh/mass_properties.cpp
-  mesh/wireframe.cpp
-  mesh/conrod.cpp
-  gripper/gripper.cpp
-  io/wireframe_json.cpp
-  io/gripper_json.cpp
-)
+# One folder per module (DESIGN §2); every .cpp in it belongs to the library.
+file(GLOB BESTPICK_SOURCES CONFIGURE_DEPENDS
+  ${CMAKE_CURRENT_SOURCE_DIR}/core/*.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/mesh/*.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/gripper/*.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/grasp/*.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/quality/*.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/scene/*.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/picks/*.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/io/*.cpp)
+add_library(bestpick ${BESTPICK_SOURCES})
 add_library(bestpick::bestpick ALIAS bestpick)
 set_target_properties(bestpick PROPERTIES
   POSITION_INDEPENDENT_CODE ON
@@ -35,7 +27,8 @@ target_link_libraries(bestpick
 target_compile_definitions(bestpick PRIVATE BESTPICK_VERSION="${PROJECT_VERSION}")
 
 if(BESTPICK_BUILD_BENCH)
-  add_executable(bestpick-bench bench/bench_main.cpp)
+  file(GLOB BESTPICK_BENCH_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/bench/*.cpp)
+  add_executable(bestpick-bench ${BESTPICK_BENCH_SOURCES})
   target_link_libraries(bestpick-bench PRIVATE bestpick OpenMP::OpenMP_CXX)
   set_target_properties(bestpick-bench PROPERTIES INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
 endif()

@@ -1,59 +1,47 @@
-// bestpick-bench: the speed of the kernels, each beside its baseline in the same run (machines are shared and
-// noisy: compare the ratios, not single times). Later issues add their kernels here.
+// bestpick-bench: the speed of the kernels, each beside its baseline in the same run (the machines are shared and
+// noisy: compare the ratios, not single times).
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
-#include <cstring>
-#include <functional>
 #include <string>
-#include <vector>
 
+#include "bench.hpp"
 #include "bestpick/core/error.hpp"
-#include "bestpick/mesh/mass_properties.hpp"
-#include "bestpick/mesh/mesh_io.hpp"
-#include "bestpick/mesh/topology.hpp"
 
-namespace {
+namespace bestpick::bench {
 
-using Clock = std::chrono::steady_clock;
+std::vector<Benchmark>& Registry() {
+  static std::vector<Benchmark> registry;
+  return registry;
+}
 
-// Median wall time of `repeats` runs [s].
 double MedianSeconds(const std::function<void()>& run, int repeats) {
   std::vector<double> times;
-  for (int i = 0; i < repeats; ++i) {
-    const auto start = Clock::now();
+  for (int i = 0; i < std::max(repeats, 1); ++i) {
+    const auto start = std::chrono::steady_clock::now();
     run();
-    times.push_back(std::chrono::duration<double>(Clock::now() - start).count());
+    times.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
   }
   std::nth_element(times.begin(), times.begin() + times.size() / 2, times.end());
   return times[times.size() / 2];
 }
 
-struct Options {
-  std::string data_dir = "data";
-  std::string shared_dir = "../shared/data";
-  std::string filter;
-};
-
-void PrintRow(const std::string& name, double seconds, const std::string& note) {
-  std::printf("%-44s %12.3f ms  %s\n", name.c_str(), seconds * 1e3, note.c_str());
+void PrintRow(const std::string& what, double seconds, const std::string& note) {
+  std::printf("%-58s %12.4f ms  %s\n", what.c_str(), seconds * 1e3, note.c_str());
+  std::fflush(stdout);
 }
 
-void BenchMesh(const Options& options) {
-  const std::string path = options.shared_dir + "/parts/hexnut_tn06_mm.obj";
-  bestpick::mesh::TriangleMesh mesh;
-  const double load = MedianSeconds([&] { mesh = bestpick::mesh::LoadMesh(path, "mm"); }, 5);
-  PrintRow("mesh: load + weld (hex nut, 4400 triangles)", load, "");
-  const double topology = MedianSeconds([&] { bestpick::mesh::AnalyzeTopology(mesh); }, 20);
-  PrintRow("mesh: topology check", topology, "");
-  const double mass = MedianSeconds([&] { bestpick::mesh::ComputeMassProperties(mesh); }, 20);
-  PrintRow("mesh: mass properties", mass, "");
+void PrintLine(const std::string& text) {
+  std::printf("%s\n", text.c_str());
+  std::fflush(stdout);
 }
 
-}  // namespace
+}  // namespace bestpick::bench
 
 int main(int argc, char** argv) {
-  Options options;
+  using namespace bestpick::bench;
+  BenchOptions options;
+  std::string filter;
   for (int i = 1; i < argc; ++i) {
     const std::string arg = argv[i];
     if (arg == "--data" && i + 1 < argc) {
@@ -61,15 +49,31 @@ int main(int argc, char** argv) {
     } else if (arg == "--shared" && i + 1 < argc) {
       options.shared_dir = argv[++i];
     } else if (arg == "--filter" && i + 1 < argc) {
-      options.filter = argv[++i];
+      filter = argv[++i];
+    } else if (arg == "--quick") {
+      options.quick = true;
+    } else if (arg == "--list") {
+      for (const auto& b : Registry()) std::printf("%s\n", b.name.c_str());
+      return 0;
     } else {
-      std::fprintf(stderr, "usage: bestpick-bench [--data DIR] [--shared DIR] [--filter NAME]\n");
+      std::fprintf(stderr, "bestpick-bench: error: unknown argument '%s' (usage: bestpick-bench [--data DIR] "
+                   "[--shared DIR] [--filter NAME] [--quick] [--list])\n", arg.c_str());
       return 2;
     }
   }
   try {
-    std::printf("%-44s %15s  %s\n", "benchmark", "median", "note");
-    if (options.filter.empty() || options.filter == "mesh") BenchMesh(options);
+    std::printf("%-58s %15s  %s\n", "benchmark", "median", "note");
+    int ran = 0;
+    for (const auto& b : Registry()) {
+      if (!filter.empty() && b.name.find(filter) == std::string::npos) continue;
+      PrintLine("== " + b.name);
+      b.run(options);
+      ++ran;
+    }
+    if (ran == 0) {
+      std::fprintf(stderr, "bestpick-bench: error: no benchmark matches '%s' (see --list)\n", filter.c_str());
+      return 2;
+    }
   } catch (const bestpick::InputError& e) {
     std::fprintf(stderr, "bestpick-bench: error: %s\n", e.what());
     return 2;

@@ -2,6 +2,7 @@
 
 #include "bestpick/core/error.hpp"
 #include "bestpick/core/file_io.hpp"
+#include "bestpick/core/units.hpp"
 #include "core/json_internal.hpp"
 
 namespace bestpick::io {
@@ -17,10 +18,20 @@ mesh::Wireframe WireframeFromValue(const Json& j, const std::string& where) {
   const Json& segments = internal::RequireField(j, "segments", where);
   if (!segments.is_array() || segments.empty())
     throw InputError(internal::FieldPath(where, "segments") + ": expected a non-empty array of {\"a\", \"b\"}");
+  // "unit" is optional (metres by default), for wire-frames written by hand in the part's CAD unit.
+  double scale = 1.0;
+  if (j.contains("unit")) {
+    try {
+      scale = UnitScale(internal::RequireString(j, "unit", where));
+    } catch (const InputError& e) {
+      throw InputError(internal::FieldPath(where, "unit") + ": " + e.what());
+    }
+  }
   std::vector<mesh::Segment> out;
   for (size_t i = 0; i < segments.size(); ++i) {
     const std::string at = where + ": segments[" + std::to_string(i) + "]";
-    out.push_back({internal::RequireVector(segments[i], "a", 3, at), internal::RequireVector(segments[i], "b", 3, at)});
+    out.push_back({scale * internal::RequireVector(segments[i], "a", 3, at),
+                   scale * internal::RequireVector(segments[i], "b", 3, at)});
   }
   try {
     return mesh::Wireframe(std::move(out));

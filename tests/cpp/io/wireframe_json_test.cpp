@@ -19,6 +19,15 @@ TEST(WireframeJson, RoundTripIsExact) {
   EXPECT_NEAR(back.total_length(), 0.4 + std::sqrt(5.0) / 3, 1e-15);
 }
 
+TEST(WireframeJson, OptionalUnitScalesToMetres) {
+  const mesh::Wireframe w = WireframeFromJson(
+      R"({"format": "bestpick.wireframe", "version": 1, "unit": "mm", "segments": [{"a": [0, 0, 0], "b": [0, 0, 25]}]})");
+  EXPECT_DOUBLE_EQ(w.segments()[0].b.z(), 0.025);
+  BESTPICK_EXPECT_THROWS_MESSAGE(
+      WireframeFromJson(R"({"format": "bestpick.wireframe", "version": 1, "unit": "ft", "segments": [{"a": [0, 0, 0], "b": [0, 0, 1]}]})", "w.json"),
+      InputError, "w.json: field 'unit': unit: expected one of m, cm, mm, inch");
+}
+
 TEST(WireframeJson, BadFiles) {
   const std::string head = R"({"format": "bestpick.wireframe", "version": 1, "segments": )";
   BESTPICK_EXPECT_THROWS_MESSAGE(WireframeFromJson(head + "[]}", "w.json"), InputError,

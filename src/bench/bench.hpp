@@ -1,0 +1,44 @@
+#pragma once
+// bestpick-bench's small framework: each src/bench/bench_<module>.cpp registers its benchmarks with
+// BESTPICK_BENCHMARK; main runs them in registration order (or those the filter names) and prints one table.
+
+#include <functional>
+#include <string>
+#include <vector>
+
+namespace bestpick::bench {
+
+struct BenchOptions {
+  std::string data_dir = "data";              ///< the project's data/
+  std::string shared_dir = "../shared/data";  ///< third-party meshes
+  bool quick = false;                         ///< fewer repetitions (for a smoke run)
+};
+
+using BenchFunction = std::function<void(const BenchOptions&)>;
+
+struct Benchmark {
+  std::string name;
+  BenchFunction run;
+};
+
+std::vector<Benchmark>& Registry();
+
+struct Registration {
+  Registration(const std::string& name, BenchFunction run) { Registry().push_back({name, std::move(run)}); }
+};
+
+/// Median wall time [s] of `repeats` runs of `run`.
+double MedianSeconds(const std::function<void()>& run, int repeats);
+
+/// One row of the table: what, its median time, and a note (a ratio to the baseline, a rate, a count).
+void PrintRow(const std::string& what, double seconds, const std::string& note = "");
+/// A free-form line (a sub-table header, a figure that is not a time).
+void PrintLine(const std::string& text);
+
+}  // namespace bestpick::bench
+
+#define BESTPICK_BENCH_CONCAT_(a, b) a##b
+#define BESTPICK_BENCH_CONCAT(a, b) BESTPICK_BENCH_CONCAT_(a, b)
+/// Registers `function` (void(const BenchOptions&)) under `name` (the --filter key).
+#define BESTPICK_BENCHMARK(name, function) \
+  static ::bestpick::bench::Registration BESTPICK_BENCH_CONCAT(bestpick_bench_, __LINE__)(name, function)
