@@ -1,4 +1,5 @@
-"""A terminal progress bar for the core's long steps: drawn only once a step has run for more than a second."""
+"""A terminal progress bar for the core's long steps: drawn only once a step has run for more than a second, and
+only on a terminal (elsewhere a slow step ends with one line saying how long it took)."""
 
 import sys
 import time
@@ -7,8 +8,11 @@ import time
 class ProgressBar:
     """A handler for ``bestpick.set_progress_handler``: one bar per stage on stderr."""
 
-    def __init__(self, stream=None, delay=1.0, width=30):
+    def __init__(self, stream=None, delay=1.0, width=30, interactive=None):
         self.stream = stream if stream is not None else sys.stderr
+        if interactive is None:
+            interactive = hasattr(self.stream, "isatty") and self.stream.isatty()
+        self.interactive = interactive
         self.delay = delay
         self.width = width
         self._stage = None
@@ -23,6 +27,12 @@ class ProgressBar:
         finished = total > 0 and done >= total
         if now - self._start < self.delay and not self._drawn:
             return  # short steps show nothing
+        if not self.interactive:
+            if finished:
+                self.stream.write(f"{stage}: done in {now - self._start:.1f} s\n")
+                self.stream.flush()
+                self._stage = None
+            return
         fraction = done / total if total > 0 else 0.0
         filled = int(round(self.width * fraction))
         bar = "#" * filled + "-" * (self.width - filled)

@@ -3,7 +3,9 @@ internal error exits with 1 (DESIGN §6)."""
 
 import argparse
 import json
+import re
 import sys
+import time
 from pathlib import Path
 
 import bestpick
@@ -75,6 +77,90 @@ def cmd_make_conrod(args):
     return 0
 
 
+_LENGTH = re.compile(r"^\s*([-+0-9.eE]+)\s*(m|cm|mm|inch|in)?\s*$")
+
+
+def parse_length(text):
+    """'3mm', '0.3 cm', '0.003' (metres) -> metres."""
+    match = _LENGTH.match(str(text))
+    if not match:
+        raise bestpick.InputError(f"length '{text}': expected a number with an optional unit m, cm, mm or inch")
+    try:
+        value = float(match.group(1))
+    except ValueError:
+        raise bestpick.InputError(f"length '{text}': expected a number with an optional unit m, cm, mm or inch")
+    return value * bestpick.unit_scale(match.group(2) or "m")
+
+
+def _print_funnel(funnel, out=sys.stdout):
+    """The funnel of Table 4.2 of the paper."""
+    total = max(funnel["samples"], 1)
+    rows = [("grasp samples", funnel["samples"]), ("feasible", funnel["feasible"]),
+            ("stable and feasible", funnel["stable"]), ("robust", funnel["robust"])]
+    print(f"{'':22}{'count':>10}{'%':>9}", file=out)
+    for name, count in rows:
+        print(f"{name:22}{count:>10}{100.0 * count / total:>8.1f}%", file=out)
+
+
+def _load_part(path, unit):
+    return bestpick.Mesh.load(str(path), unit=unit)
+
+
+def cmd_generate(args):
+    if args.threads:
+        bestpick.set_num_threads(args.threads)
+    part = _load_part(args.part, args.unit)
+    wireframe = bestpick.Wireframe.load(args.wireframe)
+    gripper = bestpick.Gripper.load(args.gripper) if args.gripper else bestpick.Gripper.default()
+    start = time.perf_counter()
+    grasps = bestpick.generate_grasps(
+        part=part, wireframe=wireframe, gripper=gripper, step=parse_length(args.step),
+        epsilon=parse_length(args.epsilon), gamma=args.gamma, mu=args.mu, edges=args.edges,
+        contact_spacing=parse_length(args.contact_spacing), method=args.method)
+    seconds = time.perf_counter() - start
+    grasps.part_name = Path(args.part).stem
+    grasps.save(args.output)
+    p = grasps.parameters
+    print(f"part {args.part}: r_avg {1000 * p['r_avg']:.2f} mm, grid n_theta {p['n_theta']} x n_phi {p['n_phi']}, "
+          f"step {1000 * p['step']:g} mm")
+    _print_funnel(grasps.funnel)
+    samples = max(grasps.funnel["samples"], 1)
+    print(f"time: {seconds:.2f} s ({1e6 * seconds / samples:.0f} us per sample, "
+          f"{bestpick.get_num_threads()} threads)")
+    print(f"wrote {args.output} ({len(grasps)} robust grasps)")
+    return 0
+
+
+def cmd_evaluate(args):
+    part = _load_part(args.part, args.unit)
+    gripper = bestpick.Gripper.load(args.gripper) if args.gripper else bestpick.Gripper.default()
+    reference = bestpick.GraspSet.load(args.reference)
+    names, poses = bestpick.load_grasp_poses(args.grasps)
+    result = bestpick.evaluate_grasps(part=part, gripper=gripper, poses=poses, names=names, reference=reference)
+    result.part_name = Path(args.part).stem
+    print(f"{'grasp':28}{'feasible':>9}{'q':>11}{'r':>11}{'Q':>9}")
+    for name, feasible, q, r, Q in zip(result.names, result.feasible, result.q, result.r, result.Q):
+        q_text = f"{q:.5f}" if q > 0 else "x"
+        Q_text = f"{Q:.4f}" if Q >= 0 else "x"
+        print(f"{name:28}{'yes' if feasible else 'no':>9}{q_text:>11}{r:>11.1f}{Q_text:>9}")
+    if args.output:
+        result.save(args.output)
+        print(f"wrote {args.output}")
+    return 0
+
+
+def cmd_skeleton(args):
+    part = _load_part(args.part, args.unit)
+    wireframe = bestpick.skeleton(mesh=part, segments=args.segments)
+    wireframe.save(args.output)
+    print(f"wrote {args.output}: {len(wireframe)} segments, {1000 * wireframe.total_length:.1f} mm in all")
+    for i, (a, b) in enumerate(zip(wireframe.a, wireframe.b)):
+        fa = ", ".join(f"{1000 * x:.1f}" for x in a)
+        fb = ", ".join(f"{1000 * x:.1f}" for x in b)
+        print(f"  {i}: [{fa}] -> [{fb}] mm")
+    return 0
+
+
 def cmd_demo(args):
     part = bestpick.data_path("conrod/conrod.ply")
     mesh = bestpick.Mesh.load(str(part))
@@ -100,6 +186,39 @@ def build_parser():
     p = sub.add_parser("make-conrod", help="write the parametric demo con-rod and its wire-frame")
     p.add_argument("-o", "--output", required=True, help="output folder")
     p.set_defaults(run=cmd_make_conrod)
+
+    p = sub.add_parser("generate", help="the ranked robust grasp set of a part (offline, DESIGN §4)")
+    p.add_argument("--part", required=True, help="closed part mesh")
+    p.add_argument("--unit", default="m", help="unit of the part file (default m)")
+    p.add_argument("--wireframe", required=True, help="wire-frame JSON (bestpick skeleton makes one)")
+    p.add_argument("--gripper", help="gripper JSON (default: the built-in default gripper)")
+    p.add_argument("--step", default="3mm", help="grid step Δd (default 3mm)")
+    p.add_argument("--epsilon", default="3mm", help="soft-finger tolerance ε (default 3mm)")
+    p.add_argument("--gamma", type=float, default=2.0, help="γ of Q = q^γ·r (default 2)")
+    p.add_argument("--mu", type=float, default=0.5, help="friction coefficient (default 0.5)")
+    p.add_argument("--edges", type=int, default=8, help="friction cone edges (default 8)")
+    p.add_argument("--contact-spacing", default="0", help="sample contacts this far apart (default 0: section ends)")
+    p.add_argument("--method", default="fast", choices=["fast", "qhull"], help="epsilon quality implementation")
+    p.add_argument("--threads", type=int, default=0, help="threads (default: all cores)")
+    p.add_argument("-o", "--output", required=True, help="grasp set JSON to write")
+    p.set_defaults(run=cmd_generate)
+
+    p = sub.add_parser("evaluate", help="evaluate given grasps (e.g. the nominal set) like generated ones")
+    p.add_argument("--part", required=True)
+    p.add_argument("--unit", default="m")
+    p.add_argument("--gripper", help="gripper JSON (default: the built-in default gripper)")
+    p.add_argument("--grasps", required=True, help="grasp pose file (format bestpick.grasp_poses)")
+    p.add_argument("--reference", required=True,
+                   help="generated grasp set of the same part and gripper: its steps and normalisation are used")
+    p.add_argument("-o", "--output", help="grasp set JSON to write")
+    p.set_defaults(run=cmd_evaluate)
+
+    p = sub.add_parser("skeleton", help="a wire-frame from the part's mean curvature flow skeleton")
+    p.add_argument("part", help="closed part mesh")
+    p.add_argument("--unit", default="m", help="unit of the part file (default m)")
+    p.add_argument("--segments", type=int, default=5, help="about how many straight segments (default 5)")
+    p.add_argument("-o", "--output", required=True, help="wire-frame JSON to write")
+    p.set_defaults(run=cmd_skeleton)
 
     p = sub.add_parser("demo", help="run the demo on the data bestpick ships")
     p.set_defaults(run=cmd_demo)

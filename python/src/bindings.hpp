@@ -8,5 +8,8 @@ namespace bestpick::python {
 void DefineCore(pybind11::module_& m);
 void DefineMesh(pybind11::module_& m);
 void DefineGripper(pybind11::module_& m);
+void DefineGrasp(pybind11::module_& m);
+void DefineQuality(pybind11::module_& m);
+void DefineSkeleton(pybind11::module_& m);
 
 }  // namespace bestpick::python

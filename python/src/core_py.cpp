@@ -4,6 +4,7 @@
 
 #include "bestpick/core/error.hpp"
 #include "bestpick/core/log.hpp"
+#include "bestpick/core/parallel.hpp"
 #include "bestpick/core/pose.hpp"
 #include "bestpick/core/progress.hpp"
 #include "bestpick/core/units.hpp"
@@ -90,6 +91,10 @@ void DefineCore(py::module_& m) {
       py::arg("handler"),
       "Calls handler(stage: str, done: int, total: int) as long steps advance (from the calling thread only); "
       "None turns reports off.");
+
+  m.def("set_num_threads", &SetNumThreads, py::arg("n"),
+        "Threads of the parallel loops (n <= 0: the default). Results do not depend on it.");
+  m.def("get_num_threads", &GetNumThreads, "Threads the parallel loops use now.");
 
   m.def("unit_scale", &UnitScale, py::arg("unit"), "Metres per unit: 'm', 'cm', 'mm' or 'inch'.");
 

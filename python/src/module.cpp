@@ -8,4 +8,7 @@ PYBIND11_MODULE(_core, m) {
   bestpick::python::DefineCore(m);
   bestpick::python::DefineMesh(m);
   bestpick::python::DefineGripper(m);
+  bestpick::python::DefineSkeleton(m);
+  bestpick::python::DefineQuality(m);
+  bestpick::python::DefineGrasp(m);
 }

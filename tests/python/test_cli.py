@@ -88,15 +88,21 @@ def test_progress_bar_draws_only_slow_steps():
             pass
 
     sink = Sink()
-    fast = ProgressBar(stream=sink, delay=1.0)
+    fast = ProgressBar(stream=sink, delay=1.0, interactive=True)
     fast("quick", 0, 10)
     fast("quick", 10, 10)
     assert sink.text == ""
-    slow = ProgressBar(stream=sink, delay=0.0)
+    slow = ProgressBar(stream=sink, delay=0.0, interactive=True)
     slow("slow", 0, 4)
     slow("slow", 2, 4)
     slow("slow", 4, 4)
     assert "slow: [" in sink.text and "100.0%" in sink.text and sink.text.endswith("\n")
+    quiet = Sink()
+    piped = ProgressBar(stream=quiet, delay=0.0, interactive=False)
+    piped("slow", 0, 4)
+    piped("slow", 2, 4)
+    piped("slow", 4, 4)
+    assert quiet.text.startswith("slow: done in ") and quiet.text.count("\n") == 1
 
 
 def test_progress_handler_receives_core_reports(shared_data):

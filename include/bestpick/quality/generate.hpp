@@ -1,0 +1,53 @@
+#pragma once
+/// \file
+/// GRASP_GENERATOR made fast (DESIGN §4): sample the grid, keep the feasible, stable, robust grasps, rank by Q.
+
+#include <string>
+#include <vector>
+
+#include "bestpick/gripper/gripper.hpp"
+#include "bestpick/mesh/triangle_mesh.hpp"
+#include "bestpick/mesh/wireframe.hpp"
+#include "bestpick/quality/grasp_set.hpp"
+
+namespace bestpick::quality {
+
+/// Options of GenerateGrasps() and EvaluateGrasps().
+struct GenerateOptions {
+  double step = 0.003;            ///< Δd [m] (the robot's positional accuracy; 3 mm in the paper)
+  double angle_step = 0.0;        ///< nominal Δθ = Δφ [rad]; 0: Δd / r_avg (DESIGN §4)
+  double epsilon = 0.003;         ///< ε, soft-finger tolerance [m]
+  double contact_spacing = 0.0;   ///< 0: contacts at section end points; > 0: sampled this far apart [m]
+  double gamma = 2.0;             ///< γ of Q = q̂^γ · r̂, > 1
+  double mu = 0.5;                ///< friction coefficient, >= 0
+  int cone_edges = 8;             ///< friction cone edges, >= 3
+  double s_min_factor = 1e-3;     ///< s_min = factor × median q of the stable samples
+  EpsilonMethod method = EpsilonMethod::kFast;
+};
+
+/// The ranked robust grasp set {G_FULL} of a part (closed mesh, part frame) along a wire-frame. Parallel over
+/// samples (OpenMP) and deterministic: the same set, bit for bit, for any number of threads. Reports progress as
+/// "generate grasps".
+/// \throws InputError on an open mesh, bad options, an empty wire-frame
+GraspSet GenerateGrasps(const mesh::TriangleMesh& part, const mesh::Wireframe& wireframe,
+                        const gripper::Gripper& gripper, const GenerateOptions& options = {});
+
+/// A grasp given by its pose and name.
+struct GraspPose {
+  std::string name;
+  Eigen::Isometry3d X_PG = Eigen::Isometry3d::Identity();
+};
+
+/// Evaluates given grasps with the same code (DESIGN §4): contacts, q, and r over the pose-only stencil (±Δd along
+/// y, ±Δθ about y, ±Δφ about x; an infeasible or unstable neighbour counts q = 0), normalised with `reference`'s
+/// q_max and r_max (the robust set of the same part and gripper) so that Q compares with it; an unstable grasp has
+/// Q = −1. The steps Δd, Δθ, Δφ and s_min come from `reference`.
+/// \throws InputError on an open mesh or a reference of another part or gripper
+GraspSet EvaluateGrasps(const mesh::TriangleMesh& part, const gripper::Gripper& gripper,
+                        const std::vector<GraspPose>& poses, const GraspSet& reference);
+
+/// A short content hash ("fnv1a64:…") of a mesh's vertices and faces, or of a gripper's description.
+std::string ContentHash(const mesh::TriangleMesh& mesh);
+std::string ContentHash(const gripper::Gripper& gripper);
+
+}  // namespace bestpick::quality

@@ -1,0 +1,192 @@
+#include <pybind11/eigen.h>
+#include <pybind11/numpy.h>
+#include <pybind11/stl.h>
+
+#include "bestpick/core/error.hpp"
+#include "bestpick/core/pose.hpp"
+#include "bestpick/io/grasp_set_json.hpp"
+#include "bestpick/quality/generate.hpp"
+#include "bindings.hpp"
+
+namespace py = pybind11;
+
+namespace bestpick::python {
+
+using quality::GraspSet;
+
+namespace {
+
+quality::EpsilonMethod ParseMethod(const std::string& method) {
+  if (method == "fast") return quality::EpsilonMethod::kFast;
+  if (method == "qhull") return quality::EpsilonMethod::kQhull;
+  throw InputError("method: expected 'fast' or 'qhull', got '" + method + "'");
+}
+
+template <typename Get>
+py::array_t<double> Column(const GraspSet& set, const Get& get) {
+  py::array_t<double> out(static_cast<py::ssize_t>(set.grasps.size()));
+  auto view = out.mutable_unchecked<1>();
+  for (size_t i = 0; i < set.grasps.size(); ++i) view(static_cast<py::ssize_t>(i)) = get(set.grasps[i]);
+  return out;
+}
+
+py::dict ParametersDict(const quality::GraspParameters& p) {
+  py::dict d;
+  d["step"] = p.step;
+  d["epsilon"] = p.epsilon;
+  d["contact_spacing"] = p.contact_spacing;
+  d["gamma"] = p.gamma;
+  d["mu"] = p.mu;
+  d["cone_edges"] = p.cone_edges;
+  d["s_min_factor"] = p.s_min_factor;
+  d["r_avg"] = p.r_avg;
+  d["delta_theta"] = p.delta_theta;
+  d["delta_phi"] = p.delta_phi;
+  d["n_theta"] = p.n_theta;
+  d["n_phi"] = p.n_phi;
+  d["center_of_mass"] = p.center_of_mass;
+  d["rho"] = p.rho;
+  d["s_min"] = p.s_min;
+  d["q_max"] = p.q_max;
+  d["r_max"] = p.r_max;
+  return d;
+}
+
+}  // namespace
+
+void DefineGrasp(py::module_& m) {
+  py::class_<GraspSet>(m, "GraspSet",
+                       "A ranked set of evaluated grasps of one part with one gripper (best first), with numpy views "
+                       "of its poses and qualities.")
+      .def_static("load", &io::LoadGraspSet, py::arg("path"), py::call_guard<py::gil_scoped_release>(),
+                  "Reads a grasp set file (format bestpick.grasps); every field is checked.")
+      .def("save", &io::SaveGraspSet, py::arg("path"), py::call_guard<py::gil_scoped_release>(),
+           "Writes the grasp set file atomically.")
+      .def("top", &GraspSet::Top, py::arg("eta"), "The best eta grasps.")
+      .def("top_fraction", &GraspSet::TopFraction, py::arg("fraction"), "The best ⌈fraction · len⌉ grasps.")
+      .def("__len__", [](const GraspSet& s) { return s.grasps.size(); })
+      .def_property_readonly(
+          "poses",
+          [](const GraspSet& s) {
+            py::array_t<double> out({static_cast<py::ssize_t>(s.grasps.size()), py::ssize_t{4}, py::ssize_t{4}});
+            auto view = out.mutable_unchecked<3>();
+            for (size_t i = 0; i < s.grasps.size(); ++i)
+              for (int r = 0; r < 4; ++r)
+                for (int c = 0; c < 4; ++c) view(static_cast<py::ssize_t>(i), r, c) = s.grasps[i].X_PG.matrix()(r, c);
+            return out;
+          },
+          "n x 4 x 4 gripper poses in the part frame (pHg).")
+      .def_property_readonly("q", [](const GraspSet& s) { return Column(s, [](const auto& g) { return g.q; }); },
+                             "Epsilon qualities (−1: not force-closed).")
+      .def_property_readonly("r", [](const GraspSet& s) { return Column(s, [](const auto& g) { return g.r; }); },
+                             "Robustness values.")
+      .def_property_readonly("Q", [](const GraspSet& s) { return Column(s, [](const auto& g) { return g.Q; }); },
+                             "Overall qualities (−1: unstable).")
+      .def_property_readonly(
+          "feasible", [](const GraspSet& s) { return Column(s, [](const auto& g) { return g.feasible ? 1.0 : 0.0; }).attr("astype")("bool"); })
+      .def_property_readonly(
+          "grid",
+          [](const GraspSet& s) {
+            py::array_t<int> out({static_cast<py::ssize_t>(s.grasps.size()), py::ssize_t{4}});
+            auto view = out.mutable_unchecked<2>();
+            for (size_t i = 0; i < s.grasps.size(); ++i) {
+              const auto& g = s.grasps[i].grid;
+              const int v[4] = {g ? g->segment : -1, g ? g->m : -1, g ? g->k : -1, g ? g->j : -1};
+              for (int c = 0; c < 4; ++c) view(static_cast<py::ssize_t>(i), c) = v[c];
+            }
+            return out;
+          },
+          "n x 4 grid indices (segment, m, k, j); −1 for a grasp given by its pose.")
+      .def_property_readonly("names",
+                             [](const GraspSet& s) {
+                               std::vector<std::string> names;
+                               for (const auto& g : s.grasps) names.push_back(g.name);
+                               return names;
+                             })
+      .def(
+          "contacts",
+          [](const GraspSet& s, int i) {
+            if (i < 0 || i >= static_cast<int>(s.grasps.size()))
+              throw InputError("grasp index " + std::to_string(i) + " out of range [0, " +
+                               std::to_string(s.grasps.size()) + ")");
+            return std::make_pair(s.grasps[i].points, s.grasps[i].normals);
+          },
+          py::arg("index"), "(points, outward normals) of grasp index, n x 3 each, part frame.")
+      .def_property_readonly("funnel",
+                             [](const GraspSet& s) {
+                               py::dict d;
+                               d["samples"] = s.funnel.samples;
+                               d["feasible"] = s.funnel.feasible;
+                               d["stable"] = s.funnel.stable;
+                               d["robust"] = s.funnel.robust;
+                               return d;
+                             })
+      .def_property_readonly("parameters", [](const GraspSet& s) { return ParametersDict(s.parameters); })
+      .def_readonly("part_hash", &GraspSet::part_hash)
+      .def_readonly("gripper_hash", &GraspSet::gripper_hash)
+      .def_readwrite("part_name", &GraspSet::part_name)
+      .def("__repr__", [](const GraspSet& s) {
+        return "<bestpick.GraspSet with " + std::to_string(s.grasps.size()) + " grasps of " +
+               (s.part_name.empty() ? std::string("a part") : s.part_name) + ">";
+      });
+
+  m.def(
+      "generate_grasps",
+      [](const mesh::TriangleMesh& part, const mesh::Wireframe& wireframe, const gripper::Gripper& gripper,
+         double step, double epsilon, double gamma, double mu, int edges, double contact_spacing, double angle_step,
+         const std::string& method) {
+        quality::GenerateOptions o;
+        o.step = step;
+        o.epsilon = epsilon;
+        o.gamma = gamma;
+        o.mu = mu;
+        o.cone_edges = edges;
+        o.contact_spacing = contact_spacing;
+        o.angle_step = angle_step;
+        o.method = ParseMethod(method);
+        py::gil_scoped_release release;
+        return quality::GenerateGrasps(part, wireframe, gripper, o);
+      },
+      py::arg("part"), py::arg("wireframe"), py::arg("gripper"), py::arg("step") = 0.003, py::arg("epsilon") = 0.003,
+      py::arg("gamma") = 2.0, py::arg("mu") = 0.5, py::arg("edges") = 8, py::arg("contact_spacing") = 0.0,
+      py::arg("angle_step") = 0.0, py::arg("method") = "fast",
+      "The ranked robust grasp set of a closed part along a wire-frame (DESIGN §4). Lengths in metres; angle_step 0 "
+      "means Δd / r_avg; method 'fast' or 'qhull' for the epsilon quality.");
+
+  m.def(
+      "evaluate_grasps",
+      [](const mesh::TriangleMesh& part, const gripper::Gripper& gripper, const std::vector<Eigen::Matrix4d>& poses,
+         std::vector<std::string> names, const GraspSet& reference) {
+        if (!names.empty() && names.size() != poses.size())
+          throw InputError("names: expected one per pose (" + std::to_string(poses.size()) + "), got " +
+                           std::to_string(names.size()));
+        std::vector<quality::GraspPose> given;
+        for (size_t i = 0; i < poses.size(); ++i)
+          given.push_back({names.empty() ? "grasp " + std::to_string(i) : names[i],
+                           PoseFromMatrix(poses[i], "poses[" + std::to_string(i) + "]")});
+        py::gil_scoped_release release;
+        return quality::EvaluateGrasps(part, gripper, given, reference);
+      },
+      py::arg("part"), py::arg("gripper"), py::arg("poses"), py::arg("names") = std::vector<std::string>{},
+      py::arg("reference"),
+      "Evaluates given grasp poses (4x4, part frame) with the generator's code and the reference set's "
+      "normalisation; an unstable grasp has Q = −1.");
+
+  m.def(
+      "load_grasp_poses",
+      [](const std::string& path) {
+        const auto poses = io::LoadGraspPoses(path);
+        std::vector<std::string> names;
+        std::vector<Eigen::Matrix4d> matrices;
+        for (const auto& p : poses) {
+          names.push_back(p.name);
+          matrices.push_back(p.X_PG.matrix());
+        }
+        return std::make_pair(names, matrices);
+      },
+      py::arg("path"), "(names, 4x4 poses) of a grasp pose file (format bestpick.grasp_poses).");
+  m.def("content_hash", py::overload_cast<const mesh::TriangleMesh&>(&quality::ContentHash), py::arg("mesh"),
+        "The content hash a grasp set records for its part.");
+}
+
+}  // namespace bestpick::python

@@ -1,0 +1,148 @@
+#include "bestpick/mesh/triangle_bvh.hpp"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <limits>
+
+#include "bestpick/core/error.hpp"
+
+namespace bestpick::mesh {
+
+namespace {
+constexpr int kLeafSize = 4;
+}
+
+TriangleBvh::TriangleBvh(const TriangleMesh& mesh) {
+  BESTPICK_CHECK_ARG(!mesh.empty(), "a BVH needs a mesh with triangles");
+  const int n = mesh.num_faces();
+  corners_.resize(n);
+  boxes_.resize(n);
+  centroids_.resize(n);
+  order_.resize(n);
+  for (int t = 0; t < n; ++t) {
+    Eigen::AlignedBox3d box;
+    for (int c = 0; c < 3; ++c) {
+      corners_[t][c] = mesh.corner(t, c);
+      box.extend(corners_[t][c]);
+    }
+    boxes_[t] = box;
+    centroids_[t] = (corners_[t][0] + corners_[t][1] + corners_[t][2]) / 3.0;
+    order_[t] = t;
+  }
+  nodes_.reserve(2 * (n / kLeafSize + 1));
+  nodes_.emplace_back();
+  Build(0, 0, n, 0);
+}
+
+// Median split along the longest axis of the centroids' box; node 0 is the root, children are stored in pairs.
+void TriangleBvh::Build(int index, int begin, int end, int depth) {
+  Eigen::AlignedBox3d box, centroid_box;
+  for (int i = begin; i < end; ++i) {
+    box.extend(boxes_[order_[i]]);
+    centroid_box.extend(centroids_[order_[i]]);
+  }
+  nodes_[index].box = box;
+  if (end - begin <= kLeafSize || depth >= 60) {
+    nodes_[index].first = begin;
+    nodes_[index].count = end - begin;
+    return;
+  }
+  int axis = 0;
+  centroid_box.sizes().maxCoeff(&axis);
+  const int middle = (begin + end) / 2;
+  // Ties broken by triangle index so the tree (and every query's order) is deterministic.
+  std::nth_element(order_.begin() + begin, order_.begin() + middle, order_.begin() + end, [&](int a, int b) {
+    const double ca = centroids_[a][axis], cb = centroids_[b][axis];
+    return ca < cb || (ca == cb && a < b);
+  });
+  const int left = static_cast<int>(nodes_.size());
+  nodes_[index].first = left;
+  nodes_[index].count = 0;
+  nodes_.emplace_back();
+  nodes_.emplace_back();
+  Build(left, begin, middle, depth + 1);
+  Build(left + 1, middle, end, depth + 1);
+}
+
+template <typename Overlaps, typename Visit>
+void TriangleBvh::Traverse(const Overlaps& overlaps, const Visit& visit) const {
+  std::array<int, 128> stack;
+  int top = 0;
+  stack[top++] = 0;
+  while (top > 0) {
+    const Node& node = nodes_[stack[--top]];
+    if (!overlaps(node.box)) continue;
+    if (node.count > 0) {
+      for (int i = node.first; i < node.first + node.count; ++i) {
+        const int t = order_[i];
+        if (overlaps(boxes_[t])) visit(t);
+      }
+    } else {
+      stack[top++] = node.first + 1;
+      stack[top++] = node.first;
+    }
+  }
+}
+
+}  // namespace bestpick::mesh
+
+namespace bestpick::mesh {
+
+void TriangleBvh::TrianglesNearPlane(const Eigen::Vector3d& n, double offset, const Eigen::Vector3d& center,
+                                     double radius, std::vector<int>& out) const {
+  out.clear();
+  const Eigen::AlignedBox3d ball(center - Eigen::Vector3d::Constant(radius), center + Eigen::Vector3d::Constant(radius));
+  const Eigen::Vector3d abs_n = n.cwiseAbs();
+  auto overlaps = [&](const Eigen::AlignedBox3d& box) {
+    if (!box.intersects(ball)) return false;
+    // The box meets the plane when its centre is no farther from it than its half-extent projected on n.
+    const double distance = n.dot(box.center()) - offset;
+    return std::abs(distance) <= 0.5 * abs_n.dot(box.sizes());
+  };
+  Traverse(overlaps, [&](int t) { out.push_back(t); });
+  std::sort(out.begin(), out.end());
+}
+
+void TriangleBvh::TrianglesInBox(const Eigen::AlignedBox3d& query, std::vector<int>& out) const {
+  out.clear();
+  Traverse([&](const Eigen::AlignedBox3d& box) { return box.intersects(query); }, [&](int t) { out.push_back(t); });
+  std::sort(out.begin(), out.end());
+}
+
+bool TriangleBvh::Contains(const Eigen::Vector3d& point) const {
+  if (!bounds().contains(point)) return false;
+  // A generic direction (irrational-looking components) makes hitting an edge or a vertex exactly improbable;
+  // Möller–Trumbore with a half-open rule on the barycentric coordinates counts a shared edge once.
+  const Eigen::Vector3d dir = Eigen::Vector3d(0.5773502691896258, 0.5772713489239821, 0.5774291820302547).normalized();
+  const Eigen::Vector3d inv(1.0 / dir.x(), 1.0 / dir.y(), 1.0 / dir.z());
+  auto ray_hits_box = [&](const Eigen::AlignedBox3d& box) {
+    double t0 = 0, t1 = std::numeric_limits<double>::infinity();
+    for (int k = 0; k < 3; ++k) {
+      double a = (box.min()[k] - point[k]) * inv[k], b = (box.max()[k] - point[k]) * inv[k];
+      if (a > b) std::swap(a, b);
+      t0 = std::max(t0, a);
+      t1 = std::min(t1, b);
+    }
+    return t0 <= t1;
+  };
+  int crossings = 0;
+  Traverse(ray_hits_box, [&](int t) {
+    const Eigen::Vector3d& a = corners_[t][0];
+    const Eigen::Vector3d e1 = corners_[t][1] - a, e2 = corners_[t][2] - a;
+    const Eigen::Vector3d pvec = dir.cross(e2);
+    const double det = e1.dot(pvec);
+    if (det == 0) return;
+    const double inv_det = 1.0 / det;
+    const Eigen::Vector3d tvec = point - a;
+    const double u = tvec.dot(pvec) * inv_det;
+    if (u < 0 || u >= 1) return;
+    const Eigen::Vector3d qvec = tvec.cross(e1);
+    const double v = dir.dot(qvec) * inv_det;
+    if (v < 0 || u + v >= 1) return;
+    if (e2.dot(qvec) * inv_det > 0) ++crossings;
+  });
+  return crossings % 2 == 1;
+}
+
+}  // namespace bestpick::mesh

@@ -1,0 +1,318 @@
+#include "bestpick/quality/generate.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <exception>
+#include <mutex>
+#include <numeric>
+
+#include <omp.h>
+
+#include "bestpick/core/error.hpp"
+#include "bestpick/core/progress.hpp"
+#include "bestpick/grasp/cross_section.hpp"
+#include "bestpick/grasp/feasibility.hpp"
+#include "bestpick/io/gripper_json.hpp"
+#include "bestpick/mesh/mass_properties.hpp"
+#include "bestpick/mesh/topology.hpp"
+#include "bestpick/mesh/triangle_bvh.hpp"
+#include "bestpick/quality/robustness.hpp"
+
+namespace bestpick::quality {
+
+namespace {
+
+std::string Fnv1a64(const std::string& bytes) {
+  std::uint64_t h = 1469598103934665603ULL;
+  for (const unsigned char c : bytes) {
+    h ^= c;
+    h *= 1099511628211ULL;
+  }
+  char text[40];
+  std::snprintf(text, sizeof text, "fnv1a64:%016llx", static_cast<unsigned long long>(h));
+  return text;
+}
+
+void CheckOptions(const GenerateOptions& o) {
+  auto positive = [](double x) { return std::isfinite(x) && x > 0; };
+  BESTPICK_CHECK_ARG(positive(o.step), "step must be finite and > 0 [m], got " + std::to_string(o.step));
+  BESTPICK_CHECK_ARG(std::isfinite(o.angle_step) && o.angle_step >= 0,
+                     "angle step must be finite and >= 0 [rad] (0: automatic), got " + std::to_string(o.angle_step));
+  BESTPICK_CHECK_ARG(std::isfinite(o.epsilon) && o.epsilon >= 0,
+                     "epsilon must be finite and >= 0 [m], got " + std::to_string(o.epsilon));
+  BESTPICK_CHECK_ARG(std::isfinite(o.contact_spacing) && o.contact_spacing >= 0,
+                     "contact spacing must be finite and >= 0 [m], got " + std::to_string(o.contact_spacing));
+  BESTPICK_CHECK_ARG(std::isfinite(o.gamma) && o.gamma >= 1, "gamma must be finite and >= 1, got " + std::to_string(o.gamma));
+  BESTPICK_CHECK_ARG(std::isfinite(o.mu) && o.mu >= 0, "mu must be finite and >= 0, got " + std::to_string(o.mu));
+  BESTPICK_CHECK_ARG(o.cone_edges >= 3, "cone edges must be >= 3, got " + std::to_string(o.cone_edges));
+  BESTPICK_CHECK_ARG(positive(o.s_min_factor), "s_min factor must be finite and > 0, got " + std::to_string(o.s_min_factor));
+}
+
+// The part as every evaluation needs it: solid, with its BVH, centre of mass and torque radius.
+struct PartModel {
+  const mesh::TriangleMesh& mesh;
+  mesh::TriangleBvh bvh;
+  Eigen::Vector3d com;
+  double rho;
+
+  explicit PartModel(const mesh::TriangleMesh& part) : mesh(part), bvh(RequireSolid(part)) {
+    com = mesh::ComputeMassProperties(part).center_of_mass;
+    rho = mesh::MaxRadius(part, com);
+  }
+  static const mesh::TriangleMesh& RequireSolid(const mesh::TriangleMesh& part) {
+    const mesh::TopologyReport t = mesh::AnalyzeTopology(part);
+    if (part.empty() || !t.is_closed() || !t.is_oriented())
+      throw InputError("grasp evaluation needs a closed, oriented part mesh; this one is " + t.Summary() +
+                       " (repair it first)");
+    return part;
+  }
+};
+
+// Per-thread evaluation of one pose: feasibility, cross-section, contacts, q. Owns its scratch buffers.
+class PoseEvaluator {
+ public:
+  PoseEvaluator(const PartModel& part, const grasp::FeasibilityChecker& checker, const gripper::Gripper& gripper,
+                const GenerateOptions& options)
+      : part_(part), checker_(checker), half_extents_(gripper.psi_half_extents()), options_(options) {
+    contact_options_.epsilon = options.epsilon;
+    contact_options_.spacing = options.contact_spacing;
+    epsilon_options_.cone_edges = options.cone_edges;
+    epsilon_options_.mu = options.mu;
+    epsilon_options_.method = options.method;
+  }
+
+  /// q of the pose (−1 when not stable), or −1 with feasible = false. Fills contacts when asked.
+  double Evaluate(const Eigen::Isometry3d& X_PG, bool* feasible, std::vector<grasp::Contact>* contacts_out = nullptr) {
+    *feasible = checker_.IsFeasible(X_PG);
+    if (!*feasible) return -1;
+    grasp::ComputeCrossSection(part_.bvh, X_PG, half_extents_, section_, scratch_);
+    contacts_ = grasp::ComputeContacts(section_, X_PG, contact_options_);
+    if (contacts_out) *contacts_out = contacts_;
+    if (contacts_.size() < 2) return -1;
+    points_.resize(static_cast<Eigen::Index>(contacts_.size()), 3);
+    normals_.resize(static_cast<Eigen::Index>(contacts_.size()), 3);
+    for (size_t i = 0; i < contacts_.size(); ++i) {
+      points_.row(static_cast<Eigen::Index>(i)) = contacts_[i].point_P.transpose();
+      normals_.row(static_cast<Eigen::Index>(i)) = contacts_[i].normal_P.transpose();
+    }
+    return epsilon_.Evaluate(points_, normals_, part_.com, part_.rho, epsilon_options_);
+  }
+
+ private:
+  const PartModel& part_;
+  const grasp::FeasibilityChecker& checker_;
+  Eigen::Vector2d half_extents_;
+  GenerateOptions options_;
+  grasp::ContactOptions contact_options_;
+  EpsilonOptions epsilon_options_;
+  EpsilonEvaluator epsilon_;
+  std::vector<grasp::SectionSegment> section_;
+  std::vector<int> scratch_;
+  std::vector<grasp::Contact> contacts_;
+  ContactMatrix points_, normals_;
+};
+
+void FillContacts(const std::vector<grasp::Contact>& contacts, Grasp& grasp) {
+  grasp.points.resize(static_cast<Eigen::Index>(contacts.size()), 3);
+  grasp.normals.resize(static_cast<Eigen::Index>(contacts.size()), 3);
+  for (size_t i = 0; i < contacts.size(); ++i) {
+    grasp.points.row(static_cast<Eigen::Index>(i)) = contacts[i].point_P.transpose();
+    grasp.normals.row(static_cast<Eigen::Index>(i)) = contacts[i].normal_P.transpose();
+  }
+}
+
+// Runs body(i, evaluator) for i in [0, n) over OpenMP threads, each with its own PoseEvaluator; the first exception
+// thrown is rethrown after the loop (an exception must not leave an OpenMP region).
+template <typename Body>
+void ParallelOverPoses(std::int64_t n, const PartModel& part, const grasp::FeasibilityChecker& checker,
+                       const gripper::Gripper& gripper, const GenerateOptions& options, ProgressReporter* progress,
+                       const Body& body) {
+  std::exception_ptr failure;
+  std::mutex failure_mutex;
+#pragma omp parallel
+  {
+    PoseEvaluator evaluator(part, checker, gripper, options);
+#pragma omp for schedule(dynamic, 32)
+    for (std::int64_t i = 0; i < n; ++i) {
+      try {
+        body(i, evaluator);
+      } catch (...) {
+        std::lock_guard<std::mutex> lock(failure_mutex);
+        if (!failure) failure = std::current_exception();
+      }
+      if (progress) progress->Advance();
+    }
+  }
+  if (failure) std::rethrow_exception(failure);
+}
+
+}  // namespace
+
+std::string ContentHash(const mesh::TriangleMesh& mesh) {
+  std::string bytes(reinterpret_cast<const char*>(mesh.vertices().data()), mesh.vertices().size() * sizeof(double));
+  bytes.append(reinterpret_cast<const char*>(mesh.faces().data()), mesh.faces().size() * sizeof(std::int32_t));
+  return Fnv1a64(bytes);
+}
+
+std::string ContentHash(const gripper::Gripper& gripper) { return Fnv1a64(io::GripperToJson(gripper)); }
+
+GraspSet GraspSet::Top(int eta) const {
+  BESTPICK_CHECK_ARG(eta >= 0, "eta must be >= 0, got " + std::to_string(eta));
+  GraspSet out = *this;
+  if (static_cast<size_t>(eta) < out.grasps.size()) out.grasps.resize(eta);
+  return out;
+}
+
+GraspSet GraspSet::TopFraction(double fraction) const {
+  BESTPICK_CHECK_ARG(std::isfinite(fraction) && fraction >= 0 && fraction <= 1,
+                     "fraction must be in [0, 1], got " + std::to_string(fraction));
+  return Top(static_cast<int>(std::ceil(fraction * static_cast<double>(grasps.size()) - 1e-9)));
+}
+
+GraspSet GenerateGrasps(const mesh::TriangleMesh& part_mesh, const mesh::Wireframe& wireframe,
+                        const gripper::Gripper& gripper, const GenerateOptions& options) {
+  CheckOptions(options);
+  const PartModel part(part_mesh);
+  GraspSet set;
+  GraspParameters& p = set.parameters;
+  p.step = options.step;
+  p.epsilon = options.epsilon;
+  p.contact_spacing = options.contact_spacing;
+  p.gamma = options.gamma;
+  p.mu = options.mu;
+  p.cone_edges = options.cone_edges;
+  p.s_min_factor = options.s_min_factor;
+  p.center_of_mass = part.com;
+  p.rho = part.rho;
+  p.r_avg = grasp::MeanSurfaceDistance(part_mesh, wireframe);
+  const double angle_step = options.angle_step > 0 ? options.angle_step : options.step / p.r_avg;
+  const grasp::SamplingGrid grid(wireframe, options.step, std::min(angle_step, 3.14159265358979323846));
+  p.delta_theta = grid.delta_theta();
+  p.delta_phi = grid.delta_phi();
+  p.n_theta = grid.n_theta();
+  p.n_phi = grid.n_phi();
+  set.part_hash = ContentHash(part_mesh);
+  set.gripper_hash = ContentHash(gripper);
+  set.gripper_name = gripper.name();
+
+  const grasp::FeasibilityChecker checker(part_mesh, part.bvh, gripper);
+  const std::int64_t n = grid.num_samples();
+  SampleQualities qualities;
+  qualities.feasible.assign(n, 0);
+  qualities.q.assign(n, -1.0);
+  {
+    ProgressReporter progress("generate grasps", n);
+    ParallelOverPoses(n, part, checker, gripper, options, &progress, [&](std::int64_t s, PoseEvaluator& evaluator) {
+      bool feasible = false;
+      qualities.q[s] = evaluator.Evaluate(grid.Pose(grid.Index(s)), &feasible);
+      qualities.feasible[s] = feasible;
+    });
+  }
+
+  const RobustSamples robust = ComputeRobustness(grid, qualities, options.s_min_factor);
+  set.funnel.samples = n;
+  set.funnel.feasible = std::count(qualities.feasible.begin(), qualities.feasible.end(), 1);
+  set.funnel.stable = robust.stable;
+  set.funnel.robust = static_cast<std::int64_t>(robust.samples.size());
+  p.s_min = robust.s_min;
+  p.q_max = 0;
+  p.r_max = 0;
+  for (size_t i = 0; i < robust.samples.size(); ++i) {
+    p.q_max = std::max(p.q_max, qualities.q[robust.samples[i]]);
+    p.r_max = std::max(p.r_max, robust.r[i]);
+  }
+
+  // Rank by Q, ties by grid index (the samples are in grid order already, so a stable sort keeps ties in order).
+  std::vector<double> Q(robust.samples.size());
+  for (size_t i = 0; i < Q.size(); ++i)
+    Q[i] = OverallQuality(qualities.q[robust.samples[i]], robust.r[i], p.q_max, p.r_max, p.gamma);
+  std::vector<size_t> order(Q.size());
+  std::iota(order.begin(), order.end(), 0);
+  std::stable_sort(order.begin(), order.end(), [&](size_t a, size_t b) { return Q[a] > Q[b]; });
+
+  set.grasps.resize(order.size());
+  ParallelOverPoses(static_cast<std::int64_t>(order.size()), part, checker, gripper, options, nullptr,
+                    [&](std::int64_t rank, PoseEvaluator& evaluator) {
+                      const size_t i = order[rank];
+                      const std::int64_t s = robust.samples[i];
+                      Grasp& g = set.grasps[rank];
+                      g.id = static_cast<int>(rank);
+                      g.grid = grid.Index(s);
+                      g.X_PG = grid.Pose(*g.grid);
+                      std::vector<grasp::Contact> contacts;
+                      bool feasible = false;
+                      evaluator.Evaluate(g.X_PG, &feasible, &contacts);
+                      FillContacts(contacts, g);
+                      g.q = qualities.q[s];
+                      g.r = robust.r[i];
+                      g.Q = Q[i];
+                    });
+  return set;
+}
+
+GraspSet EvaluateGrasps(const mesh::TriangleMesh& part_mesh, const gripper::Gripper& gripper,
+                        const std::vector<GraspPose>& poses, const GraspSet& reference) {
+  const std::string part_hash = ContentHash(part_mesh), gripper_hash = ContentHash(gripper);
+  if (reference.part_hash != part_hash)
+    throw InputError("the reference grasp set is for another part (hash " + reference.part_hash + ", this part " +
+                     part_hash + ")");
+  if (reference.gripper_hash != gripper_hash)
+    throw InputError("the reference grasp set is for another gripper (hash " + reference.gripper_hash +
+                     ", this gripper " + gripper_hash + ")");
+  const GraspParameters& p = reference.parameters;
+  GenerateOptions options;
+  options.step = p.step;
+  options.epsilon = p.epsilon;
+  options.contact_spacing = p.contact_spacing;
+  options.gamma = p.gamma;
+  options.mu = p.mu;
+  options.cone_edges = p.cone_edges;
+  options.s_min_factor = p.s_min_factor;
+  CheckOptions(options);
+  const PartModel part(part_mesh);
+  const grasp::FeasibilityChecker checker(part_mesh, part.bvh, gripper);
+
+  GraspSet set;
+  set.part_hash = part_hash;
+  set.gripper_hash = gripper_hash;
+  set.part_name = reference.part_name;
+  set.gripper_name = gripper.name();
+  set.parameters = p;
+  set.funnel.samples = static_cast<std::int64_t>(poses.size());
+  set.grasps.resize(poses.size());
+  ParallelOverPoses(static_cast<std::int64_t>(poses.size()), part, checker, gripper, options, nullptr,
+                    [&](std::int64_t i, PoseEvaluator& evaluator) {
+                      Grasp& g = set.grasps[i];
+                      g.id = static_cast<int>(i);
+                      g.name = poses[i].name;
+                      g.X_PG = poses[i].X_PG;
+                      std::vector<grasp::Contact> contacts;
+                      g.q = evaluator.Evaluate(g.X_PG, &g.feasible, &contacts);
+                      FillContacts(contacts, g);
+                      double stencil[27];
+                      int k = 0;
+                      for (int dm = -1; dm <= 1; ++dm)
+                        for (int dk = -1; dk <= 1; ++dk)
+                          for (int dj = -1; dj <= 1; ++dj) {
+                            bool feasible = false;
+                            const double q = (dm == 0 && dk == 0 && dj == 0)
+                                                 ? g.q
+                                                 : evaluator.Evaluate(grasp::StencilPose(g.X_PG, dm, dk, dj, p.step,
+                                                                                         p.delta_theta, p.delta_phi),
+                                                                      &feasible);
+                            stencil[k++] = std::max(q, 0.0);  // no resistance where a neighbour does not hold
+                          }
+                      g.r = 1.0 / std::max(SampleStandardDeviation(stencil, 27), std::max(p.s_min, 1e-12));
+                      g.Q = g.feasible && g.q > 0 && p.q_max > 0 ? OverallQuality(g.q, g.r, p.q_max, p.r_max, p.gamma)
+                                                                  : -1.0;
+                    });
+  for (const Grasp& g : set.grasps) {
+    set.funnel.feasible += g.feasible;
+    set.funnel.stable += g.feasible && g.q > 0;
+  }
+  return set;
+}
+
+}  // namespace bestpick::quality

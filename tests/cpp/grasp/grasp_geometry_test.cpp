@@ -1,0 +1,187 @@
+#include <cmath>
+#include <set>
+
+#include <gtest/gtest.h>
+
+#include "bestpick/core/error.hpp"
+#include "bestpick/grasp/cross_section.hpp"
+#include "bestpick/grasp/feasibility.hpp"
+#include "bestpick/grasp/sampling_grid.hpp"
+#include "bestpick/mesh/conrod.hpp"
+#include "bestpick/mesh/triangle_bvh.hpp"
+#include "test_util.hpp"
+
+namespace bestpick::grasp {
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+mesh::Wireframe OneSegment(const Eigen::Vector3d& a, const Eigen::Vector3d& b) { return mesh::Wireframe({{a, b}}); }
+
+// A box centred at the origin.
+mesh::TriangleMesh CentredBox(double sx, double sy, double sz) {
+  Eigen::Isometry3d shift = Eigen::Isometry3d::Identity();
+  shift.translation() = Eigen::Vector3d(-sx / 2, -sy / 2, -sz / 2);
+  return testing::MakeBox(sx, sy, sz).Transformed(shift);
+}
+
+TEST(SamplingGrid, StepsDivideTheirRangesAndPosesFollowDesign) {
+  const SamplingGrid grid(OneSegment({0, 0, 0}, {0.1, 0, 0}), 0.003, 0.25);
+  EXPECT_EQ(grid.num_positions(0), 34);  // ⌊0.1 / 0.003⌋ + 1
+  EXPECT_EQ(grid.n_theta(), 25);         // round(2π / 0.25)
+  EXPECT_EQ(grid.n_phi(), 14);           // round(π / 0.25) + 1
+  EXPECT_NEAR(grid.delta_theta() * grid.n_theta(), 2 * kPi, 1e-12);
+  EXPECT_NEAR(grid.delta_phi() * (grid.n_phi() - 1), kPi, 1e-12);
+  EXPECT_EQ(grid.num_samples(), 34 * 25 * 14);
+
+  // e = x, u0 = e × z = −y. θ = 0, φ = 0: pinch −y, approach along e.
+  const Eigen::Isometry3d p0 = grid.Pose({0, 0, 0, 0});
+  EXPECT_LT((p0.linear().col(0) - Eigen::Vector3d(0, -1, 0)).norm(), 1e-15);
+  EXPECT_LT((p0.linear().col(2) - Eigen::Vector3d(1, 0, 0)).norm(), 1e-15);
+  for (std::int64_t s = 0; s < grid.num_samples(); s += 97) {
+    const GridIndex i = grid.Index(s);
+    EXPECT_EQ(grid.Linear(i), s);
+    const Eigen::Isometry3d pose = grid.Pose(i);
+    EXPECT_LT((pose.linear().transpose() * pose.linear() - Eigen::Matrix3d::Identity()).norm(), 1e-12);
+    EXPECT_GT(pose.linear().determinant(), 0);
+    EXPECT_NEAR(pose.linear().col(0).dot(Eigen::Vector3d::UnitX()), 0, 1e-12);  // pinch ⊥ segment
+    EXPECT_NEAR(pose.translation().x(), i.m * 0.003, 1e-15);
+  }
+  // A segment along z takes u0 = e × x.
+  const SamplingGrid vertical(OneSegment({0, 0, 0}, {0, 0, 0.01}), 0.003, 0.5);
+  EXPECT_LT((vertical.Pose({0, 0, 0, 0}).linear().col(0) - Eigen::Vector3d(0, 1, 0)).norm(), 1e-15);
+}
+
+TEST(SamplingGrid, NeighboursWrapInThetaOnly) {
+  const SamplingGrid grid(OneSegment({0, 0, 0}, {0.03, 0, 0}), 0.003, 0.5);
+  const GridIndex corner{0, 0, 0, 0};
+  EXPECT_FALSE(grid.Neighbour(corner, -1, 0, 0));
+  EXPECT_FALSE(grid.Neighbour(corner, 0, 0, -1));
+  const auto wrapped = grid.Neighbour(corner, 0, -1, 0);
+  ASSERT_TRUE(wrapped);
+  EXPECT_EQ(wrapped->k, grid.n_theta() - 1);
+  const GridIndex last{0, grid.num_positions(0) - 1, 3, grid.n_phi() - 1};
+  EXPECT_FALSE(grid.Neighbour(last, 1, 0, 0));
+  EXPECT_FALSE(grid.Neighbour(last, 0, 0, 1));
+  EXPECT_TRUE(grid.Neighbour(last, -1, 1, -1));
+  BESTPICK_EXPECT_THROWS_MESSAGE(SamplingGrid(OneSegment({0, 0, 0}, {1, 0, 0}), 0, 0.1), InputError, "step");
+}
+
+TEST(SamplingGrid, StencilPoseMatchesTheGridAtHalfPi) {
+  // At φ = π/2 the gripper's y axis is the segment axis: the pose-only stencil must land on the grid neighbours.
+  const SamplingGrid grid(OneSegment({0.01, 0.02, 0}, {0.05, 0.04, 0.01}), 0.003, 0.3);
+  ASSERT_EQ((grid.n_phi() - 1) % 2, 0);
+  const GridIndex i{0, 4, 5, (grid.n_phi() - 1) / 2};
+  for (int dm = -1; dm <= 1; ++dm)
+    for (int dk = -1; dk <= 1; ++dk)
+      for (int dj = -1; dj <= 1; ++dj) {
+        const Eigen::Isometry3d expected = grid.Pose(*grid.Neighbour(i, dm, dk, dj));
+        const Eigen::Isometry3d stencil =
+            StencilPose(grid.Pose(i), dm, dk, dj, grid.step(), grid.delta_theta(), grid.delta_phi());
+        EXPECT_LT((expected.matrix() - stencil.matrix()).cwiseAbs().maxCoeff(), 1e-12) << dm << dk << dj;
+      }
+}
+
+TEST(MeanSurfaceDistance, CylinderLikeBoxAroundItsAxis) {
+  // A thin square plate's surface is at mean distance ≈ its half-thickness from a segment through its middle.
+  const auto plate = CentredBox(1.0, 1.0, 0.002);
+  const double r = MeanSurfaceDistance(plate, OneSegment({-0.5, 0, 0}, {0.5, 0, 0}));
+  EXPECT_GT(r, 0.2);
+  EXPECT_LT(r, 0.3);  // the mean |y| over the square is 0.25
+}
+
+TEST(TriangleBvh, ContainsAndPlaneQueryAgreeWithBruteForce) {
+  const auto conrod = mesh::MakeConrod();
+  const mesh::TriangleBvh bvh(conrod);
+  EXPECT_TRUE(bvh.Contains(Eigen::Vector3d(0.06, 0, 0.0)));         // in the web
+  EXPECT_FALSE(bvh.Contains(Eigen::Vector3d(0, 0, 0)));             // in the big-end bore
+  EXPECT_TRUE(bvh.Contains(Eigen::Vector3d(-0.0275, 0, 0.005)));    // in the big-end ring
+  EXPECT_FALSE(bvh.Contains(Eigen::Vector3d(0.06, 0, 0.008)));      // in the pocket
+  EXPECT_FALSE(bvh.Contains(Eigen::Vector3d(0.3, 0, 0)));
+  const Eigen::Vector3d n = Eigen::Vector3d(0.3, -0.2, 1).normalized();
+  const Eigen::Vector3d center(0.05, 0.01, 0.0);
+  std::vector<int> near;
+  bvh.TrianglesNearPlane(n, n.dot(center), center, 0.05, near);
+  for (int t = 0; t < conrod.num_faces(); ++t) {
+    double lo = 1e9, hi = -1e9;
+    bool in_ball = false;
+    for (int c = 0; c < 3; ++c) {
+      const double d = n.dot(conrod.corner(t, c) - center);
+      lo = std::min(lo, d);
+      hi = std::max(hi, d);
+      in_ball |= (conrod.corner(t, c) - center).norm() < 0.04;
+    }
+    if (lo < 0 && hi > 0 && in_ball) EXPECT_TRUE(std::binary_search(near.begin(), near.end(), t)) << t;
+  }
+}
+
+TEST(CrossSection, BoxGrippedAcrossTwoParallelFaces) {
+  const auto box = CentredBox(0.04, 0.1, 0.1);
+  const mesh::TriangleBvh bvh(box);
+  Eigen::Isometry3d X_PG = Eigen::Isometry3d::Identity();  // pinch along x across the 40 mm, approach along z
+  std::vector<SectionSegment> section;
+  std::vector<int> scratch;
+  ComputeCrossSection(bvh, X_PG, Eigen::Vector2d(0.04, 0.01), section, scratch);
+  ASSERT_FALSE(section.empty());
+  for (const auto& s : section) {
+    EXPECT_LE(std::abs(s.a.y()), 0.01 + 1e-15);
+    EXPECT_LE(std::abs(s.b.y()), 0.01 + 1e-15);
+  }
+  const auto contacts = ComputeContacts(section, X_PG, {0.003, 0.0});
+  int plus = 0, minus = 0;
+  for (const auto& c : contacts) {
+    EXPECT_NEAR(std::abs(c.point_P.x()), 0.02, 1e-12);
+    EXPECT_NEAR(c.normal_P.x(), c.side, 1e-12);  // outward normal of the face the finger presses
+    (c.side > 0 ? plus : minus)++;
+  }
+  EXPECT_GE(plus, 2);  // both ends of the clipped face line
+  EXPECT_GE(minus, 2);
+  // Sampled contacts: a 20 mm wide finger, 5 mm spacing → 4 per face.
+  const auto sampled = ComputeContacts(section, X_PG, {0.003, 0.005});
+  EXPECT_EQ(sampled.size(), 8u);
+  EXPECT_TRUE(ComputeContacts({}, X_PG).empty());
+}
+
+TEST(CrossSection, SectionMissesAPartOutsidePsi) {
+  const auto box = CentredBox(0.01, 0.01, 0.01);
+  const mesh::TriangleBvh bvh(box);
+  Eigen::Isometry3d far = Eigen::Isometry3d::Identity();
+  far.translation() = Eigen::Vector3d(0.2, 0, 0);
+  std::vector<SectionSegment> section;
+  std::vector<int> scratch;
+  ComputeCrossSection(bvh, far, Eigen::Vector2d(0.04, 0.01), section, scratch);
+  EXPECT_TRUE(section.empty());
+}
+
+TEST(Feasibility, OpenGripperAroundThinBoxIsFeasibleWideBoxIsNot) {
+  const auto gripper = gripper::Gripper::Default();  // 80 mm opening, 10 mm fingers
+  const auto thin = CentredBox(0.04, 0.1, 0.02);
+  const mesh::TriangleBvh thin_bvh(thin);
+  const FeasibilityChecker thin_check(thin, thin_bvh, gripper);
+  Eigen::Isometry3d X_PG = Eigen::Isometry3d::Identity();
+  EXPECT_TRUE(thin_check.IsFeasible(X_PG));
+  // Level 3 clearance widens the fingers inwards too, but 40 mm still fits between 80 mm − 2 × 2 mm.
+  const FeasibilityChecker level3(thin, thin_bvh, gripper, gripper::Clearance::Level(3));
+  EXPECT_TRUE(level3.IsFeasible(X_PG));
+
+  const auto wide = CentredBox(0.09, 0.1, 0.02);
+  const mesh::TriangleBvh wide_bvh(wide);
+  const FeasibilityChecker wide_check(wide, wide_bvh, gripper);
+  EXPECT_FALSE(wide_check.IsFeasible(X_PG));
+
+  // A finger buried inside a big part (no surface crossing) collides; so does a small part inside the palm.
+  const auto big = CentredBox(0.5, 0.5, 0.5);
+  const mesh::TriangleBvh big_bvh(big);
+  const FeasibilityChecker big_check(big, big_bvh, gripper);
+  EXPECT_FALSE(big_check.IsFeasible(X_PG));
+  const auto tiny = CentredBox(0.005, 0.005, 0.005);
+  const mesh::TriangleBvh tiny_bvh(tiny);
+  const FeasibilityChecker tiny_check(tiny, tiny_bvh, gripper);
+  Eigen::Isometry3d in_palm = Eigen::Isometry3d::Identity();
+  in_palm.translation() = -gripper.Palm().X_GB.translation();  // the part at the palm's centre
+  EXPECT_FALSE(tiny_check.IsFeasible(in_palm));
+  EXPECT_TRUE(tiny_check.IsFeasible(X_PG));
+}
+
+}  // namespace
+}  // namespace bestpick::grasp

@@ -1,0 +1,197 @@
+#include <cmath>
+
+#include <gtest/gtest.h>
+
+#include "bestpick/core/error.hpp"
+#include "bestpick/core/parallel.hpp"
+#include "bestpick/io/grasp_set_json.hpp"
+#include "bestpick/mesh/conrod.hpp"
+#include "bestpick/quality/generate.hpp"
+#include "bestpick/quality/robustness.hpp"
+#include "test_util.hpp"
+
+namespace bestpick::quality {
+namespace {
+
+mesh::TriangleMesh CentredBox(double sx, double sy, double sz) {
+  Eigen::Isometry3d shift = Eigen::Isometry3d::Identity();
+  shift.translation() = Eigen::Vector3d(-sx / 2, -sy / 2, -sz / 2);
+  return testing::MakeBox(sx, sy, sz).Transformed(shift);
+}
+
+TEST(Robustness, StencilExistenceWrapAndFloor) {
+  const grasp::SamplingGrid grid(mesh::Wireframe({{Eigen::Vector3d(0, 0, 0), Eigen::Vector3d(0.012, 0, 0)}}), 0.003,
+                                 1.0);  // 5 positions, n_theta 6, n_phi 4
+  ASSERT_EQ(grid.num_positions(0), 5);
+  ASSERT_EQ(grid.n_theta(), 6);
+  ASSERT_EQ(grid.n_phi(), 4);
+  SampleQualities qualities;
+  qualities.feasible.assign(grid.num_samples(), 1);
+  qualities.q.assign(grid.num_samples(), 0.2);
+  const RobustSamples flat = ComputeRobustness(grid, qualities, 1e-3);
+  // Robust: m in 1..3, every k (θ wraps), j in 1..2.
+  EXPECT_EQ(flat.samples.size(), 3u * 6u * 2u);
+  EXPECT_EQ(flat.stable, grid.num_samples());
+  EXPECT_DOUBLE_EQ(flat.s_min, 1e-3 * 0.2);  // a flat neighbourhood: r = 1 / s_min, not infinite
+  for (const double r : flat.r) EXPECT_DOUBLE_EQ(r, 1.0 / (1e-3 * 0.2));
+  for (const auto s : flat.samples) {
+    const auto i = grid.Index(s);
+    EXPECT_TRUE(i.m >= 1 && i.m <= 3 && i.j >= 1 && i.j <= 2);
+  }
+  // One unstable sample spoils all 27 stencils that hold it (it sits at k = 0, so wrapping reaches k = 5 too).
+  const grasp::GridIndex bad{0, 2, 0, 1};
+  qualities.q[grid.Linear(bad)] = -1;
+  const RobustSamples spoiled = ComputeRobustness(grid, qualities, 1e-3);
+  for (const auto s : spoiled.samples) {
+    const auto i = grid.Index(s);
+    const bool near_m = std::abs(i.m - 2) <= 1, near_j = std::abs(i.j - 1) <= 1;
+    const bool near_k = i.k == 0 || i.k == 1 || i.k == 5;
+    EXPECT_FALSE(near_m && near_j && near_k) << i.m << " " << i.k << " " << i.j;
+  }
+  EXPECT_EQ(spoiled.samples.size(), flat.samples.size() - 3u * 3u * 2u);
+  // Varying q: r is 1 / the sample standard deviation of the 27 (N − 1).
+  for (std::int64_t s = 0; s < grid.num_samples(); ++s) qualities.q[s] = 0.1 + 0.01 * grid.Index(s).m;
+  const RobustSamples ramp = ComputeRobustness(grid, qualities, 1e-3);
+  const double values[27] = {0.1, 0.1, 0.1, 0.1, 0.1, 0.1, 0.1, 0.1, 0.1, 0.11, 0.11, 0.11, 0.11, 0.11,
+                             0.11, 0.11, 0.11, 0.11, 0.12, 0.12, 0.12, 0.12, 0.12, 0.12, 0.12, 0.12, 0.12};
+  EXPECT_NEAR(ramp.r.front(), 1.0 / SampleStandardDeviation(values, 27), 1e-9);
+  EXPECT_NEAR(SampleStandardDeviation(values, 27), 0.01 * std::sqrt(18.0 / 26.0), 1e-15);
+}
+
+TEST(Robustness, QualityNormalisation) {
+  EXPECT_DOUBLE_EQ(OverallQuality(0.1, 50, 0.2, 100, 2.0), 0.25 * 0.5);
+  EXPECT_EQ(OverallQuality(-1, 50, 0.2, 100, 2.0), -1);
+}
+
+// A small grid that still has robust grasps: 5 positions × 25 × 14 orientations.
+GenerateOptions SmallOptions() {
+  GenerateOptions o;
+  o.step = 0.005;
+  o.angle_step = 0.25;
+  return o;
+}
+
+mesh::TriangleMesh Bar() { return CentredBox(0.03, 0.1, 0.02); }
+mesh::Wireframe BarAxis() { return mesh::Wireframe({{Eigen::Vector3d(0, -0.01, 0), Eigen::Vector3d(0, 0.01, 0)}}); }
+
+TEST(Generate, BoxGraspsAreStableRankedAndThreadIndependent) {
+  const auto box = Bar();
+  const mesh::Wireframe wire = BarAxis();
+  const auto gripper = gripper::Gripper::Default();
+  SetNumThreads(1);
+  const GraspSet one = GenerateGrasps(box, wire, gripper, SmallOptions());
+  SetNumThreads(2);
+  const GraspSet two = GenerateGrasps(box, wire, gripper, SmallOptions());
+  SetNumThreads(0);
+  EXPECT_EQ(io::GraspSetToJson(one), io::GraspSetToJson(two));  // byte-identical for 1 and 2 threads
+
+  const Funnel& f = one.funnel;
+  EXPECT_GT(f.samples, 0);
+  EXPECT_LE(f.feasible, f.samples);
+  EXPECT_LE(f.stable, f.feasible);
+  EXPECT_LE(f.robust, f.stable);
+  ASSERT_GT(f.robust, 0);
+  EXPECT_EQ(static_cast<std::int64_t>(one.grasps.size()), f.robust);
+  // The best grasp pinches straight across the 30 mm (pinch ≈ ±x, approach ≈ ±z), the most stable way.
+  EXPECT_GT(std::abs(one.grasps.front().X_PG.linear().col(0).x()), 0.9);
+  for (size_t i = 0; i < one.grasps.size(); ++i) {
+    const Grasp& g = one.grasps[i];
+    EXPECT_EQ(g.id, static_cast<int>(i));
+    EXPECT_GT(g.q, 0);
+    EXPECT_GT(g.points.rows(), 1);
+    EXPECT_LE(g.Q, 1.0 + 1e-12);
+    if (i > 0) EXPECT_GE(one.grasps[i - 1].Q, g.Q);
+  }
+  EXPECT_EQ(one.part_hash, ContentHash(box));
+}
+
+TEST(GraspSetJson, RoundTripAndBadFiles) {
+  const auto box = Bar();
+  const mesh::Wireframe wire = BarAxis();
+  GraspSet set = GenerateGrasps(box, wire, gripper::Gripper::Default(), SmallOptions());
+  set.part_name = "box";
+  testing::ScratchDir dir;
+  io::SaveGraspSet(set, dir.file("g.json"));
+  const GraspSet back = io::LoadGraspSet(dir.file("g.json"));
+  // Everything reads back exactly but the poses, which pass through a quaternion (last-bit rounding).
+  ASSERT_EQ(back.grasps.size(), set.grasps.size());
+  EXPECT_EQ(back.part_hash, set.part_hash);
+  EXPECT_EQ(back.funnel.robust, set.funnel.robust);
+  EXPECT_EQ(back.parameters.q_max, set.parameters.q_max);
+  for (size_t i = 0; i < set.grasps.size(); ++i) {
+    EXPECT_EQ(back.grasps[i].q, set.grasps[i].q);
+    EXPECT_EQ(back.grasps[i].Q, set.grasps[i].Q);
+    EXPECT_EQ(back.grasps[i].points, set.grasps[i].points);
+    EXPECT_EQ(*back.grasps[i].grid, *set.grasps[i].grid);
+    EXPECT_LT((back.grasps[i].X_PG.matrix() - set.grasps[i].X_PG.matrix()).cwiseAbs().maxCoeff(), 1e-15);
+  }
+  EXPECT_EQ(back.Top(3).grasps.size(), std::min<size_t>(3, set.grasps.size()));
+  EXPECT_EQ(back.TopFraction(0.5).grasps.size(), static_cast<size_t>(std::ceil(0.5 * set.grasps.size())));
+  BESTPICK_EXPECT_THROWS_MESSAGE(back.Top(-1), InputError, "eta must be >= 0");
+  BESTPICK_EXPECT_THROWS_MESSAGE(back.TopFraction(1.5), InputError, "fraction must be in");
+
+  const std::string text = io::GraspSetToJson(set);
+  auto replaced = [&](const std::string& from, const std::string& to) {
+    std::string t = text;
+    const auto at = t.find(from);
+    EXPECT_NE(at, std::string::npos) << from;
+    if (at != std::string::npos) t.replace(at, from.size(), to);
+    return t;
+  };
+  BESTPICK_EXPECT_THROWS_MESSAGE(io::GraspSetFromJson(replaced("\"version\": 1", "\"version\": 2"), "g.json"),
+                                 InputError, "g.json: field 'version'");
+  BESTPICK_EXPECT_THROWS_MESSAGE(io::GraspSetFromJson(replaced("\"rho\":", "\"rhox\":"), "g.json"), InputError,
+                                 "g.json: parameters: field 'rho' is missing");
+  BESTPICK_EXPECT_THROWS_MESSAGE(io::GraspSetFromJson(text.substr(0, text.size() / 2), "g.json"), InputError,
+                                 "g.json: not valid JSON");
+  // A quaternion scaled by 2 is not a rotation a grasp file can hold.
+  std::string bad = text;
+  const auto q = bad.find("\"quaternion\"");
+  const auto open = bad.find('[', q), close = bad.find(']', q);
+  bad.replace(open, close - open + 1, "[0, 0, 0, 2]");
+  BESTPICK_EXPECT_THROWS_MESSAGE(io::GraspSetFromJson(bad, "g.json"), InputError,
+                                 "g.json: grasps\\[0\\]: pose: field 'quaternion' must have unit norm");
+  BESTPICK_EXPECT_THROWS_MESSAGE(io::LoadGraspSet(dir.file("none.json")), InputError, "none.json: no such file");
+}
+
+TEST(Generate, EvaluateGivenPosesAgainstReference) {
+  const auto box = Bar();
+  const mesh::Wireframe wire = BarAxis();
+  const auto gripper = gripper::Gripper::Default();
+  const GraspSet reference = GenerateGrasps(box, wire, gripper, SmallOptions());
+  ASSERT_FALSE(reference.grasps.empty());
+  Eigen::Isometry3d across = Eigen::Isometry3d::Identity();  // pinch x across 40 mm, approach z from below
+  Eigen::Isometry3d outside = Eigen::Isometry3d::Identity();
+  outside.translation() = Eigen::Vector3d(0.3, 0, 0);
+  const GraspSet evaluated =
+      EvaluateGrasps(box, gripper, {{"across", across}, {"outside", outside}, {"best", reference.grasps[0].X_PG}},
+                     reference);
+  ASSERT_EQ(evaluated.grasps.size(), 3u);
+  EXPECT_GT(evaluated.grasps[0].q, 0);
+  EXPECT_GT(evaluated.grasps[0].Q, 0);
+  EXPECT_EQ(evaluated.grasps[1].Q, -1);  // nothing between the fingers
+  EXPECT_NEAR(evaluated.grasps[2].q, reference.grasps[0].q, 1e-12);  // same code, same q
+  const auto other = CentredBox(0.03, 0.1, 0.021);
+  BESTPICK_EXPECT_THROWS_MESSAGE(EvaluateGrasps(other, gripper, {{"x", across}}, reference), InputError,
+                                 "for another part");
+  BESTPICK_EXPECT_THROWS_MESSAGE(EvaluateGrasps(box, gripper::Gripper::Parallel({}), {{"x", across}}, reference),
+                                 InputError, "for another gripper");
+}
+
+TEST(Generate, RejectsOpenPartAndBadOptions) {
+  const auto box = CentredBox(0.04, 0.1, 0.03);
+  const mesh::TriangleMesh open(box.vertices(), box.faces().topRows(10));
+  const mesh::Wireframe wire({{Eigen::Vector3d(0, -0.04, 0), Eigen::Vector3d(0, 0.04, 0)}});
+  BESTPICK_EXPECT_THROWS_MESSAGE(GenerateGrasps(open, wire, gripper::Gripper::Default()), InputError,
+                                 "needs a closed, oriented part mesh; this one is open");
+  GenerateOptions o;
+  o.step = -1;
+  BESTPICK_EXPECT_THROWS_MESSAGE(GenerateGrasps(box, wire, gripper::Gripper::Default(), o), InputError,
+                                 "step must be finite and > 0");
+  o = {};
+  o.mu = NAN;
+  BESTPICK_EXPECT_THROWS_MESSAGE(GenerateGrasps(box, wire, gripper::Gripper::Default(), o), InputError, "mu must be");
+}
+
+}  // namespace
+}  // namespace bestpick::quality
