@@ -65,6 +65,47 @@ def cmd_info(args):
     return 0
 
 
+def conrod_nominal_poses(params=None):
+    """The 12 nominal "intuitive" grasps {N} of the demo con-rod (Figure 4.2 of the paper): 6 pinch positions and
+    directions, each with 2 opposed approach directions. Returns [(name, 4x4 pHg)]."""
+    import numpy as np
+
+    p = params or bestpick.ConrodParams()
+    shank_x = 0.5 * (p.big_outer_radius + p.center_distance - p.small_outer_radius)
+    ring_back = -0.5 * (p.big_bore_radius + p.big_outer_radius)
+    ring_tip = p.center_distance + 0.5 * (p.small_bore_radius + p.small_outer_radius)
+    x, y, z = np.eye(3)
+    positions = [  # (name, centre, pinch direction, the two approach directions and their names)
+        ("shank across width", (shank_x, 0, 0), y, ((-z, "from +z"), (z, "from -z"))),
+        ("big end across width", (0, 0, 0), y, ((-z, "from +z"), (z, "from -z"))),
+        ("small end across width", (p.center_distance, 0, 0), y, ((-z, "from +z"), (z, "from -z"))),
+        ("shank across thickness", (shank_x, 0, 0), z, ((-y, "from +y"), (y, "from -y"))),
+        ("big-end ring across thickness", (ring_back, 0, 0), z, ((-y, "from +y"), (y, "from -y"))),
+        ("small-end ring across thickness", (ring_tip, 0, 0), z, ((-y, "from +y"), (y, "from -y"))),
+    ]
+    poses = []
+    for name, centre, pinch, approaches in positions:
+        for approach, side in approaches:
+            pose = np.eye(4)
+            pose[:3, 0] = pinch
+            pose[:3, 1] = np.cross(approach, pinch)
+            pose[:3, 2] = approach
+            pose[:3, 3] = centre
+            poses.append((f"{name}, {side}", pose))
+    return poses
+
+
+def _write_grasp_poses(poses, path):
+    """A grasp pose file (format bestpick.grasp_poses), written atomically."""
+    import os
+
+    entries = [{"name": name, "pose": json.loads(bestpick.pose_to_json(matrix=pose))} for name, pose in poses]
+    text = json.dumps({"format": "bestpick.grasp_poses", "version": 1, "poses": entries}, indent=2) + "\n"
+    tmp = Path(path).with_name(f".{Path(path).name}.tmp{os.getpid()}")
+    tmp.write_text(text)
+    os.replace(tmp, path)
+
+
 def cmd_make_conrod(args):
     out = Path(args.output)
     if out.exists() and not out.is_dir():
@@ -73,7 +114,9 @@ def cmd_make_conrod(args):
     mesh = bestpick.make_conrod()
     mesh.save(str(out / "conrod.ply"))
     bestpick.conrod_wireframe().save(str(out / "wireframe.json"))
-    print(f"wrote {out / 'conrod.ply'} ({mesh.num_faces} triangles) and {out / 'wireframe.json'}")
+    _write_grasp_poses(conrod_nominal_poses(), out / "nominal.json")
+    print(f"wrote {out / 'conrod.ply'} ({mesh.num_faces} triangles), {out / 'wireframe.json'} and "
+          f"{out / 'nominal.json'} (12 nominal grasps)")
     return 0
 
 
@@ -116,9 +159,11 @@ def cmd_generate(args):
     grasps = bestpick.generate_grasps(
         part=part, wireframe=wireframe, gripper=gripper, step=parse_length(args.step),
         epsilon=parse_length(args.epsilon), gamma=args.gamma, mu=args.mu, edges=args.edges,
-        contact_spacing=parse_length(args.contact_spacing), method=args.method)
+        contact_spacing=parse_length(args.contact_spacing), angle_step=args.angle_step, method=args.method)
     seconds = time.perf_counter() - start
     grasps.part_name = Path(args.part).stem
+    grasps.part_path = str(Path(args.part).resolve())
+    grasps.part_unit = args.unit
     grasps.save(args.output)
     p = grasps.parameters
     print(f"part {args.part}: r_avg {1000 * p['r_avg']:.2f} mm, grid n_theta {p['n_theta']} x n_phi {p['n_phi']}, "
@@ -138,11 +183,13 @@ def cmd_evaluate(args):
     names, poses = bestpick.load_grasp_poses(args.grasps)
     result = bestpick.evaluate_grasps(part=part, gripper=gripper, poses=poses, names=names, reference=reference)
     result.part_name = Path(args.part).stem
-    print(f"{'grasp':28}{'feasible':>9}{'q':>11}{'r':>11}{'Q':>9}")
+    result.part_path = str(Path(args.part).resolve())
+    result.part_unit = args.unit
+    print(f"{'grasp':42}{'feasible':>9}{'q':>11}{'r':>11}{'Q':>9}")
     for name, feasible, q, r, Q in zip(result.names, result.feasible, result.q, result.r, result.Q):
         q_text = f"{q:.5f}" if q > 0 else "x"
         Q_text = f"{Q:.4f}" if Q >= 0 else "x"
-        print(f"{name:28}{'yes' if feasible else 'no':>9}{q_text:>11}{r:>11.1f}{Q_text:>9}")
+        print(f"{name:42}{'yes' if feasible else 'no':>9}{q_text:>11}{r:>11.1f}{Q_text:>9}")
     if args.output:
         result.save(args.output)
         print(f"wrote {args.output}")
@@ -158,6 +205,23 @@ def cmd_skeleton(args):
         fa = ", ".join(f"{1000 * x:.1f}" for x in a)
         fb = ", ".join(f"{1000 * x:.1f}" for x in b)
         print(f"  {i}: [{fa}] -> [{fb}] mm")
+    return 0
+
+
+def cmd_show_grasps(args):
+    from bestpick.plots import show_grasps
+
+    grasps = bestpick.GraspSet.load(args.grasps)
+    part_path = args.part or grasps.part_path
+    if not part_path:
+        raise bestpick.InputError(f"{args.grasps}: records no part file; give it with --part")
+    unit = args.unit or (grasps.part_unit if not args.part else "m")
+    part = bestpick.Mesh.load(part_path, unit=unit)
+    if bestpick.content_hash(mesh=part) != grasps.part_hash:
+        raise bestpick.InputError(f"{part_path}: is not the part of {args.grasps} (its content hash differs)")
+    wireframe = bestpick.Wireframe.load(args.wireframe) if args.wireframe else None
+    out = show_grasps(grasps, part, wireframe=wireframe, output=args.output, max_grasps=args.max)
+    print(f"wrote {out} ({len(grasps) if args.max is None else min(args.max, len(grasps))} grasps)")
     return 0
 
 
@@ -193,6 +257,8 @@ def build_parser():
     p.add_argument("--wireframe", required=True, help="wire-frame JSON (bestpick skeleton makes one)")
     p.add_argument("--gripper", help="gripper JSON (default: the built-in default gripper)")
     p.add_argument("--step", default="3mm", help="grid step Δd (default 3mm)")
+    p.add_argument("--angle-step", type=float, default=0.0,
+                   help="nominal Δθ = Δφ in radians (default 0: Δd / r_avg, the paper's rule)")
     p.add_argument("--epsilon", default="3mm", help="soft-finger tolerance ε (default 3mm)")
     p.add_argument("--gamma", type=float, default=2.0, help="γ of Q = q^γ·r (default 2)")
     p.add_argument("--mu", type=float, default=0.5, help="friction coefficient (default 0.5)")
@@ -219,6 +285,15 @@ def build_parser():
     p.add_argument("--segments", type=int, default=5, help="about how many straight segments (default 5)")
     p.add_argument("-o", "--output", required=True, help="wire-frame JSON to write")
     p.set_defaults(run=cmd_skeleton)
+
+    p = sub.add_parser("show-grasps", help="draw a grasp set as T shapes on the part (Figure 4.1 of the paper)")
+    p.add_argument("grasps", help="grasp set JSON")
+    p.add_argument("-o", "--output", required=True, help="PNG to write")
+    p.add_argument("--part", help="the part mesh (default: the file the grasp set records)")
+    p.add_argument("--unit", help="unit of --part (default m, or the unit the grasp set records)")
+    p.add_argument("--wireframe", help="wire-frame JSON to draw too")
+    p.add_argument("--max", type=int, help="draw only the best MAX grasps")
+    p.set_defaults(run=cmd_show_grasps)
 
     p = sub.add_parser("demo", help="run the demo on the data bestpick ships")
     p.set_defaults(run=cmd_demo)

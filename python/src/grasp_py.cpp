@@ -125,6 +125,8 @@ void DefineGrasp(py::module_& m) {
       .def_readonly("part_hash", &GraspSet::part_hash)
       .def_readonly("gripper_hash", &GraspSet::gripper_hash)
       .def_readwrite("part_name", &GraspSet::part_name)
+      .def_readwrite("part_path", &GraspSet::part_path, "Where the part was loaded from (recorded by the CLI).")
+      .def_readwrite("part_unit", &GraspSet::part_unit)
       .def("__repr__", [](const GraspSet& s) {
         return "<bestpick.GraspSet with " + std::to_string(s.grasps.size()) + " grasps of " +
                (s.part_name.empty() ? std::string("a part") : s.part_name) + ">";

@@ -48,11 +48,17 @@ void AddUnique(std::vector<Contact>& contacts, const Contact& c) {
 void ComputeCrossSection(const mesh::TriangleBvh& bvh, const Eigen::Isometry3d& X_PG,
                          const Eigen::Vector2d& half_extents, std::vector<SectionSegment>& out,
                          std::vector<int>& scratch) {
+  const Eigen::Vector3d center = X_PG.translation(), n = X_PG.linear().col(2);
+  bvh.TrianglesNearPlane(n, n.dot(center), center, half_extents.norm(), scratch);
+  CutTriangles(bvh, scratch, X_PG, half_extents, out);
+}
+
+void CutTriangles(const mesh::TriangleBvh& bvh, const std::vector<int>& triangles, const Eigen::Isometry3d& X_PG,
+                  const Eigen::Vector2d& half_extents, std::vector<SectionSegment>& out) {
   out.clear();
   const Eigen::Vector3d center = X_PG.translation();
   const Eigen::Vector3d x_axis = X_PG.linear().col(0), y_axis = X_PG.linear().col(1), n = X_PG.linear().col(2);
-  bvh.TrianglesNearPlane(n, n.dot(center), center, half_extents.norm(), scratch);
-  for (const int t : scratch) {
+  for (const int t : triangles) {
     double d[3];
     for (int c = 0; c < 3; ++c) d[c] = n.dot(bvh.corner(t, c) - center);
     // A corner on the plane counts as above it: one rule for every triangle, so shared corners cut consistently.

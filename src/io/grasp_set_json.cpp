@@ -97,6 +97,9 @@ quality::GraspSet GraspSetFromValue(const Json& j, const std::string& where) {
   const Json& part = internal::RequireField(j, "part", where);
   set.part_name = internal::RequireString(part, "name", where + ": part");
   set.part_hash = internal::RequireString(part, "hash", where + ": part");
+  // Optional: where the part came from (files written before they were recorded still load).
+  if (part.contains("path")) set.part_path = internal::RequireString(part, "path", where + ": part");
+  if (part.contains("unit")) set.part_unit = internal::RequireString(part, "unit", where + ": part");
   const Json& gripper = internal::RequireField(j, "gripper", where);
   set.gripper_name = internal::RequireString(gripper, "name", where + ": gripper");
   set.gripper_hash = internal::RequireString(gripper, "hash", where + ": gripper");
@@ -164,7 +167,8 @@ std::string GraspSetToJson(const quality::GraspSet& set) {
   }
   const Json j = {{"format", kFormat},
                   {"version", kVersion},
-                  {"part", {{"name", set.part_name}, {"hash", set.part_hash}}},
+                  {"part",
+                   {{"name", set.part_name}, {"hash", set.part_hash}, {"path", set.part_path}, {"unit", set.part_unit}}},
                   {"gripper", {{"name", set.gripper_name}, {"hash", set.gripper_hash}}},
                   {"parameters", ParametersToJson(set.parameters)},
                   {"funnel",

@@ -65,7 +65,7 @@ def test_bad_mesh_file_exits_2(tmp_path):
 
 def test_make_conrod_reproduces_shipped_data_exactly(tmp_path):
     assert main(["make-conrod", "-o", str(tmp_path)]) == 0
-    for name in ("conrod.ply", "wireframe.json"):
+    for name in ("conrod.ply", "wireframe.json", "nominal.json"):
         assert (tmp_path / name).read_bytes() == (ROOT / "data/conrod" / name).read_bytes(), name
         assert (tmp_path / name).read_bytes() == bestpick.data_path("conrod/" + name).read_bytes(), name
 

@@ -42,6 +42,11 @@ void ComputeCrossSection(const mesh::TriangleBvh& bvh, const Eigen::Isometry3d& 
                          const Eigen::Vector2d& half_extents, std::vector<SectionSegment>& out,
                          std::vector<int>& scratch);
 
+/// The same cut restricted to the given triangles (no BVH): the reference the BVH query is checked and measured
+/// against. `triangles` must be ascending for the same order as ComputeCrossSection().
+void CutTriangles(const mesh::TriangleBvh& bvh, const std::vector<int>& triangles, const Eigen::Isometry3d& X_PG,
+                  const Eigen::Vector2d& half_extents, std::vector<SectionSegment>& out);
+
 /// The contacts of a section (DESIGN §4): with x_min, x_max the extremes of the section along x, the points with
 /// x >= x_max − ε touch the +x finger and those with x <= x_min + ε the −x finger; equal points with equal normals
 /// are merged. Returns them +x side first, each side in a deterministic order. Empty for an empty section.

@@ -60,6 +60,8 @@ struct GraspSet {
   std::string part_hash;     ///< ContentHash() of the part mesh
   std::string gripper_hash;  ///< ContentHash() of the gripper
   std::string part_name, gripper_name;
+  std::string part_path;     ///< where the part was loaded from (as given; may be empty), for tools that redraw it
+  std::string part_unit = "m";  ///< the unit it was loaded with
   GraspParameters parameters;
   Funnel funnel;
   std::vector<Grasp> grasps;
