@@ -16,12 +16,12 @@ struct FeasibilityChecker::Impl {
   Eigen::Vector3d some_part_point;  // a vertex of the part: inside a body iff the whole part is (no crossing)
   Eigen::AlignedBox3d part_box;
 
-  Impl(const mesh::TriangleMesh& mesh, const mesh::TriangleBvh& tree) : bvh(tree) {}
+  explicit Impl(const mesh::TriangleBvh& tree) : bvh(tree) {}
 };
 
 FeasibilityChecker::FeasibilityChecker(const mesh::TriangleMesh& part, const mesh::TriangleBvh& bvh,
                                        const gripper::Gripper& gripper, const gripper::Clearance& clearance)
-    : impl_(std::make_unique<Impl>(part, bvh)) {
+    : impl_(std::make_unique<Impl>(bvh)) {
   std::vector<fcl::Vector3d> points(part.num_vertices());
   for (int i = 0; i < part.num_vertices(); ++i) points[i] = part.vertices().row(i).transpose();
   std::vector<fcl::Triangle> triangles(part.num_faces());

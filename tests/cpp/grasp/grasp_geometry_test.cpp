@@ -115,6 +115,38 @@ TEST(TriangleBvh, ContainsAndPlaneQueryAgreeWithBruteForce) {
   }
 }
 
+TEST(TriangleBvh, BoxQueryAndCutAgreeWithBruteForce) {
+  const auto conrod = mesh::MakeConrod();
+  const mesh::TriangleBvh bvh(conrod);
+  const Eigen::AlignedBox3d query(Eigen::Vector3d(0.02, -0.01, -0.02), Eigen::Vector3d(0.05, 0.02, 0.0));
+  std::vector<int> found;
+  bvh.TrianglesInBox(query, found);
+  std::vector<int> expected;
+  for (int t = 0; t < conrod.num_faces(); ++t) {
+    Eigen::AlignedBox3d box;
+    for (int c = 0; c < 3; ++c) box.extend(conrod.corner(t, c));
+    if (box.intersects(query)) expected.push_back(t);
+  }
+  EXPECT_EQ(found, expected);
+  EXPECT_FALSE(found.empty());
+  // The BVH-accelerated section equals the cut of every triangle.
+  std::vector<int> all(conrod.num_faces());
+  for (int t = 0; t < conrod.num_faces(); ++t) all[t] = t;
+  const SamplingGrid grid(mesh::ConrodWireframe(), 0.003, 0.3);
+  std::vector<SectionSegment> fast, brute;
+  std::vector<int> scratch;
+  for (std::int64_t s = 0; s < grid.num_samples(); s += 211) {
+    const Eigen::Isometry3d X = grid.Pose(grid.Index(s));
+    ComputeCrossSection(bvh, X, Eigen::Vector2d(0.04, 0.01), fast, scratch);
+    CutTriangles(bvh, all, X, Eigen::Vector2d(0.04, 0.01), brute);
+    ASSERT_EQ(fast.size(), brute.size()) << s;
+    for (size_t i = 0; i < fast.size(); ++i) {
+      EXPECT_EQ(fast[i].triangle, brute[i].triangle);
+      EXPECT_EQ(fast[i].a, brute[i].a);
+    }
+  }
+}
+
 TEST(CrossSection, BoxGrippedAcrossTwoParallelFaces) {
   const auto box = CentredBox(0.04, 0.1, 0.1);
   const mesh::TriangleBvh bvh(box);
