@@ -179,9 +179,16 @@ def cmd_generate(args):
 def cmd_evaluate(args):
     part = _load_part(args.part, args.unit)
     gripper = bestpick.Gripper.load(args.gripper) if args.gripper else bestpick.Gripper.default()
-    reference = bestpick.GraspSet.load(args.reference)
     names, poses = bestpick.load_grasp_poses(args.grasps)
-    result = bestpick.evaluate_grasps(part=part, gripper=gripper, poses=poses, names=names, reference=reference)
+    if args.reference:
+        reference = bestpick.GraspSet.load(args.reference)
+        result = bestpick.evaluate_grasps(part=part, gripper=gripper, poses=poses, names=names, reference=reference)
+    else:
+        result = bestpick.evaluate_grasps(
+            part=part, gripper=gripper, poses=poses, names=names, step=parse_length(args.step),
+            angle_step=args.angle_step, epsilon=parse_length(args.epsilon), gamma=args.gamma, mu=args.mu,
+            edges=args.edges)
+        print("(no --reference: Q is normalised over these grasps only)")
     result.part_name = Path(args.part).stem
     result.part_path = str(Path(args.part).resolve())
     result.part_unit = args.unit
@@ -274,8 +281,15 @@ def build_parser():
     p.add_argument("--unit", default="m")
     p.add_argument("--gripper", help="gripper JSON (default: the built-in default gripper)")
     p.add_argument("--grasps", required=True, help="grasp pose file (format bestpick.grasp_poses)")
-    p.add_argument("--reference", required=True,
-                   help="generated grasp set of the same part and gripper: its steps and normalisation are used")
+    p.add_argument("--reference",
+                   help="generated grasp set of the same part and gripper: its parameters and normalisation are "
+                        "used, so Q compares with it (default: normalise over the given grasps)")
+    p.add_argument("--step", default="3mm", help="stencil step Δd without --reference (default 3mm)")
+    p.add_argument("--angle-step", type=float, default=0.3, help="stencil Δθ = Δφ [rad] without --reference")
+    p.add_argument("--epsilon", default="3mm", help="soft-finger tolerance without --reference (default 3mm)")
+    p.add_argument("--gamma", type=float, default=2.0)
+    p.add_argument("--mu", type=float, default=0.5)
+    p.add_argument("--edges", type=int, default=8)
     p.add_argument("-o", "--output", help="grasp set JSON to write")
     p.set_defaults(run=cmd_evaluate)
 

@@ -63,7 +63,7 @@ void DefineGrasp(py::module_& m) {
       .def("save", &io::SaveGraspSet, py::arg("path"), py::call_guard<py::gil_scoped_release>(),
            "Writes the grasp set file atomically.")
       .def("top", &GraspSet::Top, py::arg("eta"), "The best eta grasps.")
-      .def("top_fraction", &GraspSet::TopFraction, py::arg("fraction"), "The best ⌈fraction · len⌉ grasps.")
+      .def("top_fraction", &GraspSet::TopFraction, py::arg("f"), "The best ⌈f · len⌉ grasps, f in [0, 1].")
       .def("__len__", [](const GraspSet& s) { return s.grasps.size(); })
       .def_property_readonly(
           "poses",
@@ -158,7 +158,8 @@ void DefineGrasp(py::module_& m) {
   m.def(
       "evaluate_grasps",
       [](const mesh::TriangleMesh& part, const gripper::Gripper& gripper, const std::vector<Eigen::Matrix4d>& poses,
-         std::vector<std::string> names, const GraspSet& reference) {
+         std::vector<std::string> names, const GraspSet* reference, double step, double angle_step, double epsilon,
+         double gamma, double mu, int edges) {
         if (!names.empty() && names.size() != poses.size())
           throw InputError("names: expected one per pose (" + std::to_string(poses.size()) + "), got " +
                            std::to_string(names.size()));
@@ -167,12 +168,22 @@ void DefineGrasp(py::module_& m) {
           given.push_back({names.empty() ? "grasp " + std::to_string(i) : names[i],
                            PoseFromMatrix(poses[i], "poses[" + std::to_string(i) + "]")});
         py::gil_scoped_release release;
-        return quality::EvaluateGrasps(part, gripper, given, reference);
+        if (reference) return quality::EvaluateGrasps(part, gripper, given, *reference);
+        quality::GenerateOptions o;
+        o.step = step;
+        o.angle_step = angle_step;
+        o.epsilon = epsilon;
+        o.gamma = gamma;
+        o.mu = mu;
+        o.cone_edges = edges;
+        return quality::EvaluateGrasps(part, gripper, given, o);
       },
       py::arg("part"), py::arg("gripper"), py::arg("poses"), py::arg("names") = std::vector<std::string>{},
-      py::arg("reference"),
-      "Evaluates given grasp poses (4x4, part frame) with the generator's code and the reference set's "
-      "normalisation; an unstable grasp has Q = −1.");
+      py::arg("reference") = nullptr, py::arg("step") = 0.003, py::arg("angle_step") = 0.3,
+      py::arg("epsilon") = 0.003, py::arg("gamma") = 2.0, py::arg("mu") = 0.5, py::arg("edges") = 8,
+      "Evaluates given grasp poses (4x4, part frame) with the generator's code. With a reference set (same part and "
+      "gripper) its parameters and normalisation are used, so Q compares with it; without one the keyword "
+      "parameters are used and Q is normalised over the given grasps. An unstable grasp has Q = −1.");
 
   m.def(
       "load_grasp_poses",

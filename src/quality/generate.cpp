@@ -252,36 +252,38 @@ GraspSet GenerateGrasps(const mesh::TriangleMesh& part_mesh, const mesh::Wirefra
   return set;
 }
 
-GraspSet EvaluateGrasps(const mesh::TriangleMesh& part_mesh, const gripper::Gripper& gripper,
-                        const std::vector<GraspPose>& poses, const GraspSet& reference) {
-  const std::string part_hash = ContentHash(part_mesh), gripper_hash = ContentHash(gripper);
-  if (reference.part_hash != part_hash)
-    throw InputError("the reference grasp set is for another part (hash " + reference.part_hash + ", this part " +
-                     part_hash + ")");
-  if (reference.gripper_hash != gripper_hash)
-    throw InputError("the reference grasp set is for another gripper (hash " + reference.gripper_hash +
-                     ", this gripper " + gripper_hash + ")");
-  const GraspParameters& p = reference.parameters;
+namespace {
+
+GenerateOptions OptionsOf(const GraspParameters& p) {
   GenerateOptions options;
   options.step = p.step;
+  options.angle_step = p.delta_theta;
   options.epsilon = p.epsilon;
   options.contact_spacing = p.contact_spacing;
   options.gamma = p.gamma;
   options.mu = p.mu;
   options.cone_edges = p.cone_edges;
   options.s_min_factor = p.s_min_factor;
+  return options;
+}
+
+// Contacts, q and the standard deviation of q over the pose-only stencil of every pose (Q is left to the caller).
+GraspSet EvaluatePoses(const mesh::TriangleMesh& part_mesh, const gripper::Gripper& gripper,
+                       const std::vector<GraspPose>& poses, const GraspParameters& p, std::vector<double>& spread) {
+  const GenerateOptions options = OptionsOf(p);
   CheckOptions(options);
   const PartModel part(part_mesh);
   const grasp::FeasibilityChecker checker(part_mesh, part.bvh, gripper);
-
   GraspSet set;
-  set.part_hash = part_hash;
-  set.gripper_hash = gripper_hash;
-  set.part_name = reference.part_name;
+  set.part_hash = ContentHash(part_mesh);
+  set.gripper_hash = ContentHash(gripper);
   set.gripper_name = gripper.name();
   set.parameters = p;
+  set.parameters.center_of_mass = part.com;
+  set.parameters.rho = part.rho;
   set.funnel.samples = static_cast<std::int64_t>(poses.size());
   set.grasps.resize(poses.size());
+  spread.assign(poses.size(), 0.0);
   ParallelOverPoses(static_cast<std::int64_t>(poses.size()), part, checker, gripper, options, nullptr,
                     [&](std::int64_t i, PoseEvaluator& evaluator) {
                       Grasp& g = set.grasps[i];
@@ -304,14 +306,73 @@ GraspSet EvaluateGrasps(const mesh::TriangleMesh& part_mesh, const gripper::Grip
                                                                       &feasible);
                             stencil[k++] = std::max(q, 0.0);  // no resistance where a neighbour does not hold
                           }
-                      g.r = 1.0 / std::max(SampleStandardDeviation(stencil, 27), std::max(p.s_min, 1e-12));
-                      g.Q = g.feasible && g.q > 0 && p.q_max > 0 ? OverallQuality(g.q, g.r, p.q_max, p.r_max, p.gamma)
-                                                                  : -1.0;
+                      spread[i] = SampleStandardDeviation(stencil, 27);
                     });
   for (const Grasp& g : set.grasps) {
     set.funnel.feasible += g.feasible;
     set.funnel.stable += g.feasible && g.q > 0;
   }
+  return set;
+}
+
+void AssignQualities(GraspSet& set, const std::vector<double>& spread) {
+  const GraspParameters& p = set.parameters;
+  for (size_t i = 0; i < set.grasps.size(); ++i) {
+    Grasp& g = set.grasps[i];
+    g.r = 1.0 / std::max(spread[i], std::max(p.s_min, 1e-12));
+    g.Q = g.feasible && g.q > 0 && p.q_max > 0 ? OverallQuality(g.q, g.r, p.q_max, p.r_max, p.gamma) : -1.0;
+  }
+}
+
+}  // namespace
+
+GraspSet EvaluateGrasps(const mesh::TriangleMesh& part_mesh, const gripper::Gripper& gripper,
+                        const std::vector<GraspPose>& poses, const GraspSet& reference) {
+  const std::string part_hash = ContentHash(part_mesh), gripper_hash = ContentHash(gripper);
+  if (reference.part_hash != part_hash)
+    throw InputError("the reference grasp set is for another part (hash " + reference.part_hash + ", this part " +
+                     part_hash + ")");
+  if (reference.gripper_hash != gripper_hash)
+    throw InputError("the reference grasp set is for another gripper (hash " + reference.gripper_hash +
+                     ", this gripper " + gripper_hash + ")");
+  std::vector<double> spread;
+  GraspSet set = EvaluatePoses(part_mesh, gripper, poses, reference.parameters, spread);
+  set.part_name = reference.part_name;
+  AssignQualities(set, spread);
+  return set;
+}
+
+GraspSet EvaluateGrasps(const mesh::TriangleMesh& part_mesh, const gripper::Gripper& gripper,
+                        const std::vector<GraspPose>& poses, const GenerateOptions& options) {
+  CheckOptions(options);
+  BESTPICK_CHECK_ARG(options.angle_step > 0,
+                     "evaluating grasps without a reference set needs an angle step > 0 for the stencil");
+  GraspParameters p;
+  p.step = options.step;
+  p.epsilon = options.epsilon;
+  p.contact_spacing = options.contact_spacing;
+  p.gamma = options.gamma;
+  p.mu = options.mu;
+  p.cone_edges = options.cone_edges;
+  p.s_min_factor = options.s_min_factor;
+  p.delta_theta = p.delta_phi = options.angle_step;
+  std::vector<double> spread;
+  GraspSet set = EvaluatePoses(part_mesh, gripper, poses, p, spread);
+  // Normalise over the set itself: s_min from its stable grasps' median q, q_max and r_max over them.
+  std::vector<double> stable;
+  for (const Grasp& g : set.grasps)
+    if (g.feasible && g.q > 0) stable.push_back(g.q);
+  GraspParameters& n = set.parameters;
+  if (!stable.empty()) {
+    n.s_min = n.s_min_factor * Median(stable);
+    for (size_t i = 0; i < set.grasps.size(); ++i) {
+      const Grasp& g = set.grasps[i];
+      if (!(g.feasible && g.q > 0)) continue;
+      n.q_max = std::max(n.q_max, g.q);
+      n.r_max = std::max(n.r_max, 1.0 / std::max(spread[i], std::max(n.s_min, 1e-12)));
+    }
+  }
+  AssignQualities(set, spread);
   return set;
 }
 

@@ -18,17 +18,20 @@ double SampleStandardDeviation(const double* values, int n) {
   return std::sqrt(sum / (n - 1));
 }
 
+double Median(std::vector<double> values) {
+  BESTPICK_DEMAND(!values.empty(), "the median of no values");
+  const size_t half = values.size() / 2;
+  std::nth_element(values.begin(), values.begin() + half, values.end());
+  const double upper = values[half];
+  if (values.size() % 2) return upper;
+  return 0.5 * (upper + *std::max_element(values.begin(), values.begin() + half));
+}
+
 double RobustnessFloor(const SampleQualities& qualities, double factor) {
   std::vector<double> stable;
   for (size_t i = 0; i < qualities.q.size(); ++i)
     if (qualities.feasible[i] && qualities.q[i] > 0) stable.push_back(qualities.q[i]);
-  if (stable.empty()) return 0;
-  // The median of an even count is the mean of the two middle values.
-  const size_t half = stable.size() / 2;
-  std::nth_element(stable.begin(), stable.begin() + half, stable.end());
-  double median = stable[half];
-  if (stable.size() % 2 == 0) median = 0.5 * (median + *std::max_element(stable.begin(), stable.begin() + half));
-  return factor * median;
+  return stable.empty() ? 0 : factor * Median(std::move(stable));
 }
 
 RobustSamples ComputeRobustness(const grasp::SamplingGrid& grid, const SampleQualities& qualities,

@@ -40,7 +40,7 @@ def test_generated_set_is_ranked_with_numpy_views(coarse_set):
     assert points.shape == normals.shape and points.shape[0] >= 2
     assert np.allclose(np.linalg.norm(normals, axis=1), 1)
     assert len(gs.top(eta=5)) == min(5, n)
-    assert len(gs.top_fraction(fraction=0.1)) == int(np.ceil(0.1 * n))
+    assert len(gs.top_fraction(f=0.1)) == int(np.ceil(0.1 * n))
     with pytest.raises(bestpick.InputError):
         gs.contacts(index=n)
 
@@ -118,6 +118,10 @@ def test_cli_generate_and_evaluate(tmp_path):
     assert result.returncode == 0, result.stderr
     assert "big end across width" in result.stdout
     assert len(bestpick.GraspSet.load(str(tmp_path / "nominal.json"))) == 12
+    # The form, without a reference: Q is normalised over the nominal set itself.
+    result = run_cli("evaluate", "--part", part, "--grasps", str(bestpick.data_path("conrod/nominal.json")))
+    assert result.returncode == 0, result.stderr
+    assert "normalised over these grasps" in result.stdout and "shank across width" in result.stdout
     picture = tmp_path / "grasps.png"
     result = run_cli("show-grasps", str(out), "-o", str(picture), "--wireframe",
                      str(bestpick.data_path("conrod/wireframe.json")))

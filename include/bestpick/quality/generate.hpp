@@ -46,6 +46,12 @@ struct GraspPose {
 GraspSet EvaluateGrasps(const mesh::TriangleMesh& part, const gripper::Gripper& gripper,
                         const std::vector<GraspPose>& poses, const GraspSet& reference);
 
+/// The same without a reference: the stencil steps are options.step and options.angle_step (> 0) and Q is normalised
+/// over the given grasps' stable members themselves (s_min, q_max, r_max from them). Q then ranks the given grasps
+/// among themselves but does not compare with a generated set.
+GraspSet EvaluateGrasps(const mesh::TriangleMesh& part, const gripper::Gripper& gripper,
+                        const std::vector<GraspPose>& poses, const GenerateOptions& options);
+
 /// A short content hash ("fnv1a64:…") of a mesh's vertices and faces, or of a gripper's description.
 std::string ContentHash(const mesh::TriangleMesh& mesh);
 std::string ContentHash(const gripper::Gripper& gripper);

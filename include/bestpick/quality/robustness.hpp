@@ -26,6 +26,9 @@ struct RobustSamples {
 /// The sample standard deviation (N − 1) of values.
 double SampleStandardDeviation(const double* values, int n);
 
+/// The median of values (the mean of the two middle ones for an even count). \throws Error for no values
+double Median(std::vector<double> values);
+
 /// s_min = factor × the median q of the stable samples (0 when there are none).
 double RobustnessFloor(const SampleQualities& qualities, double factor);
 

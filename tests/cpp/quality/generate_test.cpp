@@ -171,6 +171,15 @@ TEST(Generate, EvaluateGivenPosesAgainstReference) {
   EXPECT_GT(evaluated.grasps[0].Q, 0);
   EXPECT_EQ(evaluated.grasps[1].Q, -1);  // nothing between the fingers
   EXPECT_NEAR(evaluated.grasps[2].q, reference.grasps[0].q, 1e-12);  // same code, same q
+  // Without a reference: normalised over the given grasps themselves.
+  GenerateOptions own;
+  own.angle_step = 0.25;
+  const GraspSet alone = EvaluateGrasps(box, gripper, {{"across", across}, {"outside", outside}}, own);
+  EXPECT_NEAR(alone.grasps[0].q, evaluated.grasps[0].q, 1e-12);
+  EXPECT_DOUBLE_EQ(alone.grasps[0].Q, 1.0);  // the only stable grasp is its own best in q and in r
+  EXPECT_EQ(alone.grasps[1].Q, -1);
+  own.angle_step = 0;
+  BESTPICK_EXPECT_THROWS_MESSAGE(EvaluateGrasps(box, gripper, {{"x", across}}, own), InputError, "angle step > 0");
   const auto other = CentredBox(0.03, 0.1, 0.021);
   BESTPICK_EXPECT_THROWS_MESSAGE(EvaluateGrasps(other, gripper, {{"x", across}}, reference), InputError,
                                  "for another part");
