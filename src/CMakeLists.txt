@@ -29,6 +29,7 @@ target_compile_definitions(bestpick PRIVATE BESTPICK_VERSION="${PROJECT_VERSION}
 if(BESTPICK_BUILD_BENCH)
   file(GLOB BESTPICK_BENCH_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/bench/*.cpp)
   add_executable(bestpick-bench ${BESTPICK_BENCH_SOURCES})
-  target_link_libraries(bestpick-bench PRIVATE bestpick OpenMP::OpenMP_CXX)
+  # CGAL only for the baseline of the section-trees benchmark.
+  target_link_libraries(bestpick-bench PRIVATE bestpick OpenMP::OpenMP_CXX CGAL::CGAL)
   set_target_properties(bestpick-bench PROPERTIES INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
 endif()

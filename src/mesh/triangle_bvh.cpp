@@ -33,6 +33,14 @@ TriangleBvh::TriangleBvh(const TriangleMesh& mesh) {
   nodes_.reserve(2 * (n / kLeafSize + 1));
   nodes_.emplace_back();
   Build(0, 0, n, 0);
+  for (const Node& node : nodes_) {
+    node_center_.push_back(node.box.center());
+    node_half_.push_back(node.box.sizes() / 2);
+  }
+  for (const auto& box : boxes_) {
+    triangle_center_.push_back(box.center());
+    triangle_half_.push_back(box.sizes() / 2);
+  }
 }
 
 // Median split along the longest axis of the centroids' box; node 0 is the root, children are stored in pairs.
@@ -92,15 +100,30 @@ namespace bestpick::mesh {
 void TriangleBvh::TrianglesNearPlane(const Eigen::Vector3d& n, double offset, const Eigen::Vector3d& center,
                                      double radius, std::vector<int>& out) const {
   out.clear();
-  const Eigen::AlignedBox3d ball(center - Eigen::Vector3d::Constant(radius), center + Eigen::Vector3d::Constant(radius));
   const Eigen::Vector3d abs_n = n.cwiseAbs();
-  auto overlaps = [&](const Eigen::AlignedBox3d& box) {
-    if (!box.intersects(ball)) return false;
-    // The box meets the plane when its centre is no farther from it than its half-extent projected on n.
-    const double distance = n.dot(box.center()) - offset;
-    return std::abs(distance) <= 0.5 * abs_n.dot(box.sizes());
+  // A box (centre c, half-size h) meets the plane when |n·c − offset| <= |n|·h, and the ball's bounding box when
+  // |c − center| <= h + radius on every axis.
+  auto overlaps = [&](const Eigen::Vector3d& c, const Eigen::Vector3d& h) {
+    if (std::abs(n.dot(c) - offset) > abs_n.dot(h)) return false;
+    return ((c - center).cwiseAbs() - h).maxCoeff() <= radius;
   };
-  Traverse(overlaps, [&](int t) { out.push_back(t); });
+  std::array<int, 128> stack;
+  int top = 0;
+  stack[top++] = 0;
+  while (top > 0) {
+    const int index = stack[--top];
+    if (!overlaps(node_center_[index], node_half_[index])) continue;
+    const Node& node = nodes_[index];
+    if (node.count > 0) {
+      for (int i = node.first; i < node.first + node.count; ++i) {
+        const int t = order_[i];
+        if (overlaps(triangle_center_[t], triangle_half_[t])) out.push_back(t);
+      }
+    } else {
+      stack[top++] = node.first + 1;
+      stack[top++] = node.first;
+    }
+  }
   std::sort(out.begin(), out.end());
 }
 

@@ -50,6 +50,8 @@ class TriangleBvh {
   std::vector<Eigen::Vector3d> centroids_;
   std::vector<std::int32_t> order_;
   std::vector<Node> nodes_;
+  // Centre and half-size of every node's and triangle's box, precomputed for the hot plane query.
+  std::vector<Eigen::Vector3d> node_center_, node_half_, triangle_center_, triangle_half_;
 };
 
 }  // namespace bestpick::mesh
