@@ -233,13 +233,39 @@ def cmd_show_grasps(args):
 
 
 def cmd_demo(args):
-    part = bestpick.data_path("conrod/conrod.ply")
-    mesh = bestpick.Mesh.load(str(part))
-    _print_info(_mesh_info(mesh, part, "m"))
+    """The pipeline so far on the shipped data: the demo part, its grasp set, the nominal grasps, a picture."""
+    from bestpick.plots import show_grasps
+
+    out = Path(args.output)
+    if out.exists() and not out.is_dir():
+        raise bestpick.InputError(f"{out}: exists and is not a folder")
+    out.mkdir(parents=True, exist_ok=True)
+    part_path = bestpick.data_path("conrod/conrod.ply")
+    part = bestpick.Mesh.load(str(part_path))
+    _print_info(_mesh_info(part, part_path, "m"))
     wireframe = bestpick.Wireframe.load(str(bestpick.data_path("conrod/wireframe.json")))
     gripper = bestpick.Gripper.load(str(bestpick.data_path("grippers/default.json")))
     print(f"wire-frame:     {len(wireframe)} segments, {1000 * wireframe.total_length:.1f} mm in all")
     print(f"gripper:        {gripper!r}")
+
+    print("\noffline: the ranked robust grasp set (step 3 mm, epsilon 3 mm, 3x3x3 stencil, gamma 2)")
+    start = time.perf_counter()
+    grasps = bestpick.generate_grasps(part=part, wireframe=wireframe, gripper=gripper)
+    seconds = time.perf_counter() - start
+    grasps.part_name, grasps.part_path, grasps.part_unit = "conrod", str(part_path), "m"
+    _print_funnel(grasps.funnel)
+    print(f"time: {seconds:.2f} s on {bestpick.get_num_threads()} threads; best Q {grasps.Q[0]:.4f}")
+    grasps.save(str(out / "grasps.json"))
+
+    names, poses = bestpick.load_grasp_poses(str(bestpick.data_path("conrod/nominal.json")))
+    nominal = bestpick.evaluate_grasps(part=part, gripper=gripper, poses=poses, names=names, reference=grasps)
+    stable = int((nominal.Q >= 0).sum())
+    best = max(nominal.Q)
+    print(f"nominal grasps: {stable} of {len(nominal)} stable, best Q {best:.4f} "
+          f"(generated set: {len(grasps)} robust grasps, best Q {grasps.Q[0]:.4f})")
+    nominal.save(str(out / "nominal_evaluated.json"))
+    picture = show_grasps(grasps, part, wireframe=wireframe, output=str(out / "grasps.png"))
+    print(f"\nwrote {out / 'grasps.json'}, {out / 'nominal_evaluated.json'} and {picture}")
     return 0
 
 
@@ -310,6 +336,7 @@ def build_parser():
     p.set_defaults(run=cmd_show_grasps)
 
     p = sub.add_parser("demo", help="run the demo on the data bestpick ships")
+    p.add_argument("-o", "--output", default="bestpick-demo", help="folder for the results (default ./bestpick-demo)")
     p.set_defaults(run=cmd_demo)
     return parser
 

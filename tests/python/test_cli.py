@@ -70,11 +70,15 @@ def test_make_conrod_reproduces_shipped_data_exactly(tmp_path):
         assert (tmp_path / name).read_bytes() == bestpick.data_path("conrod/" + name).read_bytes(), name
 
 
-def test_demo_runs_on_shipped_data():
-    result = run_cli("demo")
+def test_demo_runs_on_shipped_data(tmp_path):
+    result = run_cli("demo", "-o", str(tmp_path / "demo"))
     assert result.returncode == 0, result.stderr
     assert "closed:         yes" in result.stdout
     assert "wire-frame:     5 segments" in result.stdout
+    assert "robust" in result.stdout and "nominal grasps:" in result.stdout
+    for name in ("grasps.json", "nominal_evaluated.json", "grasps.png"):
+        assert (tmp_path / "demo" / name).is_file(), name
+    assert len(bestpick.GraspSet.load(str(tmp_path / "demo" / "grasps.json"))) > 0
 
 
 def test_progress_bar_draws_only_slow_steps():
