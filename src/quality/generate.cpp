@@ -50,6 +50,19 @@ void CheckOptions(const GenerateOptions& o) {
   BESTPICK_CHECK_ARG(positive(o.s_min_factor), "s_min factor must be finite and > 0, got " + std::to_string(o.s_min_factor));
 }
 
+// The inputs of a run as the grasp set records them (the derived fields are filled in later).
+GraspParameters ParametersOf(const GenerateOptions& options) {
+  GraspParameters p;
+  p.step = options.step;
+  p.epsilon = options.epsilon;
+  p.contact_spacing = options.contact_spacing;
+  p.gamma = options.gamma;
+  p.mu = options.mu;
+  p.cone_edges = options.cone_edges;
+  p.s_min_factor = options.s_min_factor;
+  return p;
+}
+
 // The part as every evaluation needs it: solid, with its BVH, centre of mass and torque radius.
 struct PartModel {
   const mesh::TriangleMesh& mesh;
@@ -177,13 +190,7 @@ GraspSet GenerateGrasps(const mesh::TriangleMesh& part_mesh, const mesh::Wirefra
   const PartModel part(part_mesh);
   GraspSet set;
   GraspParameters& p = set.parameters;
-  p.step = options.step;
-  p.epsilon = options.epsilon;
-  p.contact_spacing = options.contact_spacing;
-  p.gamma = options.gamma;
-  p.mu = options.mu;
-  p.cone_edges = options.cone_edges;
-  p.s_min_factor = options.s_min_factor;
+  p = ParametersOf(options);
   p.center_of_mass = part.com;
   p.rho = part.rho;
   p.r_avg = grasp::MeanSurfaceDistance(part_mesh, wireframe);
@@ -347,14 +354,7 @@ GraspSet EvaluateGrasps(const mesh::TriangleMesh& part_mesh, const gripper::Grip
   CheckOptions(options);
   BESTPICK_CHECK_ARG(options.angle_step > 0,
                      "evaluating grasps without a reference set needs an angle step > 0 for the stencil");
-  GraspParameters p;
-  p.step = options.step;
-  p.epsilon = options.epsilon;
-  p.contact_spacing = options.contact_spacing;
-  p.gamma = options.gamma;
-  p.mu = options.mu;
-  p.cone_edges = options.cone_edges;
-  p.s_min_factor = options.s_min_factor;
+  GraspParameters p = ParametersOf(options);
   p.delta_theta = p.delta_phi = options.angle_step;
   std::vector<double> spread;
   GraspSet set = EvaluatePoses(part_mesh, gripper, poses, p, spread);
