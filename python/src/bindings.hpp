@@ -11,5 +11,7 @@ void DefineGripper(pybind11::module_& m);
 void DefineGrasp(pybind11::module_& m);
 void DefineQuality(pybind11::module_& m);
 void DefineSkeleton(pybind11::module_& m);
+void DefineScene(pybind11::module_& m);   // cameras, bin, images, disparity, scene files
+void DefineRender(pybind11::module_& m);  // ray-cast rendering of synthetic bins
 
 }  // namespace bestpick::python

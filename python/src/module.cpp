@@ -11,4 +11,6 @@ PYBIND11_MODULE(_core, m) {
   bestpick::python::DefineSkeleton(m);
   bestpick::python::DefineQuality(m);
   bestpick::python::DefineGrasp(m);
+  bestpick::python::DefineScene(m);
+  bestpick::python::DefineRender(m);
 }

@@ -1,0 +1,37 @@
+#pragma once
+/// \file
+/// Images as row-major Eigen matrices (row = image row v, column = image column u), and PNG / image file I/O.
+/// OpenCV stays behind this header.
+
+#include <cstdint>
+#include <string>
+
+#include <Eigen/Core>
+
+namespace bestpick::scene {
+
+template <typename T>
+using Image = Eigen::Matrix<T, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+using ImageU8 = Image<std::uint8_t>;    ///< grey-level images
+using ImageU16 = Image<std::uint16_t>;  ///< depth PNGs (counts of a scale)
+using ImageF = Image<float>;            ///< depth (metres, 0 = none) and disparity (pixels)
+using ImageI = Image<std::int32_t>;     ///< instance ids
+using Mask = Image<std::uint8_t>;       ///< 0 / 1
+
+/// Reads an 8-bit grey image (a colour file is converted to grey).
+/// \throws InputError naming the path when the file is missing or not an image
+ImageU8 ReadGrayImage(const std::string& path);
+/// Reads a 16-bit single-channel PNG as it is stored (a depth map in counts).
+/// \throws InputError naming the path when the file is missing or not a 16-bit single-channel image
+ImageU16 ReadDepthPng(const std::string& path);
+
+/// Writes a PNG atomically (temporary file, then rename). \throws Error when the file cannot be written
+void WritePng(const ImageU8& image, const std::string& path);
+void WritePng(const ImageU16& image, const std::string& path);
+
+/// Depth in metres → uint16 counts of `metres_per_count` (rounded; 0 stays 0 = no depth).
+/// \throws InputError when a depth does not fit in 16 bits at that scale
+ImageU16 DepthToCounts(const ImageF& depth_m, double metres_per_count);
+ImageF CountsToDepth(const ImageU16& counts, double metres_per_count);
+
+}  // namespace bestpick::scene

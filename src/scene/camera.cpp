@@ -1,0 +1,77 @@
+#include "bestpick/scene/camera.hpp"
+
+#include <cmath>
+
+#include "bestpick/core/error.hpp"
+
+namespace bestpick::scene {
+
+Eigen::Matrix3d PinholeCamera::K() const {
+  Eigen::Matrix3d k;
+  k << fx, 0, cx, 0, fy, cy, 0, 0, 1;
+  return k;
+}
+
+PinholeCamera PinholeCamera::FromK(const Eigen::Matrix3d& K, int width, int height, const std::string& what) {
+  if (!K.allFinite() || K(0, 1) != 0 || K(1, 0) != 0 || K(2, 0) != 0 || K(2, 1) != 0 || K(2, 2) != 1) {
+    throw InputError(what + ": expected an intrinsic matrix [[fx, 0, cx], [0, fy, cy], [0, 0, 1]]");
+  }
+  PinholeCamera camera;
+  camera.width = width;
+  camera.height = height;
+  camera.fx = K(0, 0);
+  camera.fy = K(1, 1);
+  camera.cx = K(0, 2);
+  camera.cy = K(1, 2);
+  camera.Validate(what);
+  return camera;
+}
+
+void PinholeCamera::Validate(const std::string& what) const {
+  if (width <= 0 || height <= 0) {
+    throw InputError(what + ": expected a positive image size, got " + std::to_string(width) + " x " +
+                     std::to_string(height));
+  }
+  if (!(std::isfinite(fx) && std::isfinite(fy) && fx > 0 && fy > 0)) {
+    throw InputError(what + ": expected positive finite focal lengths fx, fy");
+  }
+  if (!(std::isfinite(cx) && std::isfinite(cy))) throw InputError(what + ": expected a finite principal point");
+}
+
+Eigen::Isometry3d StereoCamera::world_from_right() const {
+  return world_from_left * Eigen::Translation3d(baseline, 0, 0);
+}
+
+Eigen::Isometry3d StereoCamera::world_from_middle() const {
+  return world_from_left * Eigen::Translation3d(0.5 * baseline, 0, 0);
+}
+
+Eigen::Matrix4d StereoCamera::ReprojectionQ() const {
+  // OpenCV's stereoRectify with T = (−baseline, 0, 0) and equal principal points: w = d / baseline.
+  const PinholeCamera& c = intrinsics;
+  Eigen::Matrix4d q = Eigen::Matrix4d::Zero();
+  q(0, 0) = 1;
+  q(0, 3) = -c.cx;
+  q(1, 1) = 1;
+  q(1, 3) = -c.cy;
+  q(2, 3) = c.fx;
+  q(3, 2) = 1.0 / baseline;
+  return q;
+}
+
+StereoCamera StereoCamera::LookingDown(const Eigen::Vector3d& world_point, double height) {
+  StereoCamera camera;
+  Eigen::Matrix3d rotation;  // camera x = world x, y = world −y, z = world −z
+  rotation << 1, 0, 0, 0, -1, 0, 0, 0, -1;
+  camera.world_from_left.linear() = rotation;
+  camera.world_from_left.translation() = world_point + Eigen::Vector3d(-0.5 * camera.baseline, 0, height);
+  return camera;
+}
+
+void StereoCamera::Validate(const std::string& what) const {
+  intrinsics.Validate(what);
+  if (!(std::isfinite(baseline) && baseline > 0)) throw InputError(what + ": expected a positive finite baseline");
+  if (!world_from_left.matrix().allFinite()) throw InputError(what + ": expected a finite camera pose");
+}
+
+}  // namespace bestpick::scene
