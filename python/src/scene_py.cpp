@@ -1,10 +1,16 @@
+#include <limits>
+
 #include <pybind11/eigen.h>
 #include <pybind11/stl.h>
 
 #include "bestpick/core/pose.hpp"
 #include "bestpick/scene/bin.hpp"
 #include "bestpick/scene/camera.hpp"
+#include "bestpick/io/scene_json.hpp"
+#include "bestpick/io/stereo_calibration.hpp"
+#include "bestpick/scene/disparity.hpp"
 #include "bestpick/scene/image.hpp"
+#include "bestpick/scene/scene_description.hpp"
 #include "bindings.hpp"
 
 namespace py = pybind11;
@@ -13,11 +19,22 @@ namespace bestpick::python {
 
 using scene::Bin;
 using scene::PinholeCamera;
+using scene::SceneCandidate;
+using scene::SceneDescription;
+using scene::SgbmParameters;
 using scene::StereoCamera;
 
 namespace {
 
 Eigen::Isometry3d PoseArg(const Eigen::Matrix4d& matrix, const char* what) { return PoseFromMatrix(matrix, what); }
+
+Eigen::Matrix4d Matrix(const Eigen::Isometry3d& pose) { return pose.matrix(); }
+
+std::vector<Eigen::Matrix4d> Matrices(const std::vector<Eigen::Isometry3d>& poses) {
+  std::vector<Eigen::Matrix4d> out;
+  for (const auto& pose : poses) out.push_back(pose.matrix());
+  return out;
+}
 
 }  // namespace
 
@@ -110,6 +127,93 @@ void DefineScene(py::module_& m) {
         return "<bestpick.Bin inner " + std::to_string(b.inner_x) + " x " + std::to_string(b.inner_y) + " x " +
                std::to_string(b.wall_height) + " m>";
       });
+
+  py::class_<SgbmParameters>(m, "SgbmParameters",
+                              "OpenCV StereoSGBM parameters (p1 = p2 = 0: OpenCV's suggested 8 and 32 x block_size^2).")
+      .def(py::init([](int min_disparity, int num_disparities, int block_size, int p1, int p2, int disp12_max_diff,
+                       int pre_filter_cap, int uniqueness_ratio, int speckle_window_size, int speckle_range,
+                       const std::string& mode) {
+             SgbmParameters p{min_disparity,       num_disparities,   block_size,     p1,
+                              p2,                  disp12_max_diff,   pre_filter_cap, uniqueness_ratio,
+                              speckle_window_size, speckle_range,     mode};
+             p.Validate();
+             return p;
+           }),
+           py::arg("min_disparity") = 80, py::arg("num_disparities") = 48, py::arg("block_size") = 5,
+           py::arg("p1") = 0, py::arg("p2") = 0, py::arg("disp12_max_diff") = 1, py::arg("pre_filter_cap") = 63,
+           py::arg("uniqueness_ratio") = 10, py::arg("speckle_window_size") = 100, py::arg("speckle_range") = 2,
+           py::arg("mode") = "sgbm")
+      .def_readwrite("min_disparity", &SgbmParameters::min_disparity)
+      .def_readwrite("num_disparities", &SgbmParameters::num_disparities)
+      .def_readwrite("block_size", &SgbmParameters::block_size)
+      .def_readwrite("p1", &SgbmParameters::p1)
+      .def_readwrite("p2", &SgbmParameters::p2)
+      .def_readwrite("disp12_max_diff", &SgbmParameters::disp12_max_diff)
+      .def_readwrite("pre_filter_cap", &SgbmParameters::pre_filter_cap)
+      .def_readwrite("uniqueness_ratio", &SgbmParameters::uniqueness_ratio)
+      .def_readwrite("speckle_window_size", &SgbmParameters::speckle_window_size)
+      .def_readwrite("speckle_range", &SgbmParameters::speckle_range)
+      .def_readwrite("mode", &SgbmParameters::mode);
+
+  m.def("compute_disparity", &scene::ComputeDisparity, py::arg("left"), py::arg("right"),
+        py::arg("parameters") = SgbmParameters(), py::call_guard<py::gil_scoped_release>(),
+        "Disparity in pixels of a rectified pair (uint8 arrays) by StereoSGBM; invalid pixels hold "
+        "min_disparity - 1.");
+
+  py::class_<SceneCandidate>(m, "SceneCandidate", "A part the vision system localised.")
+      .def(py::init([](int id, const Eigen::Matrix4d& camera_from_part, int part_index, double visible_fraction) {
+             return SceneCandidate{id, PoseArg(camera_from_part, "camera_from_part"), part_index, visible_fraction};
+           }),
+           py::arg("id"), py::arg("camera_from_part"), py::arg("part_index") = -1,
+           py::arg("visible_fraction") = std::numeric_limits<double>::quiet_NaN())
+      .def_readwrite("id", &SceneCandidate::id)
+      .def_property(
+          "camera_from_part", [](const SceneCandidate& c) { return Matrix(c.camera_from_part); },
+          [](SceneCandidate& c, const Eigen::Matrix4d& pose) {
+            c.camera_from_part = PoseArg(pose, "camera_from_part");
+          })
+      .def_readwrite("part_index", &SceneCandidate::part_index)
+      .def_readwrite("visible_fraction", &SceneCandidate::visible_fraction);
+
+  py::class_<SceneDescription>(m, "Scene",
+                               "One cycle's input, the scene file (format bestpick.scene v1): camera, images, "
+                               "candidate poses, bin, and for synthetic scenes the ground truth.")
+      .def(py::init<>())
+      .def_static("load", &io::LoadScene, py::arg("path"))
+      .def_static("from_json", &io::SceneFromJson, py::arg("text"), py::arg("where") = "scene")
+      .def("save", &io::SaveScene, py::arg("path"), "Writes the scene file atomically.")
+      .def("to_json", &io::SceneToJson)
+      .def("resolve", &SceneDescription::Resolve, py::arg("path"),
+           "A path of the file resolved against the scene file's folder.")
+      .def_readwrite("directory", &SceneDescription::directory)
+      .def_readwrite("part_path", &SceneDescription::part_path)
+      .def_readwrite("part_unit", &SceneDescription::part_unit)
+      .def_readwrite("camera", &SceneDescription::camera)
+      .def_readwrite("left_path", &SceneDescription::left_path)
+      .def_readwrite("right_path", &SceneDescription::right_path)
+      .def_readwrite("calibration_path", &SceneDescription::calibration_path)
+      .def_readwrite("depth_path", &SceneDescription::depth_path)
+      .def_readwrite("depth_metres_per_count", &SceneDescription::depth_metres_per_count)
+      .def_readwrite("stereo", &SceneDescription::stereo)
+      .def_readwrite("bin", &SceneDescription::bin)
+      .def_readwrite("candidates", &SceneDescription::candidates)
+      .def_property(
+          "world_from_parts", [](const SceneDescription& s) { return Matrices(s.world_from_parts); },
+          [](SceneDescription& s, const std::vector<Eigen::Matrix4d>& poses) {
+            s.world_from_parts.clear();
+            for (const auto& pose : poses) s.world_from_parts.push_back(PoseArg(pose, "world_from_parts"));
+          })
+      .def_readwrite("generator_json", &SceneDescription::generator_json)
+      .def(
+          "true_camera_from_part", [](const SceneDescription& s, int i) { return Matrix(s.TrueCameraFromPart(i)); },
+          py::arg("candidate"));
+
+  m.def("save_stereo_calibration", &io::SaveStereoCalibration, py::arg("camera"), py::arg("path"),
+        "Writes calib.yml (OpenCV FileStorage: K1, D1, K2, D2, R, T, Q) of a rectified pair, atomically.");
+  m.def("load_stereo_calibration", &io::LoadStereoCalibration, py::arg("path"),
+        "The intrinsics and baseline of a rectified pair from an OpenCV FileStorage file.");
+  m.def("depth_to_counts", &scene::DepthToCounts, py::arg("depth"), py::arg("metres_per_count"));
+  m.def("counts_to_depth", &scene::CountsToDepth, py::arg("counts"), py::arg("metres_per_count"));
 
   m.def("read_gray_image", &scene::ReadGrayImage, py::arg("path"), "An 8-bit grey image as a uint8 array.");
   m.def("read_depth_png", &scene::ReadDepthPng, py::arg("path"), "A 16-bit depth PNG as stored (uint16 counts).");

@@ -1,0 +1,127 @@
+#include "bestpick/io/stereo_calibration.hpp"
+
+#include <cmath>
+#include <filesystem>
+
+#include <opencv2/core.hpp>
+#include <opencv2/core/eigen.hpp>
+
+#include "bestpick/core/error.hpp"
+#include "bestpick/core/file_io.hpp"
+
+namespace bestpick::io {
+namespace {
+
+Eigen::MatrixXd Entry(const cv::FileStorage& fs, const char* name, int rows, int cols, const std::string& path) {
+  const cv::FileNode node = fs[name];
+  cv::Mat m;
+  try {
+    if (node.empty() || !node.isMap()) throw InputError(path + ": entry '" + std::string(name) + "' is missing");
+    node >> m;
+  } catch (const cv::Exception&) {
+    throw InputError(path + ": entry '" + std::string(name) + "' is not an OpenCV matrix");
+  }
+  if (m.empty()) throw InputError(path + ": entry '" + std::string(name) + "' is not an OpenCV matrix");
+  // Distortion is stored as 1×n or n×1; accept either for D.
+  if (cols == 0) {
+    if (m.rows != 1 && m.cols != 1) {
+      throw InputError(path + ": entry '" + std::string(name) + "': expected a vector of distortion coefficients");
+    }
+    m = m.reshape(1, 1);
+    cols = m.cols;
+    rows = 1;
+  }
+  if (m.rows != rows || m.cols != cols) {
+    throw InputError(path + ": entry '" + std::string(name) + "': expected a " + std::to_string(rows) + "x" +
+                     std::to_string(cols) + " matrix, got " + std::to_string(m.rows) + "x" + std::to_string(m.cols));
+  }
+  Eigen::MatrixXd out;
+  m.convertTo(m, CV_64F);
+  cv::cv2eigen(m, out);
+  if (!out.allFinite()) throw InputError(path + ": entry '" + std::string(name) + "' has non-finite values");
+  return out;
+}
+
+int SizeEntry(const cv::FileStorage& fs, const char* name, int fallback) {
+  const cv::FileNode node = fs[name];
+  if (node.empty() || !node.isInt()) return fallback;
+  return static_cast<int>(node);
+}
+
+}  // namespace
+
+void SaveStereoCalibration(const scene::StereoCamera& camera, const std::string& path) {
+  camera.Validate("calibration");
+  // FileStorage picks its format by the extension: YAML whatever the target is called.
+  std::string temporary = TemporaryPathBeside(path);
+  const auto extension = std::filesystem::path(temporary).extension();
+  if (extension != ".yml" && extension != ".yaml") temporary += ".yml";
+  const Eigen::Matrix3d K = camera.intrinsics.K();
+  cv::Mat k, q;
+  cv::eigen2cv(K, k);
+  cv::eigen2cv(Eigen::Matrix4d(camera.ReprojectionQ()), q);
+  const cv::Mat d = cv::Mat::zeros(1, 5, CV_64F);
+  const cv::Mat r = cv::Mat::eye(3, 3, CV_64F);
+  const cv::Mat t = (cv::Mat_<double>(3, 1) << -camera.baseline, 0, 0);
+  try {
+    cv::FileStorage fs(temporary, cv::FileStorage::WRITE);
+    if (!fs.isOpened()) throw Error(path + ": cannot open for writing");
+    fs << "image_width" << camera.intrinsics.width << "image_height" << camera.intrinsics.height;
+    fs << "K1" << k << "D1" << d << "K2" << k << "D2" << d << "R" << r << "T" << t << "Q" << q;
+    fs.release();
+  } catch (const cv::Exception& e) {
+    std::filesystem::remove(temporary);
+    throw Error(path + ": cannot write the calibration (" + e.what() + ")");
+  }
+  CommitTemporaryFile(temporary, path);
+}
+
+scene::StereoCamera LoadStereoCalibration(const std::string& path) {
+  if (!std::filesystem::is_regular_file(path)) throw InputError(path + ": no such calibration file");
+  cv::FileStorage fs;
+  try {
+    if (!fs.open(path, cv::FileStorage::READ)) throw InputError(path + ": not an OpenCV FileStorage file");
+  } catch (const cv::Exception& e) {
+    throw InputError(path + ": not an OpenCV FileStorage file (" + std::string(e.what()) + ")");
+  }
+  scene::StereoCamera camera;
+  const bool has_k = !fs["K1"].empty();
+  if (!has_k) {
+    // Q alone: [[1, 0, 0, −cx], [0, 1, 0, −cy], [0, 0, 0, f], [0, 0, 1/B, (cx − cx')/B]] (OpenCV, T = (−B, 0, 0)).
+    const Eigen::MatrixXd Q = Entry(fs, "Q", 4, 4, path);
+    if (!(Q(2, 3) > 0) || Q(3, 2) == 0 || std::abs(Q(3, 3)) > 1e-9) {
+      throw InputError(path + ": entry 'Q': expected the reprojection matrix of a rectified pair with equal "
+                              "principal points");
+    }
+    camera.intrinsics.fx = camera.intrinsics.fy = Q(2, 3);
+    camera.intrinsics.cx = -Q(0, 3);
+    camera.intrinsics.cy = -Q(1, 3);
+    camera.baseline = std::abs(1.0 / Q(3, 2));
+  } else {
+    const Eigen::MatrixXd K1 = Entry(fs, "K1", 3, 3, path), K2 = Entry(fs, "K2", 3, 3, path);
+    const Eigen::MatrixXd D1 = Entry(fs, "D1", 1, 0, path), D2 = Entry(fs, "D2", 1, 0, path);
+    const Eigen::MatrixXd R = Entry(fs, "R", 3, 3, path), T = Entry(fs, "T", 3, 1, path);
+    if (D1.cwiseAbs().maxCoeff() > 1e-12 || D2.cwiseAbs().maxCoeff() > 1e-12) {
+      throw InputError(path + ": entries 'D1'/'D2': expected a rectified pair (zero distortion)");
+    }
+    if ((R - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff() > 1e-9) {
+      throw InputError(path + ": entry 'R': expected a rectified pair (R = identity)");
+    }
+    if ((K1 - K2).cwiseAbs().maxCoeff() > 1e-9) {
+      throw InputError(path + ": entries 'K1'/'K2': expected a rectified pair (equal intrinsics)");
+    }
+    if (!(T(0) < 0) || std::abs(T(1)) > 1e-9 * std::abs(T(0)) || std::abs(T(2)) > 1e-9 * std::abs(T(0))) {
+      throw InputError(path + ": entry 'T': expected (−baseline, 0, 0) with the right camera to the left "
+                              "camera's +x");
+    }
+    camera.intrinsics = scene::PinholeCamera::FromK(K1, camera.intrinsics.width, camera.intrinsics.height,
+                                                    path + ": entry 'K1'");
+    camera.baseline = -T(0);
+  }
+  camera.intrinsics.width = SizeEntry(fs, "image_width", camera.intrinsics.width);
+  camera.intrinsics.height = SizeEntry(fs, "image_height", camera.intrinsics.height);
+  camera.Validate(path);
+  return camera;
+}
+
+}  // namespace bestpick::io
