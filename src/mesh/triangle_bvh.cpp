@@ -168,4 +168,81 @@ bool TriangleBvh::Contains(const Eigen::Vector3d& point) const {
   return crossings % 2 == 1;
 }
 
+namespace {
+
+// Entry parameter of the ray into the box within [0, t_far], or +inf when it misses. A zero direction component
+// gives ±inf (or NaN on the slab's boundary) in inv_dir; std::max / std::min with the running bound first skip a NaN.
+inline double SlabEntry(const Eigen::AlignedBox3d& box, const Eigen::Vector3d& origin, const Eigen::Vector3d& inv_dir,
+                        double t_far) {
+  double t0 = 0, t1 = t_far;
+  for (int k = 0; k < 3; ++k) {
+    double a = (box.min()[k] - origin[k]) * inv_dir[k], b = (box.max()[k] - origin[k]) * inv_dir[k];
+    if (a > b) std::swap(a, b);
+    t0 = std::max(t0, a);
+    t1 = std::min(t1, b);
+  }
+  return t0 <= t1 ? t0 : std::numeric_limits<double>::infinity();
+}
+
+}  // namespace
+
+bool TriangleBvh::Raycast(const Eigen::Vector3d& origin, const Eigen::Vector3d& direction, double t_max,
+                          RayHit& hit) const {
+  const Eigen::Vector3d inv_dir = direction.cwiseInverse();
+  double best = t_max;
+  bool found = false;
+  // Near child first, and a node is skipped once a closer hit than its entry is known.
+  struct Entry {
+    int node;
+    double t;
+  };
+  std::array<Entry, 128> stack;
+  int top = 0;
+  const double root_t = SlabEntry(nodes_[0].box, origin, inv_dir, best);
+  if (!(root_t < best)) return false;
+  stack[top++] = {0, root_t};
+  while (top > 0) {
+    const Entry entry = stack[--top];
+    if (entry.t >= best) continue;
+    const Node& node = nodes_[entry.node];
+    if (node.count > 0) {
+      for (int i = node.first; i < node.first + node.count; ++i) {
+        // Möller–Trumbore, both faces, closed barycentric ranges so that no ray slips through a shared edge.
+        const int tri = order_[i];
+        const Eigen::Vector3d& a = corners_[tri][0];
+        const Eigen::Vector3d e1 = corners_[tri][1] - a, e2 = corners_[tri][2] - a;
+        const Eigen::Vector3d pvec = direction.cross(e2);
+        const double det = e1.dot(pvec);
+        if (det == 0) continue;
+        const double inv_det = 1.0 / det;
+        const Eigen::Vector3d tvec = origin - a;
+        const double u = tvec.dot(pvec) * inv_det;
+        if (u < 0 || u > 1) continue;
+        const Eigen::Vector3d qvec = tvec.cross(e1);
+        const double v = direction.dot(qvec) * inv_det;
+        if (v < 0 || u + v > 1) continue;
+        const double t = e2.dot(qvec) * inv_det;
+        if (t >= 0 && t < best) {
+          best = t;
+          hit = {t, tri, u, v};
+          found = true;
+        }
+      }
+    } else {
+      const int left = node.first, right = node.first + 1;
+      const double tl = SlabEntry(nodes_[left].box, origin, inv_dir, best);
+      const double tr = SlabEntry(nodes_[right].box, origin, inv_dir, best);
+      // Push the far child first so the near one is popped next.
+      if (tl <= tr) {
+        if (tr < best) stack[top++] = {right, tr};
+        if (tl < best) stack[top++] = {left, tl};
+      } else {
+        if (tl < best) stack[top++] = {left, tl};
+        if (tr < best) stack[top++] = {right, tr};
+      }
+    }
+  }
+  return found;
+}
+
 }  // namespace bestpick::mesh

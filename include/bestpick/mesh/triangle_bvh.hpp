@@ -1,7 +1,7 @@
 #pragma once
 /// \file
 /// A bounding-volume hierarchy (AABB tree) over the triangles of a mesh, built once and queried many times from any
-/// number of threads: triangles near a plane, and point containment by ray parity.
+/// number of threads: triangles near a plane, point containment by ray parity, and closest-hit ray casts.
 
 #include <array>
 #include <cstdint>
@@ -12,6 +12,14 @@
 #include "bestpick/mesh/triangle_mesh.hpp"
 
 namespace bestpick::mesh {
+
+/// The closest hit of a ray: origin + t · direction, in the triangle t's barycentric coordinates
+/// (1 − u − v, u, v) of its corners 0, 1, 2.
+struct RayHit {
+  double t = 0;       ///< ray parameter (a distance when the direction is a unit vector)
+  int triangle = -1;  ///< the mesh's face index
+  double u = 0, v = 0;
+};
 
 /// Immutable after construction; queries are const and thread-safe. Keeps its own copy of the triangle corners.
 class TriangleBvh {
@@ -34,6 +42,11 @@ class TriangleBvh {
   /// Whether `point` lies inside the closed mesh: parity of the crossings of a ray (a fixed, generic direction).
   /// Meaningful only for a closed mesh.
   bool Contains(const Eigen::Vector3d& point) const;
+
+  /// The closest triangle the ray origin + t · direction meets with 0 <= t < t_max (both faces count; a ray through
+  /// a shared edge hits one of its triangles). `direction` need not be unit but must be nonzero and finite.
+  /// Returns false, leaving `hit` unchanged, when there is none. Deterministic: ties keep the first found.
+  bool Raycast(const Eigen::Vector3d& origin, const Eigen::Vector3d& direction, double t_max, RayHit& hit) const;
 
  private:
   struct Node {
