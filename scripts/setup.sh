@@ -10,5 +10,5 @@ if [ ! -x .venv/bin/python ]; then
   "$PYTHON" -m venv .venv
 fi
 .venv/bin/python -m pip install -q --upgrade pip
-.venv/bin/python -m pip install -q ".[test,plot]"
+.venv/bin/python -m pip install -q ".[test,plot,sim]"
 echo "setup: bestpick $(.venv/bin/python -c 'import bestpick; print(bestpick.__version__)') installed in .venv"
