@@ -1,4 +1,4 @@
-#include "bestpick/io/stereo_calibration.hpp"
+#include "bestpick/scene/stereo_calibration.hpp"
 
 #include <cmath>
 #include <filesystem>
@@ -9,7 +9,7 @@
 #include "bestpick/core/error.hpp"
 #include "bestpick/core/file_io.hpp"
 
-namespace bestpick::io {
+namespace bestpick::scene {
 namespace {
 
 Eigen::MatrixXd Entry(const cv::FileStorage& fs, const char* name, int rows, int cols, const std::string& path) {
@@ -50,7 +50,7 @@ int SizeEntry(const cv::FileStorage& fs, const char* name, int fallback) {
 
 }  // namespace
 
-void SaveStereoCalibration(const scene::StereoCamera& camera, const std::string& path) {
+void SaveStereoCalibration(const StereoCamera& camera, const std::string& path) {
   camera.Validate("calibration");
   // FileStorage picks its format by the extension: YAML whatever the target is called.
   std::string temporary = TemporaryPathBeside(path);
@@ -76,7 +76,7 @@ void SaveStereoCalibration(const scene::StereoCamera& camera, const std::string&
   CommitTemporaryFile(temporary, path);
 }
 
-scene::StereoCamera LoadStereoCalibration(const std::string& path) {
+StereoCamera LoadStereoCalibration(const std::string& path) {
   if (!std::filesystem::is_regular_file(path)) throw InputError(path + ": no such calibration file");
   cv::FileStorage fs;
   try {
@@ -84,7 +84,7 @@ scene::StereoCamera LoadStereoCalibration(const std::string& path) {
   } catch (const cv::Exception& e) {
     throw InputError(path + ": not an OpenCV FileStorage file (" + std::string(e.what()) + ")");
   }
-  scene::StereoCamera camera;
+  StereoCamera camera;
   const bool has_k = !fs["K1"].empty();
   if (!has_k) {
     // Q alone: [[1, 0, 0, −cx], [0, 1, 0, −cy], [0, 0, 0, f], [0, 0, 1/B, (cx − cx')/B]] (OpenCV, T = (−B, 0, 0)).
@@ -114,7 +114,7 @@ scene::StereoCamera LoadStereoCalibration(const std::string& path) {
       throw InputError(path + ": entry 'T': expected (−baseline, 0, 0) with the right camera to the left "
                               "camera's +x");
     }
-    camera.intrinsics = scene::PinholeCamera::FromK(K1, camera.intrinsics.width, camera.intrinsics.height,
+    camera.intrinsics = PinholeCamera::FromK(K1, camera.intrinsics.width, camera.intrinsics.height,
                                                     path + ": entry 'K1'");
     camera.baseline = -T(0);
   }
@@ -124,4 +124,4 @@ scene::StereoCamera LoadStereoCalibration(const std::string& path) {
   return camera;
 }
 
-}  // namespace bestpick::io
+}  // namespace bestpick::scene

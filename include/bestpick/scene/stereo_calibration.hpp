@@ -7,15 +7,15 @@
 
 #include "bestpick/scene/camera.hpp"
 
-namespace bestpick::io {
+namespace bestpick::scene {
 
 /// Written atomically; D1 = D2 = 0, R = I, T = (−baseline, 0, 0) (a rectified pair). The pose is not stored.
-void SaveStereoCalibration(const scene::StereoCamera& camera, const std::string& path);
+void SaveStereoCalibration(const StereoCamera& camera, const std::string& path);
 
 /// Reads the intrinsics and baseline of a rectified pair (the pose is left at identity): from K1 and T (with
 /// K2, D1, D2, R checked to be those of a rectified pair), or from Q alone when the others are absent.
 /// \throws InputError naming the file and the entry: a missing or unreadable file, a missing matrix, a wrong size,
 ///         an unrectified pair (distortion, a rotation, a vertical offset, unequal intrinsics)
-scene::StereoCamera LoadStereoCalibration(const std::string& path);
+StereoCamera LoadStereoCalibration(const std::string& path);
 
-}  // namespace bestpick::io
+}  // namespace bestpick::scene

@@ -7,7 +7,7 @@
 #include "bestpick/core/error.hpp"
 #include "bestpick/core/file_io.hpp"
 #include "bestpick/io/scene_json.hpp"
-#include "bestpick/io/stereo_calibration.hpp"
+#include "bestpick/scene/stereo_calibration.hpp"
 #include "bestpick/mesh/mass_properties.hpp"
 #include "bestpick/scene/bin.hpp"
 #include "bestpick/scene/camera.hpp"
@@ -113,8 +113,8 @@ TEST(StereoCalibration, RoundTripsThroughOpenCvYaml) {
   camera.intrinsics.fx = camera.intrinsics.fy = 700.5;
   camera.intrinsics.cx = 321.25;
   camera.baseline = 0.1;
-  io::SaveStereoCalibration(camera, dir.file("calib.yml"));
-  const StereoCamera back = io::LoadStereoCalibration(dir.file("calib.yml"));
+  SaveStereoCalibration(camera, dir.file("calib.yml"));
+  const StereoCamera back = LoadStereoCalibration(dir.file("calib.yml"));
   EXPECT_DOUBLE_EQ(back.intrinsics.fx, 700.5);
   EXPECT_DOUBLE_EQ(back.intrinsics.cx, 321.25);
   EXPECT_DOUBLE_EQ(back.baseline, 0.1);
@@ -127,19 +127,19 @@ TEST(StereoCalibration, ReadsQAloneAndRefusesBrokenFiles) {
   WriteFileAtomic(dir.file("q.yml"),
                   "%YAML:1.0\n---\nQ: !!opencv-matrix\n   rows: 4\n   cols: 4\n   dt: d\n"
                   "   data: [1., 0., 0., -320., 0., 1., 0., -240., 0., 0., 0., 800., 0., 0., 8.3333333333333339, 0.]\n");
-  const StereoCamera q = io::LoadStereoCalibration(dir.file("q.yml"));
+  const StereoCamera q = LoadStereoCalibration(dir.file("q.yml"));
   EXPECT_DOUBLE_EQ(q.intrinsics.fx, 800);
   EXPECT_NEAR(q.baseline, 0.12, 1e-12);
-  BESTPICK_EXPECT_THROWS_MESSAGE(io::LoadStereoCalibration(dir.file("none.yml")), InputError,
+  BESTPICK_EXPECT_THROWS_MESSAGE(LoadStereoCalibration(dir.file("none.yml")), InputError,
                                  "none.yml: no such calibration file");
   WriteFileAtomic(dir.file("empty.yml"), "%YAML:1.0\n---\nfoo: 1\n");
-  BESTPICK_EXPECT_THROWS_MESSAGE(io::LoadStereoCalibration(dir.file("empty.yml")), InputError,
+  BESTPICK_EXPECT_THROWS_MESSAGE(LoadStereoCalibration(dir.file("empty.yml")), InputError,
                                  "empty.yml: entry 'Q' is missing");
   WriteFileAtomic(dir.file("junk.yml"), "{{{{ not yaml");
-  BESTPICK_EXPECT_THROWS_MESSAGE(io::LoadStereoCalibration(dir.file("junk.yml")), InputError, "junk.yml");
+  BESTPICK_EXPECT_THROWS_MESSAGE(LoadStereoCalibration(dir.file("junk.yml")), InputError, "junk.yml");
   // An unrectified pair (a rotation between the cameras).
   StereoCamera camera;
-  io::SaveStereoCalibration(camera, dir.file("calib.yml"));
+  SaveStereoCalibration(camera, dir.file("calib.yml"));
   std::string text = ReadFile(dir.file("calib.yml"));
   const auto r = text.find("R: !!opencv-matrix");
   ASSERT_NE(r, std::string::npos);
@@ -147,7 +147,7 @@ TEST(StereoCalibration, ReadsQAloneAndRefusesBrokenFiles) {
   ASSERT_NE(data, std::string::npos);
   text.replace(data, 10, "data: [ .9");
   WriteFileAtomic(dir.file("rotated.yml"), text);
-  BESTPICK_EXPECT_THROWS_MESSAGE(io::LoadStereoCalibration(dir.file("rotated.yml")), InputError,
+  BESTPICK_EXPECT_THROWS_MESSAGE(LoadStereoCalibration(dir.file("rotated.yml")), InputError,
                                  "entry 'R': expected a rectified pair");
 }
 
