@@ -1,0 +1,188 @@
+#include "bestpick/scene/fill.hpp"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstdio>
+#include <string>
+#include <vector>
+
+#include "bestpick/core/error.hpp"
+#include "scene/fill_internal.hpp"
+
+namespace bestpick::scene {
+namespace {
+
+using internal::ImageD;
+
+std::string Num(double x) {
+  char text[32];
+  std::snprintf(text, sizeof(text), "%g", x);
+  return text;
+}
+
+void Validate(const ImageF& disparity, const Mask& invalid, double b_init, const FillOptions& options) {
+  BESTPICK_CHECK_ARG(disparity.size() > 0, "disparity: expected a non-empty map, got " +
+                                               std::to_string(disparity.cols()) + " x " +
+                                               std::to_string(disparity.rows()));
+  BESTPICK_CHECK_ARG(invalid.rows() == disparity.rows() && invalid.cols() == disparity.cols(),
+                     "invalid: expected a mask of the disparity's size " + std::to_string(disparity.cols()) +
+                         " x " + std::to_string(disparity.rows()) + ", got " + std::to_string(invalid.cols()) +
+                         " x " + std::to_string(invalid.rows()));
+  BESTPICK_CHECK_ARG(std::isfinite(b_init), "b_init: expected a finite disparity, got " + Num(b_init));
+  BESTPICK_CHECK_ARG(options.dx > 0 && options.dx < 1, "dx: expected 0 < dx < 1, got " + Num(options.dx));
+  BESTPICK_CHECK_ARG(options.thres_stop > 0, "thres_stop: expected > 0, got " + Num(options.thres_stop));
+  BESTPICK_CHECK_ARG(options.tolerance > 0, "tolerance: expected > 0, got " + Num(options.tolerance));
+  BESTPICK_CHECK_ARG(options.max_sweeps > 0, "max_sweeps: expected > 0, got " + std::to_string(options.max_sweeps));
+  BESTPICK_CHECK_ARG(options.max_iterations > 0,
+                     "max_iterations: expected > 0, got " + std::to_string(options.max_iterations));
+  for (Eigen::Index r = 0; r < disparity.rows(); ++r) {
+    for (Eigen::Index c = 0; c < disparity.cols(); ++c) {
+      BESTPICK_CHECK_ARG(invalid(r, c) != 0 || std::isfinite(disparity(r, c)),
+                         "disparity: expected finite values at the valid pixels, got " + Num(disparity(r, c)) +
+                             " at row " + std::to_string(r) + ", column " + std::to_string(c) +
+                             " (mark it invalid)");
+    }
+  }
+}
+
+// max weight · |avg4 − D| over the unknowns: the maximum-principle bound on the distance from the fixed point.
+double MaxWeightedDiff(const ImageD& map, const Mask& unknown, const ImageD& weight) {
+  const int rows = static_cast<int>(map.rows()), cols = static_cast<int>(map.cols());
+  double bound = 0;
+#pragma omp parallel for reduction(max : bound) schedule(static)
+  for (int r = 1; r < rows - 1; ++r) {
+    for (int c = 1; c < cols - 1; ++c) {
+      if (!unknown(r, c)) continue;
+      const double avg = 0.25 * (map(r - 1, c) + map(r + 1, c) + map(r, c - 1) + map(r, c + 1));
+      bound = std::max(bound, weight(r, c) * std::abs(avg - map(r, c)));
+    }
+  }
+  return bound;
+}
+
+// ρ² of every unknown's hole (4-connected component): the squared radius of the disc that holds the hole's
+// bounding box and its one-pixel rim, the factor of the maximum-principle bound. 0 off the holes.
+ImageD HoleRadiiSquared(const Mask& unknown) {
+  const int rows = static_cast<int>(unknown.rows()), cols = static_cast<int>(unknown.cols());
+  std::vector<int> label(static_cast<size_t>(rows) * cols, -1), stack;
+  std::vector<std::array<int, 4>> boxes;  // r0, r1, c0, c1 per hole
+  for (int start = 0; start < rows * cols; ++start) {
+    if (!unknown.data()[start] || label[start] >= 0) continue;
+    const int id = static_cast<int>(boxes.size());
+    std::array<int, 4> box = {rows, -1, cols, -1};
+    label[start] = id;
+    stack.assign(1, start);
+    while (!stack.empty()) {
+      const int p = stack.back();
+      stack.pop_back();
+      const int r = p / cols, c = p % cols;
+      box = {std::min(box[0], r), std::max(box[1], r), std::min(box[2], c), std::max(box[3], c)};
+      // Unknowns are interior pixels, so their four neighbours exist.
+      for (const int q : {p - cols, p + cols, p - 1, p + 1}) {
+        if (unknown.data()[q] && label[q] < 0) {
+          label[q] = id;
+          stack.push_back(q);
+        }
+      }
+    }
+    boxes.push_back(box);
+  }
+  std::vector<double> rho2(boxes.size());
+  for (size_t i = 0; i < boxes.size(); ++i) {
+    const auto& b = boxes[i];
+    rho2[i] = std::pow(0.5 * (b[1] - b[0]) + 1, 2) + std::pow(0.5 * (b[3] - b[2]) + 1, 2);
+  }
+  ImageD weight = ImageD::Zero(rows, cols);
+  for (int p = 0; p < rows * cols; ++p) {
+    if (label[p] >= 0) weight.data()[p] = rho2[label[p]];
+  }
+  return weight;
+}
+
+// The literal sweep of Figure 3.8 with its intent (DESIGN §5): the mask is kept, DIFF_max is reset every sweep and
+// compares |diff|. Jacobi with two buffers: every update reads the previous sweep only, so the result does not
+// depend on the threads. Like the paper, the sweep that passes the test still applies its update.
+FillResult PaperSweep(ImageD& map, const Mask& unknown, const FillOptions& options) {
+  const int rows = static_cast<int>(map.rows()), cols = static_cast<int>(map.cols());
+  const double dx = options.dx;
+  ImageD next = map;  // the fixed pixels are equal in both buffers and never written
+  FillResult result;
+  double diff_max = 0;
+  const bool parallel = static_cast<long>(rows) * cols > 20000;  // below, the fork costs more than a sweep
+  do {
+    diff_max = 0;
+#pragma omp parallel for reduction(max : diff_max) schedule(static) if (parallel)
+    for (int r = 1; r < rows - 1; ++r) {
+      const double* up = &map(r - 1, 0);
+      const double* row = &map(r, 0);
+      const double* down = &map(r + 1, 0);
+      double* out = &next(r, 0);
+      const std::uint8_t* hole = &unknown(r, 0);
+      for (int c = 1; c < cols - 1; ++c) {
+        if (!hole[c]) continue;
+        const double diff = 0.25 * (up[c] + down[c] + row[c - 1] + row[c + 1]) - row[c];
+        diff_max = std::max(diff_max, std::abs(diff));
+        out[c] = row[c] + dx * diff;
+      }
+    }
+    map.swap(next);  // O(1): the buffers trade their storage
+    ++result.iterations;
+  } while (diff_max > options.thres_stop && result.iterations < options.max_sweeps);
+  result.max_diff = diff_max;
+  result.converged = diff_max <= options.thres_stop;
+  return result;
+}
+
+}  // namespace
+
+FillResult FillInvalid(const ImageF& disparity, const Mask& invalid, double b_init, const FillOptions& options) {
+  Validate(disparity, invalid, b_init, options);
+  const int rows = static_cast<int>(disparity.rows()), cols = static_cast<int>(disparity.cols());
+
+  // The start map of Figure 3.8: border and holes at B_init; the unknowns are the invalid interior pixels.
+  ImageD map = disparity.cast<double>();
+  Mask unknown = Mask::Zero(rows, cols);
+  double lo = b_init, hi = b_init;  // the range of the Dirichlet data
+  bool any_hole = false;
+  for (int r = 0; r < rows; ++r) {
+    for (int c = 0; c < cols; ++c) {
+      const bool border = r == 0 || c == 0 || r == rows - 1 || c == cols - 1;
+      if (border || invalid(r, c)) map(r, c) = b_init;
+      if (!border && invalid(r, c)) {
+        unknown(r, c) = 1;
+        any_hole = true;
+      } else if (!border) {
+        lo = std::min(lo, map(r, c)), hi = std::max(hi, map(r, c));
+      }
+    }
+  }
+  // Maximum principle: with φ(p) = (ρ² − |p − centre|²)/4 ≥ 0 on the holes and their rim, 4φ − Σφ = 1 at every
+  // pixel, so |D − D*| ≤ ρ² · max |avg4 − D|. Holes that do not touch are independent problems, so each gets the ρ
+  // of its own bounding box: a small hole needs a far looser residual than the largest one.
+  const ImageD hole_rho2 = HoleRadiiSquared(unknown);
+
+  FillResult result;
+  if (!any_hole) {  // nothing to relax
+    result.converged = true;
+    result.filled = map.cast<float>();
+    return result;
+  }
+  if (options.method == FillMethod::kPaper) {
+    result = PaperSweep(map, unknown, options);
+    result.error_bound = MaxWeightedDiff(map, unknown, hole_rho2);
+    result.filled = map.cast<float>();
+    return result;
+  }
+  const double target = options.tolerance * (hi - lo);
+  const internal::HarmonicSolve solve =
+      internal::SolveHarmonic(map, unknown, hole_rho2, target, options.max_iterations);
+  result.iterations = solve.iterations;
+  result.max_diff = solve.max_diff;
+  result.error_bound = solve.error_bound;
+  result.converged = solve.converged;
+  result.filled = map.cast<float>();
+  return result;
+}
+
+}  // namespace bestpick::scene
