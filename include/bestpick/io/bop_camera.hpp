@@ -1,0 +1,24 @@
+#pragma once
+/// \file
+/// Camera files of the BOP benchmark format (bop.felk.cvut.cz), as depth sensors' datasets ship them: a per-image
+/// `scene_camera.json` ({"<image id>": {"cam_K": [9 numbers, row-major], "depth_scale": s, ...}}), one such entry
+/// on its own, or a dataset `camera.json` ({"fx", "fy", "cx", "cy", "width", "height", "depth_scale"}). BOP depth
+/// PNGs hold depth [mm] = count × depth_scale.
+
+#include <string>
+
+#include "bestpick/scene/camera.hpp"
+
+namespace bestpick::io {
+
+struct BopCamera {
+  scene::PinholeCamera intrinsics;  ///< width × height: the file's, else 0 (take them from the depth image)
+  double depth_metres_per_count = 1e-3;  ///< depth_scale × 1 mm (1 mm when the file has no depth_scale)
+};
+
+/// \param image_id the entry of a per-image file to read; "" = the lowest id
+/// \throws InputError naming the file and field: a missing file, malformed JSON, no cam_K (or fx…), a bad matrix
+///         or depth_scale, an image id not in the file
+BopCamera LoadBopCamera(const std::string& path, const std::string& image_id = "");
+
+}  // namespace bestpick::io

@@ -1,0 +1,97 @@
+#pragma once
+/// \file
+/// The pile model of one bin-picking cycle (DESIGN §5, Procedure 2 of the paper), in the camera frame: the pile
+/// surface from stereo, disparity or depth, the part instances at the candidates' poses, and the bin.
+///
+/// Collision semantics (DESIGN §5): seen from one camera, everything behind the visible surface is unknown and
+/// counts as occupied. A box collides with the pile when it crosses the surface or lies behind it, with a part
+/// instance when it intersects it or lies inside it (or encloses it), and with a bin box when they overlap.
+/// Space outside the camera's view is not part of the surface (only the bin and the instances are there).
+
+#include <memory>
+#include <optional>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include <Eigen/Geometry>
+
+#include "bestpick/mesh/triangle_mesh.hpp"
+#include "bestpick/scene/bin.hpp"
+#include "bestpick/scene/camera.hpp"
+#include "bestpick/scene/fill.hpp"
+#include "bestpick/scene/image.hpp"
+#include "bestpick/scene/outliers.hpp"
+#include "bestpick/scene/part_model.hpp"
+#include "bestpick/scene/scene_description.hpp"
+#include "bestpick/scene/surface.hpp"
+
+namespace bestpick::scene {
+
+/// The stages of Procedure 2 and their parameters. The map is down-sampled before the cull and the fill (the
+/// surface mesh has the down-sampled grid anyway; culling and filling 16 × fewer pixels is what makes a cycle take
+/// milliseconds).
+struct PileOptions {
+  int downsample = 4;  ///< grid step in pixels: 640 × 480 → a 160 × 120 grid, 38 k triangles
+  /// Speckles are removed at full resolution, the local-median test runs on the down-sampled map (disparity units).
+  OutlierOptions outliers;
+  FillOptions fill;
+  /// The fill's border value B_init as a depth [m]: 0 = the nearest valid depth of the map (the paper's
+  /// conservative choice, "near the camera"). As a disparity: B_init = fx · baseline / b_init_depth.
+  double b_init_depth = 0.0;
+  SmoothingOptions smoothing;
+  bool use_bin = true;  ///< add the bin's boxes when the scene has a bin
+
+  void Validate(const std::string& what = "pile options") const;
+};
+
+/// Seconds per stage, in order.
+using StageTimes = std::vector<std::pair<std::string, double>>;
+
+class PileModel {
+ public:
+  /// From a scene file's content: the stereo pair through SGBM when it has one, else its depth PNG. The part is
+  /// the scene's mesh (`part_path`) unless `part` is given (build it once per part and pass it every cycle).
+  /// Candidates become part instances.
+  /// \throws InputError naming the file or field for missing or mismatched images, a bad calibration, no part
+  static PileModel FromScene(const SceneDescription& scene, const PileOptions& options = {},
+                             const PartModel* part = nullptr);
+  /// From a disparity map (pixels; invalid = below `min_disparity`) of a rectified pair.
+  static PileModel FromDisparity(const ImageF& disparity, const StereoCamera& camera, double min_disparity,
+                                 const std::vector<Eigen::Isometry3d>& camera_from_parts,
+                                 const PartModel* part, const std::optional<Bin>& bin,
+                                 const PileOptions& options = {});
+  /// From a depth map (metres along the optical axis, 0 or NaN = no depth) and the camera's intrinsics; the bin's
+  /// pose is taken in the world frame of `camera.world_from_left` (identity: the camera frame).
+  static PileModel FromDepth(const ImageF& depth, const StereoCamera& camera,
+                             const std::vector<Eigen::Isometry3d>& camera_from_parts, const PartModel* part,
+                             const std::optional<Bin>& bin, const PileOptions& options = {});
+
+  PileModel(PileModel&&) noexcept;
+  PileModel& operator=(PileModel&&) noexcept;
+  ~PileModel();
+
+  const HeightField& surface() const;
+  /// The surface mesh, the part instances and the bin, camera frame (for a viewer).
+  mesh::TriangleMesh Mesh() const;
+  int num_instances() const;
+  const std::vector<Eigen::Isometry3d>& camera_from_parts() const;
+  bool has_bin() const;
+  const StageTimes& stage_times() const;
+  /// Fraction of the map's pixels that the fill had to make up (after the cull), down-sampled grid.
+  double filled_fraction() const;
+
+  /// Whether a box of full sizes `size` at `camera_from_box` collides with the pile (semantics above).
+  /// Thread-safe. \throws InputError for a non-finite pose or non-positive size
+  bool Collides(const Eigen::Vector3d& size, const Eigen::Isometry3d& camera_from_box) const;
+  /// Collides() for many poses (OpenMP); element i is 1 when pose i collides.
+  std::vector<std::uint8_t> CollidesMany(const Eigen::Vector3d& size,
+                                         const std::vector<Eigen::Isometry3d>& camera_from_boxes) const;
+
+ private:
+  struct Impl;
+  explicit PileModel(std::unique_ptr<Impl> impl);
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace bestpick::scene

@@ -1,0 +1,310 @@
+#include "bestpick/scene/pile_model.hpp"
+
+#include <chrono>
+#include <cmath>
+
+#include <fcl/geometry/shape/box.h>
+#include <fcl/narrowphase/collision.h>
+
+#include "bestpick/core/error.hpp"
+#include "bestpick/scene/stereo_calibration.hpp"
+#include "bestpick/mesh/mesh_io.hpp"
+#include "bestpick/mesh/triangle_bvh.hpp"
+#include "bestpick/scene/disparity.hpp"
+
+namespace bestpick::scene {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+class StageTimer {
+ public:
+  explicit StageTimer(StageTimes& times) : times_(times), start_(Clock::now()) {}
+  void Lap(const std::string& stage) {
+    const auto now = Clock::now();
+    times_.emplace_back(stage, std::chrono::duration<double>(now - start_).count());
+    start_ = now;
+  }
+
+ private:
+  StageTimes& times_;
+  Clock::time_point start_;
+};
+
+mesh::TriangleMesh Concatenate(const std::vector<mesh::TriangleMesh>& parts) {
+  int vertices = 0, faces = 0;
+  for (const auto& m : parts) {
+    vertices += m.num_vertices();
+    faces += m.num_faces();
+  }
+  mesh::Vertices v(vertices, 3);
+  mesh::Faces f(faces, 3);
+  int vo = 0, fo = 0;
+  for (const auto& m : parts) {
+    v.middleRows(vo, m.num_vertices()) = m.vertices();
+    f.middleRows(fo, m.num_faces()) = m.faces().array() + vo;
+    vo += m.num_vertices();
+    fo += m.num_faces();
+  }
+  return mesh::TriangleMesh(std::move(v), std::move(f));
+}
+
+}  // namespace
+
+void PileOptions::Validate(const std::string& what) const {
+  if (downsample < 1) throw InputError(what + ".downsample: expected an integer >= 1, got " + std::to_string(downsample));
+  if (!(std::isfinite(b_init_depth) && b_init_depth >= 0)) {
+    throw InputError(what + ".b_init_depth: expected a depth in metres > 0, or 0 for the nearest valid depth");
+  }
+  outliers.Validate(what + ".outliers");
+  smoothing.Validate(what + ".smoothing");
+}
+
+struct PileModel::Impl {
+  std::optional<HeightField> surface;
+
+  std::optional<PartModel> part;
+  std::vector<Eigen::Isometry3d> camera_from_parts, parts_from_camera;
+
+  std::optional<Bin> bin;
+  std::vector<fcl::Boxd> bin_boxes;
+  std::vector<Eigen::Isometry3d> camera_from_bin_boxes;
+  Eigen::Isometry3d camera_from_bin = Eigen::Isometry3d::Identity();
+
+  StageTimes times;
+  double filled_fraction = 0;
+
+  // The pipeline from a disparity-like map (fx · baseline / z) at full resolution.
+  void Build(const ImageF& map, Mask invalid, const StereoCamera& camera, const PileOptions& options);
+  void AddInstances(const std::vector<Eigen::Isometry3d>& poses, const PartModel* model);
+  void AddBin(const std::optional<Bin>& bin, const Eigen::Isometry3d& world_from_camera, bool use);
+};
+
+void PileModel::Impl::Build(const ImageF& map, Mask invalid, const StereoCamera& camera,
+                            const PileOptions& options) {
+  StageTimer timer(times);
+  const int s = options.downsample;
+  OutlierOptions speckles = options.outliers;
+  speckles.median_radius = 0;
+  CullOutliers(map, invalid, speckles);
+  ImageF small;
+  Mask small_invalid;
+  DownsampleMap(map, invalid, s, small, small_invalid);
+  OutlierOptions median = options.outliers;
+  median.speckle_size = 0;
+  CullOutliers(small, small_invalid, median);
+  timer.Lap("cull + down-sample");
+
+  const double fb = camera.intrinsics.fx * camera.baseline;
+  double nearest = 0;  // the largest valid disparity
+  int holes = 0;
+  for (Eigen::Index i = 0; i < small.size(); ++i) {
+    if (small_invalid.data()[i]) {
+      ++holes;
+    } else {
+      nearest = std::max<double>(nearest, small.data()[i]);
+    }
+  }
+  if (holes == small.size() || !(nearest > 0)) {
+    throw InputError("pile model: the map has no valid pixel after the outlier cull");
+  }
+  filled_fraction = static_cast<double>(holes) / static_cast<double>(small.size());
+  const double b_init = options.b_init_depth > 0 ? fb / options.b_init_depth : nearest;
+  const ImageF filled = FillInvalid(small, small_invalid, b_init, options.fill).filled;
+  timer.Lap("fill");
+
+  ImageF depth(filled.rows(), filled.cols());
+  for (Eigen::Index i = 0; i < filled.size(); ++i) {
+    depth.data()[i] = static_cast<float>(fb / std::max<double>(filled.data()[i], 1e-6));
+  }
+  surface.emplace(DownsampledCamera(camera.intrinsics, s), SmoothDepth(depth, options.smoothing));
+  timer.Lap("surface");
+}
+
+void PileModel::Impl::AddInstances(const std::vector<Eigen::Isometry3d>& poses, const PartModel* model) {
+  if (poses.empty()) return;
+  if (model == nullptr) {
+    throw InputError("pile model: " + std::to_string(poses.size()) + " candidates but no part mesh");
+  }
+  for (size_t i = 0; i < poses.size(); ++i) {
+    if (!poses[i].matrix().allFinite()) {
+      throw InputError("pile model: candidate " + std::to_string(i) + " has a non-finite pose");
+    }
+  }
+  part = *model;
+  camera_from_parts = poses;
+  for (const auto& pose : poses) parts_from_camera.push_back(pose.inverse());
+}
+
+void PileModel::Impl::AddBin(const std::optional<Bin>& b, const Eigen::Isometry3d& world_from_camera, bool use) {
+  if (!b || !use) return;
+  b->Validate();
+  bin = b;
+  camera_from_bin = world_from_camera.inverse() * b->world_from_bin;
+  for (int i = 0; i < Bin::kNumBoxes; ++i) {
+    Eigen::Vector3d center, half;
+    b->Box(i, center, half);
+    bin_boxes.emplace_back(2 * half);
+    camera_from_bin_boxes.push_back(camera_from_bin * Eigen::Translation3d(center));
+  }
+}
+
+PileModel::PileModel(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
+PileModel::PileModel(PileModel&&) noexcept = default;
+PileModel& PileModel::operator=(PileModel&&) noexcept = default;
+PileModel::~PileModel() = default;
+
+PileModel PileModel::FromDisparity(const ImageF& disparity, const StereoCamera& camera, double min_disparity,
+                                   const std::vector<Eigen::Isometry3d>& camera_from_parts,
+                                   const PartModel* part, const std::optional<Bin>& bin,
+                                   const PileOptions& options) {
+  options.Validate();
+  camera.Validate("pile model camera");
+  if (disparity.size() == 0) throw InputError("pile model: the disparity map is empty");
+  if (disparity.rows() != camera.intrinsics.height || disparity.cols() != camera.intrinsics.width) {
+    throw InputError("pile model: the disparity map is " + std::to_string(disparity.cols()) + " x " +
+                     std::to_string(disparity.rows()) + ", the camera " + std::to_string(camera.intrinsics.width) +
+                     " x " + std::to_string(camera.intrinsics.height) + ": expected the same size");
+  }
+  auto impl = std::make_unique<Impl>();
+  impl->Build(disparity, InvalidDisparity(disparity, static_cast<int>(std::ceil(min_disparity))), camera, options);
+  impl->AddInstances(camera_from_parts, part);
+  impl->AddBin(bin, camera.world_from_left, options.use_bin);
+  return PileModel(std::move(impl));
+}
+
+PileModel PileModel::FromDepth(const ImageF& depth, const StereoCamera& camera,
+                               const std::vector<Eigen::Isometry3d>& camera_from_parts,
+                               const PartModel* part, const std::optional<Bin>& bin,
+                               const PileOptions& options) {
+  options.Validate();
+  camera.Validate("pile model camera");
+  if (depth.size() == 0) throw InputError("pile model: the depth map is empty");
+  if (depth.rows() != camera.intrinsics.height || depth.cols() != camera.intrinsics.width) {
+    throw InputError("pile model: the depth map is " + std::to_string(depth.cols()) + " x " +
+                     std::to_string(depth.rows()) + ", the camera " + std::to_string(camera.intrinsics.width) +
+                     " x " + std::to_string(camera.intrinsics.height) + ": expected the same size");
+  }
+  // The same pipeline in disparity-like units fx · baseline / z: the fill interpolates inverse depth either way.
+  const double fb = camera.intrinsics.fx * camera.baseline;
+  ImageF map(depth.rows(), depth.cols());
+  Mask invalid(depth.rows(), depth.cols());
+  for (Eigen::Index i = 0; i < depth.size(); ++i) {
+    const float z = depth.data()[i];
+    const bool ok = std::isfinite(z) && z > 0;
+    invalid.data()[i] = !ok;
+    map.data()[i] = ok ? static_cast<float>(fb / z) : 0.0f;
+  }
+  auto impl = std::make_unique<Impl>();
+  impl->Build(map, std::move(invalid), camera, options);
+  impl->AddInstances(camera_from_parts, part);
+  impl->AddBin(bin, camera.world_from_left, options.use_bin);
+  return PileModel(std::move(impl));
+}
+
+PileModel PileModel::FromScene(const SceneDescription& scene, const PileOptions& options,
+                               const PartModel* part) {
+  StageTimes read_times;
+  StageTimer timer(read_times);
+  std::optional<PartModel> loaded;
+  if (part == nullptr && !scene.candidates.empty()) {
+    if (scene.part_path.empty()) throw InputError("scene: candidates given but no part (field 'part.path')");
+    loaded.emplace(mesh::LoadMesh(scene.Resolve(scene.part_path), scene.part_unit));
+    part = &*loaded;
+    timer.Lap("part model");
+  }
+  std::vector<Eigen::Isometry3d> poses;
+  for (const auto& c : scene.candidates) poses.push_back(c.camera_from_part);
+  StereoCamera camera = scene.camera;
+  if (!scene.left_path.empty()) {
+    if (!scene.calibration_path.empty()) {
+      // The pair's calibration file is the authority on its intrinsics and baseline; the pose stays the scene's.
+      const StereoCamera calibrated = LoadStereoCalibration(scene.Resolve(scene.calibration_path));
+      camera.intrinsics = calibrated.intrinsics;
+      camera.baseline = calibrated.baseline;
+    }
+    const ImageU8 left = ReadGrayImage(scene.Resolve(scene.left_path));
+    const ImageU8 right = ReadGrayImage(scene.Resolve(scene.right_path));
+    if (left.rows() != camera.intrinsics.height || left.cols() != camera.intrinsics.width) {
+      throw InputError(scene.Resolve(scene.left_path) + ": the image is " + std::to_string(left.cols()) + " x " +
+                       std::to_string(left.rows()) + ", the scene's camera " +
+                       std::to_string(camera.intrinsics.width) + " x " + std::to_string(camera.intrinsics.height));
+    }
+    timer.Lap("read");
+    const ImageF disparity = ComputeDisparity(left, right, scene.stereo);
+    timer.Lap("disparity (SGBM)");
+    PileModel model = FromDisparity(disparity, camera, scene.stereo.min_disparity, poses, part, scene.bin, options);
+    model.impl_->times.insert(model.impl_->times.begin(), read_times.begin(), read_times.end());
+    return model;
+  }
+  if (!scene.depth_path.empty()) {
+    const ImageF depth = CountsToDepth(ReadDepthPng(scene.Resolve(scene.depth_path)), scene.depth_metres_per_count);
+    if (depth.rows() != camera.intrinsics.height || depth.cols() != camera.intrinsics.width) {
+      throw InputError(scene.Resolve(scene.depth_path) + ": the depth map is " + std::to_string(depth.cols()) +
+                       " x " + std::to_string(depth.rows()) + ", the scene's camera " +
+                       std::to_string(camera.intrinsics.width) + " x " + std::to_string(camera.intrinsics.height));
+    }
+    timer.Lap("read");
+    PileModel model = FromDepth(depth, camera, poses, part, scene.bin, options);
+    model.impl_->times.insert(model.impl_->times.begin(), read_times.begin(), read_times.end());
+    return model;
+  }
+  throw InputError("scene: no images (expected 'images.left' and 'images.right', or 'images.depth')");
+}
+
+const HeightField& PileModel::surface() const { return *impl_->surface; }
+int PileModel::num_instances() const { return static_cast<int>(impl_->camera_from_parts.size()); }
+const std::vector<Eigen::Isometry3d>& PileModel::camera_from_parts() const { return impl_->camera_from_parts; }
+bool PileModel::has_bin() const { return impl_->bin.has_value(); }
+const StageTimes& PileModel::stage_times() const { return impl_->times; }
+double PileModel::filled_fraction() const { return impl_->filled_fraction; }
+
+mesh::TriangleMesh PileModel::Mesh() const {
+  std::vector<mesh::TriangleMesh> pieces{impl_->surface->Mesh()};
+  for (const auto& pose : impl_->camera_from_parts) pieces.push_back(impl_->part->mesh().Transformed(pose));
+  if (impl_->bin) {
+    pieces.push_back(impl_->bin->Mesh().Transformed(impl_->camera_from_bin));
+  }
+  return Concatenate(pieces);
+}
+
+bool PileModel::Collides(const Eigen::Vector3d& size, const Eigen::Isometry3d& camera_from_box) const {
+  if (!camera_from_box.matrix().allFinite()) throw InputError("PileModel::Collides: the box pose is not finite");
+  if (!(size.allFinite() && (size.array() > 0).all())) {
+    throw InputError("PileModel::Collides: expected box sizes > 0");
+  }
+  const Impl& impl = *impl_;
+  if (impl.surface->BoxCollides(size, camera_from_box)) return true;
+  for (const auto& part_from_camera : impl.parts_from_camera) {
+    if (impl.part->BoxCollides(size, part_from_camera * camera_from_box)) return true;
+  }
+  const fcl::Boxd box(size);
+  fcl::CollisionRequestd request;
+  for (size_t i = 0; i < impl.bin_boxes.size(); ++i) {
+    fcl::CollisionResultd result;
+    fcl::collide(&box, fcl::Transform3d(camera_from_box.matrix()), &impl.bin_boxes[i],
+                 fcl::Transform3d(impl.camera_from_bin_boxes[i].matrix()), request, result);
+    if (result.isCollision()) return true;
+  }
+  return false;
+}
+
+std::vector<std::uint8_t> PileModel::CollidesMany(const Eigen::Vector3d& size,
+                                                  const std::vector<Eigen::Isometry3d>& camera_from_boxes) const {
+  // Check every argument here: nothing may throw inside the parallel loop.
+  if (!(size.allFinite() && (size.array() > 0).all())) {
+    throw InputError("PileModel::CollidesMany: expected box sizes > 0");
+  }
+  for (size_t i = 0; i < camera_from_boxes.size(); ++i) {
+    if (!camera_from_boxes[i].matrix().allFinite()) {
+      throw InputError("PileModel::CollidesMany: pose " + std::to_string(i) + " is not finite");
+    }
+  }
+  std::vector<std::uint8_t> out(camera_from_boxes.size());
+  const int n = static_cast<int>(camera_from_boxes.size());
+#pragma omp parallel for schedule(dynamic, 64)
+  for (int i = 0; i < n; ++i) out[i] = Collides(size, camera_from_boxes[i]);
+  return out;
+}
+
+}  // namespace bestpick::scene
