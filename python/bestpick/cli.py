@@ -269,6 +269,85 @@ def cmd_demo(args):
     return 0
 
 
+def cmd_synth(args):
+    """A simulated pile, its rendered views and candidates: the online stage's input (scene.json)."""
+    import math
+    import shlex
+
+    from bestpick.synth import synthesize
+
+    bin_ = bestpick.Bin()
+    if args.bin:
+        inner_x, inner_y, height = (parse_length(x) for x in args.bin.split(","))
+        bin_ = bestpick.Bin(inner_x=inner_x, inner_y=inner_y, wall_height=height)
+    if args.threads:
+        bestpick.set_num_threads(args.threads)
+    out = Path(args.output)
+    if out.exists() and not out.is_dir():
+        raise bestpick.InputError(f"{out}: exists and is not a folder")
+    # The command that made the files, without the output folder: the same command gives the same files anywhere.
+    words, skip = [], False
+    for word in args.argv:
+        if skip or word in ("-o", "--output") or word.startswith(("-o=", "--output=")):
+            skip = word in ("-o", "--output") and not skip
+            continue
+        words.append(word)
+    command = "bestpick " + " ".join(shlex.quote(w) for w in words)
+    start = time.perf_counter()
+    result = synthesize(args.part, out, parts=args.parts, candidates=args.candidates, seed=args.seed,
+                        unit=args.unit, bin=bin_, height=parse_length(args.height),
+                        sigma_translation=parse_length(args.pose_noise_translation),
+                        sigma_rotation=math.radians(args.pose_noise_rotation), command=command, log=print)
+    total = time.perf_counter() - start
+    for candidate in result.scene.candidates:
+        print(f"candidate {candidate.id}: part {candidate.part_index}, "
+              f"{100 * candidate.visible_fraction:.0f}% visible")
+    print(f"total: {total:.1f} s; wrote {out / 'scene.json'} and the files it names")
+    return 0
+
+
+def _pile_options(args):
+    return bestpick.PileOptions(downsample=args.downsample, fill_method=args.fill,
+                                b_init_depth=parse_length(args.b_init_depth))
+
+
+def _print_stages(stages, total, out=sys.stdout):
+    print("stage                      time", file=out)
+    for stage, seconds in stages:
+        print(f"  {stage:<24} {1000 * seconds:8.1f} ms", file=out)
+    print(f"  {'total':<24} {1000 * total:8.1f} ms", file=out)
+
+
+def cmd_pile(args):
+    """The pile model of one cycle (Procedure 2), written as a mesh for a viewer."""
+    if bool(args.scene) == bool(args.depth):
+        raise bestpick.InputError("pile: give --scene, or --depth with --camera")
+    if args.threads:
+        bestpick.set_num_threads(args.threads)
+    options = _pile_options(args)
+    start = time.perf_counter()
+    if args.scene:
+        pile = bestpick.PileModel.from_scene(args.scene, options)
+        source = args.scene
+    else:
+        if not args.camera:
+            raise bestpick.InputError("pile: --depth needs --camera (a BOP camera file)")
+        K, metres_per_count = bestpick.load_bop_camera(args.camera, args.image_id or "")
+        depth = bestpick.counts_to_depth(bestpick.read_depth_png(args.depth), metres_per_count)
+        pile = bestpick.PileModel.from_depth(depth, K, options=options)
+        source = args.depth
+    total = time.perf_counter() - start
+    depth = pile.surface_depth
+    print(f"pile model of {source}: {depth.shape[1]} x {depth.shape[0]} grid, "
+          f"{100 * pile.filled_fraction:.0f}% filled, {pile.num_instances} part instances, "
+          f"bin: {'yes' if pile.has_bin else 'no'}")
+    _print_stages(pile.stage_times, total)
+    mesh = pile.mesh()
+    mesh.save(args.output)
+    print(f"wrote {args.output} ({mesh.num_faces} triangles, camera frame)")
+    return 0
+
+
 def build_parser():
     parser = _OneLineParser(prog="bestpick", description="Grasp planning for randomized bin-picking.")
     parser.add_argument("--version", action="version", version=f"bestpick {bestpick.__version__}")
@@ -335,6 +414,35 @@ def build_parser():
     p.add_argument("--max", type=int, help="draw only the best MAX grasps")
     p.set_defaults(run=cmd_show_grasps)
 
+    p = sub.add_parser("synth", help="a simulated pile of parts, its stereo pair, depth and candidates")
+    p.add_argument("--part", required=True, help="closed part mesh")
+    p.add_argument("--unit", default="m", help="unit of the part file (default m)")
+    p.add_argument("--parts", type=int, default=13, help="parts dropped into the bin (default 13)")
+    p.add_argument("--candidates", type=int, default=3, help="most visible parts reported (default 3)")
+    p.add_argument("--seed", type=int, default=7, help="random seed: the same seed gives the same files")
+    p.add_argument("--bin", help="inner length, width and wall height, e.g. 400mm,300mm,120mm (default)")
+    p.add_argument("--height", default="1m", help="camera height above the bin floor (default 1m)")
+    p.add_argument("--pose-noise-translation", default="0",
+                   help="σ of the candidates' position noise per axis (default 0)")
+    p.add_argument("--pose-noise-rotation", type=float, default=0.0,
+                   help="σ of the candidates' rotation noise in degrees (default 0)")
+    p.add_argument("--threads", type=int, default=0, help="threads (default: all cores)")
+    p.add_argument("-o", "--output", required=True, help="output folder")
+    p.set_defaults(run=cmd_synth)
+
+    p = sub.add_parser("pile", help="the pile model of one cycle from a scene, or from a depth PNG + camera file")
+    p.add_argument("--scene", help="scene file (bestpick synth writes one)")
+    p.add_argument("--depth", help="uint16 depth PNG (BOP style), instead of --scene")
+    p.add_argument("--camera", help="BOP camera file of --depth (scene_camera.json or camera.json)")
+    p.add_argument("--image-id", help="the entry of a per-image camera file (default: the lowest id)")
+    p.add_argument("--downsample", type=int, default=4, help="grid step in pixels (default 4)")
+    p.add_argument("--fill", default="fast", choices=["fast", "paper"], help="hole fill solver (default fast)")
+    p.add_argument("--b-init-depth", default="0",
+                   help="depth the fill assumes at the border (default 0: the nearest valid depth)")
+    p.add_argument("--threads", type=int, default=0, help="threads (default: all cores)")
+    p.add_argument("-o", "--output", required=True, help="mesh to write (.ply, .stl, .obj)")
+    p.set_defaults(run=cmd_pile)
+
     p = sub.add_parser("demo", help="run the demo on the data bestpick ships")
     p.add_argument("-o", "--output", default="bestpick-demo", help="folder for the results (default ./bestpick-demo)")
     p.set_defaults(run=cmd_demo)
@@ -345,6 +453,7 @@ def main(argv=None):
     bestpick.set_progress_handler(ProgressBar())
     try:
         args = build_parser().parse_args(argv)
+        args.argv = list(sys.argv[1:] if argv is None else argv)
         return args.run(args)
     except bestpick.InputError as e:
         print(f"bestpick: error: {e}", file=sys.stderr)

@@ -1,4 +1,4 @@
-"""Pictures of grasp sets (needs matplotlib: ``pip install bestpick[plot]``).
+"""Pictures of grasp sets and scenes (needs matplotlib: ``pip install bestpick[plot]``).
 
 :func:`show_grasps` draws a grasp set the way Figure 4.1 of the thesis does: every grasp is a T at its grasp
 position, the stem along the approach direction, the bar along the pinching direction, its size and colour
@@ -14,7 +14,7 @@ import numpy as np
 
 from ._core import InputError
 
-__all__ = ["show_grasps", "VIEWS", "FIGURE_WIDTH", "DPI"]
+__all__ = ["show_grasps", "show_scene", "VIEWS", "FIGURE_WIDTH", "DPI"]
 
 # view name -> (index of the horizontal axis, index of the vertical axis, panel title)
 VIEWS = {
@@ -279,7 +279,11 @@ def show_grasps(grasps, part, wireframe=None, output="grasps.png", views=("top",
     if title:
         fig.suptitle(str(title), fontsize=11)
 
-    # Atomic: render into a temporary file beside the output, then rename it over the output.
+    return _save_atomic(fig, output, dpi)
+
+
+def _save_atomic(fig, output, dpi):
+    """Renders into a temporary file beside the output, then renames it over the output."""
     fd, tmp = tempfile.mkstemp(prefix=f".{output.name}.", suffix=".tmp", dir=str(output.parent))
     try:
         with os.fdopen(fd, "wb") as f:
@@ -292,3 +296,43 @@ def show_grasps(grasps, part, wireframe=None, output="grasps.png", views=("top",
             pass
         raise
     return output
+
+
+def show_scene(scene, output="scene.png", dpi=110):
+    """A scene file's left image with its candidates marked, beside its depth map (white: no depth).
+    `scene` is a path or a :class:`bestpick.Scene`. Returns the PNG's path."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    from . import _core
+
+    output = _output(output)
+    if not isinstance(scene, _core.Scene):
+        scene = _core.Scene.load(os.fspath(scene))
+    if not scene.left_path or not scene.depth_path:
+        raise InputError("show_scene: the scene has no left image or no depth map")
+    left = _core.read_gray_image(scene.resolve(scene.left_path))
+    depth = _core.counts_to_depth(_core.read_depth_png(scene.resolve(scene.depth_path)),
+                                  scene.depth_metres_per_count)
+    fig, (ax_left, ax_depth) = plt.subplots(1, 2, figsize=(12, 4.6))
+    ax_left.imshow(left, cmap="gray", vmin=0, vmax=255)
+    ax_left.set_title("left image (active stereo: projected speckle)", fontsize=10, loc="left")
+    for c in scene.candidates:
+        u, v = scene.camera.intrinsics.project(c.camera_from_part[:3, 3])
+        ax_left.plot(u, v, "o", markersize=7, markerfacecolor="none", markeredgecolor="#ff7f0e", markeredgewidth=2)
+        ax_left.annotate(f"candidate {c.id}", (u, v), xytext=(8, -8), textcoords="offset points", color="#ff7f0e",
+                         fontsize=9, fontweight="bold")
+    shown = np.where(depth > 0, depth, np.nan)
+    image = ax_depth.imshow(shown, cmap="viridis_r")
+    ax_depth.set_title("depth sensor (white: dropouts)", fontsize=10, loc="left")
+    fig.colorbar(image, ax=ax_depth, label="depth (m)", fraction=0.035)
+    for ax in (ax_left, ax_depth):
+        ax.set_xticks([])
+        ax.set_yticks([])
+    fig.tight_layout()
+    try:
+        return _save_atomic(fig, output, dpi)
+    finally:
+        plt.close(fig)

@@ -13,4 +13,5 @@ PYBIND11_MODULE(_core, m) {
   bestpick::python::DefineGrasp(m);
   bestpick::python::DefineScene(m);
   bestpick::python::DefineRender(m);
+  bestpick::python::DefineFill(m);
 }

@@ -1,15 +1,21 @@
 #include <limits>
 
 #include <pybind11/eigen.h>
+#include <pybind11/numpy.h>
 #include <pybind11/stl.h>
 
+#include "bestpick/core/error.hpp"
+#include "bestpick/core/error.hpp"
 #include "bestpick/core/pose.hpp"
+#include "bestpick/io/bop_camera.hpp"
+#include "bestpick/io/scene_json.hpp"
+#include "bestpick/scene/stereo_calibration.hpp"
 #include "bestpick/scene/bin.hpp"
 #include "bestpick/scene/camera.hpp"
-#include "bestpick/io/scene_json.hpp"
-#include "bestpick/io/stereo_calibration.hpp"
 #include "bestpick/scene/disparity.hpp"
 #include "bestpick/scene/image.hpp"
+#include "bestpick/scene/part_model.hpp"
+#include "bestpick/scene/pile_model.hpp"
 #include "bestpick/scene/scene_description.hpp"
 #include "bindings.hpp"
 
@@ -18,6 +24,9 @@ namespace py = pybind11;
 namespace bestpick::python {
 
 using scene::Bin;
+using scene::PartModel;
+using scene::PileModel;
+using scene::PileOptions;
 using scene::PinholeCamera;
 using scene::SceneCandidate;
 using scene::SceneDescription;
@@ -33,6 +42,36 @@ Eigen::Matrix4d Matrix(const Eigen::Isometry3d& pose) { return pose.matrix(); }
 std::vector<Eigen::Matrix4d> Matrices(const std::vector<Eigen::Isometry3d>& poses) {
   std::vector<Eigen::Matrix4d> out;
   for (const auto& pose : poses) out.push_back(pose.matrix());
+  return out;
+}
+
+std::vector<Eigen::Isometry3d> PoseList(const py::object& poses, const char* what) {
+  std::vector<Eigen::Isometry3d> out;
+  if (poses.is_none()) return out;
+  const auto array = py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(poses);
+  if (!array || !((array.ndim() == 3 && array.shape(1) == 4 && array.shape(2) == 4) ||
+                  (array.ndim() == 2 && array.shape(0) == 4 && array.shape(1) == 4))) {
+    throw InputError(std::string(what) + ": expected a 4x4 pose or an N x 4 x 4 array of poses");
+  }
+  const py::ssize_t n = array.ndim() == 3 ? array.shape(0) : 1;
+  for (py::ssize_t i = 0; i < n; ++i) {
+    const Eigen::Map<const Eigen::Matrix<double, 4, 4, Eigen::RowMajor>> m(array.data() + 16 * i);
+    out.push_back(PoseFromMatrix(m, std::string(what) + "[" + std::to_string(i) + "]"));
+  }
+  return out;
+}
+
+// A bestpick.Mesh or a bestpick.PartModel (or None).
+std::optional<PartModel> PartArg(const py::object& part) {
+  if (part.is_none()) return std::nullopt;
+  if (py::isinstance<PartModel>(part)) return part.cast<PartModel>();
+  if (py::isinstance<mesh::TriangleMesh>(part)) return PartModel(part.cast<mesh::TriangleMesh>());
+  throw InputError("part: expected a bestpick.Mesh or a bestpick.PartModel");
+}
+
+py::list StageList(const scene::StageTimes& times) {
+  py::list out;
+  for (const auto& [stage, seconds] : times) out.append(py::make_tuple(stage, seconds));
   return out;
 }
 
@@ -208,9 +247,145 @@ void DefineScene(py::module_& m) {
           "true_camera_from_part", [](const SceneDescription& s, int i) { return Matrix(s.TrueCameraFromPart(i)); },
           py::arg("candidate"));
 
-  m.def("save_stereo_calibration", &io::SaveStereoCalibration, py::arg("camera"), py::arg("path"),
+  py::class_<PartModel>(m, "PartModel",
+                        "A part's collision model (solid: surface, inside, enclosing), built once per part and "
+                        "shared by every cycle's pile model.")
+      .def(py::init<const mesh::TriangleMesh&>(), py::arg("mesh"))
+      .def_property_readonly("mesh", &PartModel::mesh)
+      .def(
+          "collides",
+          [](const PartModel& part, const Eigen::Vector3d& size, const Eigen::Matrix4d& part_from_box) {
+            return part.BoxCollides(size, PoseArg(part_from_box, "part_from_box"));
+          },
+          py::arg("box_size"), py::arg("part_from_box"));
+
+  py::class_<PileOptions>(m, "PileOptions",
+                          "Parameters of the pile model's stages (Procedure 2); the README lists the defaults.")
+      .def(py::init([](int downsample, double b_init_depth, const std::string& fill_method, int smoothing_iterations,
+                       double smoothing_jump, int speckle_size, double speckle_range, int median_radius,
+                       double mad_k, double mad_floor, bool use_bin) {
+             PileOptions o;
+             o.downsample = downsample;
+             o.b_init_depth = b_init_depth;
+             if (fill_method == "fast") {
+               o.fill.method = scene::FillMethod::kFast;
+             } else if (fill_method == "paper") {
+               o.fill.method = scene::FillMethod::kPaper;
+             } else {
+               throw InputError("fill_method: expected 'fast' or 'paper', got '" + fill_method + "'");
+             }
+             o.smoothing.iterations = smoothing_iterations;
+             o.smoothing.jump = smoothing_jump;
+             o.outliers.speckle_size = speckle_size;
+             o.outliers.speckle_range = speckle_range;
+             o.outliers.median_radius = median_radius;
+             o.outliers.mad_k = mad_k;
+             o.outliers.mad_floor = mad_floor;
+             o.use_bin = use_bin;
+             o.Validate();
+             return o;
+           }),
+           py::arg("downsample") = PileOptions().downsample, py::arg("b_init_depth") = 0.0,
+           py::arg("fill_method") = "fast", py::arg("smoothing_iterations") = PileOptions().smoothing.iterations,
+           py::arg("smoothing_jump") = PileOptions().smoothing.jump,
+           py::arg("speckle_size") = PileOptions().outliers.speckle_size,
+           py::arg("speckle_range") = PileOptions().outliers.speckle_range,
+           py::arg("median_radius") = PileOptions().outliers.median_radius,
+           py::arg("mad_k") = PileOptions().outliers.mad_k, py::arg("mad_floor") = PileOptions().outliers.mad_floor,
+           py::arg("use_bin") = true)
+      .def_readwrite("downsample", &PileOptions::downsample)
+      .def_readwrite("b_init_depth", &PileOptions::b_init_depth)
+      .def_readwrite("use_bin", &PileOptions::use_bin);
+
+  py::class_<PileModel>(m, "PileModel",
+                        "The pile model of one cycle, camera frame: the surface (a height field seen from the "
+                        "camera), part instances at the candidates' poses, the bin. Everything behind the surface "
+                        "counts as occupied (DESIGN §5).")
+      .def_static(
+          "from_scene",
+          [](const std::string& path, const PileOptions& options, const py::object& part) {
+            const SceneDescription scene = io::LoadScene(path);
+            const std::optional<PartModel> model = PartArg(part);
+            py::gil_scoped_release release;
+            return PileModel::FromScene(scene, options, model ? &*model : nullptr);
+          },
+          py::arg("scene"), py::arg("options") = PileOptions(), py::arg("part") = py::none(),
+          "From a scene file: its stereo pair through SGBM, else its depth PNG; candidates become part "
+          "instances (part: a Mesh or PartModel, default the scene's part file).")
+      .def_static(
+          "from_depth",
+          [](const scene::ImageF& depth, const Eigen::Matrix3d& K, const py::object& candidates,
+             const py::object& part, const std::optional<Bin>& bin, const Eigen::Matrix4d& world_from_camera,
+             const PileOptions& options) {
+            if (depth.size() == 0) throw InputError("PileModel.from_depth: the depth map is empty");
+            StereoCamera camera;
+            camera.intrinsics = PinholeCamera::FromK(K, static_cast<int>(depth.cols()),
+                                                     static_cast<int>(depth.rows()), "K");
+            camera.world_from_left = PoseArg(world_from_camera, "world_from_camera");
+            const auto poses = PoseList(candidates, "candidates");
+            const std::optional<PartModel> model = PartArg(part);
+            py::gil_scoped_release release;
+            return PileModel::FromDepth(depth, camera, poses, model ? &*model : nullptr, bin, options);
+          },
+          py::arg("depth"), py::arg("K"), py::arg("candidates") = py::none(), py::arg("part") = py::none(),
+          py::arg("bin") = py::none(), py::arg("world_from_camera") = Eigen::Matrix4d::Identity(),
+          py::arg("options") = PileOptions(),
+          "From a depth map [m, 0 or NaN = none] and its 3x3 intrinsics; candidates: camera_from_part poses "
+          "(N x 4 x 4); the bin's pose is in the world frame of world_from_camera.")
+      .def_static(
+          "from_disparity",
+          [](const scene::ImageF& disparity, const StereoCamera& camera, double min_disparity,
+             const py::object& candidates, const py::object& part, const std::optional<Bin>& bin,
+             const PileOptions& options) {
+            const auto poses = PoseList(candidates, "candidates");
+            const std::optional<PartModel> model = PartArg(part);
+            py::gil_scoped_release release;
+            return PileModel::FromDisparity(disparity, camera, min_disparity, poses, model ? &*model : nullptr, bin,
+                                            options);
+          },
+          py::arg("disparity"), py::arg("camera"), py::arg("min_disparity"), py::arg("candidates") = py::none(),
+          py::arg("part") = py::none(), py::arg("bin") = py::none(), py::arg("options") = PileOptions())
+      .def("mesh", &PileModel::Mesh, "Surface, part instances and bin as one mesh, camera frame (for a viewer).")
+      .def("surface_mesh", [](const PileModel& p) { return p.surface().Mesh(); })
+      .def_property_readonly("surface_depth", [](const PileModel& p) { return p.surface().depth(); },
+                             "The surface's depth grid [m] (down-sampled).")
+      .def_property_readonly("surface_camera", [](const PileModel& p) { return p.surface().camera(); })
+      .def_property_readonly("num_instances", &PileModel::num_instances)
+      .def_property_readonly("has_bin", &PileModel::has_bin)
+      .def_property_readonly("filled_fraction", &PileModel::filled_fraction)
+      .def_property_readonly("stage_times", [](const PileModel& p) { return StageList(p.stage_times()); },
+                             "[(stage, seconds)] in order.")
+      .def(
+          "collides",
+          [](const PileModel& pile, const Eigen::Vector3d& box_size, const py::object& poses) -> py::object {
+            const auto list = PoseList(poses, "poses");
+            std::vector<std::uint8_t> hits;
+            {
+              py::gil_scoped_release release;
+              hits = pile.CollidesMany(box_size, list);
+            }
+            const auto array = py::array_t<double>::ensure(poses);
+            if (array && array.ndim() == 2) return py::bool_(hits.front() != 0);
+            py::array_t<bool> out(static_cast<py::ssize_t>(hits.size()));
+            for (size_t i = 0; i < hits.size(); ++i) out.mutable_at(i) = hits[i] != 0;
+            return out;
+          },
+          py::arg("box_size"), py::arg("poses"),
+          "Whether a box of full sizes box_size [m] collides with the pile at each camera_from_box pose: one 4x4 "
+          "pose gives a bool, N x 4 x 4 poses a bool array.");
+
+  m.def(
+      "load_bop_camera",
+      [](const std::string& path, const std::string& image_id) {
+        const io::BopCamera camera = io::LoadBopCamera(path, image_id);
+        return py::make_tuple(camera.intrinsics.K(), camera.depth_metres_per_count);
+      },
+      py::arg("path"), py::arg("image_id") = "",
+      "(K, metres per depth count) of a BOP camera file (scene_camera.json entry or camera.json).");
+
+  m.def("save_stereo_calibration", &scene::SaveStereoCalibration, py::arg("camera"), py::arg("path"),
         "Writes calib.yml (OpenCV FileStorage: K1, D1, K2, D2, R, T, Q) of a rectified pair, atomically.");
-  m.def("load_stereo_calibration", &io::LoadStereoCalibration, py::arg("path"),
+  m.def("load_stereo_calibration", &scene::LoadStereoCalibration, py::arg("path"),
         "The intrinsics and baseline of a rectified pair from an OpenCV FileStorage file.");
   m.def("depth_to_counts", &scene::DepthToCounts, py::arg("depth"), py::arg("metres_per_count"));
   m.def("counts_to_depth", &scene::CountsToDepth, py::arg("counts"), py::arg("metres_per_count"));

@@ -1,0 +1,180 @@
+"""Synthetic bins (issue 4): a simulated pile, its rendered stereo pair and depth map, and the candidates a vision
+system would report, written as the online stage's input (``scene.json`` and the files it names).
+
+The pile comes from :func:`bestpick.sim.drop_pile` (MuJoCo, the ``bestpick[sim]`` extra); rendering, calibration
+and the scene file are the C++ core's.
+"""
+
+import json
+import os
+import time
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+
+import bestpick
+
+#: The depth PNG's scale: 0.1 mm per count (6.5 m of range in 16 bits).
+DEPTH_METRES_PER_COUNT = 1e-4
+
+
+@dataclass
+class Synthesis:
+    """What :func:`synthesize` made: the scene (also written as ``scene.json``), the rendered images and the
+    seconds each stage took."""
+
+    scene: "bestpick.Scene"
+    left: np.ndarray
+    right: np.ndarray
+    depth: np.ndarray  # the depth sensor's map, metres, 0 = no depth
+    true_depth: np.ndarray  # the exact depth of the left camera, metres
+    instance: np.ndarray  # -1 nothing, -2 the bin or its table, i = part i
+    visible_fractions: np.ndarray
+    timings: dict = field(default_factory=dict)
+
+
+def _random_rotation(rng, sigma):
+    """A rotation by a random rotation vector with independent N(0, sigma²) components (radians)."""
+    v = rng.normal(0.0, sigma, 3) if sigma > 0 else np.zeros(3)
+    angle = np.linalg.norm(v)
+    if angle == 0:
+        return np.eye(3)
+    k = v / angle
+    kx = np.array([[0, -k[2], k[1]], [k[2], 0, -k[0]], [-k[1], k[0], 0]])
+    return np.eye(3) + np.sin(angle) * kx + (1 - np.cos(angle)) * kx @ kx
+
+
+def choose_candidates(fractions, k, camera_from_parts, seed, sigma_translation=0.0, sigma_rotation=0.0):
+    """The k most visible parts (ties by index), each with its camera-frame pose perturbed by pose-estimation noise:
+    N(0, sigma_translation²) per axis (metres) and a rotation by N(0, sigma_rotation²) per rotation-vector component
+    (radians), both in the part frame. Returns [bestpick.SceneCandidate]."""
+    if k < 0:
+        raise bestpick.InputError(f"candidates: expected a number >= 0, got {k}")
+    if sigma_translation < 0 or sigma_rotation < 0:
+        raise bestpick.InputError("pose noise: expected sigmas >= 0")
+    order = sorted(range(len(fractions)), key=lambda i: (-fractions[i], i))
+    chosen = [i for i in order if fractions[i] > 0][:k]
+    if len(chosen) < k:
+        raise bestpick.InputError(
+            f"candidates: asked for {k}, but only {len(chosen)} parts are visible to the camera")
+    rng = np.random.default_rng([seed, 1])  # its own stream: the noise does not change the pile
+    candidates = []
+    for rank, part in enumerate(chosen):
+        noise = np.eye(4)
+        noise[:3, :3] = _random_rotation(rng, sigma_rotation)
+        noise[:3, 3] = rng.normal(0.0, sigma_translation, 3) if sigma_translation > 0 else 0.0
+        pose = camera_from_parts[part] @ noise
+        candidates.append(bestpick.SceneCandidate(rank, pose, part_index=part,
+                                                  visible_fraction=float(fractions[part])))
+    return candidates
+
+
+def table_mesh(bin, margin=0.3):
+    """The table the bin stands on: a 2 cm slab reaching `margin` metres beyond the bin on every side, its top at the
+    bin's bottom, bin frame. Real cells have one, and it gives the camera texture around the bin."""
+    hx = 0.5 * bin.inner_x + bin.wall_thickness + margin
+    hy = 0.5 * bin.inner_y + bin.wall_thickness + margin
+    top, bottom = -bin.floor_thickness, -bin.floor_thickness - 0.02
+    corners = np.array([[x, y, z] for z in (bottom, top) for y in (-hy, hy) for x in (-hx, hx)], dtype=float)
+    # Corner index bits: x, y, z; outward triangles.
+    faces = np.array([[0, 2, 3], [0, 3, 1], [4, 5, 7], [4, 7, 6], [0, 1, 5], [0, 5, 4],
+                      [2, 6, 7], [2, 7, 3], [0, 4, 6], [0, 6, 2], [1, 3, 7], [1, 7, 5]], dtype=np.int32)
+    return bestpick.Mesh(corners, faces)
+
+
+def _versions():
+    """The versions that decide the pile: the same ones give the same files."""
+    from importlib import metadata
+
+    versions = {"bestpick": bestpick.__version__}
+    for name in ("mujoco", "coacd", "numpy"):
+        try:
+            versions[name] = metadata.version(name)
+        except metadata.PackageNotFoundError:
+            versions[name] = None
+    return versions
+
+
+def _relative(path, start):
+    try:
+        return os.path.relpath(path, start)
+    except ValueError:  # another drive
+        return str(path)
+
+
+def synthesize(part, out_dir, parts=13, candidates=3, seed=7, unit="m", bin=None, height=1.0,
+               sigma_translation=0.0, sigma_rotation=0.0, cache_dir=None, command=None, log=None):
+    """Drops `parts` copies of the part into the bin, renders the default stereo head's view and a depth sensor's,
+    picks the `candidates` most visible parts, and writes left.png, right.png, depth.png, calib.yml and scene.json
+    into `out_dir`. The same arguments give the same files. Returns a :class:`Synthesis`."""
+    from bestpick import sim
+
+    if isinstance(parts, bool) or not isinstance(parts, (int, np.integer)) or parts < 1:
+        raise bestpick.InputError(f"parts: expected a number of parts >= 1, got {parts!r}")
+    if isinstance(candidates, bool) or not isinstance(candidates, (int, np.integer)) or not 0 <= candidates <= parts:
+        raise bestpick.InputError(f"candidates: expected a number in 0..{parts}, got {candidates!r}")
+    if not (height > 0 and np.isfinite(height)):
+        raise bestpick.InputError(f"camera height: expected a positive number of metres, got {height}")
+    bin = bin if bin is not None else bestpick.Bin()
+    bin.validate()
+    part_path = Path(part)
+    mesh = bestpick.Mesh.load(str(part_path), unit=unit)
+    out = Path(out_dir)
+    out.mkdir(parents=True, exist_ok=True)
+    timings = {}
+    say = log or (lambda message: None)
+
+    start = time.perf_counter()
+    pile = sim.drop_pile(mesh, parts, seed, bin=bin, cache_dir=cache_dir)
+    timings["simulate"] = time.perf_counter() - start
+    say(f"simulate: {parts} parts dropped and at rest in {timings['simulate']:.1f} s")
+
+    start = time.perf_counter()
+    floor_centre = bin.world_from_bin[:3, 3]
+    camera = bestpick.StereoCamera.looking_down(floor_centre, height)
+    render_scene = bestpick.RenderScene.from_parts(mesh, pile.world_from_parts, bin)
+    table = render_scene.add_mesh(table_mesh(bin))
+    render_scene.add_instance(table, bin.world_from_bin, bestpick.BIN_ID)  # the cell's fixed structure
+    stereo = bestpick.render(render_scene, camera, mode="stereo")
+    sensor = bestpick.render(render_scene, camera, mode="depth_sensor")
+    fractions = np.asarray(bestpick.visible_fractions(render_scene, camera, list(range(parts))))
+    timings["render"] = time.perf_counter() - start
+    say(f"render:   stereo pair, depth sensor and visibility in {timings['render']:.2f} s")
+
+    start = time.perf_counter()
+    camera_from_world = np.linalg.inv(camera.world_from_left)
+    camera_from_parts = [camera_from_world @ pose for pose in pile.world_from_parts]
+    chosen = choose_candidates(fractions, candidates, camera_from_parts, seed, sigma_translation, sigma_rotation)
+
+    scene = bestpick.Scene()
+    scene.part_path = _relative(part_path.resolve(), out.resolve())
+    scene.part_unit = unit
+    scene.camera = camera
+    scene.left_path, scene.right_path = "left.png", "right.png"
+    scene.calibration_path = "calib.yml"
+    scene.depth_path = "depth.png"
+    scene.depth_metres_per_count = DEPTH_METRES_PER_COUNT
+    scene.bin = bin
+    scene.world_from_parts = list(pile.world_from_parts)
+    scene.candidates = chosen
+    scene.generator_json = json.dumps({
+        "command": command or "bestpick.synth.synthesize",
+        "seed": int(seed),
+        "parts": int(parts),
+        "candidates": int(candidates),
+        "camera_height": float(height),
+        "pose_noise": {"sigma_translation": float(sigma_translation), "sigma_rotation": float(sigma_rotation)},
+        "versions": _versions(),
+    })
+
+    bestpick.write_png(stereo["left"], str(out / "left.png"))
+    bestpick.write_png(stereo["right"], str(out / "right.png"))
+    bestpick.write_png(bestpick.depth_to_counts(sensor["depth"], DEPTH_METRES_PER_COUNT), str(out / "depth.png"))
+    bestpick.save_stereo_calibration(camera, str(out / "calib.yml"))
+    scene.save(str(out / "scene.json"))
+    scene.directory = str(out)
+    timings["write"] = time.perf_counter() - start
+    say(f"write:    {len(chosen)} candidates, 5 files in {timings['write']:.2f} s")
+    return Synthesis(scene, stereo["left"], stereo["right"], sensor["depth"], stereo["depth"], stereo["instance"],
+                     fractions, timings)
