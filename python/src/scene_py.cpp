@@ -119,6 +119,8 @@ void DefineScene(py::module_& m) {
       .def_static("looking_down", &StereoCamera::LookingDown, py::arg("world_point"), py::arg("height") = 1.0,
                   "The default stereo head (Bumblebee2-like) centred `height` metres above `world_point`, looking "
                   "straight down.")
+      .def_static("from_Q", &StereoCamera::FromReprojectionQ, py::arg("Q"), py::arg("width"), py::arg("height"),
+                  py::arg("what") = "Q", "The rectified pair of OpenCV's 4x4 reprojection matrix Q.")
       .def_readwrite("intrinsics", &StereoCamera::intrinsics)
       .def_readwrite("baseline", &StereoCamera::baseline)
       .def_property(

@@ -59,6 +59,22 @@ Eigen::Matrix4d StereoCamera::ReprojectionQ() const {
   return q;
 }
 
+StereoCamera StereoCamera::FromReprojectionQ(const Eigen::Matrix4d& Q, int width, int height,
+                                             const std::string& what) {
+  // [[1, 0, 0, −cx], [0, 1, 0, −cy], [0, 0, 0, f], [0, 0, 1/B, (cx − cx')/B]] with T = (−B, 0, 0).
+  const bool shape = Q.allFinite() && Q(0, 0) == 1 && Q(1, 1) == 1 && Q(0, 1) == 0 && Q(0, 2) == 0 &&
+                     Q(1, 0) == 0 && Q(1, 2) == 0 && Q(2, 0) == 0 && Q(2, 1) == 0 && Q(2, 2) == 0 &&
+                     Q(3, 0) == 0 && Q(3, 1) == 0 && Q(2, 3) > 0 && Q(3, 2) != 0 && std::abs(Q(3, 3)) <= 1e-9;
+  if (!shape) {
+    throw InputError(what + ": expected the reprojection matrix of a rectified pair with equal principal points");
+  }
+  StereoCamera camera;
+  camera.intrinsics = PinholeCamera{width, height, Q(2, 3), Q(2, 3), -Q(0, 3), -Q(1, 3)};
+  camera.baseline = std::abs(1.0 / Q(3, 2));
+  camera.Validate(what);
+  return camera;
+}
+
 StereoCamera StereoCamera::LookingDown(const Eigen::Vector3d& world_point, double height) {
   StereoCamera camera;
   Eigen::Matrix3d rotation;  // camera x = world x, y = world −y, z = world −z

@@ -87,16 +87,8 @@ StereoCamera LoadStereoCalibration(const std::string& path) {
   StereoCamera camera;
   const bool has_k = !fs["K1"].empty();
   if (!has_k) {
-    // Q alone: [[1, 0, 0, −cx], [0, 1, 0, −cy], [0, 0, 0, f], [0, 0, 1/B, (cx − cx')/B]] (OpenCV, T = (−B, 0, 0)).
-    const Eigen::MatrixXd Q = Entry(fs, "Q", 4, 4, path);
-    if (!(Q(2, 3) > 0) || Q(3, 2) == 0 || std::abs(Q(3, 3)) > 1e-9) {
-      throw InputError(path + ": entry 'Q': expected the reprojection matrix of a rectified pair with equal "
-                              "principal points");
-    }
-    camera.intrinsics.fx = camera.intrinsics.fy = Q(2, 3);
-    camera.intrinsics.cx = -Q(0, 3);
-    camera.intrinsics.cy = -Q(1, 3);
-    camera.baseline = std::abs(1.0 / Q(3, 2));
+    camera = StereoCamera::FromReprojectionQ(Entry(fs, "Q", 4, 4, path), camera.intrinsics.width,
+                                             camera.intrinsics.height, path + ": entry 'Q'");
   } else {
     const Eigen::MatrixXd K1 = Entry(fs, "K1", 3, 3, path), K2 = Entry(fs, "K2", 3, 3, path);
     const Eigen::MatrixXd D1 = Entry(fs, "D1", 1, 0, path), D2 = Entry(fs, "D2", 1, 0, path);

@@ -40,6 +40,10 @@ struct StereoCamera {
   Eigen::Isometry3d world_from_middle() const;
   /// OpenCV's 4 × 4 reprojection matrix Q: [x y z w]ᵀ = Q [u v d 1]ᵀ, point = (x, y, z) / w in the left frame.
   Eigen::Matrix4d ReprojectionQ() const;
+  /// The rectified pair of OpenCV's reprojection matrix Q (equal principal points; the pose is identity).
+  /// \throws InputError naming `what` when Q is not that of such a pair
+  static StereoCamera FromReprojectionQ(const Eigen::Matrix4d& Q, int width, int height,
+                                        const std::string& what = "Q");
   /// A stereo head centred `height` metres above `world_point`, looking straight down (camera z = world −z,
   /// camera x = world x).
   static StereoCamera LookingDown(const Eigen::Vector3d& world_point, double height = 1.0);

@@ -261,3 +261,21 @@ TEST(Disparity, FindsTheShiftOfARandomTexture) {
 
 }  // namespace
 }  // namespace bestpick::scene
+
+namespace bestpick::scene {
+namespace {
+
+TEST(Camera, FromReprojectionQRoundTripsAndRefusesOtherMatrices) {
+  StereoCamera camera;
+  camera.intrinsics.cx = 300.25;
+  camera.baseline = 0.09;
+  const StereoCamera back = StereoCamera::FromReprojectionQ(camera.ReprojectionQ(), 640, 480);
+  EXPECT_DOUBLE_EQ(back.intrinsics.cx, 300.25);
+  EXPECT_DOUBLE_EQ(back.baseline, 0.09);
+  EXPECT_DOUBLE_EQ(back.intrinsics.fx, camera.intrinsics.fx);
+  BESTPICK_EXPECT_THROWS_MESSAGE(StereoCamera::FromReprojectionQ(Eigen::Matrix4d::Identity(), 640, 480), InputError,
+                                 "Q: expected the reprojection matrix");
+}
+
+}  // namespace
+}  // namespace bestpick::scene
