@@ -39,6 +39,7 @@ from ._core import (  # noqa: F401  (the public API)
     depth_to_counts,
     epsilon_quality,
     evaluate_grasps,
+    fill_invalid,
     generate_grasps,
     get_num_threads,
     load_bop_camera,
