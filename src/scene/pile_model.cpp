@@ -49,6 +49,18 @@ mesh::TriangleMesh Concatenate(const std::vector<mesh::TriangleMesh>& parts) {
   return mesh::TriangleMesh(std::move(v), std::move(f));
 }
 
+// The checks every entry point makes on its map, camera and options.
+void CheckInput(const ImageF& map, const std::string& what, const StereoCamera& camera, const PileOptions& options) {
+  options.Validate();
+  camera.Validate("pile model camera");
+  if (map.size() == 0) throw InputError("pile model: the " + what + " is empty");
+  if (map.rows() != camera.intrinsics.height || map.cols() != camera.intrinsics.width) {
+    throw InputError("pile model: the " + what + " is " + std::to_string(map.cols()) + " x " +
+                     std::to_string(map.rows()) + ", the camera " + std::to_string(camera.intrinsics.width) +
+                     " x " + std::to_string(camera.intrinsics.height) + ": expected the same size");
+  }
+}
+
 }  // namespace
 
 void PileOptions::Validate(const std::string& what) const {
@@ -158,14 +170,7 @@ PileModel PileModel::FromDisparity(const ImageF& disparity, const StereoCamera& 
                                    const std::vector<Eigen::Isometry3d>& camera_from_parts,
                                    const PartModel* part, const std::optional<Bin>& bin,
                                    const PileOptions& options) {
-  options.Validate();
-  camera.Validate("pile model camera");
-  if (disparity.size() == 0) throw InputError("pile model: the disparity map is empty");
-  if (disparity.rows() != camera.intrinsics.height || disparity.cols() != camera.intrinsics.width) {
-    throw InputError("pile model: the disparity map is " + std::to_string(disparity.cols()) + " x " +
-                     std::to_string(disparity.rows()) + ", the camera " + std::to_string(camera.intrinsics.width) +
-                     " x " + std::to_string(camera.intrinsics.height) + ": expected the same size");
-  }
+  CheckInput(disparity, "disparity map", camera, options);
   auto impl = std::make_unique<Impl>();
   impl->Build(disparity, InvalidDisparity(disparity, static_cast<int>(std::ceil(min_disparity))), camera, options);
   impl->AddInstances(camera_from_parts, part);
@@ -177,14 +182,7 @@ PileModel PileModel::FromDepth(const ImageF& depth, const StereoCamera& camera,
                                const std::vector<Eigen::Isometry3d>& camera_from_parts,
                                const PartModel* part, const std::optional<Bin>& bin,
                                const PileOptions& options) {
-  options.Validate();
-  camera.Validate("pile model camera");
-  if (depth.size() == 0) throw InputError("pile model: the depth map is empty");
-  if (depth.rows() != camera.intrinsics.height || depth.cols() != camera.intrinsics.width) {
-    throw InputError("pile model: the depth map is " + std::to_string(depth.cols()) + " x " +
-                     std::to_string(depth.rows()) + ", the camera " + std::to_string(camera.intrinsics.width) +
-                     " x " + std::to_string(camera.intrinsics.height) + ": expected the same size");
-  }
+  CheckInput(depth, "depth map", camera, options);
   // The same pipeline in disparity-like units fx · baseline / z: the fill interpolates inverse depth either way.
   const double fb = camera.intrinsics.fx * camera.baseline;
   ImageF map(depth.rows(), depth.cols());
