@@ -251,6 +251,7 @@ PileModel PileModel::FromScene(const SceneDescription& scene, const PileOptions&
 }
 
 const HeightField& PileModel::surface() const { return *impl_->surface; }
+const PartModel* PileModel::part() const { return impl_->part ? &*impl_->part : nullptr; }
 int PileModel::num_instances() const { return static_cast<int>(impl_->camera_from_parts.size()); }
 const std::vector<Eigen::Isometry3d>& PileModel::camera_from_parts() const { return impl_->camera_from_parts; }
 bool PileModel::has_bin() const { return impl_->bin.has_value(); }

@@ -75,6 +75,8 @@ class PileModel {
   /// The surface mesh, the part instances and the bin, camera frame (for a viewer).
   mesh::TriangleMesh Mesh() const;
   int num_instances() const;
+  /// The part of the instances (null without candidates).
+  const PartModel* part() const;
   const std::vector<Eigen::Isometry3d>& camera_from_parts() const;
   bool has_bin() const;
   const StageTimes& stage_times() const;

@@ -1,0 +1,62 @@
+#pragma once
+/// \file
+/// The clear-pick sweep (Procedure 3 of the paper, DESIGN §5): every grasp of the set on every candidate, the
+/// enlarged gripper against the pile model, the clear picks ranked by Q.
+
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <Eigen/Geometry>
+
+#include "bestpick/gripper/gripper.hpp"
+#include "bestpick/quality/grasp_set.hpp"
+#include "bestpick/scene/pile_model.hpp"
+
+namespace bestpick::picks {
+
+struct PickOptions {
+  /// The top η grasps of the set per candidate (the paper's 120); 0 = the whole set.
+  int eta = 120;
+  /// Clearance levels of Table 4.6, tested in ascending order (a pick clear at a level is clear at every lower one:
+  /// each level's fingers contain the lower levels'). The first one decides whether a pick is clear at all.
+  std::vector<int> clearance_levels = {1, 2, 3};
+  /// Instead of the levels: one absolute margin [m] on every side of each finger (nullopt = use the levels).
+  std::optional<double> margin;
+  /// Optional filter: the approach direction (gripper z, camera frame) within `approach_half_angle` of this axis.
+  std::optional<Eigen::Vector3d> approach_axis;
+  double approach_half_angle = 0.0;  ///< [rad], in [0, π]
+  /// Optional filter: the tool centre point inside this box (camera frame).
+  std::optional<Eigen::AlignedBox3d> workspace;
+
+  /// \throws InputError naming the field: η < 0, an unknown level, levels not ascending, a negative margin, a bad
+  ///         cone or an empty workspace
+  void Validate(const std::string& what = "pick options") const;
+};
+
+/// One clear pick: a candidate, a grasp on it, where the gripper goes, and how much clearance it has.
+struct Pick {
+  int candidate = 0;  ///< index into the pile model's part instances (the scene's candidates, in order)
+  int grasp = 0;      ///< index into the grasp set (its rank in {G_FULL})
+  double Q = 0, q = 0, r = 0;
+  Eigen::Isometry3d camera_from_gripper = Eigen::Isometry3d::Identity();  ///< cHg = cHp · pHg
+  /// The highest clearance level of `clearance_levels` at which the gripper is clear (with `margin`: 1).
+  int clearance_level = 0;
+};
+
+struct PickResult {
+  std::vector<Pick> picks;             ///< ranked: Q descending, then candidate, then grasp
+  std::int64_t checks = 0;             ///< gripper placements tested (one per pick and clearance level tried)
+  std::vector<int> clear_per_candidate;
+  std::vector<int> filtered_per_candidate;  ///< grasps the approach cone or the workspace removed
+};
+
+/// The sweep. OpenMP over (candidate, grasp) pairs; the ranking and every count are the same for any number of
+/// threads. No candidate: no pick.
+/// \throws InputError for bad options, or a grasp set made for another part (the pile's) or another gripper
+///         (their content hashes differ)
+PickResult PlanPicks(const quality::GraspSet& grasps, const scene::PileModel& pile, const gripper::Gripper& gripper,
+                     const PickOptions& options = {});
+
+}  // namespace bestpick::picks

@@ -1,0 +1,80 @@
+// The clear-pick sweep (Procedure 3) on the demo pile: the paper's online case (3 candidates × 120 grasps × 3
+// clearance levels) and the sweep at scale (15 candidates × the whole robust set), with the speed-up from 1 to 2
+// threads.
+#include <cstdio>
+#include <filesystem>
+#include <string>
+
+#include "bench.hpp"
+#include "bestpick/core/parallel.hpp"
+#include "bestpick/io/scene_json.hpp"
+#include "bestpick/io/wireframe_json.hpp"
+#include "bestpick/mesh/mesh_io.hpp"
+#include "bestpick/picks/clear_picks.hpp"
+#include "bestpick/quality/generate.hpp"
+
+namespace bestpick::bench {
+namespace {
+
+std::string Format(const char* format, double a, double b = 0) {
+  char text[160];
+  std::snprintf(text, sizeof text, format, a, b);
+  return text;
+}
+
+void BenchPicks(const BenchOptions& options) {
+  const std::string scene_path = options.data_dir + "/demo_pile/scene.json";
+  if (!std::filesystem::exists(scene_path)) {
+    PrintLine("(no " + scene_path + ": skipped)");
+    return;
+  }
+  const mesh::TriangleMesh part = mesh::LoadMesh(options.data_dir + "/conrod/conrod.ply", "m");
+  const gripper::Gripper gripper = gripper::Gripper::Default();
+  const quality::GraspSet grasps =
+      quality::GenerateGrasps(part, io::LoadWireframe(options.data_dir + "/conrod/wireframe.json"), gripper);
+  const scene::SceneDescription scene = io::LoadScene(scene_path);
+  const scene::PartModel model(part);
+  const scene::PileModel pile = scene::PileModel::FromScene(scene, {}, &model);
+  const int repeats = options.quick ? 3 : 21;
+
+  picks::PickResult result;
+  const double paper = MedianSeconds([&] { result = picks::PlanPicks(grasps, pile, gripper); }, repeats);
+  PrintRow("sweep: 3 candidates x 120 grasps x levels 1-3 (demo pile)", paper,
+           Format("%.0f checks, %.0f clear picks; target < 10 ms", static_cast<double>(result.checks),
+                  static_cast<double>(result.picks.size())));
+
+  // At scale: every part of the pile as a candidate (13, two of them twice: 15), the whole robust set.
+  std::vector<Eigen::Isometry3d> candidates;
+  for (int i = 0; i < 15; ++i) {
+    candidates.push_back(scene.camera.world_from_left.inverse() * scene.world_from_parts[i % 13]);
+  }
+  const scene::PileModel big = scene::PileModel::FromScene(
+      [&] {
+        scene::SceneDescription s = scene;
+        s.candidates.clear();
+        for (int i = 0; i < 15; ++i) s.candidates.push_back({i, candidates[i], i % 13, 1.0});
+        return s;
+      }(),
+      {}, &model);
+  picks::PickOptions all;
+  all.eta = 0;
+  const int threads = GetNumThreads();
+  double seconds[2] = {0, 0};
+  for (const int n : {1, 2}) {
+    SetNumThreads(n);
+    seconds[n - 1] = MedianSeconds([&] { result = picks::PlanPicks(grasps, big, gripper, all); },
+                                   options.quick ? 1 : 5);
+    PrintRow(Format("sweep at scale: 15 candidates x %.0f grasps, %.0f thread(s)",
+                    static_cast<double>(grasps.grasps.size()), n),
+             seconds[n - 1],
+             Format("%.0f checks/s (target >= 200,000 on 2 cores), %.0f clear",
+                    static_cast<double>(result.checks) / seconds[n - 1], static_cast<double>(result.picks.size())));
+  }
+  SetNumThreads(threads);
+  PrintLine(Format("speed-up from 1 to 2 threads: %.2fx", seconds[0] / seconds[1]));
+}
+
+BESTPICK_BENCHMARK("picks", BenchPicks);
+
+}  // namespace
+}  // namespace bestpick::bench

@@ -1,0 +1,127 @@
+#include "bestpick/picks/clear_picks.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "bestpick/core/error.hpp"
+#include "bestpick/quality/generate.hpp"
+
+namespace bestpick::picks {
+
+void PickOptions::Validate(const std::string& what) const {
+  if (eta < 0) throw InputError(what + ".eta: expected a number of grasps >= 0 (0 = all), got " + std::to_string(eta));
+  if (margin) {
+    if (!(std::isfinite(*margin) && *margin >= 0)) throw InputError(what + ".margin: expected metres >= 0");
+  } else {
+    if (clearance_levels.empty()) throw InputError(what + ".clearance_levels: expected at least one level");
+    for (size_t i = 0; i < clearance_levels.size(); ++i) {
+      const int level = clearance_levels[i];
+      if (level < 1 || level > 3) {
+        throw InputError(what + ".clearance_levels: expected levels 1, 2 or 3, got " + std::to_string(level));
+      }
+      if (i > 0 && level <= clearance_levels[i - 1]) {
+        throw InputError(what + ".clearance_levels: expected ascending levels");
+      }
+    }
+  }
+  if (approach_axis) {
+    if (!(approach_axis->allFinite() && approach_axis->norm() > 0)) {
+      throw InputError(what + ".approach_axis: expected a finite non-zero direction");
+    }
+    if (!(std::isfinite(approach_half_angle) && approach_half_angle >= 0 && approach_half_angle <= M_PI)) {
+      throw InputError(what + ".approach_half_angle: expected radians in [0, pi]");
+    }
+  }
+  if (workspace && (workspace->isEmpty() || !workspace->min().allFinite() || !workspace->max().allFinite())) {
+    throw InputError(what + ".workspace: expected a finite, non-empty box");
+  }
+}
+
+PickResult PlanPicks(const quality::GraspSet& grasps, const scene::PileModel& pile, const gripper::Gripper& gripper,
+                     const PickOptions& options) {
+  options.Validate();
+  if (!grasps.gripper_hash.empty() && grasps.gripper_hash != quality::ContentHash(gripper)) {
+    throw InputError("grasp set: made for gripper " + grasps.gripper_name + " (hash " + grasps.gripper_hash +
+                     "), not for this one (" + quality::ContentHash(gripper) + ")");
+  }
+  if (pile.part() && !grasps.part_hash.empty() && grasps.part_hash != quality::ContentHash(pile.part()->mesh())) {
+    throw InputError("grasp set: made for part " + grasps.part_name + " (hash " + grasps.part_hash +
+                     "), not for the pile's part (" + quality::ContentHash(pile.part()->mesh()) + ")");
+  }
+  const int num_candidates = pile.num_instances();
+  const int num_grasps =
+      options.eta == 0 ? static_cast<int>(grasps.grasps.size())
+                       : std::min(options.eta, static_cast<int>(grasps.grasps.size()));
+  // The bodies of every clearance tried, in ascending order (the palm is the same at every level).
+  std::vector<std::vector<gripper::Box>> levels;
+  std::vector<int> level_numbers;
+  if (options.margin) {
+    levels.push_back(gripper.Bodies(gripper::Clearance::Margin(*options.margin)));
+    level_numbers.push_back(1);
+  } else {
+    for (const int level : options.clearance_levels) {
+      levels.push_back(gripper.Bodies(gripper::Clearance::Level(level)));
+      level_numbers.push_back(level);
+    }
+  }
+  const double cos_cone = std::cos(options.approach_half_angle);
+  const Eigen::Vector3d axis = options.approach_axis ? options.approach_axis->normalized() : Eigen::Vector3d::UnitZ();
+
+  const int pairs = num_candidates * num_grasps;
+  std::vector<int> passed(pairs, 0);  // highest index into `levels` passed + 1; −1 = filtered out
+  std::vector<std::int64_t> checks(pairs, 0);
+#pragma omp parallel for schedule(dynamic, 16)
+  for (int k = 0; k < pairs; ++k) {
+    const int c = k / num_grasps, g = k % num_grasps;
+    const Eigen::Isometry3d camera_from_gripper = pile.camera_from_parts()[c] * grasps.grasps[g].X_PG;
+    if ((options.approach_axis && camera_from_gripper.linear().col(2).dot(axis) < cos_cone) ||
+        (options.workspace && !options.workspace->contains(camera_from_gripper.translation()))) {
+      passed[k] = -1;
+      continue;
+    }
+    for (size_t l = 0; l < levels.size(); ++l) {
+      ++checks[k];
+      bool clear = true;
+      for (const gripper::Box& body : levels[l]) {
+        if (pile.Collides(body.size, camera_from_gripper * body.X_GB)) {
+          clear = false;
+          break;
+        }
+      }
+      if (!clear) break;
+      passed[k] = static_cast<int>(l) + 1;
+    }
+  }
+
+  PickResult result;
+  result.clear_per_candidate.assign(num_candidates, 0);
+  result.filtered_per_candidate.assign(num_candidates, 0);
+  for (int k = 0; k < pairs; ++k) {
+    const int c = k / num_grasps, g = k % num_grasps;
+    result.checks += checks[k];
+    if (passed[k] < 0) {
+      ++result.filtered_per_candidate[c];
+      continue;
+    }
+    if (passed[k] == 0) continue;
+    ++result.clear_per_candidate[c];
+    const quality::Grasp& grasp = grasps.grasps[g];
+    Pick pick;
+    pick.candidate = c;
+    pick.grasp = g;
+    pick.Q = grasp.Q;
+    pick.q = grasp.q;
+    pick.r = grasp.r;
+    pick.camera_from_gripper = pile.camera_from_parts()[c] * grasp.X_PG;
+    pick.clearance_level = level_numbers[passed[k] - 1];
+    result.picks.push_back(pick);
+  }
+  std::stable_sort(result.picks.begin(), result.picks.end(), [](const Pick& a, const Pick& b) {
+    if (a.Q != b.Q) return a.Q > b.Q;
+    if (a.candidate != b.candidate) return a.candidate < b.candidate;
+    return a.grasp < b.grasp;
+  });
+  return result;
+}
+
+}  // namespace bestpick::picks

@@ -1,0 +1,178 @@
+// The clear-pick sweep on a synthetic scene: a box part lying on a floor seen from above.
+#include <algorithm>
+#include <random>
+#include <set>
+
+#include <gtest/gtest.h>
+
+#include "bestpick/core/error.hpp"
+#include "bestpick/core/parallel.hpp"
+#include "bestpick/picks/clear_picks.hpp"
+#include "bestpick/quality/generate.hpp"
+#include "test_util.hpp"
+
+namespace bestpick::picks {
+namespace {
+
+constexpr double kFloor = 1.0;  // the floor's depth [m]
+
+struct Scene {
+  mesh::TriangleMesh part = testing::MakeBox(0.04, 0.04, 0.02);  // 40 × 40 × 20 mm, lying on its big face
+  scene::StereoCamera camera;
+  Eigen::Isometry3d camera_from_part = Eigen::Isometry3d::Identity();
+
+  Scene() {
+    camera.intrinsics = scene::PinholeCamera{160, 120, 400.0, 400.0, 79.5, 59.5};
+    // Part z up towards the camera, its bottom on the floor, its centre on the optical axis.
+    camera_from_part.linear() = Eigen::Vector3d(1, -1, -1).asDiagonal();
+    camera_from_part.translation() = Eigen::Vector3d(-0.02, 0.02, kFloor);
+  }
+
+  scene::PileModel Pile(std::vector<Eigen::Isometry3d> candidates) const {
+    // The depth map: the floor, and the box's top where it lies.
+    scene::ImageF depth = scene::ImageF::Constant(120, 160, static_cast<float>(kFloor));
+    for (int v = 0; v < 120; ++v) {
+      for (int u = 0; u < 160; ++u) {
+        const Eigen::Vector3d p = camera.intrinsics.PixelRay(u, v) * (kFloor - 0.02);
+        if (std::abs(p.x()) < 0.02 && std::abs(p.y()) < 0.02) depth(v, u) = static_cast<float>(kFloor - 0.02);
+      }
+    }
+    scene::PileOptions options;
+    options.downsample = 2;
+    const scene::PartModel model(part);
+    return scene::PileModel::FromDepth(depth, camera, candidates, &model, std::nullopt, options);
+  }
+};
+
+// A grasp from above (approach = part −z) pinching along part x, its centre `height` above the part's bottom.
+quality::Grasp FromAbove(int id, double height, double Q, double yaw = 0) {
+  quality::Grasp g;
+  g.id = id;
+  g.X_PG = Eigen::Translation3d(0.02, 0.02, height) * Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()) *
+           Eigen::Isometry3d(Eigen::Vector3d(1, -1, -1).asDiagonal());
+  g.q = Q;
+  g.r = 1;
+  g.Q = Q;
+  return g;
+}
+
+quality::GraspSet SetOf(const mesh::TriangleMesh& part, std::vector<quality::Grasp> grasps) {
+  quality::GraspSet set;
+  set.part_hash = quality::ContentHash(part);
+  set.gripper_hash = quality::ContentHash(gripper::Gripper::Default());
+  set.grasps = std::move(grasps);
+  return set;
+}
+
+TEST(ClearPicks, AGraspAboveTheFloorIsClearAFingerBehindTheSurfaceIsNot) {
+  const Scene scene;
+  const scene::PileModel pile = scene.Pile({scene.camera_from_part});
+  // Fingertips end 5 mm past Ψ_g: at mid-height they stop 5 mm above the floor; at the bottom, 5 mm below it.
+  const quality::GraspSet set = SetOf(scene.part, {FromAbove(0, 0.010, 0.5), FromAbove(1, 0.0, 0.9)});
+  const PickResult result = PlanPicks(set, pile, gripper::Gripper::Default());
+  ASSERT_EQ(result.picks.size(), 1u);
+  EXPECT_EQ(result.picks[0].grasp, 0);
+  EXPECT_EQ(result.picks[0].clearance_level, 3);
+  EXPECT_EQ(result.clear_per_candidate, std::vector<int>{1});
+  EXPECT_EQ(result.checks, 3 + 1);  // the clear one at every level, the buried one at level 1 only
+  const Eigen::Isometry3d expected = scene.camera_from_part * set.grasps[0].X_PG;
+  EXPECT_LT((result.picks[0].camera_from_gripper.matrix() - expected.matrix()).norm(), 1e-12);
+  // Turned 0.7 rad about its approach, the grasp pinches the box across 56 mm: still inside the 80 mm opening.
+  const quality::GraspSet turned = SetOf(scene.part, {FromAbove(0, 0.01, 0.5, 0.7)});
+  EXPECT_EQ(PlanPicks(turned, pile, gripper::Gripper::Default()).picks.size(), 1u);
+}
+
+TEST(ClearPicks, ClearanceLevelsAreMonotoneAndRankingIsDeterministic) {
+  const Scene scene;
+  std::vector<Eigen::Isometry3d> candidates = {scene.camera_from_part,
+                                               Eigen::Translation3d(0.06, 0, 0) * scene.camera_from_part};
+  const scene::PileModel pile = scene.Pile(candidates);
+  std::mt19937 rng(2);
+  std::uniform_real_distribution<double> uniform(-1, 1);
+  std::vector<quality::Grasp> grasps;
+  for (int i = 0; i < 150; ++i) {
+    quality::Grasp g = FromAbove(i, 0.01 + 0.01 * uniform(rng), 0.5 + 0.25 * uniform(rng), M_PI * uniform(rng));
+    g.X_PG = g.X_PG * Eigen::AngleAxisd(0.3 * uniform(rng), Eigen::Vector3d::UnitY());
+    grasps.push_back(g);
+  }
+  grasps[7].Q = grasps[8].Q;  // a tie: broken by candidate, then grasp
+  const quality::GraspSet set = SetOf(scene.part, grasps);
+  PickOptions options;
+  options.eta = 0;
+  SetNumThreads(1);
+  const PickResult one = PlanPicks(set, pile, gripper::Gripper::Default(), options);
+  SetNumThreads(2);
+  const PickResult two = PlanPicks(set, pile, gripper::Gripper::Default(), options);
+  ASSERT_EQ(one.picks.size(), two.picks.size());
+  for (size_t i = 0; i < one.picks.size(); ++i) {
+    EXPECT_EQ(one.picks[i].candidate, two.picks[i].candidate);
+    EXPECT_EQ(one.picks[i].grasp, two.picks[i].grasp);
+    EXPECT_EQ(one.picks[i].clearance_level, two.picks[i].clearance_level);
+  }
+  EXPECT_EQ(one.checks, two.checks);
+  for (size_t i = 1; i < one.picks.size(); ++i) {
+    const Pick &a = one.picks[i - 1], &b = one.picks[i];
+    EXPECT_TRUE(a.Q > b.Q || (a.Q == b.Q && (a.candidate < b.candidate ||
+                                              (a.candidate == b.candidate && a.grasp < b.grasp))));
+  }
+  // Monotone: the picks clear at level 3 alone are those the full sweep found clear up to level 3, and they are
+  // among those clear at level 2 alone.
+  auto clear_at = [&](int level) {
+    PickOptions only = options;
+    only.clearance_levels = {level};
+    std::set<std::pair<int, int>> out;
+    for (const Pick& p : PlanPicks(set, pile, gripper::Gripper::Default(), only).picks) out.insert({p.candidate, p.grasp});
+    return out;
+  };
+  std::set<std::pair<int, int>> level3;
+  for (const Pick& p : one.picks) {
+    if (p.clearance_level == 3) level3.insert({p.candidate, p.grasp});
+  }
+  const auto alone3 = clear_at(3), alone2 = clear_at(2);
+  EXPECT_EQ(alone3, level3);
+  EXPECT_TRUE(std::includes(alone2.begin(), alone2.end(), alone3.begin(), alone3.end()));
+  EXPECT_GT(one.picks.size(), 10u);
+  EXPECT_LT(one.picks.size(), 300u);  // some grasps collide
+}
+
+TEST(ClearPicks, FiltersAndPosesOutsideTheImage) {
+  const Scene scene;
+  const Eigen::Isometry3d far_away = Eigen::Translation3d(3.0, -2.0, 0) * scene.camera_from_part;
+  const scene::PileModel pile = scene.Pile({scene.camera_from_part, far_away});
+  const quality::GraspSet set = SetOf(scene.part, {FromAbove(0, 0.010, 0.5)});
+  const PickResult result = PlanPicks(set, pile, gripper::Gripper::Default());
+  EXPECT_EQ(result.clear_per_candidate, (std::vector<int>{1, 1}));  // outside the view: nothing but its own part
+  PickOptions options;
+  options.approach_axis = Eigen::Vector3d(1, 0, 0);  // the grasp approaches along camera +z: outside a 30° cone
+  options.approach_half_angle = 0.5;
+  EXPECT_EQ(PlanPicks(set, pile, gripper::Gripper::Default(), options).filtered_per_candidate,
+            (std::vector<int>{1, 1}));
+  options = PickOptions();
+  options.workspace = Eigen::AlignedBox3d(Eigen::Vector3d(-0.5, -0.5, 0), Eigen::Vector3d(0.5, 0.5, 2));
+  const PickResult in_box = PlanPicks(set, pile, gripper::Gripper::Default(), options);
+  EXPECT_EQ(in_box.filtered_per_candidate, (std::vector<int>{0, 1}));
+  EXPECT_EQ(in_box.picks.size(), 1u);
+}
+
+TEST(ClearPicks, RefusesAGraspSetOfAnotherPartOrGripperAndBadOptions) {
+  const Scene scene;
+  const scene::PileModel pile = scene.Pile({scene.camera_from_part});
+  quality::GraspSet set = SetOf(testing::MakeBox(0.05, 0.04, 0.02), {FromAbove(0, 0.01, 0.5)});
+  BESTPICK_EXPECT_THROWS_MESSAGE(PlanPicks(set, pile, gripper::Gripper::Default()), InputError,
+                                 "not for the pile's part");
+  set = SetOf(scene.part, {FromAbove(0, 0.01, 0.5)});
+  gripper::ParallelGripperParams wide;
+  wide.opening = 0.1;
+  BESTPICK_EXPECT_THROWS_MESSAGE(PlanPicks(set, pile, gripper::Gripper::Parallel(wide)), InputError,
+                                 "made for gripper");
+  PickOptions options;
+  options.clearance_levels = {2, 1};
+  BESTPICK_EXPECT_THROWS_MESSAGE(PlanPicks(set, pile, gripper::Gripper::Default(), options), InputError,
+                                 "ascending");
+  options = PickOptions();
+  options.eta = -1;
+  BESTPICK_EXPECT_THROWS_MESSAGE(options.Validate(), InputError, "eta");
+}
+
+}  // namespace
+}  // namespace bestpick::picks
