@@ -46,6 +46,7 @@ from ._core import (  # noqa: F401  (the public API)
     load_grasp_poses,
     load_stereo_calibration,
     make_conrod,
+    plan_picks,
     pose_from_json,
     pose_from_matrix,
     pose_to_json,

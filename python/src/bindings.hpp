@@ -14,5 +14,6 @@ void DefineSkeleton(pybind11::module_& m);
 void DefineScene(pybind11::module_& m);   // cameras, bin, images, disparity, scene files
 void DefineRender(pybind11::module_& m);  // ray-cast rendering of synthetic bins
 void DefineFill(pybind11::module_& m);    // hole fill of disparity maps
+void DefinePicks(pybind11::module_& m);   // the clear-pick sweep
 
 }  // namespace bestpick::python

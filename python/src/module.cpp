@@ -14,4 +14,5 @@ PYBIND11_MODULE(_core, m) {
   bestpick::python::DefineScene(m);
   bestpick::python::DefineRender(m);
   bestpick::python::DefineFill(m);
+  bestpick::python::DefinePicks(m);
 }

@@ -1,0 +1,76 @@
+#include <optional>
+
+#include <pybind11/eigen.h>
+#include <pybind11/numpy.h>
+#include <pybind11/stl.h>
+
+#include "bestpick/core/error.hpp"
+#include "bestpick/picks/clear_picks.hpp"
+#include "bindings.hpp"
+
+namespace py = pybind11;
+
+namespace bestpick::python {
+
+void DefinePicks(py::module_& m) {
+  m.def(
+      "plan_picks",
+      [](const quality::GraspSet& grasps, const scene::PileModel& pile, const gripper::Gripper& gripper,
+         const py::object& eta, const std::vector<int>& clearance, const std::optional<double>& margin,
+         const std::optional<Eigen::Vector3d>& approach_axis, double approach_half_angle,
+         const std::optional<Eigen::Matrix<double, 2, 3, Eigen::RowMajor>>& workspace) {
+        picks::PickOptions options;
+        options.eta = eta.is_none() ? 0 : eta.cast<int>();
+        if (!eta.is_none() && options.eta == 0) throw InputError("plan_picks: eta must be >= 1, or None for all");
+        options.clearance_levels = clearance;
+        options.margin = margin;
+        options.approach_axis = approach_axis;
+        options.approach_half_angle = approach_half_angle;
+        if (workspace) {
+          options.workspace = Eigen::AlignedBox3d(workspace->row(0).transpose(), workspace->row(1).transpose());
+        }
+        picks::PickResult result;
+        {
+          py::gil_scoped_release release;
+          result = picks::PlanPicks(grasps, pile, gripper, options);
+        }
+        const py::ssize_t n = static_cast<py::ssize_t>(result.picks.size());
+        py::array_t<int> candidate(n), grasp(n), level(n);
+        py::array_t<double> Q(n), q(n), r(n), poses({n, py::ssize_t{4}, py::ssize_t{4}});
+        for (py::ssize_t i = 0; i < n; ++i) {
+          const picks::Pick& p = result.picks[i];
+          candidate.mutable_at(i) = p.candidate;
+          grasp.mutable_at(i) = p.grasp;
+          level.mutable_at(i) = p.clearance_level;
+          Q.mutable_at(i) = p.Q;
+          q.mutable_at(i) = p.q;
+          r.mutable_at(i) = p.r;
+          for (int a = 0; a < 4; ++a) {
+            for (int b = 0; b < 4; ++b) poses.mutable_at(i, a, b) = p.camera_from_gripper.matrix()(a, b);
+          }
+        }
+        py::dict out;
+        out["candidate"] = candidate;
+        out["grasp"] = grasp;
+        out["Q"] = Q;
+        out["q"] = q;
+        out["r"] = r;
+        out["camera_from_gripper"] = poses;
+        out["clearance_level"] = level;
+        out["checks"] = result.checks;
+        out["clear_per_candidate"] = result.clear_per_candidate;
+        out["filtered_per_candidate"] = result.filtered_per_candidate;
+        return out;
+      },
+      py::arg("grasp_set"), py::arg("pile_model"), py::arg("gripper"), py::arg("eta") = 120,
+      py::arg("clearance") = std::vector<int>{1, 2, 3}, py::arg("margin") = py::none(),
+      py::arg("approach_axis") = py::none(), py::arg("approach_half_angle") = 0.0,
+      py::arg("workspace") = py::none(),
+      "The clear picks of every candidate of the pile model with the top eta grasps (None: the whole set), ranked "
+      "by Q (then candidate, then grasp): a dict of arrays (candidate, grasp, Q, q, r, camera_from_gripper N x 4 x "
+      "4, clearance_level = the highest level clear) and the number of pick checks made. Optional filters: the "
+      "approach within approach_half_angle of approach_axis (camera frame), the tool centre point inside "
+      "workspace = [[xmin, ymin, zmin], [xmax, ymax, zmax]].");
+}
+
+}  // namespace bestpick::python
