@@ -46,31 +46,35 @@ void Validate(const ImageF& disparity, const Mask& invalid, double b_init, const
   }
 }
 
-// max weight · |avg4 − D| over the unknowns: the maximum-principle bound on the distance from the fixed point.
-double MaxWeightedDiff(const ImageD& map, const Mask& unknown, const ImageD& weight) {
+// max ρ² · |avg4 − D| over the unknowns (ρ² of each one's hole): the maximum-principle bound on the distance from
+// the fixed point.
+double MaxWeightedDiff(const ImageD& map, const internal::Holes& holes) {
   const int rows = static_cast<int>(map.rows()), cols = static_cast<int>(map.cols());
   double bound = 0;
 #pragma omp parallel for reduction(max : bound) schedule(static)
   for (int r = 1; r < rows - 1; ++r) {
     for (int c = 1; c < cols - 1; ++c) {
-      if (!unknown(r, c)) continue;
+      const int hole = holes.label[static_cast<size_t>(r) * cols + c];
+      if (hole < 0) continue;
       const double avg = 0.25 * (map(r - 1, c) + map(r + 1, c) + map(r, c - 1) + map(r, c + 1));
-      bound = std::max(bound, weight(r, c) * std::abs(avg - map(r, c)));
+      bound = std::max(bound, holes.rho2[hole] * std::abs(avg - map(r, c)));
     }
   }
   return bound;
 }
 
-// ρ² of every unknown's hole (4-connected component): the squared radius of the disc that holds the hole's
-// bounding box and its one-pixel rim, the factor of the maximum-principle bound. 0 off the holes.
-ImageD HoleRadiiSquared(const Mask& unknown) {
+// The holes (4-connected components of the unknowns) and the ρ² of each: the squared radius of the disc that holds
+// the hole's bounding box and its one-pixel rim, the factor of the maximum-principle bound.
+internal::Holes FindHoles(const Mask& unknown) {
   const int rows = static_cast<int>(unknown.rows()), cols = static_cast<int>(unknown.cols());
-  std::vector<int> label(static_cast<size_t>(rows) * cols, -1), stack;
-  std::vector<std::array<int, 4>> boxes;  // r0, r1, c0, c1 per hole
+  internal::Holes holes;
+  std::vector<int>& label = holes.label;
+  label.assign(static_cast<size_t>(rows) * cols, -1);
+  std::vector<int> stack;
   for (int start = 0; start < rows * cols; ++start) {
     if (!unknown.data()[start] || label[start] >= 0) continue;
-    const int id = static_cast<int>(boxes.size());
-    std::array<int, 4> box = {rows, -1, cols, -1};
+    const int id = static_cast<int>(holes.rho2.size());
+    std::array<int, 4> box = {rows, -1, cols, -1};  // r0, r1, c0, c1
     label[start] = id;
     stack.assign(1, start);
     while (!stack.empty()) {
@@ -86,18 +90,9 @@ ImageD HoleRadiiSquared(const Mask& unknown) {
         }
       }
     }
-    boxes.push_back(box);
+    holes.rho2.push_back(std::pow(0.5 * (box[1] - box[0]) + 1, 2) + std::pow(0.5 * (box[3] - box[2]) + 1, 2));
   }
-  std::vector<double> rho2(boxes.size());
-  for (size_t i = 0; i < boxes.size(); ++i) {
-    const auto& b = boxes[i];
-    rho2[i] = std::pow(0.5 * (b[1] - b[0]) + 1, 2) + std::pow(0.5 * (b[3] - b[2]) + 1, 2);
-  }
-  ImageD weight = ImageD::Zero(rows, cols);
-  for (int p = 0; p < rows * cols; ++p) {
-    if (label[p] >= 0) weight.data()[p] = rho2[label[p]];
-  }
-  return weight;
+  return holes;
 }
 
 // The literal sweep of Figure 3.8 with its intent (DESIGN §5): the mask is kept, DIFF_max is reset every sweep and
@@ -160,7 +155,7 @@ FillResult FillInvalid(const ImageF& disparity, const Mask& invalid, double b_in
   // Maximum principle: with φ(p) = (ρ² − |p − centre|²)/4 ≥ 0 on the holes and their rim, 4φ − Σφ = 1 at every
   // pixel, so |D − D*| ≤ ρ² · max |avg4 − D|. Holes that do not touch are independent problems, so each gets the ρ
   // of its own bounding box: a small hole needs a far looser residual than the largest one.
-  const ImageD hole_rho2 = HoleRadiiSquared(unknown);
+  const internal::Holes holes = FindHoles(unknown);
 
   FillResult result;
   if (!any_hole) {  // nothing to relax
@@ -170,13 +165,13 @@ FillResult FillInvalid(const ImageF& disparity, const Mask& invalid, double b_in
   }
   if (options.method == FillMethod::kPaper) {
     result = PaperSweep(map, unknown, options);
-    result.error_bound = MaxWeightedDiff(map, unknown, hole_rho2);
+    result.error_bound = MaxWeightedDiff(map, holes);
     result.filled = map.cast<float>();
     return result;
   }
   const double target = options.tolerance * (hi - lo);
   const internal::HarmonicSolve solve =
-      internal::SolveHarmonic(map, unknown, hole_rho2, target, options.max_iterations);
+      internal::SolveHarmonic(map, unknown, holes, target, options.max_iterations);
   result.iterations = solve.iterations;
   result.max_diff = solve.max_diff;
   result.error_bound = solve.error_bound;

@@ -1,6 +1,8 @@
 #pragma once
 // Private to the hole fill: the fast solver of the Iterative Averaging fixed point (fill_multigrid.cpp).
 
+#include <vector>
+
 #include "bestpick/scene/image.hpp"
 
 namespace bestpick::scene::internal {
@@ -10,15 +12,21 @@ using ImageD = Image<double>;
 struct HarmonicSolve {
   int iterations = 0;
   double max_diff = 0;     ///< max |avg4 − D| over the unknowns of the returned map
-  double error_bound = 0;  ///< max weight · |avg4 − D| over the unknowns of the returned map
+  double error_bound = 0;  ///< max ρ² · |avg4 − D| over the unknowns of the returned map
   bool converged = false;
+};
+
+/// The holes: 4-connected components of the unknowns, independent Dirichlet problems.
+struct Holes {
+  std::vector<int> label;   ///< rows × cols, row-major: the pixel's hole, or −1 off the unknowns
+  std::vector<double> rho2;  ///< per hole: ρ², the squared radius of a disc holding its bounding box and rim
 };
 
 /// Solves 4 D(p) = Σ D(4 neighbours of p) at every pixel with unknown(p) != 0, the other pixels of `map` being the
 /// Dirichlet data; `map` holds the start values at the unknowns on entry and the solution on return. Stops when
-/// max weight(p) · |avg4 − D|(p) ≤ bound_target or after max_iterations (`weight`: the maximum-principle factor
-/// ρ² of each unknown's hole). Precondition: no unknown on the border.
-HarmonicSolve SolveHarmonic(ImageD& map, const Mask& unknown, const ImageD& weight, double bound_target,
+/// max ρ²(p) · |avg4 − D|(p) ≤ bound_target or after max_iterations (ρ² of p's hole: the maximum-principle factor).
+/// Precondition: no unknown on the border.
+HarmonicSolve SolveHarmonic(ImageD& map, const Mask& unknown, const Holes& holes, double bound_target,
                             int max_iterations);
 
 }  // namespace bestpick::scene::internal

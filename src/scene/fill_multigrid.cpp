@@ -5,15 +5,17 @@
 // coarse correction, black then red after, so the V-cycle is symmetric positive definite, as CG needs).
 //
 // The finest level keeps the image layout: its vectors hold rows × cols values, zero off the unknowns, so the
-// stencil reads its neighbours at fixed offsets, without an index table or a branch (3× faster than the gathers of
-// the coarse levels). Every loop is a gather, every sum runs over fixed blocks in a fixed order: the result does not
-// depend on the threads.
+// stencil reads its neighbours at fixed offsets, without an index table or a branch; CG iterates on the map itself,
+// whose fixed pixels are the Dirichlet data. The coarse levels read neighbour tables whose missing entries point to
+// a zero slot, so their stencil has no branch either. Passes are fused where the data allows (the first smoothing
+// sweep starts from e = 0 without zeroing, residual and restriction are one pass, A p with p · q, the x and r
+// updates with the stop test): the solver is bound by memory traffic, not arithmetic. Every loop is a gather, every
+// sum runs over fixed blocks in a fixed order: the result does not depend on the threads.
 #include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstdint>
 #include <numeric>
-#include <tuple>
 #include <utility>
 #include <vector>
 
@@ -43,18 +45,21 @@ struct Level {
   std::vector<int> index;  // rows × cols → unknown or kNone
   std::vector<int> cell;   // unknown → r · cols + c
   int num_red = 0;
-  std::vector<std::array<int, 4>> nbr;        // up, down, left, right unknown or kNone (not on the finest level)
-  std::vector<std::array<double, 4>> weight;  // couplings −A(i, j) (not on the finest level)
+  // Not on the finest level: the up, down, left, right unknowns, size() where there is none (a slot of the
+  // vectors that stays 0, so the stencil needs no branch), and their couplings −A(i, j) (0 where there is none).
+  std::vector<std::array<int, 4>> nbr;
+  std::vector<std::array<double, 4>> weight;
   std::vector<double> diag;                   // A(i, i) (not on the finest level)
   std::vector<int> parent;                    // unknown → unknown of the next coarser level
-  std::vector<double> e, b, res;              // the V-cycle's solution, right-hand side and residual
+  std::vector<std::array<int, 4>> children;   // unknown → its aggregate's unknowns of the finer level, or kNone
+  std::vector<double> e, b;  // the V-cycle's solution and right-hand side, size() + 1 (not on the finest level)
   int size() const { return static_cast<int>(cell.size()); }
   // Where unknown i's value sits in this level's vectors.
   int at(int i) const { return unit ? cell[i] : i; }
   int vector_size() const { return unit ? rows * cols : size(); }
   // The unknown next to unknown i in direction d (up, down, left, right), or kNone.
   int neighbour(int i, int d) const {
-    if (!unit) return nbr[i][d];
+    if (!unit) return nbr[i][d] == size() ? kNone : nbr[i][d];
     const int offset[4] = {-cols, cols, -1, 1};  // finest unknowns are interior: the 4 neighbours exist
     return index[cell[i] + offset[d]];
   }
@@ -99,7 +104,8 @@ void NumberCells(Level& level, const Active& active) {
   for (int i = 0; i < n; ++i) {
     const int r = level.cell[i] / cols, c = level.cell[i] % cols;
     auto at = [&](int rr, int cc) {
-      return rr < 0 || cc < 0 || rr >= rows || cc >= cols ? kNone : level.index[static_cast<size_t>(rr) * cols + cc];
+      const int j = rr < 0 || cc < 0 || rr >= rows || cc >= cols ? kNone : level.index[static_cast<size_t>(rr) * cols + cc];
+      return j == kNone ? n : j;
     };
     level.nbr[i] = {at(r - 1, c), at(r + 1, c), at(r, c - 1), at(r, c + 1)};
   }
@@ -128,6 +134,7 @@ Level Coarsen(Level& fine) {
   }
   coarse.diag.resize(n);
   coarse.weight.resize(n);
+  coarse.children.resize(n);
 #pragma omp parallel for schedule(static) if (n > kParallelMin)
   for (int k = 0; k < n; ++k) {
     const int r = coarse.cell[k] / coarse.cols, c = coarse.cell[k] % coarse.cols;
@@ -135,6 +142,7 @@ Level Coarsen(Level& fine) {
     std::array<double, 4> weight = {0, 0, 0, 0};
     for (int child = 0; child < 4; ++child) {
       const int i = FineUnknown(fine, 2 * r + child / 2, 2 * c + child % 2);
+      coarse.children[k][child] = i;
       if (i == kNone) continue;
       diag += fine.diagonal(i);
       for (int d = 0; d < 4; ++d) {
@@ -174,12 +182,9 @@ inline double NeighbourSum(const Level& level, int i, const double* x) {
     const int c = level.cell[i], cols = level.cols;
     return x[c - cols] + x[c + cols] + x[c - 1] + x[c + 1];
   }
-  double s = 0;
-  for (int d = 0; d < 4; ++d) {
-    const int j = level.nbr[i][d];
-    if (j != kNone) s += level.weight[i][d] * x[j];
-  }
-  return s;
+  const std::array<int, 4>& j = level.nbr[i];
+  const std::array<double, 4>& w = level.weight[i];
+  return w[0] * x[j[0]] + w[1] * x[j[1]] + w[2] * x[j[2]] + w[3] * x[j[3]];
 }
 
 // Gauss-Seidel on unknowns [begin, end), all of one colour: their neighbours are of the other one.
@@ -204,39 +209,46 @@ void RelaxImpl(const Level& level, const double* b, double* e, bool red_first) {
   }
 }
 
+// The first red-black sweep from e = 0, with no zeroing pass: the red update reads only black neighbours, all
+// zero, so it is b / diag; the black update then reads only the red values just written.
+template <bool kUnit>
+void RelaxFromZeroImpl(const Level& level, const double* b, double* e) {
+  const int m = level.num_red;
+#pragma omp parallel for schedule(static) if (m > kParallelMin)
+  for (int i = 0; i < m; ++i) {
+    const int p = At<kUnit>(level, i);
+    e[p] = b[p] / Diagonal<kUnit>(level, i);
+  }
+  RelaxColour<kUnit>(level, b, e, m, level.size());
+}
+
 void Relax(const Level& level, const double* b, double* e, bool red_first) {
   level.unit ? RelaxImpl<true>(level, b, e, red_first) : RelaxImpl<false>(level, b, e, red_first);
 }
 
-// out = b − A x, or out = A x when b is null.
+void RelaxFromZero(const Level& level, const double* b, double* e) {
+  level.unit ? RelaxFromZeroImpl<true>(level, b, e) : RelaxFromZeroImpl<false>(level, b, e);
+}
+
+// coarse.b = Pᵀ (b − A e): the children's residuals, computed where they are summed (no residual vector, one pass
+// fewer), gathered per coarse cell in a fixed order.
 template <bool kUnit>
-void ResidualImpl(const Level& level, const double* b, const double* x, double* out) {
-  const int n = level.size();
-#pragma omp parallel for schedule(static) if (n > kParallelMin)
-  for (int i = 0; i < n; ++i) {
-    const int p = At<kUnit>(level, i);
-    const double ax = Diagonal<kUnit>(level, i) * x[p] - NeighbourSum<kUnit>(level, i, x);
-    out[p] = b ? b[p] - ax : ax;
-  }
-}
-
-void Residual(const Level& level, const double* b, const double* x, double* out) {
-  level.unit ? ResidualImpl<true>(level, b, x, out) : ResidualImpl<false>(level, b, x, out);
-}
-
-// coarse.b = Pᵀ fine.res: the sum of the children's residuals, gathered per coarse cell.
-void Restrict(const Level& fine, Level& coarse) {
+void RestrictResidualImpl(const Level& fine, const double* b, const double* e, Level& coarse) {
   const int n = coarse.size();
 #pragma omp parallel for schedule(static) if (n > kParallelMin)
   for (int k = 0; k < n; ++k) {
-    const int r = coarse.cell[k] / coarse.cols, c = coarse.cell[k] % coarse.cols;
     double s = 0;
-    for (int child = 0; child < 4; ++child) {
-      const int i = FineUnknown(fine, 2 * r + child / 2, 2 * c + child % 2);
-      if (i != kNone) s += fine.res[fine.unit ? fine.cell[i] : i];
+    for (const int i : coarse.children[k]) {
+      if (i == kNone) continue;
+      const int p = At<kUnit>(fine, i);
+      s += b[p] - (Diagonal<kUnit>(fine, i) * e[p] - NeighbourSum<kUnit>(fine, i, e));
     }
     coarse.b[k] = s;
   }
+}
+
+void RestrictResidual(const Level& fine, const double* b, const double* e, Level& coarse) {
+  fine.unit ? RestrictResidualImpl<true>(fine, b, e, coarse) : RestrictResidualImpl<false>(fine, b, e, coarse);
 }
 
 // e_fine += P e_coarse: every fine unknown takes its aggregate's correction.
@@ -266,8 +278,7 @@ class Multigrid {
     }
     for (size_t l = 0; l < levels_.size(); ++l) {
       Level& level = levels_[l];
-      level.res.assign(level.vector_size(), 0.0);  // zero off the unknowns, once
-      if (l > 0) level.e.resize(level.size()), level.b.resize(level.size());
+      if (l > 0) level.e.assign(level.size() + 1, 0.0), level.b.assign(level.size() + 1, 0.0);
     }
     // The coarsest level: a dense factorisation.
     const Level& last = levels_.back();
@@ -285,7 +296,8 @@ class Multigrid {
 
   const Level& finest() const { return levels_.front(); }
 
-  // e ≈ A⁻¹ b on the finest level by one V-cycle from e = 0 (image layout, zero off the unknowns).
+  // e ≈ A⁻¹ b on the finest level by one V-cycle from e = 0 (image layout; e must be zero off the unknowns, and
+  // is only written at them).
   void Apply(const double* b, double* e) { Cycle(0, b, e); }
 
  private:
@@ -299,12 +311,10 @@ class Multigrid {
       for (int i = 0; i < n; ++i) e[level.at(i)] = x[i];
       return;
     }
-#pragma omp parallel for schedule(static) if (n > kParallelMin)
-    for (int i = 0; i < n; ++i) e[level.at(i)] = 0;
-    for (int s = 0; s < kSweeps; ++s) Relax(level, b, e, true);
-    Residual(level, b, e, level.res.data());
+    RelaxFromZero(level, b, e);
+    for (int s = 1; s < kSweeps; ++s) Relax(level, b, e, true);
     Level& coarse = levels_[l + 1];
-    Restrict(level, coarse);
+    RestrictResidual(level, b, e, coarse);
     Cycle(l + 1, coarse.b.data(), coarse.e.data());
     Prolong(coarse, level, e);
     for (int s = 0; s < kSweeps; ++s) Relax(level, b, e, false);
@@ -314,8 +324,9 @@ class Multigrid {
   Eigen::LLT<Eigen::MatrixXd> coarsest_;
 };
 
-// Σ a b over the unknowns, in fixed blocks summed in order: the same bits for any number of threads.
-double Dot(const Level& level, const std::vector<double>& a, const std::vector<double>& b) {
+// Σ over the unknowns of term(i, cell), in fixed blocks summed in order: the same bits for any number of threads.
+template <typename Term>
+double BlockSum(const Level& level, const Term& term) {
   const int n = level.size();
   const int blocks = (n + kDotBlock - 1) / kDotBlock;
   std::vector<double> partial(blocks, 0.0);
@@ -323,83 +334,86 @@ double Dot(const Level& level, const std::vector<double>& a, const std::vector<d
   for (int k = 0; k < blocks; ++k) {
     const int end = std::min(n, (k + 1) * kDotBlock);
     double s = 0;
-    for (int i = k * kDotBlock; i < end; ++i) s += a[level.at(i)] * b[level.at(i)];
+    for (int i = k * kDotBlock; i < end; ++i) s += term(i, level.cell[i]);
     partial[k] = s;
   }
   return std::accumulate(partial.begin(), partial.end(), 0.0);
 }
 
-// max |a| and max weight · |a| over the unknowns (max is exact in any order: the same bits for any threads).
-std::pair<double, double> MaxAbs(const Level& level, const std::vector<double>& a, const double* weight) {
-  const int n = level.size();
+// max |r| and max weight · |r| over the unknowns, r = b − A x read off the map itself (its fixed pixels are the
+// Dirichlet data, so b − A x at an unknown is the sum of its four neighbours − 4 · itself). Max is exact in any
+// order: the same bits for any threads.
+struct ResidualMax {
+  double plain = 0, weighted = 0;
+};
+
+ResidualMax TrueResidual(const Level& level, const double* map, const std::vector<double>& weight, double* r) {
+  const int n = level.size(), cols = level.cols;
   double m = 0, w = 0;
 #pragma omp parallel for reduction(max : m, w) schedule(static) if (n > kParallelMin)
   for (int i = 0; i < n; ++i) {
-    const int c = level.at(i);
-    m = std::max(m, std::abs(a[c]));
-    w = std::max(w, weight[c] * std::abs(a[c]));
+    const int c = level.cell[i];
+    r[c] = map[c - cols] + map[c + cols] + map[c - 1] + map[c + 1] - 4 * map[c];
+    m = std::max(m, std::abs(r[c]));
+    w = std::max(w, weight[i] * std::abs(r[c]));
   }
   return {m, w};
 }
 
 }  // namespace
 
-HarmonicSolve SolveHarmonic(ImageD& map, const Mask& unknown, const ImageD& weight, double bound_target,
+HarmonicSolve SolveHarmonic(ImageD& map, const Mask& unknown, const Holes& holes, double bound_target,
                             int max_iterations) {
   Multigrid multigrid(unknown);
   const Level& level = multigrid.finest();
-  const int n = level.size(), cols = level.cols;
-  double* data = map.data();
+  const int n = level.size();
+  double* x = map.data();  // CG iterates on the map itself: its fixed pixels carry the Dirichlet data
 
-  // The CG vectors in image layout, zero off the unknowns; rhs holds the Dirichlet data next to each unknown.
+  // The CG vectors in image layout, zero off the unknowns.
   const size_t size = level.vector_size();
-  std::vector<double> x(size, 0.0), rhs(size, 0.0), r(size, 0.0), z(size, 0.0), p(size, 0.0), q(size, 0.0);
+  std::vector<double> r(size, 0.0), z(size, 0.0), p(size, 0.0), q(size, 0.0);
+  // The maximum-principle factor ρ² of every unknown's hole, by unknown (the stop test reads it every iteration).
+  std::vector<double> factor(n);
 #pragma omp parallel for schedule(static) if (n > kParallelMin)
-  for (int i = 0; i < n; ++i) {
-    const int cell = level.cell[i];
-    const int around[4] = {cell - cols, cell + cols, cell - 1, cell + 1};
-    double s = 0;
-    for (int d = 0; d < 4; ++d) {
-      if (!unknown.data()[around[d]]) s += data[around[d]];
-    }
-    rhs[cell] = s;
-    x[cell] = data[cell];
-  }
-  Residual(level, rhs.data(), x.data(), r.data());
+  for (int i = 0; i < n; ++i) factor[i] = holes.rho2[holes.label[level.cell[i]]];
 
   // |avg4 − D| = |r| / 4 (A = 4 I − neighbours).
   const double r_target = 4 * bound_target;
   HarmonicSolve solve;
-  auto [r_max, r_weighted] = MaxAbs(level, r, weight.data());
+  ResidualMax r_max = TrueResidual(level, x, factor, r.data());
   double rz = 0;
-  while (r_weighted > r_target && solve.iterations < max_iterations) {
+  while (r_max.weighted > r_target && solve.iterations < max_iterations) {
     multigrid.Apply(r.data(), z.data());
-    const double rz_new = Dot(level, r, z);
+    const double rz_new = BlockSum(level, [&](int, int c) { return r[c] * z[c]; });
     const double beta = solve.iterations == 0 ? 0.0 : rz_new / rz;
     rz = rz_new;
 #pragma omp parallel for schedule(static) if (n > kParallelMin)
     for (int i = 0; i < n; ++i) p[level.cell[i]] = z[level.cell[i]] + beta * p[level.cell[i]];
-    Residual(level, nullptr, p.data(), q.data());  // q = A p
-    const double alpha = rz / Dot(level, p, q);
-#pragma omp parallel for schedule(static) if (n > kParallelMin)
+    // q = A p and p · q in one pass.
+    const int cols = level.cols;
+    const double pq = BlockSum(level, [&](int, int c) {
+      q[c] = 4 * p[c] - (p[c - cols] + p[c + cols] + p[c - 1] + p[c + 1]);
+      return p[c] * q[c];
+    });
+    const double alpha = rz / pq;
+    // x += α p, r −= α q and the stop test's maxima in one pass.
+    double m = 0, w = 0;
+#pragma omp parallel for reduction(max : m, w) schedule(static) if (n > kParallelMin)
     for (int i = 0; i < n; ++i) {
       const int c = level.cell[i];
       x[c] += alpha * p[c];
       r[c] -= alpha * q[c];
+      m = std::max(m, std::abs(r[c]));
+      w = std::max(w, factor[i] * std::abs(r[c]));
     }
+    r_max = {m, w};
     ++solve.iterations;
-    std::tie(r_max, r_weighted) = MaxAbs(level, r, weight.data());
-    if (r_weighted <= r_target) {
-      // Confirm on the true residual: the recurrence drifts from it by rounding.
-      Residual(level, rhs.data(), x.data(), r.data());
-      std::tie(r_max, r_weighted) = MaxAbs(level, r, weight.data());
-    }
+    // Confirm on the true residual: the recurrence drifts from it by rounding.
+    if (r_max.weighted <= r_target) r_max = TrueResidual(level, x, factor, r.data());
   }
-  solve.max_diff = r_max / 4;
-  solve.error_bound = r_weighted / 4;
-  solve.converged = r_weighted <= r_target;
-#pragma omp parallel for schedule(static) if (n > kParallelMin)
-  for (int i = 0; i < n; ++i) data[level.cell[i]] = x[level.cell[i]];
+  solve.max_diff = r_max.plain / 4;
+  solve.error_bound = r_max.weighted / 4;
+  solve.converged = r_max.weighted <= r_target;
   return solve;
 }
 

@@ -187,6 +187,24 @@ TEST(FillTest, FastMatchesDirectSolveOnRandomMasks) {
   }
 }
 
+TEST(FillTest, FastErrorBoundHoldsWhenStoppedEarly) {
+  // Dense, merged blobs and a loose tolerance: CG stops after a few iterations, far from the fixed point, and the
+  // reported bound must still hold (it is what the stop test trusts).
+  const ImageF d = Surface(120, 160);
+  for (unsigned seed = 1; seed <= 3; ++seed) {
+    const Mask invalid = RandomBlobs(120, 160, 40, 14, 200 + seed);
+    for (const double tolerance : {3e-2, 3e-3}) {
+      FillOptions options;
+      options.tolerance = tolerance;
+      const FillResult fast = FillInvalid(d, invalid, kBInit, options);
+      ASSERT_TRUE(fast.converged);
+      const double err = MaxAbsDiff(fast.filled, DirectFill(d, invalid, kBInit));
+      EXPECT_LE(err, fast.error_bound + 1e-4) << "seed " << seed << ", tolerance " << tolerance;
+      EXPECT_LE(fast.error_bound, tolerance * (kBInit - d.minCoeff())) << "seed " << seed;
+    }
+  }
+}
+
 TEST(FillTest, FastReachesFixedPointOnOneHugeHole) {
   // A hole over the whole interior but a few valid pixels: the Jacobi sweep's worst case.
   const int rows = 150, cols = 200;
