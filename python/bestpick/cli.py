@@ -348,6 +348,51 @@ def cmd_pile(args):
     return 0
 
 
+def _parse_levels(text):
+    try:
+        levels = tuple(int(x) for x in str(text).split(","))
+    except ValueError:
+        raise bestpick.InputError(f"--clearance '{text}': expected levels like 1,2,3") from None
+    return levels
+
+
+def cmd_pick(args):
+    """One cycle: the pile model of a scene and the clear picks of a grasp set on its candidates."""
+    from bestpick.picking import picks_document, plan_cycle, write_json_atomic
+
+    if args.threads:
+        bestpick.set_num_threads(args.threads)
+    out = Path(args.output)
+    if out.is_dir():
+        raise bestpick.InputError(f"{out}: is a folder, expected a file path for picks.json")
+    if not out.parent.is_dir():
+        raise bestpick.InputError(f"{out}: the folder {out.parent} does not exist")
+    gripper = bestpick.Gripper.load(args.gripper) if args.gripper else None
+    levels = _parse_levels(args.clearance)
+    eta = None if args.eta == 0 else args.eta
+    start = time.perf_counter()
+    picks, scene, grasps, stages = plan_cycle(args.scene, args.grasps, gripper, eta=eta, clearance=levels)
+    total = time.perf_counter() - start
+    document = picks_document(picks, scene, grasps, stages, args.scene, args.grasps, eta=args.eta,
+                              clearance=levels)
+    document["timing"]["total"] = total
+    n = len(picks["Q"])
+    print(f"{n} clear picks on {len(scene.candidates)} candidates ({picks['checks']} pick checks); per candidate: "
+          + ", ".join(f"{c['id']}: {c['clear']}" for c in document["candidates"]))
+    print(" rank  candidate  grasp        Q        q        r  level")
+    for p in document["picks"][:args.top]:
+        print(f" {p['rank']:4d}  {p['candidate']:9d}  {p['grasp']:5d}  {p['Q']:7.4f}  {p['q']:7.4f}  {p['r']:7.1f}"
+              f"  {p['clearance_level']:5d}")
+    _print_stages(stages, total)
+    write_json_atomic(document, out)
+    print(f"wrote {out}")
+    if args.png:
+        from bestpick.plots import show_picks
+
+        print(f"wrote {show_picks(scene, picks, gripper or bestpick.Gripper.default(), output=args.png)}")
+    return 0
+
+
 def build_parser():
     parser = _OneLineParser(prog="bestpick", description="Grasp planning for randomized bin-picking.")
     parser.add_argument("--version", action="version", version=f"bestpick {bestpick.__version__}")
@@ -442,6 +487,18 @@ def build_parser():
     p.add_argument("--threads", type=int, default=0, help="threads (default: all cores)")
     p.add_argument("-o", "--output", required=True, help="mesh to write (.ply, .stl, .obj)")
     p.set_defaults(run=cmd_pile)
+
+    p = sub.add_parser("pick", help="the clear picks of a grasp set on a scene's candidates, ranked")
+    p.add_argument("--grasps", required=True, help="grasp set JSON of the scene's part (bestpick generate)")
+    p.add_argument("--scene", required=True, help="scene file (bestpick synth writes one)")
+    p.add_argument("--gripper", help="gripper JSON (default: the built-in default gripper)")
+    p.add_argument("--eta", type=int, default=120, help="top grasps per candidate (default 120; 0 = all)")
+    p.add_argument("--clearance", default="1,2,3", help="clearance levels, ascending (default 1,2,3)")
+    p.add_argument("--top", type=int, default=10, help="picks printed (default 10)")
+    p.add_argument("--png", help="picture of the best picks over the left image")
+    p.add_argument("--threads", type=int, default=0, help="threads (default: all cores)")
+    p.add_argument("-o", "--output", required=True, help="picks.json to write")
+    p.set_defaults(run=cmd_pick)
 
     p = sub.add_parser("demo", help="run the demo on the data bestpick ships")
     p.add_argument("-o", "--output", default="bestpick-demo", help="folder for the results (default ./bestpick-demo)")

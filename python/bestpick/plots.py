@@ -14,7 +14,7 @@ import numpy as np
 
 from ._core import InputError
 
-__all__ = ["show_grasps", "show_scene", "VIEWS", "FIGURE_WIDTH", "DPI"]
+__all__ = ["show_grasps", "show_scene", "show_picks", "VIEWS", "FIGURE_WIDTH", "DPI"]
 
 # view name -> (index of the horizontal axis, index of the vertical axis, panel title)
 VIEWS = {
@@ -331,6 +331,74 @@ def show_scene(scene, output="scene.png", dpi=110):
     for ax in (ax_left, ax_depth):
         ax.set_xticks([])
         ax.set_yticks([])
+    fig.tight_layout()
+    try:
+        return _save_atomic(fig, output, dpi)
+    finally:
+        plt.close(fig)
+
+
+def _hull(points):
+    """Convex hull of 2-D points, counter-clockwise (Andrew's monotone chain)."""
+    pts = sorted(map(tuple, points))
+    if len(pts) < 3:
+        return np.array(pts)
+
+    def cross(o, a, b):
+        return (a[0] - o[0]) * (b[1] - o[1]) - (a[1] - o[1]) * (b[0] - o[0])
+
+    lower, upper = [], []
+    for p in pts:
+        while len(lower) >= 2 and cross(lower[-2], lower[-1], p) <= 0:
+            lower.pop()
+        lower.append(p)
+    for p in reversed(pts):
+        while len(upper) >= 2 and cross(upper[-2], upper[-1], p) <= 0:
+            upper.pop()
+        upper.append(p)
+    return np.array(lower[:-1] + upper[:-1])
+
+
+def show_picks(scene, picks, gripper, output="best.png", top=5, dpi=110):
+    """The best `top` picks drawn over the scene's left image: each gripper body's outline projected into the
+    image, with the pick's rank and Q beside its tool centre point. `picks` is what plan_picks returns."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    from . import _core
+
+    output = _output(output)
+    if not isinstance(scene, _core.Scene):
+        scene = _core.Scene.load(os.fspath(scene))
+    left = _core.read_gray_image(scene.resolve(scene.left_path))
+    camera = scene.camera.intrinsics
+    fig, ax = plt.subplots(figsize=(8, 6.2))
+    ax.imshow(left, cmap="gray", vmin=0, vmax=255)
+    colours = plt.get_cmap("autumn")(np.linspace(0, 0.8, max(top, 1)))
+    n = min(top, len(picks["Q"]))
+    signs = np.array([[sx, sy, sz] for sx in (-1, 1) for sy in (-1, 1) for sz in (-1, 1)], dtype=float)
+    for rank in reversed(range(n)):  # the best drawn last, on top
+        pose = picks["camera_from_gripper"][rank]
+        for _, size, gHb in gripper.bodies():
+            corners = (signs * 0.5 * np.asarray(size)) @ gHb[:3, :3].T + gHb[:3, 3]
+            corners = corners @ pose[:3, :3].T + pose[:3, 3]
+            if np.any(corners[:, 2] <= 0):
+                continue
+            uv = np.array([camera.project(c) for c in corners])
+            hull = _hull(uv)
+            ax.fill(hull[:, 0], hull[:, 1], facecolor=colours[rank], alpha=0.25, edgecolor=colours[rank],
+                    linewidth=1.5)
+        u, v = camera.project(pose[:3, 3])
+        ax.annotate(f"#{rank + 1}  Q {picks['Q'][rank]:.3f}", (u, v), xytext=(14, 10 - 13 * rank),
+                    textcoords="offset points", color=colours[rank], fontsize=9, fontweight="bold")
+    ax.set_xlim(0, camera.width)
+    ax.set_ylim(camera.height, 0)
+    ax.set_xticks([])
+    ax.set_yticks([])
+    ax.set_title(f"the best {n} of {len(picks['Q'])} clear picks (gripper outlines, camera view)", fontsize=10,
+                 loc="left")
     fig.tight_layout()
     try:
         return _save_atomic(fig, output, dpi)

@@ -60,3 +60,39 @@ def test_plan_picks_refuses_another_gripper_and_bad_options(demo):
         bestpick.plan_picks(grasps, pile, bestpick.Gripper.default(), clearance=(4,))
     with pytest.raises(bestpick.InputError, match="eta"):
         bestpick.plan_picks(grasps, pile, bestpick.Gripper.default(), eta=0)
+
+
+def run_cli(*args):
+    import subprocess
+    import sys
+
+    exe = Path(sys.executable).with_name("bestpick")
+    command = [str(exe)] if exe.exists() else [sys.executable, "-m", "bestpick"]
+    return subprocess.run(command + [str(a) for a in args], capture_output=True, text=True)
+
+
+def test_pick_cli_writes_picks_json_and_the_picture(demo, tmp_path):
+    import json
+
+    grasps, _, _ = demo
+    grasps.save(str(tmp_path / "grasps.json"))
+    result = run_cli("pick", "--grasps", tmp_path / "grasps.json", "--scene", DEMO_SCENE, "-o", tmp_path / "picks.json",
+                     "--png", tmp_path / "best.png")
+    assert result.returncode == 0, result.stderr
+    assert "sweep" in result.stdout and "disparity (SGBM)" in result.stdout and " rank " in result.stdout
+    document = json.loads((tmp_path / "picks.json").read_text())
+    assert document["format"] == "bestpick.picks" and document["version"] == 1
+    assert [c["id"] for c in document["candidates"]] == [0, 1, 2]
+    assert sum(c["clear"] for c in document["candidates"]) == len(document["picks"]) > 0
+    best = document["picks"][0]
+    assert set(best) >= {"candidate", "grasp", "Q", "q", "r", "camera_from_gripper", "contacts", "clearance_level"}
+    assert len(best["contacts"]["points"]) == len(best["contacts"]["normals"]) >= 2
+    assert "total" in document["timing"]
+    assert (tmp_path / "best.png").stat().st_size > 10000
+    # A grasp set made for another part is refused.
+    data = json.loads((tmp_path / "grasps.json").read_text())
+    data["part"]["hash"] = "fnv1a64:0000000000000000"
+    (tmp_path / "other.json").write_text(json.dumps(data))
+    bad = run_cli("pick", "--grasps", tmp_path / "other.json", "--scene", DEMO_SCENE, "-o", tmp_path / "p.json")
+    assert bad.returncode == 2 and "not for the pile's part" in bad.stderr
+    assert not (tmp_path / "p.json").exists()
