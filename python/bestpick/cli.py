@@ -233,8 +233,10 @@ def cmd_show_grasps(args):
 
 
 def cmd_demo(args):
-    """The pipeline so far on the shipped data: the demo part, its grasp set, the nominal grasps, a picture."""
-    from bestpick.plots import show_grasps
+    """The whole pipeline on the shipped data: the demo part and its grasp set (cached in the output folder after
+    the first run), the nominal grasps, and one bin-picking cycle on the demo pile."""
+    from bestpick.picking import picks_document, plan_cycle, write_json_atomic
+    from bestpick.plots import show_grasps, show_picks
 
     out = Path(args.output)
     if out.exists() and not out.is_dir():
@@ -249,13 +251,26 @@ def cmd_demo(args):
     print(f"gripper:        {gripper!r}")
 
     print("\noffline: the ranked robust grasp set (step 3 mm, epsilon 3 mm, 3x3x3 stencil, gamma 2)")
-    start = time.perf_counter()
-    grasps = bestpick.generate_grasps(part=part, wireframe=wireframe, gripper=gripper)
-    seconds = time.perf_counter() - start
-    grasps.part_name, grasps.part_path, grasps.part_unit = "conrod", str(part_path), "m"
-    _print_funnel(grasps.funnel)
-    print(f"time: {seconds:.2f} s on {bestpick.get_num_threads()} threads; best Q {grasps.Q[0]:.4f}")
-    grasps.save(str(out / "grasps.json"))
+    grasps_path = out / "grasps.json"
+    grasps = None
+    if grasps_path.exists():
+        try:
+            cached = bestpick.GraspSet.load(str(grasps_path))
+            if (cached.part_hash == bestpick.content_hash(part)
+                    and cached.gripper_hash == bestpick.content_hash(gripper)):
+                grasps = cached
+        except bestpick.InputError:
+            grasps = None  # a damaged cache is made anew
+    if grasps is not None:
+        print(f"cached:         {grasps_path} ({len(grasps)} robust grasps, same part and gripper)")
+    else:
+        start = time.perf_counter()
+        grasps = bestpick.generate_grasps(part=part, wireframe=wireframe, gripper=gripper)
+        seconds = time.perf_counter() - start
+        grasps.part_name, grasps.part_path, grasps.part_unit = "conrod", str(part_path), "m"
+        _print_funnel(grasps.funnel)
+        print(f"time: {seconds:.2f} s on {bestpick.get_num_threads()} threads; best Q {grasps.Q[0]:.4f}")
+        grasps.save(str(grasps_path))
 
     names, poses = bestpick.load_grasp_poses(str(bestpick.data_path("conrod/nominal.json")))
     nominal = bestpick.evaluate_grasps(part=part, gripper=gripper, poses=poses, names=names, reference=grasps)
@@ -265,7 +280,24 @@ def cmd_demo(args):
           f"(generated set: {len(grasps)} robust grasps, best Q {grasps.Q[0]:.4f})")
     nominal.save(str(out / "nominal_evaluated.json"))
     picture = show_grasps(grasps, part, wireframe=wireframe, output=str(out / "grasps.png"))
-    print(f"\nwrote {out / 'grasps.json'}, {out / 'nominal_evaluated.json'} and {picture}")
+
+    scene_path = Path(bestpick.data_path("demo_pile")) / "scene.json"
+    print(f"\nonline: one cycle on the demo pile ({scene_path.parent.name}: 13 con-rods, 3 candidates, "
+          "eta 120, clearance levels 1-3)")
+    start = time.perf_counter()
+    picks, scene, _, stages = plan_cycle(scene_path, grasps, gripper)
+    total = time.perf_counter() - start
+    document = picks_document(picks, scene, grasps, stages, scene_path, grasps_path)
+    document["timing"]["total"] = total
+    print(f"{len(picks['Q'])} clear picks ({picks['checks']} pick checks); per candidate: "
+          + ", ".join(f"{c['id']}: {c['clear']}" for c in document["candidates"]))
+    for p in document["picks"][:3]:
+        print(f"  #{p['rank'] + 1}: candidate {p['candidate']}, grasp {p['grasp']}, Q {p['Q']:.4f}, "
+              f"clear up to level {p['clearance_level']}")
+    _print_stages(stages, total)
+    write_json_atomic(document, out / "picks.json")
+    best_png = show_picks(scene, picks, gripper, output=str(out / "best.png"))
+    print(f"\nwrote {grasps_path}, {out / 'nominal_evaluated.json'}, {picture}, {out / 'picks.json'} and {best_png}")
     return 0
 
 

@@ -200,6 +200,8 @@ void DefineGrasp(py::module_& m) {
       py::arg("path"), "(names, 4x4 poses) of a grasp pose file (format bestpick.grasp_poses).");
   m.def("content_hash", py::overload_cast<const mesh::TriangleMesh&>(&quality::ContentHash), py::arg("mesh"),
         "The content hash a grasp set records for its part.");
+  m.def("content_hash", py::overload_cast<const gripper::Gripper&>(&quality::ContentHash), py::arg("gripper"),
+        "The content hash a grasp set records for its gripper.");
 }
 
 }  // namespace bestpick::python

@@ -76,9 +76,14 @@ def test_demo_runs_on_shipped_data(tmp_path):
     assert "closed:         yes" in result.stdout
     assert "wire-frame:     5 segments" in result.stdout
     assert "robust" in result.stdout and "nominal grasps:" in result.stdout
-    for name in ("grasps.json", "nominal_evaluated.json", "grasps.png"):
+    assert "online: one cycle on the demo pile" in result.stdout and "clear picks" in result.stdout
+    for name in ("grasps.json", "nominal_evaluated.json", "grasps.png", "picks.json", "best.png"):
         assert (tmp_path / "demo" / name).is_file(), name
     assert len(bestpick.GraspSet.load(str(tmp_path / "demo" / "grasps.json"))) > 0
+    assert json.loads((tmp_path / "demo" / "picks.json").read_text())["picks"]
+    # The second run reuses the grasp set it made.
+    again = run_cli("demo", "-o", str(tmp_path / "demo"))
+    assert again.returncode == 0 and "cached:" in again.stdout
 
 
 def test_progress_bar_draws_only_slow_steps():
