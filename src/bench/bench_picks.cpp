@@ -48,14 +48,13 @@ void BenchPicks(const BenchOptions& options) {
   for (int i = 0; i < 15; ++i) {
     candidates.push_back(scene.camera.world_from_left.inverse() * scene.world_from_parts[i % 13]);
   }
-  const scene::PileModel big = scene::PileModel::FromScene(
-      [&] {
-        scene::SceneDescription s = scene;
-        s.candidates.clear();
-        for (int i = 0; i < 15; ++i) s.candidates.push_back({i, candidates[i], i % 13, 1.0});
-        return s;
-      }(),
-      {}, &model);
+  scene::SceneDescription all_parts = scene;
+  all_parts.candidates.clear();
+  for (int i = 0; i < 15; ++i) all_parts.candidates.push_back({i, candidates[i], i % 13, 1.0});
+  const scene::PileModel big = scene::PileModel::FromScene(all_parts, {}, &model);
+  scene::PileOptions fcl_options;
+  fcl_options.surface_collision = scene::PileOptions::SurfaceCollision::kFcl;
+  const scene::PileModel big_fcl = scene::PileModel::FromScene(all_parts, fcl_options, &model);
   picks::PickOptions all;
   all.eta = 0;
   const int threads = GetNumThreads();
@@ -72,6 +71,19 @@ void BenchPicks(const BenchOptions& options) {
   }
   SetNumThreads(threads);
   PrintLine(Format("speed-up from 1 to 2 threads: %.2fx", seconds[0] / seconds[1]));
+  picks::PickResult reference;
+  const double fcl = MedianSeconds([&] { reference = picks::PlanPicks(grasps, big_fcl, gripper, all); },
+                                   options.quick ? 1 : 5);
+  PrintRow("the same sweep with FCL's tree of the surface (the baseline)", fcl,
+           Format("%.0f checks/s; the height field is %.1fx faster", static_cast<double>(reference.checks) / fcl,
+                  fcl / seconds[1]));
+  bool same = reference.picks.size() == result.picks.size();
+  for (size_t i = 0; same && i < result.picks.size(); ++i) {
+    same = reference.picks[i].candidate == result.picks[i].candidate &&
+           reference.picks[i].grasp == result.picks[i].grasp &&
+           reference.picks[i].clearance_level == result.picks[i].clearance_level;
+  }
+  PrintLine(same ? "  the same clear picks and levels on both paths" : "  the two paths found different clear picks");
 }
 
 BESTPICK_BENCHMARK("picks", BenchPicks);

@@ -7,10 +7,11 @@
 #include <fcl/narrowphase/collision.h>
 
 #include "bestpick/core/error.hpp"
-#include "bestpick/scene/stereo_calibration.hpp"
 #include "bestpick/mesh/mesh_io.hpp"
 #include "bestpick/mesh/triangle_bvh.hpp"
 #include "bestpick/scene/disparity.hpp"
+#include "bestpick/scene/stereo_calibration.hpp"
+#include "mesh/solid_collider.hpp"
 
 namespace bestpick::scene {
 namespace {
@@ -74,6 +75,7 @@ void PileOptions::Validate(const std::string& what) const {
 
 struct PileModel::Impl {
   std::optional<HeightField> surface;
+  std::shared_ptr<fcl::BVHModel<fcl::OBBRSSd>> surface_fcl;  // only with SurfaceCollision::kFcl
 
   std::optional<PartModel> part;
   std::vector<Eigen::Isometry3d> camera_from_parts, parts_from_camera;
@@ -131,6 +133,10 @@ void PileModel::Impl::Build(const ImageF& map, Mask invalid, const StereoCamera&
   }
   surface.emplace(DownsampledCamera(camera.intrinsics, s), SmoothDepth(depth, options.smoothing));
   timer.Lap("surface");
+  if (options.surface_collision == PileOptions::SurfaceCollision::kFcl) {
+    surface_fcl = mesh::MakeFclModel(surface->Mesh());
+    timer.Lap("surface FCL tree");
+  }
 }
 
 void PileModel::Impl::AddInstances(const std::vector<Eigen::Isometry3d>& poses, const PartModel* model) {
@@ -273,7 +279,17 @@ bool PileModel::Collides(const Eigen::Vector3d& size, const Eigen::Isometry3d& c
     throw InputError("PileModel::Collides: expected box sizes > 0");
   }
   const Impl& impl = *impl_;
-  if (impl.surface->BoxCollides(size, camera_from_box)) return true;
+  if (impl.surface_fcl) {
+    if (impl.surface->BoxBehindSurface(size, camera_from_box)) return true;
+    const fcl::Boxd box(size);
+    fcl::CollisionRequestd request;
+    fcl::CollisionResultd result;
+    fcl::collide(&box, fcl::Transform3d(camera_from_box.matrix()), impl.surface_fcl.get(),
+                 fcl::Transform3d::Identity(), request, result);
+    if (result.isCollision()) return true;
+  } else if (impl.surface->BoxCollides(size, camera_from_box)) {
+    return true;
+  }
   for (const auto& part_from_camera : impl.parts_from_camera) {
     if (impl.part->BoxCollides(size, part_from_camera * camera_from_box)) return true;
   }

@@ -241,7 +241,7 @@ bool HeightField::BoxCrossesSurface(const Eigen::Vector3d& size, const Eigen::Is
   return false;
 }
 
-bool HeightField::BoxCollides(const Eigen::Vector3d& size, const Eigen::Isometry3d& camera_from_box) const {
+bool HeightField::BoxBehindSurface(const Eigen::Vector3d& size, const Eigen::Isometry3d& camera_from_box) const {
   const Eigen::Vector3d half = 0.5 * size;
   if (IsBehind(camera_from_box.translation())) return true;
   for (int c = 0; c < 8; ++c) {
@@ -249,7 +249,11 @@ bool HeightField::BoxCollides(const Eigen::Vector3d& size, const Eigen::Isometry
                                  (c & 4) ? half.z() : -half.z());
     if (IsBehind(camera_from_box * corner)) return true;
   }
-  return BoxCrossesSurface(size, camera_from_box);
+  return false;
+}
+
+bool HeightField::BoxCollides(const Eigen::Vector3d& size, const Eigen::Isometry3d& camera_from_box) const {
+  return BoxBehindSurface(size, camera_from_box) || BoxCrossesSurface(size, camera_from_box);
 }
 
 bool HeightField::IsBehind(const Eigen::Vector3d& p) const {

@@ -41,6 +41,12 @@ struct PileOptions {
   double b_init_depth = 0.0;
   SmoothingOptions smoothing;
   bool use_bin = true;  ///< add the bin's boxes when the scene has a bin
+  /// How a box is tested against the surface mesh for crossings: kHeightField (default) runs an exact
+  /// separating-axis test over the grid cells under the box's image footprint, nothing built per cycle; kFcl builds
+  /// FCL's OBBRSS tree of the surface mesh every cycle and asks FCL (the reference the fast path is checked
+  /// against). Both add the same test for a box behind the surface.
+  enum class SurfaceCollision { kHeightField, kFcl };
+  SurfaceCollision surface_collision = SurfaceCollision::kHeightField;
 
   void Validate(const std::string& what = "pile options") const;
 };

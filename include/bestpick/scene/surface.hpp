@@ -58,6 +58,8 @@ class HeightField {
   /// test against the triangles of the grid cells its image footprint covers. The grid is its own acceleration
   /// structure, so nothing is built per cycle.
   bool BoxCrossesSurface(const Eigen::Vector3d& size, const Eigen::Isometry3d& camera_from_box) const;
+  /// Whether the box's centre or a corner lies behind the surface (what a crossing test alone misses).
+  bool BoxBehindSurface(const Eigen::Vector3d& size, const Eigen::Isometry3d& camera_from_box) const;
   /// The occupancy test of DESIGN §5: the box crosses the surface, or its centre or a corner lies behind it.
   bool BoxCollides(const Eigen::Vector3d& size, const Eigen::Isometry3d& camera_from_box) const;
 

@@ -1,5 +1,6 @@
 // The pile model: reprojection, the height field, and the occupancy semantics of DESIGN §5.
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <random>
 
@@ -199,6 +200,56 @@ TEST(HeightField, BoxCollidesIffSomePointOfTheBoxIsBehindTheSurface) {
     }
   }
   EXPECT_GE(agree, 0.97 * checked);
+}
+
+}  // namespace
+}  // namespace bestpick::scene
+
+#include "bestpick/io/scene_json.hpp"
+#include "bestpick/mesh/mesh_io.hpp"
+
+namespace bestpick::scene {
+namespace {
+
+// The height-field fast path against FCL's tree of the same surface mesh, on the demo pile: random finger-sized
+// boxes near the pile surface. They may disagree only where a box touches the surface within about a grid cell.
+TEST(PileModel, HeightFieldPathAgreesWithFclOnTheDemoPile) {
+  const SceneDescription scene = io::LoadScene(testing::ProjectData("demo_pile/scene.json"));
+  const PartModel part(mesh::LoadMesh(testing::ProjectData("conrod/conrod.ply"), "m"));
+  PileOptions fast_options, fcl_options;
+  fcl_options.surface_collision = PileOptions::SurfaceCollision::kFcl;
+  fast_options.use_bin = fcl_options.use_bin = false;  // the surface alone
+  const PileModel fast = PileModel::FromScene(scene, fast_options, &part);
+  const PileModel reference = PileModel::FromScene(scene, fcl_options, &part);
+  const HeightField& field = fast.surface();
+  std::mt19937 rng(9);
+  std::uniform_real_distribution<double> uniform(-1, 1);
+  const double cell = field.camera().fx > 0 ? 1.0 / field.camera().fx : 0;  // one grid cell at 1 m [m]
+  int agree = 0, total = 0;
+  for (int trial = 0; trial < 2000; ++trial) {
+    // A point on the surface near the bin, a box around it shifted along the optical axis by ±3 cm.
+    const double u = field.camera().width * (0.3 + 0.2 * uniform(rng)), v = field.camera().height * (0.5 + 0.3 * uniform(rng));
+    const Eigen::Vector3d ray = field.camera().PixelRay(u, v);
+    const double z = field.SurfaceDepthAt(ray) + 0.03 * uniform(rng);
+    const Eigen::Quaterniond q(Eigen::Vector4d(uniform(rng), uniform(rng), uniform(rng), uniform(rng)).normalized());
+    const Eigen::Vector3d size(0.01 * (1 + 0.4 * std::abs(uniform(rng))), 0.02, 0.045);
+    const Eigen::Isometry3d pose = Eigen::Translation3d(ray * z) * q;
+    const bool a = fast.Collides(size, pose), b = reference.Collides(size, pose);
+    ++total;
+    if (a == b) {
+      ++agree;
+      continue;
+    }
+    // A disagreement: the box must graze the surface, so that shrinking or growing it by a grid cell makes the
+    // two paths agree.
+    const Eigen::Vector3d margin = Eigen::Vector3d::Constant(2 * cell * z);
+    const Eigen::Vector3d smaller = (size - margin).cwiseMax(1e-4), larger = size + margin;
+    EXPECT_TRUE(fast.Collides(smaller, pose) == reference.Collides(smaller, pose) ||
+                fast.Collides(larger, pose) == reference.Collides(larger, pose))
+        << "trial " << trial;
+  }
+  EXPECT_GE(agree, 0.995 * total) << agree << " of " << total << " agree";
+  std::printf("height field vs FCL: %d of %d agree\n", agree, total);
 }
 
 }  // namespace
