@@ -129,6 +129,50 @@ FillResult PaperSweep(ImageD& map, const Mask& unknown, const FillOptions& optio
   return result;
 }
 
+// A start for the fast solver nearer its fixed point than B_init: the same fill on a kCoarse-times coarser map (the
+// mean of each block's valid pixels; a block without one is a hole), sampled bilinearly at the holes. Only the
+// start changes, not the stop test, so the result keeps its guarantee; CG needs fewer iterations from it.
+constexpr int kCoarse = 4;
+
+void CoarseStart(const ImageF& disparity, const Mask& invalid, double b_init, const FillOptions& options,
+                 const Mask& unknown, ImageD& map) {
+  const int rows = static_cast<int>(disparity.rows()), cols = static_cast<int>(disparity.cols());
+  const int R = rows / kCoarse, C = cols / kCoarse;
+  if (R < 16 || C < 16) return;
+  ImageF coarse(R, C);
+  Mask coarse_invalid(R, C);
+  for (int r = 0; r < R; ++r) {
+    for (int c = 0; c < C; ++c) {
+      double sum = 0;
+      int count = 0;
+      for (int y = r * kCoarse; y < (r + 1) * kCoarse; ++y) {
+        for (int x = c * kCoarse; x < (c + 1) * kCoarse; ++x) {
+          if (!invalid(y, x)) sum += disparity(y, x), ++count;
+        }
+      }
+      coarse(r, c) = count ? static_cast<float>(sum / count) : 0.0f;
+      coarse_invalid(r, c) = count == 0;
+    }
+  }
+  FillOptions loose = options;
+  loose.tolerance = std::max(options.tolerance, 1e-2);  // a start needs no more
+  const ImageF filled = FillInvalid(coarse, coarse_invalid, b_init, loose).filled;
+#pragma omp parallel for schedule(static)
+  for (int r = 1; r < rows - 1; ++r) {
+    const double y = std::clamp((r + 0.5) / kCoarse - 0.5, 0.0, R - 1.0);
+    const int y0 = std::min(static_cast<int>(y), R - 2);
+    const double fy = y - y0;
+    for (int c = 1; c < cols - 1; ++c) {
+      if (!unknown(r, c)) continue;
+      const double x = std::clamp((c + 0.5) / kCoarse - 0.5, 0.0, C - 1.0);
+      const int x0 = std::min(static_cast<int>(x), C - 2);
+      const double fx = x - x0;
+      map(r, c) = (1 - fy) * ((1 - fx) * filled(y0, x0) + fx * filled(y0, x0 + 1)) +
+                  fy * ((1 - fx) * filled(y0 + 1, x0) + fx * filled(y0 + 1, x0 + 1));
+    }
+  }
+}
+
 }  // namespace
 
 FillResult FillInvalid(const ImageF& disparity, const Mask& invalid, double b_init, const FillOptions& options) {
@@ -170,6 +214,7 @@ FillResult FillInvalid(const ImageF& disparity, const Mask& invalid, double b_in
     return result;
   }
   const double target = options.tolerance * (hi - lo);
+  CoarseStart(disparity, invalid, b_init, options, unknown, map);
   const internal::HarmonicSolve solve =
       internal::SolveHarmonic(map, unknown, holes, target, options.max_iterations);
   result.iterations = solve.iterations;

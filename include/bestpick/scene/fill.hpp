@@ -15,7 +15,8 @@ namespace bestpick::scene {
 /// How FillInvalid() computes the fill.
 enum class FillMethod {
   /// The fixed point itself: conjugate gradients preconditioned by a geometric multigrid V-cycle on the holes,
-  /// stopped by a max-principle bound on the error (see FillOptions::tolerance).
+  /// started from the same fill on a 4× coarser map and stopped by a max-principle bound on the error (see
+  /// FillOptions::tolerance).
   kFast,
   /// The paper's damped Jacobi sweep D' = D + Δx·(avg4 − D), stopped when max |avg4 − D| ≤ THRES_stop. On large
   /// holes it stops far from the fixed point (the reference, and what the paper computed).
