@@ -34,6 +34,8 @@ double MedianSeconds(const std::function<void()>& run, int repeats);
 void PrintRow(const std::string& what, double seconds, const std::string& note = "");
 /// A free-form line (a sub-table header, a figure that is not a time).
 void PrintLine(const std::string& text);
+/// printf-style text of up to three numbers, for the notes of PrintRow.
+std::string Format(const char* format, double a, double b = 0, double c = 0);
 
 }  // namespace bestpick::bench
 

@@ -98,12 +98,6 @@ double PeakRssMb() {
   return 0;
 }
 
-std::string Format(const char* format, double a, double b = 0, double c = 0) {
-  char text[160];
-  std::snprintf(text, sizeof(text), format, a, b, c);
-  return text;
-}
-
 void BenchFill(const BenchOptions& options) {
   const int rows = 480, cols = 640;
   const int paper_cap = options.quick ? 2000 : 1000000;

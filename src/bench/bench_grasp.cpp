@@ -17,12 +17,6 @@
 namespace bestpick::bench {
 namespace {
 
-std::string Format(const char* format, double a, double b = 0, double c = 0) {
-  char text[160];
-  std::snprintf(text, sizeof text, format, a, b, c);
-  return text;
-}
-
 void BenchGrasp(const BenchOptions& options) {
   const mesh::TriangleMesh part = mesh::LoadMesh(options.data_dir + "/conrod/conrod.ply", "m");
   const mesh::Wireframe wireframe = io::LoadWireframe(options.data_dir + "/conrod/wireframe.json");

@@ -31,6 +31,12 @@ void PrintRow(const std::string& what, double seconds, const std::string& note) 
   std::fflush(stdout);
 }
 
+std::string Format(const char* format, double a, double b, double c) {
+  char text[160];
+  std::snprintf(text, sizeof text, format, a, b, c);
+  return text;
+}
+
 void PrintLine(const std::string& text) {
   std::printf("%s\n", text.c_str());
   std::fflush(stdout);

@@ -16,12 +16,6 @@
 namespace bestpick::bench {
 namespace {
 
-std::string Format(const char* format, double a, double b = 0) {
-  char text[160];
-  std::snprintf(text, sizeof text, format, a, b);
-  return text;
-}
-
 void BenchPicks(const BenchOptions& options) {
   const std::string scene_path = options.data_dir + "/demo_pile/scene.json";
   if (!std::filesystem::exists(scene_path)) {

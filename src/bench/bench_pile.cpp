@@ -15,12 +15,6 @@
 namespace bestpick::bench {
 namespace {
 
-std::string Format(const char* format, double a, double b = 0) {
-  char text[160];
-  std::snprintf(text, sizeof text, format, a, b);
-  return text;
-}
-
 // A pile-like disparity of the default stereo head: a floor 1 m away with bumps (parts), and blob holes.
 scene::ImageF SyntheticDisparity(const scene::StereoCamera& camera, double hole_fraction) {
   const int w = camera.intrinsics.width, h = camera.intrinsics.height;
