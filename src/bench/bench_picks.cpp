@@ -4,6 +4,8 @@
 #include <cstdio>
 #include <filesystem>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "bench.hpp"
 #include "bestpick/core/parallel.hpp"
@@ -12,6 +14,7 @@
 #include "bestpick/mesh/mesh_io.hpp"
 #include "bestpick/picks/clear_picks.hpp"
 #include "bestpick/quality/generate.hpp"
+#include "bestpick/scene/surface.hpp"
 
 namespace bestpick::bench {
 namespace {
@@ -78,6 +81,34 @@ void BenchPicks(const BenchOptions& options) {
            reference.picks[i].clearance_level == result.picks[i].clearance_level;
   }
   PrintLine(same ? "  the same clear picks and levels on both paths" : "  the two paths found different clear picks");
+
+  // The surface crossing test alone, on every gripper body of the sweep at scale (level 1): the min/max pyramid
+  // against the exhaustive test of every cell under the box's footprint.
+  const scene::HeightField& field = big.surface();
+  std::vector<std::pair<Eigen::Vector3d, Eigen::Isometry3d>> boxes;
+  for (const Eigen::Isometry3d& camera_from_part : candidates) {
+    for (const quality::Grasp& grasp : grasps.grasps) {
+      for (const gripper::Box& body : gripper.Bodies(gripper::Clearance::Level(1))) {
+        boxes.emplace_back(body.size, camera_from_part * grasp.X_PG * body.X_GB);
+      }
+    }
+  }
+  int crossing[2] = {0, 0};
+  const auto sweep_boxes = [&](bool pyramid, int& count) {
+    count = 0;
+    for (const auto& [size, pose] : boxes) {
+      count += pyramid ? field.BoxCrossesSurface(size, pose) : field.BoxCrossesSurfaceExhaustive(size, pose);
+    }
+  };
+  const int box_repeats = options.quick ? 1 : 7;
+  const double exhaustive = MedianSeconds([&] { sweep_boxes(false, crossing[0]); }, box_repeats);
+  PrintRow(Format("surface crossing, every cell under the footprint: %.0f boxes (baseline)",
+                  static_cast<double>(boxes.size())),
+           exhaustive, Format("%.0f cross", crossing[0]));
+  const double pyramid = MedianSeconds([&] { sweep_boxes(true, crossing[1]); }, box_repeats);
+  PrintRow("surface crossing, min/max pyramid first", pyramid,
+           Format("%.0f cross; %.1fx faster", crossing[1], exhaustive / pyramid));
+  if (crossing[0] != crossing[1]) PrintLine("  the pyramid and the exhaustive test disagree");
 }
 
 BESTPICK_BENCHMARK("picks", BenchPicks);

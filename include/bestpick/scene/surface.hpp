@@ -5,6 +5,7 @@
 /// the occupancy semantics a jump is a wall of the pile, and leaving it open would let a finger pass through.
 
 #include <string>
+#include <vector>
 
 #include <Eigen/Geometry>
 
@@ -54,20 +55,39 @@ class HeightField {
   /// Whether `p` lies strictly behind the surface (in the unknown, occupied space): inside the grid and deeper
   /// than the surface along its ray.
   bool IsBehind(const Eigen::Vector3d& p) const;
-  /// Whether a box (full sizes `size`, pose `camera_from_box`) crosses the surface mesh: an exact separating-axis
-  /// test against the triangles of the grid cells its image footprint covers. The grid is its own acceleration
-  /// structure, so nothing is built per cycle.
+  /// Whether a box (full sizes `size`, pose `camera_from_box`) crosses the surface mesh. A min/max pyramid over the
+  /// grid (the camera-frame bounds of 2 × 2, 4 × 4, … cell blocks) decides most blocks at once: a block whose
+  /// bounds the box is separated from is clear, one whose bounds lie inside the box is crossed; only the blocks
+  /// left over get the exact separating-axis test against their triangles. Same answer as
+  /// BoxCrossesSurfaceExhaustive.
   bool BoxCrossesSurface(const Eigen::Vector3d& size, const Eigen::Isometry3d& camera_from_box) const;
+  /// The reference: the exact test against every triangle of the grid cells the box's image footprint covers.
+  bool BoxCrossesSurfaceExhaustive(const Eigen::Vector3d& size, const Eigen::Isometry3d& camera_from_box) const;
   /// Whether the box's centre or a corner lies behind the surface (what a crossing test alone misses).
   bool BoxBehindSurface(const Eigen::Vector3d& size, const Eigen::Isometry3d& camera_from_box) const;
   /// The occupancy test of DESIGN §5: the box crosses the surface, or its centre or a corner lies behind it.
   bool BoxCollides(const Eigen::Vector3d& size, const Eigen::Isometry3d& camera_from_box) const;
 
  private:
-  Eigen::Vector3d Vertex(int u, int v) const { return camera_.PixelRay(u, v) * depth_(v, u); }
+  struct Bounds {
+    Eigen::Vector3d min, max;
+  };
+  struct CellRange {
+    int u0, u1, v0, v1;  // inclusive; empty when u0 > u1
+  };
+  const Eigen::Vector3d& Vertex(int u, int v) const { return vertices_[static_cast<size_t>(v) * depth_.cols() + u]; }
+  CellRange Footprint(const Eigen::Vector3d& half, const Eigen::Isometry3d& camera_from_box) const;
+  bool CellCrossed(int u, int v, const Eigen::Isometry3d& box_from_camera, const Eigen::Vector3d& half) const;
+  bool BlockCrossed(int level, int i, int j, const CellRange& footprint, const Eigen::Isometry3d& camera_from_box,
+                    const Eigen::Isometry3d& box_from_camera, const Eigen::Vector3d& half) const;
+  void BuildPyramid();
 
   PinholeCamera camera_;
   ImageF depth_;
+  std::vector<Eigen::Vector3d> vertices_;  // camera frame, row-major like the grid
+  /// pyramid_[l] holds the bounds of blocks of (2 << l) × (2 << l) cells, row-major; the last level is one block.
+  std::vector<std::vector<Bounds>> pyramid_;
+  std::vector<int> pyramid_cols_;  // blocks per row at each level
 };
 
 }  // namespace bestpick::scene
