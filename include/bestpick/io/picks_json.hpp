@@ -1,0 +1,36 @@
+#pragma once
+/// \file
+/// The picks file (JSON, format "bestpick.picks", version 1): the online stage's answer to the robot controller,
+/// every clear pick ranked, per-candidate counts and the time of every stage. The README documents it.
+
+#include <string>
+#include <vector>
+
+#include <Eigen/Geometry>
+
+#include "bestpick/picks/clear_picks.hpp"
+#include "bestpick/quality/grasp_set.hpp"
+#include "bestpick/scene/pile_model.hpp"
+
+namespace bestpick::io {
+
+/// What the picks file records besides the sweep's result.
+struct PicksContext {
+  std::string scene_path;   ///< as given (for the reader's reference)
+  std::string grasps_path;
+  std::vector<int> candidate_ids;  ///< the scene's id of each candidate, in the pile's order (empty: 0, 1, …)
+  scene::StageTimes timing;        ///< seconds per stage, in order
+};
+
+/// \param camera_from_parts the candidates' poses (cHp), in the pile's order: the contacts are written in the
+///        camera frame
+/// \throws InputError when a pick names a candidate or grasp that is not there
+std::string PicksToJson(const picks::PickResult& result, const picks::PickOptions& options,
+                        const quality::GraspSet& grasps, const std::vector<Eigen::Isometry3d>& camera_from_parts,
+                        const PicksContext& context);
+/// Written atomically.
+void SavePicks(const picks::PickResult& result, const picks::PickOptions& options, const quality::GraspSet& grasps,
+               const std::vector<Eigen::Isometry3d>& camera_from_parts, const PicksContext& context,
+               const std::string& path);
+
+}  // namespace bestpick::io

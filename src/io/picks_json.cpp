@@ -1,0 +1,88 @@
+#include "bestpick/io/picks_json.hpp"
+
+#include "bestpick/core/error.hpp"
+#include "bestpick/core/file_io.hpp"
+#include "core/json_internal.hpp"
+
+namespace bestpick::io {
+
+using internal::Json;
+
+namespace {
+constexpr const char* kFormat = "bestpick.picks";
+constexpr int kVersion = 1;
+
+Json RowsToJson(const quality::ContactMatrix& rows) {
+  Json out = Json::array();
+  for (Eigen::Index i = 0; i < rows.rows(); ++i) out.push_back(internal::VectorToJson(rows.row(i).transpose()));
+  return out;
+}
+}  // namespace
+
+std::string PicksToJson(const picks::PickResult& result, const picks::PickOptions& options,
+                        const quality::GraspSet& grasps, const std::vector<Eigen::Isometry3d>& camera_from_parts,
+                        const PicksContext& context) {
+  const int num_candidates = static_cast<int>(camera_from_parts.size());
+  if (!context.candidate_ids.empty() && static_cast<int>(context.candidate_ids.size()) != num_candidates) {
+    throw InputError("picks file: " + std::to_string(context.candidate_ids.size()) + " candidate ids for " +
+                     std::to_string(num_candidates) + " candidates");
+  }
+  const auto id_of = [&](int c) { return context.candidate_ids.empty() ? c : context.candidate_ids[c]; };
+  Json candidates = Json::array();
+  for (int c = 0; c < num_candidates; ++c) {
+    const auto count = [c](const std::vector<int>& counts) { return c < static_cast<int>(counts.size()) ? counts[c] : 0; };
+    candidates.push_back({{"id", id_of(c)},
+                          {"clear", count(result.clear_per_candidate)},
+                          {"filtered", count(result.filtered_per_candidate)}});
+  }
+  Json timing = Json::object();
+  for (const auto& [stage, seconds] : context.timing) timing[stage] = seconds;
+  Json picks = Json::array();
+  for (size_t rank = 0; rank < result.picks.size(); ++rank) {
+    const picks::Pick& pick = result.picks[rank];
+    if (pick.candidate < 0 || pick.candidate >= num_candidates || pick.grasp < 0 ||
+        pick.grasp >= static_cast<int>(grasps.grasps.size())) {
+      throw InputError("picks file: pick " + std::to_string(rank) + " names candidate " +
+                       std::to_string(pick.candidate) + " and grasp " + std::to_string(pick.grasp) +
+                       ", which are not there");
+    }
+    const quality::Grasp& grasp = grasps.grasps[pick.grasp];
+    const Eigen::Isometry3d& camera_from_part = camera_from_parts[pick.candidate];
+    const quality::ContactMatrix points =
+        ((grasp.points * camera_from_part.linear().transpose()).rowwise() + camera_from_part.translation().transpose());
+    const quality::ContactMatrix normals = grasp.normals * camera_from_part.linear().transpose();
+    picks.push_back({{"rank", static_cast<int>(rank)},
+                     {"candidate", id_of(pick.candidate)},
+                     {"grasp", pick.grasp},
+                     {"Q", pick.Q},
+                     {"q", pick.q},
+                     {"r", pick.r},
+                     {"clearance_level", pick.clearance_level},
+                     {"camera_from_gripper", internal::PoseToJsonValue(pick.camera_from_gripper)},
+                     {"contacts", {{"points", RowsToJson(points)}, {"normals", RowsToJson(normals)}}}});
+  }
+  Json levels = Json::array();
+  for (const int level : options.clearance_levels) levels.push_back(level);
+  const Json document = {
+      {"format", kFormat},
+      {"version", kVersion},
+      {"scene", context.scene_path},
+      {"grasps", context.grasps_path},
+      {"part_hash", grasps.part_hash},
+      {"gripper_hash", grasps.gripper_hash},
+      {"options",
+       {{"eta", options.eta}, {"clearance_levels", levels}, {"margin", options.margin ? Json(*options.margin) : Json()}}},
+      {"checks", result.checks},
+      {"candidates", candidates},
+      {"timing", timing},
+      {"picks", picks}};
+  return internal::DumpJson(document);
+}
+
+void SavePicks(const picks::PickResult& result, const picks::PickOptions& options, const quality::GraspSet& grasps,
+               const std::vector<Eigen::Isometry3d>& camera_from_parts, const PicksContext& context,
+               const std::string& path) {
+  WriteFileAtomic(path, PicksToJson(result, options, grasps, camera_from_parts, context));
+}
+
+}  // namespace bestpick::io

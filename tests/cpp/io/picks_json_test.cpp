@@ -1,0 +1,110 @@
+// The picks file: what it records of a sweep, in the camera frame, and that a failed write leaves nothing.
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <tuple>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "bestpick/core/error.hpp"
+#include "bestpick/io/picks_json.hpp"
+#include "test_util.hpp"
+
+namespace bestpick::io {
+namespace {
+
+struct Fixture {
+  quality::GraspSet grasps;
+  std::vector<Eigen::Isometry3d> camera_from_parts;
+  picks::PickResult result;
+  picks::PickOptions options;
+  PicksContext context;
+
+  Fixture() {
+    grasps.part_hash = "fnv1a64:part";
+    grasps.gripper_hash = "fnv1a64:gripper";
+    for (int g = 0; g < 3; ++g) {
+      quality::Grasp grasp;
+      grasp.id = g;
+      grasp.points = quality::ContactMatrix(2, 3);
+      grasp.points << 0.01 * g, 0, 0, 0.01 * g, 0.03, 0;
+      grasp.normals = quality::ContactMatrix(2, 3);
+      grasp.normals << 0, -1, 0, 0, 1, 0;
+      grasps.grasps.push_back(grasp);
+    }
+    camera_from_parts = {Eigen::Isometry3d(Eigen::Translation3d(0, 0, 1)),
+                         Eigen::Translation3d(0.1, 0, 0.9) * Eigen::AngleAxisd(M_PI / 2, Eigen::Vector3d::UnitZ())};
+    for (const auto& [candidate, grasp, Q, level] : {std::tuple{1, 2, 0.5, 3}, std::tuple{0, 0, 0.25, 1}}) {
+      picks::Pick pick;
+      pick.candidate = candidate;
+      pick.grasp = grasp;
+      pick.Q = Q;
+      pick.q = Q / 2;
+      pick.r = 7;
+      pick.clearance_level = level;
+      pick.camera_from_gripper = camera_from_parts[candidate];
+      result.picks.push_back(pick);
+    }
+    result.checks = 9;
+    result.clear_per_candidate = {1, 1};
+    result.filtered_per_candidate = {0, 2};
+    context = {"scene.json", "grasps.json", {4, 8}, {{"disparity (SGBM)", 0.07}, {"sweep", 0.003}}};
+  }
+};
+
+TEST(PicksFile, RecordsThePicksInTheCameraFrame) {
+  const Fixture f;
+  const auto j = nlohmann::json::parse(PicksToJson(f.result, f.options, f.grasps, f.camera_from_parts, f.context));
+  EXPECT_EQ(j["format"], "bestpick.picks");
+  EXPECT_EQ(j["version"], 1);
+  EXPECT_EQ(j["part_hash"], "fnv1a64:part");
+  EXPECT_EQ(j["options"]["eta"], 120);
+  EXPECT_EQ(j["options"]["clearance_levels"], nlohmann::json::array({1, 2, 3}));
+  EXPECT_TRUE(j["options"]["margin"].is_null());
+  EXPECT_EQ(j["checks"], 9);
+  ASSERT_EQ(j["candidates"].size(), 2u);
+  EXPECT_EQ(j["candidates"][1]["id"], 8);  // the scene's ids, not the pile's indices
+  EXPECT_EQ(j["candidates"][1]["filtered"], 2);
+  EXPECT_DOUBLE_EQ(j["timing"]["sweep"].get<double>(), 0.003);
+  ASSERT_EQ(j["picks"].size(), 2u);
+  const auto& best = j["picks"][0];
+  EXPECT_EQ(best["rank"], 0);
+  EXPECT_EQ(best["candidate"], 8);
+  EXPECT_EQ(best["grasp"], 2);
+  EXPECT_EQ(best["clearance_level"], 3);
+  // Grasp 2's second contact (0.02, 0.03, 0) on candidate 1 (turned 90° about z, at (0.1, 0, 0.9)).
+  const auto point = best["contacts"]["points"][1].get<std::vector<double>>();
+  EXPECT_NEAR(point[0], 0.1 - 0.03, 1e-12);
+  EXPECT_NEAR(point[1], 0.02, 1e-12);
+  EXPECT_NEAR(point[2], 0.9, 1e-12);
+  const auto normal = best["contacts"]["normals"][1].get<std::vector<double>>();
+  EXPECT_NEAR(normal[0], -1, 1e-12);
+  EXPECT_NEAR(normal[1], 0, 1e-12);
+  EXPECT_NEAR(best["camera_from_gripper"]["position"][2].get<double>(), 0.9, 1e-12);
+}
+
+TEST(PicksFile, RefusesPicksThatNameNothingAndLeavesNoPartialFile) {
+  Fixture f;
+  f.result.picks[0].grasp = 3;
+  BESTPICK_EXPECT_THROWS_MESSAGE(PicksToJson(f.result, f.options, f.grasps, f.camera_from_parts, f.context),
+                                 InputError, "grasp 3");
+  f.result.picks[0].grasp = 2;
+  f.context.candidate_ids = {1};
+  BESTPICK_EXPECT_THROWS_MESSAGE(PicksToJson(f.result, f.options, f.grasps, f.camera_from_parts, f.context),
+                                 InputError, "1 candidate ids for 2 candidates");
+  f.context.candidate_ids.clear();
+  const testing::ScratchDir dir;
+  const std::string missing = dir.file("no such folder/picks.json");
+  EXPECT_THROW(SavePicks(f.result, f.options, f.grasps, f.camera_from_parts, f.context, missing), InputError);
+  const std::string good = dir.file("picks.json");
+  SavePicks(f.result, f.options, f.grasps, f.camera_from_parts, f.context, good);
+  std::ifstream in(good);
+  std::stringstream text;
+  text << in.rdbuf();
+  EXPECT_EQ(nlohmann::json::parse(text.str())["candidates"][0]["id"], 0);  // no ids given: the pile's indices
+  EXPECT_EQ(std::distance(std::filesystem::directory_iterator(dir.path_string()), {}), 1);  // no temporary left
+}
+
+}  // namespace
+}  // namespace bestpick::io
