@@ -425,6 +425,44 @@ def cmd_pick(args):
     return 0
 
 
+def _q_cell(best_q):
+    """A best-Q cell of Table 4.7: n/a without a clear pick, x when the best one is unstable (Q = -1)."""
+    if best_q is None:
+        return "n/a"
+    return "x" if best_q < 0 else f"{best_q:.3f}"
+
+
+def cmd_compare(args):
+    """The paper's comparison of the nominal set {N} and the generated set {G} on one pile (a row of Table 4.7)."""
+    from bestpick.picking import compare_grasp_sets, write_json_atomic
+
+    if args.threads:
+        bestpick.set_num_threads(args.threads)
+    out = Path(args.output) if args.output else None
+    if out is not None and (out.is_dir() or not out.parent.is_dir()):
+        raise bestpick.InputError(f"{out}: expected a file path in an existing folder")
+    gripper = bestpick.Gripper.load(args.gripper) if args.gripper else None
+    levels = _parse_levels(args.clearance)
+    eta = None if args.eta == 0 else args.eta
+    start = time.perf_counter()
+    row = compare_grasp_sets(args.scene, args.grasps, args.nominal, gripper, eta=eta, clearance=levels)
+    total = time.perf_counter() - start
+    print(f"{args.scene}: {row['candidates']} candidates; {{N}} all nominal grasps, {{G}} top "
+          f"{args.eta if args.eta else 'all'} ({row['checks']['N']} + {row['checks']['G']} pick checks)")
+    print("clearance level    {N} clear picks  {N} best Q    {G} clear picks  {G} best Q")
+    for n, g in zip(row["N"], row["G"]):
+        print(f"{n['level']:15d}  {n['clear']:16d}  {_q_cell(n['best_Q']):>10}  {g['clear']:16d}  "
+              f"{_q_cell(g['best_Q']):>10}")
+    cells = [f"{c['clear']} {_q_cell(c['best_Q'])}" for n, g in zip(row["N"], row["G"]) for c in (n, g)]
+    print("Table 4.7 row (per level: {N} picks, Q; {G} picks, Q): " + " | ".join(cells))
+    _print_stages(row["timing"], total)
+    if out is not None:
+        row["timing"] = dict(row["timing"], total=total)
+        write_json_atomic(row, out)
+        print(f"wrote {out}")
+    return 0
+
+
 def build_parser():
     parser = _OneLineParser(prog="bestpick", description="Grasp planning for randomized bin-picking.")
     parser.add_argument("--version", action="version", version=f"bestpick {bestpick.__version__}")
@@ -531,6 +569,18 @@ def build_parser():
     p.add_argument("--threads", type=int, default=0, help="threads (default: all cores)")
     p.add_argument("-o", "--output", required=True, help="picks.json to write")
     p.set_defaults(run=cmd_pick)
+
+    p = sub.add_parser("compare", help="nominal {N} against generated {G} grasps on one pile (a Table 4.7 row)")
+    p.add_argument("--scene", required=True, help="scene file")
+    p.add_argument("--grasps", required=True, help="the generated grasp set {G} (bestpick generate)")
+    p.add_argument("--nominal", required=True,
+                   help="the nominal set {N}: a grasp set (bestpick evaluate) or a grasp pose file, evaluated here")
+    p.add_argument("--gripper", help="gripper JSON (default: the built-in default gripper)")
+    p.add_argument("--eta", type=int, default=120, help="top grasps of {G} per candidate (default 120; 0 = all)")
+    p.add_argument("--clearance", default="1,2,3", help="clearance levels, ascending (default 1,2,3)")
+    p.add_argument("--threads", type=int, default=0, help="threads (default: all cores)")
+    p.add_argument("-o", "--output", help="the row as JSON (optional)")
+    p.set_defaults(run=cmd_compare)
 
     p = sub.add_parser("demo", help="run the demo on the data bestpick ships")
     p.add_argument("-o", "--output", default="bestpick-demo", help="folder for the results (default ./bestpick-demo)")

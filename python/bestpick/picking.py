@@ -91,3 +91,63 @@ def write_json_atomic(document, path):
             os.unlink(tmp)
         raise
     return path
+
+
+def clear_by_level(picks, levels=(1, 2, 3)):
+    """Per clearance level, the Table 4.7 cells of one grasp set on one pile: the number of picks clear at that
+    level (their highest level passed is at least it) and the Q of the best of them (None without a pick; -1 when
+    the best one is unstable, which only a given set such as {N} can hold)."""
+    rows = []
+    for level in levels:
+        clear = np.flatnonzero(np.asarray(picks["clearance_level"]) >= level)
+        # Picks are ranked by Q: the first clear one is the best.
+        rows.append({"level": int(level), "clear": int(clear.size),
+                     "best_Q": float(picks["Q"][clear[0]]) if clear.size else None})
+    return rows
+
+
+def _nominal_set(nominal, part, gripper, reference):
+    """{N} as a grasp set: a grasp set file as it is, a grasp pose file (bestpick.grasp_poses) evaluated on the part
+    with the generated set's normalisation (DESIGN §4)."""
+    if isinstance(nominal, bestpick.GraspSet):
+        return nominal
+    path = os.fspath(nominal)
+    try:
+        with open(path) as f:
+            kind = json.load(f).get("format")
+    except (OSError, ValueError, AttributeError):
+        kind = None  # the loader below names what is wrong
+    if kind == "bestpick.grasp_poses":
+        names, poses = bestpick.load_grasp_poses(path)
+        return bestpick.evaluate_grasps(part=part, gripper=gripper, poses=poses, names=names, reference=reference)
+    return bestpick.GraspSet.load(path)
+
+
+def compare_grasp_sets(scene_path, grasps, nominal, gripper=None, eta=120, clearance=(1, 2, 3), pile_options=None):
+    """The paper's comparison on one pile (a row of Table 4.7): one pile model, the generated set {G} (top `eta`,
+    None = all) and the nominal set {N} (all of it) swept over its candidates. `nominal` is a GraspSet, a grasp set
+    file or a grasp pose file. Returns {"N": cells, "G": cells, "checks": {...}, "timing": [...]}, the cells as
+    clear_by_level gives them."""
+    stages = []
+    start = time.perf_counter()
+    if not isinstance(grasps, bestpick.GraspSet):
+        grasps = bestpick.GraspSet.load(os.fspath(grasps))
+    gripper = gripper or bestpick.Gripper.default()
+    scene_path = os.fspath(scene_path)
+    scene = bestpick.Scene.load(scene_path)
+    part = bestpick.Mesh.load(scene.resolve(scene.part_path), scene.part_unit) if scene.part_path else None
+    if part is None:
+        raise bestpick.InputError(f"{scene_path}: the scene names no part mesh (part.path)")
+    nominal = _nominal_set(nominal, part, gripper, grasps)
+    stages.append(("read scene and grasp sets", time.perf_counter() - start))
+    pile = bestpick.PileModel.from_scene(scene_path, pile_options or bestpick.PileOptions())
+    stages.extend(pile.stage_times)
+    result = {"scene": scene_path, "candidates": len(scene.candidates), "levels": list(clearance), "checks": {}}
+    for key, grasp_set, top in (("N", nominal, None), ("G", grasps, eta)):
+        start = time.perf_counter()
+        picks = bestpick.plan_picks(grasp_set, pile, gripper, eta=top, clearance=list(clearance))
+        stages.append((f"sweep {{{key}}}", time.perf_counter() - start))
+        result[key] = clear_by_level(picks, clearance)
+        result["checks"][key] = int(picks["checks"])
+    result["timing"] = stages
+    return result

@@ -96,3 +96,54 @@ def test_pick_cli_writes_picks_json_and_the_picture(demo, tmp_path):
     bad = run_cli("pick", "--grasps", tmp_path / "other.json", "--scene", DEMO_SCENE, "-o", tmp_path / "p.json")
     assert bad.returncode == 2 and "not for the pile's part" in bad.stderr
     assert not (tmp_path / "p.json").exists()
+
+
+def test_compare_counts_clear_picks_per_level_for_both_sets(demo, tmp_path):
+    """bestpick compare: the Table 4.7 row of the demo pile, checked against plan_picks run by hand."""
+    import json
+
+    from bestpick.picking import clear_by_level, compare_grasp_sets
+
+    grasps, pile, gripper = demo
+    part = bestpick.Mesh.load(str(bestpick.data_path("conrod/conrod.ply")))
+    names, poses = bestpick.load_grasp_poses(str(bestpick.data_path("conrod/nominal.json")))
+    nominal = bestpick.evaluate_grasps(part=part, gripper=gripper, poses=poses, names=names, reference=grasps)
+    row = compare_grasp_sets(DEMO_SCENE, grasps, bestpick.data_path("conrod/nominal.json"), gripper)
+    by_hand = {"G": bestpick.plan_picks(grasps, pile, gripper, eta=120),
+               "N": bestpick.plan_picks(nominal, pile, gripper, eta=None)}
+    for key in ("N", "G"):
+        assert row[key] == clear_by_level(by_hand[key], (1, 2, 3))
+        counts = [cell["clear"] for cell in row[key]]
+        assert counts == sorted(counts, reverse=True)  # monotone in the clearance level
+    assert row["G"][0]["clear"] == len(by_hand["G"]["Q"]) > 0
+    assert row["G"][0]["best_Q"] == pytest.approx(by_hand["G"]["Q"][0])
+    assert row["checks"]["N"] <= 3 * 12 * 3
+
+    # The command line: the same row from a grasp set file of {N}, printed and written.
+    grasps.save(str(tmp_path / "grasps.json"))
+    nominal.save(str(tmp_path / "nominal.json"))
+    result = run_cli("compare", "--scene", DEMO_SCENE, "--grasps", tmp_path / "grasps.json", "--nominal",
+                     tmp_path / "nominal.json", "-o", tmp_path / "row.json")
+    assert result.returncode == 0, result.stderr
+    assert "Table 4.7 row" in result.stdout and "sweep {G}" in result.stdout
+    written = json.loads((tmp_path / "row.json").read_text())
+    assert written["N"] == row["N"] and written["G"] == row["G"]
+
+    # Bad input: a nominal file that is neither a grasp set nor a pose file, a missing one.
+    (tmp_path / "bad.json").write_text('{"format": "something else"}')
+    for bad_nominal, message in ((tmp_path / "bad.json", "bad.json"), (tmp_path / "none.json", "none.json")):
+        bad = run_cli("compare", "--scene", DEMO_SCENE, "--grasps", tmp_path / "grasps.json", "--nominal",
+                      bad_nominal, "-o", tmp_path / "bad_row.json")
+        assert bad.returncode == 2 and message in bad.stderr and len(bad.stderr.strip().splitlines()) == 1
+    assert not (tmp_path / "bad_row.json").exists()
+
+
+def test_clear_by_level_marks_unstable_and_empty_cells():
+    from bestpick.picking import clear_by_level
+
+    picks = {"Q": np.array([-1.0, -1.0]), "clearance_level": np.array([3, 1])}
+    assert clear_by_level(picks, (1, 2, 3)) == [{"level": 1, "clear": 2, "best_Q": -1.0},
+                                                {"level": 2, "clear": 1, "best_Q": -1.0},
+                                                {"level": 3, "clear": 1, "best_Q": -1.0}]
+    empty = {"Q": np.zeros(0), "clearance_level": np.zeros(0, dtype=int)}
+    assert clear_by_level(empty, (1, 2))[1] == {"level": 2, "clear": 0, "best_Q": None}
