@@ -133,41 +133,6 @@ void TriangleBvh::TrianglesInBox(const Eigen::AlignedBox3d& query, std::vector<i
   std::sort(out.begin(), out.end());
 }
 
-bool TriangleBvh::Contains(const Eigen::Vector3d& point) const {
-  if (!bounds().contains(point)) return false;
-  // A generic direction (irrational-looking components) makes hitting an edge or a vertex exactly improbable;
-  // Möller–Trumbore with a half-open rule on the barycentric coordinates counts a shared edge once.
-  const Eigen::Vector3d dir = Eigen::Vector3d(0.5773502691896258, 0.5772713489239821, 0.5774291820302547).normalized();
-  const Eigen::Vector3d inv(1.0 / dir.x(), 1.0 / dir.y(), 1.0 / dir.z());
-  auto ray_hits_box = [&](const Eigen::AlignedBox3d& box) {
-    double t0 = 0, t1 = std::numeric_limits<double>::infinity();
-    for (int k = 0; k < 3; ++k) {
-      double a = (box.min()[k] - point[k]) * inv[k], b = (box.max()[k] - point[k]) * inv[k];
-      if (a > b) std::swap(a, b);
-      t0 = std::max(t0, a);
-      t1 = std::min(t1, b);
-    }
-    return t0 <= t1;
-  };
-  int crossings = 0;
-  Traverse(ray_hits_box, [&](int t) {
-    const Eigen::Vector3d& a = corners_[t][0];
-    const Eigen::Vector3d e1 = corners_[t][1] - a, e2 = corners_[t][2] - a;
-    const Eigen::Vector3d pvec = dir.cross(e2);
-    const double det = e1.dot(pvec);
-    if (det == 0) return;
-    const double inv_det = 1.0 / det;
-    const Eigen::Vector3d tvec = point - a;
-    const double u = tvec.dot(pvec) * inv_det;
-    if (u < 0 || u >= 1) return;
-    const Eigen::Vector3d qvec = tvec.cross(e1);
-    const double v = dir.dot(qvec) * inv_det;
-    if (v < 0 || u + v >= 1) return;
-    if (e2.dot(qvec) * inv_det > 0) ++crossings;
-  });
-  return crossings % 2 == 1;
-}
-
 namespace {
 
 // Entry parameter of the ray into the box within [0, t_far], or +inf when it misses. A zero direction component
@@ -184,7 +149,45 @@ inline double SlabEntry(const Eigen::AlignedBox3d& box, const Eigen::Vector3d& o
   return t0 <= t1 ? t0 : std::numeric_limits<double>::infinity();
 }
 
+// Möller–Trumbore for the line origin + t · direction against a triangle, both faces. `closed` takes the
+// barycentric ranges closed (no ray slips through a shared edge: the closest-hit query), else half-open (a shared
+// edge is counted once: parity counting). Sets t, u, v and returns true when the line meets the triangle.
+inline bool LineHitsTriangle(const Eigen::Vector3d& origin, const Eigen::Vector3d& direction,
+                             const std::array<Eigen::Vector3d, 3>& corners, bool closed, double& t, double& u,
+                             double& v) {
+  const Eigen::Vector3d& a = corners[0];
+  const Eigen::Vector3d e1 = corners[1] - a, e2 = corners[2] - a;
+  const Eigen::Vector3d pvec = direction.cross(e2);
+  const double det = e1.dot(pvec);
+  if (det == 0) return false;
+  const double inv_det = 1.0 / det;
+  const Eigen::Vector3d tvec = origin - a;
+  u = tvec.dot(pvec) * inv_det;
+  if (u < 0 || (closed ? u > 1 : u >= 1)) return false;
+  const Eigen::Vector3d qvec = tvec.cross(e1);
+  v = direction.dot(qvec) * inv_det;
+  if (v < 0 || (closed ? u + v > 1 : u + v >= 1)) return false;
+  t = e2.dot(qvec) * inv_det;
+  return true;
+}
+
 }  // namespace
+
+bool TriangleBvh::Contains(const Eigen::Vector3d& point) const {
+  if (!bounds().contains(point)) return false;
+  // A generic direction (irrational-looking components) makes hitting an edge or a vertex exactly improbable;
+  // the half-open rule on the barycentric coordinates counts a shared edge once.
+  const Eigen::Vector3d dir = Eigen::Vector3d(0.5773502691896258, 0.5772713489239821, 0.5774291820302547).normalized();
+  const Eigen::Vector3d inv(1.0 / dir.x(), 1.0 / dir.y(), 1.0 / dir.z());
+  const double infinity = std::numeric_limits<double>::infinity();
+  int crossings = 0;
+  Traverse([&](const Eigen::AlignedBox3d& box) { return SlabEntry(box, point, inv, infinity) < infinity; },
+           [&](int tri) {
+             double t, u, v;
+             if (LineHitsTriangle(point, dir, corners_[tri], false, t, u, v) && t > 0) ++crossings;
+           });
+  return crossings % 2 == 1;
+}
 
 bool TriangleBvh::Raycast(const Eigen::Vector3d& origin, const Eigen::Vector3d& direction, double t_max,
                           RayHit& hit) const {
@@ -207,21 +210,9 @@ bool TriangleBvh::Raycast(const Eigen::Vector3d& origin, const Eigen::Vector3d& 
     const Node& node = nodes_[entry.node];
     if (node.count > 0) {
       for (int i = node.first; i < node.first + node.count; ++i) {
-        // Möller–Trumbore, both faces, closed barycentric ranges so that no ray slips through a shared edge.
         const int tri = order_[i];
-        const Eigen::Vector3d& a = corners_[tri][0];
-        const Eigen::Vector3d e1 = corners_[tri][1] - a, e2 = corners_[tri][2] - a;
-        const Eigen::Vector3d pvec = direction.cross(e2);
-        const double det = e1.dot(pvec);
-        if (det == 0) continue;
-        const double inv_det = 1.0 / det;
-        const Eigen::Vector3d tvec = origin - a;
-        const double u = tvec.dot(pvec) * inv_det;
-        if (u < 0 || u > 1) continue;
-        const Eigen::Vector3d qvec = tvec.cross(e1);
-        const double v = direction.dot(qvec) * inv_det;
-        if (v < 0 || u + v > 1) continue;
-        const double t = e2.dot(qvec) * inv_det;
+        double t, u, v;
+        if (!LineHitsTriangle(origin, direction, corners_[tri], true, t, u, v)) continue;
         if (t >= 0 && t < best) {
           best = t;
           hit = {t, tri, u, v};
