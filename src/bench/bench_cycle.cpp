@@ -5,15 +5,14 @@
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
+#include <optional>
 #include <string>
 
 #include "bench.hpp"
+#include "demo_picks_data.hpp"
 #include "bestpick/io/picks_json.hpp"
 #include "bestpick/io/scene_json.hpp"
-#include "bestpick/io/wireframe_json.hpp"
-#include "bestpick/mesh/mesh_io.hpp"
 #include "bestpick/picks/clear_picks.hpp"
-#include "bestpick/quality/generate.hpp"
 
 namespace bestpick::bench {
 namespace {
@@ -33,15 +32,12 @@ class LapTimer {
 };
 
 void BenchCycle(const BenchOptions& options) {
-  const std::string scene_path = options.data_dir + "/demo_pile/scene.json";
-  if (!std::filesystem::exists(scene_path)) {
-    PrintLine("(no " + scene_path + ": skipped)");
-    return;
-  }
-  const mesh::TriangleMesh part = mesh::LoadMesh(options.data_dir + "/conrod/conrod.ply", "m");
-  const gripper::Gripper gripper = gripper::Gripper::Default();
-  const quality::GraspSet grasps =
-      quality::GenerateGrasps(part, io::LoadWireframe(options.data_dir + "/conrod/wireframe.json"), gripper);
+  const std::optional<DemoPicksData> demo = LoadDemoPicksData(options);
+  if (!demo) return;
+  const std::string& scene_path = demo->scene_path;
+  const mesh::TriangleMesh& part = demo->part;
+  const gripper::Gripper& gripper = demo->gripper;
+  const quality::GraspSet& grasps = demo->grasps;
   const scene::PartModel model(part);
   const std::string out = (std::filesystem::temp_directory_path() / "bestpick-bench-picks.json").string();
 

@@ -3,32 +3,28 @@
 // threads.
 #include <cstdio>
 #include <filesystem>
+#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
 
 #include "bench.hpp"
+#include "demo_picks_data.hpp"
 #include "bestpick/core/parallel.hpp"
 #include "bestpick/io/scene_json.hpp"
-#include "bestpick/io/wireframe_json.hpp"
-#include "bestpick/mesh/mesh_io.hpp"
 #include "bestpick/picks/clear_picks.hpp"
-#include "bestpick/quality/generate.hpp"
 #include "bestpick/scene/surface.hpp"
 
 namespace bestpick::bench {
 namespace {
 
 void BenchPicks(const BenchOptions& options) {
-  const std::string scene_path = options.data_dir + "/demo_pile/scene.json";
-  if (!std::filesystem::exists(scene_path)) {
-    PrintLine("(no " + scene_path + ": skipped)");
-    return;
-  }
-  const mesh::TriangleMesh part = mesh::LoadMesh(options.data_dir + "/conrod/conrod.ply", "m");
-  const gripper::Gripper gripper = gripper::Gripper::Default();
-  const quality::GraspSet grasps =
-      quality::GenerateGrasps(part, io::LoadWireframe(options.data_dir + "/conrod/wireframe.json"), gripper);
+  const std::optional<DemoPicksData> demo = LoadDemoPicksData(options);
+  if (!demo) return;
+  const std::string& scene_path = demo->scene_path;
+  const mesh::TriangleMesh& part = demo->part;
+  const gripper::Gripper& gripper = demo->gripper;
+  const quality::GraspSet& grasps = demo->grasps;
   const scene::SceneDescription scene = io::LoadScene(scene_path);
   const scene::PartModel model(part);
   const scene::PileModel pile = scene::PileModel::FromScene(scene, {}, &model);
