@@ -36,6 +36,13 @@ void Validate(const ImageF& disparity, const Mask& invalid, double b_init, const
   BESTPICK_CHECK_ARG(options.max_sweeps > 0, "max_sweeps: expected > 0, got " + std::to_string(options.max_sweeps));
   BESTPICK_CHECK_ARG(options.max_iterations > 0,
                      "max_iterations: expected > 0, got " + std::to_string(options.max_iterations));
+  // One branch-free pass, then the first offending pixel if there is one.
+  const Eigen::Index size = disparity.size();
+  const float* d = disparity.data();
+  const std::uint8_t* m = invalid.data();
+  bool ok = true;
+  for (Eigen::Index i = 0; i < size; ++i) ok &= m[i] != 0 || std::isfinite(d[i]);
+  if (ok) return;
   for (Eigen::Index r = 0; r < disparity.rows(); ++r) {
     for (Eigen::Index c = 0; c < disparity.cols(); ++c) {
       BESTPICK_CHECK_ARG(invalid(r, c) != 0 || std::isfinite(disparity(r, c)),
@@ -70,27 +77,41 @@ internal::Holes FindHoles(const Mask& unknown) {
   internal::Holes holes;
   std::vector<int>& label = holes.label;
   label.assign(static_cast<size_t>(rows) * cols, -1);
+  const std::uint8_t* on = unknown.data();
+  // Flood fill of every hole from its first pixel in row-major order; hole ids in that order.
   std::vector<int> stack;
+  int num_holes = 0;
   for (int start = 0; start < rows * cols; ++start) {
-    if (!unknown.data()[start] || label[start] >= 0) continue;
-    const int id = static_cast<int>(holes.rho2.size());
-    std::array<int, 4> box = {rows, -1, cols, -1};  // r0, r1, c0, c1
+    if (!on[start] || label[start] >= 0) continue;
+    const int id = num_holes++;
     label[start] = id;
     stack.assign(1, start);
     while (!stack.empty()) {
       const int p = stack.back();
       stack.pop_back();
-      const int r = p / cols, c = p % cols;
-      box = {std::min(box[0], r), std::max(box[1], r), std::min(box[2], c), std::max(box[3], c)};
       // Unknowns are interior pixels, so their four neighbours exist.
       for (const int q : {p - cols, p + cols, p - 1, p + 1}) {
-        if (unknown.data()[q] && label[q] < 0) {
+        if (on[q] && label[q] < 0) {
           label[q] = id;
           stack.push_back(q);
         }
       }
     }
-    holes.rho2.push_back(std::pow(0.5 * (box[1] - box[0]) + 1, 2) + std::pow(0.5 * (box[3] - box[2]) + 1, 2));
+  }
+  // The bounding boxes, row by row.
+  std::vector<std::array<int, 4>> box(num_holes, std::array<int, 4>{rows, -1, cols, -1});  // r0, r1, c0, c1
+  for (int r = 0; r < rows; ++r) {
+    const int* row = &label[static_cast<size_t>(r) * cols];
+    for (int c = 0; c < cols; ++c) {
+      if (row[c] < 0) continue;
+      std::array<int, 4>& b = box[row[c]];
+      b = {std::min(b[0], r), std::max(b[1], r), std::min(b[2], c), std::max(b[3], c)};
+    }
+  }
+  holes.rho2.resize(num_holes);
+  for (int id = 0; id < num_holes; ++id) {
+    const std::array<int, 4>& b = box[id];
+    holes.rho2[id] = std::pow(0.5 * (b[1] - b[0]) + 1, 2) + std::pow(0.5 * (b[3] - b[2]) + 1, 2);
   }
   return holes;
 }
@@ -180,20 +201,27 @@ FillResult FillInvalid(const ImageF& disparity, const Mask& invalid, double b_in
   const int rows = static_cast<int>(disparity.rows()), cols = static_cast<int>(disparity.cols());
 
   // The start map of Figure 3.8: border and holes at B_init; the unknowns are the invalid interior pixels.
-  ImageD map = disparity.cast<double>();
-  Mask unknown = Mask::Zero(rows, cols);
+  ImageD map(rows, cols);
+  Mask unknown(rows, cols);
   double lo = b_init, hi = b_init;  // the range of the Dirichlet data
   bool any_hole = false;
   for (int r = 0; r < rows; ++r) {
-    for (int c = 0; c < cols; ++c) {
-      const bool border = r == 0 || c == 0 || r == rows - 1 || c == cols - 1;
-      if (border || invalid(r, c)) map(r, c) = b_init;
-      if (!border && invalid(r, c)) {
-        unknown(r, c) = 1;
-        any_hole = true;
-      } else if (!border) {
-        lo = std::min(lo, map(r, c)), hi = std::max(hi, map(r, c));
-      }
+    const float* in = &disparity(r, 0);
+    const std::uint8_t* bad = &invalid(r, 0);
+    double* out = &map(r, 0);
+    std::uint8_t* hole = &unknown(r, 0);
+    if (r == 0 || r == rows - 1) {
+      std::fill(out, out + cols, b_init);
+      std::fill(hole, hole + cols, std::uint8_t{0});
+      continue;
+    }
+    out[0] = out[cols - 1] = b_init;
+    hole[0] = hole[cols - 1] = 0;
+    for (int c = 1; c < cols - 1; ++c) {
+      hole[c] = bad[c] != 0;
+      out[c] = bad[c] ? b_init : static_cast<double>(in[c]);
+      any_hole |= bad[c] != 0;
+      if (!bad[c]) lo = std::min(lo, out[c]), hi = std::max(hi, out[c]);
     }
   }
   // Maximum principle: with φ(p) = (ρ² − |p − centre|²)/4 ≥ 0 on the holes and their rim, 4φ − Σφ = 1 at every
