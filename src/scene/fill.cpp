@@ -3,7 +3,10 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
+#include <cstring>
+#include <numeric>
 #include <string>
 #include <vector>
 
@@ -36,12 +39,18 @@ void Validate(const ImageF& disparity, const Mask& invalid, double b_init, const
   BESTPICK_CHECK_ARG(options.max_sweeps > 0, "max_sweeps: expected > 0, got " + std::to_string(options.max_sweeps));
   BESTPICK_CHECK_ARG(options.max_iterations > 0,
                      "max_iterations: expected > 0, got " + std::to_string(options.max_iterations));
-  // One branch-free pass, then the first offending pixel if there is one.
+  // One branch-free pass (a float is finite unless its exponent bits are all set), then the first offending pixel
+  // if there is one.
   const Eigen::Index size = disparity.size();
   const float* d = disparity.data();
   const std::uint8_t* m = invalid.data();
-  bool ok = true;
-  for (Eigen::Index i = 0; i < size; ++i) ok &= m[i] != 0 || std::isfinite(d[i]);
+  std::uint32_t bad = 0;
+  for (Eigen::Index i = 0; i < size; ++i) {
+    std::uint32_t bits;
+    std::memcpy(&bits, d + i, sizeof(bits));
+    bad |= static_cast<std::uint32_t>((bits & 0x7f800000u) == 0x7f800000u) & static_cast<std::uint32_t>(m[i] == 0);
+  }
+  const bool ok = bad == 0;
   if (ok) return;
   for (Eigen::Index r = 0; r < disparity.rows(); ++r) {
     for (Eigen::Index c = 0; c < disparity.cols(); ++c) {
@@ -74,44 +83,63 @@ double MaxWeightedDiff(const ImageD& map, const internal::Holes& holes) {
 // the hole's bounding box and its one-pixel rim, the factor of the maximum-principle bound.
 internal::Holes FindHoles(const Mask& unknown) {
   const int rows = static_cast<int>(unknown.rows()), cols = static_cast<int>(unknown.cols());
-  internal::Holes holes;
-  std::vector<int>& label = holes.label;
-  label.assign(static_cast<size_t>(rows) * cols, -1);
-  const std::uint8_t* on = unknown.data();
-  // Flood fill of every hole from its first pixel in row-major order; hole ids in that order.
-  std::vector<int> stack;
-  int num_holes = 0;
-  for (int start = 0; start < rows * cols; ++start) {
-    if (!on[start] || label[start] >= 0) continue;
-    const int id = num_holes++;
-    label[start] = id;
-    stack.assign(1, start);
-    while (!stack.empty()) {
-      const int p = stack.back();
-      stack.pop_back();
-      // Unknowns are interior pixels, so their four neighbours exist.
-      for (const int q : {p - cols, p + cols, p - 1, p + 1}) {
-        if (on[q] && label[q] < 0) {
-          label[q] = id;
-          stack.push_back(q);
-        }
+  // The runs of unknowns of every row, and a union-find over them: a run joins the runs of the row above that
+  // overlap it (4-connectivity).
+  struct Run {
+    int r, c0, c1;  // row, columns [c0, c1)
+  };
+  std::vector<Run> runs;
+  std::vector<int> row_start(rows + 1, 0);
+  for (int r = 0; r < rows; ++r) {
+    row_start[r] = static_cast<int>(runs.size());
+    const std::uint8_t* on = &unknown(r, 0);
+    for (int c = 0; c < cols;) {
+      if (!on[c]) {
+        ++c;
+        continue;
+      }
+      const int c0 = c;
+      while (c < cols && on[c]) ++c;
+      runs.push_back({r, c0, c});
+    }
+  }
+  row_start[rows] = static_cast<int>(runs.size());
+  std::vector<int> parent(runs.size());
+  std::iota(parent.begin(), parent.end(), 0);
+  auto find = [&](int a) {
+    while (parent[a] != a) a = parent[a] = parent[parent[a]];
+    return a;
+  };
+  for (int r = 1; r < rows; ++r) {
+    int above = row_start[r - 1];
+    for (int k = row_start[r]; k < row_start[r + 1]; ++k) {
+      while (above < row_start[r] && runs[above].c1 <= runs[k].c0) ++above;
+      for (int a = above; a < row_start[r] && runs[a].c0 < runs[k].c1; ++a) {
+        const int x = find(a), y = find(k);
+        if (x != y) parent[std::max(x, y)] = std::min(x, y);
       }
     }
   }
-  // The bounding boxes, row by row.
-  std::vector<std::array<int, 4>> box(num_holes, std::array<int, 4>{rows, -1, cols, -1});  // r0, r1, c0, c1
-  for (int r = 0; r < rows; ++r) {
-    const int* row = &label[static_cast<size_t>(r) * cols];
-    for (int c = 0; c < cols; ++c) {
-      if (row[c] < 0) continue;
-      std::array<int, 4>& b = box[row[c]];
-      b = {std::min(b[0], r), std::max(b[1], r), std::min(b[2], c), std::max(b[3], c)};
+  // Hole ids in the row-major order of their first pixel, their bounding boxes and labels.
+  internal::Holes holes;
+  holes.label.assign(static_cast<size_t>(rows) * cols, -1);
+  std::vector<int> id(runs.size(), -1);
+  std::vector<std::array<int, 4>> box;  // r0, r1, c0, c1
+  for (size_t k = 0; k < runs.size(); ++k) {
+    const Run& run = runs[k];
+    int& hole = id[find(static_cast<int>(k))];
+    if (hole < 0) {
+      hole = static_cast<int>(box.size());
+      box.push_back({run.r, run.r, run.c0, run.c1 - 1});
     }
+    std::array<int, 4>& b = box[hole];
+    b = {std::min(b[0], run.r), std::max(b[1], run.r), std::min(b[2], run.c0), std::max(b[3], run.c1 - 1)};
+    std::fill_n(&holes.label[static_cast<size_t>(run.r) * cols + run.c0], run.c1 - run.c0, hole);
   }
-  holes.rho2.resize(num_holes);
-  for (int id = 0; id < num_holes; ++id) {
-    const std::array<int, 4>& b = box[id];
-    holes.rho2[id] = std::pow(0.5 * (b[1] - b[0]) + 1, 2) + std::pow(0.5 * (b[3] - b[2]) + 1, 2);
+  holes.rho2.resize(box.size());
+  for (size_t h = 0; h < box.size(); ++h) {
+    const std::array<int, 4>& b = box[h];
+    holes.rho2[h] = std::pow(0.5 * (b[1] - b[0]) + 1, 2) + std::pow(0.5 * (b[3] - b[2]) + 1, 2);
   }
   return holes;
 }
@@ -162,17 +190,23 @@ void CoarseStart(const ImageF& disparity, const Mask& invalid, double b_init, co
   if (R < 16 || C < 16) return;
   ImageF coarse(R, C);
   Mask coarse_invalid(R, C);
+  std::vector<double> sum(C);
+  std::vector<int> count(C);
   for (int r = 0; r < R; ++r) {
-    for (int c = 0; c < C; ++c) {
-      double sum = 0;
-      int count = 0;
-      for (int y = r * kCoarse; y < (r + 1) * kCoarse; ++y) {
+    std::fill(sum.begin(), sum.end(), 0.0);
+    std::fill(count.begin(), count.end(), 0);
+    for (int y = r * kCoarse; y < (r + 1) * kCoarse; ++y) {
+      const float* in = &disparity(y, 0);
+      const std::uint8_t* bad = &invalid(y, 0);
+      for (int c = 0; c < C; ++c) {
         for (int x = c * kCoarse; x < (c + 1) * kCoarse; ++x) {
-          if (!invalid(y, x)) sum += disparity(y, x), ++count;
+          if (!bad[x]) sum[c] += in[x], ++count[c];
         }
       }
-      coarse(r, c) = count ? static_cast<float>(sum / count) : 0.0f;
-      coarse_invalid(r, c) = count == 0;
+    }
+    for (int c = 0; c < C; ++c) {
+      coarse(r, c) = count[c] ? static_cast<float>(sum[c] / count[c]) : 0.0f;
+      coarse_invalid(r, c) = count[c] == 0;
     }
   }
   FillOptions loose = options;

@@ -190,7 +190,7 @@ Level Coarsen(Level& fine) {
 template <bool kUnit, typename B>
 inline Real Update(const Level& level, int i, const B* b, const Real* e) {
   const std::array<int, 4>& j = level.nbr[i];
-  if (kUnit) return static_cast<Real>(0.25 * (b[i] + ((e[j[0]] + e[j[1]]) + (e[j[2]] + e[j[3]]))));
+  if (kUnit) return Real(0.25) * (b[i] + ((e[j[0]] + e[j[1]]) + (e[j[2]] + e[j[3]])));
   const std::array<Real, 4>& w = level.weight[i];
   return (b[i] + ((w[0] * e[j[0]] + w[1] * e[j[1]]) + (w[2] * e[j[2]] + w[3] * e[j[3]]))) * level.inv_diag[i];
 }
@@ -209,7 +209,7 @@ void PreSmooth(const Level& level, const B* b, Real* e) {
   const int n = level.size(), m = level.num_red;
 #pragma omp parallel for schedule(static) if (m > kParallelMin)
   for (int i = 0; i < m; ++i) {
-    e[i] = kUnit ? static_cast<Real>(0.25 * b[i]) : static_cast<Real>(b[i] * level.inv_diag[i]);
+    e[i] = kUnit ? Real(0.25) * b[i] : b[i] * level.inv_diag[i];
   }
   RelaxColour<kUnit>(level, b, e, m, n);
   for (int s = 1; s < kSweeps; ++s) {
@@ -239,9 +239,9 @@ void RestrictResidual(const Level& fine, const B* b, const Real* e, Level& coars
     for (const int i : coarse.red_children[k]) {
       if (i == kNone) continue;
       const Real diag = kUnit ? Real(4) : static_cast<Real>(fine.diag[i]);
-      const Real update = kUnit ? static_cast<Real>(b[i] + ((e[fine.nbr[i][0]] + e[fine.nbr[i][1]]) +
-                                                            (e[fine.nbr[i][2]] + e[fine.nbr[i][3]])))
-                                : static_cast<Real>(b[i]) + ((fine.weight[i][0] * e[fine.nbr[i][0]] +
+      const Real update = kUnit ? b[i] + ((e[fine.nbr[i][0]] + e[fine.nbr[i][1]]) +
+                                          (e[fine.nbr[i][2]] + e[fine.nbr[i][3]]))
+                                : b[i] + ((fine.weight[i][0] * e[fine.nbr[i][0]] +
                                                               fine.weight[i][1] * e[fine.nbr[i][1]]) +
                                                              (fine.weight[i][2] * e[fine.nbr[i][2]] +
                                                               fine.weight[i][3] * e[fine.nbr[i][3]]));
@@ -294,7 +294,7 @@ class Multigrid {
   const Level& finest() const { return levels_.front(); }
 
   // e ≈ A⁻¹ b on the finest level by one V-cycle from e = 0 (compact vectors; e[size()] must be 0).
-  void Apply(const double* b, Real* e) { Cycle(0, b, e); }
+  void Apply(const Real* b, Real* e) { Cycle(0, b, e); }
 
  private:
   template <typename B>
@@ -349,7 +349,7 @@ struct ResidualMax {
 // of its four neighbours − 4 · itself), after x is written into it. Max is exact in any order: the same bits for
 // any threads.
 ResidualMax TrueResidual(const Level& level, const double* x, const std::vector<double>& weight, double* map,
-                         double* r) {
+                         double* r, Real* r_real) {
   const int n = level.size(), cols = level.cols;
 #pragma omp parallel for schedule(static) if (n > kParallelMin)
   for (int i = 0; i < n; ++i) map[level.cell[i]] = x[i];
@@ -358,6 +358,7 @@ ResidualMax TrueResidual(const Level& level, const double* x, const std::vector<
   for (int i = 0; i < n; ++i) {
     const int c = level.cell[i];
     r[i] = map[c - cols] + map[c + cols] + map[c - 1] + map[c + 1] - 4 * map[c];
+    r_real[i] = static_cast<Real>(r[i]);
     m = std::max(m, std::abs(r[i]));
     w = std::max(w, weight[i] * std::abs(r[i]));
   }
@@ -372,9 +373,9 @@ HarmonicSolve SolveHarmonic(ImageD& map, const Mask& unknown, const Holes& holes
   const Level& level = multigrid.finest();
   const int n = level.size();
 
-  // The CG vectors, compact; p has the zero slot n that missing neighbours read.
+  // The CG vectors, compact; p has the zero slot n that missing neighbours read. The V-cycle reads r in float.
   std::vector<double> x(n), r(n), p(n + 1, 0.0), q(n);
-  std::vector<Real> z(n + 1, 0);
+  std::vector<Real> r_real(n), z(n + 1, 0);
   // The maximum-principle factor ρ² of every unknown's hole (the stop test reads it every iteration).
   std::vector<double> factor(n);
 #pragma omp parallel for schedule(static) if (n > kParallelMin)
@@ -386,11 +387,11 @@ HarmonicSolve SolveHarmonic(ImageD& map, const Mask& unknown, const Holes& holes
   // |avg4 − D| = |r| / 4 (A = 4 I − neighbours).
   const double r_target = 4 * bound_target;
   HarmonicSolve solve;
-  ResidualMax r_max = TrueResidual(level, x.data(), factor, map.data(), r.data());
+  ResidualMax r_max = TrueResidual(level, x.data(), factor, map.data(), r.data(), r_real.data());
   double rz = 0;
   bool confirmed = true;  // r_max is that of the true residual
   while (r_max.weighted > r_target && solve.iterations < max_iterations) {
-    multigrid.Apply(r.data(), z.data());
+    multigrid.Apply(r_real.data(), z.data());
     const double rz_new = BlockSum(n, [&](int i) { return r[i] * z[i]; });
     const double beta = solve.iterations == 0 ? 0.0 : rz_new / rz;
     rz = rz_new;
@@ -409,6 +410,7 @@ HarmonicSolve SolveHarmonic(ImageD& map, const Mask& unknown, const Holes& holes
     for (int i = 0; i < n; ++i) {
       x[i] += alpha * p[i];
       r[i] -= alpha * q[i];
+      r_real[i] = static_cast<Real>(r[i]);
       m = std::max(m, std::abs(r[i]));
       w = std::max(w, factor[i] * std::abs(r[i]));
     }
@@ -417,12 +419,12 @@ HarmonicSolve SolveHarmonic(ImageD& map, const Mask& unknown, const Holes& holes
     ++solve.iterations;
     // Confirm on the true residual: the recurrence drifts from it by rounding.
     if (r_max.weighted <= r_target) {
-      r_max = TrueResidual(level, x.data(), factor, map.data(), r.data());
+      r_max = TrueResidual(level, x.data(), factor, map.data(), r.data(), r_real.data());
       confirmed = true;
     }
   }
   // The map holds x, and r_max is its true residual.
-  if (!confirmed) r_max = TrueResidual(level, x.data(), factor, map.data(), r.data());
+  if (!confirmed) r_max = TrueResidual(level, x.data(), factor, map.data(), r.data(), r_real.data());
   solve.max_diff = r_max.plain / 4;
   solve.error_bound = r_max.weighted / 4;
   solve.converged = r_max.weighted <= r_target;
