@@ -184,7 +184,7 @@ FillResult PaperSweep(ImageD& map, const Mask& unknown, const FillOptions& optio
 constexpr int kCoarse = 4;
 
 void CoarseStart(const ImageF& disparity, const Mask& invalid, double b_init, const FillOptions& options,
-                 const Mask& unknown, ImageD& map) {
+                 const Mask& unknown, bool parallel, ImageD& map) {
   const int rows = static_cast<int>(disparity.rows()), cols = static_cast<int>(disparity.cols());
   const int R = rows / kCoarse, C = cols / kCoarse;
   if (R < 16 || C < 16) return;
@@ -212,7 +212,7 @@ void CoarseStart(const ImageF& disparity, const Mask& invalid, double b_init, co
   FillOptions loose = options;
   loose.tolerance = std::max(options.tolerance, 1e-2);  // a start needs no more
   const ImageF filled = FillInvalid(coarse, coarse_invalid, b_init, loose).filled;
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (parallel)
   for (int r = 1; r < rows - 1; ++r) {
     const double y = std::clamp((r + 0.5) / kCoarse - 0.5, 0.0, R - 1.0);
     const int y0 = std::min(static_cast<int>(y), R - 2);
@@ -238,7 +238,7 @@ FillResult FillInvalid(const ImageF& disparity, const Mask& invalid, double b_in
   ImageD map(rows, cols);
   Mask unknown(rows, cols);
   double lo = b_init, hi = b_init;  // the range of the Dirichlet data
-  bool any_hole = false;
+  long unknowns = 0;
   for (int r = 0; r < rows; ++r) {
     const float* in = &disparity(r, 0);
     const std::uint8_t* bad = &invalid(r, 0);
@@ -254,7 +254,7 @@ FillResult FillInvalid(const ImageF& disparity, const Mask& invalid, double b_in
     for (int c = 1; c < cols - 1; ++c) {
       hole[c] = bad[c] != 0;
       out[c] = bad[c] ? b_init : static_cast<double>(in[c]);
-      any_hole |= bad[c] != 0;
+      unknowns += bad[c] != 0;
       if (!bad[c]) lo = std::min(lo, out[c]), hi = std::max(hi, out[c]);
     }
   }
@@ -264,7 +264,7 @@ FillResult FillInvalid(const ImageF& disparity, const Mask& invalid, double b_in
   const internal::Holes holes = FindHoles(unknown);
 
   FillResult result;
-  if (!any_hole) {  // nothing to relax
+  if (unknowns == 0) {  // nothing to relax
     result.converged = true;
     result.filled = map.cast<float>();
     return result;
@@ -276,9 +276,10 @@ FillResult FillInvalid(const ImageF& disparity, const Mask& invalid, double b_in
     return result;
   }
   const double target = options.tolerance * (hi - lo);
-  CoarseStart(disparity, invalid, b_init, options, unknown, map);
+  const bool parallel = unknowns > internal::kParallelUnknowns;
+  CoarseStart(disparity, invalid, b_init, options, unknown, parallel, map);
   const internal::HarmonicSolve solve =
-      internal::SolveHarmonic(map, unknown, holes, target, options.max_iterations);
+      internal::SolveHarmonic(map, unknown, holes, target, options.max_iterations, parallel);
   result.iterations = solve.iterations;
   result.max_diff = solve.max_diff;
   result.error_bound = solve.error_bound;

@@ -22,11 +22,16 @@ struct Holes {
   std::vector<double> rho2;  ///< per hole: ρ², the squared radius of a disc holding its bounding box and rim
 };
 
+/// A solve with fewer unknowns runs on one thread. Its passes take 50–300 µs each, ~25 of them per iteration: on
+/// the 2-core machine a second thread gained little even before the vectors were compact, and with other work
+/// beside it (OpenMP's spinning waits on a busy core) a 640 × 480 solve took 3–30× longer on 2 threads than on 1.
+constexpr int kParallelUnknowns = 500000;
+
 /// Solves 4 D(p) = Σ D(4 neighbours of p) at every pixel with unknown(p) != 0, the other pixels of `map` being the
 /// Dirichlet data; `map` holds the start values at the unknowns on entry and the solution on return. Stops when
 /// max ρ²(p) · |avg4 − D|(p) ≤ bound_target or after max_iterations (ρ² of p's hole: the maximum-principle factor).
-/// Precondition: no unknown on the border.
+/// `parallel`: the loops may fork (large solves). Precondition: no unknown on the border.
 HarmonicSolve SolveHarmonic(ImageD& map, const Mask& unknown, const Holes& holes, double bound_target,
-                            int max_iterations);
+                            int max_iterations, bool parallel);
 
 }  // namespace bestpick::scene::internal

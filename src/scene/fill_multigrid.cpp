@@ -46,6 +46,7 @@ constexpr int kDotBlock = 4096;  // the fixed blocks of the deterministic sums
 struct Level {
   int rows = 0, cols = 0;
   bool unit = false;
+  bool parallel = false;  // the solve may fork (see kParallelUnknowns)
   std::vector<int> index;  // rows × cols → unknown or kNone (the set-up only)
   std::vector<int> cell;   // unknown → r · cols + c
   int num_red = 0;
@@ -72,7 +73,7 @@ struct Level {
 template <typename Active>
 void NumberCells(Level& level, const Active& active) {
   const int rows = level.rows, cols = level.cols;
-  const bool parallel = rows * cols > kParallelMin;
+  const bool parallel = level.parallel && rows * cols > kParallelMin;
   level.index.resize(static_cast<size_t>(rows) * cols);
   std::vector<int> count(2 * static_cast<size_t>(rows), 0);  // count[2r + colour]
 #pragma omp parallel for schedule(static) if (parallel)
@@ -134,6 +135,7 @@ int FineUnknown(const Level& fine, int r, int c) {
 // The 2 × 2 aggregates of `fine` as the next level, with A_c = kCoarseScale · Pᵀ A P.
 Level Coarsen(Level& fine) {
   Level coarse;
+  coarse.parallel = fine.parallel;
   coarse.rows = (fine.rows + 1) / 2;
   coarse.cols = (fine.cols + 1) / 2;
   NumberCells(coarse, [&](int r, int c) {
@@ -142,7 +144,7 @@ Level Coarsen(Level& fine) {
   });
   const int n_red = fine.num_red, n = coarse.size();
   fine.parent.resize(n_red);
-#pragma omp parallel for schedule(static) if (n_red > kParallelMin)
+#pragma omp parallel for schedule(static) if (fine.parallel && n_red > kParallelMin)
   for (int r = 0; r < fine.rows; ++r) {
     const int* coarse_row = &coarse.index[static_cast<size_t>(r / 2) * coarse.cols];
     for (int i = fine.row_red[r]; i < fine.row_red[r + 1]; ++i) {
@@ -153,7 +155,7 @@ Level Coarsen(Level& fine) {
   coarse.inv_diag.resize(n);
   coarse.weight.resize(n);
   coarse.red_children.resize(n);
-#pragma omp parallel for schedule(static) if (n > kParallelMin)
+#pragma omp parallel for schedule(static) if (fine.parallel && n > kParallelMin)
   for (int k = 0; k < n; ++k) {
     const int r = coarse.cell[k] / coarse.cols, c = coarse.cell[k] - r * coarse.cols;
     double diag = 0;
@@ -198,7 +200,7 @@ inline Real Update(const Level& level, int i, const B* b, const Real* e) {
 // Gauss-Seidel on unknowns [begin, end), all of one colour: their neighbours are of the other one.
 template <bool kUnit, typename B>
 void RelaxColour(const Level& level, const B* b, Real* e, int begin, int end) {
-#pragma omp parallel for schedule(static) if (end - begin > kParallelMin)
+#pragma omp parallel for schedule(static) if (level.parallel && end - begin > kParallelMin)
   for (int i = begin; i < end; ++i) e[i] = Update<kUnit>(level, i, b, e);
 }
 
@@ -207,7 +209,7 @@ void RelaxColour(const Level& level, const B* b, Real* e, int begin, int end) {
 template <bool kUnit, typename B>
 void PreSmooth(const Level& level, const B* b, Real* e) {
   const int n = level.size(), m = level.num_red;
-#pragma omp parallel for schedule(static) if (m > kParallelMin)
+#pragma omp parallel for schedule(static) if (level.parallel && m > kParallelMin)
   for (int i = 0; i < m; ++i) {
     e[i] = kUnit ? Real(0.25) * b[i] : b[i] * level.inv_diag[i];
   }
@@ -233,7 +235,7 @@ void PostSmooth(const Level& level, const B* b, Real* e) {
 template <bool kUnit, typename B>
 void RestrictResidual(const Level& fine, const B* b, const Real* e, Level& coarse) {
   const int n = coarse.size();
-#pragma omp parallel for schedule(static) if (n > kParallelMin)
+#pragma omp parallel for schedule(static) if (fine.parallel && n > kParallelMin)
   for (int k = 0; k < n; ++k) {
     Real s = 0;
     for (const int i : coarse.red_children[k]) {
@@ -254,15 +256,16 @@ void RestrictResidual(const Level& fine, const B* b, const Real* e, Level& coars
 // e_fine += P e_coarse at the red unknowns (the post-smoothing overwrites the black ones first).
 void Prolong(const Level& coarse, const Level& fine, Real* e) {
   const int m = fine.num_red;
-#pragma omp parallel for schedule(static) if (m > kParallelMin)
+#pragma omp parallel for schedule(static) if (fine.parallel && m > kParallelMin)
   for (int i = 0; i < m; ++i) e[i] += coarse.e[fine.parent[i]];
 }
 
 class Multigrid {
  public:
-  explicit Multigrid(const Mask& unknown) {
+  Multigrid(const Mask& unknown, bool parallel) {
     levels_.emplace_back();
     Level& finest = levels_.back();
+    finest.parallel = parallel;
     finest.rows = static_cast<int>(unknown.rows());
     finest.cols = static_cast<int>(unknown.cols());
     finest.unit = true;
@@ -327,10 +330,10 @@ class Multigrid {
 
 // Σ_{i < n} term(i), in fixed blocks summed in order: the same bits for any number of threads.
 template <typename Term>
-double BlockSum(int n, const Term& term) {
+double BlockSum(bool parallel, int n, const Term& term) {
   const int blocks = (n + kDotBlock - 1) / kDotBlock;
   std::vector<double> partial(blocks, 0.0);
-#pragma omp parallel for schedule(static) if (n > kParallelMin)
+#pragma omp parallel for schedule(static) if (parallel && n > kParallelMin)
   for (int k = 0; k < blocks; ++k) {
     const int end = std::min(n, (k + 1) * kDotBlock);
     double s = 0;
@@ -351,10 +354,10 @@ struct ResidualMax {
 ResidualMax TrueResidual(const Level& level, const double* x, const std::vector<double>& weight, double* map,
                          double* r, Real* r_real) {
   const int n = level.size(), cols = level.cols;
-#pragma omp parallel for schedule(static) if (n > kParallelMin)
+#pragma omp parallel for schedule(static) if (level.parallel && n > kParallelMin)
   for (int i = 0; i < n; ++i) map[level.cell[i]] = x[i];
   double m = 0, w = 0;
-#pragma omp parallel for reduction(max : m, w) schedule(static) if (n > kParallelMin)
+#pragma omp parallel for reduction(max : m, w) schedule(static) if (level.parallel && n > kParallelMin)
   for (int i = 0; i < n; ++i) {
     const int c = level.cell[i];
     r[i] = map[c - cols] + map[c + cols] + map[c - 1] + map[c + 1] - 4 * map[c];
@@ -368,8 +371,8 @@ ResidualMax TrueResidual(const Level& level, const double* x, const std::vector<
 }  // namespace
 
 HarmonicSolve SolveHarmonic(ImageD& map, const Mask& unknown, const Holes& holes, double bound_target,
-                            int max_iterations) {
-  Multigrid multigrid(unknown);
+                            int max_iterations, bool parallel) {
+  Multigrid multigrid(unknown, parallel);
   const Level& level = multigrid.finest();
   const int n = level.size();
 
@@ -378,7 +381,7 @@ HarmonicSolve SolveHarmonic(ImageD& map, const Mask& unknown, const Holes& holes
   std::vector<Real> r_real(n), z(n + 1, 0);
   // The maximum-principle factor ρ² of every unknown's hole (the stop test reads it every iteration).
   std::vector<double> factor(n);
-#pragma omp parallel for schedule(static) if (n > kParallelMin)
+#pragma omp parallel for schedule(static) if (parallel && n > kParallelMin)
   for (int i = 0; i < n; ++i) {
     x[i] = map.data()[level.cell[i]];
     factor[i] = holes.rho2[holes.label[level.cell[i]]];
@@ -392,13 +395,13 @@ HarmonicSolve SolveHarmonic(ImageD& map, const Mask& unknown, const Holes& holes
   bool confirmed = true;  // r_max is that of the true residual
   while (r_max.weighted > r_target && solve.iterations < max_iterations) {
     multigrid.Apply(r_real.data(), z.data());
-    const double rz_new = BlockSum(n, [&](int i) { return r[i] * z[i]; });
+    const double rz_new = BlockSum(parallel, n, [&](int i) { return r[i] * z[i]; });
     const double beta = solve.iterations == 0 ? 0.0 : rz_new / rz;
     rz = rz_new;
-#pragma omp parallel for schedule(static) if (n > kParallelMin)
+#pragma omp parallel for schedule(static) if (parallel && n > kParallelMin)
     for (int i = 0; i < n; ++i) p[i] = z[i] + beta * p[i];
     // q = A p and p · q in one pass.
-    const double pq = BlockSum(n, [&](int i) {
+    const double pq = BlockSum(parallel, n, [&](int i) {
       const std::array<int, 4>& j = level.nbr[i];
       q[i] = 4 * p[i] - ((p[j[0]] + p[j[1]]) + (p[j[2]] + p[j[3]]));
       return p[i] * q[i];
@@ -406,7 +409,7 @@ HarmonicSolve SolveHarmonic(ImageD& map, const Mask& unknown, const Holes& holes
     const double alpha = rz / pq;
     // x += α p, r −= α q and the stop test's maxima in one pass.
     double m = 0, w = 0;
-#pragma omp parallel for reduction(max : m, w) schedule(static) if (n > kParallelMin)
+#pragma omp parallel for reduction(max : m, w) schedule(static) if (parallel && n > kParallelMin)
     for (int i = 0; i < n; ++i) {
       x[i] += alpha * p[i];
       r[i] -= alpha * q[i];

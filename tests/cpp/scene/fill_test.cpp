@@ -264,7 +264,7 @@ TEST(FillTest, NoHoleReturnsTheMapWithItsBorder) {
 }
 
 TEST(FillTest, SameOutputForOneAndTwoThreads) {
-  // Big enough that every parallel loop forks.
+  // Big enough that the paper sweep forks (the fast solve forks from 500,000 unknowns: the next test).
   const ImageF d = Surface(300, 400);
   const Mask invalid = RandomBlobs(300, 400, 60, 30, 11);
   ImageF fast[2], paper[2];
@@ -276,6 +276,26 @@ TEST(FillTest, SameOutputForOneAndTwoThreads) {
   SetNumThreads(0);
   EXPECT_TRUE(fast[0] == fast[1]);
   EXPECT_TRUE(paper[0] == paper[1]);
+}
+
+TEST(FillTest, SameOutputForOneAndTwoThreadsOnALargeSolve) {
+  // Over 500,000 unknowns: the fast solve forks (smaller ones run on one thread).
+  const int rows = 720, cols = 720;
+  const ImageF d = Surface(rows, cols);
+  Mask invalid = Mask::Ones(rows, cols);
+  for (int r = 40; r < rows; r += 90) {
+    for (int c = 50; c < cols; c += 110) invalid(r, c) = 0;
+  }
+  FillResult fast[2];
+  for (int t = 0; t < 2; ++t) {
+    SetNumThreads(t + 1);
+    fast[t] = FillInvalid(d, invalid, kBInit);
+  }
+  SetNumThreads(0);
+  ASSERT_TRUE(fast[0].converged);
+  EXPECT_EQ(fast[0].iterations, fast[1].iterations);
+  EXPECT_TRUE(fast[0].filled == fast[1].filled);
+  EXPECT_LE(fast[0].error_bound, 5e-4 * (kBInit - d.minCoeff()));
 }
 
 #define EXPECT_INPUT_ERROR(statement, pattern)                                          \
