@@ -200,7 +200,8 @@ void CoarseStart(const ImageF& disparity, const Mask& invalid, double b_init, co
       const std::uint8_t* bad = &invalid(y, 0);
       for (int c = 0; c < C; ++c) {
         for (int x = c * kCoarse; x < (c + 1) * kCoarse; ++x) {
-          if (!bad[x]) sum[c] += in[x], ++count[c];
+          sum[c] += bad[x] ? 0.0 : in[x];
+          count[c] += bad[x] == 0;
         }
       }
     }
@@ -255,7 +256,7 @@ FillResult FillInvalid(const ImageF& disparity, const Mask& invalid, double b_in
       hole[c] = bad[c] != 0;
       out[c] = bad[c] ? b_init : static_cast<double>(in[c]);
       unknowns += bad[c] != 0;
-      if (!bad[c]) lo = std::min(lo, out[c]), hi = std::max(hi, out[c]);
+      lo = std::min(lo, out[c]), hi = std::max(hi, out[c]);  // b_init at the holes: in [lo, hi] already
     }
   }
   // Maximum principle: with φ(p) = (ρ² − |p − centre|²)/4 ≥ 0 on the holes and their rim, 4φ − Σφ = 1 at every

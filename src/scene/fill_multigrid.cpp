@@ -376,8 +376,8 @@ HarmonicSolve SolveHarmonic(ImageD& map, const Mask& unknown, const Holes& holes
   const Level& level = multigrid.finest();
   const int n = level.size();
 
-  // The CG vectors, compact; p has the zero slot n that missing neighbours read. The V-cycle reads r in float.
-  std::vector<double> x(n), r(n), p(n + 1, 0.0), q(n);
+  // The CG vectors, compact; z has the zero slot n that missing neighbours read. The V-cycle reads r in float.
+  std::vector<double> x(n), r(n), p(n, 0.0), q(n, 0.0);
   std::vector<Real> r_real(n), z(n + 1, 0);
   // The maximum-principle factor ρ² of every unknown's hole (the stop test reads it every iteration).
   std::vector<double> factor(n);
@@ -398,12 +398,12 @@ HarmonicSolve SolveHarmonic(ImageD& map, const Mask& unknown, const Holes& holes
     const double rz_new = BlockSum(parallel, n, [&](int i) { return r[i] * z[i]; });
     const double beta = solve.iterations == 0 ? 0.0 : rz_new / rz;
     rz = rz_new;
-#pragma omp parallel for schedule(static) if (parallel && n > kParallelMin)
-    for (int i = 0; i < n; ++i) p[i] = z[i] + beta * p[i];
-    // q = A p and p · q in one pass.
+    // p = z + β p, and q = A p by the same recurrence, q = A z + β q (A z reads the float z, half the bytes of
+    // p), with p · q, in one pass.
     const double pq = BlockSum(parallel, n, [&](int i) {
       const std::array<int, 4>& j = level.nbr[i];
-      q[i] = 4 * p[i] - ((p[j[0]] + p[j[1]]) + (p[j[2]] + p[j[3]]));
+      p[i] = z[i] + beta * p[i];
+      q[i] = (4.0 * z[i] - ((double(z[j[0]]) + z[j[1]]) + (double(z[j[2]]) + z[j[3]]))) + beta * q[i];
       return p[i] * q[i];
     });
     const double alpha = rz / pq;
