@@ -18,7 +18,8 @@ void DefinePicks(py::module_& m) {
       [](const quality::GraspSet& grasps, const scene::PileModel& pile, const gripper::Gripper& gripper,
          const py::object& eta, const std::vector<int>& clearance, const std::optional<double>& margin,
          const std::optional<Eigen::Vector3d>& approach_axis, double approach_half_angle,
-         const std::optional<Eigen::Matrix<double, 2, 3, Eigen::RowMajor>>& workspace) {
+         const std::optional<Eigen::Matrix<double, 2, 3, Eigen::RowMajor>>& workspace,
+         const std::optional<std::vector<int>>& candidates) {
         picks::PickOptions options;
         options.eta = eta.is_none() ? 0 : eta.cast<int>();
         if (!eta.is_none() && options.eta == 0) throw InputError("plan_picks: eta must be >= 1, or None for all");
@@ -28,6 +29,12 @@ void DefinePicks(py::module_& m) {
         options.approach_half_angle = approach_half_angle;
         if (workspace) {
           options.workspace = Eigen::AlignedBox3d(workspace->row(0).transpose(), workspace->row(1).transpose());
+        }
+        if (candidates) {
+          if (candidates->empty()) {
+            throw InputError("plan_picks: candidates must name at least one instance, or be None for all");
+          }
+          options.candidates = *candidates;
         }
         picks::PickResult result;
         {
@@ -65,12 +72,14 @@ void DefinePicks(py::module_& m) {
       py::arg("grasp_set"), py::arg("pile_model"), py::arg("gripper"), py::arg("eta") = 120,
       py::arg("clearance") = std::vector<int>{1, 2, 3}, py::arg("margin") = py::none(),
       py::arg("approach_axis") = py::none(), py::arg("approach_half_angle") = 0.0,
-      py::arg("workspace") = py::none(),
+      py::arg("workspace") = py::none(), py::arg("candidates") = py::none(),
       "The clear picks of every candidate of the pile model with the top eta grasps (None: the whole set), ranked "
       "by Q (then candidate, then grasp): a dict of arrays (candidate, grasp, Q, q, r, camera_from_gripper N x 4 x "
       "4, clearance_level = the highest level clear) and the number of pick checks made. Optional filters: the "
       "approach within approach_half_angle of approach_axis (camera frame), the tool centre point inside "
-      "workspace = [[xmin, ymin, zmin], [xmax, ymax, zmax]].");
+      "workspace = [[xmin, ymin, zmin], [xmax, ymax, zmax]]. candidates: the instance indices to plan on (None: "
+      "every instance); every instance is an obstacle either way, and 'candidate' in the result and the "
+      "per-candidate counts (one per instance) are instance indices.");
 }
 
 }  // namespace bestpick::python

@@ -347,12 +347,44 @@ void DefineScene(py::module_& m) {
           },
           py::arg("disparity"), py::arg("camera"), py::arg("min_disparity"), py::arg("candidates") = py::none(),
           py::arg("part") = py::none(), py::arg("bin") = py::none(), py::arg("options") = PileOptions())
+      .def_static(
+          "from_parts",
+          [](const py::object& part, const py::object& poses, const std::optional<Bin>& bin) {
+            const std::optional<PartModel> model = PartArg(part);
+            if (!model) {
+              throw InputError("PileModel.from_parts: part: expected a bestpick.Mesh or a bestpick.PartModel");
+            }
+            const auto list = PoseList(poses, "poses");
+            py::gil_scoped_release release;
+            return PileModel::FromParts(*model, list, bin);
+          },
+          py::arg("part"), py::arg("poses"), py::arg("bin") = py::none(),
+          "A pile of known parts without a surface (Section 4.2.1: simulated piles, exact meshes, known poses, no "
+          "camera): an instance of part (a Mesh or PartModel) at every pose (N x 4 x 4, e.g. world_from_parts: ALL "
+          "the parts, not only the candidates) and the bin's five boxes, floor included. The poses' frame plays the "
+          "camera's role (the bin goes at its world_from_bin in it); nothing lies behind anything. Plan on a subset "
+          "with plan_picks(..., candidates=[...]).")
       .def("mesh", &PileModel::Mesh, "Surface, part instances and bin as one mesh, camera frame (for a viewer).")
       .def("surface_mesh", [](const PileModel& p) { return p.surface().Mesh(); })
       .def_property_readonly("surface_depth", [](const PileModel& p) { return p.surface().depth(); },
                              "The surface's depth grid [m] (down-sampled).")
       .def_property_readonly("surface_camera", [](const PileModel& p) { return p.surface().camera(); })
       .def_property_readonly("num_instances", &PileModel::num_instances)
+      .def_property_readonly("has_surface", &PileModel::has_surface,
+                             "False for a model made by from_parts (surface_* then raise bestpick.Error).")
+      .def_property_readonly("camera_from_parts",
+                             [](const PileModel& p) {
+                               const auto& poses = p.camera_from_parts();
+                               py::array_t<double> out({static_cast<py::ssize_t>(poses.size()), py::ssize_t{4},
+                                                        py::ssize_t{4}});
+                               for (size_t i = 0; i < poses.size(); ++i) {
+                                 for (int a = 0; a < 4; ++a) {
+                                   for (int b = 0; b < 4; ++b) out.mutable_at(i, a, b) = poses[i].matrix()(a, b);
+                                 }
+                               }
+                               return out;
+                             },
+                             "The instances' poses (N x 4 x 4) in the model's frame.")
       .def_property_readonly("has_bin", &PileModel::has_bin)
       .def_property_readonly("filled_fraction", &PileModel::filled_fraction)
       .def_property_readonly("stage_times", [](const PileModel& p) { return StageList(p.stage_times()); },

@@ -35,6 +35,9 @@ void PickOptions::Validate(const std::string& what) const {
   if (workspace && (workspace->isEmpty() || !workspace->min().allFinite() || !workspace->max().allFinite())) {
     throw InputError(what + ".workspace: expected a finite, non-empty box");
   }
+  for (const int c : candidates) {
+    if (c < 0) throw InputError(what + ".candidates: expected instance indices >= 0, got " + std::to_string(c));
+  }
 }
 
 PickResult PlanPicks(const quality::GraspSet& grasps, const scene::PileModel& pile, const gripper::Gripper& gripper,
@@ -48,7 +51,22 @@ PickResult PlanPicks(const quality::GraspSet& grasps, const scene::PileModel& pi
     throw InputError("grasp set: made for part " + grasps.part_name + " (hash " + grasps.part_hash +
                      "), not for the pile's part (" + quality::ContentHash(pile.part()->mesh()) + ")");
   }
-  const int num_candidates = pile.num_instances();
+  const int num_instances = pile.num_instances();
+  // The instances to plan on, in the order given (the ranking below does not depend on it).
+  std::vector<int> candidates = options.candidates;
+  if (candidates.empty()) {
+    for (int i = 0; i < num_instances; ++i) candidates.push_back(i);
+  } else {
+    std::vector<char> seen(num_instances, 0);
+    for (const int c : candidates) {
+      if (c >= num_instances) {
+        throw InputError("pick options.candidates: instance " + std::to_string(c) + " does not exist (the pile "
+                         "model has " + std::to_string(num_instances) + " instances)");
+      }
+      if (seen[c]++) throw InputError("pick options.candidates: instance " + std::to_string(c) + " given twice");
+    }
+  }
+  const int num_candidates = static_cast<int>(candidates.size());
   const int num_grasps =
       options.eta == 0 ? static_cast<int>(grasps.grasps.size())
                        : std::min(options.eta, static_cast<int>(grasps.grasps.size()));
@@ -72,7 +90,7 @@ PickResult PlanPicks(const quality::GraspSet& grasps, const scene::PileModel& pi
   std::vector<std::int64_t> checks(pairs, 0);
 #pragma omp parallel for schedule(dynamic, 16)
   for (int k = 0; k < pairs; ++k) {
-    const int c = k / num_grasps, g = k % num_grasps;
+    const int c = candidates[k / num_grasps], g = k % num_grasps;
     const Eigen::Isometry3d camera_from_gripper = pile.camera_from_parts()[c] * grasps.grasps[g].X_PG;
     if ((options.approach_axis && camera_from_gripper.linear().col(2).dot(axis) < cos_cone) ||
         (options.workspace && !options.workspace->contains(camera_from_gripper.translation()))) {
@@ -94,10 +112,10 @@ PickResult PlanPicks(const quality::GraspSet& grasps, const scene::PileModel& pi
   }
 
   PickResult result;
-  result.clear_per_candidate.assign(num_candidates, 0);
-  result.filtered_per_candidate.assign(num_candidates, 0);
+  result.clear_per_candidate.assign(num_instances, 0);
+  result.filtered_per_candidate.assign(num_instances, 0);
   for (int k = 0; k < pairs; ++k) {
-    const int c = k / num_grasps, g = k % num_grasps;
+    const int c = candidates[k / num_grasps], g = k % num_grasps;
     result.checks += checks[k];
     if (passed[k] < 0) {
       ++result.filtered_per_candidate[c];

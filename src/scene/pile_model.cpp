@@ -90,7 +90,8 @@ struct PileModel::Impl {
 
   // The pipeline from a disparity-like map (fx · baseline / z) at full resolution.
   void Build(const ImageF& map, Mask invalid, const StereoCamera& camera, const PileOptions& options);
-  void AddInstances(const std::vector<Eigen::Isometry3d>& poses, const PartModel* model);
+  void AddInstances(const std::vector<Eigen::Isometry3d>& poses, const PartModel* model,
+                    const std::string& noun = "candidate");
   void AddBin(const std::optional<Bin>& bin, const Eigen::Isometry3d& world_from_camera, bool use);
 };
 
@@ -139,14 +140,15 @@ void PileModel::Impl::Build(const ImageF& map, Mask invalid, const StereoCamera&
   }
 }
 
-void PileModel::Impl::AddInstances(const std::vector<Eigen::Isometry3d>& poses, const PartModel* model) {
+void PileModel::Impl::AddInstances(const std::vector<Eigen::Isometry3d>& poses, const PartModel* model,
+                                   const std::string& noun) {
   if (poses.empty()) return;
   if (model == nullptr) {
     throw InputError("pile model: " + std::to_string(poses.size()) + " candidates but no part mesh");
   }
   for (size_t i = 0; i < poses.size(); ++i) {
     if (!poses[i].matrix().allFinite()) {
-      throw InputError("pile model: candidate " + std::to_string(i) + " has a non-finite pose");
+      throw InputError("pile model: " + noun + " " + std::to_string(i) + " has a non-finite pose");
     }
   }
   part = *model;
@@ -206,6 +208,17 @@ PileModel PileModel::FromDepth(const ImageF& depth, const StereoCamera& camera,
   return PileModel(std::move(impl));
 }
 
+PileModel PileModel::FromParts(const PartModel& part, const std::vector<Eigen::Isometry3d>& frame_from_parts,
+                               const std::optional<Bin>& bin) {
+  auto impl = std::make_unique<Impl>();
+  // No surface: only the parts (every one of them, not just the candidates) and the bin occupy space. The frame
+  // plays the camera's role, so the bin's world_from_bin is taken in it (world_from_camera = identity).
+  impl->AddInstances(frame_from_parts, &part, "part");
+  impl->part = part;  // also for an empty pile: the part a grasp set is checked against
+  impl->AddBin(bin, Eigen::Isometry3d::Identity(), true);
+  return PileModel(std::move(impl));
+}
+
 PileModel PileModel::FromScene(const SceneDescription& scene, const PileOptions& options,
                                const PartModel* part) {
   StageTimes read_times;
@@ -256,7 +269,11 @@ PileModel PileModel::FromScene(const SceneDescription& scene, const PileOptions&
   throw InputError("scene: no images (expected 'images.left' and 'images.right', or 'images.depth')");
 }
 
-const HeightField& PileModel::surface() const { return *impl_->surface; }
+bool PileModel::has_surface() const { return impl_->surface.has_value(); }
+const HeightField& PileModel::surface() const {
+  if (!impl_->surface) throw Error("PileModel::surface: this pile model has no surface (made by FromParts)");
+  return *impl_->surface;
+}
 const PartModel* PileModel::part() const { return impl_->part ? &*impl_->part : nullptr; }
 int PileModel::num_instances() const { return static_cast<int>(impl_->camera_from_parts.size()); }
 const std::vector<Eigen::Isometry3d>& PileModel::camera_from_parts() const { return impl_->camera_from_parts; }
@@ -265,7 +282,8 @@ const StageTimes& PileModel::stage_times() const { return impl_->times; }
 double PileModel::filled_fraction() const { return impl_->filled_fraction; }
 
 mesh::TriangleMesh PileModel::Mesh() const {
-  std::vector<mesh::TriangleMesh> pieces{impl_->surface->Mesh()};
+  std::vector<mesh::TriangleMesh> pieces;
+  if (impl_->surface) pieces.push_back(impl_->surface->Mesh());
   for (const auto& pose : impl_->camera_from_parts) pieces.push_back(impl_->part->mesh().Transformed(pose));
   if (impl_->bin) {
     pieces.push_back(impl_->bin->Mesh().Transformed(impl_->camera_from_bin));
@@ -279,7 +297,9 @@ bool PileModel::Collides(const Eigen::Vector3d& size, const Eigen::Isometry3d& c
     throw InputError("PileModel::Collides: expected box sizes > 0");
   }
   const Impl& impl = *impl_;
-  if (impl.surface_fcl) {
+  if (!impl.surface) {
+    // FromParts(): no surface, only the instances and the bin below.
+  } else if (impl.surface_fcl) {
     if (impl.surface->BoxBehindSurface(size, camera_from_box)) return true;
     const fcl::Boxd box(size);
     fcl::CollisionRequestd request;

@@ -29,6 +29,19 @@ struct PickOptions {
   double approach_half_angle = 0.0;  ///< [rad], in [0, π]
   /// Optional filter: the tool centre point inside this box (camera frame).
   std::optional<Eigen::AlignedBox3d> workspace;
+  /// The instances of the pile model to plan picks on (indices into its instances, each at most once, in any
+  /// order); empty = every instance (the candidates of a scene). Every instance is an obstacle whether it is a
+  /// candidate or not, the candidate's own one included: a feasible grasp's open fingers do not touch its part
+  /// (the offline feasibility test), so at clearance level 1 the own instance blocks nothing the grasp set did not
+  /// already exclude, while the enlarged fingers of levels 2 and 3 must clear the target part too, as the paper's
+  /// pile model with the candidates' instances in it demands.
+  ///
+  /// Section 4.2.1 of the paper (simulated piles, PileModel::FromParts()) plans on the last 15 parts dropped of
+  /// 25, against the floor, the bin and every other part, with clearance level 1 alone (unity scale factors, no
+  /// buffer): that experiment reproduces the earlier work [9], which had no clearance computation (the paper adds
+  /// clearance only in Section 4.2.2, "this approach did not provide an explicit computation of clearance"), and
+  /// its poses are exact, so there is no pose or stereo error for a buffer to absorb.
+  std::vector<int> candidates;
 
   /// \throws InputError naming the field: η < 0, an unknown level, levels not ascending, a negative margin, a bad
   ///         cone or an empty workspace
@@ -37,7 +50,8 @@ struct PickOptions {
 
 /// One clear pick: a candidate, a grasp on it, where the gripper goes, and how much clearance it has.
 struct Pick {
-  int candidate = 0;  ///< index into the pile model's part instances (the scene's candidates, in order)
+  int candidate = 0;  ///< index into the pile model's part instances (the scene's candidates, in order), also
+                      ///< when PickOptions::candidates picks a subset
   int grasp = 0;      ///< index into the grasp set (its rank in {G_FULL})
   double Q = 0, q = 0, r = 0;
   Eigen::Isometry3d camera_from_gripper = Eigen::Isometry3d::Identity();  ///< cHg = cHp · pHg
@@ -48,14 +62,17 @@ struct Pick {
 struct PickResult {
   std::vector<Pick> picks;             ///< ranked: Q descending, then candidate, then grasp
   std::int64_t checks = 0;             ///< gripper placements tested (one per pick and clearance level tried)
+  /// Clear picks per instance of the pile model (one entry per instance; 0 for an instance not among
+  /// PickOptions::candidates).
   std::vector<int> clear_per_candidate;
-  std::vector<int> filtered_per_candidate;  ///< grasps the approach cone or the workspace removed
+  std::vector<int> filtered_per_candidate;  ///< grasps the approach cone or the workspace removed, per instance
 };
 
 /// The sweep. OpenMP over (candidate, grasp) pairs; the ranking and every count are the same for any number of
 /// threads. No candidate: no pick.
-/// \throws InputError for bad options, or a grasp set made for another part (the pile's) or another gripper
-///         (their content hashes differ)
+/// \throws InputError for bad options (also a candidate index outside the pile model's instances, or one given
+///         twice), or a grasp set made for another part (the pile's) or another gripper (their content hashes
+///         differ)
 PickResult PlanPicks(const quality::GraspSet& grasps, const scene::PileModel& pile, const gripper::Gripper& gripper,
                      const PickOptions& options = {});
 

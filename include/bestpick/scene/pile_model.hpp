@@ -73,15 +73,29 @@ class PileModel {
                              const std::vector<Eigen::Isometry3d>& camera_from_parts, const PartModel* part,
                              const std::optional<Bin>& bin, const PileOptions& options = {});
 
+  /// A pile of known parts without a surface (Section 4.2.1 of the paper: simulated piles, exact meshes, known
+  /// poses, no camera): one instance of `part` at every pose of `frame_from_parts` (ALL the parts of the pile, not
+  /// only the candidates), and the bin's five boxes (its floor included) when `bin` is given. The frame is any
+  /// frame the poses are given in, e.g. the world (the bin is placed by its `world_from_bin` in that frame);
+  /// `camera_from_parts()` returns these poses and the picks' `camera_from_gripper` are in this frame too. Space
+  /// that no part and no bin box occupies is free: nothing lies "behind" anything. `stage_times()` is empty,
+  /// `filled_fraction()` 0, `has_surface()` false.
+  /// 	hrows InputError for a non-finite pose or a bad bin
+  static PileModel FromParts(const PartModel& part, const std::vector<Eigen::Isometry3d>& frame_from_parts,
+                             const std::optional<Bin>& bin = std::nullopt);
+
   PileModel(PileModel&&) noexcept;
   PileModel& operator=(PileModel&&) noexcept;
   ~PileModel();
 
+  /// Whether the model has a pile surface (every model but FromParts()'s).
+  bool has_surface() const;
+  /// The pile surface. \throws Error for a model without one (FromParts())
   const HeightField& surface() const;
-  /// The surface mesh, the part instances and the bin, camera frame (for a viewer).
+  /// The surface mesh (if any), the part instances and the bin, camera frame (for a viewer).
   mesh::TriangleMesh Mesh() const;
   int num_instances() const;
-  /// The part of the instances (null without candidates).
+  /// The part of the instances (null without candidates or parts).
   const PartModel* part() const;
   const std::vector<Eigen::Isometry3d>& camera_from_parts() const;
   bool has_bin() const;
