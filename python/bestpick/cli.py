@@ -585,6 +585,9 @@ def build_parser():
     p = sub.add_parser("demo", help="run the demo on the data bestpick ships")
     p.add_argument("-o", "--output", default="bestpick-demo", help="folder for the results (default ./bestpick-demo)")
     p.set_defaults(run=cmd_demo)
+
+    from bestpick import experiment  # bestpick experiment {all,grasps,sim-piles,stereo-piles} (issue 7)
+    experiment.register(sub)
     return parser
 
 

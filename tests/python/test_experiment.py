@@ -1,0 +1,205 @@
+"""bestpick experiment (issue 7): the statistics against known values, and the quick mode end to end (shapes of the
+results, not particular values)."""
+
+import json
+import math
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+import bestpick
+from bestpick import experiment
+
+
+def run_cli(*args):
+    exe = Path(sys.executable).with_name("bestpick")
+    command = [str(exe)] if exe.exists() else [sys.executable, "-m", "bestpick"]
+    return subprocess.run(command + list(args), capture_output=True, text=True)
+
+
+# --- statistics (scipy is not a dependency) -------------------------------------------------------------------
+
+
+def test_student_t_matches_known_values():
+    # Closed forms: df = 1 is Cauchy, P(|T| > 1) = 1/2; df = 2: P(|T| > t) = 1 - t / sqrt(2 + t^2).
+    assert experiment.student_t_two_sided(1.0, 1) == pytest.approx(0.5, abs=1e-12)
+    assert experiment.student_t_two_sided(2.0, 2) == pytest.approx(1 - 2 / math.sqrt(6), abs=1e-12)
+    # Table values: the two-sided 5 % and 1 % points.
+    assert experiment.student_t_two_sided(2.228139, 10) == pytest.approx(0.05, abs=1e-6)
+    assert experiment.student_t_two_sided(2.626405, 99) == pytest.approx(0.01, abs=1e-6)
+    assert experiment.student_t_two_sided(0.0, 5) == pytest.approx(1.0)
+    # Far tails stay accurate (the paper's p = 7.55e-25 is of this kind): df = 1, P(|T| > t) ~ 2 / (pi t).
+    assert experiment.student_t_two_sided(1e6, 1) == pytest.approx(2 / (math.pi * 1e6), rel=1e-6)
+    assert 0 < experiment.student_t_two_sided(14.0, 99) < 1e-20
+
+
+def test_betainc_symmetry_and_bounds():
+    for a, b, x in [(0.5, 0.5, 0.3), (3.0, 0.5, 0.9), (50.0, 0.5, 0.99)]:
+        assert experiment.betainc(a, b, x) == pytest.approx(1 - experiment.betainc(b, a, 1 - x), abs=1e-12)
+    assert experiment.betainc(2.0, 1.0, 0.5) == pytest.approx(0.25)  # I_x(2, 1) = x^2
+    with pytest.raises(bestpick.InputError):
+        experiment.betainc(1.0, 1.0, 1.5)
+
+
+def test_paired_t_test():
+    a, b = [8, 9, 7, 10, 8, 9], [5, 6, 5, 6, 4, 7]
+    t, p, df = experiment.paired_t_test(a, b)
+    d = np.subtract(a, b)
+    assert t == pytest.approx(d.mean() / (d.std(ddof=1) / math.sqrt(len(d))))
+    assert df == 5 and 0 < p < 0.001
+    assert experiment.paired_t_test([1, 2, 3], [1, 2, 3])[1] == 1.0
+    assert experiment.paired_t_test([2, 3, 4], [1, 2, 3])[1] == 0.0
+    assert experiment.paired_t_test([1], [2])[1] is None
+    with pytest.raises(bestpick.InputError):
+        experiment.paired_t_test([1, 2], [1])
+
+
+def test_the_papers_table_4_7_gives_its_table_4_8():
+    # The paper's sigma are the gamma fit's with alpha = 2 (mean / sqrt 2), and its "% of trials where more picks
+    # found using {G}" counts ties: recomputed from Table 4.7 with the experiment's own code, to the printed digit.
+    # (Its level-2 means, 3.47 and 29.1, do not match the printed 3.4 and 28.0.)
+    piles = experiment.paper_table_4_7()
+    assert len(piles) == 30
+    summary = experiment._stereo_summary(piles, [1, 2, 3])
+    for level, (mean_n, mean_g, sigma_n, sigma_g, percent) in experiment.PAPER["table_4_8"].items():
+        m = summary[str(level)]
+        assert round(m["percent_G_at_least"]) == percent
+        if level == 2:
+            continue
+        assert round(m["mean_N"], 1) == mean_n and round(m["mean_G"], 1) == mean_g
+        assert round(m["sigma_gamma_N"], 1) == sigma_n and round(m["sigma_gamma_G"], 1) == sigma_g
+    observations = experiment._observations(piles, [1, 2, 3], summary)
+    assert [o["holds"] for o in observations] == [True, True, False, True, True]  # 3: two ties at Q 0.049
+
+
+def test_gamma_pdf_has_the_mean_it_is_given():
+    trapezoid = getattr(np, "trapezoid", None) or np.trapz
+    y = np.linspace(0, 200, 20001)
+    density = experiment.gamma_pdf(y, 10.0)
+    assert trapezoid(density, y) == pytest.approx(1.0, abs=1e-4)
+    assert trapezoid(y * density, y) == pytest.approx(10.0, rel=1e-3)
+
+
+# --- errors -------------------------------------------------------------------------------------------------------
+
+
+def test_bad_arguments_are_one_line_errors_and_write_nothing(tmp_path):
+    result = run_cli("experiment", "everything", "-o", str(tmp_path / "out"))
+    assert result.returncode == 2
+    assert result.stderr.strip().count("\n") == 0 and "bestpick: error:" in result.stderr
+    result = run_cli("experiment", "grasps", "-o", str(tmp_path / "out"), "--seed", "-3")
+    assert result.returncode == 2 and "seed" in result.stderr
+    a_file = tmp_path / "a_file"
+    a_file.write_text("x")
+    result = run_cli("experiment", "grasps", "-o", str(a_file))
+    assert result.returncode == 2 and "not a folder" in result.stderr
+    assert result.stderr.strip().count("\n") == 0
+    assert not (tmp_path / "out").exists()
+    with pytest.raises(bestpick.InputError, match="seed"):
+        experiment.run("grasps", tmp_path / "out2", seed=-1)
+    with pytest.raises(bestpick.InputError, match="expected one of"):
+        experiment.run("nothing", tmp_path / "out2")
+
+
+# --- the quick mode, end to end ------------------------------------------------------------------------------------
+
+
+@pytest.fixture(scope="module")
+def quick_run(tmp_path_factory):
+    pytest.importorskip("mujoco")
+    pytest.importorskip("matplotlib")
+    root = tmp_path_factory.mktemp("experiment")
+    out = root / "results"
+    result = run_cli("experiment", "all", "-o", str(out), "--quick", "--cache", str(root / "cache"))
+    assert result.returncode == 0, result.stderr
+    return out, json.loads((out / "summary.json").read_text()), result.stdout
+
+
+def test_quick_run_writes_the_report_and_nothing_else(quick_run):
+    out, summary, stdout = quick_run
+    names = sorted(p.name for p in out.iterdir())
+    assert names == sorted(["REPORT.md", "summary.json"] + summary["figures"])  # no staging folder left
+    for name in summary["figures"]:
+        assert name.endswith(".png") and (out / name).stat().st_size > 1000
+    for figure in ("fig4_1_grasps.png", "fig4_3_sim_pile.png", "fig4_4_clear_picks.png", "figB_1_histograms.png",
+                   "noise_clear_picks.png"):
+        assert figure in summary["figures"]
+    report = (out / "REPORT.md").read_text()
+    for heading in ("Table 4.2", "Table 4.4", "Table 4.7", "Table 4.8", "observations", "cycle time",
+                    "Pose-estimation noise"):
+        assert heading in report
+    assert "quick sizes" in report
+    assert "wrote" in stdout
+    assert summary["run"]["quick"] is True
+
+
+def test_quick_run_grasps(quick_run):
+    g = quick_run[1]["grasps"]
+    f = g["funnel"]
+    assert f["samples"] >= f["feasible"] >= f["stable"] >= f["robust"] > 0
+    assert g["nominal"]["count"] == 12 and 0 <= g["nominal"]["stable"] <= 12
+    assert 0 < g["best_Q"] <= 1
+
+
+def test_quick_run_sim_piles(quick_run):
+    s = quick_run[1]["sim_piles"]
+    sizes = experiment.QUICK
+    assert len(s["piles"]) == sizes.sim_piles
+    for pile in s["piles"]:
+        for name in ("G", "N"):
+            assert len(pile[f"clear_{name}"]) == sizes.sim_candidates
+            assert all(c >= 0 for c in pile[f"clear_{name}"])
+            assert pile[f"valid_{name}"] == sum(c > 0 for c in pile[f"clear_{name}"])
+            assert 0 <= pile[f"valid_{name}"] <= sizes.sim_candidates
+        # {N} has 12 grasps, {G} the top 10 % of the robust set: no candidate has more clear grasps than that.
+        assert max(pile["clear_N"]) <= 12
+        assert max(pile["clear_G"]) <= s["sizes"]["grasps_G"]
+    assert s["mean_valid_G"] >= 0 and s["mean_valid_N"] >= 0
+    assert s["p"] is None or 0 <= s["p"] <= 1
+    assert s["piles_G_more"] + s["piles_equal"] + s["piles_N_more"] == sizes.sim_piles
+
+
+def test_quick_run_stereo_piles(quick_run):
+    s = quick_run[1]["stereo_piles"]
+    sizes = experiment.QUICK
+    levels = list(sizes.clearance)
+    assert len(s["piles"]) == sizes.stereo_piles
+    for pile in s["piles"]:
+        assert len(pile["candidates"]) == sizes.stereo_candidates
+        for name in ("N", "G"):
+            counts = [pile["levels"][str(L)][name][0] for L in levels]
+            assert all(c >= 0 for c in counts)
+            assert counts == sorted(counts, reverse=True)  # monotone in the clearance level
+            for L in levels:
+                count, best = pile["levels"][str(L)][name]
+                assert (best is None) == (count == 0)
+                if name == "G" and best is not None:
+                    assert best > 0  # {G} is robust, hence stable
+        assert pile["levels"]["1"]["G"][0] <= sizes.eta * sizes.stereo_candidates
+        assert pile["levels"]["1"]["N"][0] <= 12 * sizes.stereo_candidates
+        assert pile["cycle_seconds"] > 0
+    for L in levels:
+        m = s["summary"][str(L)]
+        for key in ("mean_N", "mean_G", "sigma_gamma_N", "sigma_gamma_G", "std_N", "std_G"):
+            assert m[key] >= 0
+        assert 0 <= m["percent_G_more"] <= 100
+    assert [o["number"] for o in s["observations"]] == [1, 2, 3, 4, 5]
+    assert all(isinstance(o["holds"], bool) for o in s["observations"])
+    assert s["observations"][4]["holds"]  # monotone by construction
+    assert s["cycle_time"]["total"]["mean"] > 0
+    assert len(s["noise"]) == len(sizes.noise)
+    for entry in s["noise"]:
+        for name in ("G", "N"):
+            for L in levels:
+                v = entry[name][str(L)]
+                assert 0 <= v["mean_hit"] <= v["mean_clear"]
+                assert 0 <= v["best_pick_hits"] <= v["piles_with_pick"] <= sizes.stereo_piles
+    # Without noise the study plans on the same pile model as the main table: the same counts.
+    exact = s["noise"][0]
+    for L in levels:
+        for name in ("N", "G"):
+            mean = np.mean([p["levels"][str(L)][name][0] for p in s["piles"]])
+            assert exact[name][str(L)]["mean_clear"] == pytest.approx(mean)
