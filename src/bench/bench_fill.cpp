@@ -135,12 +135,12 @@ void BenchFill(const BenchOptions& options) {
                  Format("%.0fx faster, range %.0f px", t_paper / t_fast, range));
   }
 
-  // Threads: the fast fill on 1 and 2 threads (the same bits).
+  // Threads: the fast fill on 1 thread (the same bits; below 500,000 unknowns it runs on one thread anyway).
   const Mask holes = BlobHoles(rows, cols, 0.45, 2);
   SetNumThreads(1);
   const double t1 = MedianSeconds([&] { FillInvalid(disparity, holes, kBInit, fast); }, repeats);
   SetNumThreads(0);
-  PrintRow("fill 45 % blobs: fast, 1 thread", t1);
+  PrintRow("fill 45 % blobs: fast, 1 thread", t1, "one thread below 500,000 unknowns, whatever the setting");
 
   // A full-resolution industrial map (2064 × 1544, the BOP-style depth of issue 5), 40 % blob holes.
   const ImageF big = PileSurface(1544, 2064, 9);

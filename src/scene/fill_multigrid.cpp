@@ -36,9 +36,13 @@ constexpr int kParallelMin = 20000;  // smaller loops run on one thread: the for
 constexpr int kDirectMax = 64;       // a level this small is solved by a dense Cholesky factorisation
 // On smooth errors the aggregation's coarse correction is about half what it should be; over-correcting it by
 // 1 / kCoarseScale is the classic cure (Braess; Notay). 0.5–0.7 measured best on blob holes (24 → 14 iterations
-// with kSweeps = 2).
+// with 2 sweeps on every level).
 constexpr double kCoarseScale = 0.6;
-constexpr int kSweeps = 2;       // red-black Gauss-Seidel sweeps before and after the coarse correction
+// Red-black Gauss-Seidel sweeps before and after the coarse correction, on the finest level and the others: one on
+// the finest takes 1–2 iterations more than two (10–12 instead of 8–11 on 640 × 480) but each is cheaper, 5–10 %
+// less time in all.
+constexpr int kSweepsFine = 1;
+constexpr int kSweepsCoarse = 2;
 constexpr int kDotBlock = 4096;  // the fixed blocks of the deterministic sums
 
 // One grid of the hierarchy. On the finest level (unit) A is 4 I − neighbours; on the others its diagonal and
@@ -208,6 +212,7 @@ void RelaxColour(const Level& level, const B* b, Real* e, int begin, int end) {
 // black neighbours, all zero, so it is b / diag; the black update then reads only the red values just written).
 template <bool kUnit, typename B>
 void PreSmooth(const Level& level, const B* b, Real* e) {
+  constexpr int kSweeps = kUnit ? kSweepsFine : kSweepsCoarse;
   const int n = level.size(), m = level.num_red;
 #pragma omp parallel for schedule(static) if (level.parallel && m > kParallelMin)
   for (int i = 0; i < m; ++i) {
@@ -223,6 +228,7 @@ void PreSmooth(const Level& level, const B* b, Real* e) {
 // Post-smoothing: kSweeps black-red sweeps.
 template <bool kUnit, typename B>
 void PostSmooth(const Level& level, const B* b, Real* e) {
+  constexpr int kSweeps = kUnit ? kSweepsFine : kSweepsCoarse;
   const int n = level.size(), m = level.num_red;
   for (int s = 0; s < kSweeps; ++s) {
     RelaxColour<kUnit>(level, b, e, m, n);
