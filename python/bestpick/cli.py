@@ -586,8 +586,8 @@ def build_parser():
     p.add_argument("-o", "--output", default="bestpick-demo", help="folder for the results (default ./bestpick-demo)")
     p.set_defaults(run=cmd_demo)
 
-    from bestpick import experiment  # bestpick experiment {all,grasps,sim-piles,stereo-piles} (issue 7)
-    experiment.register(sub)
+    from bestpick import experiments  # bestpick experiment {all,grasps,sim-piles,stereo-piles} (issue 7)
+    experiments.register(sub)
     return parser
 
 

@@ -11,7 +11,7 @@ import numpy as np
 import pytest
 
 import bestpick
-from bestpick import experiment
+from bestpick import experiments as experiment
 
 
 def run_cli(*args):
@@ -63,7 +63,7 @@ def test_the_papers_table_4_7_gives_its_table_4_8():
     # (Its level-2 means, 3.47 and 29.1, do not match the printed 3.4 and 28.0.)
     piles = experiment.paper_table_4_7()
     assert len(piles) == 30
-    summary = experiment._stereo_summary(piles, [1, 2, 3])
+    summary = experiment.stereo_summary(piles, [1, 2, 3])
     for level, (mean_n, mean_g, sigma_n, sigma_g, percent) in experiment.PAPER["table_4_8"].items():
         m = summary[str(level)]
         assert round(m["percent_G_at_least"]) == percent
@@ -71,7 +71,7 @@ def test_the_papers_table_4_7_gives_its_table_4_8():
             continue
         assert round(m["mean_N"], 1) == mean_n and round(m["mean_G"], 1) == mean_g
         assert round(m["sigma_gamma_N"], 1) == sigma_n and round(m["sigma_gamma_G"], 1) == sigma_g
-    observations = experiment._observations(piles, [1, 2, 3], summary)
+    observations = experiment.check_observations(piles, [1, 2, 3], summary)
     assert [o["holds"] for o in observations] == [True, True, False, True, True]  # 3: two ties at Q 0.049
 
 

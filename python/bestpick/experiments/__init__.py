@@ -1,0 +1,195 @@
+"""The paper's experiments (Chapter 4 of the thesis, issue 7), rerun with bestpick on the demo con-rod and the
+default gripper: ``bestpick experiment {all,grasps,sim-piles,stereo-piles} -o DIR [--quick] [--seed N]``.
+
+1. **Grasp generation** (Section 4.1): the funnel of Table 4.2 and the T shapes of Figure 4.1.
+2. **Simulated piles** (Section 4.2.1, Tables 4.3-4.4): piles of 25 con-rods dropped one at a time (MuJoCo); the
+   last 15 dropped are the candidates; {G} = the top 10 % of the robust set, {N} = the 12 nominal grasps. A
+   candidate is valid when at least one grasp of the set is collision-free against the floor, the bin and every
+   other part: exact meshes at the simulated poses, no camera (:meth:`bestpick.PileModel.from_parts`). The
+   gripper is the real one, clearance level 1 (unity scale factors): the earlier work this section reproduces had
+   no clearance computation, and the poses are exact. Mean valid candidates of {G} and {N} and a paired t-test.
+3. **Stereo piles** (Section 4.2.2, Tables 4.5-4.8, Figure 4.4, Figure B.1): piles of 13 con-rods, rendered as an
+   active stereo pair, the 3 most visible parts as candidates, the whole online stage (SGBM, cull, fill, surface,
+   instances, bin), eta = 120, clearance levels 1-3; the per-pile table, the summary with the gamma fit (alpha = 2),
+   the bar chart, the histograms and the paper's four observations checked one by one.
+4. **Beyond the paper**: the online cycle time per pile, and the effect of pose-estimation noise on the clear-pick
+   counts (and how many of the picks planned on noisy poses would really hit a part).
+
+Dropped piles are cached (``$BESTPICK_CACHE_DIR/piles`` or ``~/.cache/bestpick/piles``), keyed by everything that
+decides them, so a rerun only redoes the planning. Outputs (``REPORT.md``, ``summary.json``, PNG figures) are
+written to a staging folder inside DIR and moved into place at the end: a failed run leaves no partial file.
+"""
+
+import json
+import os
+import shutil
+import subprocess
+import tempfile
+import time
+from dataclasses import asdict, replace
+from pathlib import Path
+
+import numpy as np
+
+import bestpick
+
+from .config import FULL, PARTS, QUICK, STEREO_SEED_OFFSET, Context, Sizes, _prepare, mirror_twins  # noqa: F401
+from .figures import _pyplot
+from .grasps import run_grasps
+from .paper import PAPER, paper_table_4_7  # noqa: F401
+from .piles import pile_cache_dir, simulated_pile  # noqa: F401
+from .report import _report
+from .sim_piles import run_sim_piles
+from .stats import betainc, format_p, gamma_pdf, gamma_sigma, paired_t_test, student_t_two_sided  # noqa: F401
+from .stereo_piles import check_observations, run_stereo_piles, stereo_summary  # noqa: F401
+
+__all__ = ["FULL", "PAPER", "PARTS", "QUICK", "STEREO_SEED_OFFSET", "Sizes", "betainc", "check_observations",
+           "format_p", "gamma_pdf", "gamma_sigma", "mirror_twins", "paired_t_test", "paper_table_4_7",
+           "pile_cache_dir", "register", "run", "run_grasps", "run_sim_piles", "run_stereo_piles", "simulated_pile",
+           "stereo_summary", "student_t_two_sided"]
+
+
+def _git_commit():
+    try:
+        root = Path(__file__).resolve().parents[2]
+        out = subprocess.run(["git", "-C", str(root), "rev-parse", "--short", "HEAD"], capture_output=True,
+                             text=True, timeout=5)
+        return out.stdout.strip() or None if out.returncode == 0 else None
+    except (OSError, subprocess.SubprocessError):
+        return None
+
+
+def _versions():
+    from importlib import metadata
+
+    versions = {"bestpick": bestpick.__version__}
+    for name in ("mujoco", "coacd", "numpy", "matplotlib"):
+        try:
+            versions[name] = metadata.version(name)
+        except metadata.PackageNotFoundError:
+            versions[name] = None
+    return versions
+
+
+def run(which, output, quick=False, seed=1, sizes=None, cache_dir=None, log=None, command=None):
+    """Runs `which` ("all", "grasps", "sim-piles" or "stereo-piles") and writes REPORT.md, summary.json and the
+    PNG figures into the folder `output`, all at the end (a failed run writes nothing). `sizes` overrides the
+    sizes (:data:`FULL`, or :data:`QUICK` with `quick`). Returns the summary (what summary.json holds)."""
+    if which not in ("all",) + PARTS:
+        raise bestpick.InputError(f"experiment: expected one of all, {', '.join(PARTS)}; got {which!r}")
+    if isinstance(seed, bool) or not isinstance(seed, (int, np.integer)) or seed < 0:
+        raise bestpick.InputError(f"--seed: expected an integer >= 0, got {seed!r}")
+    sizes = sizes or (QUICK if quick else FULL)
+    for name in ("sim_piles", "sim_parts", "stereo_piles", "stereo_parts", "eta"):
+        value = getattr(sizes, name)
+        if isinstance(value, bool) or not isinstance(value, (int, np.integer)) or value < 1:
+            raise bestpick.InputError(f"experiment sizes: {name} must be an integer >= 1, got {value!r}")
+    if not 0 < sizes.top_fraction <= 1:
+        raise bestpick.InputError(f"experiment sizes: top_fraction must be in (0, 1], got {sizes.top_fraction}")
+    if not 1 <= sizes.stereo_candidates <= sizes.stereo_parts:
+        raise bestpick.InputError(f"experiment sizes: expected 1..{sizes.stereo_parts} stereo candidates")
+    out = Path(output)
+    if out.exists() and not out.is_dir():
+        raise bestpick.InputError(f"{out}: exists and is not a folder")
+    log = log or (lambda message: None)
+    # Fail fast on a missing optional dependency, not after an hour of piles: matplotlib for every part's figures,
+    # MuJoCo and CoACD for the piles (ImportError naming the extra to install).
+    try:
+        _pyplot()
+    except ImportError as e:
+        raise ImportError('bestpick experiment draws figures with matplotlib: pip install "bestpick[plot]"') from e
+    if which != "grasps":
+        from bestpick import sim
+
+        sim._import_mujoco()
+        sim._import_coacd()
+    out.mkdir(parents=True, exist_ok=True)
+    staging = Path(tempfile.mkdtemp(prefix=".experiment-", suffix=".tmp", dir=str(out)))
+    started = time.gmtime()
+    start = time.perf_counter()
+    try:
+        ctx = Context(sizes=sizes, seed=int(seed), staging=staging, cache_dir=cache_dir, log=log)
+        _prepare(ctx)
+        summary = {"run": {"command": command or f"bestpick experiment {which}", "which": which,
+                           "quick": bool(quick), "seed": int(seed), "sizes": asdict(sizes),
+                           "versions": _versions(), "commit": _git_commit(),
+                           "threads": bestpick.get_num_threads(),
+                           "started": time.strftime("%Y-%m-%d %H:%M", started)}}
+        parts = PARTS if which == "all" else (which,)
+        if "grasps" in parts:
+            summary["grasps"] = run_grasps(ctx)
+        if "sim-piles" in parts:
+            summary["sim_piles"] = run_sim_piles(ctx)
+        if "stereo-piles" in parts:
+            summary["stereo_piles"] = run_stereo_piles(ctx)
+        summary["failures"] = ctx.failures
+        summary["run"]["seconds"] = time.perf_counter() - start
+        summary["figures"] = list(ctx.figures)
+        (staging / "summary.json").write_text(json.dumps(summary, indent=1, default=_json_default) + "\n")
+        (staging / "REPORT.md").write_text(_report(summary))
+        for name in ["summary.json", "REPORT.md"] + list(ctx.figures):
+            os.chmod(staging / name, 0o644)  # the figures' temporary files are private (mkstemp)
+            os.replace(staging / name, out / name)
+    finally:
+        shutil.rmtree(staging, ignore_errors=True)
+    log(f"wrote {out / 'REPORT.md'}, {out / 'summary.json'} and {len(ctx.figures)} figures "
+        f"in {summary['run']['seconds'] / 60:.1f} min")
+    return summary
+
+
+def _json_default(value):
+    if isinstance(value, (np.integer,)):
+        return int(value)
+    if isinstance(value, (np.floating,)):
+        return float(value)
+    if isinstance(value, np.ndarray):
+        return value.tolist()
+    raise TypeError(f"not JSON: {type(value).__name__}")
+
+
+def cmd_experiment(args):
+    sizes = QUICK if args.quick else FULL
+    overrides = {}
+    if args.sim_piles is not None:
+        overrides["sim_piles"] = args.sim_piles
+    if args.stereo_piles is not None:
+        overrides["stereo_piles"] = args.stereo_piles
+    if overrides:
+        sizes = replace(sizes, **overrides)
+    run(args.which, args.output, quick=args.quick, seed=args.seed, sizes=sizes, cache_dir=args.cache,
+        log=print, command="bestpick " + " ".join(getattr(args, "argv", []) or ["experiment", args.which]))
+    return 0
+
+
+def _count(text):
+    try:
+        value = int(text)
+    except ValueError:
+        raise bestpick.InputError(f"expected a whole number, got {text!r}") from None
+    if value < 1:
+        raise bestpick.InputError(f"expected a number >= 1, got {value}")
+    return value
+
+
+def _seed(text):
+    try:
+        value = int(text)
+    except ValueError:
+        raise bestpick.InputError(f"--seed: expected an integer >= 0, got {text!r}") from None
+    if value < 0:
+        raise bestpick.InputError(f"--seed: expected an integer >= 0, got {value}")
+    return value
+
+
+def register(subparsers):
+    """Adds ``bestpick experiment`` to the CLI's sub-commands."""
+    p = subparsers.add_parser("experiment", help="rerun the paper's experiments (Chapter 4) and write a report")
+    p.add_argument("which", choices=("all",) + PARTS, help="all, or one part: grasps, sim-piles, stereo-piles")
+    p.add_argument("-o", "--output", required=True, help="folder for REPORT.md, summary.json and the figures")
+    p.add_argument("--quick", action="store_true", help="the test suite's small sizes instead of the paper's")
+    p.add_argument("--seed", type=_seed, default=1, help="first seed of the piles (default 1)")
+    p.add_argument("--sim-piles", type=_count, default=None, help="number of simulated piles (default 100)")
+    p.add_argument("--stereo-piles", type=_count, default=None, help="number of stereo piles (default 30)")
+    p.add_argument("--cache", default=None, help="cache folder of dropped piles (default ~/.cache/bestpick/piles)")
+    p.set_defaults(run=cmd_experiment)
+    return p

@@ -1,0 +1,322 @@
+"""Part 3: stereo piles (Section 4.2.2, Tables 4.5-4.8, Figures 4.4, 4.5, B.1, the four observations), and the
+beyond-the-paper studies on them (cycle time, pose noise, mirror twins)."""
+
+import json
+import shutil
+import tempfile
+import time
+from pathlib import Path
+
+import numpy as np
+
+import bestpick
+
+from .config import STEREO_SEED_OFFSET, mirror_twins
+from .figures import _plot_fig4_4, _plot_figB_1, _plot_noise
+from .paper import paper_table_4_7
+from .piles import _piles
+from .stats import format_p, gamma_sigma, paired_t_test
+
+
+def _render_scene(ctx, poses, seed, folder):
+    """What ``bestpick synth`` writes (:func:`bestpick.synth.synthesize`) for a pile already dropped: the default
+    stereo head 1 m above the bin, the rendered active-stereo pair, the most visible parts as candidates (exact
+    poses), calib.yml and scene.json. Returns (scene path, visible fractions, camera_from_parts of every part)."""
+    from bestpick import synth
+
+    s = ctx.sizes
+    camera = bestpick.StereoCamera.looking_down(ctx.bin.world_from_bin[:3, 3], 1.0)
+    render_scene = bestpick.RenderScene.from_parts(ctx.part, poses, ctx.bin)
+    table = render_scene.add_mesh(synth.table_mesh(ctx.bin))
+    render_scene.add_instance(table, ctx.bin.world_from_bin, bestpick.BIN_ID)
+    stereo = bestpick.render(render_scene, camera, mode="stereo")
+    fractions = np.asarray(bestpick.visible_fractions(render_scene, camera, list(range(len(poses)))))
+    camera_from_world = np.linalg.inv(camera.world_from_left)
+    camera_from_parts = np.array([camera_from_world @ pose for pose in poses])
+    chosen = synth.choose_candidates(fractions, s.stereo_candidates, list(camera_from_parts), seed)
+    scene = bestpick.Scene()
+    scene.part_path = str(Path(ctx.part_path).resolve())
+    scene.part_unit = "m"
+    scene.camera = camera
+    scene.left_path, scene.right_path, scene.calibration_path = "left.png", "right.png", "calib.yml"
+    scene.bin = ctx.bin
+    scene.world_from_parts = list(poses)
+    scene.candidates = chosen
+    scene.generator_json = json.dumps({"command": "bestpick experiment stereo-piles", "seed": int(seed),
+                                       "parts": len(poses), "candidates": s.stereo_candidates})
+    bestpick.write_png(stereo["left"], str(folder / "left.png"))
+    bestpick.write_png(stereo["right"], str(folder / "right.png"))
+    bestpick.save_stereo_calibration(camera, str(folder / "calib.yml"))
+    scene.save(str(folder / "scene.json"))
+    return folder / "scene.json", fractions, camera_from_parts
+
+
+def _level_counts(picks, levels):
+    """Per clearance level L: (clear picks at L, Q of the best of them or None). A pick clear up to level l is
+    clear at every level <= l."""
+    level = np.asarray(picks["clearance_level"])
+    Q = np.asarray(picks["Q"])
+    out = {}
+    for L in levels:
+        mask = level >= L
+        out[L] = (int(mask.sum()), float(Q[mask].max()) if mask.any() else None)
+    return out
+
+
+def _true_collisions(ctx, picks, truth):
+    """For every pick: whether the real (level 1) gripper at its cHg hits the true pile (every part at its true
+    pose, the bin)."""
+    n = len(picks["Q"])
+    if n == 0:
+        return np.zeros(0, dtype=bool)
+    hit = np.zeros(n, dtype=bool)
+    poses = np.asarray(picks["camera_from_gripper"])
+    for _, size, gHb in ctx.gripper.bodies():
+        hit |= np.asarray(truth.collides(np.asarray(size), poses @ np.asarray(gHb)), dtype=bool).reshape(n)
+    return hit
+
+
+def run_stereo_piles(ctx):
+    from bestpick.plots import show_picks
+
+    s = ctx.sizes
+    levels = list(s.clearance)
+    G = ctx.grasps
+    N = ctx.nominal
+    M = mirror_twins(ctx, G.top(s.eta))
+    options = bestpick.PileOptions()
+    piles, noise_rows = [], []
+    example_index = min(9, s.stereo_piles - 1)  # the paper's Figure 4.5 shows pile 10
+    progress = ctx.progress("stereo piles")
+    progress(0, s.stereo_piles)
+    scratch = Path(tempfile.mkdtemp(prefix="bestpick-experiment-"))
+    try:
+        generator = _piles(ctx, s.stereo_piles, s.stereo_parts, ctx.seed + STEREO_SEED_OFFSET, "stereo-piles")
+        for i, (seed, poses, seconds, cached) in enumerate(generator):
+            folder = scratch / f"pile_{i:03d}"
+            folder.mkdir()
+            start = time.perf_counter()
+            scene_path, fractions, camera_from_parts = _render_scene(ctx, poses, seed, folder)
+            render_seconds = time.perf_counter() - start
+
+            # The online cycle as production runs it: the part model built once, the pile model from the stereo
+            # pair, the sweep of {G} (top eta); {N} swept on the same pile model.
+            start = time.perf_counter()
+            pile = bestpick.PileModel.from_scene(str(scene_path), options, part=ctx.part_model)
+            pile_seconds = time.perf_counter() - start
+            start = time.perf_counter()
+            picks_G = bestpick.plan_picks(G, pile, ctx.gripper, eta=s.eta, clearance=levels)
+            sweep_G = time.perf_counter() - start
+            start = time.perf_counter()
+            picks_N = bestpick.plan_picks(N, pile, ctx.gripper, eta=None, clearance=levels)
+            sweep_N = time.perf_counter() - start
+            picks_M = bestpick.plan_picks(M, pile, ctx.gripper, eta=None, clearance=levels)
+            counts_G, counts_N = _level_counts(picks_G, levels), _level_counts(picks_N, levels)
+            counts_M = _level_counts(picks_M, levels)
+            piles.append({
+                "seed": seed, "simulation_seconds": seconds, "cached": cached, "render_seconds": render_seconds,
+                "candidates": [int(c.part_index) for c in bestpick.Scene.load(str(scene_path)).candidates],
+                "filled_fraction": float(pile.filled_fraction),
+                "stages": [[name, float(sec)] for name, sec in pile.stage_times],
+                "pile_model_seconds": pile_seconds, "sweep_G_seconds": sweep_G, "sweep_N_seconds": sweep_N,
+                "cycle_seconds": pile_seconds + sweep_G,
+                "checks_G": int(picks_G["checks"]), "checks_N": int(picks_N["checks"]),
+                "levels": {str(L): {"N": list(counts_N[L]), "G": list(counts_G[L])} for L in levels},
+                "mirror": {str(L): list(counts_M[L]) for L in levels},
+            })
+            if i == example_index:
+                scene = bestpick.Scene.load(str(scene_path))
+                top = max(levels)
+                for name, picks in (("N", picks_N), ("G", picks_G)):
+                    mask = np.asarray(picks["clearance_level"]) >= top
+                    chosen = {k: (np.asarray(v)[mask] if isinstance(v, np.ndarray) else v) for k, v in picks.items()}
+                    path = ctx.staging / f"fig4_5_pile{i + 1}_{name}.png"
+                    show_picks(scene, chosen, ctx.gripper, output=str(path), top=1, dpi=55)
+                    ctx.figures.append(path.name)
+            noise_rows.append(_noise_study(ctx, scene_path, fractions, camera_from_parts, seed, levels))
+            progress(i + 1, s.stereo_piles)
+    finally:
+        shutil.rmtree(scratch, ignore_errors=True)
+
+    out = {"sizes": {"piles": s.stereo_piles, "parts": s.stereo_parts, "candidates": s.stereo_candidates,
+                     "eta": s.eta, "levels": levels, "grasps_G": min(s.eta, len(G)), "grasps_N": len(N)},
+           "piles": piles}
+    out["summary"] = stereo_summary(piles, levels)
+    out["observations"] = check_observations(piles, levels, out["summary"])
+    paper_levels = [L for L in levels if L in (1, 2, 3)]
+    out["paper_recomputed"] = stereo_summary(paper_table_4_7(), paper_levels)
+    out["paper_observations"] = check_observations(paper_table_4_7(), paper_levels, out["paper_recomputed"])
+    out["cycle_time"] = _cycle_time(piles)
+    out["mirror"] = {"grasps": len(M), "stable": int((np.asarray(M.Q) >= 0).sum())}
+    for L in levels:
+        g = np.array([p["levels"][str(L)]["G"][0] for p in piles], dtype=float)
+        m = np.array([p["mirror"][str(L)][0] for p in piles], dtype=float)
+        n = np.array([p["levels"][str(L)]["N"][0] for p in piles], dtype=float)
+        out["mirror"][str(L)] = {"mean_M": float(m.mean()), "mean_GM": float((g + m).mean()),
+                                 "percent_GM_more": 100.0 * float((g + m > n).mean())}
+    out["noise"] = _noise_summary(noise_rows, s.noise, levels)
+    for name, plot in (("fig4_4_clear_picks.png", _plot_fig4_4), ("figB_1_histograms.png", _plot_figB_1)):
+        plot(out["summary"], piles, levels, ctx.staging / name)
+        ctx.figures.append(name)
+    _plot_noise(out["noise"], levels, ctx.staging / "noise_clear_picks.png")
+    ctx.figures.append("noise_clear_picks.png")
+    summary = out["summary"]
+    ctx.log("stereo piles: " + "; ".join(
+        f"level {L}: {{N}} {summary[str(L)]['mean_N']:.1f} vs {{G}} {summary[str(L)]['mean_G']:.1f} clear picks"
+        for L in levels) + f"; cycle {out['cycle_time']['total']['mean'] * 1000:.0f} ms on average")
+    return out
+
+
+def _noise_study(ctx, scene_path, fractions, camera_from_parts, seed, levels):
+    """The same stereo pair and candidates with pose-estimation noise on the candidates' poses (the noise model of
+    ``bestpick synth --pose-noise-*``; the same random directions at every level, scaled), and for each level of
+    noise the clear picks of {G} and {N} and how many of them the real gripper would collide with in truth."""
+    from bestpick import synth
+
+    s = ctx.sizes
+    scene = bestpick.Scene.load(str(scene_path))
+    left = bestpick.read_gray_image(scene.resolve(scene.left_path))
+    right = bestpick.read_gray_image(scene.resolve(scene.right_path))
+    disparity = bestpick.compute_disparity(left, right, scene.stereo)
+    camera_from_world = np.linalg.inv(scene.camera.world_from_left)
+    true_bin = bestpick.Bin(ctx.bin.inner_x, ctx.bin.inner_y, ctx.bin.wall_height, ctx.bin.wall_thickness,
+                            ctx.bin.floor_thickness, camera_from_world @ np.asarray(ctx.bin.world_from_bin))
+    truth = bestpick.PileModel.from_parts(ctx.part_model, camera_from_parts, true_bin)
+    rows = []
+    for sigma_t, sigma_r in s.noise:
+        chosen = synth.choose_candidates(fractions, s.stereo_candidates, list(camera_from_parts), seed,
+                                         sigma_t, sigma_r)
+        poses = np.array([c.camera_from_part for c in chosen])
+        pile = bestpick.PileModel.from_disparity(disparity, scene.camera, scene.stereo.min_disparity,
+                                                 candidates=poses, part=ctx.part_model, bin=scene.bin)
+        row = {"sigma_translation": sigma_t, "sigma_rotation": sigma_r}
+        for name, grasp_set, eta in (("G", ctx.grasps, s.eta), ("N", ctx.nominal, None)):
+            picks = bestpick.plan_picks(grasp_set, pile, ctx.gripper, eta=eta, clearance=levels)
+            hit = _true_collisions(ctx, picks, truth)
+            level = np.asarray(picks["clearance_level"])
+            row[name] = {str(L): {"clear": int((level >= L).sum()), "hit": int(((level >= L) & hit).sum()),
+                                  "best_hits": bool(hit[np.flatnonzero(level >= L)[0]]) if (level >= L).any()
+                                  else None}
+                         for L in levels}
+        rows.append(row)
+    return rows
+
+
+def stereo_summary(piles, levels):
+    out = {}
+    for L in levels:
+        n = np.array([p["levels"][str(L)]["N"][0] for p in piles], dtype=float)
+        g = np.array([p["levels"][str(L)]["G"][0] for p in piles], dtype=float)
+        t, p, df = paired_t_test(g, n)
+        out[str(L)] = {
+            "mean_N": float(n.mean()), "mean_G": float(g.mean()),
+            "sigma_gamma_N": gamma_sigma(n.mean()), "sigma_gamma_G": gamma_sigma(g.mean()),
+            "std_N": float(n.std(ddof=1)) if len(piles) > 1 else 0.0,
+            "std_G": float(g.std(ddof=1)) if len(piles) > 1 else 0.0,
+            "percent_G_more": 100.0 * float((g > n).mean()),
+            # The paper's "% of trials where more picks found using {G}" (97, 90, 83) is this one: its Table 4.7
+            # gives 97, 83 and 73 % for strictly more, 97, 90 and 83 % for at least as many.
+            "percent_G_at_least": 100.0 * float((g >= n).mean()),
+            "t": t, "p": p, "df": df,
+            "piles_without_pick_N": int((n == 0).sum()), "piles_without_pick_G": int((g == 0).sum()),
+        }
+    return out
+
+
+def check_observations(piles, levels, summary):
+    """The paper's four observations (Section 4.2.2), checked one by one, and the trend it states after them."""
+    obs = []
+    more = all(summary[str(L)]["mean_G"] > summary[str(L)]["mean_N"] for L in levels)
+    significant = all(summary[str(L)]["p"] is not None and summary[str(L)]["p"] < 0.05 for L in levels)
+    obs.append({
+        "number": 1, "claim": "Using {G} generated significantly more picks, on average, than using {N}, for all "
+                              "three clearance levels.",
+        "holds": bool(more and significant),
+        "detail": "; ".join(f"level {L}: {summary[str(L)]['mean_G']:.1f} vs {summary[str(L)]['mean_N']:.1f}, "
+                            f"paired t-test p = {format_p(summary[str(L)]['p'])}" for L in levels)})
+    obs.append({
+        "number": 2, "claim": "In the majority of trials, more picks were found using {G} than using {N}, for all "
+                              "three clearance levels (paper: 97 %, 90 %, 83 %).",
+        "holds": all(summary[str(L)]["percent_G_more"] > 50 for L in levels),
+        "detail": ", ".join(f"level {L}: {summary[str(L)]['percent_G_more']:.0f} % more "
+                            f"({summary[str(L)]['percent_G_at_least']:.0f} % at least as many)" for L in levels)})
+    both, exceptions = 0, []
+    for i, p in enumerate(piles):
+        for L in levels:
+            (cn, qn), (cg, qg) = p["levels"][str(L)]["N"], p["levels"][str(L)]["G"]
+            if cn > 0 and cg > 0:
+                both += 1
+                if not qg > qn:
+                    exceptions.append(f"pile {i + 1} level {L} ({{G}} {qg:.3f}, {{N}} {qn:.3f})")
+    obs.append({
+        "number": 3, "claim": "In all trials where both grasp sets found at least one pick, the quality of the best "
+                              "pick found using {G} was higher than that using {N}.",
+        "holds": not exceptions,
+        "detail": f"{both - len(exceptions)} of {both} (pile, level) cases where both found a pick"
+                  + (": exceptions " + ", ".join(exceptions[:8]) + (" ..." if len(exceptions) > 8 else "")
+                     if exceptions else "")})
+    n_more, exceptions = 0, []
+    for i, p in enumerate(piles):
+        for L in levels:
+            (cn, qn), (cg, qg) = p["levels"][str(L)]["N"], p["levels"][str(L)]["G"]
+            if cn > cg:
+                n_more += 1
+                if qn is not None and qn >= 0:
+                    exceptions.append(f"pile {i + 1} level {L} ({{N}} {cn} picks, best Q {qn:.3f})")
+    obs.append({
+        "number": 4, "claim": "In all trials where using {N} generated more picks, the best pick found using {N} "
+                              "was unstable.",
+        "holds": not exceptions,
+        "detail": (f"{n_more} (pile, level) cases where {{N}} found more picks"
+                   + (f", {n_more - len(exceptions)} of them with an unstable best {{N}} pick" if n_more else "")
+                   + (": exceptions " + ", ".join(exceptions[:8]) + (" ..." if len(exceptions) > 8 else "")
+                      if exceptions else "")),
+        "vacuous": n_more == 0})
+    monotone = all(p["levels"][str(a)][name][0] >= p["levels"][str(b)][name][0]
+                   for p in piles for name in ("N", "G") for a, b in zip(levels, levels[1:]))
+    obs.append({
+        "number": 5, "claim": "For all piles and both grasp sets, the number of clear picks decreases as the "
+                              "minimum required clearance increases.",
+        "holds": monotone, "detail": "never increases from one level to the next (it is non-increasing by "
+                                     "construction: a level's fingers contain the lower levels')"})
+    return obs
+
+
+def _stats(values):
+    values = np.asarray(values, dtype=float)
+    return {"mean": float(values.mean()), "median": float(np.median(values)), "max": float(values.max()),
+            "min": float(values.min())}
+
+
+def _cycle_time(piles):
+    stages = {}
+    for p in piles:
+        for name, seconds in p["stages"]:
+            stages.setdefault(name, []).append(seconds)
+    out = {"stages": {name: _stats(v) for name, v in stages.items()}}
+    out["pile_model"] = _stats([p["pile_model_seconds"] for p in piles])
+    out["sweep_G"] = _stats([p["sweep_G_seconds"] for p in piles])
+    out["sweep_N"] = _stats([p["sweep_N_seconds"] for p in piles])
+    out["total"] = _stats([p["cycle_seconds"] for p in piles])
+    out["checks_G"] = _stats([p["checks_G"] for p in piles])
+    return out
+
+
+def _noise_summary(rows, noise, levels):
+    out = []
+    for k, (sigma_t, sigma_r) in enumerate(noise):
+        entry = {"sigma_translation": sigma_t, "sigma_rotation": sigma_r}
+        for name in ("G", "N"):
+            entry[name] = {}
+            for L in levels:
+                cells = [r[k][name][str(L)] for r in rows]
+                clear = np.array([c["clear"] for c in cells], dtype=float)
+                hit = np.array([c["hit"] for c in cells], dtype=float)
+                best = [c["best_hits"] for c in cells if c["best_hits"] is not None]
+                entry[name][str(L)] = {
+                    "mean_clear": float(clear.mean()), "mean_hit": float(hit.mean()),
+                    "percent_hit": 100.0 * float(hit.sum() / clear.sum()) if clear.sum() else 0.0,
+                    "piles_with_pick": len(best), "best_pick_hits": int(sum(best)),
+                }
+        out.append(entry)
+    return out
