@@ -80,7 +80,7 @@ class PileModel {
   /// `camera_from_parts()` returns these poses and the picks' `camera_from_gripper` are in this frame too. Space
   /// that no part and no bin box occupies is free: nothing lies "behind" anything. `stage_times()` is empty,
   /// `filled_fraction()` 0, `has_surface()` false.
-  /// 	hrows InputError for a non-finite pose or a bad bin
+  /// \throws InputError for a non-finite pose or a bad bin
   static PileModel FromParts(const PartModel& part, const std::vector<Eigen::Isometry3d>& frame_from_parts,
                              const std::optional<Bin>& bin = std::nullopt);
 
