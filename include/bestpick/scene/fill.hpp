@@ -57,7 +57,8 @@ struct FillResult {
 /// \param invalid   h × w, nonzero = invalid (e.g. InvalidDisparity())
 /// \param b_init    the border value and the holes' start value; a large disparity (near the camera) gives the
 ///                  paper's conservative estimate of the clear space
-/// \return the filled map and how the method stopped; deterministic for any thread count
+/// \return the filled map and how the method stopped; deterministic for any thread count (kFast forks only from
+///         500,000 unknowns: below, a second thread gains little and costs a lot on a busy machine)
 /// \throws InputError on an empty map, a mask of another size, a non-finite b_init, a non-finite valid pixel,
 ///         dx ∉ (0, 1), thres_stop ≤ 0, tolerance ≤ 0, max_sweeps or max_iterations ≤ 0
 FillResult FillInvalid(const ImageF& disparity, const Mask& invalid, double b_init, const FillOptions& options = {});

@@ -205,6 +205,32 @@ TEST(FillTest, FastErrorBoundHoldsWhenStoppedEarly) {
   }
 }
 
+TEST(FillTest, FastErrorBoundHoldsOnHolesThatMergeBelow) {
+  // A comb whose teeth are separate runs of pixels until its back joins them, beside holes that touch only
+  // diagonally (separate holes): the bound holds, stopped early, for the fast fill and the sweep. (The bound is so
+  // pessimistic on thin shapes that this does not tell a wrong hole labelling apart; fill.cpp's labelling was
+  // checked against the flood fill it replaced.)
+  const int rows = 90, cols = 120;
+  const ImageF d = Surface(rows, cols);
+  Mask invalid = Mask::Zero(rows, cols);
+  for (int r = 5; r < 60; ++r) {
+    for (int c = 5; c < 100; c += 6) invalid(r, c) = invalid(r, c + 1) = invalid(r, c + 2) = 1;  // the teeth
+  }
+  for (int c = 5; c < 103; ++c) invalid(60, c) = invalid(61, c) = 1;  // the comb's back, joining them
+  for (int k = 0; k < 20; ++k) invalid(65 + k, 5 + k) = 1;            // a diagonal: 20 one-pixel holes
+  const Eigen::MatrixXd fixed_point = DirectFill(d, invalid, kBInit);
+  for (const int max_iterations : {1, 2, 4}) {
+    FillOptions options;
+    options.max_iterations = max_iterations;
+    const FillResult fast = FillInvalid(d, invalid, kBInit, options);
+    EXPECT_LE(MaxAbsDiff(fast.filled, fixed_point), fast.error_bound + 1e-4) << max_iterations << " iterations";
+  }
+  for (const int sweeps : {20, 200}) {
+    const FillResult paper = FillInvalid(d, invalid, kBInit, Paper(1e-9, sweeps));
+    EXPECT_LE(MaxAbsDiff(paper.filled, fixed_point), paper.error_bound + 1e-4) << sweeps << " sweeps";
+  }
+}
+
 TEST(FillTest, FastReachesFixedPointOnOneHugeHole) {
   // A hole over the whole interior but a few valid pixels: the Jacobi sweep's worst case.
   const int rows = 150, cols = 200;
