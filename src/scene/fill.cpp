@@ -213,18 +213,28 @@ void CoarseStart(const ImageF& disparity, const Mask& invalid, double b_init, co
   FillOptions loose = options;
   loose.tolerance = std::max(options.tolerance, 1e-2);  // a start needs no more
   const ImageF filled = FillInvalid(coarse, coarse_invalid, b_init, loose).filled;
+  // The columns' samples, once.
+  std::vector<int> x0(cols);
+  std::vector<double> fx(cols);
+  for (int c = 0; c < cols; ++c) {
+    const double x = std::clamp((c + 0.5) / kCoarse - 0.5, 0.0, C - 1.0);
+    x0[c] = std::min(static_cast<int>(x), C - 2);
+    fx[c] = x - x0[c];
+  }
 #pragma omp parallel for schedule(static) if (parallel)
   for (int r = 1; r < rows - 1; ++r) {
     const double y = std::clamp((r + 0.5) / kCoarse - 0.5, 0.0, R - 1.0);
     const int y0 = std::min(static_cast<int>(y), R - 2);
     const double fy = y - y0;
+    const float* top = &filled(y0, 0);
+    const float* bottom = &filled(y0 + 1, 0);
+    const std::uint8_t* hole = &unknown(r, 0);
+    double* out = &map(r, 0);
     for (int c = 1; c < cols - 1; ++c) {
-      if (!unknown(r, c)) continue;
-      const double x = std::clamp((c + 0.5) / kCoarse - 0.5, 0.0, C - 1.0);
-      const int x0 = std::min(static_cast<int>(x), C - 2);
-      const double fx = x - x0;
-      map(r, c) = (1 - fy) * ((1 - fx) * filled(y0, x0) + fx * filled(y0, x0 + 1)) +
-                  fy * ((1 - fx) * filled(y0 + 1, x0) + fx * filled(y0 + 1, x0 + 1));
+      if (!hole[c]) continue;
+      const int x = x0[c];
+      const double f = fx[c];
+      out[c] = (1 - fy) * ((1 - f) * top[x] + f * top[x + 1]) + fy * ((1 - f) * bottom[x] + f * bottom[x + 1]);
     }
   }
 }

@@ -159,32 +159,36 @@ Level Coarsen(Level& fine) {
   coarse.inv_diag.resize(n);
   coarse.weight.resize(n);
   coarse.red_children.resize(n);
+  // The couplings of fine unknown i in direction d (0 where there is none, or no unknown) and its diagonal.
+  const int n_fine = fine.size();
+  auto coupling = [&](int i, int d) -> double {
+    if (i == kNone) return 0;
+    return fine.unit ? (fine.nbr[i][d] != n_fine ? 1.0 : 0.0) : fine.weight[i][d];
+  };
+  auto diagonal = [&](int i) -> double { return i == kNone ? 0 : fine.unit ? 4.0 : fine.diag[i]; };
+  enum { kUp, kDown, kLeft, kRight };
 #pragma omp parallel for schedule(static) if (fine.parallel && n > kParallelMin)
-  for (int k = 0; k < n; ++k) {
-    const int r = coarse.cell[k] / coarse.cols, c = coarse.cell[k] - r * coarse.cols;
-    double diag = 0;
-    std::array<double, 4> weight = {0, 0, 0, 0};
-    for (int child = 0; child < 4; ++child) {
-      const int dr = child / 2, dc = child % 2;
-      const int i = FineUnknown(fine, 2 * r + dr, 2 * c + dc);
-      if (dr == dc) coarse.red_children[k][dr] = i;
-      if (i == kNone) continue;
-      diag += fine.diagonal(i);
-      for (int d = 0; d < 4; ++d) {
-        const int j = fine.neighbour(i, d);
-        if (j == kNone) continue;
-        // A fine neighbour in direction d lies in this aggregate or in the coarse neighbour in direction d.
-        const bool inside = d == 0 ? dr == 1 : d == 1 ? dr == 0 : d == 2 ? dc == 1 : dc == 0;
-        if (inside) {
-          diag -= fine.coupling(i, d);
-        } else {
-          weight[d] += fine.coupling(i, d);
-        }
+  for (int r = 0; r < coarse.rows; ++r) {
+    for (const auto& range : {std::make_pair(coarse.row_red[r], coarse.row_red[r + 1]),
+                              std::make_pair(coarse.row_black[r], coarse.row_black[r + 1])}) {
+      for (int k = range.first; k < range.second; ++k) {
+        const int c = coarse.cell[k] - r * coarse.cols;
+        // The aggregate's fine unknowns: top left, top right, bottom left, bottom right.
+        const int tl = FineUnknown(fine, 2 * r, 2 * c), tr = FineUnknown(fine, 2 * r, 2 * c + 1);
+        const int bl = FineUnknown(fine, 2 * r + 1, 2 * c), br = FineUnknown(fine, 2 * r + 1, 2 * c + 1);
+        coarse.red_children[k] = {tl, br};
+        // A fine coupling leads out of the aggregate (to the coarse neighbour on that side) or inside it.
+        const double weight[4] = {coupling(tl, kUp) + coupling(tr, kUp), coupling(bl, kDown) + coupling(br, kDown),
+                                  coupling(tl, kLeft) + coupling(bl, kLeft),
+                                  coupling(tr, kRight) + coupling(br, kRight)};
+        const double inside = (coupling(tl, kRight) + coupling(tr, kLeft)) + (coupling(bl, kRight) + coupling(br, kLeft)) +
+                              (coupling(tl, kDown) + coupling(bl, kUp)) + (coupling(tr, kDown) + coupling(br, kUp));
+        const double diag = (diagonal(tl) + diagonal(tr)) + (diagonal(bl) + diagonal(br)) - inside;
+        coarse.diag[k] = kCoarseScale * diag;
+        coarse.inv_diag[k] = static_cast<Real>(1 / coarse.diag[k]);
+        for (int d = 0; d < 4; ++d) coarse.weight[k][d] = static_cast<Real>(kCoarseScale * weight[d]);
       }
     }
-    coarse.diag[k] = kCoarseScale * diag;
-    coarse.inv_diag[k] = static_cast<Real>(1 / coarse.diag[k]);
-    for (int d = 0; d < 4; ++d) coarse.weight[k][d] = static_cast<Real>(kCoarseScale * weight[d]);
   }
   return coarse;
 }
