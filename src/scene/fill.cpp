@@ -79,8 +79,8 @@ double MaxWeightedDiff(const ImageD& map, const internal::Holes& holes) {
   return bound;
 }
 
-// The holes (4-connected components of the unknowns) and the ρ² of each: the squared radius of the disc that holds
-// the hole's bounding box and its one-pixel rim, the factor of the maximum-principle bound.
+// The holes (4-connected components of the unknowns) and the ρ² of each, the factor of the maximum-principle bound:
+// 2 h², h the half-extent of the hole's bounding box with its one-pixel rim across its narrower side.
 internal::Holes FindHoles(const Mask& unknown) {
   const int rows = static_cast<int>(unknown.rows()), cols = static_cast<int>(unknown.cols());
   // The runs of unknowns of every row, and a union-find over them: a run joins the runs of the row above that
@@ -139,7 +139,7 @@ internal::Holes FindHoles(const Mask& unknown) {
   holes.rho2.resize(box.size());
   for (size_t h = 0; h < box.size(); ++h) {
     const std::array<int, 4>& b = box[h];
-    holes.rho2[h] = std::pow(0.5 * (b[1] - b[0]) + 1, 2) + std::pow(0.5 * (b[3] - b[2]) + 1, 2);
+    holes.rho2[h] = 2 * std::pow(std::min(0.5 * (b[1] - b[0]), 0.5 * (b[3] - b[2])) + 1, 2);
   }
   return holes;
 }
@@ -269,9 +269,11 @@ FillResult FillInvalid(const ImageF& disparity, const Mask& invalid, double b_in
       lo = std::min(lo, out[c]), hi = std::max(hi, out[c]);  // b_init at the holes: in [lo, hi] already
     }
   }
-  // Maximum principle: with φ(p) = (ρ² − |p − centre|²)/4 ≥ 0 on the holes and their rim, 4φ − Σφ = 1 at every
-  // pixel, so |D − D*| ≤ ρ² · max |avg4 − D|. Holes that do not touch are independent problems, so each gets the ρ
-  // of its own bounding box: a small hole needs a far looser residual than the largest one.
+  // Maximum principle: with φ(p) = (h² − t²)/2, t the offset of p from the centre of the hole's bounding box across
+  // its narrower side and h that side's half-extent with the rim, φ ≥ 0 on the hole and its rim and 4φ − Σφ = 1 at
+  // every pixel, so |D − D*| ≤ max φ · max |Σ − 4D| = 2h² · max |avg4 − D| (ρ² = 2h²; the disc holding the box,
+  // φ = (ρ² − |p − centre|²)/4, gives ρ² = h² + w², never less). Holes that do not touch are independent problems,
+  // so each gets the ρ of its own bounding box: a small hole needs a far looser residual than the largest one.
   const internal::Holes holes = FindHoles(unknown);
 
   FillResult result;

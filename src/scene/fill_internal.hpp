@@ -19,7 +19,8 @@ struct HarmonicSolve {
 /// The holes: 4-connected components of the unknowns, independent Dirichlet problems.
 struct Holes {
   std::vector<int> label;   ///< rows × cols, row-major: the pixel's hole, or −1 off the unknowns
-  std::vector<double> rho2;  ///< per hole: ρ², the squared radius of a disc holding its bounding box and rim
+  /// per hole: ρ² = 2 h², h the half-extent of its bounding box and rim across the box's narrower side
+  std::vector<double> rho2;
 };
 
 /// A solve with fewer unknowns runs on one thread. Its passes take 50–300 µs each, ~25 of them per iteration: on

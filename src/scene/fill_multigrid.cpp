@@ -181,8 +181,9 @@ Level Coarsen(Level& fine) {
         const double weight[4] = {coupling(tl, kUp) + coupling(tr, kUp), coupling(bl, kDown) + coupling(br, kDown),
                                   coupling(tl, kLeft) + coupling(bl, kLeft),
                                   coupling(tr, kRight) + coupling(br, kRight)};
-        const double inside = (coupling(tl, kRight) + coupling(tr, kLeft)) + (coupling(bl, kRight) + coupling(br, kLeft)) +
-                              (coupling(tl, kDown) + coupling(bl, kUp)) + (coupling(tr, kDown) + coupling(br, kUp));
+        const double inside =
+            ((coupling(tl, kRight) + coupling(tr, kLeft)) + (coupling(bl, kRight) + coupling(br, kLeft))) +
+            ((coupling(tl, kDown) + coupling(bl, kUp)) + (coupling(tr, kDown) + coupling(br, kUp)));
         const double diag = (diagonal(tl) + diagonal(tr)) + (diagonal(bl) + diagonal(br)) - inside;
         coarse.diag[k] = kCoarseScale * diag;
         coarse.inv_diag[k] = static_cast<Real>(1 / coarse.diag[k]);

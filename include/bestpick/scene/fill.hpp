@@ -45,9 +45,10 @@ struct FillResult {
   double max_diff = 0;
   /// An upper bound on max |D − D*| of the returned map [disparity units]: the largest, over the holes (4-connected
   /// components of the invalid interior pixels, independent problems), of ρ² · max |avg4 − D| in the hole, by the
-  /// discrete maximum principle, ρ the radius of a disc holding the hole's bounding box and its rim. Pessimistic
-  /// (ρ² is ~10⁵ on a hole spanning 640 × 480) but valid whatever the holes. It is that of the double-precision
-  /// map before the conversion to float, whose rounding (~1e-7 relative) comes on top.
+  /// discrete maximum principle, ρ² = 2 h², h the half-extent of the hole's bounding box with its rim across the
+  /// box's narrower side. Pessimistic (ρ² is ~10⁵ on a hole spanning 640 × 480) but valid whatever the holes.
+  /// It is that of the double-precision map before the conversion to float, whose rounding (~1e-7 relative) comes
+  /// on top.
   double error_bound = 0;
   bool converged = false;  ///< the stop test passed before the cap (max_sweeps or max_iterations)
 };

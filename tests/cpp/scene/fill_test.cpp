@@ -231,6 +231,24 @@ TEST(FillTest, FastErrorBoundHoldsOnHolesThatMergeBelow) {
   }
 }
 
+TEST(FillTest, ErrorBoundHoldsAndIsNearlyTightOnALongStrip) {
+  // A strip 6 pixels high and 150 long, part-way through the sweep: the error is its slowest mode across the strip,
+  // where the bound 2 h² · max |avg4 − D| (h = 3.5, half the height with the rim) is within ~25 % of the truth.
+  const int rows = 40, cols = 200;
+  const ImageF d = Surface(rows, cols);
+  Mask invalid = Mask::Zero(rows, cols);
+  for (int r = 17; r < 23; ++r) {
+    for (int c = 25; c < 175; ++c) invalid(r, c) = 1;
+  }
+  const Eigen::MatrixXd fixed_point = DirectFill(d, invalid, kBInit);
+  for (const int sweeps : {30, 60}) {
+    const FillResult paper = FillInvalid(d, invalid, kBInit, Paper(1e-12, sweeps));
+    const double err = MaxAbsDiff(paper.filled, fixed_point);
+    EXPECT_LE(err, paper.error_bound) << sweeps << " sweeps";
+    EXPECT_GT(err, 0.5 * paper.error_bound) << sweeps << " sweeps";
+  }
+}
+
 TEST(FillTest, FastReachesFixedPointOnOneHugeHole) {
   // A hole over the whole interior but a few valid pixels: the Jacobi sweep's worst case.
   const int rows = 150, cols = 200;
