@@ -133,6 +133,20 @@ void BenchFill(const BenchOptions& options) {
              Format("%.0f iterations, %.2g px from the fixed point (bound %.2g), ", fast_result.iterations,
                     MaxDistance(fast_result.filled, ref.filled), fast_result.error_bound) +
                  Format("%.0fx faster, range %.0f px", t_paper / t_fast, range));
+    // The load check: the sweep's first kProbe sweeps on one thread, scaled to its full count. On a quiet 2-core
+    // machine the 2-thread sweep takes about half of it; on a busy one its per-sweep barrier costs far more (a
+    // thread waits for a core), which the single-threaded fast fill does not pay, and the ratio above grows.
+    constexpr int kProbe = 500;
+    FillOptions probe = paper;
+    probe.max_sweeps = std::min(kProbe, paper_result.iterations);
+    SetNumThreads(1);
+    const double t_probe = MedianSeconds([&] { FillInvalid(disparity, c.holes, kBInit, probe); }, 1) *
+                           paper_result.iterations / probe.max_sweeps;
+    SetNumThreads(0);
+    PrintRow(std::string("fill ") + c.name + ": paper sweep, 1 thread", t_probe,
+             Format("its first %.0f sweeps, scaled; the fast fill is %.0fx faster than half of it; the 2-thread "
+                    "sweep took %.2fx as long",
+                    probe.max_sweeps, 0.5 * t_probe / t_fast, t_paper / t_probe));
   }
 
   // Threads: the fast fill on 1 thread (the same bits; below 500,000 unknowns it runs on one thread anyway).
