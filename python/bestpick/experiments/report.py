@@ -26,7 +26,15 @@ def _report(summary):
         + (f" (commit {run['commit']})" if run.get("commit") else "")
         + f", {run['threads']} threads, {run['started']} UTC, {run['seconds'] / 60:.1f} min"
         + (" — **quick sizes** (the test suite's), not the paper's" if run["quick"] else "") + ".",
-        "",
+        ""]
+    dropped = [p for key in ("sim_piles", "stereo_piles") for p in summary.get(key, {}).get("piles", [])]
+    if dropped:
+        cached = sum(1 for p in dropped if p.get("cached"))
+        minutes = sum(p["simulation_seconds"] for p in dropped) / 60
+        lines += [f"{len(dropped)} dropped piles, {cached} of them read from the pile cache; dropping them took "
+                  f"{minutes:.0f} min of MuJoCo simulation in all (when each was first made), not counted in the "
+                  "time above.", ""]
+    lines += [
         "Inputs: the demo con-rod (`data/conrod/conrod.ply`, 151 × 62 × 22 mm, 1900 triangles) and its 5-segment "
         "wire-frame, the default gripper (`data/grippers/default.json`: 80 mm opening, 10 × 20 × 45 mm fingers, "
         "120 × 40 × 30 mm palm), the default bin (400 × 300 × 120 mm), piles dropped in MuJoCo, stereo pairs "
@@ -293,6 +301,8 @@ def _report_stereo(s, figures):
                       f"{exact['G'][first]['percent_hit']:.0f} % of {{G}}'s picks at level {first} hit one, "
                       f"{exact['G'][last]['percent_hit']:.0f} % at level {last}. That is the paper's case for a "
                       "clearance buffer, measured; the palm is not enlarged by the levels and causes some of the "
-                      "remaining hits."]
+                      "remaining hits. With noise, a hit counts collisions only: a pick planned on a pose some "
+                      "millimetres off may also close beside its part or on an edge, which no count here sees, so "
+                      "fewer hits at larger σ do not mean better picks."]
     lines += ["", "![Clear picks and true collisions against pose noise](noise_clear_picks.png)", ""]
     return lines
