@@ -9,6 +9,7 @@
 #include "bestpick/core/parallel.hpp"
 #include "bestpick/picks/clear_picks.hpp"
 #include "bestpick/quality/generate.hpp"
+#include "grasp_set_for.hpp"
 #include "test_util.hpp"
 
 namespace bestpick::picks {
@@ -56,19 +57,11 @@ quality::Grasp FromAbove(int id, double height, double Q, double yaw = 0) {
   return g;
 }
 
-quality::GraspSet SetOf(const mesh::TriangleMesh& part, std::vector<quality::Grasp> grasps) {
-  quality::GraspSet set;
-  set.part_hash = quality::ContentHash(part);
-  set.gripper_hash = quality::ContentHash(gripper::Gripper::Default());
-  set.grasps = std::move(grasps);
-  return set;
-}
-
 TEST(ClearPicks, AGraspAboveTheFloorIsClearAFingerBehindTheSurfaceIsNot) {
   const Scene scene;
   const scene::PileModel pile = scene.Pile({scene.camera_from_part});
   // Fingertips end 5 mm past Ψ_g: at mid-height they stop 5 mm above the floor; at the bottom, 5 mm below it.
-  const quality::GraspSet set = SetOf(scene.part, {FromAbove(0, 0.010, 0.5), FromAbove(1, 0.0, 0.9)});
+  const quality::GraspSet set = testing::GraspSetFor(scene.part, {FromAbove(0, 0.010, 0.5), FromAbove(1, 0.0, 0.9)});
   const PickResult result = PlanPicks(set, pile, gripper::Gripper::Default());
   ASSERT_EQ(result.picks.size(), 1u);
   EXPECT_EQ(result.picks[0].grasp, 0);
@@ -78,7 +71,7 @@ TEST(ClearPicks, AGraspAboveTheFloorIsClearAFingerBehindTheSurfaceIsNot) {
   const Eigen::Isometry3d expected = scene.camera_from_part * set.grasps[0].X_PG;
   EXPECT_LT((result.picks[0].camera_from_gripper.matrix() - expected.matrix()).norm(), 1e-12);
   // Turned 0.7 rad about its approach, the grasp pinches the box across 56 mm: still inside the 80 mm opening.
-  const quality::GraspSet turned = SetOf(scene.part, {FromAbove(0, 0.01, 0.5, 0.7)});
+  const quality::GraspSet turned = testing::GraspSetFor(scene.part, {FromAbove(0, 0.01, 0.5, 0.7)});
   EXPECT_EQ(PlanPicks(turned, pile, gripper::Gripper::Default()).picks.size(), 1u);
 }
 
@@ -96,7 +89,7 @@ TEST(ClearPicks, ClearanceLevelsAreMonotoneAndRankingIsDeterministic) {
     grasps.push_back(g);
   }
   grasps[7].Q = grasps[8].Q;  // a tie: broken by candidate, then grasp
-  const quality::GraspSet set = SetOf(scene.part, grasps);
+  const quality::GraspSet set = testing::GraspSetFor(scene.part, grasps);
   PickOptions options;
   options.eta = 0;
   SetNumThreads(1);
@@ -139,7 +132,7 @@ TEST(ClearPicks, FiltersAndPosesOutsideTheImage) {
   const Scene scene;
   const Eigen::Isometry3d far_away = Eigen::Translation3d(3.0, -2.0, 0) * scene.camera_from_part;
   const scene::PileModel pile = scene.Pile({scene.camera_from_part, far_away});
-  const quality::GraspSet set = SetOf(scene.part, {FromAbove(0, 0.010, 0.5)});
+  const quality::GraspSet set = testing::GraspSetFor(scene.part, {FromAbove(0, 0.010, 0.5)});
   const PickResult result = PlanPicks(set, pile, gripper::Gripper::Default());
   EXPECT_EQ(result.clear_per_candidate, (std::vector<int>{1, 1}));  // outside the view: nothing but its own part
   PickOptions options;
@@ -157,10 +150,10 @@ TEST(ClearPicks, FiltersAndPosesOutsideTheImage) {
 TEST(ClearPicks, RefusesAGraspSetOfAnotherPartOrGripperAndBadOptions) {
   const Scene scene;
   const scene::PileModel pile = scene.Pile({scene.camera_from_part});
-  quality::GraspSet set = SetOf(testing::MakeBox(0.05, 0.04, 0.02), {FromAbove(0, 0.01, 0.5)});
+  quality::GraspSet set = testing::GraspSetFor(testing::MakeBox(0.05, 0.04, 0.02), {FromAbove(0, 0.01, 0.5)});
   BESTPICK_EXPECT_THROWS_MESSAGE(PlanPicks(set, pile, gripper::Gripper::Default()), InputError,
                                  "not for the pile's part");
-  set = SetOf(scene.part, {FromAbove(0, 0.01, 0.5)});
+  set = testing::GraspSetFor(scene.part, {FromAbove(0, 0.01, 0.5)});
   gripper::ParallelGripperParams wide;
   wide.opening = 0.1;
   BESTPICK_EXPECT_THROWS_MESSAGE(PlanPicks(set, pile, gripper::Gripper::Parallel(wide)), InputError,

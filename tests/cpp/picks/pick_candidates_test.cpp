@@ -5,6 +5,7 @@
 #include "bestpick/core/error.hpp"
 #include "bestpick/picks/clear_picks.hpp"
 #include "bestpick/quality/generate.hpp"
+#include "grasp_set_for.hpp"
 #include "test_util.hpp"
 
 namespace bestpick::picks {
@@ -25,14 +26,6 @@ quality::Grasp FromAbove(int id, double sx, double sy, double Q) {
   return g;
 }
 
-quality::GraspSet SetOf(const mesh::TriangleMesh& part, std::vector<quality::Grasp> grasps) {
-  quality::GraspSet set;
-  set.part_hash = quality::ContentHash(part);
-  set.gripper_hash = quality::ContentHash(gripper::Gripper::Default());
-  set.grasps = std::move(grasps);
-  return set;
-}
-
 TEST(PickCandidates, OnlyTheCandidatesArePlannedAndEveryOtherPartBlocks) {
   const mesh::TriangleMesh box = testing::MakeBox(0.04, 0.04, 0.02);
   const scene::PartModel part(box);
@@ -40,7 +33,7 @@ TEST(PickCandidates, OnlyTheCandidatesArePlannedAndEveryOtherPartBlocks) {
   // of part 1), so part 1 can be picked alone but not beside it. Part 2 lies far away.
   const std::vector<Eigen::Isometry3d> poses = {OnFloor(-0.055, 0.04), OnFloor(0.0, 0.04), OnFloor(0.11, 0.04)};
   const scene::PileModel pile = scene::PileModel::FromParts(part, poses, scene::Bin());
-  const quality::GraspSet set = SetOf(box, {FromAbove(0, 0.04, 0.04, 0.5)});
+  const quality::GraspSet set = testing::GraspSetFor(box, {FromAbove(0, 0.04, 0.04, 0.5)});
   const gripper::Gripper gripper = gripper::Gripper::Default();
 
   PickOptions options;
@@ -78,7 +71,7 @@ TEST(PickCandidates, TheEnlargedFingersMustClearTheTargetPartToo) {
   const mesh::TriangleMesh box = testing::MakeBox(0.077, 0.02, 0.02);
   const scene::PartModel part(box);
   const scene::PileModel pile = scene::PileModel::FromParts(part, {OnFloor(-0.0385, 0.02)}, scene::Bin());
-  const quality::GraspSet set = SetOf(box, {FromAbove(0, 0.077, 0.02, 0.5)});
+  const quality::GraspSet set = testing::GraspSetFor(box, {FromAbove(0, 0.077, 0.02, 0.5)});
   const PickResult result = PlanPicks(set, pile, gripper::Gripper::Default());
   ASSERT_EQ(result.picks.size(), 1u);
   EXPECT_EQ(result.picks[0].clearance_level, 2);
@@ -89,7 +82,7 @@ TEST(PickCandidates, RefusesIndicesOutsideThePileAndRepeats) {
   const mesh::TriangleMesh box = testing::MakeBox(0.04, 0.04, 0.02);
   const scene::PartModel part(box);
   const scene::PileModel pile = scene::PileModel::FromParts(part, {OnFloor(0.0, 0.04), OnFloor(0.1, 0.04)});
-  const quality::GraspSet set = SetOf(box, {FromAbove(0, 0.04, 0.04, 0.5)});
+  const quality::GraspSet set = testing::GraspSetFor(box, {FromAbove(0, 0.04, 0.04, 0.5)});
   PickOptions options;
   options.candidates = {2};
   BESTPICK_EXPECT_THROWS_MESSAGE(PlanPicks(set, pile, gripper::Gripper::Default(), options), InputError,
@@ -101,7 +94,7 @@ TEST(PickCandidates, RefusesIndicesOutsideThePileAndRepeats) {
   BESTPICK_EXPECT_THROWS_MESSAGE(PlanPicks(set, pile, gripper::Gripper::Default(), options), InputError,
                                  "candidates: expected instance indices >= 0");
   // A grasp set for another part is refused on a pile of parts too.
-  const quality::GraspSet other = SetOf(testing::MakeBox(0.05, 0.04, 0.02), {FromAbove(0, 0.05, 0.04, 0.5)});
+  const quality::GraspSet other = testing::GraspSetFor(testing::MakeBox(0.05, 0.04, 0.02), {FromAbove(0, 0.05, 0.04, 0.5)});
   BESTPICK_EXPECT_THROWS_MESSAGE(PlanPicks(other, pile, gripper::Gripper::Default()), InputError,
                                  "not for the pile.s part");
 }
