@@ -161,24 +161,17 @@ def cmd_experiment(args):
     return 0
 
 
-def _count(text):
-    try:
-        value = int(text)
-    except ValueError:
-        raise bestpick.InputError(f"expected a whole number, got {text!r}") from None
-    if value < 1:
-        raise bestpick.InputError(f"expected a number >= 1, got {value}")
-    return value
-
-
-def _seed(text):
-    try:
-        value = int(text)
-    except ValueError:
-        raise bestpick.InputError(f"--seed: expected an integer >= 0, got {text!r}") from None
-    if value < 0:
-        raise bestpick.InputError(f"--seed: expected an integer >= 0, got {value}")
-    return value
+def _integer(name, minimum):
+    """An argparse type: an integer >= `minimum`, else a one-line InputError naming the option."""
+    def parse(text):
+        try:
+            value = int(text)
+        except ValueError:
+            value = None
+        if value is None or value < minimum:
+            raise bestpick.InputError(f"{name}: expected an integer >= {minimum}, got {text!r}")
+        return value
+    return parse
 
 
 def register(subparsers):
@@ -187,9 +180,11 @@ def register(subparsers):
     p.add_argument("which", choices=("all",) + PARTS, help="all, or one part: grasps, sim-piles, stereo-piles")
     p.add_argument("-o", "--output", required=True, help="folder for REPORT.md, summary.json and the figures")
     p.add_argument("--quick", action="store_true", help="the test suite's small sizes instead of the paper's")
-    p.add_argument("--seed", type=_seed, default=1, help="first seed of the piles (default 1)")
-    p.add_argument("--sim-piles", type=_count, default=None, help="number of simulated piles (default 100)")
-    p.add_argument("--stereo-piles", type=_count, default=None, help="number of stereo piles (default 30)")
+    p.add_argument("--seed", type=_integer("--seed", 0), default=1, help="first seed of the piles (default 1)")
+    p.add_argument("--sim-piles", type=_integer("--sim-piles", 1), default=None,
+                   help="number of simulated piles (default 100)")
+    p.add_argument("--stereo-piles", type=_integer("--stereo-piles", 1), default=None,
+                   help="number of stereo piles (default 30)")
     p.add_argument("--cache", default=None, help="cache folder of dropped piles (default ~/.cache/bestpick/piles)")
     p.set_defaults(run=cmd_experiment)
     return p

@@ -8,6 +8,17 @@ from .paper import PAPER, paper_table_4_7
 from .stats import gamma_pdf
 
 
+
+def _finish(plt, fig, path, dpi):
+    """Lays the figure out, writes it atomically and closes it, also when writing fails."""
+    from bestpick.plots import _save_atomic
+
+    fig.tight_layout()
+    try:
+        _save_atomic(fig, Path(path), dpi)
+    finally:
+        plt.close(fig)
+
 def _pyplot():
     import matplotlib
 
@@ -25,8 +36,6 @@ def _plot_sim_pile(ctx, poses, row, candidates, path):
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
     from matplotlib.collections import PolyCollection
-
-    from bestpick.plots import _save_atomic
 
     v, f = np.asarray(ctx.part.vertices), np.asarray(ctx.part.faces)
     fig, axes = plt.subplots(1, 2, figsize=(11, 4.6))
@@ -62,18 +71,12 @@ def _plot_sim_pile(ctx, poses, row, candidates, path):
                      fontsize=9, loc="left")
     fig.suptitle(f"simulated pile (seed {row['seed']}) from above: light grey = other parts, grey = candidates "
                  "without a clear grasp", fontsize=9)
-    fig.tight_layout()
-    try:
-        _save_atomic(fig, Path(path), 90)
-    finally:
-        plt.close(fig)
+    _finish(plt, fig, path, 90)
 
 
 def _plot_fig4_4(summary, piles, levels, path):
     """Figure 4.4: mean clear picks of {N} and {G} per level, error bars +-sigma of the gamma fit (alpha = 2);
     beside it the paper's figure redrawn from Table 4.8."""
-    from bestpick.plots import _save_atomic
-
     plt = _pyplot()
     fig, axes = plt.subplots(1, 2, figsize=(10, 4), sharey=False)
     x = np.arange(len(levels))
@@ -90,19 +93,13 @@ def _plot_fig4_4(summary, piles, levels, path):
         ax.set_title(title, fontsize=10, loc="left")
         ax.set_ylim(bottom=0)
         ax.legend(fontsize=8)
-    fig.tight_layout()
-    try:
-        _save_atomic(fig, Path(path), 90)
-    finally:
-        plt.close(fig)
+    _finish(plt, fig, path, 90)
 
 
 def _plot_figB_1(summary, piles, levels, path):
     """Figure B.1: histograms of the clear picks per pile, {N} and {G} at each level, 4 bins as in the paper, with
     the gamma density (alpha = 2, the sample mean) scaled to the counts; the paper's, from its Table 4.7, above
     ours."""
-    from bestpick.plots import _save_atomic
-
     plt = _pyplot()
     paper = paper_table_4_7()
     rows = [(name, source, data) for name in ("N", "G")
@@ -127,16 +124,10 @@ def _plot_figB_1(summary, piles, levels, path):
             ax.set_xlabel("clear picks", fontsize=8)
             ax.set_ylabel("piles", fontsize=8)
             ax.legend(fontsize=7)
-    fig.tight_layout()
-    try:
-        _save_atomic(fig, Path(path), 80)
-    finally:
-        plt.close(fig)
+    _finish(plt, fig, path, 80)
 
 
 def _plot_noise(noise, levels, path):
-    from bestpick.plots import _save_atomic
-
     plt = _pyplot()
     fig, axes = plt.subplots(1, 2, figsize=(10, 3.8))
     x = [1000 * e["sigma_translation"] for e in noise]
@@ -151,8 +142,4 @@ def _plot_noise(noise, levels, path):
         ax.set_title(f"{{{name}}}", fontsize=10, loc="left")
         ax.set_ylim(bottom=0)
         ax.legend(fontsize=7)
-    fig.tight_layout()
-    try:
-        _save_atomic(fig, Path(path), 80)
-    finally:
-        plt.close(fig)
+    _finish(plt, fig, path, 80)
