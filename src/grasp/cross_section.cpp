@@ -6,6 +6,7 @@
 #include <string>
 
 #include "bestpick/core/error.hpp"
+#include "contacts_internal.hpp"
 
 namespace bestpick::grasp {
 
@@ -36,14 +37,14 @@ bool ClipToRectangle(Eigen::Vector2d& p, Eigen::Vector2d& q, const Eigen::Vector
   return true;
 }
 
-void AddUnique(std::vector<Contact>& contacts, const Contact& c) {
+}  // namespace
+
+void internal::AddUniqueContact(std::vector<Contact>& contacts, const Contact& c) {
   for (const Contact& o : contacts) {
     if (o.side == c.side && (o.point_P - c.point_P).norm() <= 1e-9 && o.normal_P.dot(c.normal_P) >= 1 - 1e-9) return;
   }
   contacts.push_back(c);
 }
-
-}  // namespace
 
 void ComputeCrossSection(const mesh::TriangleBvh& bvh, const Eigen::Isometry3d& X_PG,
                          const Eigen::Vector2d& half_extents, std::vector<SectionSegment>& out,
@@ -107,7 +108,7 @@ std::vector<Contact> ComputeContacts(const std::vector<SectionSegment>& section,
     for (const auto& s : section) {
       if (options.spacing == 0) {
         for (const Eigen::Vector2d* p : {&s.a, &s.b})
-          if (p->x() >= lo && p->x() <= hi) AddUnique(contacts, {to_part(*p), s.normal_P, side});
+          if (p->x() >= lo && p->x() <= hi) internal::AddUniqueContact(contacts, {to_part(*p), s.normal_P, side});
         continue;
       }
       // The part of the piece inside the band, sampled at the centres of pieces about `spacing` long.
@@ -125,12 +126,99 @@ std::vector<Contact> ComputeContacts(const std::vector<SectionSegment>& section,
       const double length = (t1 - t0) * d.norm();
       const int count = std::max(1, static_cast<int>(std::ceil(length / options.spacing - 1e-9)));
       for (int i = 0; i < count; ++i) {
+        if (options.hull_only && i > 0 && i < count - 1) continue;
         const double t = t0 + (t1 - t0) * (i + 0.5) / count;
-        AddUnique(contacts, {to_part(s.a + t * d), s.normal_P, side});
+        internal::AddUniqueContact(contacts, {to_part(s.a + t * d), s.normal_P, side});
       }
     }
   }
   return contacts;
+}
+
+namespace {
+
+double Cross(const Eigen::Vector2d& o, const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
+  return (a.x() - o.x()) * (b.y() - o.y()) - (a.y() - o.y()) * (b.x() - o.x());
+}
+
+// Appends the corners of the convex hull of the group's points (Andrew's monotone chain; points on a hull edge
+// are dropped, exactly: only a point that is inside or on the hull goes). The group holds one normal.
+void AppendHullCorners(const std::vector<Contact>& contacts, const std::vector<int>& group, std::vector<Contact>& out) {
+  const Eigen::Vector3d p0 = contacts[group[0]].point_P;
+  int far = group[0];
+  for (const int i : group)
+    if ((contacts[i].point_P - p0).squaredNorm() > (contacts[far].point_P - p0).squaredNorm()) far = i;
+  if (far == group[0]) {  // every point equal
+    out.push_back(contacts[group[0]]);
+    return;
+  }
+  const Eigen::Vector3d u = (contacts[far].point_P - p0).normalized();
+  // The plane of the group: through p0, spanned by u and the direction of the point farthest from the line.
+  Eigen::Vector3d w = Eigen::Vector3d::Zero();
+  for (const int i : group) {
+    const Eigen::Vector3d d = contacts[i].point_P - p0;
+    const Eigen::Vector3d off = d - d.dot(u) * u;
+    if (off.squaredNorm() > w.squaredNorm()) w = off;
+  }
+  const bool collinear = w.norm() <= 1e-12;
+  const Eigen::Vector3d v = collinear ? Eigen::Vector3d::Zero() : Eigen::Vector3d(w.normalized());
+  const Eigen::Vector3d m = u.cross(v);
+  if (!collinear)
+    for (const int i : group)
+      if (std::abs(m.dot(contacts[i].point_P - p0)) > 1e-12) {  // not coplanar: keep the group whole
+        for (const int j : group) out.push_back(contacts[j]);
+        return;
+      }
+  std::vector<std::pair<Eigen::Vector2d, int>> points;
+  for (const int i : group) {
+    const Eigen::Vector3d d = contacts[i].point_P - p0;
+    points.push_back({Eigen::Vector2d(d.dot(u), d.dot(v)), i});
+  }
+  std::sort(points.begin(), points.end(), [](const auto& a, const auto& b) {
+    return a.first.x() != b.first.x() ? a.first.x() < b.first.x() : a.first.y() < b.first.y();
+  });
+  if (collinear) {
+    out.push_back(contacts[points.front().second]);
+    if (points.back().first != points.front().first) out.push_back(contacts[points.back().second]);
+    return;
+  }
+  std::vector<int> hull;  // indices into points
+  for (int pass = 0; pass < 2; ++pass) {
+    const size_t start = hull.size();
+    for (int k = 0; k < static_cast<int>(points.size()); ++k) {
+      const int i = pass == 0 ? k : static_cast<int>(points.size()) - 1 - k;
+      while (hull.size() >= start + 2 &&
+             Cross(points[hull[hull.size() - 2]].first, points[hull.back()].first, points[i].first) <= 0)
+        hull.pop_back();
+      hull.push_back(i);
+    }
+    hull.pop_back();  // the last point of each chain starts the other
+  }
+  for (const int i : hull) out.push_back(contacts[points[i].second]);
+}
+
+}  // namespace
+
+const std::vector<Contact>& WrenchSpanningContacts(const std::vector<Contact>& contacts, std::vector<Contact>& out) {
+  out.clear();
+  std::vector<char> grouped(contacts.size(), 0);
+  std::vector<int> group;
+  for (size_t i = 0; i < contacts.size(); ++i) {
+    if (grouped[i]) continue;
+    group.clear();
+    for (size_t j = i; j < contacts.size(); ++j)
+      // Normals equal to rounding only: a larger tolerance would let a contact outside the group's hull go.
+      if (!grouped[j] && (contacts[j].normal_P - contacts[i].normal_P).squaredNorm() <= 1e-24) {
+        grouped[j] = 1;
+        group.push_back(static_cast<int>(j));
+      }
+    if (group.size() <= 2) {
+      for (const int j : group) out.push_back(contacts[j]);
+    } else {
+      AppendHullCorners(contacts, group, out);
+    }
+  }
+  return out;
 }
 
 }  // namespace bestpick::grasp

@@ -30,10 +30,11 @@ SamplingGrid::SamplingGrid(const mesh::Wireframe& wireframe, double step, double
   BESTPICK_CHECK_ARG(std::isfinite(angle_step) && angle_step > 0 && angle_step <= kPi,
                      "angle step must be finite and in (0, π] [rad], got " + std::to_string(angle_step));
   step_ = step;
-  n_theta_ = std::max(1, static_cast<int>(std::lround(2 * kPi / angle_step)));
-  n_phi_ = std::max(2, static_cast<int>(std::lround(kPi / angle_step)) + 1);
-  delta_theta_ = 2 * kPi / n_theta_;
-  delta_phi_ = kPi / (n_phi_ - 1);
+  // K quarter-turn steps: n_θ = 4K is even (the twin's θ + π is on the grid) and n_φ − 1 = 2K (φ = π/2 is too).
+  const int quarter = std::max(1, static_cast<int>(std::lround(kPi / (2 * angle_step))));
+  n_theta_ = 4 * quarter;
+  n_phi_ = 2 * quarter + 1;
+  delta_theta_ = delta_phi_ = kPi / (2 * quarter);
   const std::int64_t per_position = static_cast<std::int64_t>(n_theta_) * n_phi_;
   for (const mesh::Segment& s : wireframe.segments()) {
     SegmentFrame f;
@@ -69,7 +70,28 @@ GridIndex SamplingGrid::Index(std::int64_t linear) const {
   return i;
 }
 
+std::int64_t SamplingGrid::CanonicalSample(std::int64_t c) const {
+  BESTPICK_DEMAND(c >= 0 && c < num_canonical(), "canonical sample index out of range");
+  // Each position holds n_θ·n_φ samples, its canonical half (k < n_θ/2) first and contiguous.
+  const std::int64_t half = static_cast<std::int64_t>(n_theta_ / 2) * n_phi_;
+  return (c / half) * (2 * half) + c % half;
+}
+
+GridIndex SamplingGrid::Twin(const GridIndex& i) const {
+  GridIndex t = i;
+  t.k = (i.k + n_theta_ / 2) % n_theta_;
+  t.j = n_phi_ - 1 - i.j;
+  return t;
+}
+
 Eigen::Isometry3d SamplingGrid::Pose(const GridIndex& i) const {
+  if (!IsCanonical(i)) {
+    // Exactly the canonical pose turned by π about y: p → −p, a → −a (θ + π, π − φ).
+    Eigen::Isometry3d pose = Pose(Twin(i));
+    pose.linear().col(0) = -pose.linear().col(0);
+    pose.linear().col(2) = -pose.linear().col(2);
+    return pose;
+  }
   const SegmentFrame& f = segments_.at(i.segment);
   const double theta = i.k * delta_theta_, phi = i.j * delta_phi_;
   const Eigen::Vector3d p = std::cos(theta) * f.u0 + std::sin(theta) * f.e.cross(f.u0);

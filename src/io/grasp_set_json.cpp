@@ -46,6 +46,7 @@ Json ParametersToJson(const quality::GraspParameters& p) {
   return {{"step", p.step},
           {"epsilon", p.epsilon},
           {"contact_spacing", p.contact_spacing},
+          {"contact_model", quality::ContactModelName(p.contact_model)},
           {"gamma", p.gamma},
           {"mu", p.mu},
           {"cone_edges", p.cone_edges},
@@ -67,6 +68,9 @@ quality::GraspParameters ParametersFromJson(const Json& j, const std::string& wh
   p.step = internal::RequirePositive(j, "step", where);
   p.epsilon = internal::RequireNumber(j, "epsilon", where);
   p.contact_spacing = internal::RequireNumber(j, "contact_spacing", where);
+  // Optional: files written before the pad model existed used the plane.
+  if (j.contains("contact_model"))
+    p.contact_model = quality::ParseContactModel(internal::RequireString(j, "contact_model", where));
   p.gamma = internal::RequireNumber(j, "gamma", where);
   p.mu = internal::RequireNumber(j, "mu", where);
   p.cone_edges = internal::RequireInt(j, "cone_edges", where);

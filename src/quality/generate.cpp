@@ -14,6 +14,7 @@
 #include "bestpick/core/progress.hpp"
 #include "bestpick/grasp/cross_section.hpp"
 #include "bestpick/grasp/feasibility.hpp"
+#include "bestpick/grasp/pad_contacts.hpp"
 #include "bestpick/io/gripper_json.hpp"
 #include "bestpick/mesh/mass_properties.hpp"
 #include "bestpick/mesh/topology.hpp"
@@ -56,6 +57,7 @@ GraspParameters ParametersOf(const GenerateOptions& options) {
   p.step = options.step;
   p.epsilon = options.epsilon;
   p.contact_spacing = options.contact_spacing;
+  p.contact_model = options.contact_model;
   p.gamma = options.gamma;
   p.mu = options.mu;
   p.cone_edges = options.cone_edges;
@@ -83,12 +85,24 @@ struct PartModel {
   }
 };
 
-// Per-thread evaluation of one pose: feasibility, cross-section, contacts, q. Owns its scratch buffers.
+// The space the pads sweep when the fingers close (the pad contact model).
+grasp::PadFootprint PadOf(const gripper::Gripper& gripper) {
+  const gripper::ParallelGripperParams& g = gripper.params();
+  grasp::PadFootprint pad;
+  pad.half_width = g.opening / 2;
+  pad.half_pad_width = g.finger_width / 2;
+  pad.z_max = g.tip;
+  pad.z_min = g.tip - g.finger_length;
+  return pad;
+}
+
+// Per-thread evaluation of poses: feasibility, contacts, q. Owns its scratch buffers.
 class PoseEvaluator {
  public:
   PoseEvaluator(const PartModel& part, const grasp::FeasibilityChecker& checker, const gripper::Gripper& gripper,
                 const GenerateOptions& options)
-      : part_(part), checker_(checker), half_extents_(gripper.psi_half_extents()), options_(options) {
+      : part_(part), checker_(checker), half_extents_(gripper.psi_half_extents()), pad_(PadOf(gripper)),
+        model_(options.contact_model) {
     contact_options_.epsilon = options.epsilon;
     contact_options_.spacing = options.contact_spacing;
     epsilon_options_.cone_edges = options.cone_edges;
@@ -96,36 +110,60 @@ class PoseEvaluator {
     epsilon_options_.method = options.method;
   }
 
-  /// q of the pose (−1 when not stable), or −1 with feasible = false. Fills contacts when asked.
-  double Evaluate(const Eigen::Isometry3d& X_PG, bool* feasible, std::vector<grasp::Contact>* contacts_out = nullptr) {
-    *feasible = checker_.IsFeasible(X_PG);
-    if (!*feasible) return -1;
-    grasp::ComputeCrossSection(part_.bvh, X_PG, half_extents_, section_, scratch_);
-    contacts_ = grasp::ComputeContacts(section_, X_PG, contact_options_);
-    if (contacts_out) *contacts_out = contacts_;
-    if (contacts_.size() < 2) return -1;
-    points_.resize(static_cast<Eigen::Index>(contacts_.size()), 3);
-    normals_.resize(static_cast<Eigen::Index>(contacts_.size()), 3);
-    for (size_t i = 0; i < contacts_.size(); ++i) {
-      points_.row(static_cast<Eigen::Index>(i)) = contacts_[i].point_P.transpose();
-      normals_.row(static_cast<Eigen::Index>(i)) = contacts_[i].normal_P.transpose();
+  bool Feasible(const Eigen::Isometry3d& X_PG) const { return checker_.IsFeasible(X_PG); }
+
+  /// The contacts of a pose; `hull_only` keeps just those that span the wrench space (the same q, less work).
+  const std::vector<grasp::Contact>& Contacts(const Eigen::Isometry3d& X_PG, bool hull_only) {
+    if (model_ == ContactModel::kPad) {
+      contacts_ = grasp::ComputePadContacts(part_.bvh, X_PG, pad_, contact_options_.epsilon, scratch_);
+    } else {
+      grasp::ComputeCrossSection(part_.bvh, X_PG, half_extents_, section_, scratch_);
+      contact_options_.hull_only = hull_only;
+      contacts_ = grasp::ComputeContacts(section_, X_PG, contact_options_);
+    }
+    return contacts_;
+  }
+
+  /// q of a pose whatever its feasibility (−1 when not force-closed).
+  double Quality(const Eigen::Isometry3d& X_PG) {
+    if (Contacts(X_PG, /*hull_only=*/true).size() < 2) return -1;
+    const std::vector<grasp::Contact>& contacts = grasp::WrenchSpanningContacts(contacts_, reduced_);
+    points_.resize(static_cast<Eigen::Index>(contacts.size()), 3);
+    normals_.resize(static_cast<Eigen::Index>(contacts.size()), 3);
+    for (size_t i = 0; i < contacts.size(); ++i) {
+      points_.row(static_cast<Eigen::Index>(i)) = contacts[i].point_P.transpose();
+      normals_.row(static_cast<Eigen::Index>(i)) = contacts[i].normal_P.transpose();
     }
     return epsilon_.Evaluate(points_, normals_, part_.com, part_.rho, epsilon_options_);
+  }
+
+  /// q of the pose (−1 when not stable), or −1 with feasible = false.
+  double Evaluate(const Eigen::Isometry3d& X_PG, bool* feasible) {
+    *feasible = Feasible(X_PG);
+    return *feasible ? Quality(X_PG) : -1;
   }
 
  private:
   const PartModel& part_;
   const grasp::FeasibilityChecker& checker_;
   Eigen::Vector2d half_extents_;
-  GenerateOptions options_;
+  grasp::PadFootprint pad_;
+  ContactModel model_;
   grasp::ContactOptions contact_options_;
   EpsilonOptions epsilon_options_;
   EpsilonEvaluator epsilon_;
   std::vector<grasp::SectionSegment> section_;
   std::vector<int> scratch_;
-  std::vector<grasp::Contact> contacts_;
+  std::vector<grasp::Contact> contacts_, reduced_;
   ContactMatrix points_, normals_;
 };
+
+// The contacts of a twin seen from its own gripper frame: the same points, the fingers swapped, +x side first.
+std::vector<grasp::Contact> Mirrored(std::vector<grasp::Contact> contacts) {
+  for (grasp::Contact& c : contacts) c.side = -c.side;
+  std::stable_partition(contacts.begin(), contacts.end(), [](const grasp::Contact& c) { return c.side > 0; });
+  return contacts;
+}
 
 void FillContacts(const std::vector<grasp::Contact>& contacts, Grasp& grasp) {
   grasp.points.resize(static_cast<Eigen::Index>(contacts.size()), 3);
@@ -141,7 +179,7 @@ void FillContacts(const std::vector<grasp::Contact>& contacts, Grasp& grasp) {
 template <typename Body>
 void ParallelOverPoses(std::int64_t n, const PartModel& part, const grasp::FeasibilityChecker& checker,
                        const gripper::Gripper& gripper, const GenerateOptions& options, ProgressReporter* progress,
-                       const Body& body) {
+                       int poses_per_item, const Body& body) {
   std::exception_ptr failure;
   std::mutex failure_mutex;
 #pragma omp parallel
@@ -155,13 +193,21 @@ void ParallelOverPoses(std::int64_t n, const PartModel& part, const grasp::Feasi
         std::lock_guard<std::mutex> lock(failure_mutex);
         if (!failure) failure = std::current_exception();
       }
-      if (progress) progress->Advance();
+      if (progress) progress->Advance(poses_per_item);
     }
   }
   if (failure) std::rethrow_exception(failure);
 }
 
 }  // namespace
+
+const char* ContactModelName(ContactModel model) { return model == ContactModel::kPad ? "pad" : "plane"; }
+
+ContactModel ParseContactModel(const std::string& name) {
+  if (name == "plane") return ContactModel::kPlane;
+  if (name == "pad") return ContactModel::kPad;
+  throw InputError("contact model: expected 'plane' or 'pad', got '" + name + "'");
+}
 
 std::string ContentHash(const mesh::TriangleMesh& mesh) {
   std::string bytes(reinterpret_cast<const char*>(mesh.vertices().data()), mesh.vertices().size() * sizeof(double));
@@ -211,11 +257,29 @@ GraspSet GenerateGrasps(const mesh::TriangleMesh& part_mesh, const mesh::Wirefra
   qualities.q.assign(n, -1.0);
   {
     ProgressReporter progress("generate grasps", n);
-    ParallelOverPoses(n, part, checker, gripper, options, &progress, [&](std::int64_t s, PoseEvaluator& evaluator) {
-      bool feasible = false;
-      qualities.q[s] = evaluator.Evaluate(grid.Pose(grid.Index(s)), &feasible);
-      qualities.feasible[s] = feasible;
-    });
+    if (options.contact_model == ContactModel::kPlane) {
+      // Twins share Ψ_g and so their contacts: one q per pair, feasibility per pose.
+      ParallelOverPoses(grid.num_canonical(), part, checker, gripper, options, &progress, 2,
+                        [&](std::int64_t c, PoseEvaluator& evaluator) {
+                          const std::int64_t s = grid.CanonicalSample(c);
+                          const grasp::GridIndex index = grid.Index(s);
+                          const grasp::GridIndex twin = grid.Twin(index);
+                          const std::int64_t t = grid.Linear(twin);
+                          const Eigen::Isometry3d X_PG = grid.Pose(index);
+                          const bool feasible = evaluator.Feasible(X_PG), twin_feasible = evaluator.Feasible(grid.Pose(twin));
+                          const double q = feasible || twin_feasible ? evaluator.Quality(X_PG) : -1.0;
+                          qualities.feasible[s] = feasible;
+                          qualities.feasible[t] = twin_feasible;
+                          qualities.q[s] = feasible ? q : -1.0;
+                          qualities.q[t] = twin_feasible ? q : -1.0;
+                        });
+    } else {
+      ParallelOverPoses(n, part, checker, gripper, options, &progress, 1, [&](std::int64_t s, PoseEvaluator& evaluator) {
+        bool feasible = false;
+        qualities.q[s] = evaluator.Evaluate(grid.Pose(grid.Index(s)), &feasible);
+        qualities.feasible[s] = feasible;
+      });
+    }
   }
 
   const RobustSamples robust = ComputeRobustness(grid, qualities, options.s_min_factor);
@@ -240,7 +304,7 @@ GraspSet GenerateGrasps(const mesh::TriangleMesh& part_mesh, const mesh::Wirefra
   std::stable_sort(order.begin(), order.end(), [&](size_t a, size_t b) { return Q[a] > Q[b]; });
 
   set.grasps.resize(order.size());
-  ParallelOverPoses(static_cast<std::int64_t>(order.size()), part, checker, gripper, options, nullptr,
+  ParallelOverPoses(static_cast<std::int64_t>(order.size()), part, checker, gripper, options, nullptr, 1,
                     [&](std::int64_t rank, PoseEvaluator& evaluator) {
                       const size_t i = order[rank];
                       const std::int64_t s = robust.samples[i];
@@ -248,10 +312,11 @@ GraspSet GenerateGrasps(const mesh::TriangleMesh& part_mesh, const mesh::Wirefra
                       g.id = static_cast<int>(rank);
                       g.grid = grid.Index(s);
                       g.X_PG = grid.Pose(*g.grid);
-                      std::vector<grasp::Contact> contacts;
-                      bool feasible = false;
-                      evaluator.Evaluate(g.X_PG, &feasible, &contacts);
-                      FillContacts(contacts, g);
+                      // A twin's contacts are its canonical sample's (the ones its q came from), fingers swapped.
+                      const bool shared = options.contact_model == ContactModel::kPlane && !grid.IsCanonical(*g.grid);
+                      const auto& contacts =
+                          evaluator.Contacts(shared ? grid.Pose(grid.Twin(*g.grid)) : g.X_PG, /*hull_only=*/false);
+                      FillContacts(shared ? Mirrored(contacts) : contacts, g);
                       g.q = qualities.q[s];
                       g.r = robust.r[i];
                       g.Q = Q[i];
@@ -267,6 +332,7 @@ GenerateOptions OptionsOf(const GraspParameters& p) {
   options.angle_step = p.delta_theta;
   options.epsilon = p.epsilon;
   options.contact_spacing = p.contact_spacing;
+  options.contact_model = p.contact_model;
   options.gamma = p.gamma;
   options.mu = p.mu;
   options.cone_edges = p.cone_edges;
@@ -291,15 +357,14 @@ GraspSet EvaluatePoses(const mesh::TriangleMesh& part_mesh, const gripper::Gripp
   set.funnel.samples = static_cast<std::int64_t>(poses.size());
   set.grasps.resize(poses.size());
   spread.assign(poses.size(), 0.0);
-  ParallelOverPoses(static_cast<std::int64_t>(poses.size()), part, checker, gripper, options, nullptr,
+  ParallelOverPoses(static_cast<std::int64_t>(poses.size()), part, checker, gripper, options, nullptr, 1,
                     [&](std::int64_t i, PoseEvaluator& evaluator) {
                       Grasp& g = set.grasps[i];
                       g.id = static_cast<int>(i);
                       g.name = poses[i].name;
                       g.X_PG = poses[i].X_PG;
-                      std::vector<grasp::Contact> contacts;
-                      g.q = evaluator.Evaluate(g.X_PG, &g.feasible, &contacts);
-                      FillContacts(contacts, g);
+                      g.q = evaluator.Evaluate(g.X_PG, &g.feasible);
+                      FillContacts(evaluator.Contacts(g.X_PG, /*hull_only=*/false), g);
                       double stencil[27];
                       int k = 0;
                       for (int dm = -1; dm <= 1; ++dm)

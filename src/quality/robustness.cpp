@@ -67,6 +67,9 @@ RobustSamples ComputeRobustness(const grasp::SamplingGrid& grid, const SampleQua
           stencil[n++] = qualities.q[t];
         }
     if (!robust) continue;
+    // Sorted first, so that the sum does not depend on the stencil's order: twins visit the same 27 values in
+    // another order and must get exactly the same r.
+    std::sort(stencil, stencil + 27);
     out.samples.push_back(s);
     out.r.push_back(1.0 / std::max(SampleStandardDeviation(stencil, 27), out.s_min));
   }

@@ -33,6 +33,10 @@ struct ContactOptions {
   /// sampled uniformly, `spacing` apart [m], along the in-tolerance part of each piece (beyond the paper: q then no
   /// longer depends on the mesh resolution).
   double spacing = 0.0;
+  /// Only the contacts that span the grasp wrench space: with spacing > 0, the first and last sample of each piece.
+  /// The samples between them share their normal and lie on the line through them, so their wrenches are convex
+  /// combinations of the end samples' (the wrench is affine in the point): q is the same, for far less work.
+  bool hull_only = false;
 };
 
 /// The cut of the part's triangles by the plane z = 0 of X_PG, clipped to |x| <= half_extents.x(),
@@ -52,5 +56,12 @@ void CutTriangles(const mesh::TriangleBvh& bvh, const std::vector<int>& triangle
 /// are merged. Returns them +x side first, each side in a deterministic order. Empty for an empty section.
 std::vector<Contact> ComputeContacts(const std::vector<SectionSegment>& section, const Eigen::Isometry3d& X_PG,
                                      const ContactOptions& options = {});
+
+/// The contacts whose wrenches span the grasp wrench space of `contacts`, for either contact model: of the contacts
+/// with one normal (equal within 1e-12) that lie in one plane (within 1e-12 m; the plane model's all lie in Ψ_g), only the
+/// corners of their convex hull in that plane. The wrench of a contact is affine in its point for a fixed normal, so the
+/// others' wrenches are convex combinations of the corners': the hull, and q, are unchanged. Groups that are not
+/// coplanar are kept whole. Deterministic; `out` is cleared first and returned.
+const std::vector<Contact>& WrenchSpanningContacts(const std::vector<Contact>& contacts, std::vector<Contact>& out);
 
 }  // namespace bestpick::grasp

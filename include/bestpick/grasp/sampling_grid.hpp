@@ -26,12 +26,15 @@ struct GridIndex {
   bool operator<(const GridIndex& o) const;
 };
 
-/// The grid over a wire-frame. Samples are numbered segment-major, then m, k, j (j fastest).
+/// The grid over a wire-frame, closed under the mirror twin (DESIGN §4): with K = max(1, round(π / (2Δ))) for the
+/// nominal angle step Δ, Δθ = Δφ = π / (2K), n_θ = 4K and n_φ = 2K + 1, so that θ = 0, π/2, π, 3π/2 and φ = π/2
+/// lie on the grid and every sample (m, k, j) has its twin (m, k + n_θ/2 mod n_θ, n_φ − 1 − j): the same plane Ψ_g
+/// and the same contacts approached from the other side (pHg turned by π about its y axis). Samples are numbered
+/// segment-major, then m, k, j (j fastest), so the canonical half of a position (k < n_θ/2) comes first.
 class SamplingGrid {
  public:
   /// \param step Δd [m], > 0
-  /// \param angle_step nominal Δθ = Δφ [rad], > 0 (DESIGN §4: Δd / r_avg); n_θ and n_φ are rounded so that the
-  ///        steps divide 2π and π exactly
+  /// \param angle_step nominal Δ [rad], in (0, π] (DESIGN §4: Δd / r_avg); the grid's steps are π / (2K) as above
   /// \throws InputError on an empty wire-frame or a step that is not finite and > 0
   SamplingGrid(const mesh::Wireframe& wireframe, double step, double angle_step);
 
@@ -47,8 +50,17 @@ class SamplingGrid {
 
   std::int64_t Linear(const GridIndex& index) const;
   GridIndex Index(std::int64_t linear) const;
-  /// pHg of a sample: x = p(θ), z = a(θ, φ), y = z × x, origin A_i + d·e_i.
+  /// pHg of a sample: x = p(θ), z = a(θ, φ), y = z × x, origin A_i + d·e_i. The pose of a twin (k >= n_θ/2) is
+  /// its canonical sample's with x and z negated exactly, so twins cut the part in bit-identical planes.
   Eigen::Isometry3d Pose(const GridIndex& index) const;
+  /// The mirror twin (m, k + n_θ/2 mod n_θ, n_φ − 1 − j); Twin(Twin(i)) == i.
+  GridIndex Twin(const GridIndex& index) const;
+  /// Whether the sample is the canonical one of its twin pair (k < n_θ/2).
+  bool IsCanonical(const GridIndex& index) const { return index.k < n_theta_ / 2; }
+  /// The number of canonical samples, num_samples() / 2.
+  std::int64_t num_canonical() const { return num_samples_ / 2; }
+  /// The linear index of the c-th canonical sample (c in [0, num_canonical()), ascending with c).
+  std::int64_t CanonicalSample(std::int64_t c) const;
   /// The neighbour at (m + dm, k + dk mod n_θ, j + dj), or nothing when m or j leaves its range (no wrap).
   std::optional<GridIndex> Neighbour(const GridIndex& index, int dm, int dk, int dj) const;
 

@@ -18,6 +18,7 @@ struct GenerateOptions {
   double angle_step = 0.0;        ///< nominal Δθ = Δφ [rad]; 0: Δd / r_avg (DESIGN §4)
   double epsilon = 0.003;         ///< ε, soft-finger tolerance [m]
   double contact_spacing = 0.0;   ///< 0: contacts at section end points; > 0: sampled this far apart [m]
+  ContactModel contact_model = ContactModel::kPlane;  ///< the paper's plane Ψ_g, or the whole finger pads
   double gamma = 2.0;             ///< γ of Q = q̂^γ · r̂, > 1
   double mu = 0.5;                ///< friction coefficient, >= 0
   int cone_edges = 8;             ///< friction cone edges, >= 3
@@ -27,7 +28,9 @@ struct GenerateOptions {
 
 /// The ranked robust grasp set {G_FULL} of a part (closed mesh, part frame) along a wire-frame. Parallel over
 /// samples (OpenMP) and deterministic: the same set, bit for bit, for any number of threads. Reports progress as
-/// "generate grasps".
+/// "generate grasps". With the plane contact model, the twins of the grid (SamplingGrid) share one cross-section,
+/// one set of contacts and one q (feasibility is tested per pose), so twins that are both robust have exactly the
+/// same q, r and Q.
 /// \throws InputError on an open mesh, bad options, an empty wire-frame
 GraspSet GenerateGrasps(const mesh::TriangleMesh& part, const mesh::Wireframe& wireframe,
                         const gripper::Gripper& gripper, const GenerateOptions& options = {});

@@ -6,9 +6,11 @@
 #include "bestpick/core/error.hpp"
 #include "bestpick/grasp/cross_section.hpp"
 #include "bestpick/grasp/feasibility.hpp"
+#include "bestpick/grasp/pad_contacts.hpp"
 #include "bestpick/grasp/sampling_grid.hpp"
 #include "bestpick/mesh/conrod.hpp"
 #include "bestpick/mesh/triangle_bvh.hpp"
+#include "bestpick/quality/epsilon.hpp"
 #include "test_util.hpp"
 
 namespace bestpick::grasp {
@@ -28,11 +30,12 @@ mesh::TriangleMesh CentredBox(double sx, double sy, double sz) {
 TEST(SamplingGrid, StepsDivideTheirRangesAndPosesFollowDesign) {
   const SamplingGrid grid(OneSegment({0, 0, 0}, {0.1, 0, 0}), 0.003, 0.25);
   EXPECT_EQ(grid.num_positions(0), 34);  // ⌊0.1 / 0.003⌋ + 1
-  EXPECT_EQ(grid.n_theta(), 25);         // round(2π / 0.25)
-  EXPECT_EQ(grid.n_phi(), 14);           // round(π / 0.25) + 1
+  EXPECT_EQ(grid.n_theta(), 24);         // 4K, K = round(π / (2 · 0.25)) = 6
+  EXPECT_EQ(grid.n_phi(), 13);           // 2K + 1
   EXPECT_NEAR(grid.delta_theta() * grid.n_theta(), 2 * kPi, 1e-12);
   EXPECT_NEAR(grid.delta_phi() * (grid.n_phi() - 1), kPi, 1e-12);
-  EXPECT_EQ(grid.num_samples(), 34 * 25 * 14);
+  EXPECT_EQ(grid.delta_theta(), grid.delta_phi());
+  EXPECT_EQ(grid.num_samples(), 34 * 24 * 13);
 
   // e = x, u0 = e × z = −y. θ = 0, φ = 0: pinch −y, approach along e.
   const Eigen::Isometry3d p0 = grid.Pose({0, 0, 0, 0});
@@ -50,6 +53,47 @@ TEST(SamplingGrid, StepsDivideTheirRangesAndPosesFollowDesign) {
   // A segment along z takes u0 = e × x.
   const SamplingGrid vertical(OneSegment({0, 0, 0}, {0, 0, 0.01}), 0.003, 0.5);
   EXPECT_LT((vertical.Pose({0, 0, 0, 0}).linear().col(0) - Eigen::Vector3d(0, 1, 0)).norm(), 1e-15);
+}
+
+// The grid is closed under the mirror twin for every nominal step: K = round(π / (2Δ)), n_θ = 4K, n_φ = 2K + 1;
+// θ = 0, π/2, π, 3π/2 and φ = π/2 are on it; the twin is the pose turned by π about y, exactly, and an involution.
+TEST(SamplingGrid, ClosedUnderTheTwinMapForEveryStep) {
+  for (const double step : {0.05, 0.11, 0.25, 0.2999, 0.3, 0.45, 0.7, 1.0, 1.6, 3.0}) {
+    const SamplingGrid grid(OneSegment({0.01, -0.02, 0.03}, {0.05, 0.04, 0.01}), 0.004, step);
+    const int K = std::max(1, static_cast<int>(std::lround(kPi / (2 * step))));
+    ASSERT_EQ(grid.n_theta(), 4 * K) << step;
+    ASSERT_EQ(grid.n_phi(), 2 * K + 1) << step;
+    EXPECT_NEAR(grid.delta_theta(), kPi / (2 * K), 1e-15);
+    EXPECT_EQ(grid.delta_theta(), grid.delta_phi());
+    EXPECT_NEAR(K * grid.delta_phi(), kPi / 2, 1e-14);         // φ = π/2 on the grid
+    EXPECT_NEAR(2 * K * grid.delta_theta(), kPi, 1e-14);       // θ = π on the grid
+    EXPECT_EQ(grid.num_canonical() * 2, grid.num_samples());
+    std::set<std::int64_t> seen;
+    for (std::int64_t c = 0; c < grid.num_canonical(); ++c) {
+      const std::int64_t s = grid.CanonicalSample(c);
+      const GridIndex i = grid.Index(s);
+      ASSERT_TRUE(grid.IsCanonical(i));
+      const GridIndex t = grid.Twin(i);
+      ASSERT_FALSE(grid.IsCanonical(t));
+      ASSERT_EQ(grid.Twin(t), i);
+      EXPECT_EQ(t.m, i.m);
+      EXPECT_EQ(t.k, i.k + 2 * K);
+      EXPECT_EQ(t.j, 2 * K - i.j);
+      seen.insert(s);
+      seen.insert(grid.Linear(t));
+      if (c % 7) continue;
+      // The twin's pose is the pose turned by π about its own y axis: same origin, same y, x and z negated, bit
+      // for bit; and (up to rounding) the grid's own formula at θ + π, π − φ.
+      const Eigen::Isometry3d pose = grid.Pose(i), twin = grid.Pose(t);
+      EXPECT_EQ(twin.translation(), pose.translation());
+      EXPECT_EQ(twin.linear().col(1), pose.linear().col(1));
+      EXPECT_EQ(twin.linear().col(0), (-pose.linear().col(0)).eval());
+      EXPECT_EQ(twin.linear().col(2), (-pose.linear().col(2)).eval());
+      const Eigen::Isometry3d turned = pose * Eigen::AngleAxisd(kPi, Eigen::Vector3d::UnitY());
+      EXPECT_LT((turned.matrix() - twin.matrix()).cwiseAbs().maxCoeff(), 1e-12);
+    }
+    EXPECT_EQ(static_cast<std::int64_t>(seen.size()), grid.num_samples());  // every sample is in exactly one pair
+  }
 }
 
 TEST(SamplingGrid, NeighboursWrapInThetaOnly) {
@@ -172,6 +216,119 @@ TEST(CrossSection, BoxGrippedAcrossTwoParallelFaces) {
   const auto sampled = ComputeContacts(section, X_PG, {0.003, 0.005});
   EXPECT_EQ(sampled.size(), 8u);
   EXPECT_TRUE(ComputeContacts({}, X_PG).empty());
+}
+
+// The pad model on a box pinched across two parallel faces: each pad touches its face over the pad's whole
+// footprint, so the contacts are the corners of the footprint's rectangle on each face (4 + 4).
+TEST(PadContacts, BoxPinchedAcrossParallelFacesTouchesTheWholePad) {
+  const auto box = CentredBox(0.04, 0.1, 0.1);
+  const mesh::TriangleBvh bvh(box);
+  const Eigen::Isometry3d X_PG = Eigen::Isometry3d::Identity();
+  PadFootprint pad;  // 80 mm opening, 20 mm pads, from z = +5 mm back to −40 mm
+  std::vector<int> scratch;
+  const auto contacts = ComputePadContacts(bvh, X_PG, pad, 0.003, scratch);
+  for (const auto& c : contacts) {
+    EXPECT_NEAR(c.point_P.x(), 0.02 * c.side, 1e-12);
+    EXPECT_NEAR(c.normal_P.x(), c.side, 1e-12);
+    EXPECT_LE(std::abs(c.point_P.y()), 0.01 + 1e-12);
+    EXPECT_TRUE(c.point_P.z() <= 0.005 + 1e-12 && c.point_P.z() >= -0.04 - 1e-12);
+  }
+  // Each face is two triangles, so the pad's rectangle comes in two pieces; the corners that span its wrenches are
+  // the rectangle's four.
+  std::vector<Contact> corners;
+  WrenchSpanningContacts(contacts, corners);
+  int plus = 0, minus = 0;
+  for (const auto& c : corners) {
+    EXPECT_NEAR(std::abs(c.point_P.y()), 0.01, 1e-12);
+    EXPECT_TRUE(std::abs(c.point_P.z() - 0.005) < 1e-12 || std::abs(c.point_P.z() + 0.04) < 1e-12);
+    (c.side > 0 ? plus : minus)++;
+  }
+  EXPECT_EQ(plus, 4);
+  EXPECT_EQ(minus, 4);
+  // Far from the part: nothing. A part shorter than the pads: the pads touch only where it is.
+  Eigen::Isometry3d far = X_PG;
+  far.translation() = Eigen::Vector3d(0, 0, 1);
+  EXPECT_TRUE(ComputePadContacts(bvh, far, pad, 0.003, scratch).empty());
+  const auto short_box = CentredBox(0.04, 0.1, 0.01);  // z in [−5, 5] mm
+  const mesh::TriangleBvh short_bvh(short_box);
+  for (const auto& c : ComputePadContacts(short_bvh, X_PG, pad, 0.003, scratch))
+    EXPECT_LE(std::abs(c.point_P.z()), 0.005 + 1e-12);
+}
+
+// A thin plate pinched across its width with Ψ_g tilted out of the plate (the case of the T-bracket's arms): the
+// plane model's section is a sliver whose extremes lie on the big faces, 67.5° off the pinch, so q = −1; the pads
+// still press on the plate's narrow edges, inside the friction cone, so the grasp holds.
+TEST(PadContacts, TiltedPinchOfAThinPlateHoldsOnlyWithPads) {
+  const auto plate = CentredBox(0.038, 0.1, 0.0018);  // 38 mm wide (x), 1.8 mm thick (z)
+  const mesh::TriangleBvh bvh(plate);
+  // Pinch along x rotated by 22.5° about the plate's long axis y, approach "down" onto the plate.
+  Eigen::Isometry3d X_PG(Eigen::AngleAxisd(kPi / 8, Eigen::Vector3d::UnitY()));
+  std::vector<int> scratch;
+  std::vector<SectionSegment> section;
+  ComputeCrossSection(bvh, X_PG, Eigen::Vector2d(0.04, 0.01), section, scratch);
+  const auto line = ComputeContacts(section, X_PG, {0.003, 0.0});
+  const auto pads = ComputePadContacts(bvh, X_PG, PadFootprint{}, 0.003, scratch);
+  const Eigen::Vector3d com = Eigen::Vector3d::Zero();
+  const auto q = [&](const std::vector<Contact>& c) {
+    quality::ContactMatrix p(c.size(), 3), n(c.size(), 3);
+    for (size_t i = 0; i < c.size(); ++i) {
+      p.row(i) = c[i].point_P.transpose();
+      n.row(i) = c[i].normal_P.transpose();
+    }
+    return quality::EpsilonQuality(p, n, com, 0.06);
+  };
+  EXPECT_EQ(q(line), -1);
+  EXPECT_GT(q(pads), 0);
+  bool on_edge = false;
+  for (const auto& c : pads) on_edge |= std::abs(std::abs(c.normal_P.x()) - 1) < 1e-12;
+  EXPECT_TRUE(on_edge);
+}
+
+// Keeping only the hull corners of each same-normal group leaves q unchanged (the wrench is affine in the point).
+TEST(CrossSection, WrenchSpanningContactsKeepQ) {
+  const auto conrod = mesh::MakeConrod();
+  const mesh::TriangleBvh bvh(conrod);
+  const auto com = Eigen::Vector3d(0.037, 0, 0);
+  const SamplingGrid grid(mesh::ConrodWireframe(), 0.003, 0.3);
+  std::vector<SectionSegment> section;
+  std::vector<int> scratch;
+  std::vector<Contact> reduced;
+  int compared = 0, shrunk = 0;
+  const auto q = [&](const std::vector<Contact>& c, quality::EpsilonMethod method) {
+    quality::ContactMatrix p(c.size(), 3), n(c.size(), 3);
+    for (size_t i = 0; i < c.size(); ++i) {
+      p.row(i) = c[i].point_P.transpose();
+      n.row(i) = c[i].normal_P.transpose();
+    }
+    quality::EpsilonOptions o;
+    o.method = method;
+    return quality::EpsilonQuality(p, n, com, 0.08, o);
+  };
+  for (std::int64_t s = 0; s < grid.num_samples(); s += 37) {
+    const Eigen::Isometry3d X = grid.Pose(grid.Index(s));
+    for (const bool pad : {false, true}) {
+      std::vector<Contact> contacts;
+      if (pad) {
+        contacts = ComputePadContacts(bvh, X, PadFootprint{}, 0.003, scratch);
+      } else {
+        ComputeCrossSection(bvh, X, Eigen::Vector2d(0.04, 0.01), section, scratch);
+        contacts = ComputeContacts(section, X, {0.003, 0.002});
+      }
+      if (contacts.size() < 2) continue;
+      WrenchSpanningContacts(contacts, reduced);
+      ASSERT_LE(reduced.size(), contacts.size());
+      shrunk += reduced.size() < contacts.size();
+      const double full = q(contacts, quality::EpsilonMethod::kFast), fast = q(reduced, quality::EpsilonMethod::kFast);
+      if (full < 0) {
+        EXPECT_EQ(fast, -1) << s;
+      } else {
+        EXPECT_NEAR(fast, full, 1e-9 * full) << s;
+      }
+      ++compared;
+    }
+  }
+  EXPECT_GT(compared, 100);
+  EXPECT_GT(shrunk, compared / 4);
 }
 
 TEST(CrossSection, SectionMissesAPartOutsidePsi) {

@@ -1,4 +1,5 @@
 #include <cmath>
+#include <map>
 
 #include <gtest/gtest.h>
 
@@ -21,34 +22,34 @@ mesh::TriangleMesh CentredBox(double sx, double sy, double sz) {
 
 TEST(Robustness, StencilExistenceWrapAndFloor) {
   const grasp::SamplingGrid grid(mesh::Wireframe({{Eigen::Vector3d(0, 0, 0), Eigen::Vector3d(0.012, 0, 0)}}), 0.003,
-                                 1.0);  // 5 positions, n_theta 6, n_phi 4
+                                 1.6);  // 5 positions, K = 1: n_theta 4, n_phi 3
   ASSERT_EQ(grid.num_positions(0), 5);
-  ASSERT_EQ(grid.n_theta(), 6);
-  ASSERT_EQ(grid.n_phi(), 4);
+  ASSERT_EQ(grid.n_theta(), 4);
+  ASSERT_EQ(grid.n_phi(), 3);
   SampleQualities qualities;
   qualities.feasible.assign(grid.num_samples(), 1);
   qualities.q.assign(grid.num_samples(), 0.2);
   const RobustSamples flat = ComputeRobustness(grid, qualities, 1e-3);
-  // Robust: m in 1..3, every k (θ wraps), j in 1..2.
-  EXPECT_EQ(flat.samples.size(), 3u * 6u * 2u);
+  // Robust: m in 1..3, every k (θ wraps), j = 1 only (φ does not wrap).
+  EXPECT_EQ(flat.samples.size(), 3u * 4u * 1u);
   EXPECT_EQ(flat.stable, grid.num_samples());
   EXPECT_DOUBLE_EQ(flat.s_min, 1e-3 * 0.2);  // a flat neighbourhood: r = 1 / s_min, not infinite
   for (const double r : flat.r) EXPECT_DOUBLE_EQ(r, 1.0 / (1e-3 * 0.2));
   for (const auto s : flat.samples) {
     const auto i = grid.Index(s);
-    EXPECT_TRUE(i.m >= 1 && i.m <= 3 && i.j >= 1 && i.j <= 2);
+    EXPECT_TRUE(i.m >= 1 && i.m <= 3 && i.j == 1);
   }
-  // One unstable sample spoils all 27 stencils that hold it (it sits at k = 0, so wrapping reaches k = 5 too).
+  // One unstable sample spoils all 27 stencils that hold it (it sits at k = 0, so wrapping reaches k = 3 too).
   const grasp::GridIndex bad{0, 2, 0, 1};
   qualities.q[grid.Linear(bad)] = -1;
   const RobustSamples spoiled = ComputeRobustness(grid, qualities, 1e-3);
   for (const auto s : spoiled.samples) {
     const auto i = grid.Index(s);
     const bool near_m = std::abs(i.m - 2) <= 1, near_j = std::abs(i.j - 1) <= 1;
-    const bool near_k = i.k == 0 || i.k == 1 || i.k == 5;
+    const bool near_k = i.k == 0 || i.k == 1 || i.k == 3;
     EXPECT_FALSE(near_m && near_j && near_k) << i.m << " " << i.k << " " << i.j;
   }
-  EXPECT_EQ(spoiled.samples.size(), flat.samples.size() - 3u * 3u * 2u);
+  EXPECT_EQ(spoiled.samples.size(), flat.samples.size() - 3u * 3u * 1u);
   // Varying q: r is 1 / the sample standard deviation of the 27 (N − 1).
   for (std::int64_t s = 0; s < grid.num_samples(); ++s) qualities.q[s] = 0.1 + 0.01 * grid.Index(s).m;
   const RobustSamples ramp = ComputeRobustness(grid, qualities, 1e-3);
@@ -185,6 +186,47 @@ TEST(Generate, EvaluateGivenPosesAgainstReference) {
                                  "for another part");
   BESTPICK_EXPECT_THROWS_MESSAGE(EvaluateGrasps(box, gripper::Gripper::Parallel({}), {{"x", across}}, reference),
                                  InputError, "for another gripper");
+}
+
+// The demo con-rod at the paper's parameters: twins that are both robust have exactly the same q, r and Q (one
+// shared evaluation, an order-independent r), and the best grasps approach from both faces of the part.
+TEST(Generate, TwinsShareQualitiesAndTheTopApproachesFromBothSides) {
+  const mesh::TriangleMesh part = mesh::MakeConrod();
+  const GraspSet set = GenerateGrasps(part, mesh::ConrodWireframe(), gripper::Gripper::Default());
+  const grasp::SamplingGrid grid(mesh::ConrodWireframe(), set.parameters.step, set.parameters.delta_theta);
+  ASSERT_EQ(grid.n_theta(), set.parameters.n_theta);
+  ASSERT_EQ(grid.n_theta() % 4, 0);
+  std::map<std::int64_t, const Grasp*> by_sample;
+  for (const Grasp& g : set.grasps) by_sample[grid.Linear(*g.grid)] = &g;
+  int pairs = 0;
+  for (const Grasp& g : set.grasps) {
+    if (!grid.IsCanonical(*g.grid)) continue;
+    const auto twin = by_sample.find(grid.Linear(grid.Twin(*g.grid)));
+    if (twin == by_sample.end()) continue;
+    ++pairs;
+    EXPECT_EQ(twin->second->q, g.q);
+    EXPECT_EQ(twin->second->r, g.r);
+    EXPECT_EQ(twin->second->Q, g.Q);
+    // The same contacts, seen from the other side.
+    ASSERT_EQ(twin->second->points.rows(), g.points.rows());
+    for (Eigen::Index i = 0; i < g.points.rows(); ++i) {
+      bool found = false;
+      for (Eigen::Index k = 0; k < g.points.rows(); ++k)
+        found |= twin->second->points.row(k) == g.points.row(i) && twin->second->normals.row(k) == g.normals.row(i);
+      EXPECT_TRUE(found);
+    }
+  }
+  EXPECT_GT(pairs, 10);
+  // The con-rod lies in z = 0: the top 10 % must hold grasps approaching from +z (down onto its top face) and from −z.
+  const GraspSet top = set.TopFraction(0.1);
+  int from_above = 0, from_below = 0;
+  for (const Grasp& g : top.grasps) {
+    const double z = g.X_PG.linear().col(2).z();
+    from_above += z < -0.5;
+    from_below += z > 0.5;
+  }
+  EXPECT_GT(from_above, 0);
+  EXPECT_GT(from_below, 0);
 }
 
 TEST(Generate, RejectsOpenPartAndBadOptions) {
