@@ -15,6 +15,8 @@ struct SkeletonOptions {
   double spur_ratio = 1.5;  ///< a dead-end branch shorter than spur_ratio × the part's local radius where it joins
                             ///< the rest is noise of the flow and is removed; finite, >= 0 (0 keeps every branch)
   int max_iterations = 500; ///< cap on the contraction iterations of the flow, >= 1
+  int remesh_triangles = 1500;  ///< each shell is remeshed isotropically to about this many triangles before the
+                                ///< flow, which needs well-shaped ones (0: the mesh as it is), >= 0
 };
 
 /// The curve skeleton of a closed part, as about `options.segments` straight segments [m] in the mesh's frame.

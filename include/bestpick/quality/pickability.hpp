@@ -1,0 +1,46 @@
+#pragma once
+/// \file
+/// Which grasps of a set a gripper coming from above can use with the part lying alone on a table in each of its
+/// resting poses (mesh/resting_poses.hpp).
+
+#include <vector>
+
+#include "bestpick/gripper/gripper.hpp"
+#include "bestpick/mesh/resting_poses.hpp"
+#include "bestpick/quality/grasp_set.hpp"
+
+namespace bestpick::quality {
+
+/// Options of PickableFromAbove().
+struct PickabilityOptions {
+  /// [rad], in [0, π]: the approach may deviate this much from straight down (default 45°)
+  double max_tilt = 0.7853981633974483;
+  gripper::Clearance clearance = {};     ///< the open gripper's fingers, as in feasibility (level 1)
+};
+
+/// What a gripper coming from above can pick in one resting pose.
+struct PosePickability {
+  int pickable = 0;      ///< grasps of the set usable in this pose
+  double best_Q = -1;    ///< the best Q among them (−1: none)
+  int best_grasp = -1;   ///< its index in the set's grasps (−1: none; the first of equal Q)
+};
+
+/// One entry per resting pose (in the order of `poses`): the grasps of `set` that a gripper coming from above can
+/// use with the part lying in that pose. A grasp is usable when
+/// - it is a feasible, stable grasp of the set (Grasp::feasible and Grasp::Q > 0; a nominal grasp with Q = −1 is
+///   never usable),
+/// - its approach (the z axis of pHg, from palm to fingertips) lies within max_tilt of down_P, and
+/// - every body of the open gripper (gripper.Bodies(clearance), at pHg) clears the table: no box corner lies more
+///   than 1e-9 m below the support plane {x : down_P · x = h}, h = max over the support polygon's corners of
+///   down_P · x (part frame).
+/// The part itself is not tested (feasibility did that when the set was made), nor is anything but the table.
+/// \param set grasps in the part frame (Grasp::X_PG is pHg)
+/// \param gripper the gripper the set was made for
+/// \param poses from ComputeRestingPoses() for the same part
+/// \throws InputError for max_tilt outside [0, π] or not finite, a bad clearance, a pose whose down_P is not a
+///         finite unit vector or whose support polygon is empty or not finite, or a grasp whose pose is not finite
+std::vector<PosePickability> PickableFromAbove(const GraspSet& set, const gripper::Gripper& gripper,
+                                               const std::vector<mesh::RestingPose>& poses,
+                                               const PickabilityOptions& options = {});
+
+}  // namespace bestpick::quality

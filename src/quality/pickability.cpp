@@ -1,0 +1,94 @@
+#include "bestpick/quality/pickability.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <sstream>
+#include <string>
+
+#include "bestpick/core/error.hpp"
+
+namespace bestpick::quality {
+
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+constexpr double kTableTolerance = 1e-9;  // [m] a corner may touch the table, not go through it
+
+std::string Format(double value) {
+  std::ostringstream out;
+  out.precision(6);
+  out << value;
+  return out.str();
+}
+
+// A gripper box in the part frame: its centre and its half-edge vectors (columns).
+struct PlacedBox {
+  Eigen::Vector3d center;
+  Eigen::Matrix3d half_axes;
+};
+
+}  // namespace
+
+std::vector<PosePickability> PickableFromAbove(const GraspSet& set, const gripper::Gripper& gripper,
+                                               const std::vector<mesh::RestingPose>& poses,
+                                               const PickabilityOptions& options) {
+  if (!(std::isfinite(options.max_tilt) && options.max_tilt >= 0 && options.max_tilt <= kPi))
+    throw InputError("pickability: the maximum tilt must be in [0, π] rad, got " + Format(options.max_tilt));
+  const std::vector<gripper::Box> bodies = gripper.Bodies(options.clearance);  // checks the clearance
+
+  // Per pose: the table's normal (down) and plane offset in the part frame.
+  std::vector<double> table(poses.size());
+  for (size_t i = 0; i < poses.size(); ++i) {
+    const mesh::RestingPose& pose = poses[i];
+    const std::string which = "pickability: resting pose " + std::to_string(i);
+    if (!(pose.down_P.allFinite() && std::abs(pose.down_P.norm() - 1) <= 1e-6))
+      throw InputError(which + ": down_P must be a finite unit vector, got norm " + Format(pose.down_P.norm()));
+    if (pose.support_P.empty()) throw InputError(which + " has no support polygon, expected its corners");
+    table[i] = -std::numeric_limits<double>::infinity();
+    for (const Eigen::Vector3d& corner : pose.support_P) {
+      if (!corner.allFinite()) throw InputError(which + ": a support polygon corner is not finite");
+      table[i] = std::max(table[i], pose.down_P.dot(corner));
+    }
+  }
+
+  const double cos_tilt = std::cos(options.max_tilt);
+  std::vector<PosePickability> result(poses.size());
+  std::vector<PlacedBox> placed(bodies.size());
+  for (size_t g = 0; g < set.grasps.size(); ++g) {
+    const Grasp& grasp = set.grasps[g];
+    if (!grasp.X_PG.matrix().allFinite())
+      throw InputError("pickability: grasp " + std::to_string(g) + " (id " + std::to_string(grasp.id) +
+                       ") has a pose that is not finite");
+    if (!(grasp.feasible && grasp.Q > 0)) continue;
+    for (size_t b = 0; b < bodies.size(); ++b) {
+      const Eigen::Isometry3d X_PB = grasp.X_PG * bodies[b].X_GB;
+      placed[b].center = X_PB.translation();
+      placed[b].half_axes = X_PB.linear() * (0.5 * bodies[b].size).asDiagonal();
+    }
+    const Eigen::Vector3d approach = grasp.X_PG.linear().col(2);
+    for (size_t i = 0; i < poses.size(); ++i) {
+      const Eigen::Vector3d& down = poses[i].down_P;
+      if (approach.dot(down) < cos_tilt) continue;
+      // A box's deepest corner along `down`: centre plus the half-edges, each turned to point down.
+      bool clear = true;
+      for (const PlacedBox& box : placed) {
+        const double deepest = down.dot(box.center) + (box.half_axes.transpose() * down).cwiseAbs().sum();
+        if (deepest > table[i] + kTableTolerance) {
+          clear = false;
+          break;
+        }
+      }
+      if (!clear) continue;
+      PosePickability& entry = result[i];
+      ++entry.pickable;
+      if (grasp.Q > entry.best_Q) {  // strict: the first of equal Q wins
+        entry.best_Q = grasp.Q;
+        entry.best_grasp = static_cast<int>(g);
+      }
+    }
+  }
+  return result;
+}
+
+}  // namespace bestpick::quality
