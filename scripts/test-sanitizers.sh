@@ -10,4 +10,6 @@ cmake -S . -B build/asan -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_
 cmake --build build/asan -j "$jobs"
 export ASAN_OPTIONS="detect_leaks=1:abort_on_error=1:strict_string_checks=1"
 export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1"
-ctest --test-dir build/asan --output-on-failure -j "$jobs"
+# ZooGrasps: whole grasp sets of ten parts, a minute in a release build (scripts/test.sh runs them); the same code
+# paths run here on the other tests' small parts.
+ctest --test-dir build/asan --output-on-failure -j "$jobs" -E "^ZooGrasps\."

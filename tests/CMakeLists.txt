@@ -5,7 +5,8 @@ file(GLOB_RECURSE BESTPICK_CPP_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DI
 add_executable(bestpick_tests ${BESTPICK_CPP_TESTS})
 target_link_libraries(bestpick_tests PRIVATE bestpick GTest::gtest GTest::gtest_main)
 target_link_libraries(bestpick_tests PRIVATE ${OpenCV_LIBS} nlohmann_json::nlohmann_json)
-target_include_directories(bestpick_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/cpp)
+# src/ too: white-box tests of private pieces (their headers hold Eigen and bestpick types only).
+target_include_directories(bestpick_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/cpp ${PROJECT_SOURCE_DIR}/src)
 # Tests read real meshes from ../shared/data and the project's data/ (DESIGN §2).
 target_compile_definitions(bestpick_tests PRIVATE
   BESTPICK_SOURCE_DIR="${PROJECT_SOURCE_DIR}"

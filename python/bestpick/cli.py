@@ -36,6 +36,7 @@ def _mesh_info(mesh, path, unit):
         "surface_area": mesh.surface_area,
         "center_of_mass": [float(x) for x in mesh.center_of_mass],
         "volume": mesh.volume if topology["closed"] and topology["oriented"] else None,
+        "repair": bestpick.diagnose_solid(mesh=mesh),
     }
     return info
 
@@ -53,6 +54,11 @@ def _print_info(info, out=sys.stdout):
     kind = "volume" if info["volume"] is not None else "area"
     print(f"centre of mass: [{com}] mm ({kind} centroid)", file=out)
     print(f"extents:        {vec(info['extents'])} mm", file=out)
+    repair = info["repair"]
+    if repair["planned"]:
+        print(f"repair:         the offline stage would {'; '.join(repair['planned'])} ({repair['summary']})", file=out)
+    else:
+        print("repair:         none needed (a closed, outward, manifold solid)", file=out)
 
 
 def cmd_info(args):
@@ -149,29 +155,85 @@ def _load_part(path, unit):
     return bestpick.Mesh.load(str(path), unit=unit)
 
 
+def _print_wireframe_report(lines, out=sys.stdout):
+    for line in lines:
+        print(f"wire-frame: {line}", file=out)
+
+
+def _print_coverage(coverage, out=sys.stdout):
+    """How much of the part the robust set reaches, and the regions it does not."""
+    if coverage is None:
+        return
+    print(f"coverage: {100 * coverage['covered_fraction']:.0f}% of the surface lies within "
+          f"{1000 * coverage['distance']:.1f} mm of a robust grasp's grip ({coverage['grasps']} grasps)", file=out)
+    for region in coverage["uncovered"][:5]:
+        lo, hi = region["bounds"]
+        box = " x ".join(f"[{1000 * a:.0f}, {1000 * b:.0f}]" for a, b in zip(lo, hi))
+        centre = ", ".join(f"{1000 * c:.0f}" for c in region["center"])
+        print(f"  no grasp: {100 * region['area_fraction']:.0f}% of the surface around [{centre}] mm "
+              f"(x, y, z within {box} mm)", file=out)
+
+
+def _print_resting_poses(poses, out=sys.stdout, limit=8):
+    """The resting poses on a plane and what a gripper from above can pick in each."""
+    if not poses:
+        return
+    print("resting poses on a plane (quasi-static), and the robust grasps usable from above (approach within 45° "
+          "of vertical, clear of the plane):", file=out)
+    print(f"  {'pose':>4} {'probability':>12}  {'lies on (part frame)':<24}{'pickable':>9}{'best Q':>9}", file=out)
+    shown = poses[:limit]
+    for i, pose in enumerate(shown):
+        down = "[" + ", ".join(f"{x:+.2f}" for x in pose["down"]) + "]"
+        best = f"{pose['best_Q']:.4f}" if pose["pickable"] else "-"
+        print(f"  {i:>4} {100 * pose['probability']:>11.1f}%  {down:<24}{pose['pickable']:>9}{best:>9}", file=out)
+    rest = poses[limit:]
+    if rest:
+        print(f"  ({len(rest)} more poses, {100 * sum(p['probability'] for p in rest):.1f}% in all)", file=out)
+
+
+def _explain_no_robust_grasps(grasps, out=sys.stdout):
+    f = grasps.funnel
+    if f["robust"]:
+        return
+    if f["stable"] == 0:
+        reason = "no feasible grasp is stable (force-closed): try a larger --epsilon or --mu, or --contact-model pad"
+    else:
+        reason = ("no stable grasp has all 26 grid neighbours feasible and stable: try a finer --step or "
+                  "--angle-step, or --contact-model pad")
+    print(f"0 robust grasps: {reason}", file=out)
+
+
 def cmd_generate(args):
     if args.threads:
         bestpick.set_num_threads(args.threads)
     part = _load_part(args.part, args.unit)
-    wireframe = bestpick.Wireframe.load(args.wireframe)
+    wireframe = bestpick.Wireframe.load(args.wireframe) if args.wireframe else None
     gripper = bestpick.Gripper.load(args.gripper) if args.gripper else bestpick.Gripper.default()
     start = time.perf_counter()
     grasps = bestpick.generate_grasps(
         part=part, wireframe=wireframe, gripper=gripper, step=parse_length(args.step),
         epsilon=parse_length(args.epsilon), gamma=args.gamma, mu=args.mu, edges=args.edges,
-        contact_spacing=parse_length(args.contact_spacing), angle_step=args.angle_step, method=args.method)
+        contact_spacing=parse_length(args.contact_spacing), angle_step=args.angle_step, method=args.method,
+        contact_model=args.contact_model, wireframe_method=args.wireframe_method)
     seconds = time.perf_counter() - start
     grasps.part_name = Path(args.part).stem
     grasps.part_path = str(Path(args.part).resolve())
     grasps.part_unit = args.unit
     grasps.save(args.output)
+    analysis = grasps.analysis
+    for action in analysis["preparation"]:
+        print(f"repaired: {action}")
+    _print_wireframe_report(analysis["wireframe"])
     p = grasps.parameters
     print(f"part {args.part}: r_avg {1000 * p['r_avg']:.2f} mm, grid n_theta {p['n_theta']} x n_phi {p['n_phi']}, "
-          f"step {1000 * p['step']:g} mm")
+          f"step {1000 * p['step']:g} mm, {p['contact_model']} contacts")
     _print_funnel(grasps.funnel)
+    _explain_no_robust_grasps(grasps)
     samples = max(grasps.funnel["samples"], 1)
     print(f"time: {seconds:.2f} s ({1e6 * seconds / samples:.0f} us per sample, "
           f"{bestpick.get_num_threads()} threads)")
+    _print_coverage(analysis["coverage"])
+    _print_resting_poses(analysis["resting_poses"])
     print(f"wrote {args.output} ({len(grasps)} robust grasps)")
     return 0
 
@@ -205,13 +267,30 @@ def cmd_evaluate(args):
 
 def cmd_skeleton(args):
     part = _load_part(args.part, args.unit)
-    wireframe = bestpick.skeleton(mesh=part, segments=args.segments)
+    wireframe, _, description = bestpick.auto_wireframe(
+        mesh=part, method=args.method, step=parse_length(args.step), segments=args.segments)
     wireframe.save(args.output)
+    for line in description:
+        print(f"wire-frame: {line}")
     print(f"wrote {args.output}: {len(wireframe)} segments, {1000 * wireframe.total_length:.1f} mm in all")
     for i, (a, b) in enumerate(zip(wireframe.a, wireframe.b)):
         fa = ", ".join(f"{1000 * x:.1f}" for x in a)
         fb = ", ".join(f"{1000 * x:.1f}" for x in b)
         print(f"  {i}: [{fa}] -> [{fb}] mm")
+    return 0
+
+
+def cmd_example_part(args):
+    """A typical bin-picking part generated in code, written as a mesh."""
+    if args.list:
+        for name in bestpick.example_part_names():
+            print(f"{name:12} {bestpick.example_part_description(name)}")
+        return 0
+    if not args.name or not args.output:
+        raise bestpick.InputError("example-part: give a NAME and -o FILE, or --list")
+    mesh = bestpick.example_part(args.name)
+    mesh.save(args.output)
+    print(f"wrote {args.output}: {bestpick.example_part_description(args.name)} ({mesh.num_faces} triangles, metres)")
     return 0
 
 
@@ -481,7 +560,12 @@ def build_parser():
     p = sub.add_parser("generate", help="the ranked robust grasp set of a part (offline, DESIGN §4)")
     p.add_argument("--part", required=True, help="closed part mesh")
     p.add_argument("--unit", default="m", help="unit of the part file (default m)")
-    p.add_argument("--wireframe", required=True, help="wire-frame JSON (bestpick skeleton makes one)")
+    p.add_argument("--wireframe", help="wire-frame JSON (default: chosen from the part's shape, as bestpick skeleton)")
+    p.add_argument("--wireframe-method", default="auto", choices=["auto", "curve", "plate", "ring"],
+                   help="without --wireframe: how to make it (default auto: from the part's shape)")
+    p.add_argument("--contact-model", default="plane", choices=["plane", "pad"],
+                   help="where the fingers touch: plane (the paper's plane of the pads' centre lines) or pad (the "
+                        "whole finger pads)")
     p.add_argument("--gripper", help="gripper JSON (default: the built-in default gripper)")
     p.add_argument("--step", default="3mm", help="grid step Δd (default 3mm)")
     p.add_argument("--angle-step", type=float, default=0.0,
@@ -513,12 +597,23 @@ def build_parser():
     p.add_argument("-o", "--output", help="grasp set JSON to write")
     p.set_defaults(run=cmd_evaluate)
 
-    p = sub.add_parser("skeleton", help="a wire-frame from the part's mean curvature flow skeleton")
-    p.add_argument("part", help="closed part mesh")
+    p = sub.add_parser("skeleton", help="a wire-frame chosen from the part's shape (curve skeleton, plate, rings)")
+    p.add_argument("part", help="part mesh (repaired first when it is not a closed solid)")
     p.add_argument("--unit", default="m", help="unit of the part file (default m)")
-    p.add_argument("--segments", type=int, default=5, help="about how many straight segments (default 5)")
+    p.add_argument("--method", default="auto", choices=["auto", "curve", "plate", "ring"],
+                   help="auto (default: per solid from its shape), curve (mean curvature flow skeleton), plate (medial "
+                        "axis of a sheet's outline) or ring (chords around a rotational part)")
+    p.add_argument("--segments", type=int, default=0,
+                   help="curve method: about this many segments per solid (default 0: as the shape needs)")
+    p.add_argument("--step", default="3mm", help="the grid step Δd: no segment is shorter (default 3mm)")
     p.add_argument("-o", "--output", required=True, help="wire-frame JSON to write")
     p.set_defaults(run=cmd_skeleton)
+
+    p = sub.add_parser("example-part", help="write a typical bin-picking part generated in code (brackets, gear, ...)")
+    p.add_argument("name", nargs="?", help="part name (see --list)")
+    p.add_argument("--list", action="store_true", help="list the parts")
+    p.add_argument("-o", "--output", help="mesh to write (.ply, .stl, .obj), in metres")
+    p.set_defaults(run=cmd_example_part)
 
     p = sub.add_parser("show-grasps", help="draw a grasp set as T shapes on the part (Figure 4.1 of the paper)")
     p.add_argument("grasps", help="grasp set JSON")

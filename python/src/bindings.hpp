@@ -10,7 +10,8 @@ void DefineMesh(pybind11::module_& m);
 void DefineGripper(pybind11::module_& m);
 void DefineGrasp(pybind11::module_& m);
 void DefineQuality(pybind11::module_& m);
-void DefineSkeleton(pybind11::module_& m);
+void DefineSkeleton(pybind11::module_& m);  // the curve skeleton and the automatic wire-frame
+void DefineShapes(pybind11::module_& m);    // extrusions, revolutions, example parts, solid preparation, resting poses
 void DefineScene(pybind11::module_& m);   // cameras, bin, images, disparity, scene files
 void DefineRender(pybind11::module_& m);  // ray-cast rendering of synthetic bins
 void DefineFill(pybind11::module_& m);    // hole fill of disparity maps

@@ -6,6 +6,7 @@
 #include "bestpick/core/pose.hpp"
 #include "bestpick/io/grasp_set_json.hpp"
 #include "bestpick/quality/generate.hpp"
+#include "bestpick/mesh/auto_wireframe.hpp"
 #include "bindings.hpp"
 
 namespace py = pybind11;
@@ -35,6 +36,7 @@ py::dict ParametersDict(const quality::GraspParameters& p) {
   d["step"] = p.step;
   d["epsilon"] = p.epsilon;
   d["contact_spacing"] = p.contact_spacing;
+  d["contact_model"] = quality::ContactModelName(p.contact_model);
   d["gamma"] = p.gamma;
   d["mu"] = p.mu;
   d["cone_edges"] = p.cone_edges;
@@ -49,6 +51,45 @@ py::dict ParametersDict(const quality::GraspParameters& p) {
   d["s_min"] = p.s_min;
   d["q_max"] = p.q_max;
   d["r_max"] = p.r_max;
+  return d;
+}
+
+py::dict AnalysisDict(const quality::GraspSetAnalysis& a) {
+  py::dict d;
+  d["preparation"] = a.preparation;
+  d["wireframe"] = a.wireframe;
+  if (a.coverage) {
+    py::list regions;
+    for (const auto& r : a.coverage->uncovered) {
+      py::dict region;
+      region["area_fraction"] = r.area_fraction;
+      region["center"] = r.center_P;
+      region["bounds"] = py::make_tuple(Eigen::Vector3d(r.bounds_P.min()), Eigen::Vector3d(r.bounds_P.max()));
+      regions.append(region);
+    }
+    py::dict c;
+    c["distance"] = a.coverage->distance;
+    c["covered_fraction"] = a.coverage->covered_fraction;
+    c["grasps"] = a.coverage->num_grasps;
+    c["uncovered"] = regions;
+    d["coverage"] = c;
+  } else {
+    d["coverage"] = py::none();
+  }
+  py::list poses;
+  for (const auto& r : a.resting_poses) {
+    py::dict pose;
+    pose["probability"] = r.pose.probability;
+    pose["down"] = r.pose.down_P;
+    pose["height"] = r.pose.height;
+    pose["margin"] = r.pose.margin;
+    pose["table_from_part"] = Eigen::Matrix4d(r.pose.X_TP.matrix());
+    pose["pickable"] = r.pickable.pickable;
+    pose["best_Q"] = r.pickable.best_Q;
+    pose["best_grasp"] = r.pickable.best_grasp;
+    poses.append(pose);
+  }
+  d["resting_poses"] = poses;
   return d;
 }
 
@@ -122,6 +163,11 @@ void DefineGrasp(py::module_& m) {
                                return d;
                              })
       .def_property_readonly("parameters", [](const GraspSet& s) { return ParametersDict(s.parameters); })
+      .def_property_readonly(
+          "analysis", [](const GraspSet& s) { return AnalysisDict(s.analysis); },
+          "What generation recorded: 'preparation' (repairs of the part mesh), 'wireframe' (how the automatic "
+          "wire-frame was made), 'coverage' (distance, covered_fraction, uncovered regions) and 'resting_poses' "
+          "(probability, down, pickable grasps from above and the best Q in each).")
       .def_readonly("part_hash", &GraspSet::part_hash)
       .def_readonly("gripper_hash", &GraspSet::gripper_hash)
       .def_readwrite("part_name", &GraspSet::part_name)
@@ -134,9 +180,9 @@ void DefineGrasp(py::module_& m) {
 
   m.def(
       "generate_grasps",
-      [](const mesh::TriangleMesh& part, const mesh::Wireframe& wireframe, const gripper::Gripper& gripper,
+      [](const mesh::TriangleMesh& part, const mesh::Wireframe* wireframe, const gripper::Gripper& gripper,
          double step, double epsilon, double gamma, double mu, int edges, double contact_spacing, double angle_step,
-         const std::string& method) {
+         const std::string& method, const std::string& contact_model, const std::string& wireframe_method) {
         quality::GenerateOptions o;
         o.step = step;
         o.epsilon = epsilon;
@@ -146,14 +192,21 @@ void DefineGrasp(py::module_& m) {
         o.contact_spacing = contact_spacing;
         o.angle_step = angle_step;
         o.method = ParseMethod(method);
+        o.contact_model = quality::ParseContactModel(contact_model);
+        o.wireframe_method = mesh::ParseWireframeMethod(wireframe_method);
         py::gil_scoped_release release;
-        return quality::GenerateGrasps(part, wireframe, gripper, o);
+        return wireframe ? quality::GenerateGrasps(part, *wireframe, gripper, o)
+                         : quality::GenerateGrasps(part, gripper, o);
       },
-      py::arg("part"), py::arg("wireframe"), py::arg("gripper"), py::arg("step") = 0.003, py::arg("epsilon") = 0.003,
-      py::arg("gamma") = 2.0, py::arg("mu") = 0.5, py::arg("edges") = 8, py::arg("contact_spacing") = 0.0,
-      py::arg("angle_step") = 0.0, py::arg("method") = "fast",
-      "The ranked robust grasp set of a closed part along a wire-frame (DESIGN §4). Lengths in metres; angle_step 0 "
-      "means Δd / r_avg; method 'fast' or 'qhull' for the epsilon quality.");
+      py::arg("part"), py::arg("wireframe") = nullptr, py::arg("gripper"), py::arg("step") = 0.003,
+      py::arg("epsilon") = 0.003, py::arg("gamma") = 2.0, py::arg("mu") = 0.5, py::arg("edges") = 8,
+      py::arg("contact_spacing") = 0.0, py::arg("angle_step") = 0.0, py::arg("method") = "fast",
+      py::arg("contact_model") = "plane", py::arg("wireframe_method") = "auto",
+      "The ranked robust grasp set of a part along a wire-frame (DESIGN §4); without one (wireframe=None) the "
+      "wire-frame is chosen from the part's shape (wireframe_method 'auto', 'curve', 'plate' or 'ring'). Lengths in "
+      "metres; angle_step 0 means Δd / r_avg; method 'fast' or 'qhull' for the epsilon quality; contact_model "
+      "'plane' (the paper's Ψ_g) or 'pad' (the whole finger pads). A mesh that is not a solid is repaired or wrapped "
+      "first (GraspSet.analysis['preparation'] says how).");
 
   m.def(
       "evaluate_grasps",

@@ -9,6 +9,7 @@ PYBIND11_MODULE(_core, m) {
   bestpick::python::DefineMesh(m);
   bestpick::python::DefineGripper(m);
   bestpick::python::DefineSkeleton(m);
+  bestpick::python::DefineShapes(m);
   bestpick::python::DefineQuality(m);
   bestpick::python::DefineGrasp(m);
   bestpick::python::DefineScene(m);

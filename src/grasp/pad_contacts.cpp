@@ -31,6 +31,16 @@ void Clip(const Polygon& in, int axis, double sign, double limit, Polygon& out) 
   }
 }
 
+// Faces whose normals lie within 25° of a cone's first normal share the cone (one patch of a curved surface).
+constexpr double kClusterCosine = 0.90630778703664994;  // cos 25°
+
+// A cone of face normals of one pad's patch and its support points: deepest, then along y+z, y−z, −y+z, −y−z.
+struct Cluster {
+  Eigen::Vector3d seed;
+  std::array<double, 5> best;
+  std::array<Contact, 5> chosen;
+};
+
 }  // namespace
 
 std::vector<Contact> ComputePadContacts(const mesh::TriangleBvh& bvh, const Eigen::Isometry3d& X_PG,
@@ -73,6 +83,9 @@ std::vector<Contact> ComputePadContacts(const mesh::TriangleBvh& bvh, const Eige
   for (const int side : {+1, -1}) {
     // The band within ε of this side's extreme: side·x >= side·extreme − ε.
     const double limit = side > 0 ? -(x_max - epsilon) : x_min + epsilon;
+    // The patch, by the faces' normals in cones of 25°, each cone by its support points: its deepest corner (along
+    // ±x) and its extremes in the four diagonal directions of the pad's plane (y ± z; the first found on a tie).
+    std::vector<Cluster> clusters;
     for (size_t p = 0; p < pieces.size(); ++p) {
       Clip(pieces[p], 0, -side, limit, b);
       if (b.size == 0) continue;
@@ -80,8 +93,30 @@ std::vector<Contact> ComputePadContacts(const mesh::TriangleBvh& bvh, const Eige
       const Eigen::Vector3d normal =
           (bvh.corner(t, 1) - bvh.corner(t, 0)).cross(bvh.corner(t, 2) - bvh.corner(t, 0)).normalized();
       if (!normal.allFinite()) continue;  // a degenerate triangle has no normal to push along
-      for (int i = 0; i < b.size; ++i) internal::AddUniqueContact(contacts, {X_PG * b.corner[i], normal, side});
+      Cluster* cluster = nullptr;
+      for (Cluster& c : clusters)
+        if (c.seed.dot(normal) >= kClusterCosine) {
+          cluster = &c;
+          break;
+        }
+      if (!cluster) {
+        clusters.push_back({normal, {}, {}});
+        clusters.back().best.fill(-std::numeric_limits<double>::infinity());
+        cluster = &clusters.back();
+      }
+      for (int i = 0; i < b.size; ++i) {
+        const Eigen::Vector3d& q = b.corner[i];
+        const std::array<double, 5> score = {side * q.x(), q.y() + q.z(), q.y() - q.z(), -q.y() + q.z(),
+                                             -q.y() - q.z()};
+        for (int k = 0; k < 5; ++k)
+          if (score[k] > cluster->best[k]) {
+            cluster->best[k] = score[k];
+            cluster->chosen[k] = {X_PG * q, normal, side};
+          }
+      }
     }
+    for (const Cluster& c : clusters)
+      for (const Contact& contact : c.chosen) internal::AddUniqueContact(contacts, contact);
   }
   return contacts;
 }

@@ -95,6 +95,102 @@ std::int64_t RequireCount(const Json& j, const std::string& key, const std::stri
   return v.get<std::int64_t>();
 }
 
+Json StringsToJson(const std::vector<std::string>& lines) {
+  Json list = Json::array();
+  for (const std::string& line : lines) list.push_back(line);
+  return list;
+}
+
+std::vector<std::string> StringsFromJson(const Json& object, const std::string& key, const std::string& where) {
+  std::vector<std::string> lines;
+  if (!object.contains(key)) return lines;
+  const Json& list = object.at(key);
+  if (!list.is_array()) throw InputError(internal::FieldPath(where, key) + ": expected an array of strings");
+  for (size_t i = 0; i < list.size(); ++i) {
+    if (!list[i].is_string())
+      throw InputError(internal::FieldPath(where, key) + "[" + std::to_string(i) + "]: expected a string");
+    lines.push_back(list[i].get<std::string>());
+  }
+  return lines;
+}
+
+Json BoxToJson(const Eigen::AlignedBox3d& box) {
+  return {{"min", internal::VectorToJson(box.min())}, {"max", internal::VectorToJson(box.max())}};
+}
+
+Json AnalysisToJson(const quality::GraspSetAnalysis& a) {
+  Json j = {{"preparation", StringsToJson(a.preparation)}, {"wireframe", StringsToJson(a.wireframe)}};
+  if (a.coverage) {
+    Json regions = Json::array();
+    for (const quality::UncoveredRegion& r : a.coverage->uncovered)
+      regions.push_back({{"area_fraction", r.area_fraction},
+                         {"center", internal::VectorToJson(r.center_P)},
+                         {"bounds", BoxToJson(r.bounds_P)}});
+    j["coverage"] = {{"distance", a.coverage->distance},
+                     {"covered_fraction", a.coverage->covered_fraction},
+                     {"grasps", a.coverage->num_grasps},
+                     {"uncovered", regions}};
+  }
+  Json poses = Json::array();
+  for (const quality::RestingPoseSummary& r : a.resting_poses)
+    poses.push_back({{"probability", r.pose.probability},
+                     {"down", internal::VectorToJson(r.pose.down_P)},
+                     {"height", r.pose.height},
+                     {"margin", r.pose.margin},
+                     {"table_from_part", internal::PoseToJsonValue(r.pose.X_TP)},
+                     {"pickable", r.pickable.pickable},
+                     {"best_Q", r.pickable.best_Q},
+                     {"best_grasp", r.pickable.best_grasp}});
+  j["resting_poses"] = poses;
+  return j;
+}
+
+quality::GraspSetAnalysis AnalysisFromJson(const Json& j, const std::string& where) {
+  quality::GraspSetAnalysis a;
+  if (!j.is_object()) throw InputError(where + ": expected an object");
+  a.preparation = StringsFromJson(j, "preparation", where);
+  a.wireframe = StringsFromJson(j, "wireframe", where);
+  if (j.contains("coverage")) {
+    const Json& c = j.at("coverage");
+    const std::string cw = where + ": coverage";
+    quality::Coverage coverage;
+    coverage.distance = internal::RequireNumber(c, "distance", cw);
+    coverage.covered_fraction = internal::RequireNumber(c, "covered_fraction", cw);
+    coverage.num_grasps = internal::RequireInt(c, "grasps", cw);
+    const Json& regions = internal::RequireField(c, "uncovered", cw);
+    if (!regions.is_array()) throw InputError(internal::FieldPath(cw, "uncovered") + ": expected an array");
+    for (size_t i = 0; i < regions.size(); ++i) {
+      const std::string rw = cw + ": uncovered[" + std::to_string(i) + "]";
+      quality::UncoveredRegion r;
+      r.area_fraction = internal::RequireNumber(regions[i], "area_fraction", rw);
+      r.center_P = internal::RequireVector(regions[i], "center", 3, rw);
+      const Json& bounds = internal::RequireField(regions[i], "bounds", rw);
+      r.bounds_P = Eigen::AlignedBox3d(Eigen::Vector3d(internal::RequireVector(bounds, "min", 3, rw + ": bounds")),
+                                       Eigen::Vector3d(internal::RequireVector(bounds, "max", 3, rw + ": bounds")));
+      coverage.uncovered.push_back(r);
+    }
+    a.coverage = coverage;
+  }
+  if (j.contains("resting_poses")) {
+    const Json& poses = j.at("resting_poses");
+    if (!poses.is_array()) throw InputError(internal::FieldPath(where, "resting_poses") + ": expected an array");
+    for (size_t i = 0; i < poses.size(); ++i) {
+      const std::string pw = where + ": resting_poses[" + std::to_string(i) + "]";
+      quality::RestingPoseSummary r;
+      r.pose.probability = internal::RequireNumber(poses[i], "probability", pw);
+      r.pose.down_P = internal::RequireVector(poses[i], "down", 3, pw);
+      r.pose.height = internal::RequireNumber(poses[i], "height", pw);
+      r.pose.margin = internal::RequireNumber(poses[i], "margin", pw);
+      r.pose.X_TP = internal::ParsePose(internal::RequireField(poses[i], "table_from_part", pw), pw);
+      r.pickable.pickable = internal::RequireInt(poses[i], "pickable", pw);
+      r.pickable.best_Q = internal::RequireNumber(poses[i], "best_Q", pw);
+      r.pickable.best_grasp = internal::RequireInt(poses[i], "best_grasp", pw);
+      a.resting_poses.push_back(r);
+    }
+  }
+  return a;
+}
+
 quality::GraspSet GraspSetFromValue(const Json& j, const std::string& where) {
   internal::RequireFormat(j, kFormat, kVersion, where);
   quality::GraspSet set;
@@ -112,6 +208,8 @@ quality::GraspSet GraspSetFromValue(const Json& j, const std::string& where) {
   const std::string fw = where + ": funnel";
   set.funnel = {RequireCount(funnel, "samples", fw), RequireCount(funnel, "feasible", fw),
                 RequireCount(funnel, "stable", fw), RequireCount(funnel, "robust", fw)};
+  // Optional: files written before the analysis existed.
+  if (j.contains("analysis")) set.analysis = AnalysisFromJson(j.at("analysis"), where + ": analysis");
   const Json& grasps = internal::RequireField(j, "grasps", where);
   if (!grasps.is_array()) throw InputError(internal::FieldPath(where, "grasps") + ": expected an array");
   set.grasps.reserve(grasps.size());
@@ -180,6 +278,7 @@ std::string GraspSetToJson(const quality::GraspSet& set) {
                     {"feasible", set.funnel.feasible},
                     {"stable", set.funnel.stable},
                     {"robust", set.funnel.robust}}},
+                  {"analysis", AnalysisToJson(set.analysis)},
                   {"grasps", grasps}};
   return j.dump(1) + "\n";
 }

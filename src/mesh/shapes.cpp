@@ -16,6 +16,7 @@
 
 #include "bestpick/core/error.hpp"
 #include "mesh/planar_extrusion_internal.hpp"
+#include "mesh/shells_internal.hpp"
 
 namespace bestpick::mesh {
 namespace {
@@ -372,24 +373,12 @@ TriangleMesh RevolveProfile(const Polygon2& input, int segments) {
 }
 
 TriangleMesh CombineShells(const std::vector<TriangleMesh>& shells) {
-  std::int64_t num_vertices = 0, num_faces = 0;
-  for (const TriangleMesh& shell : shells) {
-    num_vertices += shell.num_vertices();
-    num_faces += shell.num_faces();
-  }
+  std::int64_t num_vertices = 0;
+  for (const TriangleMesh& shell : shells) num_vertices += shell.num_vertices();
   BESTPICK_CHECK_ARG(num_vertices <= INT32_MAX, std::to_string(shells.size()) + " shells have " +
                                                     std::to_string(num_vertices) +
                                                     " vertices together, more than int32 indices hold");
-  Vertices vertices(num_vertices, 3);
-  Faces faces(num_faces, 3);
-  Eigen::Index v = 0, f = 0;
-  for (const TriangleMesh& shell : shells) {
-    vertices.middleRows(v, shell.num_vertices()) = shell.vertices();
-    faces.middleRows(f, shell.num_faces()) = shell.faces().array() + static_cast<std::int32_t>(v);
-    v += shell.num_vertices();
-    f += shell.num_faces();
-  }
-  return TriangleMesh(std::move(vertices), std::move(faces));
+  return internal::Concatenate(shells);
 }
 
 Polygon2 CirclePolygon(const Eigen::Vector2d& center, double radius, int segments) {

@@ -26,6 +26,7 @@
 #include "bestpick/core/error.hpp"
 #include "bestpick/mesh/topology.hpp"
 #include "mesh/medial_graph_internal.hpp"
+#include "mesh/shells_internal.hpp"
 #include "mesh/wireframe_methods_internal.hpp"
 
 namespace bestpick::mesh::internal_skeleton {
@@ -65,55 +66,6 @@ namespace {
 using namespace internal_skeleton;
 
 std::string Plural(int n, const std::string& what) { return std::to_string(n) + " " + what + (n == 1 ? "" : "s"); }
-
-// The connected components of the faces (sharing a vertex joins them): a label per face, numbered in order of each
-// component's first face.
-std::vector<int> FaceComponents(const TriangleMesh& mesh, int* count) {
-  std::vector<int> parent(mesh.num_vertices());
-  std::iota(parent.begin(), parent.end(), 0);
-  const auto root = [&](int v) {
-    while (parent[v] != v) v = parent[v] = parent[parent[v]];
-    return v;
-  };
-  for (int f = 0; f < mesh.num_faces(); ++f)
-    for (int c = 0; c < 3; ++c) {
-      const int a = root(mesh.faces()(f, c)), b = root(mesh.faces()(f, (c + 1) % 3));
-      if (a != b) parent[std::max(a, b)] = std::min(a, b);
-    }
-  std::vector<int> label_of_root(mesh.num_vertices(), -1), labels(mesh.num_faces());
-  *count = 0;
-  for (int f = 0; f < mesh.num_faces(); ++f) {
-    int& label = label_of_root[root(mesh.faces()(f, 0))];
-    if (label < 0) label = (*count)++;
-    labels[f] = label;
-  }
-  return labels;
-}
-
-// The faces with the given label, their vertices renumbered in order of first use.
-TriangleMesh Component(const TriangleMesh& mesh, const std::vector<int>& labels, int label) {
-  std::vector<int> index(mesh.num_vertices(), -1);
-  std::vector<int> order;
-  std::vector<std::array<int, 3>> faces;
-  for (int f = 0; f < mesh.num_faces(); ++f) {
-    if (labels[f] != label) continue;
-    std::array<int, 3> face{};
-    for (int c = 0; c < 3; ++c) {
-      int& i = index[mesh.faces()(f, c)];
-      if (i < 0) {
-        i = static_cast<int>(order.size());
-        order.push_back(mesh.faces()(f, c));
-      }
-      face[c] = i;
-    }
-    faces.push_back(face);
-  }
-  Vertices v(static_cast<Eigen::Index>(order.size()), 3);
-  for (size_t i = 0; i < order.size(); ++i) v.row(static_cast<Eigen::Index>(i)) = mesh.vertices().row(order[i]);
-  Faces f(static_cast<Eigen::Index>(faces.size()), 3);
-  for (size_t i = 0; i < faces.size(); ++i) f.row(static_cast<Eigen::Index>(i)) << faces[i][0], faces[i][1], faces[i][2];
-  return TriangleMesh(std::move(v), std::move(f));
-}
 
 void CheckMesh(const TriangleMesh& mesh, const TopologyReport& topology) {
   if (mesh.empty()) throw InputError("skeleton needs a closed mesh; this one has no faces");
@@ -214,11 +166,11 @@ MedialGraph CurveSkeletonGraph(const TriangleMesh& mesh, int max_iterations, int
   // The flow wants one component: contract each on its own (a CAD export may hold a part as several shells) and
   // pool their skeletons.
   int num_components = 0;
-  const std::vector<int> labels = FaceComponents(mesh, &num_components);
+  const std::vector<int> labels = ShellLabels(mesh, &num_components);
   MedialGraph graph;
   try {
     for (int c = 0; c < num_components; ++c) {
-      const TriangleMesh component = num_components == 1 ? mesh : Component(mesh, labels, c);
+      const TriangleMesh component = num_components == 1 ? mesh : SelectFaces(mesh, labels, c);
       const bool inward = AnalyzeTopology(component).signed_volume < 0;
       graph.Append(RunFlow(component, inward, center, scale, max_iterations, remesh_triangles));
     }

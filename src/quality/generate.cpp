@@ -16,9 +16,14 @@
 #include "bestpick/grasp/feasibility.hpp"
 #include "bestpick/grasp/pad_contacts.hpp"
 #include "bestpick/io/gripper_json.hpp"
+#include "bestpick/mesh/auto_wireframe.hpp"
 #include "bestpick/mesh/mass_properties.hpp"
+#include "bestpick/mesh/resting_poses.hpp"
+#include "bestpick/mesh/solid_preparation.hpp"
 #include "bestpick/mesh/topology.hpp"
 #include "bestpick/mesh/triangle_bvh.hpp"
+#include "bestpick/quality/coverage.hpp"
+#include "bestpick/quality/pickability.hpp"
 #include "bestpick/quality/robustness.hpp"
 
 namespace bestpick::quality {
@@ -65,23 +70,24 @@ GraspParameters ParametersOf(const GenerateOptions& options) {
   return p;
 }
 
-// The part as every evaluation needs it: solid, with its BVH, centre of mass and torque radius.
+// The part as every evaluation needs it: its surface for contacts, a solid for feasibility, containment and the
+// centre of mass (the same mesh unless it had to be repaired or wrapped), their BVHs, and the torque radius.
 struct PartModel {
-  const mesh::TriangleMesh& mesh;
-  mesh::TriangleBvh bvh;
+  mesh::PreparedSolid prepared;
+  mesh::TriangleBvh bvh;        // of the surface: cross-sections and contacts
+  mesh::TriangleBvh solid_bvh;  // of the solid: containment
   Eigen::Vector3d com;
   double rho;
+  grasp::FeasibilityChecker checker;
 
-  explicit PartModel(const mesh::TriangleMesh& part) : mesh(part), bvh(RequireSolid(part)) {
-    com = mesh::ComputeMassProperties(part).center_of_mass;
-    rho = mesh::MaxRadius(part, com);
-  }
-  static const mesh::TriangleMesh& RequireSolid(const mesh::TriangleMesh& part) {
-    const mesh::TopologyReport t = mesh::AnalyzeTopology(part);
-    if (part.empty() || !t.is_closed() || !t.is_oriented())
-      throw InputError("grasp evaluation needs a closed, oriented part mesh; this one is " + t.Summary() +
-                       " (repair it first)");
-    return part;
+  PartModel(const mesh::TriangleMesh& part, const gripper::Gripper& gripper)
+      : prepared(Prepare(part)), bvh(prepared.surface), solid_bvh(prepared.solid),
+        com(mesh::ComputeMassProperties(prepared.solid).center_of_mass),
+        rho(mesh::MaxRadius(prepared.surface, com)), checker(prepared.solid, solid_bvh, gripper) {}
+
+  static mesh::PreparedSolid Prepare(const mesh::TriangleMesh& part) {
+    if (part.empty()) throw InputError("the part mesh has no triangles");
+    return mesh::PrepareSolid(part);  // as given when solid; else it logs a warning with what it did
   }
 };
 
@@ -99,9 +105,8 @@ grasp::PadFootprint PadOf(const gripper::Gripper& gripper) {
 // Per-thread evaluation of poses: feasibility, contacts, q. Owns its scratch buffers.
 class PoseEvaluator {
  public:
-  PoseEvaluator(const PartModel& part, const grasp::FeasibilityChecker& checker, const gripper::Gripper& gripper,
-                const GenerateOptions& options)
-      : part_(part), checker_(checker), half_extents_(gripper.psi_half_extents()), pad_(PadOf(gripper)),
+  PoseEvaluator(const PartModel& part, const gripper::Gripper& gripper, const GenerateOptions& options)
+      : part_(part), checker_(part.checker), half_extents_(gripper.psi_half_extents()), pad_(PadOf(gripper)),
         model_(options.contact_model) {
     contact_options_.epsilon = options.epsilon;
     contact_options_.spacing = options.contact_spacing;
@@ -111,6 +116,9 @@ class PoseEvaluator {
   }
 
   bool Feasible(const Eigen::Isometry3d& X_PG) const { return checker_.IsFeasible(X_PG); }
+
+  /// Whether some pose given to Quality() had the part between its fingers (a non-empty section).
+  bool touched() const { return touched_; }
 
   /// The contacts of a pose; `hull_only` keeps just those that span the wrench space (the same q, less work).
   const std::vector<grasp::Contact>& Contacts(const Eigen::Isometry3d& X_PG, bool hull_only) {
@@ -126,7 +134,9 @@ class PoseEvaluator {
 
   /// q of a pose whatever its feasibility (−1 when not force-closed).
   double Quality(const Eigen::Isometry3d& X_PG) {
-    if (Contacts(X_PG, /*hull_only=*/true).size() < 2) return -1;
+    if (Contacts(X_PG, /*hull_only=*/true).empty()) return -1;
+    touched_ = true;
+    if (contacts_.size() < 2) return -1;
     const std::vector<grasp::Contact>& contacts = grasp::WrenchSpanningContacts(contacts_, reduced_);
     points_.resize(static_cast<Eigen::Index>(contacts.size()), 3);
     normals_.resize(static_cast<Eigen::Index>(contacts.size()), 3);
@@ -156,6 +166,7 @@ class PoseEvaluator {
   std::vector<int> scratch_;
   std::vector<grasp::Contact> contacts_, reduced_;
   ContactMatrix points_, normals_;
+  bool touched_ = false;
 };
 
 // The contacts of a twin seen from its own gripper frame: the same points, the fingers swapped, +x side first.
@@ -177,14 +188,15 @@ void FillContacts(const std::vector<grasp::Contact>& contacts, Grasp& grasp) {
 // Runs body(i, evaluator) for i in [0, n) over OpenMP threads, each with its own PoseEvaluator; the first exception
 // thrown is rethrown after the loop (an exception must not leave an OpenMP region).
 template <typename Body>
-void ParallelOverPoses(std::int64_t n, const PartModel& part, const grasp::FeasibilityChecker& checker,
-                       const gripper::Gripper& gripper, const GenerateOptions& options, ProgressReporter* progress,
-                       int poses_per_item, const Body& body) {
+bool ParallelOverPoses(std::int64_t n, const PartModel& part, const gripper::Gripper& gripper,
+                       const GenerateOptions& options, ProgressReporter* progress, int poses_per_item,
+                       const Body& body) {
   std::exception_ptr failure;
   std::mutex failure_mutex;
-#pragma omp parallel
+  bool touched = false;
+#pragma omp parallel reduction(|| : touched)
   {
-    PoseEvaluator evaluator(part, checker, gripper, options);
+    PoseEvaluator evaluator(part, gripper, options);
 #pragma omp for schedule(dynamic, 32)
     for (std::int64_t i = 0; i < n; ++i) {
       try {
@@ -195,8 +207,10 @@ void ParallelOverPoses(std::int64_t n, const PartModel& part, const grasp::Feasi
       }
       if (progress) progress->Advance(poses_per_item);
     }
+    touched = touched || evaluator.touched();
   }
   if (failure) std::rethrow_exception(failure);
+  return touched;
 }
 
 }  // namespace
@@ -230,16 +244,33 @@ GraspSet GraspSet::TopFraction(double fraction) const {
   return Top(static_cast<int>(std::ceil(fraction * static_cast<double>(grasps.size()) - 1e-9)));
 }
 
+namespace {
+
+// The report of a generated set: its coverage of the part, and what is pickable from above in each resting pose.
+void Analyse(const PartModel& part, const gripper::Gripper& gripper, GraspSet& set) {
+  set.analysis.coverage = ComputeCoverage(part.prepared.surface, set.grasps);
+  const std::vector<mesh::RestingPose> poses = mesh::ComputeRestingPoses(part.prepared.solid, part.com);
+  PickabilityOptions from_above;
+  // The pads touch the part wherever they meet it: the gripper may stop short of a thin part's support plane.
+  if (set.parameters.contact_model == ContactModel::kPad) from_above.max_lift = gripper.params().tip;
+  const std::vector<PosePickability> pickable = PickableFromAbove(set, gripper, poses, from_above);
+  set.analysis.resting_poses.clear();
+  for (size_t i = 0; i < poses.size(); ++i) set.analysis.resting_poses.push_back({poses[i], pickable[i]});
+}
+
+}  // namespace
+
 GraspSet GenerateGrasps(const mesh::TriangleMesh& part_mesh, const mesh::Wireframe& wireframe,
                         const gripper::Gripper& gripper, const GenerateOptions& options) {
   CheckOptions(options);
-  const PartModel part(part_mesh);
+  const PartModel part(part_mesh, gripper);
   GraspSet set;
+  set.analysis.preparation = part.prepared.actions;
   GraspParameters& p = set.parameters;
   p = ParametersOf(options);
   p.center_of_mass = part.com;
   p.rho = part.rho;
-  p.r_avg = grasp::MeanSurfaceDistance(part_mesh, wireframe);
+  p.r_avg = grasp::MeanSurfaceDistance(part.prepared.surface, wireframe);
   const double angle_step = options.angle_step > 0 ? options.angle_step : options.step / p.r_avg;
   const grasp::SamplingGrid grid(wireframe, options.step, std::min(angle_step, 3.14159265358979323846));
   p.delta_theta = grid.delta_theta();
@@ -250,16 +281,16 @@ GraspSet GenerateGrasps(const mesh::TriangleMesh& part_mesh, const mesh::Wirefra
   set.gripper_hash = ContentHash(gripper);
   set.gripper_name = gripper.name();
 
-  const grasp::FeasibilityChecker checker(part_mesh, part.bvh, gripper);
   const std::int64_t n = grid.num_samples();
   SampleQualities qualities;
   qualities.feasible.assign(n, 0);
   qualities.q.assign(n, -1.0);
+  bool touched = false;
   {
     ProgressReporter progress("generate grasps", n);
     if (options.contact_model == ContactModel::kPlane) {
       // Twins share Ψ_g and so their contacts: one q per pair, feasibility per pose.
-      ParallelOverPoses(grid.num_canonical(), part, checker, gripper, options, &progress, 2,
+      touched = ParallelOverPoses(grid.num_canonical(), part, gripper, options, &progress, 2,
                         [&](std::int64_t c, PoseEvaluator& evaluator) {
                           const std::int64_t s = grid.CanonicalSample(c);
                           const grasp::GridIndex index = grid.Index(s);
@@ -274,7 +305,7 @@ GraspSet GenerateGrasps(const mesh::TriangleMesh& part_mesh, const mesh::Wirefra
                           qualities.q[t] = twin_feasible ? q : -1.0;
                         });
     } else {
-      ParallelOverPoses(n, part, checker, gripper, options, &progress, 1, [&](std::int64_t s, PoseEvaluator& evaluator) {
+      touched = ParallelOverPoses(n, part, gripper, options, &progress, 1, [&](std::int64_t s, PoseEvaluator& evaluator) {
         bool feasible = false;
         qualities.q[s] = evaluator.Evaluate(grid.Pose(grid.Index(s)), &feasible);
         qualities.feasible[s] = feasible;
@@ -285,6 +316,20 @@ GraspSet GenerateGrasps(const mesh::TriangleMesh& part_mesh, const mesh::Wirefra
   const RobustSamples robust = ComputeRobustness(grid, qualities, options.s_min_factor);
   set.funnel.samples = n;
   set.funnel.feasible = std::count(qualities.feasible.begin(), qualities.feasible.end(), 1);
+  // Nothing to rank is a user's problem with a reason, not an empty file.
+  if (set.funnel.feasible == 0) {
+    const Eigen::Vector3d extents = part.prepared.solid.bounds().sizes();
+    throw InputError("no grasp sample is feasible: the open gripper collides with the part in all " +
+                     std::to_string(n) + " poses" +
+                     (extents.minCoeff() > gripper.opening()
+                          ? " (the part is " + std::to_string(static_cast<int>(std::lround(1000 * extents.minCoeff()))) +
+                                " mm across even along its thinnest axis, wider than the gripper's opening of " +
+                                std::to_string(static_cast<int>(std::lround(1000 * gripper.opening()))) + " mm)"
+                          : std::string("; check that the wire-frame and the part share a frame and unit")));
+  }
+  if (!touched)
+    throw InputError("every cross-section is empty: the grasp planes along the wire-frame never cut the part (is the "
+                     "wire-frame in the part's frame and unit?)");
   set.funnel.stable = robust.stable;
   set.funnel.robust = static_cast<std::int64_t>(robust.samples.size());
   p.s_min = robust.s_min;
@@ -304,7 +349,7 @@ GraspSet GenerateGrasps(const mesh::TriangleMesh& part_mesh, const mesh::Wirefra
   std::stable_sort(order.begin(), order.end(), [&](size_t a, size_t b) { return Q[a] > Q[b]; });
 
   set.grasps.resize(order.size());
-  ParallelOverPoses(static_cast<std::int64_t>(order.size()), part, checker, gripper, options, nullptr, 1,
+  ParallelOverPoses(static_cast<std::int64_t>(order.size()), part, gripper, options, nullptr, 1,
                     [&](std::int64_t rank, PoseEvaluator& evaluator) {
                       const size_t i = order[rank];
                       const std::int64_t s = robust.samples[i];
@@ -321,6 +366,19 @@ GraspSet GenerateGrasps(const mesh::TriangleMesh& part_mesh, const mesh::Wirefra
                       g.r = robust.r[i];
                       g.Q = Q[i];
                     });
+  Analyse(part, gripper, set);
+  return set;
+}
+
+GraspSet GenerateGrasps(const mesh::TriangleMesh& part, const gripper::Gripper& gripper,
+                        const GenerateOptions& options) {
+  CheckOptions(options);
+  mesh::AutoWireframeOptions wire;
+  wire.method = options.wireframe_method;
+  wire.step = options.step;
+  const mesh::AutoWireframe automatic = mesh::ComputeWireframe(part, wire);
+  GraspSet set = GenerateGrasps(part, automatic.wireframe, gripper, options);
+  set.analysis.wireframe = automatic.Describe();
   return set;
 }
 
@@ -345,8 +403,7 @@ GraspSet EvaluatePoses(const mesh::TriangleMesh& part_mesh, const gripper::Gripp
                        const std::vector<GraspPose>& poses, const GraspParameters& p, std::vector<double>& spread) {
   const GenerateOptions options = OptionsOf(p);
   CheckOptions(options);
-  const PartModel part(part_mesh);
-  const grasp::FeasibilityChecker checker(part_mesh, part.bvh, gripper);
+  const PartModel part(part_mesh, gripper);
   GraspSet set;
   set.part_hash = ContentHash(part_mesh);
   set.gripper_hash = ContentHash(gripper);
@@ -357,7 +414,7 @@ GraspSet EvaluatePoses(const mesh::TriangleMesh& part_mesh, const gripper::Gripp
   set.funnel.samples = static_cast<std::int64_t>(poses.size());
   set.grasps.resize(poses.size());
   spread.assign(poses.size(), 0.0);
-  ParallelOverPoses(static_cast<std::int64_t>(poses.size()), part, checker, gripper, options, nullptr, 1,
+  ParallelOverPoses(static_cast<std::int64_t>(poses.size()), part, gripper, options, nullptr, 1,
                     [&](std::int64_t i, PoseEvaluator& evaluator) {
                       Grasp& g = set.grasps[i];
                       g.id = static_cast<int>(i);

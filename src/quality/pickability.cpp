@@ -35,6 +35,8 @@ std::vector<PosePickability> PickableFromAbove(const GraspSet& set, const grippe
                                                const PickabilityOptions& options) {
   if (!(std::isfinite(options.max_tilt) && options.max_tilt >= 0 && options.max_tilt <= kPi))
     throw InputError("pickability: the maximum tilt must be in [0, π] rad, got " + Format(options.max_tilt));
+  if (!(std::isfinite(options.max_lift) && options.max_lift >= 0))
+    throw InputError("pickability: the maximum lift must be finite and >= 0 m, got " + Format(options.max_lift));
   const std::vector<gripper::Box> bodies = gripper.Bodies(options.clearance);  // checks the clearance
 
   // Per pose: the table's normal (down) and plane offset in the part frame.
@@ -67,19 +69,24 @@ std::vector<PosePickability> PickableFromAbove(const GraspSet& set, const grippe
       placed[b].half_axes = X_PB.linear() * (0.5 * bodies[b].size).asDiagonal();
     }
     const Eigen::Vector3d approach = grasp.X_PG.linear().col(2);
+    // How far the gripper may back off and keep every contact on its pads.
+    double lift_limit = options.max_lift;
+    for (Eigen::Index c = 0; c < grasp.points.rows(); ++c) {
+      const double z = approach.dot(grasp.points.row(c).transpose() - grasp.X_PG.translation());
+      lift_limit = std::min(lift_limit, gripper.params().tip - z);
+    }
     for (size_t i = 0; i < poses.size(); ++i) {
       const Eigen::Vector3d& down = poses[i].down_P;
-      if (approach.dot(down) < cos_tilt) continue;
-      // A box's deepest corner along `down`: centre plus the half-edges, each turned to point down.
-      bool clear = true;
+      const double descent = approach.dot(down);
+      if (descent < cos_tilt) continue;
+      // A box's deepest corner along `down`: centre plus the half-edges, each turned to point down. Backing off by
+      // `lift` raises every corner by lift × descent.
+      double lift = 0;
       for (const PlacedBox& box : placed) {
         const double deepest = down.dot(box.center) + (box.half_axes.transpose() * down).cwiseAbs().sum();
-        if (deepest > table[i] + kTableTolerance) {
-          clear = false;
-          break;
-        }
+        if (deepest > table[i] + kTableTolerance) lift = std::max(lift, (deepest - table[i]) / descent);
       }
-      if (!clear) continue;
+      if (lift > 0 && !(descent > 0 && lift <= lift_limit + kTableTolerance)) continue;
       PosePickability& entry = result[i];
       ++entry.pickable;
       if (grasp.Q > entry.best_Q) {  // strict: the first of equal Q wins

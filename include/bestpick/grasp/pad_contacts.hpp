@@ -23,12 +23,17 @@ struct PadFootprint {
 
 /// The pad contact model: with x_min, x_max the extremes along x of the part's surface inside the footprint, the
 /// +x pad touches the surface where x >= x_max − ε and the −x pad where x <= x_min + ε (DESIGN §4's rule, over the
-/// pads' area instead of the line Ψ_g). Each triangle is clipped to the footprint and to the band; the corners of
-/// the clipped polygons are the contacts, each with its triangle's outward normal. Every point of such a polygon
-/// shares the normal and its wrench is a convex combination of the corners' (the wrench is affine in the point),
-/// so the corners span the same grasp wrench space as the whole contact patch: q is exact for the patch.
-/// Equal points with equal normals are merged; +x side first, each side in ascending triangle order. Empty when the
-/// footprint holds no surface. `scratch` is reused between calls.
+/// pads' area instead of the line Ψ_g). Each triangle is clipped to the footprint and to the band: the union of
+/// the clipped polygons is the pad's contact patch. The patch is split by its faces' normals into cones of 25° (in
+/// triangle order, each face joining the first cone whose first normal is within 25° of its own), and each cone is
+/// represented by its support points: its deepest point (the extreme along ±x) and its extremes in the four
+/// diagonal directions y ± z of the pad's plane, each with the outward normal of the face it lies on. For a flat
+/// patch that fills a rectangle of the pad's axes (a face pressed flat, a sheet's edge) these are its four corners,
+/// which span its whole grasp wrench space (the wrench is affine in the point for a fixed normal); on a curved
+/// patch the normals between are left out. The bound (5 contacts a cone) keeps q's cost that of a few contacts however fine the
+/// mesh: a curved patch can hold hundreds of facets.
+/// Equal points with equal normals are merged; +x side first. Empty when the footprint holds no surface.
+/// `scratch` is reused between calls.
 std::vector<Contact> ComputePadContacts(const mesh::TriangleBvh& bvh, const Eigen::Isometry3d& X_PG,
                                         const PadFootprint& pad, double epsilon, std::vector<int>& scratch);
 

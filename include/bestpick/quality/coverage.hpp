@@ -18,20 +18,7 @@ struct CoverageOptions {
   int samples = 5000;    ///< surface samples, in [100, 10'000'000]
 };
 
-/// A connected part of the surface that no grasp reaches.
-struct UncoveredRegion {
-  double area_fraction = 0;      ///< its share of the part's surface area, in (0, 1]
-  Eigen::Vector3d center_P;      ///< area centroid of its samples, part frame [m] (need not lie on the surface)
-  Eigen::AlignedBox3d bounds_P;  ///< axis-aligned bounds of its samples, part frame [m]
-};
-
-/// The coverage of a part's surface by a set of grasps.
-struct Coverage {
-  double distance = 0;          ///< the D used [m]
-  double covered_fraction = 0;  ///< share of the surface area within D of a grip, in [0, 1]
-  int num_grasps = 0;           ///< grasps considered
-  std::vector<UncoveredRegion> uncovered;  ///< regions without a grasp of at least 2 % of the area, largest first
-};
+// UncoveredRegion and Coverage, the results, are in grasp_set_analysis.hpp: a grasp set records its coverage.
 
 /// The share of the part's surface that lies within D of a grasp's grip, and the regions that do not.
 ///

@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "bestpick/gripper/gripper.hpp"
+#include "bestpick/mesh/auto_wireframe.hpp"
 #include "bestpick/mesh/triangle_mesh.hpp"
 #include "bestpick/mesh/wireframe.hpp"
 #include "bestpick/quality/grasp_set.hpp"
@@ -19,6 +20,7 @@ struct GenerateOptions {
   double epsilon = 0.003;         ///< ε, soft-finger tolerance [m]
   double contact_spacing = 0.0;   ///< 0: contacts at section end points; > 0: sampled this far apart [m]
   ContactModel contact_model = ContactModel::kPlane;  ///< the paper's plane Ψ_g, or the whole finger pads
+  mesh::WireframeMethod wireframe_method = mesh::WireframeMethod::kAuto;  ///< when no wire-frame is given
   double gamma = 2.0;             ///< γ of Q = q̂^γ · r̂, > 1
   double mu = 0.5;                ///< friction coefficient, >= 0
   int cone_edges = 8;             ///< friction cone edges, >= 3
@@ -32,8 +34,21 @@ struct GenerateOptions {
 /// one set of contacts and one q (feasibility is tested per pose), so twins that are both robust have exactly the
 /// same q, r and Q.
 /// \throws InputError on an open mesh, bad options, an empty wire-frame
+///
+/// A part mesh that is not a closed, outward, manifold solid is made one first (PrepareSolid(): holes filled, or a
+/// watertight wrap for feasibility and containment while contacts stay on the given surface), with a warning;
+/// GraspSet::analysis records what was done, the coverage of the part by the robust set and the resting poses with
+/// what is pickable from above in each.
+/// \throws InputError on bad options, an empty wire-frame, a mesh that cannot be made solid, when no sample is
+///   feasible (naming the part's thinnest extent when it exceeds the gripper's opening), or when every
+///   cross-section is empty (the wire-frame misses the part)
 GraspSet GenerateGrasps(const mesh::TriangleMesh& part, const mesh::Wireframe& wireframe,
                         const gripper::Gripper& gripper, const GenerateOptions& options = {});
+
+/// The same with the wire-frame computed from the part's shape (ComputeWireframe(), options.wireframe_method, step
+/// Δd); analysis.wireframe says how.
+GraspSet GenerateGrasps(const mesh::TriangleMesh& part, const gripper::Gripper& gripper,
+                        const GenerateOptions& options = {});
 
 /// A grasp given by its pose and name.
 struct GraspPose {

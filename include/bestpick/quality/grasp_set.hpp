@@ -12,6 +12,7 @@
 
 #include "bestpick/grasp/sampling_grid.hpp"
 #include "bestpick/quality/epsilon.hpp"
+#include "bestpick/quality/grasp_set_analysis.hpp"
 
 namespace bestpick::quality {
 
@@ -77,6 +78,7 @@ struct GraspSet {
   std::string part_unit = "m";  ///< the unit it was loaded with
   GraspParameters parameters;
   Funnel funnel;
+  GraspSetAnalysis analysis;  ///< repairs, wire-frame, coverage, resting poses (generated sets)
   std::vector<Grasp> grasps;
 
   /// The first eta grasps (all of them when eta >= size). \throws InputError for eta < 0

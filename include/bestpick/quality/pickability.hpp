@@ -16,14 +16,13 @@ struct PickabilityOptions {
   /// [rad], in [0, π]: the approach may deviate this much from straight down (default 45°)
   double max_tilt = 0.7853981633974483;
   gripper::Clearance clearance = {};     ///< the open gripper's fingers, as in feasibility (level 1)
+  /// [m], >= 0: the gripper may stop short, backed off this far along its approach, to clear the plane, as long as
+  /// every contact stays on the pads (a contact at z in frame g stays on them while z + lift <= tip). For the pad
+  /// contact model, where the pads touch wherever they meet the part, the gripper's tip; 0: the pose as it is.
+  double max_lift = 0;
 };
 
-/// What a gripper coming from above can pick in one resting pose.
-struct PosePickability {
-  int pickable = 0;      ///< grasps of the set usable in this pose
-  double best_Q = -1;    ///< the best Q among them (−1: none)
-  int best_grasp = -1;   ///< its index in the set's grasps (−1: none; the first of equal Q)
-};
+// PosePickability, the result, is in grasp_set_analysis.hpp: a grasp set records it per resting pose.
 
 /// One entry per resting pose (in the order of `poses`): the grasps of `set` that a gripper coming from above can
 /// use with the part lying in that pose. A grasp is usable when

@@ -51,46 +51,6 @@ inline mesh::TriangleMesh PunchHoles(const mesh::TriangleMesh& m, const std::vec
   return mesh::TriangleMesh(std::move(vertices), std::move(faces));
 }
 
-/// The connected pieces of the mesh (faces joined through shared vertex indices), ordered by their first face,
-/// each with its own vertices in their original order.
-inline std::vector<mesh::TriangleMesh> SplitShells(const mesh::TriangleMesh& m) {
-  std::vector<int> parent(m.num_vertices());
-  std::iota(parent.begin(), parent.end(), 0);
-  const auto root = [&](int v) {
-    while (parent[v] != v) v = parent[v] = parent[parent[v]];
-    return v;
-  };
-  for (int f = 0; f < m.num_faces(); ++f)
-    for (int c = 1; c < 3; ++c) parent[root(m.faces()(f, c))] = root(m.faces()(f, 0));
-  std::vector<int> shell_of_root(m.num_vertices(), -1);
-  std::vector<std::vector<int>> shell_faces;
-  for (int f = 0; f < m.num_faces(); ++f) {
-    int& shell = shell_of_root[root(m.faces()(f, 0))];
-    if (shell < 0) {
-      shell = static_cast<int>(shell_faces.size());
-      shell_faces.emplace_back();
-    }
-    shell_faces[shell].push_back(f);
-  }
-  std::vector<mesh::TriangleMesh> shells;
-  for (const std::vector<int>& faces_of_shell : shell_faces) {
-    std::vector<int> index(m.num_vertices(), -1);
-    for (int f : faces_of_shell)
-      for (int c = 0; c < 3; ++c) index[m.faces()(f, c)] = 0;
-    int next = 0;
-    for (int& i : index)
-      if (i == 0) i = next++;
-    mesh::Vertices vertices(next, 3);
-    for (int v = 0; v < m.num_vertices(); ++v)
-      if (index[v] >= 0) vertices.row(index[v]) = m.vertices().row(v);
-    mesh::Faces faces(static_cast<Eigen::Index>(faces_of_shell.size()), 3);
-    for (size_t k = 0; k < faces_of_shell.size(); ++k)
-      for (int c = 0; c < 3; ++c) faces(static_cast<Eigen::Index>(k), c) = index[m.faces()(faces_of_shell[k], c)];
-    shells.emplace_back(std::move(vertices), std::move(faces));
-  }
-  return shells;
-}
-
 /// Every example part (solid), then:
 /// - `punched-t-bracket`: the t-bracket with a few triangles removed in 3 places (two on the top face, one on the
 ///   bottom), so it is open: boundary edges, not solid;

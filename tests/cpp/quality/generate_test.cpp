@@ -147,7 +147,7 @@ TEST(GraspSetJson, RoundTripAndBadFiles) {
                                  "g.json: not valid JSON");
   // A quaternion scaled by 2 is not a rotation a grasp file can hold.
   std::string bad = text;
-  const auto q = bad.find("\"quaternion\"");
+  const auto q = bad.find("\"quaternion\"", bad.find("\"grasps\": ["));
   const auto open = bad.find('[', q), close = bad.find(']', q);
   bad.replace(open, close - open + 1, "[0, 0, 0, 2]");
   BESTPICK_EXPECT_THROWS_MESSAGE(io::GraspSetFromJson(bad, "g.json"), InputError,
@@ -233,8 +233,12 @@ TEST(Generate, RejectsOpenPartAndBadOptions) {
   const auto box = CentredBox(0.04, 0.1, 0.03);
   const mesh::TriangleMesh open(box.vertices(), box.faces().topRows(10));
   const mesh::Wireframe wire({{Eigen::Vector3d(0, -0.04, 0), Eigen::Vector3d(0, 0.04, 0)}});
-  BESTPICK_EXPECT_THROWS_MESSAGE(GenerateGrasps(open, wire, gripper::Gripper::Default()), InputError,
-                                 "needs a closed, oriented part mesh; this one is open");
+  // An open mesh is repaired for the offline stage, and the set says so.
+  const GraspSet repaired = GenerateGrasps(open, wire, gripper::Gripper::Default());
+  ASSERT_EQ(repaired.analysis.preparation.size(), 1u);
+  EXPECT_NE(repaired.analysis.preparation[0].find("filled 1 hole"), std::string::npos);
+  EXPECT_EQ(repaired.part_hash, ContentHash(open));  // the hash of the mesh as given, which later stages see
+  EXPECT_GT(repaired.funnel.robust, 0);
   GenerateOptions o;
   o.step = -1;
   BESTPICK_EXPECT_THROWS_MESSAGE(GenerateGrasps(box, wire, gripper::Gripper::Default(), o), InputError,
