@@ -3,6 +3,8 @@ internal error exits with 1 (DESIGN §6)."""
 
 import argparse
 import json
+import logging
+import math
 import re
 import sys
 import time
@@ -203,18 +205,41 @@ def _explain_no_robust_grasps(grasps, out=sys.stdout):
     print(f"0 robust grasps: {reason}", file=out)
 
 
+def _generation_options(args):
+    """The generation parameters of the command line, checked here so that a bad one is named as its option."""
+    options = {"step": parse_length(args.step), "epsilon": parse_length(args.epsilon),
+               "contact_spacing": parse_length(args.contact_spacing), "gamma": args.gamma, "mu": args.mu,
+               "edges": args.edges, "angle_step": args.angle_step}
+    checks = [("step", options["step"] > 0, "--step", args.step, "the step must be finite and > 0"),
+              ("epsilon", options["epsilon"] >= 0, "--epsilon", args.epsilon, "epsilon must be finite and >= 0"),
+              ("contact_spacing", options["contact_spacing"] >= 0, "--contact-spacing", args.contact_spacing,
+               "the contact spacing must be finite and >= 0"),
+              ("gamma", args.gamma >= 1, "--gamma", args.gamma, "gamma must be finite and >= 1"),
+              ("mu", args.mu >= 0, "--mu", args.mu, "mu must be finite and >= 0"),
+              ("edges", args.edges >= 3, "--edges", args.edges, "the friction cone needs >= 3 edges"),
+              ("angle_step", args.angle_step >= 0, "--angle-step", args.angle_step,
+               "the angle step must be finite and >= 0 (0: automatic)")]
+    for key, ok, flag, text, what in checks:
+        value = options[key]
+        if not (ok and math.isfinite(value)):
+            raise bestpick.InputError(f"{flag} {text}: {what}")
+    return options
+
+
 def cmd_generate(args):
     if args.threads:
         bestpick.set_num_threads(args.threads)
+    options = _generation_options(args)
     part = _load_part(args.part, args.unit)
     wireframe = bestpick.Wireframe.load(args.wireframe) if args.wireframe else None
     gripper = bestpick.Gripper.load(args.gripper) if args.gripper else bestpick.Gripper.default()
     start = time.perf_counter()
-    grasps = bestpick.generate_grasps(
-        part=part, wireframe=wireframe, gripper=gripper, step=parse_length(args.step),
-        epsilon=parse_length(args.epsilon), gamma=args.gamma, mu=args.mu, edges=args.edges,
-        contact_spacing=parse_length(args.contact_spacing), angle_step=args.angle_step, method=args.method,
-        contact_model=args.contact_model, wireframe_method=args.wireframe_method)
+    try:
+        grasps = bestpick.generate_grasps(
+            part=part, wireframe=wireframe, gripper=gripper, method=args.method, contact_model=args.contact_model,
+            wireframe_method=args.wireframe_method, **options)
+    except bestpick.InputError as e:  # what is left is about the part and its grasps: name the part's file
+        raise bestpick.InputError(f"{args.part}: {e}") from None
     seconds = time.perf_counter() - start
     grasps.part_name = Path(args.part).stem
     grasps.part_path = str(Path(args.part).resolve())
@@ -266,9 +291,17 @@ def cmd_evaluate(args):
 
 
 def cmd_skeleton(args):
+    step = parse_length(args.step)
+    if not (step > 0 and math.isfinite(step)):
+        raise bestpick.InputError(f"--step {args.step}: the step must be finite and > 0")
+    if args.segments < 0:
+        raise bestpick.InputError(f"--segments {args.segments}: expected a count >= 0 (0: as the shape needs)")
     part = _load_part(args.part, args.unit)
-    wireframe, _, description = bestpick.auto_wireframe(
-        mesh=part, method=args.method, step=parse_length(args.step), segments=args.segments)
+    try:
+        wireframe, _, description = bestpick.auto_wireframe(
+            mesh=part, method=args.method, step=step, segments=args.segments)
+    except bestpick.InputError as e:
+        raise bestpick.InputError(f"{args.part}: {e}") from None
     wireframe.save(args.output)
     for line in description:
         print(f"wire-frame: {line}")
@@ -563,9 +596,9 @@ def build_parser():
     p.add_argument("--wireframe", help="wire-frame JSON (default: chosen from the part's shape, as bestpick skeleton)")
     p.add_argument("--wireframe-method", default="auto", choices=["auto", "curve", "plate", "ring"],
                    help="without --wireframe: how to make it (default auto: from the part's shape)")
-    p.add_argument("--contact-model", default="plane", choices=["plane", "pad"],
-                   help="where the fingers touch: plane (the paper's plane of the pads' centre lines) or pad (the "
-                        "whole finger pads)")
+    p.add_argument("--contact-model", default="pad", choices=["plane", "pad"],
+                   help="where the fingers touch: pad (default: anywhere on the finger pads, as a real gripper) or "
+                        "plane (the paper's: the part's section by the plane of the pads' centre lines)")
     p.add_argument("--gripper", help="gripper JSON (default: the built-in default gripper)")
     p.add_argument("--step", default="3mm", help="grid step Δd (default 3mm)")
     p.add_argument("--angle-step", type=float, default=0.0,
@@ -686,12 +719,31 @@ def build_parser():
     return parser
 
 
+class _WarningBuffer(logging.Handler):
+    """Holds the core's warnings (a repaired mesh) until the command has run: printed after its output when it
+    succeeds, dropped when it fails, so that a failure is one line."""
+
+    def __init__(self):
+        super().__init__(logging.WARNING)
+        self.messages = []
+
+    def emit(self, record):
+        self.messages.append(record.getMessage())
+
+
 def main(argv=None):
     bestpick.set_progress_handler(ProgressBar())
+    warnings = _WarningBuffer()
+    logger = logging.getLogger("bestpick")
+    logger.addHandler(warnings)
+    logger.propagate = False
     try:
         args = build_parser().parse_args(argv)
         args.argv = list(sys.argv[1:] if argv is None else argv)
-        return args.run(args)
+        status = args.run(args)
+        for message in dict.fromkeys(warnings.messages):  # once each, in order
+            print(f"bestpick: warning: {message}", file=sys.stderr)
+        return status
     except bestpick.InputError as e:
         print(f"bestpick: error: {e}", file=sys.stderr)
         return 2
@@ -703,6 +755,8 @@ def main(argv=None):
         return 1
     finally:
         bestpick.set_progress_handler(None)
+        logger.removeHandler(warnings)
+        logger.propagate = True
 
 
 if __name__ == "__main__":

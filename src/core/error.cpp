@@ -2,9 +2,10 @@
 
 namespace bestpick::internal {
 
-void ThrowInputError(const char* condition, const char* function, const std::string& detail) {
-  // The detail is written for the user; the condition is kept for whoever reads a bug report.
-  throw InputError(std::string(function) + ": " + detail + " [failed: " + condition + "]");
+void ThrowInputError(const char* /*condition*/, const char* /*function*/, const std::string& detail) {
+  // The detail is written for the user, who never sees the code's names (a C++ function or condition means
+  // nothing on the command line); the caller adds the file or field it came from.
+  throw InputError(detail);
 }
 
 void ThrowInternalError(const char* condition, const char* file, int line, const std::string& detail) {

@@ -134,6 +134,21 @@ Ring Simplify(Ring ring, double tolerance) {
   Ring out;
   for (int i = 0; i < n; ++i)
     if (keep[i]) out.push_back(ring[i]);
+  // The anchors of Douglas–Peucker (the smallest vertex, the one farthest from it) can fall inside a straight run
+  // when rounding decides which vertex is smallest or farthest (a rotated plate's straight edge): drop every kept
+  // vertex within the tolerance of the chord between its kept neighbours, until none is.
+  for (bool dropped = true; dropped && out.size() > 3;) {
+    dropped = false;
+    for (size_t k = 0; k < out.size() && out.size() > 3; ++k) {
+      const Point2& before = out[(k + out.size() - 1) % out.size()];
+      const Point2& after = out[(k + 1) % out.size()];
+      if (DistanceToSegment(out[k], before, after) <= tolerance) {
+        out.erase(out.begin() + static_cast<std::ptrdiff_t>(k));
+        dropped = true;
+        break;
+      }
+    }
+  }
   return out;
 }
 

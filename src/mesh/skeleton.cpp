@@ -74,15 +74,15 @@ void CheckMesh(const TriangleMesh& mesh, const TopologyReport& topology) {
                      Plural(topology.non_manifold_edges, "non-manifold edge"));
   if (topology.boundary_edges)
     throw InputError("skeleton needs a closed mesh; this one is open (" +
-                     Plural(topology.boundary_edges, "boundary edge") + "; RepairMesh() fills small holes)");
+                     Plural(topology.boundary_edges, "boundary edge") + "; repair it first: its small holes can be filled)");
   if (topology.inconsistent_edges)
     throw InputError("skeleton needs a consistently oriented mesh; this one has " +
                      Plural(topology.inconsistent_edges, "edge") +
-                     " whose faces disagree (RepairMesh() orients them)");
+                     " whose faces disagree (repair it first: its faces can be oriented)");
   if (topology.degenerate_faces || topology.duplicate_faces)
     throw InputError("skeleton needs a mesh without degenerate or duplicate faces; this one has " +
                      Plural(topology.degenerate_faces, "degenerate face") + " and " +
-                     Plural(topology.duplicate_faces, "duplicate face") + " (RepairMesh() removes them)");
+                     Plural(topology.duplicate_faces, "duplicate face") + " (repair it first: they can be removed)");
 }
 
 // Runs the flow on the mesh mapped by p -> (p - center) / scale, outward oriented.
