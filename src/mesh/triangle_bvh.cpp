@@ -102,9 +102,11 @@ void TriangleBvh::TrianglesNearPlane(const Eigen::Vector3d& n, double offset, co
   out.clear();
   const Eigen::Vector3d abs_n = n.cwiseAbs();
   // A box (centre c, half-size h) meets the plane when |n·c − offset| <= |n|·h, and the ball's bounding box when
-  // |c − center| <= h + radius on every axis.
+  // |c − center| <= h + radius on every axis. A hair of slack keeps a box that only touches the plane (a triangle
+  // with a corner on it): rounding must not drop what the cut of every triangle would find.
+  const double slack = 1e-12 * (1 + std::abs(offset) + center.cwiseAbs().sum());
   auto overlaps = [&](const Eigen::Vector3d& c, const Eigen::Vector3d& h) {
-    if (std::abs(n.dot(c) - offset) > abs_n.dot(h)) return false;
+    if (std::abs(n.dot(c) - offset) > abs_n.dot(h) + slack) return false;
     return ((c - center).cwiseAbs() - h).maxCoeff() <= radius;
   };
   std::array<int, 128> stack;

@@ -179,7 +179,9 @@ TEST(TriangleBvh, BoxQueryAndCutAgreeWithBruteForce) {
   const SamplingGrid grid(mesh::ConrodWireframe(), 0.003, 0.3);
   std::vector<SectionSegment> fast, brute;
   std::vector<int> scratch;
-  for (std::int64_t s = 0; s < grid.num_samples(); s += 211) {
+  // Every sample: planes that pass exactly through vertices (φ = π/2 and θ = 0, π/2 lie on the grid) must not
+  // lose a triangle to the BVH's rounding.
+  for (std::int64_t s = 0; s < grid.num_samples(); ++s) {
     const Eigen::Isometry3d X = grid.Pose(grid.Index(s));
     ComputeCrossSection(bvh, X, Eigen::Vector2d(0.04, 0.01), fast, scratch);
     CutTriangles(bvh, all, X, Eigen::Vector2d(0.04, 0.01), brute);
