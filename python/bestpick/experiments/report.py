@@ -86,6 +86,8 @@ def _discussion(summary):
         verdict = ("more" if sim["mean_valid_G"] > sim["mean_valid_N"] else
                    "fewer" if sim["mean_valid_G"] < sim["mean_valid_N"] else "as many")
         full, gm = sim["full_set"]["mean_valid_F"], sim["mirror"]["mean_valid_GM"]
+        # The grid of this run (the grasps part records it; every grid since issue 12 is closed under the twin).
+        n_theta = int(summary.get("grasps", {}).get("parameters", {}).get("n_theta", 4))
         n = sim["mean_valid_N"]
         if full > n and sim["full_set"]["p"] is not None and sim["full_set"]["p"] < 0.05:
             closing = "With the whole robust set the paper's hypothesis holds: more grasps, more valid candidates."
@@ -98,18 +100,22 @@ def _discussion(summary):
             f"- **Simulated piles (Table 4.4): {{G}} found {verdict} valid candidates than {{N}} "
             f"({sim['mean_valid_G']:.2f} against {sim['mean_valid_N']:.2f} of {z['candidates']}; the paper: 8 "
             f"against 5).** Three causes, measured: (1) our top {100 * z['top_fraction']:g} % is {z['grasps_G']} "
-            "grasps against the paper's 428, because our robust set is 16 times smaller (Table 4.2); (2) it is "
-            "one-sided: the grid of the demo con-rod has n_θ = 21, an odd number, so θ + π is never sampled and no "
-            "pinch has its mirror twin (the same contacts approached from the other side; the paper notes that such "
-            "\"two grasps with diametrically opposed approach directions\" share one Q): "
+            "grasps against the paper's 428, because our robust set is 16 times smaller (Table 4.2); (2) "
+            + (f"it is one-sided: the grid of the demo con-rod has n_θ = {n_theta}, an odd number, so θ + π is never "
+               "sampled and no pinch has its mirror twin (the same contacts approached from the other side; the "
+               "paper notes that such \"two grasps with diametrically opposed approach directions\" share one Q): "
+               if n_theta % 2 else
+               f"the grid is closed under the mirror twin (n_θ = {n_theta}), so both approaches of a pinch are "
+               "sampled and share one Q: ") +
             f"{sim['approach_plus_z']} of the {z['grasps_G']} approach within 25° of the part's +z, "
             f"{sim['approach_minus_z']} of its −z, so a con-rod lying on its −z face (about half of them) offers "
             "those grasps only from below, while {N} has both approach directions; with the twins "
             f"({{G+M}}, {2 * z['grasps_G']} grasps) {gm:.2f} candidates are valid, with the whole set {{G_FULL}} "
             f"({sim['full_set']['grasps']} grasps) {full:.2f}. {closing} (3) Few candidates are valid at all (the "
             "paper: 5 to 8 of 15): 25 con-rods fill our 400 × 300 mm bin densely, and the default gripper's "
-            "120 × 40 × 30 mm palm, wider than its 80 mm opening, must clear the neighbours too. Proposed fix for "
-            "(2), outside this experiment: an even n_θ, or the twin of every grasp in {G_FULL}.")
+            "120 × 40 × 30 mm palm, wider than its 80 mm opening, must clear the neighbours too."
+            + (" Proposed fix for (2), outside this experiment: an even n_θ, or the twin of every grasp in {G_FULL}."
+               if n_theta % 2 else ""))
     st = summary.get("stereo_piles")
     if st:
         levels = st["sizes"]["levels"]
