@@ -58,7 +58,12 @@ def _print_info(info, out=sys.stdout):
     print(f"extents:        {vec(info['extents'])} mm", file=out)
     repair = info["repair"]
     if repair["planned"]:
-        print(f"repair:         the offline stage would {'; '.join(repair['planned'])} ({repair['summary']})", file=out)
+        found = [f"{repair[key]} {what}{'' if repair[key] == 1 else 's'}" for key, what in (
+            ("holes", "hole"), ("boundary_edges", "open edge"), ("non_manifold_edges", "non-manifold edge"),
+            ("self_intersections", "self-intersecting face pair")) if repair[key]]
+        found += [f"{repair['shells']} shells"] if repair["shells"] > 1 else []
+        found += ["normals point inwards"] if repair["inward"] else []
+        print(f"repair:         the offline stage would {'; '.join(repair['planned'])} ({', '.join(found)})", file=out)
     else:
         print("repair:         none needed (a closed, outward, manifold solid)", file=out)
 

@@ -167,7 +167,7 @@ TEST(ExtrudeRegionTest, RefusesBadInput) {
   const auto check = [](const Region2& region, const std::string& pattern) {
     BESTPICK_EXPECT_THROWS_MESSAGE(ExtrudeRegion(region, 0, 1), InputError, pattern);
   };
-  check(Region2{{{0, 0}, {1, 0}}, {}}, "ExtrudeRegion: the outer loop has 2 points, expected at least 3");
+  check(Region2{{{0, 0}, {1, 0}}, {}}, "^the outer loop has 2 points, expected at least 3");
   check(with_hole({{0.2, 0.2}, {0.3, 0.2}}), "hole 0 has 2 points, expected at least 3");
   check(Region2{{{0, 0}, {1, nan}, {0, 1}}, {}}, "the outer loop: point 1 \\(1, nan\\) is not finite");
   check(Region2{{{0, 0}, {1, 0}, {1, 0}, {0, 1}}, {}}, "points 1 and 2 coincide at \\(1, 0\\)");
@@ -252,7 +252,7 @@ TEST(RevolveProfileTest, RefusesBadInput) {
   const double inf = std::numeric_limits<double>::infinity();
   const Polygon2 square = {{0, 0}, {1, 0}, {1, 1}, {0, 1}};
   BESTPICK_EXPECT_THROWS_MESSAGE(RevolveProfile(square, 2), InputError,
-                                 "RevolveProfile: segments = 2 must be in \\[3, 65536\\]");
+                                 "^segments = 2 must be in \\[3, 65536\\]");
   BESTPICK_EXPECT_THROWS_MESSAGE(RevolveProfile({{0, 0}, {1, 0}}, 8), InputError,
                                  "the profile has 2 points, expected at least 3");
   BESTPICK_EXPECT_THROWS_MESSAGE(RevolveProfile({{0, 0}, {1, inf}, {0, 1}}, 8), InputError,
