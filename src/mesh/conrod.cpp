@@ -1,5 +1,5 @@
 // The demo con-rod: outline, bores and I-beam pocket polygonised in 2-D, meshed by a constrained Delaunay
-// triangulation (CGAL stays in this file), then extruded level by level into a closed 2.5-D solid.
+// triangulation and extruded level by level into a closed 2.5-D solid (both by planar_extrusion.cpp).
 
 #include "bestpick/mesh/conrod.hpp"
 
@@ -8,26 +8,17 @@
 #include <cmath>
 #include <cstdio>
 #include <string>
+#include <utility>
 #include <vector>
 
-#include <CGAL/Constrained_Delaunay_triangulation_2.h>
-#include <CGAL/Constrained_triangulation_face_base_2.h>
-#include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
-#include <CGAL/Triangulation_data_structure_2.h>
-#include <CGAL/Triangulation_face_base_with_info_2.h>
-#include <CGAL/Triangulation_vertex_base_with_info_2.h>
-
 #include "bestpick/core/error.hpp"
+#include "mesh/planar_extrusion_internal.hpp"
 
 namespace bestpick::mesh {
 namespace {
 
-using K = CGAL::Exact_predicates_inexact_constructions_kernel;
-using VertexBase = CGAL::Triangulation_vertex_base_with_info_2<int, K>;  // info: index in insertion order
-using FaceBase = CGAL::Triangulation_face_base_with_info_2<int, K, CGAL::Constrained_triangulation_face_base_2<K>>;
-using Tds = CGAL::Triangulation_data_structure_2<VertexBase, FaceBase>;
-// Constraints never cross by construction: a crossing is a bug and should throw rather than insert a point.
-using Cdt = CGAL::Constrained_Delaunay_triangulation_2<K, Tds, CGAL::No_constraint_intersection_tag>;
+using internal::AppendSegmentInterior;
+using internal::UnitCirclePoint;
 
 constexpr double kPi = 3.14159265358979323846;
 constexpr int kMaxCircleSegments = 1 << 16;
@@ -133,25 +124,6 @@ Layout CheckConrodParams(const ConrodParams& p) {
   return layout;
 }
 
-// The point at angle 2π·k/n on the unit circle, exact at the quarter turns and mirror-symmetric in y.
-Point2 UnitCirclePoint(long k, int n) {
-  k %= n;
-  if (k > n / 2) k -= n;
-  if (k <= -n / 2) k += n;
-  const long a = std::labs(k);
-  Point2 q;
-  if (4 * a == n) {
-    q = {0.0, 1.0};
-  } else if (2 * a == n) {
-    q = {-1.0, 0.0};
-  } else {
-    const double theta = 2 * kPi * static_cast<double>(a) / n;
-    q = {std::cos(theta), std::sin(theta)};
-  }
-  if (k < 0) q.y() = -q.y();
-  return q;
-}
-
 // Appends the vertices of the grid angles 2πk/n strictly inside the arc (from, to), skipping any closer than half
 // a grid step to either end so that no arc edge is shorter than half a step (nor longer than one and a half).
 void AppendArcInterior(const Point2& center, double radius, double from, double to, int n, Polygon* out) {
@@ -161,25 +133,7 @@ void AppendArcInterior(const Point2& center, double radius, double from, double 
   for (long k = k0; k <= k1; ++k) out->push_back(center + radius * UnitCirclePoint(k, n));
 }
 
-// Appends the points dividing a → b into pieces no longer than `max_length` (without a and b).
-void AppendSegmentInterior(const Point2& a, const Point2& b, double max_length, Polygon* out) {
-  const int pieces = std::max(1, static_cast<int>(std::ceil((b - a).norm() / max_length)));
-  for (int i = 1; i < pieces; ++i) out->push_back(a + (b - a) * (static_cast<double>(i) / pieces));
-}
-
 Point2 MirrorY(const Point2& p) { return {p.x(), -p.y()}; }
-
-bool InsidePolygon(const Polygon& polygon, const Point2& q) {
-  bool inside = false;
-  for (size_t i = 0, j = polygon.size() - 1; i < polygon.size(); j = i++) {
-    const Point2& a = polygon[i];
-    const Point2& b = polygon[j];
-    if ((a.y() > q.y()) != (b.y() > q.y()) &&
-        q.x() < a.x() + (q.y() - a.y()) * (b.x() - a.x()) / (b.y() - a.y()))
-      inside = !inside;
-  }
-  return inside;
-}
 
 // Z levels, bottom to top: −thickness/2, −web/2, +web/2, +thickness/2.
 enum Level { kBottomFull = 0, kBottomWeb = 1, kTopWeb = 2, kTopFull = 3, kNumLevels = 4 };
@@ -187,14 +141,6 @@ enum Level { kBottomFull = 0, kBottomWeb = 1, kTopWeb = 2, kTopFull = 3, kNumLev
 enum Region { kEmpty = 0, kWeb = 1, kFull = 2 };
 int TopLevel(int region) { return region == kFull ? kTopFull : kTopWeb; }
 int BottomLevel(int region) { return region == kFull ? kBottomFull : kBottomWeb; }
-
-using Triangle = std::array<int, 3>;  // keys level · num_points + point index
-
-// The same triangle starting at its smallest key, so that sorting gives an order independent of CGAL's.
-Triangle Canonical(Triangle t) {
-  std::rotate(t.begin(), std::min_element(t.begin(), t.end()), t.end());
-  return t;
-}
 
 }  // namespace
 
@@ -258,105 +204,20 @@ TriangleMesh MakeConrod(const ConrodParams& params) {
     for (Point2& q : *polygon) q = RoundToFloat(q);
 
   // Triangulate. Vertices are numbered in insertion order (outline, bores, pocket, axis points): that numbering,
-  // not CGAL's storage order, decides the output order.
-  Cdt cdt;
-  int num_points = 0;
-  const auto insert_points = [&](const Polygon& polygon) {
-    std::vector<Cdt::Vertex_handle> handles;
-    Cdt::Face_handle hint;
-    for (const Point2& q : polygon) {
-      Cdt::Vertex_handle v = cdt.insert(K::Point_2(q.x(), q.y()), hint);
-      // Two points equal after rounding: only dimensions near float32 resolution get here.
-      BESTPICK_CHECK_ARG(cdt.number_of_vertices() == static_cast<size_t>(num_points) + 1,
-                         "con-rod: dimensions too small to mesh in float32 coordinates (two vertices coincide)");
-      v->info() = num_points++;
-      hint = v->face();
-      handles.push_back(v);
-    }
-    return handles;
-  };
-  const auto insert_loop = [&](const Polygon& polygon) {
-    const std::vector<Cdt::Vertex_handle> handles = insert_points(polygon);
-    for (size_t i = 0; i < handles.size(); ++i) cdt.insert_constraint(handles[i], handles[(i + 1) % handles.size()]);
-  };
-  std::vector<Point2> points;  // by vertex info
-  for (const Polygon* polygon : {&outline, &big_bore, &small_bore, &pocket, &pocket_axis})
-    points.insert(points.end(), polygon->begin(), polygon->end());
-  try {
-    insert_loop(outline);
-    insert_loop(big_bore);
-    insert_loop(small_bore);
-    insert_loop(pocket);
-    insert_points(pocket_axis);
-  } catch (const Cdt::Intersection_of_constraints_exception&) {
-    BESTPICK_DEMAND(false, "con-rod: boundary polygons intersect although the parameters passed the checks");
+  // not CGAL's storage order, decides the output order. The loops nest without touching, so a face's innermost
+  // loop says what it becomes: the outline's inside is full, a bore's empty, the pocket's web.
+  // TODO: CheckConrodParams does not check that the coarse outline's chords at the shank junctions clear the bores
+  // (a bore almost as wide as its boss, few circle segments); TriangulateLoops reports that crossing instead.
+  const std::vector<Polygon> loops = {outline, big_bore, small_bore, pocket};
+  const std::array<Region, 4> inside = {kFull, kEmpty, kEmpty, kWeb};
+  const internal::PlanarTriangulation plane = internal::TriangulateLoops(loops, pocket_axis, "con-rod");
+  std::vector<internal::TerraceFace> faces;
+  for (size_t t = 0; t < plane.triangles.size(); ++t) {
+    const int loop = plane.innermost_loop[t];
+    const Region region = loop < 0 ? kEmpty : inside[loop];
+    if (region != kEmpty) faces.push_back({plane.triangles[t], BottomLevel(region), TopLevel(region)});
   }
-  BESTPICK_DEMAND(static_cast<int>(points.size()) == num_points, "con-rod: vertex count mismatch");
-
-  // Classify each face by its centroid: a face never crosses a constraint, so its centroid is strictly inside
-  // one region.
-  for (Cdt::Face_handle f : cdt.all_face_handles()) f->info() = kEmpty;
-  for (Cdt::Face_handle f : cdt.finite_face_handles()) {
-    const Point2 centroid = (points[f->vertex(0)->info()] + points[f->vertex(1)->info()] +
-                             points[f->vertex(2)->info()]) / 3.0;
-    if (!InsidePolygon(outline, centroid) || InsidePolygon(big_bore, centroid) ||
-        InsidePolygon(small_bore, centroid))
-      f->info() = kEmpty;
-    else
-      f->info() = InsidePolygon(pocket, centroid) ? kWeb : kFull;
-  }
-
-  // Caps (counter-clockwise faces seen from +z on top, reversed below) and walls: wherever a face is higher than
-  // its neighbour, the step between them, facing the neighbour.
-  const auto key = [num_points](int level, int point) { return level * num_points + point; };
-  std::vector<Triangle> tops, bottoms, walls;
-  const auto add_wall = [&](int u, int v, int lo, int hi) {  // edge u → v with the solid on its left
-    walls.push_back(Canonical({key(lo, u), key(lo, v), key(hi, v)}));
-    walls.push_back(Canonical({key(lo, u), key(hi, v), key(hi, u)}));
-  };
-  for (Cdt::Face_handle f : cdt.finite_face_handles()) {
-    const int region = f->info();
-    if (region == kEmpty) continue;
-    const int a = f->vertex(0)->info(), b = f->vertex(1)->info(), c = f->vertex(2)->info();
-    tops.push_back(Canonical({key(TopLevel(region), a), key(TopLevel(region), b), key(TopLevel(region), c)}));
-    bottoms.push_back(
-        Canonical({key(BottomLevel(region), a), key(BottomLevel(region), c), key(BottomLevel(region), b)}));
-    for (int i = 0; i < 3; ++i) {
-      const Cdt::Face_handle g = f->neighbor(i);
-      const int other = cdt.is_infinite(g) ? kEmpty : g->info();
-      if (other >= region) continue;
-      // The edge opposite vertex i runs counter-clockwise around f: f is on its left.
-      const int u = f->vertex(Cdt::ccw(i))->info(), v = f->vertex(Cdt::cw(i))->info();
-      if (other == kEmpty) {
-        add_wall(u, v, BottomLevel(region), TopLevel(region));
-      } else {
-        add_wall(u, v, TopLevel(other), TopLevel(region));
-        add_wall(u, v, BottomLevel(region), BottomLevel(other));
-      }
-    }
-  }
-  for (std::vector<Triangle>* group : {&tops, &bottoms, &walls}) std::sort(group->begin(), group->end());
-
-  // Number the used (level, point) pairs in key order: bottom level first, points in insertion order.
-  std::vector<int> index(static_cast<size_t>(kNumLevels) * num_points, -1);
-  for (const std::vector<Triangle>* group : {&tops, &bottoms, &walls})
-    for (const Triangle& t : *group)
-      for (int k : t) index[k] = 0;
-  const auto num_vertices = std::count(index.begin(), index.end(), 0);
-  Vertices vertices(num_vertices, 3);
-  int next = 0;
-  for (size_t k = 0; k < index.size(); ++k) {
-    if (index[k] < 0) continue;
-    const int level = static_cast<int>(k) / num_points, point = static_cast<int>(k) % num_points;
-    vertices.row(next) << points[point].x(), points[point].y(), z[level];
-    index[k] = next++;
-  }
-
-  Faces faces(tops.size() + bottoms.size() + walls.size(), 3);
-  int row = 0;
-  for (const std::vector<Triangle>* group : {&tops, &bottoms, &walls})
-    for (const Triangle& t : *group) faces.row(row++) << index[t[0]], index[t[1]], index[t[2]];
-  return TriangleMesh(std::move(vertices), std::move(faces));
+  return internal::ExtrudeTerraces(plane.points, faces, std::vector<double>(z.begin(), z.end()));
 }
 
 Wireframe ConrodWireframe(const ConrodParams& params) {

@@ -1,5 +1,5 @@
 // Triangulating nested loops by CGAL's constrained Delaunay triangulation (CGAL stays in this file) and extruding
-// the result into terraces, for shapes.cpp (and what conrod.cpp does in place).
+// the result into terraces, for shapes.cpp and conrod.cpp.
 
 #include "mesh/planar_extrusion_internal.hpp"
 
@@ -111,7 +111,7 @@ PlanarTriangulation TriangulateLoops(const std::vector<std::vector<Eigen::Vector
     insert_points(free_points);
   } catch (const Cdt::Intersection_of_constraints_exception&) {
     throw InputError(std::string(what) + ": boundary edges cross after subdivision: two loops (or two parts of "
-                     "one) are closer than the coordinates' resolution");
+                     "one) cross, or are closer than the coordinates' resolution");
   }
   BESTPICK_DEMAND(static_cast<int>(result.points.size()) == num_points, std::string(what) + ": vertex count");
 

@@ -1,7 +1,7 @@
 #pragma once
-// Private building blocks of the 2.5-D solids (shapes.cpp, and what conrod.cpp does inline): points on a circle,
-// subdivided segments, a constrained Delaunay triangulation of nested loops, and the extrusion of a triangulated
-// plane into terraces. CGAL stays in planar_extrusion.cpp; this header is Eigen only.
+// Private building blocks of the 2.5-D solids (shapes.cpp, conrod.cpp): points on a circle, subdivided segments,
+// a constrained Delaunay triangulation of nested loops, and the extrusion of a triangulated plane into terraces.
+// CGAL stays in planar_extrusion.cpp; this header is Eigen only.
 
 #include <array>
 #include <vector>
@@ -32,11 +32,12 @@ struct PlanarTriangulation {
 /// Constrained Delaunay triangulation of closed `loops` (each at least 3 points; consecutive points, and the last
 /// and the first, joined by a constraint) and unconstrained `free_points`. Points are inserted loop by loop, each
 /// loop's points one after the other (each located from the previous one) before its constraints, then the free
-/// points: the triangulation of cocircular points depends on that order, and this one is conrod.cpp's.
+/// points: the triangulation of cocircular points depends on that order (conrod.cpp's output is fixed by it).
 /// Precondition: the loops are simple and properly nested (no two touch or cross), so that "innermost loop" is
 /// well defined; the caller has checked that in its own terms.
 /// \throws InputError when two points coincide or two constraints cross all the same (points closer than the
-///         coordinates' rounding; `what` names the caller's object in the message)
+///         coordinates' rounding, or loops that the caller's checks let cross; `what` names the caller's object in
+///         the message)
 PlanarTriangulation TriangulateLoops(const std::vector<std::vector<Eigen::Vector2d>>& loops,
                                      const std::vector<Eigen::Vector2d>& free_points, const char* what);
 

@@ -6,6 +6,7 @@
 
 #include "bestpick/core/error.hpp"
 #include "bestpick/mesh/mesh_io.hpp"
+#include "bestpick/mesh/shapes.hpp"
 #include "bestpick/mesh/topology.hpp"
 #include "mesh/solid_test_meshes.hpp"
 #include "test_util.hpp"
@@ -17,7 +18,6 @@ using testing::Inverted;
 using testing::MakeBox;
 using testing::Moved;
 using testing::SharedData;
-using testing::SideBySide;
 
 // The same triangles (corner by corner) in the same order.
 void ExpectSameTriangles(const TriangleMesh& a, const TriangleMesh& b) {
@@ -37,7 +37,7 @@ TEST(SplitShells, ComponentsInOrderOfTheirFirstFace) {
 
   // Interleave the faces of two boxes: each shell keeps its faces in order; shells in order of their first face.
   const TriangleMesh far = Moved(MakeBox(0.01, 0.01, 0.01), {1, 0, 0});
-  const TriangleMesh two = SideBySide({far, box});
+  const TriangleMesh two = CombineShells({far, box});
   Faces interleaved(24, 3);
   for (int f = 0; f < 12; ++f) {
     interleaved.row(2 * f) = two.faces().row(12 + f);  // box first
@@ -79,13 +79,13 @@ TEST(GroupTouchingShells, CadConrodIsOneSolid) {
 TEST(GroupTouchingShells, DisjointNearNestedAndTouching) {
   const TriangleMesh box = MakeBox(0.01, 0.01, 0.01);
   // Disjoint: two solids, in order of their first shell.
-  const TriangleMesh apart = SideBySide({box, Moved(box, {0.05, 0, 0}), Moved(box, {0.1, 0, 0})});
+  const TriangleMesh apart = CombineShells({box, Moved(box, {0.05, 0, 0}), Moved(box, {0.1, 0, 0})});
   const std::vector<TriangleMesh> three = GroupTouchingShells(apart, 0.001);
   ASSERT_EQ(three.size(), 3u);
   EXPECT_NEAR(three[1].bounds().min().x(), 0.05, 1e-15);
 
   // 0.1 mm apart: one solid with a 0.5 mm tolerance, two with 0.05 mm.
-  const TriangleMesh near = SideBySide({box, Moved(box, {0.0101, 0.002, 0.003})});
+  const TriangleMesh near = CombineShells({box, Moved(box, {0.0101, 0.002, 0.003})});
   EXPECT_EQ(GroupTouchingShells(near, 0.0005).size(), 1u);
   EXPECT_EQ(GroupTouchingShells(near, 0.00005).size(), 2u);
   EXPECT_EQ(GroupTouchingShells(near, 0).size(), 2u);
@@ -95,19 +95,20 @@ TEST(GroupTouchingShells, DisjointNearNestedAndTouching) {
   turned.linear() = Eigen::AngleAxisd(M_PI / 4, Eigen::Vector3d::UnitZ()).toRotationMatrix();
   const double half_diagonal = 0.01 / std::sqrt(2.0);  // the turned box's leftmost edge is at (−h, h)
   const TriangleMesh diamond = Moved(box.Transformed(turned), {0.0101 + half_diagonal, 0.005 - half_diagonal, 0});
-  const TriangleMesh corner = SideBySide({box, diamond});
+  const TriangleMesh corner = CombineShells({box, diamond});
   EXPECT_EQ(GroupTouchingShells(corner, 0.0002).size(), 1u);
   EXPECT_EQ(GroupTouchingShells(corner, 0.00005).size(), 2u);
 
   // Touching face to face, and nested without touching (either orientation), are one solid at tolerance 0.
-  EXPECT_EQ(GroupTouchingShells(SideBySide({box, Moved(box, {0.01, 0.003, 0})}), 0).size(), 1u);
+  EXPECT_EQ(GroupTouchingShells(CombineShells({box, Moved(box, {0.01, 0.003, 0})}), 0).size(), 1u);
   const TriangleMesh inner = Moved(MakeBox(0.002, 0.002, 0.002), {0.004, 0.004, 0.004});
-  EXPECT_EQ(GroupTouchingShells(SideBySide({box, inner}), 0).size(), 1u);
-  EXPECT_EQ(GroupTouchingShells(SideBySide({inner, Inverted(box)}), 0).size(), 1u);
+  EXPECT_EQ(GroupTouchingShells(CombineShells({box, inner}), 0).size(), 1u);
+  EXPECT_EQ(GroupTouchingShells(CombineShells({inner, Inverted(box)}), 0).size(), 1u);
 
   // Transitive: A touches B, B touches C, A and C are far apart.
-  const TriangleMesh chain = SideBySide({box, Moved(box, {0.2, 0, 0}), Moved(box, {0.01, 0, 0}), Moved(box, {0.19, 0, 0}),
-                                         Moved(box, {0.1, 0, 0}), Moved(box, {0.02, 0, 0})});
+  const TriangleMesh chain = CombineShells({box, Moved(box, {0.2, 0, 0}), Moved(box, {0.01, 0, 0}),
+                                            Moved(box, {0.19, 0, 0}), Moved(box, {0.1, 0, 0}),
+                                            Moved(box, {0.02, 0, 0})});
   const std::vector<TriangleMesh> groups = GroupTouchingShells(chain, 0);
   ASSERT_EQ(groups.size(), 3u);
   EXPECT_EQ(groups[0].num_faces(), 36);  // shells 0, 2, 5

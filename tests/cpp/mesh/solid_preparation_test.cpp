@@ -16,6 +16,7 @@
 #include "bestpick/mesh/conrod.hpp"
 #include "bestpick/mesh/mass_properties.hpp"
 #include "bestpick/mesh/mesh_io.hpp"
+#include "bestpick/mesh/shapes.hpp"
 #include "bestpick/mesh/shells.hpp"
 #include "bestpick/mesh/topology.hpp"
 #include "bestpick/mesh/triangle_bvh.hpp"
@@ -30,7 +31,6 @@ using testing::MakeBox;
 using testing::MakeFanBox;
 using testing::Moved;
 using testing::SharedData;
-using testing::SideBySide;
 
 // Collects the warnings logged while it lives.
 class WarningLog {
@@ -105,8 +105,9 @@ TEST(PrepareSolid, SolidMeshComesBackUnchanged) {
   WarningLog log;
   const TriangleMesh box = MakeBox(0.1, 0.2, 0.3);
   // Disjoint boxes, and a box with a cavity (an inward box inside it), are solids as they are.
-  const TriangleMesh two = SideBySide({box, Moved(box, {1, 0, 0})});
-  const TriangleMesh hollow = SideBySide({MakeBox(0.3, 0.3, 0.3), Moved(Inverted(MakeBox(0.1, 0.1, 0.1)), {0.1, 0.1, 0.1})});
+  const TriangleMesh two = CombineShells({box, Moved(box, {1, 0, 0})});
+  const TriangleMesh hollow =
+      CombineShells({MakeBox(0.3, 0.3, 0.3), Moved(Inverted(MakeBox(0.1, 0.1, 0.1)), {0.1, 0.1, 0.1})});
   for (const TriangleMesh& mesh : {box, two, hollow}) {
     const PreparedSolid p = PrepareSolid(mesh);
     EXPECT_EQ(p.source, SolidSource::kAsGiven);
@@ -163,7 +164,7 @@ TEST(PrepareSolid, InwardMeshIsFlipped) {
   ExpectFacesAwayFrom(p.surface, Eigen::Vector3d(0.05, 0.1, 0.15));
 
   // Two shells, one inward: only that one turns.
-  const TriangleMesh mixed = SideBySide({MakeBox(0.1, 0.1, 0.1), Moved(box, {0.5, 0, 0})});
+  const TriangleMesh mixed = CombineShells({MakeBox(0.1, 0.1, 0.1), Moved(box, {0.5, 0, 0})});
   const PreparedSolid q = PrepareSolid(mixed);
   EXPECT_EQ(q.source, SolidSource::kRepaired);
   ExpectSolid(q.solid);
@@ -207,7 +208,7 @@ TEST(PrepareSolid, OverlappingShellsAreUnited) {
   // Two closed boxes crossing each other: one mesh of two shells that self-intersects, whose signed volume counts
   // the overlap twice and whose ray-parity inside misses it.
   const TriangleMesh a = MakeBox(0.02, 0.02, 0.02);
-  const TriangleMesh crossing = SideBySide({a, Moved(MakeBox(0.02, 0.01, 0.01), {0.01, 0.005, 0.005})});
+  const TriangleMesh crossing = CombineShells({a, Moved(MakeBox(0.02, 0.01, 0.01), {0.01, 0.005, 0.005})});
   EXPECT_GT(CountSelfIntersections(crossing), 0);
   EXPECT_NEAR(AnalyzeTopology(crossing).signed_volume, 8e-6 + 2e-6, 1e-15);
   const SolidDiagnosis d = DiagnoseSolid(crossing);
@@ -227,7 +228,7 @@ TEST(PrepareSolid, OverlappingShellsAreUnited) {
   EXPECT_EQ(log.warnings().size(), 1u);
 
   // Coplanar overlap, as CAD exports of adjacent bodies have: [0, 2] and [1, 3] along x, same y and z faces.
-  const TriangleMesh coplanar = SideBySide({a, Moved(a, {0.01, 0, 0})});
+  const TriangleMesh coplanar = CombineShells({a, Moved(a, {0.01, 0, 0})});
   const PreparedSolid q = PrepareSolid(coplanar);
   EXPECT_EQ(q.source, SolidSource::kUnited);
   ExpectSolid(q.solid);
@@ -237,7 +238,7 @@ TEST(PrepareSolid, OverlappingShellsAreUnited) {
 TEST(PrepareSolid, NestedSolidShellIsDropped) {
   // A closed outward box inside another (a solid inside a solid, as CAD assemblies export): parity would read the
   // inner one as a cavity.
-  const TriangleMesh nested = SideBySide({MakeBox(0.3, 0.3, 0.3), Moved(MakeBox(0.1, 0.1, 0.1), {0.1, 0.1, 0.1})});
+  const TriangleMesh nested = CombineShells({MakeBox(0.3, 0.3, 0.3), Moved(MakeBox(0.1, 0.1, 0.1), {0.1, 0.1, 0.1})});
   const PreparedSolid p = [&] {
     WarningLog log;
     return PrepareSolid(nested);
@@ -253,7 +254,7 @@ TEST(PrepareSolid, BoxesSharingAnEdgeAreWrapped) {
   // Two 10 mm cubes sharing one edge: after welding, that edge has four faces (non-manifold). Repair splits it into
   // two closed cubes that touch along the edge; their union is not manifold either, so the solid is a wrap.
   const double s = 0.01;
-  const TriangleMesh pair = WeldVertices(SideBySide({MakeBox(s, s, s), Moved(MakeBox(s, s, s), {s, s, 0})}));
+  const TriangleMesh pair = WeldVertices(CombineShells({MakeBox(s, s, s), Moved(MakeBox(s, s, s), {s, s, 0})}));
   const SolidDiagnosis d = DiagnoseSolid(pair);
   EXPECT_EQ(d.non_manifold_edges, 1);
   EXPECT_EQ(d.shells, 1);
@@ -317,7 +318,7 @@ TEST(PrepareSolid, HoleWhoseFillWouldCrossTheMeshIsWrappedShut) {
   const double s = 0.04;
   const TriangleMesh open = MakeFanBox(s, s, s, 80, 5);
   const TriangleMesh cube = Moved(MakeBox(0.002, 0.002, 0.002), {0.019, 0.019, 0.039});
-  const TriangleMesh mesh = SideBySide({open, cube});
+  const TriangleMesh mesh = CombineShells({open, cube});
 
   WarningLog log;
   PreparedSolid p;
@@ -483,12 +484,12 @@ TEST(CountSelfIntersections, CountsCrossingPairsUpToTheLimit) {
       f(i, c) = 3 * i + c;
     }
   EXPECT_EQ(CountSelfIntersections(TriangleMesh(v, f)), 0);
-  const TriangleMesh crossing = SideBySide({box, Moved(box, {0.5, 0.25, 0.25})});
+  const TriangleMesh crossing = CombineShells({box, Moved(box, {0.5, 0.25, 0.25})});
   const int all = CountSelfIntersections(crossing);
   EXPECT_GT(all, 3);
   EXPECT_EQ(CountSelfIntersections(crossing, 3), 3);
   // Boxes that only touch along a face count too (their faces meet without sharing a vertex).
-  EXPECT_GT(CountSelfIntersections(SideBySide({box, Moved(box, {1, 0, 0})})), 0);
+  EXPECT_GT(CountSelfIntersections(CombineShells({box, Moved(box, {1, 0, 0})})), 0);
   BESTPICK_EXPECT_THROWS_MESSAGE(CountSelfIntersections(box, 0), InputError, "max_pairs must be >= 1");
 }
 

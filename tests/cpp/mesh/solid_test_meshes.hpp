@@ -58,25 +58,6 @@ inline mesh::TriangleMesh MakeFanBox(double sx, double sy, double sz, int n, int
   return mesh::TriangleMesh(vertices, faces);
 }
 
-/// The meshes side by side in one mesh (no vertex shared).
-inline mesh::TriangleMesh SideBySide(const std::vector<mesh::TriangleMesh>& parts) {
-  Eigen::Index nv = 0, nf = 0;
-  for (const auto& p : parts) {
-    nv += p.num_vertices();
-    nf += p.num_faces();
-  }
-  mesh::Vertices v(nv, 3);
-  mesh::Faces f(nf, 3);
-  Eigen::Index ov = 0, of = 0;
-  for (const auto& p : parts) {
-    v.middleRows(ov, p.num_vertices()) = p.vertices();
-    f.middleRows(of, p.num_faces()) = (p.faces().array() + static_cast<std::int32_t>(ov)).matrix();
-    ov += p.num_vertices();
-    of += p.num_faces();
-  }
-  return mesh::TriangleMesh(v, f);
-}
-
 /// The mesh moved by t.
 inline mesh::TriangleMesh Moved(const mesh::TriangleMesh& mesh, const Eigen::Vector3d& t) {
   return mesh.Transformed(Eigen::Isometry3d(Eigen::Translation3d(t)));
