@@ -25,6 +25,11 @@ target_link_libraries(bestpick
   PRIVATE CGAL::CGAL fcl assimp::assimp ${OpenCV_LIBS} Qhull::qhull_r OpenMP::OpenMP_CXX
           nlohmann_json::nlohmann_json Threads::Threads)
 target_compile_definitions(bestpick PRIVATE BESTPICK_VERSION="${PROJECT_VERSION}")
+# CGAL's 2-D arrangements (the plate method's Boolean union) downcast their face handles to a derived type they
+# never construct, which UBSan's vptr check reports inside CGAL's headers: not ours to fix; the other checks stay.
+if("undefined" IN_LIST BESTPICK_SANITIZE)
+  set_source_files_properties(mesh/plate_axis.cpp PROPERTIES COMPILE_OPTIONS -fno-sanitize=vptr)
+endif()
 
 if(BESTPICK_BUILD_BENCH)
   file(GLOB BESTPICK_BENCH_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/bench/*.cpp)
