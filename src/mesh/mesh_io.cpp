@@ -17,6 +17,7 @@
 #include "bestpick/core/file_io.hpp"
 #include "bestpick/core/progress.hpp"
 #include "bestpick/core/units.hpp"
+#include "mesh/mesh_readers_internal.hpp"
 
 namespace bestpick::mesh {
 
@@ -54,18 +55,32 @@ TriangleMesh LoadMesh(const std::string& path, const MeshLoadOptions& options) {
   if (!fs::is_regular_file(path, ec)) throw InputError(path + ": not a regular file");
   if (fs::file_size(path, ec) == 0) throw InputError(path + ": file is empty, expected a mesh");
 
+  const auto size = static_cast<std::int64_t>(fs::file_size(path, ec));
+  if (ec || size > internal::kMaxMeshFileBytes)
+    throw InputError(path + ": the file is larger than the limit of a mesh file, 4 GiB");
+
   ProgressReporter progress("load " + fs::path(path).filename().string(), 3);
-  Assimp::Importer importer;
-  // Keep assimp's hands off the geometry: no vertex joining (we weld on positions only), no validation that could
-  // drop faces silently. Triangulate polygons and flatten the node hierarchy.
-  const aiScene* scene = importer.ReadFile(path, aiProcess_Triangulate | aiProcess_PreTransformVertices);
-  if (scene == nullptr) {
-    throw InputError(path + ": not a readable mesh (" + std::string(importer.GetErrorString()) + ")");
-  }
-  progress.Advance();
   std::vector<double> vertices;
   std::vector<std::int32_t> faces;
-  for (unsigned m = 0; m < scene->mNumMeshes; ++m) AppendTriangles(*scene->mMeshes[m], options.scale, vertices, faces);
+  const std::string extension = Lowercase(fs::path(path).extension().string());
+  if (internal::ReadsExtension(extension)) {
+    // Our own strict readers: a truncated or corrupt file is refused, it cannot crash or hang the process.
+    internal::RawMesh raw = internal::ReadMeshBytes(ReadFile(path), extension, path);
+    for (double& c : raw.vertices) c *= options.scale;
+    vertices = std::move(raw.vertices);
+    faces = std::move(raw.triangles);
+  } else {
+    // Other formats through assimp. Keep its hands off the geometry: no vertex joining (we weld on positions
+    // only), no validation that could drop faces silently. Triangulate polygons and flatten the node hierarchy.
+    Assimp::Importer importer;
+    const aiScene* scene = importer.ReadFile(path, aiProcess_Triangulate | aiProcess_PreTransformVertices);
+    if (scene == nullptr) {
+      throw InputError(path + ": not a readable mesh (" + std::string(importer.GetErrorString()) + ")");
+    }
+    for (unsigned m = 0; m < scene->mNumMeshes; ++m)
+      AppendTriangles(*scene->mMeshes[m], options.scale, vertices, faces);
+  }
+  progress.Advance();
   if (faces.empty()) throw InputError(path + ": the file holds no triangles, expected a triangle mesh");
 
   Vertices v = Eigen::Map<const Vertices>(vertices.data(), static_cast<Eigen::Index>(vertices.size() / 3), 3);
