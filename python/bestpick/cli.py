@@ -724,6 +724,47 @@ def build_parser():
     return parser
 
 
+# Commands whose -o names a folder; every other -o (and pick's --png) names a file.
+_FOLDER_OUTPUTS = {"make-conrod", "synth", "demo", "experiment"}
+
+
+def _check_outputs(args):
+    """Refuses an output that cannot be written before any work is done, so that a failure never comes after the
+    work nor leaves a partial file."""
+    import os
+
+    def writable_folder(folder, what):
+        if not folder.is_dir():
+            raise bestpick.InputError(f"{what}: {folder} is not a folder")
+        if not os.access(folder, os.W_OK | os.X_OK):
+            raise bestpick.InputError(f"{what}: cannot write into the folder {folder} (permission denied)")
+
+    for flag in ("output", "png"):
+        value = getattr(args, flag, None)
+        if value is None:
+            continue
+        text = str(value)
+        path = Path(text)
+        folder = flag == "output" and args.command in _FOLDER_OUTPUTS
+        if not text.strip():
+            raise bestpick.InputError(f"--{flag} '': expected a {'folder' if folder else 'file'} path")
+        if folder:
+            if path.exists():
+                writable_folder(path, text)
+                continue
+            ancestor = path.parent
+            while not ancestor.exists() and ancestor != ancestor.parent:
+                ancestor = ancestor.parent
+            writable_folder(ancestor, text)
+            continue
+        if path.is_dir():
+            raise bestpick.InputError(f"{text}: is a folder, expected a file path")
+        parent = path.parent
+        if not parent.exists():
+            raise bestpick.InputError(f"{text}: the folder {parent} does not exist")
+        writable_folder(parent, text)
+
+
 class _WarningBuffer(logging.Handler):
     """Holds the core's warnings (a repaired mesh) until the command has run: printed after its output when it
     succeeds, dropped when it fails, so that a failure is one line."""
@@ -745,6 +786,7 @@ def main(argv=None):
     try:
         args = build_parser().parse_args(argv)
         args.argv = list(sys.argv[1:] if argv is None else argv)
+        _check_outputs(args)
         status = args.run(args)
         for message in dict.fromkeys(warnings.messages):  # once each, in order
             print(f"bestpick: warning: {message}", file=sys.stderr)
