@@ -23,7 +23,7 @@ target_include_directories(bestpick
 target_link_libraries(bestpick
   PUBLIC Eigen3::Eigen
   PRIVATE CGAL::CGAL fcl assimp::assimp ${OpenCV_LIBS} Qhull::qhull_r OpenMP::OpenMP_CXX
-          nlohmann_json::nlohmann_json Threads::Threads)
+          nlohmann_json::nlohmann_json Threads::Threads PNG::PNG)
 target_compile_definitions(bestpick PRIVATE BESTPICK_VERSION="${PROJECT_VERSION}")
 # CGAL's 2-D arrangements (the plate method's Boolean union) downcast their face handles to a derived type they
 # never construct, which UBSan's vptr check reports inside CGAL's headers: not ours to fix; the other checks stay.

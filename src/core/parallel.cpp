@@ -1,6 +1,10 @@
 #include "bestpick/core/parallel.hpp"
 
+#include <string>
+
 #include <omp.h>
+
+#include "bestpick/core/error.hpp"
 
 namespace bestpick {
 
@@ -9,7 +13,12 @@ namespace {
 const int kDefaultThreads = omp_get_max_threads();
 }  // namespace
 
-void SetNumThreads(int n) { omp_set_num_threads(n > 0 ? n : kDefaultThreads); }
+void SetNumThreads(int n) {
+  // Each OpenMP thread reserves its stack at once: 100 000 of them exhaust the address space and crash the process.
+  if (n > kMaxThreads)
+    throw InputError("threads: expected at most " + std::to_string(kMaxThreads) + ", got " + std::to_string(n));
+  omp_set_num_threads(n > 0 ? n : kDefaultThreads);
+}
 
 int GetNumThreads() { return omp_get_max_threads(); }
 

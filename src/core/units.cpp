@@ -1,5 +1,8 @@
 #include "bestpick/core/units.hpp"
 
+#include <cmath>
+#include <cstdio>
+
 #include "bestpick/core/error.hpp"
 
 namespace bestpick {
@@ -10,6 +13,17 @@ double UnitScale(const std::string& unit) {
   if (unit == "mm") return 0.001;
   if (unit == "inch" || unit == "in") return 0.0254;
   throw InputError("unit: expected one of m, cm, mm, inch; got '" + unit + "'");
+}
+
+std::string FormatLength(double metres) {
+  const double mm = metres * 1e3;
+  char text[40];
+  if (!(std::abs(metres) < 10)) {
+    std::snprintf(text, sizeof text, "%.4g m", metres);
+  } else {
+    std::snprintf(text, sizeof text, std::abs(mm) >= 10 ? "%.0f mm" : std::abs(mm) >= 1 ? "%.1f mm" : "%.2g mm", mm);
+  }
+  return text;
 }
 
 }  // namespace bestpick

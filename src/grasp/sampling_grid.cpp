@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <string>
 #include <tuple>
@@ -18,7 +19,16 @@ double SegmentDistance(const Eigen::Vector3d& p, const mesh::Segment& s) {
   const double t = std::clamp((p - s.a).dot(ab) / ab.squaredNorm(), 0.0, 1.0);
   return (s.a + t * ab - p).norm();
 }
+
+int QuarterSteps(double angle_step) { return std::max(1, static_cast<int>(std::lround(kPi / (2 * angle_step)))); }
 }  // namespace
+
+double SamplingGrid::CountSamples(const mesh::Wireframe& wireframe, double step, double angle_step) {
+  const double quarter = std::max(1.0, std::round(kPi / (2 * angle_step)));
+  double positions = 0;
+  for (const mesh::Segment& s : wireframe.segments()) positions += std::floor(s.length() / step * (1 + 1e-12)) + 1;
+  return positions * (4 * quarter) * (2 * quarter + 1);
+}
 
 bool GridIndex::operator<(const GridIndex& o) const {
   return std::tie(segment, m, k, j) < std::tie(o.segment, o.m, o.k, o.j);
@@ -30,8 +40,17 @@ SamplingGrid::SamplingGrid(const mesh::Wireframe& wireframe, double step, double
   BESTPICK_CHECK_ARG(std::isfinite(angle_step) && angle_step > 0 && angle_step <= kPi,
                      "angle step must be finite and in (0, π] [rad], got " + std::to_string(angle_step));
   step_ = step;
+  // Counted in doubles first: a tiny step would overflow the integer counts below and exhaust memory.
+  const double count = CountSamples(wireframe, step, angle_step);
+  if (!(count <= static_cast<double>(kMaxGridSamples))) {
+    char text[200];
+    std::snprintf(text, sizeof text, "the grid would have %.3g samples, more than the limit of %lld: choose a larger step "
+                  "(Δd = %.4g mm now) or angle step (%.4g rad now)", count, static_cast<long long>(kMaxGridSamples),
+                  1000 * step, angle_step);
+    throw InputError(text);
+  }
   // K quarter-turn steps: n_θ = 4K is even (the twin's θ + π is on the grid) and n_φ − 1 = 2K (φ = π/2 is too).
-  const int quarter = std::max(1, static_cast<int>(std::lround(kPi / (2 * angle_step))));
+  const int quarter = QuarterSteps(angle_step);
   n_theta_ = 4 * quarter;
   n_phi_ = 2 * quarter + 1;
   delta_theta_ = delta_phi_ = kPi / (2 * quarter);

@@ -1,15 +1,21 @@
 #include "bestpick/gripper/gripper.hpp"
 
 #include <cmath>
+#include <cstdio>
 
 #include "bestpick/core/error.hpp"
+#include "bestpick/core/units.hpp"
 
 namespace bestpick::gripper {
 
 namespace {
+// A plausible gripper dimension: finite and within [kMinDimension, kMaxDimension]. Values outside are typing or unit
+// errors (a micrometre finger, a kilometre palm), and a finger of 1e30 m would make the grid and the BVH queries
+// loop for ever.
 void CheckDimension(double value, const std::string& name) {
-  if (!std::isfinite(value) || value <= 0)
-    throw InputError("gripper: " + name + " must be finite and > 0 [m], got " + std::to_string(value));
+  if (!std::isfinite(value) || value < kMinDimension || value > kMaxDimension)
+    throw InputError("gripper: " + name + " must be between " + FormatLength(kMinDimension) + " and " +
+                     FormatLength(kMaxDimension) + ", got " + FormatLength(value));
 }
 }  // namespace
 
@@ -40,8 +46,11 @@ Gripper Gripper::Parallel(const ParallelGripperParams& p) {
   CheckDimension(p.palm_size.x(), "palm size x");
   CheckDimension(p.palm_size.y(), "palm size y");
   CheckDimension(p.palm_size.z(), "palm size z");
-  if (!std::isfinite(p.tip) || p.tip < 0 || p.tip >= p.finger_length)
-    throw InputError("gripper: tip must be in [0, finger length) [m], got " + std::to_string(p.tip));
+  // The fingertips must pass the contact plane, or the pads touch the part only at their very edge.
+  if (!std::isfinite(p.tip) || p.tip < kMinDimension || p.tip >= p.finger_length)
+    throw InputError("gripper: tip must be at least " + FormatLength(kMinDimension) +
+                     " and shorter than the finger length (" + FormatLength(p.finger_length) + "), got " +
+                     FormatLength(p.tip));
   if (p.palm_size.x() < p.opening + 2 * p.finger_thickness - 1e-12)  // tolerance: 0.1 + 2 × 0.01 > 0.12 in doubles
     throw InputError("gripper: palm size x (" + std::to_string(p.palm_size.x()) +
                      ") must span the open fingers, opening + 2 × finger thickness = " +

@@ -29,6 +29,7 @@
 #include <CGAL/exceptions.h>
 
 #include "bestpick/core/error.hpp"
+#include "bestpick/core/units.hpp"
 #include "bestpick/core/log.hpp"
 #include "bestpick/mesh/repair.hpp"
 #include "bestpick/mesh/topology.hpp"
@@ -64,12 +65,6 @@ std::string Plural(long n, const std::string& one, const std::string& many) {
 }
 std::string Plural(long n, const std::string& one) { return Plural(n, one, one + "s"); }
 
-std::string Millimetres(double metres) {
-  const double mm = metres * 1e3;
-  char text[32];
-  std::snprintf(text, sizeof(text), mm >= 10 ? "%.0f mm" : mm >= 1 ? "%.1f mm" : "%.2g mm", mm);
-  return text;
-}
 
 // ---- conversions ----------------------------------------------------------------------------------------------
 
@@ -599,10 +594,10 @@ TriangleMesh AlphaWrap(const TriangleMesh& mesh, double alpha, double offset) {
   BESTPICK_CHECK_ARG(area > 0, "the mesh has no surface area to wrap");
   const double triangles = kTrianglesPerArea * area / (alpha * alpha);
   if (triangles > kTriangleLimit)
-    throw InputError("wrapping at " + Millimetres(alpha) + " would make about " +
+    throw InputError("wrapping at " + FormatLength(alpha) + " would make about " +
                      std::to_string(static_cast<long>(triangles / 1e6 + 0.5)) + " million triangles (surface area " +
                      std::to_string(static_cast<long>(area * 1e4 + 0.5)) + " cm²); use a wrap alpha of at least " +
-                     Millimetres(std::sqrt(kTrianglesPerArea * area / kTriangleLimit)));
+                     FormatLength(std::sqrt(kTrianglesPerArea * area / kTriangleLimit)));
 
   std::vector<Polygon> polygons;
   polygons.reserve(mesh.num_faces());
@@ -615,11 +610,11 @@ TriangleMesh AlphaWrap(const TriangleMesh& mesh, double alpha, double offset) {
     CGAL::alpha_wrap_3(Points(mesh), polygons, alpha, offset, wrap);
   } catch (const CGAL::Failure_exception& e) {
     Log(LogLevel::kDebug, std::string("alpha wrap failed: ") + e.what());
-    throw InputError("the alpha wrap at " + Millimetres(alpha) + " failed inside CGAL; try another wrap alpha, or "
+    throw InputError("the alpha wrap at " + FormatLength(alpha) + " failed inside CGAL; try another wrap alpha, or "
                      "repair the mesh in a mesh editor");
   }
   if (wrap.is_empty() || wrap.number_of_faces() < 4)
-    throw InputError("the alpha wrap at " + Millimetres(alpha) + " came out empty; try another wrap alpha");
+    throw InputError("the alpha wrap at " + FormatLength(alpha) + " came out empty; try another wrap alpha");
   return ToTriangleMesh(wrap);
 }
 
@@ -861,9 +856,9 @@ PreparedSolid PrepareSolid(const TriangleMesh& input, const SolidPreparationOpti
     if (offset == 0) offset = kOffsetPerAlpha * alpha;
     TriangleMesh solid = AlphaWrap(candidate, alpha, offset);
     if (!AnalyzeTopology(solid).is_solid())
-      throw InputError("the alpha wrap at " + Millimetres(alpha) + " came out degenerate (" +
+      throw InputError("the alpha wrap at " + FormatLength(alpha) + " came out degenerate (" +
                        AnalyzeTopology(solid).Summary() + "); try another wrap alpha");
-    result.actions.push_back("wrapped at " + Millimetres(alpha) + ", offset " + Millimetres(offset) + " (" + why + ")");
+    result.actions.push_back("wrapped at " + FormatLength(alpha) + ", offset " + FormatLength(offset) + " (" + why + ")");
     const int turned = OrientAgainst(surface, solid);
     if (turned) result.actions.push_back("turned " + Plural(turned, "shell") + " of the surface to face the wrap's outside");
     result.surface = std::move(surface);

@@ -11,6 +11,7 @@
 #include <omp.h>
 
 #include "bestpick/core/error.hpp"
+#include "bestpick/core/units.hpp"
 #include "bestpick/core/progress.hpp"
 #include "bestpick/grasp/cross_section.hpp"
 #include "bestpick/grasp/feasibility.hpp"
@@ -56,6 +57,49 @@ void CheckOptions(const GenerateOptions& o) {
   BESTPICK_CHECK_ARG(positive(o.s_min_factor), "s_min factor must be finite and > 0, got " + std::to_string(o.s_min_factor));
 }
 
+// Refuses a part of implausible size or place (kMinPartSize, kMaxPartSize, kMaxPartOffset) before any work.
+void CheckPartPlausible(const mesh::TriangleMesh& part) {
+  if (part.empty()) throw InputError("the part mesh has no triangles");
+  const Eigen::AlignedBox3d box = part.bounds();
+  const double size = box.sizes().maxCoeff();
+  if (!std::isfinite(size) || size < kMinPartSize || size > kMaxPartSize)
+    throw InputError("the part is " + FormatLength(size) + " across, outside the plausible " +
+                     FormatLength(kMinPartSize) + " to " + FormatLength(kMaxPartSize) +
+                     " (is its unit right? a mesh in millimetres needs unit mm)");
+  const double offset = box.exteriorDistance(Eigen::Vector3d::Zero());
+  if (offset > kMaxPartOffset)
+    throw InputError("the part lies " + FormatLength(offset) + " from its frame's origin, more than " +
+                     FormatLength(kMaxPartOffset) + ": move it to its own frame");
+}
+
+// Refuses a wire-frame segment that lies so far from the part that no grasp along it can touch it: farther from the
+// part's bounding box than the gripper's contact region reaches from the grasp frame's origin.
+void CheckWireframeNearPart(const mesh::Wireframe& wireframe, const mesh::TriangleMesh& part,
+                            const gripper::Gripper& gripper) {
+  const gripper::ParallelGripperParams& g = gripper.params();
+  const double reach = Eigen::Vector3d(g.opening / 2, g.finger_width / 2, g.finger_length).norm();
+  const Eigen::AlignedBox3d box = part.bounds();
+  for (int i = 0; i < wireframe.num_segments(); ++i) {
+    const mesh::Segment& s = wireframe.segments()[i];
+    // The distance to a box is convex along the segment: a golden-section search finds its minimum.
+    auto distance = [&](double t) { return box.exteriorDistance(s.a + t * (s.b - s.a)); };
+    double lo = 0, hi = 1;
+    for (int iteration = 0; iteration < 80; ++iteration) {
+      const double m1 = hi - 0.6180339887498949 * (hi - lo), m2 = lo + 0.6180339887498949 * (hi - lo);
+      if (distance(m1) <= distance(m2)) {
+        hi = m2;
+      } else {
+        lo = m1;
+      }
+    }
+    const double nearest = std::min({distance(0), distance(1), distance((lo + hi) / 2)});
+    if (nearest > reach)
+      throw InputError("wire-frame: segment " + std::to_string(i) + " lies " + FormatLength(nearest) +
+                       " from the part, beyond the " + FormatLength(reach) +
+                       " the gripper reaches: is the wire-frame in the part's frame and unit?");
+  }
+}
+
 // The inputs of a run as the grasp set records them (the derived fields are filled in later).
 GraspParameters ParametersOf(const GenerateOptions& options) {
   GraspParameters p;
@@ -86,7 +130,7 @@ struct PartModel {
         rho(mesh::MaxRadius(prepared.surface, com)), checker(prepared.solid, solid_bvh, gripper) {}
 
   static mesh::PreparedSolid Prepare(const mesh::TriangleMesh& part) {
-    if (part.empty()) throw InputError("the part mesh has no triangles");
+    CheckPartPlausible(part);
     return mesh::PrepareSolid(part);  // as given when solid; else it logs a warning with what it did
   }
 };
@@ -263,6 +307,8 @@ void Analyse(const PartModel& part, const gripper::Gripper& gripper, GraspSet& s
 GraspSet GenerateGrasps(const mesh::TriangleMesh& part_mesh, const mesh::Wireframe& wireframe,
                         const gripper::Gripper& gripper, const GenerateOptions& options) {
   CheckOptions(options);
+  CheckPartPlausible(part_mesh);
+  CheckWireframeNearPart(wireframe, part_mesh, gripper);
   const PartModel part(part_mesh, gripper);
   GraspSet set;
   set.analysis.preparation = part.prepared.actions;
@@ -373,6 +419,7 @@ GraspSet GenerateGrasps(const mesh::TriangleMesh& part_mesh, const mesh::Wirefra
 GraspSet GenerateGrasps(const mesh::TriangleMesh& part, const gripper::Gripper& gripper,
                         const GenerateOptions& options) {
   CheckOptions(options);
+  CheckPartPlausible(part);
   mesh::AutoWireframeOptions wire;
   wire.method = options.wireframe_method;
   wire.step = options.step;

@@ -1,8 +1,10 @@
 #include "bestpick/scene/camera.hpp"
 
 #include <cmath>
+#include <cstdio>
 
 #include "bestpick/core/error.hpp"
+#include "bestpick/core/units.hpp"
 
 namespace bestpick::scene {
 
@@ -28,14 +30,23 @@ PinholeCamera PinholeCamera::FromK(const Eigen::Matrix3d& K, int width, int heig
 }
 
 void PinholeCamera::Validate(const std::string& what) const {
-  if (width <= 0 || height <= 0) {
-    throw InputError(what + ": expected a positive image size, got " + std::to_string(width) + " x " +
-                     std::to_string(height));
+  if (width <= 0 || height <= 0 || width > kMaxImageSide || height > kMaxImageSide) {
+    throw InputError(what + ": expected an image size of 1 to " + std::to_string(kMaxImageSide) + " pixels a side, got " +
+                     std::to_string(width) + " x " + std::to_string(height));
   }
-  if (!(std::isfinite(fx) && std::isfinite(fy) && fx > 0 && fy > 0)) {
-    throw InputError(what + ": expected positive finite focal lengths fx, fy");
+  // fx = 1e-300 or 1e300 passed as "positive and finite" and then made every ray or disparity degenerate.
+  const auto plausible_focal = [](double f) { return std::isfinite(f) && f >= kMinFocalPixels && f <= kMaxFocalPixels; };
+  if (!(plausible_focal(fx) && plausible_focal(fy))) {
+    char text[160];
+    std::snprintf(text, sizeof text, ": expected focal lengths fx, fy of %g to %g pixels, got %g, %g", kMinFocalPixels,
+                  kMaxFocalPixels, fx, fy);
+    throw InputError(what + text);
   }
-  if (!(std::isfinite(cx) && std::isfinite(cy))) throw InputError(what + ": expected a finite principal point");
+  const auto plausible_centre = [](double c, int size) { return std::isfinite(c) && c >= -size && c <= 2.0 * size; };
+  if (!(plausible_centre(cx, width) && plausible_centre(cy, height))) {
+    throw InputError(what + ": expected a principal point (cx, cy) near the image, within one image size of it, got " +
+                     std::to_string(cx) + ", " + std::to_string(cy));
+  }
 }
 
 Eigen::Isometry3d StereoCamera::world_from_right() const {
@@ -86,7 +97,8 @@ StereoCamera StereoCamera::LookingDown(const Eigen::Vector3d& world_point, doubl
 
 void StereoCamera::Validate(const std::string& what) const {
   intrinsics.Validate(what);
-  if (!(std::isfinite(baseline) && baseline > 0)) throw InputError(what + ": expected a positive finite baseline");
+  if (!(std::isfinite(baseline) && baseline >= kMinBaseline && baseline <= kMaxBaseline))
+    throw InputError(what + ": expected a baseline of 0.1 mm to 10 m, got " + FormatLength(baseline));
   if (!world_from_left.matrix().allFinite()) throw InputError(what + ": expected a finite camera pose");
 }
 

@@ -2,75 +2,56 @@
 
 #include <cmath>
 #include <filesystem>
+#include <string>
 
 #include <opencv2/imgcodecs.hpp>
 
 #include "bestpick/core/error.hpp"
 #include "bestpick/core/file_io.hpp"
+#include "scene/png_codec_internal.hpp"
 
 namespace bestpick::scene {
 namespace {
 
-cv::Mat ReadImageFile(const std::string& path, int flags) {
-  if (!std::filesystem::is_regular_file(path)) throw InputError(path + ": no such image file");
-  cv::Mat image;
-  try {
-    image = cv::imread(path, flags);
-  } catch (const cv::Exception& e) {
-    throw InputError(path + ": cannot read the image (" + e.what() + ")");
-  }
-  if (image.empty()) throw InputError(path + ": not an image file OpenCV can read");
-  return image;
+std::string ReadImageBytes(const std::string& path) {
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(path, ec)) throw InputError(path + ": no such image file");
+  const auto size = std::filesystem::file_size(path, ec);
+  if (!ec && size > kMaxImageFileBytes)
+    throw InputError(path + ": " + std::to_string(size >> 20) + " MiB, more than the limit of 1024 MiB for an image");
+  return ReadFile(path);
 }
 
-void WriteImageFile(const cv::Mat& image, const std::string& path) {
-  // imwrite picks the codec by the extension: PNG whatever the target is called.
-  std::string temporary = TemporaryPathBeside(path);
-  if (std::filesystem::path(temporary).extension() != ".png") temporary += ".png";
-  bool written = false;
+// Formats other than PNG go to OpenCV; its error text is its own, so only the fact is passed on.
+cv::Mat DecodeWithOpenCv(const std::string& bytes, const std::string& path) {
+  cv::Mat image;
   try {
-    written = cv::imwrite(temporary, image);
-  } catch (const cv::Exception& e) {
-    std::filesystem::remove(temporary);
-    throw Error(path + ": cannot write the image (" + e.what() + ")");
+    const cv::Mat buffer(1, static_cast<int>(bytes.size()), CV_8UC1, const_cast<char*>(bytes.data()));
+    image = cv::imdecode(buffer, cv::IMREAD_GRAYSCALE);
+  } catch (const cv::Exception&) {
+    image.release();
   }
-  if (!written) {
-    std::filesystem::remove(temporary);
-    throw Error(path + ": cannot write the image");
-  }
-  CommitTemporaryFile(temporary, path);
+  if (image.empty() || image.depth() != CV_8U) throw InputError(path + ": not an image file bestpick can read");
+  return image;
 }
 
 }  // namespace
 
 ImageU8 ReadGrayImage(const std::string& path) {
-  cv::Mat image = ReadImageFile(path, cv::IMREAD_GRAYSCALE);
-  if (image.depth() != CV_8U) throw InputError(path + ": expected an 8-bit image");
+  const std::string bytes = ReadImageBytes(path);
+  if (internal::LooksLikePng(bytes)) return internal::DecodeGrayPng(bytes, path);
+  const cv::Mat image = DecodeWithOpenCv(bytes, path);
   ImageU8 out(image.rows, image.cols);
   for (int r = 0; r < image.rows; ++r) std::copy_n(image.ptr<std::uint8_t>(r), image.cols, out.row(r).data());
   return out;
 }
 
-ImageU16 ReadDepthPng(const std::string& path) {
-  cv::Mat image = ReadImageFile(path, cv::IMREAD_UNCHANGED);
-  if (image.depth() != CV_16U || image.channels() != 1) {
-    throw InputError(path + ": expected a 16-bit single-channel depth image");
-  }
-  ImageU16 out(image.rows, image.cols);
-  for (int r = 0; r < image.rows; ++r) std::copy_n(image.ptr<std::uint16_t>(r), image.cols, out.row(r).data());
-  return out;
-}
+ImageU16 ReadDepthPng(const std::string& path) { return internal::DecodeDepthPng(ReadImageBytes(path), path); }
 
-void WritePng(const ImageU8& image, const std::string& path) {
-  const cv::Mat view(static_cast<int>(image.rows()), static_cast<int>(image.cols()), CV_8UC1,
-                     const_cast<std::uint8_t*>(image.data()));
-  WriteImageFile(view, path);
-}
+void WritePng(const ImageU8& image, const std::string& path) { WriteFileAtomic(path, internal::EncodePng(image, path)); }
 
 void WritePng(const ImageU16& image, const std::string& path) {
-  const cv::Mat view(static_cast<int>(image.rows()), static_cast<int>(image.cols()), CV_16UC1,
-                     const_cast<std::uint16_t*>(image.data()));
-  WriteImageFile(view, path);
+  WriteFileAtomic(path, internal::EncodePng(image, path));
 }
 
 ImageU16 DepthToCounts(const ImageF& depth_m, double metres_per_count) {

@@ -7,11 +7,13 @@
 #include <fcl/narrowphase/collision.h>
 
 #include "bestpick/core/error.hpp"
+#include "bestpick/core/file_io.hpp"
 #include "bestpick/mesh/mesh_io.hpp"
 #include "bestpick/mesh/triangle_bvh.hpp"
 #include "bestpick/scene/disparity.hpp"
 #include "bestpick/scene/stereo_calibration.hpp"
 #include "mesh/solid_collider.hpp"
+#include "scene/png_codec_internal.hpp"
 
 namespace bestpick::scene {
 namespace {
@@ -219,6 +221,24 @@ PileModel PileModel::FromParts(const PartModel& part, const std::vector<Eigen::I
   return PileModel(std::move(impl));
 }
 
+namespace {
+
+void CheckImageSize(const std::string& path, const std::string& what, Eigen::Index width, Eigen::Index height,
+                    const PinholeCamera& camera, const std::string& whose) {
+  if (width != camera.width || height != camera.height)
+    throw InputError(path + ": " + what + " is " + std::to_string(width) + " x " + std::to_string(height) + ", " +
+                     whose + " " + std::to_string(camera.width) + " x " + std::to_string(camera.height));
+}
+
+void CheckDepthHeader(const std::string& path, const PinholeCamera& camera) {
+  const internal::PngHeader header = internal::DecodePngHeader(ReadFile(path), path);
+  if (header.bit_depth != 16 || !header.grey)
+    throw InputError(path + ": expected a 16-bit single-channel depth image");
+  CheckImageSize(path, "the depth map", header.width, header.height, camera, "the camera's");
+}
+
+}  // namespace
+
 PileModel PileModel::FromScene(const SceneDescription& scene, const PileOptions& options,
                                const PartModel* part) {
   StageTimes read_times;
@@ -242,11 +262,16 @@ PileModel PileModel::FromScene(const SceneDescription& scene, const PileOptions&
     }
     const ImageU8 left = ReadGrayImage(scene.Resolve(scene.left_path));
     const ImageU8 right = ReadGrayImage(scene.Resolve(scene.right_path));
-    if (left.rows() != camera.intrinsics.height || left.cols() != camera.intrinsics.width) {
-      throw InputError(scene.Resolve(scene.left_path) + ": the image is " + std::to_string(left.cols()) + " x " +
-                       std::to_string(left.rows()) + ", the scene's camera " +
-                       std::to_string(camera.intrinsics.width) + " x " + std::to_string(camera.intrinsics.height));
-    }
+    // The images, the scene's camera and the calibration must agree on the size (the scene's camera is checked
+    // too when a calibration overrides its intrinsics: a wrong size there is an error in the file).
+    CheckImageSize(scene.Resolve(scene.left_path), "the image", left.cols(), left.rows(), camera.intrinsics,
+                   "the camera's");
+    CheckImageSize(scene.Resolve(scene.right_path), "the image", right.cols(), right.rows(), camera.intrinsics,
+                   "the camera's");
+    CheckImageSize(scene.Resolve(scene.left_path), "the image", left.cols(), left.rows(), scene.camera.intrinsics,
+                   "the scene's camera (camera.width, camera.height)");
+    // A depth map beside the pair is not used, but a broken one is still an error in the scene: its header is read.
+    if (!scene.depth_path.empty()) CheckDepthHeader(scene.Resolve(scene.depth_path), camera.intrinsics);
     timer.Lap("read");
     const ImageF disparity = ComputeDisparity(left, right, scene.stereo);
     timer.Lap("disparity (SGBM)");
@@ -256,11 +281,8 @@ PileModel PileModel::FromScene(const SceneDescription& scene, const PileOptions&
   }
   if (!scene.depth_path.empty()) {
     const ImageF depth = CountsToDepth(ReadDepthPng(scene.Resolve(scene.depth_path)), scene.depth_metres_per_count);
-    if (depth.rows() != camera.intrinsics.height || depth.cols() != camera.intrinsics.width) {
-      throw InputError(scene.Resolve(scene.depth_path) + ": the depth map is " + std::to_string(depth.cols()) +
-                       " x " + std::to_string(depth.rows()) + ", the scene's camera " +
-                       std::to_string(camera.intrinsics.width) + " x " + std::to_string(camera.intrinsics.height));
-    }
+    CheckImageSize(scene.Resolve(scene.depth_path), "the depth map", depth.cols(), depth.rows(), camera.intrinsics,
+                   "the scene's camera (camera.width, camera.height)");
     timer.Lap("read");
     PileModel model = FromDepth(depth, camera, poses, part, scene.bin, options);
     model.impl_->times.insert(model.impl_->times.begin(), read_times.begin(), read_times.end());

@@ -12,6 +12,9 @@
 namespace bestpick::scene {
 namespace {
 
+// A calibration is a few matrices: a larger file is not one, and OpenCV's parser would read all of it.
+constexpr std::uintmax_t kMaxCalibrationBytes = 1 << 20;
+
 Eigen::MatrixXd Entry(const cv::FileStorage& fs, const char* name, int rows, int cols, const std::string& path) {
   const cv::FileNode node = fs[name];
   cv::Mat m;
@@ -40,6 +43,12 @@ Eigen::MatrixXd Entry(const cv::FileStorage& fs, const char* name, int rows, int
   cv::cv2eigen(m, out);
   if (!out.allFinite()) throw InputError(path + ": entry '" + std::string(name) + "' has non-finite values");
   return out;
+}
+
+std::string OneLine(std::string text) {
+  for (char& c : text)
+    if (c == '\n' || c == '\r') c = ' ';
+  return text;
 }
 
 int SizeEntry(const cv::FileStorage& fs, const char* name, int fallback) {
@@ -77,12 +86,17 @@ void SaveStereoCalibration(const StereoCamera& camera, const std::string& path) 
 }
 
 StereoCamera LoadStereoCalibration(const std::string& path) {
-  if (!std::filesystem::is_regular_file(path)) throw InputError(path + ": no such calibration file");
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(path, ec)) throw InputError(path + ": no such calibration file");
+  const auto size = std::filesystem::file_size(path, ec);
+  if (!ec && size > kMaxCalibrationBytes)
+    throw InputError(path + ": " + std::to_string(size) + " bytes, more than a calibration file's limit of 1 MiB");
   cv::FileStorage fs;
   try {
     if (!fs.open(path, cv::FileStorage::READ)) throw InputError(path + ": not an OpenCV FileStorage file");
   } catch (const cv::Exception& e) {
-    throw InputError(path + ": not an OpenCV FileStorage file (" + std::string(e.what()) + ")");
+    // e.what() carries OpenCV's source file and function over several lines; e.err is the reason alone.
+    throw InputError(path + ": not an OpenCV FileStorage file (" + OneLine(e.err) + ")");
   }
   StereoCamera camera;
   const bool has_k = !fs["K1"].empty();
@@ -109,6 +123,16 @@ StereoCamera LoadStereoCalibration(const std::string& path) {
     camera.intrinsics = PinholeCamera::FromK(K1, camera.intrinsics.width, camera.intrinsics.height,
                                                     path + ": entry 'K1'");
     camera.baseline = -T(0);
+    // Q is redundant beside K1 and T, and rectification tools write both: one that disagrees is a broken file.
+    if (!fs["Q"].empty()) {
+      const StereoCamera from_q = StereoCamera::FromReprojectionQ(Entry(fs, "Q", 4, 4, path), camera.intrinsics.width,
+                                                                  camera.intrinsics.height, path + ": entry 'Q'");
+      const auto close = [](double a, double b) { return std::abs(a - b) <= 1e-6 * std::max(std::abs(a), 1.0); };
+      if (!close(from_q.intrinsics.fx, camera.intrinsics.fx) || !close(from_q.intrinsics.cx, camera.intrinsics.cx) ||
+          !close(from_q.intrinsics.cy, camera.intrinsics.cy) || !close(from_q.baseline, camera.baseline))
+        throw InputError(path + ": entry 'Q' disagrees with 'K1' and 'T' (its focal length, principal point or "
+                                "baseline differ)");
+    }
   }
   camera.intrinsics.width = SizeEntry(fs, "image_width", camera.intrinsics.width);
   camera.intrinsics.height = SizeEntry(fs, "image_height", camera.intrinsics.height);

@@ -24,7 +24,7 @@ def test_gripper_save_load_and_bodies(tmp_path):
 
 
 def test_gripper_bad_input(tmp_path):
-    with pytest.raises(bestpick.InputError, match="opening must be finite and > 0"):
+    with pytest.raises(bestpick.InputError, match="opening must be between 0.1 mm and 10 m, got 0 mm"):
         bestpick.Gripper(opening=0.0)
     with pytest.raises(bestpick.InputError, match="clearance level: expected 1, 2 or 3"):
         bestpick.Gripper.default().bodies(clearance=5)

@@ -4,7 +4,11 @@
 
 namespace bestpick {
 
+/// The most threads SetNumThreads() accepts.
+inline constexpr int kMaxThreads = 1024;
+
 /// Sets the threads of later parallel loops; n <= 0 restores the default (OMP_NUM_THREADS or the core count).
+/// \throws InputError for n > kMaxThreads
 void SetNumThreads(int n);
 /// The threads a parallel loop would use now.
 int GetNumThreads();

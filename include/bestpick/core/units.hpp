@@ -10,4 +10,7 @@ namespace bestpick {
 /// \throws InputError naming the unit and the accepted ones
 double UnitScale(const std::string& unit);
 
+/// A length [m] for messages: "12 mm", "2.5 mm", "0.35 mm", and in metres from 10 m up ("10 m", "1e+30 m").
+std::string FormatLength(double metres);
+
 }  // namespace bestpick

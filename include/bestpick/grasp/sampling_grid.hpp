@@ -31,12 +31,20 @@ struct GridIndex {
 /// lie on the grid and every sample (m, k, j) has its twin (m, k + n_θ/2 mod n_θ, n_φ − 1 − j): the same plane Ψ_g
 /// and the same contacts approached from the other side (pHg turned by π about its y axis). Samples are numbered
 /// segment-major, then m, k, j (j fastest), so the canonical half of a position (k < n_θ/2) comes first.
+/// The largest grid the constructor accepts: 50 million samples (about half a gigabyte of per-sample state and,
+/// at ~20 µs a sample, a quarter of an hour on 2 cores). A step that would give more is a typing error.
+inline constexpr std::int64_t kMaxGridSamples = 50'000'000;
+
 class SamplingGrid {
  public:
   /// \param step Δd [m], > 0
   /// \param angle_step nominal Δ [rad], in (0, π] (DESIGN §4: Δd / r_avg); the grid's steps are π / (2K) as above
-  /// \throws InputError on an empty wire-frame or a step that is not finite and > 0
+  /// \throws InputError on an empty wire-frame, a step that is not finite and > 0, or a grid of more than
+  ///         kMaxGridSamples samples (naming the count and both steps)
   SamplingGrid(const mesh::Wireframe& wireframe, double step, double angle_step);
+  /// The number of samples the grid of these steps would have, counted without building it (in doubles, so that
+  /// it cannot overflow).
+  static double CountSamples(const mesh::Wireframe& wireframe, double step, double angle_step);
 
   int num_segments() const { return static_cast<int>(segments_.size()); }
   /// Positions along segment i: ⌊L_i/Δd⌋ + 1.

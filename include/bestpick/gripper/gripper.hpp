@@ -17,6 +17,11 @@ struct Box {
   Eigen::Isometry3d X_GB;
 };
 
+/// The plausible range of every gripper dimension [m] (the opening, the finger's sizes, the tip, the palm's sizes):
+/// 0.1 mm to 10 m. Gripper::Parallel refuses values outside it.
+inline constexpr double kMinDimension = 1e-4;
+inline constexpr double kMaxDimension = 10.0;
+
 /// Dimensions [m] of a parametric parallel gripper (DESIGN §3). Frame g: origin at the centre of Ψ_g, x the pinch
 /// direction, z the approach direction (palm → fingertips).
 struct ParallelGripperParams {
@@ -45,8 +50,8 @@ struct Clearance {
 /// A parallel two-finger gripper. Immutable; cheap to copy.
 class Gripper {
  public:
-  /// \throws InputError naming the first dimension that is not finite and > 0, or a palm narrower than the
-  ///         open fingers
+  /// \throws InputError naming the first dimension outside [kMinDimension, kMaxDimension], a tip not shorter than
+  ///         the fingers, or a palm narrower than the open fingers
   static Gripper Parallel(const ParallelGripperParams& params);
   /// The default gripper, sized for the demo con-rod: an 80 mm opening (also `data/grippers/default.json`).
   static Gripper Default();

@@ -15,11 +15,18 @@ struct Segment {
   double length() const { return (b - a).norm(); }
 };
 
-/// An ordered list of segments, each of non-zero length with finite end points.
+/// The most segments a wire-frame may have: the grid visits every segment and the mean surface distance r_avg
+/// compares every one with the part's surface, and a part needs tens to hundreds of them.
+inline constexpr int kMaxWireframeSegments = 10'000;
+/// The largest end-point coordinate [m] (1 km): farther is a unit or frame error, and its length would overflow.
+inline constexpr double kMaxWireframeCoordinate = 1e3;
+
+/// An ordered list of segments, each of non-zero length with finite end points within kMaxWireframeCoordinate.
 class Wireframe {
  public:
   Wireframe() = default;
-  /// \throws InputError naming the first segment that is not finite or has zero length
+  /// \throws InputError for more than kMaxWireframeSegments segments, or naming the first segment whose end points
+  ///         are not finite or farther than kMaxWireframeCoordinate, or that has zero length
   explicit Wireframe(std::vector<Segment> segments);
 
   const std::vector<Segment>& segments() const { return segments_; }

@@ -13,6 +13,13 @@
 
 namespace bestpick::quality {
 
+/// The plausible part for grasp generation [m]: its largest extent between 0.1 mm and 10 m, and its bounding box
+/// within 10 m of the part frame's origin. Outside is a unit or frame error (a part in millimetres read as metres,
+/// a CAD export placed far from its origin) that would otherwise end in a grid of billions of samples.
+inline constexpr double kMinPartSize = 1e-4;
+inline constexpr double kMaxPartSize = 10.0;
+inline constexpr double kMaxPartOffset = 10.0;
+
 /// Options of GenerateGrasps() and EvaluateGrasps().
 struct GenerateOptions {
   double step = 0.003;            ///< Δd [m] (the robot's positional accuracy; 3 mm in the paper)
@@ -39,7 +46,9 @@ struct GenerateOptions {
 /// watertight wrap for feasibility and containment while contacts stay on the given surface), with a warning;
 /// GraspSet::analysis records what was done, the coverage of the part by the robust set and the resting poses with
 /// what is pickable from above in each.
-/// \throws InputError on bad options, an empty wire-frame, a mesh that cannot be made solid, when no sample is
+/// \throws InputError on bad options, an empty wire-frame, a part outside the plausible sizes (kMinPartSize ..
+///   kMaxPartSize, kMaxPartOffset), a segment farther from the part than the gripper reaches (naming the distance),
+///   a grid of more than grasp::kMaxGridSamples samples, a mesh that cannot be made solid, when no sample is
 ///   feasible (naming the part's thinnest extent when it exceeds the gripper's opening), or when every
 ///   cross-section is empty (the wire-frame misses the part)
 GraspSet GenerateGrasps(const mesh::TriangleMesh& part, const mesh::Wireframe& wireframe,

@@ -8,6 +8,14 @@
 
 namespace bestpick::scene {
 
+/// The plausible camera (Validate()): images of 1 to kMaxImageSide pixels a side, focal lengths of 1 to 10^6 pixels,
+/// the principal point within one image size of the image, a stereo baseline of 0.1 mm to 10 m.
+inline constexpr int kMaxImageSide = 20000;
+inline constexpr double kMinFocalPixels = 1.0;
+inline constexpr double kMaxFocalPixels = 1e6;
+inline constexpr double kMinBaseline = 1e-4;
+inline constexpr double kMaxBaseline = 10.0;
+
 /// An ideal (undistorted, rectified) pinhole camera. Pixel centres are at integer (u, v), OpenCV's convention.
 struct PinholeCamera {
   int width = 640;
@@ -24,7 +32,7 @@ struct PinholeCamera {
   Eigen::Vector3d PixelRay(double u, double v) const { return {(u - cx) / fx, (v - cy) / fy, 1.0}; }
   /// Pixel coordinates of a camera-frame point (z > 0 assumed).
   Eigen::Vector2d Project(const Eigen::Vector3d& p) const { return {fx * p.x() / p.z() + cx, fy * p.y() / p.z() + cy}; }
-  /// \throws InputError naming `what` unless the size and focal lengths are positive and finite
+  /// \throws InputError naming `what` unless the size, focal lengths and principal point are plausible (above)
   void Validate(const std::string& what = "camera") const;
 };
 

@@ -18,14 +18,19 @@ using ImageF = Image<float>;            ///< depth (metres, 0 = none) and dispar
 using ImageI = Image<std::int32_t>;     ///< instance ids
 using Mask = Image<std::uint8_t>;       ///< 0 / 1
 
-/// Reads an 8-bit grey image (a colour file is converted to grey).
-/// \throws InputError naming the path when the file is missing or not an image
+/// The largest image file the readers accept.
+inline constexpr std::uintmax_t kMaxImageFileBytes = std::uintmax_t{1} << 30;
+
+/// Reads an 8-bit grey image: a PNG (colour converted to grey, at most 20000 pixels a side and 100 M pixels), or
+/// another format OpenCV reads.
+/// \throws InputError naming the path when the file is missing, too large, or not a readable image
 ImageU8 ReadGrayImage(const std::string& path);
 /// Reads a 16-bit single-channel PNG as it is stored (a depth map in counts).
-/// \throws InputError naming the path when the file is missing or not a 16-bit single-channel image
+/// \throws InputError naming the path when the file is missing or not a readable 16-bit single-channel PNG
 ImageU16 ReadDepthPng(const std::string& path);
 
-/// Writes a PNG atomically (temporary file, then rename). \throws Error when the file cannot be written
+/// Writes an 8- or 16-bit grey PNG atomically (temporary file, then rename).
+/// \throws InputError when the file cannot be written
 void WritePng(const ImageU8& image, const std::string& path);
 void WritePng(const ImageU16& image, const std::string& path);
 

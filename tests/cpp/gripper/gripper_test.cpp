@@ -43,13 +43,42 @@ TEST(Gripper, ClearanceLevelsScaleFingersAboutTheirCentres) {
 TEST(Gripper, BadDimensions) {
   ParallelGripperParams p;
   p.opening = -0.01;
-  BESTPICK_EXPECT_THROWS_MESSAGE(Gripper::Parallel(p), InputError, "opening must be finite and > 0");
+  BESTPICK_EXPECT_THROWS_MESSAGE(Gripper::Parallel(p), InputError, "opening must be between 0.1 mm and 10 m, got -10 mm");
   p = {};
   p.palm_size.x() = 0.05;
   BESTPICK_EXPECT_THROWS_MESSAGE(Gripper::Parallel(p), InputError, "palm size x .* must span the open fingers");
   p = {};
   p.tip = p.finger_length;
-  BESTPICK_EXPECT_THROWS_MESSAGE(Gripper::Parallel(p), InputError, "tip must be in");
+  BESTPICK_EXPECT_THROWS_MESSAGE(Gripper::Parallel(p), InputError, "tip must be at least 0.1 mm and shorter than the finger");
+}
+
+// The hostile-input campaign's grippers: 1e6 m and 1e-12 m fingers and palms were accepted, and a finger width of
+// 2^64 or 1e30 made generation loop for ever.
+TEST(Gripper, ImplausibleDimensionsAreRefusedNamingTheDimension) {
+  const struct {
+    double value;
+    const char* found;
+  } cases[] = {{1e6, "1e\\+06 m"}, {1e-12, "1e-09 mm"}, {18446744073709551616.0, "1.845e\\+19 m"}, {1e30, "1e\\+30 m"}};
+  for (const auto& c : cases) {
+    ParallelGripperParams p;
+    p.finger_width = c.value;
+    BESTPICK_EXPECT_THROWS_MESSAGE(Gripper::Parallel(p), InputError,
+                                   std::string("gripper: finger width must be between 0.1 mm and 10 m, got ") + c.found);
+    p = {};
+    p.palm_size.z() = c.value;
+    BESTPICK_EXPECT_THROWS_MESSAGE(Gripper::Parallel(p), InputError, "gripper: palm size z must be between");
+  }
+  ParallelGripperParams p;
+  p.tip = 0;  // the pads would touch the part only at their very edge
+  BESTPICK_EXPECT_THROWS_MESSAGE(Gripper::Parallel(p), InputError, "gripper: tip must be at least 0.1 mm");
+  // The limits themselves are accepted.
+  p = {};
+  p.finger_thickness = kMinDimension;
+  p.tip = kMinDimension;
+  EXPECT_NO_THROW(Gripper::Parallel(p));
+  p.opening = 1.0;
+  p.palm_size = {kMaxDimension, 0.1, 0.1};
+  EXPECT_NO_THROW(Gripper::Parallel(p));
 }
 
 TEST(GripperJson, RoundTripAndShippedDefault) {

@@ -49,10 +49,10 @@ TEST(Camera, LookingDownSeesTheWorldPointAtTheImageCentreOfTheHead) {
 TEST(Camera, RejectsBadIntrinsics) {
   PinholeCamera c;
   c.fx = 0;
-  BESTPICK_EXPECT_THROWS_MESSAGE(c.Validate("cam"), InputError, "cam: expected positive finite focal");
+  BESTPICK_EXPECT_THROWS_MESSAGE(c.Validate("cam"), InputError, "cam: expected focal lengths fx, fy of 1 to 1e\\+06 pixels");
   c = PinholeCamera();
   c.width = 0;
-  BESTPICK_EXPECT_THROWS_MESSAGE(c.Validate("cam"), InputError, "positive image size");
+  BESTPICK_EXPECT_THROWS_MESSAGE(c.Validate("cam"), InputError, "expected an image size of 1 to 20000 pixels a side");
   Eigen::Matrix3d K = PinholeCamera().K();
   K(0, 1) = 0.5;
   BESTPICK_EXPECT_THROWS_MESSAGE(PinholeCamera::FromK(K, 640, 480), InputError, "intrinsic matrix");
@@ -210,7 +210,7 @@ TEST(SceneJson, RefusesBrokenFilesNamingTheField) {
   BESTPICK_EXPECT_THROWS_MESSAGE(io::SceneFromJson(with("\"part_index\": 1", "\"part_index\": 9"), "s.json"),
                                  InputError, "candidates\\[0\\].*part_index");
   BESTPICK_EXPECT_THROWS_MESSAGE(io::SceneFromJson(with("\"width\": 640", "\"width\": -640"), "s.json"), InputError,
-                                 "s.json.camera: expected a positive image size");
+                                 "s.json.camera: expected an image size of 1 to 20000 pixels a side");
   BESTPICK_EXPECT_THROWS_MESSAGE(io::SceneFromJson(with("\"num_disparities\": 48", "\"num_disparities\": 50"), "s"),
                                  InputError, "s.stereo.num_disparities: expected a positive multiple of 16");
   BESTPICK_EXPECT_THROWS_MESSAGE(io::SceneFromJson(with("\"right\": \"right.png\",", ""), "s"), InputError,

@@ -1,0 +1,131 @@
+// Cameras, calibrations and scenes that the hostile-input campaign saw accepted (issue 13): implausible intrinsics,
+// a Q that is NaN or zero beside K1, a camera size that does not match the images, a broken depth map beside a
+// stereo pair. Each is refused with one line naming the file or field.
+#include <cmath>
+#include <filesystem>
+#include <limits>
+
+#include <gtest/gtest.h>
+
+#include "bestpick/core/error.hpp"
+#include "bestpick/core/file_io.hpp"
+#include "bestpick/io/scene_json.hpp"
+#include "bestpick/scene/pile_model.hpp"
+#include "bestpick/scene/stereo_calibration.hpp"
+#include "test_util.hpp"
+
+namespace bestpick::scene {
+namespace {
+
+TEST(PinholeCamera, RefusesImplausibleIntrinsics) {
+  PinholeCamera c;
+  EXPECT_NO_THROW(c.Validate("cam"));
+  for (const double f : {1e-300, 0.5, 1e300, std::numeric_limits<double>::quiet_NaN()}) {
+    c = {};
+    c.fx = f;
+    BESTPICK_EXPECT_THROWS_MESSAGE(c.Validate("cam"), InputError, "^cam: expected focal lengths fx, fy of 1 to 1e\\+06 pixels");
+  }
+  c = {};
+  c.width = 1000000;
+  c.height = 1000000;
+  BESTPICK_EXPECT_THROWS_MESSAGE(c.Validate("cam"), InputError,
+                                 "^cam: expected an image size of 1 to 20000 pixels a side, got 1000000 x 1000000$");
+  c = {};
+  c.cx = 1e9;
+  BESTPICK_EXPECT_THROWS_MESSAGE(c.Validate("cam"), InputError, "^cam: expected a principal point");
+  StereoCamera pair;
+  pair.baseline = 1e6;
+  BESTPICK_EXPECT_THROWS_MESSAGE(pair.Validate("cam"), InputError, "^cam: expected a baseline of 0.1 mm to 10 m, got 1e\\+06 m$");
+}
+
+class CalibrationFiles : public ::testing::Test {
+ protected:
+  testing::ScratchDir dir;
+  std::string good;
+  void SetUp() override {
+    SaveStereoCalibration(StereoCamera{}, dir.file("good.yml"));
+    good = ReadFile(dir.file("good.yml"));
+  }
+  // The saved file with its Q entry's data replaced.
+  std::string WithQ(const std::string& data) const {
+    const size_t q = good.find("Q: !!opencv-matrix");
+    const size_t start = good.find("data: [", q), end = good.find(']', start);
+    return good.substr(0, start) + "data: [" + data + good.substr(end);
+  }
+};
+
+TEST_F(CalibrationFiles, RefuseAQBesideK1ThatIsNanZeroOrDisagrees) {
+  ASSERT_NE(good.find("K1"), std::string::npos);
+  ASSERT_NE(good.find("Q: !!opencv-matrix"), std::string::npos);
+  EXPECT_NO_THROW(LoadStereoCalibration(dir.file("good.yml")));
+  std::string nan;
+  for (int i = 0; i < 16; ++i) nan += std::string(i ? ", " : "") + ".Nan";
+  dir.write("nan.yml", WithQ(nan));
+  BESTPICK_EXPECT_THROWS_MESSAGE(LoadStereoCalibration(dir.file("nan.yml")), InputError, "nan.yml: entry 'Q' has non-finite values$");
+  std::string zeros;
+  for (int i = 0; i < 16; ++i) zeros += std::string(i ? ", " : "") + "0.";
+  dir.write("zero.yml", WithQ(zeros));
+  BESTPICK_EXPECT_THROWS_MESSAGE(LoadStereoCalibration(dir.file("zero.yml")), InputError,
+                                 "zero.yml: entry 'Q': expected the reprojection matrix of a rectified pair");
+  // A valid Q of another focal length.
+  dir.write("other.yml", WithQ("1., 0., 0., -319.5, 0., 1., 0., -239.5, 0., 0., 0., 500., 0., 0., 8.3333333333333339, 0."));
+  BESTPICK_EXPECT_THROWS_MESSAGE(LoadStereoCalibration(dir.file("other.yml")), InputError,
+                                 "other.yml: entry 'Q' disagrees with 'K1' and 'T'");
+}
+
+TEST_F(CalibrationFiles, RefuseBrokenYamlInOneLineWithoutOpenCvsText) {
+  dir.write("broken.yml", "%YAML:1.0\n---\nK1: !!opencv-matrix\n   rows: [3\n  cols: {\n");
+  try {
+    LoadStereoCalibration(dir.file("broken.yml"));
+    ADD_FAILURE() << "expected an InputError";
+  } catch (const InputError& e) {
+    const std::string message = e.what();
+    EXPECT_EQ(message.find('\n'), std::string::npos) << message;
+    EXPECT_EQ(message.rfind(dir.file("broken.yml") + ": ", 0), 0u) << message;
+    EXPECT_EQ(message.find("persistence"), std::string::npos) << message;
+    EXPECT_EQ(message.find("in function"), std::string::npos) << message;
+  }
+}
+
+class DemoScene : public ::testing::Test {
+ protected:
+  SceneDescription scene = io::LoadScene(testing::ProjectData("demo_pile/scene.json"));
+  testing::ScratchDir dir;
+};
+
+TEST_F(DemoScene, RefusesACameraSizeThatDoesNotMatchTheImages) {
+  ASSERT_FALSE(scene.left_path.empty());
+  for (const auto& [width, height] : {std::pair{320, 240}, {641, 480}, {1, 1}}) {
+    SceneDescription wrong = scene;
+    wrong.camera.intrinsics.width = width;
+    wrong.camera.intrinsics.height = height;
+    BESTPICK_EXPECT_THROWS_MESSAGE(PileModel::FromScene(wrong), InputError,
+                                   "left.png: the image is 640 x 480, the scene's camera \\(camera.width, camera.height\\) " +
+                                       std::to_string(width) + " x " + std::to_string(height) + "$");
+  }
+}
+
+TEST_F(DemoScene, RefusesABrokenDepthMapBesideTheStereoPair) {
+  ASSERT_FALSE(scene.depth_path.empty());
+  const std::string depth = ReadFile(scene.Resolve(scene.depth_path));
+  dir.write("truncated.png", depth.substr(0, 20));
+  dir.write("hostname", "a-machine\n");
+  ImageU8 grey(480, 640);
+  grey.setZero();
+  WritePng(grey, dir.file("grey.png"));
+  const struct {
+    std::string path, expected;
+  } cases[] = {{dir.file("truncated.png"), "truncated.png: not a readable PNG file"},
+               {dir.path_string(), "no such file|is a directory"},
+               {dir.file("hostname"), "hostname: not a PNG file$"},
+               {dir.file("grey.png"), "grey.png: expected a 16-bit single-channel depth image$"},
+               {dir.file("missing.png"), "missing.png: no such file"}};
+  for (const auto& c : cases) {
+    SceneDescription broken = scene;
+    broken.depth_path = c.path;
+    BESTPICK_EXPECT_THROWS_MESSAGE(PileModel::FromScene(broken), InputError, c.expected);
+  }
+}
+
+}  // namespace
+}  // namespace bestpick::scene
