@@ -1,9 +1,16 @@
 #pragma once
 // One Define<Module>() per binding file, called from module.cpp. The bindings are thin: convert, call, return.
 
+#include <string>
+
 #include <pybind11/pybind11.h>
 
 namespace bestpick::python {
+
+/// A Python int in [lo, hi] as a C++ int. pybind11's own `int` conversion answers 2**31 with a TypeError
+/// ("incompatible function arguments"); this says which argument and what was expected.
+/// \throws InputError "<name>: expected an integer from lo to hi, got ..."
+int IntArgument(const pybind11::handle& value, const std::string& name, int lo, int hi);
 
 void DefineCore(pybind11::module_& m);
 void DefineMesh(pybind11::module_& m);

@@ -1,3 +1,6 @@
+#include <cstring>
+#include <limits>
+
 #include <pybind11/eigen.h>
 #include <pybind11/functional.h>
 #include <pybind11/stl.h>
@@ -28,7 +31,32 @@ std::shared_ptr<py::object> HoldPython(py::object callable) {
     delete o;
   });
 }
+
+// A message may quote bytes of a broken file: invalid UTF-8 is replaced, so the error is still raised as such and
+// not as a UnicodeDecodeError without the file's name.
+void SetErrorText(PyObject* type, const char* message) {
+  PyObject* text = PyUnicode_DecodeUTF8(message, static_cast<Py_ssize_t>(std::strlen(message)), "replace");
+  if (text == nullptr) {
+    PyErr_Clear();
+    PyErr_SetString(type, "(a message that is not text)");
+    return;
+  }
+  PyErr_SetObject(type, text);
+  Py_DECREF(text);
+}
+
 }  // namespace
+
+int IntArgument(const py::handle& value, const std::string& name, int lo, int hi) {
+  const std::string expected =
+      name + ": expected an integer from " + std::to_string(lo) + " to " + std::to_string(hi) + ", got ";
+  if (!PyLong_Check(value.ptr()) || PyBool_Check(value.ptr()))
+    throw InputError(expected + py::str(py::type::of(value).attr("__name__")).cast<std::string>());
+  int overflow = 0;
+  const long long n = PyLong_AsLongLongAndOverflow(value.ptr(), &overflow);
+  if (overflow != 0 || n < lo || n > hi) throw InputError(expected + py::str(value).cast<std::string>());
+  return static_cast<int>(n);
+}
 
 void DefineCore(py::module_& m) {
   // bestpick.Error (a RuntimeError) and bestpick.InputError (both a bestpick.Error and a ValueError).
@@ -40,9 +68,9 @@ void DefineCore(py::module_& m) {
     try {
       if (p) std::rethrow_exception(p);
     } catch (const InputError& e) {
-      PyErr_SetString(input_error.ptr(), e.what());
+      SetErrorText(input_error.ptr(), e.what());
     } catch (const Error& e) {
-      PyErr_SetString(error.ptr(), e.what());
+      SetErrorText(error.ptr(), e.what());
     }
   });
 
@@ -92,7 +120,8 @@ void DefineCore(py::module_& m) {
       "Calls handler(stage: str, done: int, total: int) as long steps advance (from the calling thread only); "
       "None turns reports off.");
 
-  m.def("set_num_threads", &SetNumThreads, py::arg("n"),
+  m.def(
+      "set_num_threads", [](const py::object& n) { SetNumThreads(IntArgument(n, "n", std::numeric_limits<int>::min(), kMaxThreads)); }, py::arg("n"),
         "Threads of the parallel loops (n <= 0: the default). Results do not depend on it.");
   m.def("get_num_threads", &GetNumThreads, "Threads the parallel loops use now.");
 

@@ -181,14 +181,15 @@ void DefineGrasp(py::module_& m) {
   m.def(
       "generate_grasps",
       [](const mesh::TriangleMesh& part, const mesh::Wireframe* wireframe, const gripper::Gripper& gripper,
-         double step, double epsilon, double gamma, double mu, int edges, double contact_spacing, double angle_step,
+         double step, double epsilon, double gamma, double mu, const py::object& edges, double contact_spacing,
+         double angle_step,
          const std::string& method, const std::string& contact_model, const std::string& wireframe_method) {
         quality::GenerateOptions o;
         o.step = step;
         o.epsilon = epsilon;
         o.gamma = gamma;
         o.mu = mu;
-        o.cone_edges = edges;
+        o.cone_edges = IntArgument(edges, "edges", 3, quality::kMaxConeEdges);
         o.contact_spacing = contact_spacing;
         o.angle_step = angle_step;
         o.method = ParseMethod(method);
@@ -212,7 +213,7 @@ void DefineGrasp(py::module_& m) {
       "evaluate_grasps",
       [](const mesh::TriangleMesh& part, const gripper::Gripper& gripper, const std::vector<Eigen::Matrix4d>& poses,
          std::vector<std::string> names, const GraspSet* reference, double step, double angle_step, double epsilon,
-         double gamma, double mu, int edges) {
+         double gamma, double mu, const py::object& edges) {
         if (!names.empty() && names.size() != poses.size())
           throw InputError("names: expected one per pose (" + std::to_string(poses.size()) + "), got " +
                            std::to_string(names.size()));
@@ -228,7 +229,7 @@ void DefineGrasp(py::module_& m) {
         o.epsilon = epsilon;
         o.gamma = gamma;
         o.mu = mu;
-        o.cone_edges = edges;
+        o.cone_edges = IntArgument(edges, "edges", 3, quality::kMaxConeEdges);
         return quality::EvaluateGrasps(part, gripper, given, o);
       },
       py::arg("part"), py::arg("gripper"), py::arg("poses"), py::arg("names") = std::vector<std::string>{},

@@ -1,3 +1,4 @@
+#include <limits>
 #include <optional>
 
 #include <pybind11/eigen.h>
@@ -21,8 +22,7 @@ void DefinePicks(py::module_& m) {
          const std::optional<Eigen::Matrix<double, 2, 3, Eigen::RowMajor>>& workspace,
          const std::optional<std::vector<int>>& candidates) {
         picks::PickOptions options;
-        options.eta = eta.is_none() ? 0 : eta.cast<int>();
-        if (!eta.is_none() && options.eta == 0) throw InputError("plan_picks: eta must be >= 1, or None for all");
+        options.eta = eta.is_none() ? 0 : IntArgument(eta, "eta", 1, std::numeric_limits<int>::max());
         options.clearance_levels = clearance;
         options.margin = margin;
         options.approach_axis = approach_axis;

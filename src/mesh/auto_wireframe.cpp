@@ -174,7 +174,9 @@ std::vector<std::string> AutoWireframe::Describe() const {
 AutoWireframe ComputeWireframe(const TriangleMesh& mesh, const AutoWireframeOptions& options) {
   BESTPICK_CHECK_ARG(std::isfinite(options.step) && options.step > 0,
                      "step must be finite and > 0 [m], got " + std::to_string(options.step));
-  BESTPICK_CHECK_ARG(options.segments >= 0, "segments must be >= 0, got " + std::to_string(options.segments));
+  BESTPICK_CHECK_ARG(options.segments >= 0 && options.segments <= kMaxSkeletonSegments,
+                     "segments must be 0 (automatic) to " + std::to_string(kMaxSkeletonSegments) + ", got " +
+                         std::to_string(options.segments));
   BESTPICK_CHECK_ARG(options.plate_ratio > 0 && options.plate_ratio < 1,
                      "the plate ratio must be in (0, 1), got " + std::to_string(options.plate_ratio));
   BESTPICK_CHECK_ARG(options.rotation_tolerance > 0 && options.rotation_tolerance < 1,

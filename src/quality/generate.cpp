@@ -49,11 +49,16 @@ void CheckOptions(const GenerateOptions& o) {
                      "angle step must be finite and >= 0 [rad] (0: automatic), got " + std::to_string(o.angle_step));
   BESTPICK_CHECK_ARG(std::isfinite(o.epsilon) && o.epsilon >= 0,
                      "epsilon must be finite and >= 0 [m], got " + std::to_string(o.epsilon));
-  BESTPICK_CHECK_ARG(std::isfinite(o.contact_spacing) && o.contact_spacing >= 0,
-                     "contact spacing must be finite and >= 0 [m], got " + std::to_string(o.contact_spacing));
+  // Spacing: 0 (the extreme points only) or a plausible length; 1e-9 m would make 10^7 contacts of every piece.
+  BESTPICK_CHECK_ARG(o.contact_spacing == 0 || (std::isfinite(o.contact_spacing) && o.contact_spacing >= kMinPartSize &&
+                                                o.contact_spacing <= kMaxPartSize),
+                     "contact spacing must be 0 or between " + FormatLength(kMinPartSize) + " and " +
+                         FormatLength(kMaxPartSize) + ", got " + FormatLength(o.contact_spacing));
   BESTPICK_CHECK_ARG(std::isfinite(o.gamma) && o.gamma >= 1, "gamma must be finite and >= 1, got " + std::to_string(o.gamma));
   BESTPICK_CHECK_ARG(std::isfinite(o.mu) && o.mu >= 0, "mu must be finite and >= 0, got " + std::to_string(o.mu));
-  BESTPICK_CHECK_ARG(o.cone_edges >= 3, "cone edges must be >= 3, got " + std::to_string(o.cone_edges));
+  // The wrench space's hull grows with the edges: 64 take minutes on the demo part, 10^6 for ever.
+  BESTPICK_CHECK_ARG(o.cone_edges >= 3 && o.cone_edges <= kMaxConeEdges,
+                     "cone edges must be 3 to " + std::to_string(kMaxConeEdges) + ", got " + std::to_string(o.cone_edges));
   BESTPICK_CHECK_ARG(positive(o.s_min_factor), "s_min factor must be finite and > 0, got " + std::to_string(o.s_min_factor));
 }
 

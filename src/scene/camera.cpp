@@ -42,10 +42,13 @@ void PinholeCamera::Validate(const std::string& what) const {
                   kMaxFocalPixels, fx, fy);
     throw InputError(what + text);
   }
-  const auto plausible_centre = [](double c, int size) { return std::isfinite(c) && c >= -size && c <= 2.0 * size; };
-  if (!(plausible_centre(cx, width) && plausible_centre(cy, height))) {
-    throw InputError(what + ": expected a principal point (cx, cy) near the image, within one image size of it, got " +
-                     std::to_string(cx) + ", " + std::to_string(cy));
+  // Not against width and height: a BOP camera file gives K before the depth map gives the size.
+  const auto plausible_centre = [](double c) { return std::isfinite(c) && std::abs(c) <= 2.0 * kMaxImageSide; };
+  if (!(plausible_centre(cx) && plausible_centre(cy))) {
+    char text[160];
+    std::snprintf(text, sizeof text, ": expected a principal point (cx, cy) within %d pixels of the origin, got %g, %g",
+                  2 * kMaxImageSide, cx, cy);
+    throw InputError(what + text);
   }
 }
 

@@ -6,6 +6,7 @@
 #include <vector>
 
 #include <png.h>
+#include <zlib.h>
 
 #include "bestpick/core/error.hpp"
 
@@ -144,7 +145,11 @@ std::string Encode(const Image<Pixel>& image, const std::string& where) {
   png_set_IHDR(png, info, static_cast<png_uint_32>(image.cols()), static_cast<png_uint_32>(image.rows()),
                8 * sizeof(Pixel), PNG_COLOR_TYPE_GRAY, PNG_INTERLACE_NONE, PNG_COMPRESSION_TYPE_DEFAULT,
                PNG_FILTER_TYPE_DEFAULT);
-  png_set_compression_level(png, 1);  // fast: the renderer writes many large maps, and their size matters little
+  // The settings OpenCV's encoder uses by default (sub filter, fastest level, run-length strategy): fast, and the
+  // files it wrote before, the shipped demo pile among them, come out byte for byte the same.
+  png_set_filter(png, PNG_FILTER_TYPE_BASE, PNG_FILTER_SUB);
+  png_set_compression_level(png, Z_BEST_SPEED);
+  png_set_compression_strategy(png, Z_RLE);
   png_write_info(png, info);
   if (sizeof(Pixel) == 2) png_set_swap(png);
   state->rows.resize(image.rows());

@@ -99,7 +99,7 @@ def test_bad_input_is_an_input_error(tmp_path):
     scene.save(str(broken / "scene.json"))
     right = bestpick.read_gray_image(str(broken / "right.png"))
     bestpick.write_png(np.ascontiguousarray(right[:, :600]), str(broken / "right.png"))
-    with pytest.raises(bestpick.InputError, match="same size"):
+    with pytest.raises(bestpick.InputError, match="right.png: the image is 600 x 480, the camera.s 640 x 480"):
         bestpick.PileModel.from_scene(str(broken / "scene.json"))
     shutil.copy(DEMO_SCENE.parent / "right.png", broken / "right.png")
     (broken / "calib.yml").write_text("%YAML:1.0\n---\nK1: 3\n")

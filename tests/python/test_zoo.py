@@ -131,7 +131,7 @@ def test_bad_input_exits_2_with_a_reason_and_no_file(zoo, tmp_path, box_stl):
     cases = [
         (["--part", str(box_stl), "--unit", "mm", "--step", "50mm"], "smaller than the grid step"),
         (["--part", str(box_stl), "--unit", "cm"], "wider than the gripper's opening of 80 mm"),
-        (["--part", str(gear), "--wireframe", str(far)], "every cross-section is empty"),
+        (["--part", str(gear), "--wireframe", str(far)], "wire-frame: segment 0 lies 961 mm from the part"),
         (["--part", str(gear), "--wireframe", str(zero)], "zero length"),
         (["--part", str(gear), "--wireframe", str(nan)], "nan.json"),
         (["--part", str(paths["shaft"][0]), "--wireframe-method", "plate"], "not a plate"),

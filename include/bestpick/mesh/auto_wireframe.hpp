@@ -12,6 +12,9 @@
 
 namespace bestpick::mesh {
 
+/// The most segments the curve method may be asked for per solid (AutoWireframeOptions::segments).
+inline constexpr int kMaxSkeletonSegments = 200;
+
 /// How a solid's segments are made.
 enum class WireframeMethod {
   kAuto,   ///< chosen per solid from its shape: ring, else plate, else curve

@@ -15,9 +15,9 @@ struct Segment {
   double length() const { return (b - a).norm(); }
 };
 
-/// The most segments a wire-frame may have: the grid visits every segment and the mean surface distance r_avg
-/// compares every one with the part's surface, and a part needs tens to hundreds of them.
-inline constexpr int kMaxWireframeSegments = 10'000;
+/// The most segments a wire-frame may have: every segment costs at least one grid position (n_θ·n_φ samples), and
+/// the mean surface distance r_avg compares every one with the part's surface. A part needs tens to hundreds.
+inline constexpr int kMaxWireframeSegments = 1000;
 /// The largest end-point coordinate [m] (1 km): farther is a unit or frame error, and its length would overflow.
 inline constexpr double kMaxWireframeCoordinate = 1e3;
 

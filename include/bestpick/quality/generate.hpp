@@ -19,18 +19,20 @@ namespace bestpick::quality {
 inline constexpr double kMinPartSize = 1e-4;
 inline constexpr double kMaxPartSize = 10.0;
 inline constexpr double kMaxPartOffset = 10.0;
+/// The most edges of the linearised friction cone (GenerateOptions::cone_edges).
+inline constexpr int kMaxConeEdges = 32;
 
 /// Options of GenerateGrasps() and EvaluateGrasps().
 struct GenerateOptions {
   double step = 0.003;            ///< Δd [m] (the robot's positional accuracy; 3 mm in the paper)
   double angle_step = 0.0;        ///< nominal Δθ = Δφ [rad]; 0: Δd / r_avg (DESIGN §4)
   double epsilon = 0.003;         ///< ε, soft-finger tolerance [m]
-  double contact_spacing = 0.0;   ///< 0: contacts at section end points; > 0: sampled this far apart [m]
+  double contact_spacing = 0.0;   ///< 0: contacts at section end points; else sampled this far apart, 0.1 mm to 10 m
   ContactModel contact_model = ContactModel::kPlane;  ///< the paper's plane Ψ_g, or the whole finger pads
   mesh::WireframeMethod wireframe_method = mesh::WireframeMethod::kAuto;  ///< when no wire-frame is given
   double gamma = 2.0;             ///< γ of Q = q̂^γ · r̂, > 1
   double mu = 0.5;                ///< friction coefficient, >= 0
-  int cone_edges = 8;             ///< friction cone edges, >= 3
+  int cone_edges = 8;             ///< friction cone edges, 3 to kMaxConeEdges
   double s_min_factor = 1e-3;     ///< s_min = factor × median q of the stable samples
   EpsilonMethod method = EpsilonMethod::kFast;
 };

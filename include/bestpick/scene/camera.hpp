@@ -9,7 +9,7 @@
 namespace bestpick::scene {
 
 /// The plausible camera (Validate()): images of 1 to kMaxImageSide pixels a side, focal lengths of 1 to 10^6 pixels,
-/// the principal point within one image size of the image, a stereo baseline of 0.1 mm to 10 m.
+/// the principal point within 2 · kMaxImageSide pixels of the origin, a stereo baseline of 0.1 mm to 10 m.
 inline constexpr int kMaxImageSide = 20000;
 inline constexpr double kMinFocalPixels = 1.0;
 inline constexpr double kMaxFocalPixels = 1e6;

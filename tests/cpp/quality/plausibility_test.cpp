@@ -70,7 +70,7 @@ TEST(Wireframe, RefusesTooManySegmentsAndFarCoordinates) {
   std::vector<mesh::Segment> many(mesh::kMaxWireframeSegments + 1,
                                   {Eigen::Vector3d(0, 0, 0), Eigen::Vector3d(1e-5, 0, 0)});
   BESTPICK_EXPECT_THROWS_MESSAGE(mesh::Wireframe{many}, InputError,
-                                 "^wire-frame: 10001 segments, more than the limit of 10000$");
+                                 "^wire-frame: 1001 segments, more than the limit of 1000$");
   many.pop_back();
   EXPECT_NO_THROW(mesh::Wireframe{many});
   // A coordinate of 1e300 or 2^64, and a 2e30 m segment.
