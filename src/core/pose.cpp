@@ -51,7 +51,8 @@ Eigen::Isometry3d PoseFromMatrix(const Eigen::Matrix4d& matrix, const std::strin
 std::string PoseToJson(const Eigen::Isometry3d& pose) { return internal::PoseToJsonValue(pose).dump(); }
 
 Eigen::Isometry3d PoseFromJson(const std::string& json_text, const std::string& what) {
-  return internal::ParsePose(internal::ParseJson(json_text, what), what);
+  const internal::Json json = internal::ParseJson(json_text, what);
+  return internal::JsonView(json, what).pose();
 }
 
 }  // namespace bestpick

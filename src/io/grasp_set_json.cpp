@@ -1,9 +1,13 @@
 #include "bestpick/io/grasp_set_json.hpp"
 
+#include <cctype>
 #include <cmath>
+#include <limits>
+#include <string>
 
 #include "bestpick/core/error.hpp"
 #include "bestpick/core/file_io.hpp"
+#include "bestpick/core/units.hpp"
 #include "core/json_internal.hpp"
 
 namespace bestpick::io {
@@ -15,13 +19,33 @@ constexpr const char* kFormat = "bestpick.grasps";
 constexpr const char* kPosesFormat = "bestpick.grasp_poses";
 constexpr int kVersion = 1;
 
+// Plausibility limits of a grasp file (documented in the README).
+// A unit normal or quaternion written by bestpick is unit to ~1e-15; a hand-edited one may be rounded.
+constexpr double kUnitTolerance = 1e-3;
+// The friction cone's edges: each one is a wrench per contact, so a damaged count would size the quality's work.
+constexpr int kMaxConeEdges = 1024;
+// The angle steps' counts: a full turn in steps of 1e-4 rad is 62 832.
+constexpr int kMaxAngleSteps = 1'000'000;
+// A content hash, as quality::ContentHash() writes it: "fnv1a64:" and 16 lower-case hex digits.
+constexpr const char* kHashPrefix = "fnv1a64:";
+constexpr std::size_t kHashDigits = 16;
+
 // A pose written by bestpick has a unit quaternion; one that is not is a damaged file.
-Eigen::Isometry3d ParseUnitPose(const Json& value, const std::string& where) {
-  const Eigen::Vector4d q = internal::RequireVector(value, "quaternion", 4, where);
-  if (std::abs(q.norm() - 1) > 1e-6)
-    throw InputError(where + ": field 'quaternion' must have unit norm (within 1e-6), got norm " +
-                     std::to_string(q.norm()));
-  return internal::ParsePose(value, where);
+Eigen::Isometry3d ParseUnitPose(const internal::JsonView& pose) {
+  const internal::JsonView q = pose.field("quaternion");
+  const double norm = q.vector(4).norm();
+  if (std::abs(norm - 1) > 1e-6) q.Fail("a quaternion of unit norm (within 1e-6)", "norm " + std::to_string(norm));
+  return pose.pose();
+}
+
+std::string ParseHash(const internal::JsonView& hash) {
+  const std::string text = hash.string();
+  bool ok = text.size() == std::char_traits<char>::length(kHashPrefix) + kHashDigits && text.rfind(kHashPrefix, 0) == 0;
+  for (std::size_t i = std::char_traits<char>::length(kHashPrefix); ok && i < text.size(); ++i)
+    ok = std::isdigit(static_cast<unsigned char>(text[i])) || (text[i] >= 'a' && text[i] <= 'f');
+  // An empty hash would switch off the check that the set was made for this part and gripper.
+  if (!ok) hash.Fail("a content hash \"fnv1a64:\" + 16 hex digits");
+  return text;
 }
 
 Json MatrixRows(const quality::ContactMatrix& m) {
@@ -30,14 +54,17 @@ Json MatrixRows(const quality::ContactMatrix& m) {
   return rows;
 }
 
-quality::ContactMatrix ParseRows(const Json& object, const std::string& key, const std::string& where) {
-  const Json& rows = internal::RequireField(object, key, where);
-  if (!rows.is_array()) throw InputError(internal::FieldPath(where, key) + ": expected an array of [x, y, z]");
-  quality::ContactMatrix m(static_cast<Eigen::Index>(rows.size()), 3);
-  for (size_t i = 0; i < rows.size(); ++i) {
-    const Json wrapper = {{"row", rows[i]}};
-    m.row(static_cast<Eigen::Index>(i)) =
-        internal::RequireVector(wrapper, "row", 3, where + ": " + key + "[" + std::to_string(i) + "]").transpose();
+// Rows [x, y, z] of contact points (coordinates in metres) or of unit normals.
+quality::ContactMatrix ParseRows(const internal::JsonView& rows, bool normals) {
+  const std::size_t n = rows.array(std::numeric_limits<std::size_t>::max());
+  quality::ContactMatrix m(static_cast<Eigen::Index>(n), 3);
+  for (std::size_t i = 0; i < n; ++i) {
+    const internal::JsonView row = rows.at(i);
+    const Eigen::Vector3d v = normals ? Eigen::Vector3d(row.vector(3)) : row.point();
+    // A zero normal has no direction: the quality's friction cones would be NaN.
+    if (normals && std::abs(v.norm() - 1) > kUnitTolerance)
+      row.Fail("a unit normal (norm within 1e-3 of 1)", "norm " + std::to_string(v.norm()));
+    m.row(static_cast<Eigen::Index>(i)) = v.transpose();
   }
   return m;
 }
@@ -63,36 +90,33 @@ Json ParametersToJson(const quality::GraspParameters& p) {
           {"r_max", p.r_max}};
 }
 
-quality::GraspParameters ParametersFromJson(const Json& j, const std::string& where) {
+quality::GraspParameters ParametersFromJson(const internal::JsonView& j) {
   quality::GraspParameters p;
-  p.step = internal::RequirePositive(j, "step", where);
-  p.epsilon = internal::RequireNumber(j, "epsilon", where);
-  p.contact_spacing = internal::RequireNumber(j, "contact_spacing", where);
+  p.step = j.field("step").length();
+  p.epsilon = j.field("epsilon").in_range(0, internal::kMaxCoordinate);
+  p.contact_spacing = j.field("contact_spacing").in_range(0, internal::kMaxCoordinate);
   // Optional: files written before the pad model existed used the plane.
-  if (j.contains("contact_model"))
-    p.contact_model = quality::ParseContactModel(internal::RequireString(j, "contact_model", where));
-  p.gamma = internal::RequireNumber(j, "gamma", where);
-  p.mu = internal::RequireNumber(j, "mu", where);
-  p.cone_edges = internal::RequireInt(j, "cone_edges", where);
-  p.s_min_factor = internal::RequirePositive(j, "s_min_factor", where);
-  p.r_avg = internal::RequireNumber(j, "r_avg", where);
-  p.delta_theta = internal::RequireNumber(j, "delta_theta", where);
-  p.delta_phi = internal::RequireNumber(j, "delta_phi", where);
-  p.n_theta = internal::RequireInt(j, "n_theta", where);
-  p.n_phi = internal::RequireInt(j, "n_phi", where);
-  p.center_of_mass = internal::RequireVector(j, "center_of_mass", 3, where);
-  p.rho = internal::RequirePositive(j, "rho", where);
-  p.s_min = internal::RequireNumber(j, "s_min", where);
-  p.q_max = internal::RequireNumber(j, "q_max", where);
-  p.r_max = internal::RequireNumber(j, "r_max", where);
+  if (j.has("contact_model")) {
+    const internal::JsonView model = j.field("contact_model");
+    const std::string name = model.string();
+    if (name != "plane" && name != "pad") model.Fail("\"plane\" or \"pad\"");
+    p.contact_model = quality::ParseContactModel(name);
+  }
+  p.gamma = j.field("gamma").number();
+  p.mu = j.field("mu").in_range(0, std::numeric_limits<double>::max());
+  p.cone_edges = j.field("cone_edges").integer(3, kMaxConeEdges);
+  p.s_min_factor = j.field("s_min_factor").positive();
+  p.r_avg = j.field("r_avg").in_range(0, internal::kMaxCoordinate);
+  p.delta_theta = j.field("delta_theta").in_range(0, 2 * M_PI);
+  p.delta_phi = j.field("delta_phi").in_range(0, 2 * M_PI);
+  p.n_theta = j.field("n_theta").integer(0, kMaxAngleSteps);
+  p.n_phi = j.field("n_phi").integer(0, kMaxAngleSteps);
+  p.center_of_mass = j.field("center_of_mass").point();
+  p.rho = j.field("rho").length();
+  p.s_min = j.field("s_min").number();
+  p.q_max = j.field("q_max").number();
+  p.r_max = j.field("r_max").number();
   return p;
-}
-
-std::int64_t RequireCount(const Json& j, const std::string& key, const std::string& where) {
-  const Json& v = internal::RequireField(j, key, where);
-  if (!v.is_number_integer() || v.get<std::int64_t>() < 0)
-    throw InputError(internal::FieldPath(where, key) + ": expected a count >= 0, got " + v.dump());
-  return v.get<std::int64_t>();
 }
 
 Json StringsToJson(const std::vector<std::string>& lines) {
@@ -101,16 +125,12 @@ Json StringsToJson(const std::vector<std::string>& lines) {
   return list;
 }
 
-std::vector<std::string> StringsFromJson(const Json& object, const std::string& key, const std::string& where) {
+std::vector<std::string> StringsFromJson(const internal::JsonView& object, const std::string& key) {
   std::vector<std::string> lines;
-  if (!object.contains(key)) return lines;
-  const Json& list = object.at(key);
-  if (!list.is_array()) throw InputError(internal::FieldPath(where, key) + ": expected an array of strings");
-  for (size_t i = 0; i < list.size(); ++i) {
-    if (!list[i].is_string())
-      throw InputError(internal::FieldPath(where, key) + "[" + std::to_string(i) + "]: expected a string");
-    lines.push_back(list[i].get<std::string>());
-  }
+  if (!object.has(key)) return lines;
+  const internal::JsonView list = object.field(key);
+  const std::size_t n = list.array(std::numeric_limits<std::size_t>::max());
+  for (std::size_t i = 0; i < n; ++i) lines.push_back(list.at(i).string());
   return lines;
 }
 
@@ -145,100 +165,105 @@ Json AnalysisToJson(const quality::GraspSetAnalysis& a) {
   return j;
 }
 
-quality::GraspSetAnalysis AnalysisFromJson(const Json& j, const std::string& where) {
+quality::GraspSetAnalysis AnalysisFromJson(const internal::JsonView& j) {
+  constexpr auto kAny = std::numeric_limits<std::size_t>::max();  // arrays bounded by the file's size
   quality::GraspSetAnalysis a;
-  if (!j.is_object()) throw InputError(where + ": expected an object");
-  a.preparation = StringsFromJson(j, "preparation", where);
-  a.wireframe = StringsFromJson(j, "wireframe", where);
-  if (j.contains("coverage")) {
-    const Json& c = j.at("coverage");
-    const std::string cw = where + ": coverage";
+  if (j.missing() || !j.json().is_object()) j.Fail("an object");
+  a.preparation = StringsFromJson(j, "preparation");
+  a.wireframe = StringsFromJson(j, "wireframe");
+  if (j.has("coverage")) {
+    const internal::JsonView c = j.field("coverage");
     quality::Coverage coverage;
-    coverage.distance = internal::RequireNumber(c, "distance", cw);
-    coverage.covered_fraction = internal::RequireNumber(c, "covered_fraction", cw);
-    coverage.num_grasps = internal::RequireInt(c, "grasps", cw);
-    const Json& regions = internal::RequireField(c, "uncovered", cw);
-    if (!regions.is_array()) throw InputError(internal::FieldPath(cw, "uncovered") + ": expected an array");
-    for (size_t i = 0; i < regions.size(); ++i) {
-      const std::string rw = cw + ": uncovered[" + std::to_string(i) + "]";
+    coverage.distance = c.field("distance").in_range(0, internal::kMaxCoordinate);
+    coverage.covered_fraction = c.field("covered_fraction").number();
+    coverage.num_grasps = c.field("grasps").integer(0, std::numeric_limits<int>::max());
+    const internal::JsonView regions = c.field("uncovered");
+    const std::size_t n = regions.array(kAny);
+    for (std::size_t i = 0; i < n; ++i) {
+      const internal::JsonView region = regions.at(i);
       quality::UncoveredRegion r;
-      r.area_fraction = internal::RequireNumber(regions[i], "area_fraction", rw);
-      r.center_P = internal::RequireVector(regions[i], "center", 3, rw);
-      const Json& bounds = internal::RequireField(regions[i], "bounds", rw);
-      r.bounds_P = Eigen::AlignedBox3d(Eigen::Vector3d(internal::RequireVector(bounds, "min", 3, rw + ": bounds")),
-                                       Eigen::Vector3d(internal::RequireVector(bounds, "max", 3, rw + ": bounds")));
+      r.area_fraction = region.field("area_fraction").number();
+      r.center_P = region.field("center").point();
+      const internal::JsonView bounds = region.field("bounds");
+      r.bounds_P = Eigen::AlignedBox3d(bounds.field("min").point(), bounds.field("max").point());
       coverage.uncovered.push_back(r);
     }
     a.coverage = coverage;
   }
-  if (j.contains("resting_poses")) {
-    const Json& poses = j.at("resting_poses");
-    if (!poses.is_array()) throw InputError(internal::FieldPath(where, "resting_poses") + ": expected an array");
-    for (size_t i = 0; i < poses.size(); ++i) {
-      const std::string pw = where + ": resting_poses[" + std::to_string(i) + "]";
+  if (j.has("resting_poses")) {
+    const internal::JsonView poses = j.field("resting_poses");
+    const std::size_t n = poses.array(kAny);
+    for (std::size_t i = 0; i < n; ++i) {
+      const internal::JsonView pose = poses.at(i);
       quality::RestingPoseSummary r;
-      r.pose.probability = internal::RequireNumber(poses[i], "probability", pw);
-      r.pose.down_P = internal::RequireVector(poses[i], "down", 3, pw);
-      r.pose.height = internal::RequireNumber(poses[i], "height", pw);
-      r.pose.margin = internal::RequireNumber(poses[i], "margin", pw);
-      r.pose.X_TP = internal::ParsePose(internal::RequireField(poses[i], "table_from_part", pw), pw);
-      r.pickable.pickable = internal::RequireInt(poses[i], "pickable", pw);
-      r.pickable.best_Q = internal::RequireNumber(poses[i], "best_Q", pw);
-      r.pickable.best_grasp = internal::RequireInt(poses[i], "best_grasp", pw);
+      r.pose.probability = pose.field("probability").number();
+      r.pose.down_P = pose.field("down").vector(3);
+      r.pose.height = pose.field("height").coordinate();
+      r.pose.margin = pose.field("margin").coordinate();
+      r.pose.X_TP = pose.field("table_from_part").pose();
+      r.pickable.pickable = pose.field("pickable").integer(0, std::numeric_limits<int>::max());
+      r.pickable.best_Q = pose.field("best_Q").number();
+      r.pickable.best_grasp = pose.field("best_grasp").integer(-1, std::numeric_limits<int>::max());
       a.resting_poses.push_back(r);
     }
   }
   return a;
 }
 
-quality::GraspSet GraspSetFromValue(const Json& j, const std::string& where) {
-  internal::RequireFormat(j, kFormat, kVersion, where);
+quality::GraspSet GraspSetFromValue(const Json& json, const std::string& where) {
+  constexpr int kIntMin = std::numeric_limits<int>::min(), kIntMax = std::numeric_limits<int>::max();
+  const internal::JsonView j(json, where);
+  j.RequireFormat(kFormat, kVersion);
   quality::GraspSet set;
-  const Json& part = internal::RequireField(j, "part", where);
-  set.part_name = internal::RequireString(part, "name", where + ": part");
-  set.part_hash = internal::RequireString(part, "hash", where + ": part");
+  const internal::JsonView part = j.field("part");
+  set.part_name = part.field("name").string();
+  set.part_hash = ParseHash(part.field("hash"));
   // Optional: where the part came from (files written before they were recorded still load).
-  if (part.contains("path")) set.part_path = internal::RequireString(part, "path", where + ": part");
-  if (part.contains("unit")) set.part_unit = internal::RequireString(part, "unit", where + ": part");
-  const Json& gripper = internal::RequireField(j, "gripper", where);
-  set.gripper_name = internal::RequireString(gripper, "name", where + ": gripper");
-  set.gripper_hash = internal::RequireString(gripper, "hash", where + ": gripper");
-  set.parameters = ParametersFromJson(internal::RequireField(j, "parameters", where), where + ": parameters");
-  const Json& funnel = internal::RequireField(j, "funnel", where);
-  const std::string fw = where + ": funnel";
-  set.funnel = {RequireCount(funnel, "samples", fw), RequireCount(funnel, "feasible", fw),
-                RequireCount(funnel, "stable", fw), RequireCount(funnel, "robust", fw)};
-  // Optional: files written before the analysis existed.
-  if (j.contains("analysis")) set.analysis = AnalysisFromJson(j.at("analysis"), where + ": analysis");
-  const Json& grasps = internal::RequireField(j, "grasps", where);
-  if (!grasps.is_array()) throw InputError(internal::FieldPath(where, "grasps") + ": expected an array");
-  set.grasps.reserve(grasps.size());
-  for (size_t i = 0; i < grasps.size(); ++i) {
-    const std::string at = where + ": grasps[" + std::to_string(i) + "]";
-    const Json& g = grasps[i];
-    quality::Grasp grasp;
-    grasp.id = internal::RequireInt(g, "id", at);
-    grasp.name = internal::RequireString(g, "name", at);
-    const Json& grid = internal::RequireField(g, "grid", at);
-    if (!grid.is_null()) {
-      const Json wrapper = {{"grid", grid}};
-      const Eigen::VectorXd v = internal::RequireVector(wrapper, "grid", 4, at);
-      grasp.grid = grasp::GridIndex{static_cast<int>(v[0]), static_cast<int>(v[1]), static_cast<int>(v[2]),
-                                    static_cast<int>(v[3])};
+  if (part.has("path")) set.part_path = part.field("path").string();
+  if (part.has("unit")) {
+    const internal::JsonView unit = part.field("unit");
+    set.part_unit = unit.string();
+    try {
+      UnitScale(set.part_unit);  // tools reload the part with it
+    } catch (const InputError&) {
+      unit.Fail("one of \"m\", \"cm\", \"mm\", \"inch\"");
     }
-    grasp.X_PG = ParseUnitPose(internal::RequireField(g, "pose", at), at + ": pose");
-    const Json& feasible = internal::RequireField(g, "feasible", at);
-    if (!feasible.is_boolean()) throw InputError(internal::FieldPath(at, "feasible") + ": expected true or false");
-    grasp.feasible = feasible.get<bool>();
-    grasp.q = internal::RequireNumber(g, "q", at);
-    grasp.r = internal::RequireNumber(g, "r", at);
-    grasp.Q = internal::RequireNumber(g, "Q", at);
-    const Json& contacts = internal::RequireField(g, "contacts", at);
-    grasp.points = ParseRows(contacts, "points", at + ": contacts");
-    grasp.normals = ParseRows(contacts, "normals", at + ": contacts");
+  }
+  const internal::JsonView gripper = j.field("gripper");
+  set.gripper_name = gripper.field("name").string();
+  set.gripper_hash = ParseHash(gripper.field("hash"));
+  set.parameters = ParametersFromJson(j.field("parameters"));
+  const internal::JsonView funnel = j.field("funnel");
+  set.funnel = {funnel.field("samples").count(), funnel.field("feasible").count(), funnel.field("stable").count(),
+                funnel.field("robust").count()};
+  // Optional: files written before the analysis existed.
+  if (j.has("analysis")) set.analysis = AnalysisFromJson(j.field("analysis"));
+  const internal::JsonView grasps = j.field("grasps");
+  // Every grasp is in memory already, parsed: the file's size (kMaxJsonFileBytes) bounds the count.
+  const std::size_t n = grasps.array(std::numeric_limits<std::size_t>::max());
+  set.grasps.reserve(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    const internal::JsonView g = grasps.at(i);
+    quality::Grasp grasp;
+    grasp.id = g.field("id").integer(kIntMin, kIntMax);
+    grasp.name = g.field("name").string();
+    const internal::JsonView grid = g.field("grid");
+    if (grid.missing() || !grid.json().is_null()) {
+      grid.array(4, 4);
+      grasp.grid = grasp::GridIndex{grid.at(0).integer(0, kIntMax), grid.at(1).integer(kIntMin, kIntMax),
+                                    grid.at(2).integer(kIntMin, kIntMax), grid.at(3).integer(kIntMin, kIntMax)};
+    }
+    grasp.X_PG = ParseUnitPose(g.field("pose"));
+    grasp.feasible = g.field("feasible").boolean();
+    grasp.q = g.field("q").number();
+    grasp.r = g.field("r").number();
+    grasp.Q = g.field("Q").number();
+    const internal::JsonView contacts = g.field("contacts");
+    grasp.points = ParseRows(contacts.field("points"), /*normals=*/false);
+    grasp.normals = ParseRows(contacts.field("normals"), /*normals=*/true);
     if (grasp.points.rows() != grasp.normals.rows())
-      throw InputError(at + ": contacts: " + std::to_string(grasp.points.rows()) + " points but " +
-                       std::to_string(grasp.normals.rows()) + " normals");
+      contacts.field("normals").Fail(std::to_string(grasp.points.rows()) + " normals, one per point",
+                                     std::to_string(grasp.normals.rows()));
     set.grasps.push_back(std::move(grasp));
   }
   return set;
@@ -286,16 +311,15 @@ std::string GraspSetToJson(const quality::GraspSet& set) {
 void SaveGraspSet(const quality::GraspSet& set, const std::string& path) { WriteFileAtomic(path, GraspSetToJson(set)); }
 
 std::vector<quality::GraspPose> LoadGraspPoses(const std::string& path) {
-  const Json j = internal::ReadJsonFile(path);
-  internal::RequireFormat(j, kPosesFormat, kVersion, path);
-  const Json& poses = internal::RequireField(j, "poses", path);
-  if (!poses.is_array() || poses.empty())
-    throw InputError(internal::FieldPath(path, "poses") + ": expected a non-empty array of {\"name\", \"pose\"}");
+  const Json json = internal::ReadJsonFile(path);
+  const internal::JsonView j(json, path);
+  j.RequireFormat(kPosesFormat, kVersion);
+  const internal::JsonView poses = j.field("poses");
+  const std::size_t n = poses.array(std::numeric_limits<std::size_t>::max(), 1);
   std::vector<quality::GraspPose> out;
-  for (size_t i = 0; i < poses.size(); ++i) {
-    const std::string at = path + ": poses[" + std::to_string(i) + "]";
-    out.push_back({internal::RequireString(poses[i], "name", at),
-                   internal::ParsePose(internal::RequireField(poses[i], "pose", at), at + ": pose")});
+  for (std::size_t i = 0; i < n; ++i) {
+    const internal::JsonView pose = poses.at(i);
+    out.push_back({pose.field("name").string(), pose.field("pose").pose()});
   }
   return out;
 }

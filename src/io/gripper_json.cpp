@@ -12,21 +12,23 @@ namespace {
 constexpr const char* kFormat = "bestpick.gripper";
 constexpr int kVersion = 1;
 
-gripper::Gripper GripperFromValue(const Json& j, const std::string& where) {
-  internal::RequireFormat(j, kFormat, kVersion, where);
-  const std::string type = internal::RequireString(j, "type", where);
-  if (type != "parallel")
-    throw InputError(internal::FieldPath(where, "type") + ": expected 'parallel', got '" + type + "'");
+gripper::Gripper GripperFromValue(const Json& json, const std::string& where) {
+  const internal::JsonView j(json, where);
+  j.RequireFormat(kFormat, kVersion);
+  const internal::JsonView type = j.field("type");
+  if (type.string() != "parallel") type.Fail("\"parallel\"");
   gripper::ParallelGripperParams p;
-  p.name = internal::RequireString(j, "name", where);
-  p.opening = internal::RequirePositive(j, "opening", where);
-  const Json& finger = internal::RequireField(j, "finger", where);
-  const std::string finger_where = where + ": finger";
-  p.finger_thickness = internal::RequirePositive(finger, "thickness", finger_where);
-  p.finger_width = internal::RequirePositive(finger, "width", finger_where);
-  p.finger_length = internal::RequirePositive(finger, "length", finger_where);
-  p.tip = internal::RequireNumber(j, "tip", where);
-  p.palm_size = internal::RequireVector(internal::RequireField(j, "palm", where), "size", 3, where + ": palm");
+  p.name = j.field("name").string();
+  // Every dimension in metres, at most kMaxCoordinate: a finger 2^64 m wide used to hang the sweep.
+  p.opening = j.field("opening").length();
+  const internal::JsonView finger = j.field("finger");
+  p.finger_thickness = finger.field("thickness").length();
+  p.finger_width = finger.field("width").length();
+  p.finger_length = finger.field("length").length();
+  p.tip = j.field("tip").coordinate();
+  const internal::JsonView palm_size = j.field("palm").field("size");
+  palm_size.array(3, 3);
+  p.palm_size = {palm_size.at(0).length(), palm_size.at(1).length(), palm_size.at(2).length()};
   try {
     return gripper::Gripper::Parallel(p);
   } catch (const InputError& e) {

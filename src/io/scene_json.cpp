@@ -2,9 +2,11 @@
 
 #include <cmath>
 #include <filesystem>
+#include <limits>
 
 #include "bestpick/core/error.hpp"
 #include "bestpick/core/file_io.hpp"
+#include "bestpick/core/units.hpp"
 #include "core/json_internal.hpp"
 
 namespace bestpick::io {
@@ -16,8 +18,20 @@ namespace {
 constexpr const char* kFormat = "bestpick.scene";
 constexpr int kVersion = 1;
 
-std::string OptionalString(const Json& object, const char* key, const std::string& where) {
-  return object.contains(key) ? internal::RequireString(object, key, where) : std::string();
+// Plausibility limits of a scene file (documented in the README).
+// Candidates are swept one by one against every grasp: 1000 is far above a bin's content and keeps a run bounded.
+constexpr std::size_t kMaxCandidates = 1000;
+// Parts of a simulated pile's ground truth.
+constexpr std::size_t kMaxParts = 100000;
+// Intrinsics of a real camera: focal lengths in pixels, image sides; the size decides image allocations.
+constexpr double kMinFocalPixels = 1.0;
+constexpr double kMaxFocalPixels = 1e6;
+constexpr int kMaxImageSide = 20000;
+// A depth PNG holds 16-bit counts: 1 m per count is far beyond any sensor.
+constexpr double kMaxMetresPerCount = 1.0;
+
+std::string OptionalString(const internal::JsonView& object, const char* key) {
+  return object.has(key) ? object.field(key).string() : std::string();
 }
 
 Json CameraToJson(const scene::StereoCamera& camera) {
@@ -29,20 +43,21 @@ Json CameraToJson(const scene::StereoCamera& camera) {
           {"world_from_camera", internal::PoseToJsonValue(camera.world_from_left)}};
 }
 
-scene::StereoCamera CameraFromJson(const Json& j, const std::string& where) {
+scene::StereoCamera CameraFromJson(const internal::JsonView& j) {
   scene::StereoCamera camera;
-  const Json& rows = internal::RequireField(j, "K", where);
-  if (!rows.is_array() || rows.size() != 3) throw InputError(internal::FieldPath(where, "K") + ": expected 3 rows");
+  const internal::JsonView rows = j.field("K");
+  rows.array(3, 3);
   Eigen::Matrix3d K;
-  for (int r = 0; r < 3; ++r) {
-    K.row(r) = internal::RequireVector(Json{{"row", rows[r]}}, "row", 3, where + ": K[" + std::to_string(r) + "]");
-  }
-  camera.intrinsics = scene::PinholeCamera::FromK(K, internal::RequireInt(j, "width", where),
-                                                  internal::RequireInt(j, "height", where), where);
-  if (j.contains("baseline")) camera.baseline = internal::RequirePositive(j, "baseline", where);
-  if (j.contains("world_from_camera")) {
-    camera.world_from_left = internal::ParsePose(j["world_from_camera"], where + ".world_from_camera");
-  }
+  for (int r = 0; r < 3; ++r) K.row(r) = rows.at(r).vector(3);
+  // fx, fy in pixels; the principal point within two image sides of the origin.
+  rows.at(0).at(0).in_range(kMinFocalPixels, kMaxFocalPixels);
+  rows.at(1).at(1).in_range(kMinFocalPixels, kMaxFocalPixels);
+  rows.at(0).at(2).in_range(-2.0 * kMaxImageSide, 2.0 * kMaxImageSide);
+  rows.at(1).at(2).in_range(-2.0 * kMaxImageSide, 2.0 * kMaxImageSide);
+  camera.intrinsics = scene::PinholeCamera::FromK(K, j.field("width").integer(1, kMaxImageSide),
+                                                  j.field("height").integer(1, kMaxImageSide), rows.where());
+  if (j.has("baseline")) camera.baseline = j.field("baseline").length();
+  if (j.has("world_from_camera")) camera.world_from_left = j.field("world_from_camera").pose();
   return camera;
 }
 
@@ -56,11 +71,10 @@ Json StereoToJson(const scene::SgbmParameters& p) {
 }
 
 // Every field optional: absent ones keep their defaults.
-scene::SgbmParameters StereoFromJson(const Json& j, const std::string& where) {
+scene::SgbmParameters StereoFromJson(const internal::JsonView& j) {
   scene::SgbmParameters p;
-  if (!j.is_object()) throw InputError(where + ": expected an object of StereoSGBM parameters");
+  if (j.missing() || !j.json().is_object()) j.Fail("an object of StereoSGBM parameters");
   const std::pair<const char*, int*> ints[] = {{"min_disparity", &p.min_disparity},
-                                               {"num_disparities", &p.num_disparities},
                                                {"block_size", &p.block_size},
                                                {"p1", &p.p1},
                                                {"p2", &p.p2},
@@ -70,10 +84,12 @@ scene::SgbmParameters StereoFromJson(const Json& j, const std::string& where) {
                                                {"speckle_window_size", &p.speckle_window_size},
                                                {"speckle_range", &p.speckle_range}};
   for (const auto& [key, field] : ints) {
-    if (j.contains(key)) *field = internal::RequireInt(j, key, where);
+    if (j.has(key)) *field = j.field(key).integer(std::numeric_limits<int>::min(), std::numeric_limits<int>::max());
   }
-  if (j.contains("mode")) p.mode = internal::RequireString(j, "mode", where);
-  p.Validate(where);
+  // The disparity range is a width in pixels (OpenCV allocates per disparity); Validate checks the rest.
+  if (j.has("num_disparities")) p.num_disparities = j.field("num_disparities").integer(1, kMaxImageSide);
+  if (j.has("mode")) p.mode = j.field("mode").string();
+  p.Validate(j.where());
   return p;
 }
 
@@ -85,17 +101,17 @@ Json BinToJson(const scene::Bin& bin) {
           {"world_from_bin", internal::PoseToJsonValue(bin.world_from_bin)}};
 }
 
-scene::Bin BinFromJson(const Json& j, const std::string& where) {
+scene::Bin BinFromJson(const internal::JsonView& j) {
   scene::Bin bin;
-  const Eigen::VectorXd inner = internal::RequireVector(j, "inner_size", 2, where);
-  bin.inner_x = inner[0];
-  bin.inner_y = inner[1];
-  bin.wall_height = internal::RequirePositive(j, "wall_height", where);
-  bin.wall_thickness = internal::RequirePositive(j, "wall_thickness", where);
-  bin.floor_thickness = internal::RequirePositive(j, "floor_thickness", where);
-  bin.world_from_bin = internal::ParsePose(internal::RequireField(j, "world_from_bin", where),
-                                           where + ".world_from_bin");
-  bin.Validate(where);
+  const internal::JsonView inner = j.field("inner_size");
+  inner.array(2, 2);
+  bin.inner_x = inner.at(0).length();
+  bin.inner_y = inner.at(1).length();
+  bin.wall_height = j.field("wall_height").length();
+  bin.wall_thickness = j.field("wall_thickness").length();
+  bin.floor_thickness = j.field("floor_thickness").length();
+  bin.world_from_bin = j.field("world_from_bin").pose();
+  bin.Validate(j.where());
   return bin;
 }
 
@@ -146,62 +162,64 @@ std::string SceneToJson(const SceneDescription& scene) {
 }
 
 SceneDescription SceneFromJson(const std::string& json_text, const std::string& where) {
-  const Json j = internal::ParseJson(json_text, where);
-  internal::RequireFormat(j, kFormat, kVersion, where);
+  const Json json = internal::ParseJson(json_text, where);
+  const internal::JsonView j(json, where);
+  j.RequireFormat(kFormat, kVersion);
   SceneDescription scene;
-  if (j.contains("part")) {
-    const std::string at = where + ".part";
-    scene.part_path = internal::RequireString(j["part"], "path", at);
-    if (j["part"].contains("unit")) scene.part_unit = internal::RequireString(j["part"], "unit", at);
-  }
-  scene.camera = CameraFromJson(internal::RequireField(j, "camera", where), where + ".camera");
-  if (j.contains("images")) {
-    const Json& images = j["images"];
-    const std::string at = where + ".images";
-    if (!images.is_object()) throw InputError(at + ": expected an object");
-    scene.left_path = OptionalString(images, "left", at);
-    scene.right_path = OptionalString(images, "right", at);
-    scene.calibration_path = OptionalString(images, "calibration", at);
-    scene.depth_path = OptionalString(images, "depth", at);
-    if (images.contains("depth_metres_per_count")) {
-      scene.depth_metres_per_count = internal::RequirePositive(images, "depth_metres_per_count", at);
-    }
-    if (scene.left_path.empty() != scene.right_path.empty()) {
-      throw InputError(at + ": give both 'left' and 'right' images of the stereo pair, or neither");
-    }
-  }
-  if (j.contains("stereo")) scene.stereo = StereoFromJson(j["stereo"], where + ".stereo");
-  if (j.contains("bin")) scene.bin = BinFromJson(j["bin"], where + ".bin");
-  if (j.contains("ground_truth")) {
-    const std::string at = where + ".ground_truth";
-    const Json& parts = internal::RequireField(j["ground_truth"], "world_from_parts", at);
-    if (!parts.is_array()) throw InputError(internal::FieldPath(at, "world_from_parts") + ": expected an array");
-    for (size_t i = 0; i < parts.size(); ++i) {
-      scene.world_from_parts.push_back(internal::ParsePose(parts[i], at + ".world_from_parts[" + std::to_string(i) + "]"));
-    }
-  }
-  const Json& candidates = internal::RequireField(j, "candidates", where);
-  if (!candidates.is_array()) throw InputError(internal::FieldPath(where, "candidates") + ": expected an array");
-  for (size_t i = 0; i < candidates.size(); ++i) {
-    const std::string at = where + ".candidates[" + std::to_string(i) + "]";
-    scene::SceneCandidate c;
-    c.id = internal::RequireInt(candidates[i], "id", at);
-    c.camera_from_part = internal::ParsePose(internal::RequireField(candidates[i], "camera_from_part", at),
-                                             at + ".camera_from_part");
-    if (candidates[i].contains("part_index")) {
-      c.part_index = internal::RequireInt(candidates[i], "part_index", at);
-      if (c.part_index < 0 || c.part_index >= static_cast<int>(scene.world_from_parts.size())) {
-        throw InputError(internal::FieldPath(at, "part_index") + ": expected an index into ground_truth's " +
-                         std::to_string(scene.world_from_parts.size()) + " parts, got " +
-                         std::to_string(c.part_index));
+  if (j.has("part")) {
+    const internal::JsonView part = j.field("part");
+    scene.part_path = part.field("path").string();
+    if (part.has("unit")) {
+      const internal::JsonView unit = part.field("unit");
+      scene.part_unit = unit.string();
+      try {
+        UnitScale(scene.part_unit);  // the part is loaded with it
+      } catch (const InputError&) {
+        unit.Fail("one of \"m\", \"cm\", \"mm\", \"inch\"");
       }
     }
-    if (candidates[i].contains("visible_fraction")) {
-      c.visible_fraction = internal::RequireNumber(candidates[i], "visible_fraction", at);
+  }
+  scene.camera = CameraFromJson(j.field("camera"));
+  if (j.has("images")) {
+    const internal::JsonView images = j.field("images");
+    if (!images.json().is_object()) images.Fail("an object");
+    scene.left_path = OptionalString(images, "left");
+    scene.right_path = OptionalString(images, "right");
+    scene.calibration_path = OptionalString(images, "calibration");
+    scene.depth_path = OptionalString(images, "depth");
+    if (images.has("depth_metres_per_count")) {
+      const internal::JsonView scale = images.field("depth_metres_per_count");
+      scene.depth_metres_per_count = scale.positive();
+      if (scene.depth_metres_per_count > kMaxMetresPerCount) scale.Fail("a number > 0 and at most 1 (m per count)");
     }
+    if (scene.left_path.empty() != scene.right_path.empty()) {
+      images.Refuse("give both 'left' and 'right' images of the stereo pair, or neither");
+    }
+  }
+  if (j.has("stereo")) scene.stereo = StereoFromJson(j.field("stereo"));
+  if (j.has("bin")) scene.bin = BinFromJson(j.field("bin"));
+  if (j.has("ground_truth")) {
+    const internal::JsonView parts = j.field("ground_truth").field("world_from_parts");
+    const std::size_t n = parts.array(kMaxParts);
+    for (std::size_t i = 0; i < n; ++i) scene.world_from_parts.push_back(parts.at(i).pose());
+  }
+  const internal::JsonView candidates = j.field("candidates");
+  // At least one candidate: a scene without one has nothing to pick.
+  const std::size_t n = candidates.array(kMaxCandidates, 1);
+  for (std::size_t i = 0; i < n; ++i) {
+    const internal::JsonView candidate = candidates.at(i);
+    scene::SceneCandidate c;
+    c.id = candidate.field("id").integer(std::numeric_limits<int>::min(), std::numeric_limits<int>::max());
+    c.camera_from_part = candidate.field("camera_from_part").pose();
+    if (candidate.has("part_index")) {
+      const internal::JsonView index = candidate.field("part_index");
+      if (scene.world_from_parts.empty()) index.Fail("no part index (ground_truth has no parts)");
+      c.part_index = index.integer(0, static_cast<int>(scene.world_from_parts.size()) - 1);
+    }
+    if (candidate.has("visible_fraction")) c.visible_fraction = candidate.field("visible_fraction").number();
     scene.candidates.push_back(c);
   }
-  if (j.contains("generator")) scene.generator_json = j["generator"].dump();
+  if (j.has("generator")) scene.generator_json = j.field("generator").json().dump();
   return scene;
 }
 

@@ -1,5 +1,7 @@
 #include "bestpick/io/wireframe_json.hpp"
 
+#include <limits>
+
 #include "bestpick/core/error.hpp"
 #include "bestpick/core/file_io.hpp"
 #include "bestpick/core/units.hpp"
@@ -13,25 +15,27 @@ namespace {
 constexpr const char* kFormat = "bestpick.wireframe";
 constexpr int kVersion = 1;
 
-mesh::Wireframe WireframeFromValue(const Json& j, const std::string& where) {
-  internal::RequireFormat(j, kFormat, kVersion, where);
-  const Json& segments = internal::RequireField(j, "segments", where);
-  if (!segments.is_array() || segments.empty())
-    throw InputError(internal::FieldPath(where, "segments") + ": expected a non-empty array of {\"a\", \"b\"}");
+mesh::Wireframe WireframeFromValue(const Json& json, const std::string& where) {
+  const internal::JsonView j(json, where);
+  j.RequireFormat(kFormat, kVersion);
   // "unit" is optional (metres by default), for wire-frames written by hand in the part's CAD unit.
   double scale = 1.0;
-  if (j.contains("unit")) {
+  if (j.has("unit")) {
+    const internal::JsonView unit = j.field("unit");
     try {
-      scale = UnitScale(internal::RequireString(j, "unit", where));
-    } catch (const InputError& e) {
-      throw InputError(internal::FieldPath(where, "unit") + ": " + e.what());
+      scale = UnitScale(unit.string());
+    } catch (const InputError&) {
+      unit.Fail("one of \"m\", \"cm\", \"mm\", \"inch\"");
     }
   }
+  const internal::JsonView segments = j.field("segments");
+  // No count limit beyond the file's size: every segment is in memory already, parsed.
+  const std::size_t n = segments.array(std::numeric_limits<std::size_t>::max(), 1);
   std::vector<mesh::Segment> out;
-  for (size_t i = 0; i < segments.size(); ++i) {
-    const std::string at = where + ": segments[" + std::to_string(i) + "]";
-    out.push_back({scale * internal::RequireVector(segments[i], "a", 3, at),
-                   scale * internal::RequireVector(segments[i], "b", 3, at)});
+  out.reserve(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    const internal::JsonView segment = segments.at(i);
+    out.push_back({segment.field("a").point(scale), segment.field("b").point(scale)});
   }
   try {
     return mesh::Wireframe(std::move(out));

@@ -73,17 +73,17 @@ def test_bad_files_raise_input_error(coarse_set, tmp_path):
     coarse_set.save(str(path))
     text = path.read_text()
     (tmp_path / "truncated.json").write_text(text[: len(text) // 3])
-    with pytest.raises(bestpick.InputError, match="truncated.json: not valid JSON"):
+    with pytest.raises(bestpick.InputError, match=r"truncated.json: line \d+, column \d+: unexpected end of file"):
         bestpick.GraspSet.load(str(tmp_path / "truncated.json"))
     data = json.loads(text)
     data["version"] = 7
     (tmp_path / "v7.json").write_text(json.dumps(data))
-    with pytest.raises(bestpick.InputError, match="field 'version'"):
+    with pytest.raises(bestpick.InputError, match="version: expected 1"):
         bestpick.GraspSet.load(str(tmp_path / "v7.json"))
     data = json.loads(text)
     del data["grasps"][0]["Q"]
     (tmp_path / "noQ.json").write_text(json.dumps(data))
-    with pytest.raises(bestpick.InputError, match=r"grasps\[0\]: field 'Q' is missing"):
+    with pytest.raises(bestpick.InputError, match=r"grasps\[0\]\.Q: expected a number, got nothing \(the field is missing\)"):
         bestpick.GraspSet.load(str(tmp_path / "noQ.json"))
     with pytest.raises(bestpick.InputError, match="method"):
         bestpick.generate_grasps(part=bestpick.make_conrod(), wireframe=bestpick.conrod_wireframe(),

@@ -29,5 +29,5 @@ def test_gripper_bad_input(tmp_path):
     with pytest.raises(bestpick.InputError, match="clearance level: expected 1, 2 or 3"):
         bestpick.Gripper.default().bodies(clearance=5)
     (tmp_path / "g.json").write_text('{"format": "bestpick.gripper", "version": 2}')
-    with pytest.raises(bestpick.InputError, match="g.json: field 'version'"):
+    with pytest.raises(bestpick.InputError, match="g.json: version: expected 1"):
         bestpick.Gripper.load(str(tmp_path / "g.json"))

@@ -17,8 +17,9 @@ struct BopCamera {
 };
 
 /// \param image_id the entry of a per-image file to read; "" = the lowest id
-/// \throws InputError naming the file and field: a missing file, malformed JSON, no cam_K (or fx…), a bad matrix
-///         or depth_scale, an image id not in the file
+/// \throws InputError naming the file and field path: a missing file, malformed JSON, no cam_K (or fx…), a bad
+///         matrix (fx, fy in [1, 1e6] px, cx, cy within ±40000 px), width or height outside 1..20000, a depth_scale
+///         not in (0, 1000], an image id not in the file
 BopCamera LoadBopCamera(const std::string& path, const std::string& image_id = "");
 
 }  // namespace bestpick::io

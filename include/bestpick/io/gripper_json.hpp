@@ -8,8 +8,9 @@
 
 namespace bestpick::io {
 
-/// \throws InputError naming the file and field: missing file, malformed JSON, wrong format or version, a missing
-///         or invalid dimension
+/// \throws InputError naming the file and field path (or line and column for text that is not JSON): missing file,
+///         malformed JSON, wrong format or version, a missing or invalid dimension (every length > 0 and at most
+///         1 km)
 gripper::Gripper LoadGripper(const std::string& path);
 /// `where` names the text's origin in errors.
 gripper::Gripper GripperFromJson(const std::string& json_text, const std::string& where = "gripper");

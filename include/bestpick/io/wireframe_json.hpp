@@ -8,8 +8,9 @@
 
 namespace bestpick::io {
 
-/// \throws InputError naming the file and field (missing file, malformed JSON, wrong format or version, a segment
-///         that is not two finite 3-vectors, a zero-length segment, no segments)
+/// \throws InputError naming the file and field path, or line and column (missing file, malformed JSON, wrong
+///         format or version, an unknown unit, a segment that is not two 3-vectors, a coordinate beyond 1 km in the
+///         file's unit, a zero-length segment, no segments)
 mesh::Wireframe LoadWireframe(const std::string& path);
 mesh::Wireframe WireframeFromJson(const std::string& json_text, const std::string& where = "wire-frame");
 std::string WireframeToJson(const mesh::Wireframe& wireframe);

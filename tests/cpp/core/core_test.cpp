@@ -56,11 +56,11 @@ TEST(Pose, QuaternionIsRosOrderAndNormalised) {
 }
 
 TEST(Pose, BadInputs) {
-  BESTPICK_EXPECT_THROWS_MESSAGE(PoseFromJson("{", "cHp"), InputError, "cHp: not valid JSON");
+  BESTPICK_EXPECT_THROWS_MESSAGE(PoseFromJson("{", "cHp"), InputError, "cHp: line 1, column 2: unexpected end of file");
   BESTPICK_EXPECT_THROWS_MESSAGE(PoseFromJson(R"({"position": [1, 2]})", "cHp"), InputError,
-                                 "cHp: field 'position': expected an array of 3");
+                                 "cHp: position: expected 3 coordinates, got 2");
   BESTPICK_EXPECT_THROWS_MESSAGE(PoseFromJson(R"({"position": [1, 2, 3]})", "cHp"), InputError,
-                                 "field 'quaternion' is missing");
+                                 "cHp: quaternion: expected 4 numbers, got nothing \\(the field is missing\\)");
   BESTPICK_EXPECT_THROWS_MESSAGE(PoseFromJson(R"({"position": [1, 2, 3], "quaternion": [0, 0, 0, 0]})", "cHp"),
                                  InputError, "zero norm");
   BESTPICK_EXPECT_THROWS_MESSAGE(

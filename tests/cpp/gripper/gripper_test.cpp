@@ -65,7 +65,7 @@ TEST(GripperJson, BadFiles) {
   testing::ScratchDir dir;
   BESTPICK_EXPECT_THROWS_MESSAGE(io::LoadGripper(dir.file("none.json")), InputError, "none.json: no such file");
   dir.write("bad.json", "{\"format\": \"bestpick.gripper\", ");
-  BESTPICK_EXPECT_THROWS_MESSAGE(io::LoadGripper(dir.file("bad.json")), InputError, "bad.json: not valid JSON");
+  BESTPICK_EXPECT_THROWS_MESSAGE(io::LoadGripper(dir.file("bad.json")), InputError, "bad.json: line 1, column 32: unexpected end of file");
   std::string text = io::GripperToJson(Gripper::Default());
   auto replaced = [&](const std::string& from, const std::string& to) {
     std::string t = text;
@@ -73,15 +73,15 @@ TEST(GripperJson, BadFiles) {
     return t;
   };
   BESTPICK_EXPECT_THROWS_MESSAGE(io::GripperFromJson(replaced("\"version\": 1", "\"version\": 9"), "g.json"), InputError,
-                                 "g.json: field 'version': this bestpick reads version 1, the file has version 9");
+                                 "g.json: version: expected 1 \\(the version this bestpick reads\\), got 9");
   BESTPICK_EXPECT_THROWS_MESSAGE(io::GripperFromJson(replaced("\"opening\": 0.08", "\"opening\": \"wide\""), "g.json"),
-                                 InputError, "g.json: field 'opening': expected a number");
+                                 InputError, "g.json: opening: expected a length > 0 and at most 1000 m, got \"wide\"");
   BESTPICK_EXPECT_THROWS_MESSAGE(io::GripperFromJson(replaced("\"opening\": 0.08", "\"opening\": -0.08"), "g.json"),
-                                 InputError, "g.json: field 'opening': expected a number > 0");
+                                 InputError, "g.json: opening: expected a length > 0 and at most 1000 m, got -0.08");
   BESTPICK_EXPECT_THROWS_MESSAGE(io::GripperFromJson(replaced("\"opening\": 0.08,", ""), "g.json"), InputError,
-                                 "g.json: field 'opening' is missing");
+                                 "g.json: opening: expected a length .*, got nothing \\(the field is missing\\)");
   BESTPICK_EXPECT_THROWS_MESSAGE(io::GripperFromJson(replaced("\"parallel\"", "\"vacuum\""), "g.json"), InputError,
-                                 "g.json: field 'type': expected 'parallel'");
+                                 "g.json: type: expected \"parallel\", got \"vacuum\"");
 }
 
 }  // namespace

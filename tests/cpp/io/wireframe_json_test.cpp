@@ -25,21 +25,21 @@ TEST(WireframeJson, OptionalUnitScalesToMetres) {
   EXPECT_DOUBLE_EQ(w.segments()[0].b.z(), 0.025);
   BESTPICK_EXPECT_THROWS_MESSAGE(
       WireframeFromJson(R"({"format": "bestpick.wireframe", "version": 1, "unit": "ft", "segments": [{"a": [0, 0, 0], "b": [0, 0, 1]}]})", "w.json"),
-      InputError, "w.json: field 'unit': unit: expected one of m, cm, mm, inch");
+      InputError, "w.json: unit: expected one of \"m\", \"cm\", \"mm\", \"inch\", got \"ft\"");
 }
 
 TEST(WireframeJson, BadFiles) {
   const std::string head = R"({"format": "bestpick.wireframe", "version": 1, "segments": )";
   BESTPICK_EXPECT_THROWS_MESSAGE(WireframeFromJson(head + "[]}", "w.json"), InputError,
-                                 "w.json: field 'segments': expected a non-empty array");
+                                 "w.json: segments: expected a non-empty array, got an empty one");
   BESTPICK_EXPECT_THROWS_MESSAGE(WireframeFromJson(head + R"([{"a": [0, 0, 0], "b": [0, 0]}]})", "w.json"),
-                                 InputError, "w.json: segments\\[0\\]: field 'b': expected an array of 3");
+                                 InputError, "w.json: segments\\[0\\].b: expected 3 coordinates, got 2");
   BESTPICK_EXPECT_THROWS_MESSAGE(WireframeFromJson(head + R"([{"a": [0, 0, 0], "b": [0, 0, 0]}]})", "w.json"),
                                  InputError, "w.json: wire-frame: segment 0 has zero length");
   BESTPICK_EXPECT_THROWS_MESSAGE(WireframeFromJson(R"({"format": "bestpick.gripper", "version": 1})", "w.json"),
-                                 InputError, "field 'format': expected 'bestpick.wireframe'");
+                                 InputError, "w.json: format: expected \"bestpick.wireframe\", got \"bestpick.gripper\"");
   BESTPICK_EXPECT_THROWS_MESSAGE(WireframeFromJson(head + R"([{"a": [0, 0, 0], "b": [0, 0, 1]})", "w.json"),
-                                 InputError, "w.json: not valid JSON");  // truncated
+                                 InputError, "w.json: line 1, column [0-9]+: unexpected end of file");  // truncated
 }
 
 }  // namespace

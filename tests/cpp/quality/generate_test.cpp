@@ -140,18 +140,18 @@ TEST(GraspSetJson, RoundTripAndBadFiles) {
     return t;
   };
   BESTPICK_EXPECT_THROWS_MESSAGE(io::GraspSetFromJson(replaced("\"version\": 1", "\"version\": 2"), "g.json"),
-                                 InputError, "g.json: field 'version'");
+                                 InputError, "g.json: version: expected 1");
   BESTPICK_EXPECT_THROWS_MESSAGE(io::GraspSetFromJson(replaced("\"rho\":", "\"rhox\":"), "g.json"), InputError,
-                                 "g.json: parameters: field 'rho' is missing");
+                                 "g.json: parameters.rho: expected a length > 0 and at most 1000 m, got nothing \\(the field is missing\\)");
   BESTPICK_EXPECT_THROWS_MESSAGE(io::GraspSetFromJson(text.substr(0, text.size() / 2), "g.json"), InputError,
-                                 "g.json: not valid JSON");
+                                 "g.json: line [0-9]+, column [0-9]+: ");
   // A quaternion scaled by 2 is not a rotation a grasp file can hold.
   std::string bad = text;
   const auto q = bad.find("\"quaternion\"", bad.find("\"grasps\": ["));
   const auto open = bad.find('[', q), close = bad.find(']', q);
   bad.replace(open, close - open + 1, "[0, 0, 0, 2]");
   BESTPICK_EXPECT_THROWS_MESSAGE(io::GraspSetFromJson(bad, "g.json"), InputError,
-                                 "g.json: grasps\\[0\\]: pose: field 'quaternion' must have unit norm");
+                                 "g.json: grasps\\[0\\].pose.quaternion: expected a quaternion of unit norm");
   BESTPICK_EXPECT_THROWS_MESSAGE(io::LoadGraspSet(dir.file("none.json")), InputError, "none.json: no such file");
 }
 

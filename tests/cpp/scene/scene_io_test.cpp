@@ -204,17 +204,17 @@ TEST(SceneJson, RefusesBrokenFilesNamingTheField) {
     return text.replace(at, from.size(), to);
   };
   BESTPICK_EXPECT_THROWS_MESSAGE(io::SceneFromJson(good.substr(0, good.size() / 2), "s.json"), InputError,
-                                 "s.json: not valid JSON");
+                                 "s.json: line [0-9]+, column [0-9]+: unexpected end of file");
   BESTPICK_EXPECT_THROWS_MESSAGE(io::SceneFromJson(with("bestpick.scene", "bestpick.grasps"), "s.json"), InputError,
-                                 "field 'format'");
+                                 "s.json: format: expected \"bestpick.scene\", got \"bestpick.grasps\"");
   BESTPICK_EXPECT_THROWS_MESSAGE(io::SceneFromJson(with("\"part_index\": 1", "\"part_index\": 9"), "s.json"),
-                                 InputError, "candidates\\[0\\].*part_index");
+                                 InputError, "s.json: candidates\\[0\\].part_index: expected an integer in 0..1, got 9");
   BESTPICK_EXPECT_THROWS_MESSAGE(io::SceneFromJson(with("\"width\": 640", "\"width\": -640"), "s.json"), InputError,
-                                 "s.json.camera: expected a positive image size");
+                                 "s.json: camera.width: expected an integer in 1..20000, got -640");
   BESTPICK_EXPECT_THROWS_MESSAGE(io::SceneFromJson(with("\"num_disparities\": 48", "\"num_disparities\": 50"), "s"),
-                                 InputError, "s.stereo.num_disparities: expected a positive multiple of 16");
+                                 InputError, "s: stereo.num_disparities: expected a positive multiple of 16");
   BESTPICK_EXPECT_THROWS_MESSAGE(io::SceneFromJson(with("\"right\": \"right.png\",", ""), "s"), InputError,
-                                 "both 'left' and 'right'");
+                                 "s: images: give both 'left' and 'right'");
   BESTPICK_EXPECT_THROWS_MESSAGE(io::LoadScene("/nonexistent/scene.json"), InputError, "/nonexistent/scene.json");
 }
 
