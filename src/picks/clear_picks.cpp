@@ -43,6 +43,9 @@ void PickOptions::Validate(const std::string& what) const {
 PickResult PlanPicks(const quality::GraspSet& grasps, const scene::PileModel& pile, const gripper::Gripper& gripper,
                      const PickOptions& options) {
   options.Validate();
+  // An empty hash is a set built in memory without provenance (a GraspSet{} filled by hand): nothing to compare.
+  // A set read from a file always has a well-formed hash (io::LoadGraspSet refuses an empty or malformed one), so
+  // for it these checks always run; a malformed hash given in memory never equals ContentHash() and is refused.
   if (!grasps.gripper_hash.empty() && grasps.gripper_hash != quality::ContentHash(gripper)) {
     throw InputError("grasp set: made for gripper " + grasps.gripper_name + " (hash " + grasps.gripper_hash +
                      "), not for this one (" + quality::ContentHash(gripper) + ")");
