@@ -1,16 +1,18 @@
 #include <algorithm>
 #include <cctype>
+#include <cerrno>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <limits>
+#include <memory>
 #include <new>
 #include <system_error>
 #include <utility>
 #include <vector>
 
 #include "bestpick/core/error.hpp"
-#include "bestpick/core/file_io.hpp"
 #include "bestpick/core/pose.hpp"
 #include "core/json_internal.hpp"
 
@@ -138,7 +140,9 @@ class Builder {
     } else if (e.id == 406) {
       error = where_ + ": " + Location(text_, start) + ": number " + token + " is beyond the range of a double";
     } else {
-      const std::string reason = ShortReason(e.what());
+      std::string reason = ShortReason(e.what());
+      // A file cut inside a number or a literal ("0.", "tr") is truncated, whatever the lexer says of the token.
+      if (position > text_.size() && reason.rfind("unexpected end of file", 0) != 0) reason = "unexpected end of file";
       // The place of the last byte read, but a misplaced string is shown where it starts. (nlohmann's token text
       // is that of the string alone, but may hold earlier bytes for other tokens.)
       const bool string_token = reason.rfind("unexpected string", 0) == 0 && !token.empty() && token[0] == '"';
@@ -222,12 +226,25 @@ Json ParseJson(const std::string& text, const std::string& where) {
 }
 
 Json ReadJsonFile(const std::string& path) {
+  const std::string limit = "above the limit of " + std::to_string(kMaxJsonFileBytes >> 20) + " MiB for a JSON file";
   std::error_code error;
-  const auto size = std::filesystem::file_size(path, error);  // an error here is ReadFile's to report
+  const auto size = std::filesystem::file_size(path, error);
   if (!error && size > static_cast<std::uintmax_t>(kMaxJsonFileBytes))
-    throw InputError(path + ": " + std::to_string(size) + " bytes, above the limit of " +
-                     std::to_string(kMaxJsonFileBytes >> 20) + " MiB for a JSON file");
-  return ParseJson(ReadFile(path), path);
+    throw InputError(path + ": " + std::to_string(size) + " bytes, " + limit);
+  // Not a regular file: ReadFile's messages for a missing file or a folder. A device or a pipe (/dev/zero,
+  // <(...)) has no size to check first: it is read below, up to one byte more than the limit.
+  if (error && !std::filesystem::exists(path, error)) throw InputError(path + ": no such file");
+  if (std::filesystem::is_directory(path, error)) throw InputError(path + ": is a directory, expected a file");
+  std::unique_ptr<std::FILE, int (*)(std::FILE*)> file(std::fopen(path.c_str(), "rb"), &std::fclose);
+  if (!file) throw InputError(path + ": cannot open for reading: " + std::strerror(errno));
+  std::string text;
+  std::vector<char> buffer(1 << 20);
+  for (std::size_t n; (n = std::fread(buffer.data(), 1, buffer.size(), file.get())) > 0;) {
+    text.append(buffer.data(), n);
+    if (text.size() > static_cast<std::size_t>(kMaxJsonFileBytes)) throw InputError(path + ": " + limit);
+  }
+  if (std::ferror(file.get())) throw InputError(path + ": read failed");
+  return ParseJson(text, path);
 }
 
 std::string DumpJson(const Json& json) { return json.dump(2) + "\n"; }

@@ -150,6 +150,9 @@ TEST(JsonInputs, SyntaxErrorsGiveTheLineAndColumn) {
   ExpectRefused([&] { WireframeFromJson(kWireframe.substr(0, 40), w); }, w,
                 "w.json: line 1, column 41: unexpected end of file in a string");
   ExpectRefused([&] { WireframeFromJson("", w); }, w, "w.json: line 1, column 1: unexpected end of file");
+  // Cut inside a number or a literal: still the end of the file, not "invalid number".
+  ExpectRefused([&] { WireframeFromJson("{\"version\": 1.", w); }, w, "w.json: line 1, column 15: unexpected end of file");
+  ExpectRefused([&] { WireframeFromJson("{\"version\": tr", w); }, w, "w.json: line 1, column 15: unexpected end of file");
   ExpectRefused([&] { WireframeFromJson(R"({"format" "bestpick.wireframe"})", w); }, w,
                 "w.json: line 1, column 11: unexpected string literal, expected ':'");
   ExpectRefused([&] { WireframeFromJson("{\"format\": 1,}", w); }, w, "w.json: line 1, column 14: unexpected '}', expected string literal");
@@ -207,6 +210,10 @@ TEST(JsonInputs, ArraysOfTheWrongSizeAndHugeFiles) {
   std::ofstream(big).put('{');
   std::filesystem::resize_file(big, (std::uintmax_t{256} << 20) + 1);
   ExpectRefused([&] { LoadWireframe(big); }, big, "above the limit of 256 MiB for a JSON file");
+  // A device has no size: it is read up to the limit, not without end.
+  ExpectRefused([&] { LoadWireframe("/dev/zero"); }, "/dev/zero", "/dev/zero: above the limit of 256 MiB");
+  ExpectRefused([&] { LoadWireframe(dir.file("none.json")); }, dir.file("none.json"), "none.json: no such file");
+  ExpectRefused([&] { LoadWireframe(dir.path_string()); }, dir.path_string(), "is a directory, expected a file");
 }
 
 TEST(JsonInputs, WrongTypesAndMissingFields) {
