@@ -24,6 +24,10 @@ struct SceneCandidate {
   double visible_fraction = std::numeric_limits<double>::quiet_NaN();  ///< NaN when unknown
 };
 
+/// The most candidates a scene may list: the clear-pick sweep checks every candidate's grasps against every part of
+/// the pile, so its time grows with the square of the count (about 11 s at 500, 41 s at 1000 on 2 cores).
+inline constexpr int kMaxCandidates = 500;
+
 struct SceneDescription {
   /// The folder relative paths are resolved against (the scene file's folder; empty = the working folder).
   std::string directory;
