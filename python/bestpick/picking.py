@@ -39,17 +39,26 @@ def plan_cycle(scene_path, grasps, gripper=None, eta=120, clearance=(1, 2, 3), m
 
 
 def picks_document(picks, scene, grasps, stages, scene_path="", grasps_path="", eta=120, clearance=(1, 2, 3),
-                   margin=None):
+                   margin=None, progress=None):
     """The picks.json content: every clear pick (ranked) with its candidate and grasp ids, Q, q, r, cHg, the
-    contacts in the camera frame and the highest clearance level it passed; per-candidate counts; stage times."""
+    contacts in the camera frame and the highest clearance level it passed; per-candidate counts; stage times.
+    `progress(stage, done, total)`, when given, is told how far the picks are (a pile of thousands of candidates
+    has hundreds of thousands)."""
     candidates = scene.candidates
+    contacts = {}  # per grasp id: many candidates share a grasp
     out_picks = []
-    for rank in range(len(picks["Q"])):
+    total = len(picks["Q"])
+    for rank in range(total):
+        if progress is not None and rank % 1000 == 0:
+            progress("picks.json", rank, total)
         c, g = int(picks["candidate"][rank]), int(picks["grasp"][rank])
         camera_from_part = candidates[c].camera_from_part
-        points, normals = grasps.contacts(g)
-        points_c = (camera_from_part[:3, :3] @ np.asarray(points).T).T + camera_from_part[:3, 3]
-        normals_c = (camera_from_part[:3, :3] @ np.asarray(normals).T).T
+        if g not in contacts:
+            points, normals = grasps.contacts(g)
+            contacts[g] = (np.asarray(points), np.asarray(normals))
+        points, normals = contacts[g]
+        points_c = (camera_from_part[:3, :3] @ points.T).T + camera_from_part[:3, 3]
+        normals_c = (camera_from_part[:3, :3] @ normals.T).T
         out_picks.append({
             "rank": rank,
             "candidate": candidates[c].id,
@@ -61,6 +70,8 @@ def picks_document(picks, scene, grasps, stages, scene_path="", grasps_path="", 
             "camera_from_gripper": _pose_json(picks["camera_from_gripper"][rank]),
             "contacts": {"points": points_c.tolist(), "normals": normals_c.tolist()},
         })
+    if progress is not None:
+        progress("picks.json", total, total)
     return {
         "format": FORMAT,
         "version": VERSION,
@@ -113,10 +124,10 @@ def _nominal_set(nominal, part, gripper, reference):
         return nominal
     path = os.fspath(nominal)
     try:
-        with open(path) as f:
+        with open(path, encoding="utf-8") as f:
             kind = json.load(f).get("format")
-    except (OSError, ValueError, AttributeError):
-        kind = None  # the loader below names what is wrong
+    except (OSError, ValueError, AttributeError, RecursionError):  # not UTF-8, not JSON, not an object, too deep
+        kind = None  # the grasp set loader below names the file and what is wrong
     if kind == "bestpick.grasp_poses":
         names, poses = bestpick.load_grasp_poses(path)
         return bestpick.evaluate_grasps(part=part, gripper=gripper, poses=poses, names=names, reference=reference)

@@ -360,8 +360,9 @@ def _hull(points):
 
 
 def show_picks(scene, picks, gripper, output="best.png", top=5, dpi=110):
-    """The best `top` picks drawn over the scene's left image: each gripper body's outline projected into the
-    image, with the pick's rank and Q beside its tool centre point. `picks` is what plan_picks returns."""
+    """The best `top` picks drawn over the scene's left image (its depth map when it has no stereo pair): each
+    gripper body's outline projected into the image, with the pick's rank and Q beside its tool centre point.
+    `picks` is what plan_picks returns."""
     import matplotlib
 
     matplotlib.use("Agg")
@@ -372,10 +373,18 @@ def show_picks(scene, picks, gripper, output="best.png", top=5, dpi=110):
     output = _output(output)
     if not isinstance(scene, _core.Scene):
         scene = _core.Scene.load(os.fspath(scene))
-    left = _core.read_gray_image(scene.resolve(scene.left_path))
+    if not scene.left_path and not scene.depth_path:
+        raise InputError("show_picks: the scene names no image to draw on (images.left or images.depth)")
     camera = scene.camera.intrinsics
     fig, ax = plt.subplots(figsize=(8, 6.2))
-    ax.imshow(left, cmap="gray", vmin=0, vmax=255)
+    if scene.left_path:
+        ax.imshow(_core.read_gray_image(scene.resolve(scene.left_path)), cmap="gray", vmin=0, vmax=255)
+        over = "camera view"
+    else:
+        depth = _core.counts_to_depth(_core.read_depth_png(scene.resolve(scene.depth_path)),
+                                      scene.depth_metres_per_count)
+        ax.imshow(np.where(depth > 0, depth, np.nan), cmap="gray_r")
+        over = "over the depth map"
     colours = plt.get_cmap("autumn")(np.linspace(0, 0.8, max(top, 1)))
     n = min(top, len(picks["Q"]))
     signs = np.array([[sx, sy, sz] for sx in (-1, 1) for sy in (-1, 1) for sz in (-1, 1)], dtype=float)
@@ -397,7 +406,7 @@ def show_picks(scene, picks, gripper, output="best.png", top=5, dpi=110):
     ax.set_ylim(camera.height, 0)
     ax.set_xticks([])
     ax.set_yticks([])
-    ax.set_title(f"the best {n} of {len(picks['Q'])} clear picks (gripper outlines, camera view)", fontsize=10,
+    ax.set_title(f"the best {n} of {len(picks['Q'])} clear picks (gripper outlines, {over})", fontsize=10,
                  loc="left")
     fig.tight_layout()
     try:

@@ -14,6 +14,7 @@ from pathlib import Path
 import numpy as np
 
 import bestpick
+from bestpick._outputs import StagedOutputs
 
 #: The depth PNG's scale: 0.1 mm per count (6.5 m of range in 16 bits).
 DEPTH_METRES_PER_COUNT = 1e-4
@@ -168,11 +169,13 @@ def synthesize(part, out_dir, parts=13, candidates=3, seed=7, unit="m", bin=None
         "versions": _versions(),
     })
 
-    bestpick.write_png(stereo["left"], str(out / "left.png"))
-    bestpick.write_png(stereo["right"], str(out / "right.png"))
-    bestpick.write_png(bestpick.depth_to_counts(sensor["depth"], DEPTH_METRES_PER_COUNT), str(out / "depth.png"))
-    bestpick.save_stereo_calibration(camera, str(out / "calib.yml"))
-    scene.save(str(out / "scene.json"))
+    with StagedOutputs() as outputs:  # the five files or none
+        bestpick.write_png(stereo["left"], str(outputs.path(out / "left.png")))
+        bestpick.write_png(stereo["right"], str(outputs.path(out / "right.png")))
+        bestpick.write_png(bestpick.depth_to_counts(sensor["depth"], DEPTH_METRES_PER_COUNT),
+                           str(outputs.path(out / "depth.png")))
+        bestpick.save_stereo_calibration(camera, str(outputs.path(out / "calib.yml")))
+        scene.save(str(outputs.path(out / "scene.json")))
     scene.directory = str(out)
     timings["write"] = time.perf_counter() - start
     say(f"write:    {len(chosen)} candidates, 5 files in {timings['write']:.2f} s")
