@@ -11,14 +11,44 @@ import time
 from pathlib import Path
 
 import bestpick
+from bestpick._outputs import StagedOutputs
 from bestpick._progress import ProgressBar
 
 
 class _OneLineParser(argparse.ArgumentParser):
-    """argparse that reports a usage error in one line, like every other bad input."""
+    """argparse that reports a usage error in one line, like every other bad input, and that hands a value
+    starting with '-' to its option (--step -1mm), whose own check then says what was expected."""
 
     def error(self, message):
         raise bestpick.InputError(f"{self.prog}: {message} (see --help)")
+
+    def parse_known_args(self, args=None, namespace=None):
+        args = sys.argv[1:] if args is None else list(args)
+        return super().parse_known_args(self._join_dash_values(args), namespace)
+
+    def _join_dash_values(self, args):
+        """`--opt -x` as `--opt=-x` (`-o-x` for a short option) when --opt takes one value and -x is none of this
+        parser's options: argparse would take -x for an option and say only "expected one argument"."""
+        takes_value = {o for a in self._actions if a.nargs is None and a.option_strings for o in a.option_strings}
+        options = [o for a in self._actions for o in a.option_strings]
+
+        def is_option(word):
+            name = word.split("=", 1)[0]
+            return name in options or (name.startswith("--") and any(o.startswith(name) for o in options))
+
+        out, i = [], 0
+        while i < len(args):
+            word = args[i]
+            if word == "--":
+                return out + args[i:]
+            value = args[i + 1] if i + 1 < len(args) else None
+            if word in takes_value and value is not None and value.startswith("-") and not is_option(value):
+                out.append(f"{word}={value}" if word.startswith("--") else word + value)
+                i += 2
+                continue
+            out.append(word)
+            i += 1
+        return out
 
 
 def _mesh_info(mesh, path, unit):
@@ -125,9 +155,10 @@ def cmd_make_conrod(args):
         raise bestpick.InputError(f"{out}: exists and is not a folder")
     out.mkdir(parents=True, exist_ok=True)
     mesh = bestpick.make_conrod()
-    mesh.save(str(out / "conrod.ply"))
-    bestpick.conrod_wireframe().save(str(out / "wireframe.json"))
-    _write_grasp_poses(conrod_nominal_poses(), out / "nominal.json")
+    with StagedOutputs() as outputs:  # the three files or none
+        mesh.save(str(outputs.path(out / "conrod.ply")))
+        bestpick.conrod_wireframe().save(str(outputs.path(out / "wireframe.json")))
+        _write_grasp_poses(conrod_nominal_poses(), outputs.path(out / "nominal.json"))
     print(f"wrote {out / 'conrod.ply'} ({mesh.num_faces} triangles), {out / 'wireframe.json'} and "
           f"{out / 'nominal.json'} (12 nominal grasps)")
     return 0
@@ -146,6 +177,103 @@ def parse_length(text):
     except ValueError:
         raise bestpick.InputError(f"length '{text}': expected a number with an optional unit m, cm, mm or inch")
     return value * bestpick.unit_scale(match.group(2) or "m")
+
+
+# Option values. Every number the command line takes is checked against a documented range as argparse reads it,
+# so that a bad one is named as its option with what was expected (argparse prefixes "argument --flag: "), before
+# any work and before the core sees a value it cannot hold (an int beyond 32 bits, a thread count that crashes).
+
+def _allowed(low, high, zero):
+    """'in 1..8', or '0 (automatic) or 1..8' when 0 has a meaning of its own."""
+    return f"0 ({zero}) or {low}..{high}" if zero else f"in {low}..{high}"
+
+
+def _integer(low, high, zero=None):
+    """An argparse type: an integer in low..high; `zero` says what 0 means when it is allowed below `low`."""
+    def parse(text):
+        try:
+            value = int(text)
+        except ValueError:
+            value = None
+        if value is None or not (low <= value <= high or (zero and value == 0)):
+            raise argparse.ArgumentTypeError(f"expected an integer {_allowed(low, high, zero)}, got '{text}'")
+        return value
+    return parse
+
+
+def _real(low, high, zero=None):
+    """An argparse type: a finite number in low..high; `zero` says what 0 means when it is allowed below `low`."""
+    def parse(text):
+        try:
+            value = float(text)
+        except ValueError:
+            value = math.nan
+        if not (low <= value <= high or (zero and value == 0)):
+            raise argparse.ArgumentTypeError(f"expected a number {_allowed(f'{low:g}', f'{high:g}', zero)}, "
+                                             f"got '{text}'")
+        return value
+    return parse
+
+
+def _length(low, high, zero=None):
+    """An argparse type: a length like 3mm (metres without a unit) in low..high, themselves lengths like 0.1mm."""
+    lo, hi = parse_length(low), parse_length(high)
+
+    def parse(text):
+        try:
+            value = parse_length(text)
+        except bestpick.InputError:
+            value = math.nan
+        if not (lo <= value <= hi or (zero and value == 0)):
+            raise argparse.ArgumentTypeError(f"expected a length {_allowed(low, high, zero)} (a number with an "
+                                             f"optional unit m, cm, mm or inch), got '{text}'")
+        return value
+    return parse
+
+
+def _lengths(count, low, high):
+    """An argparse type: `count` comma-separated lengths, each in low..high."""
+    one = _length(low, high)
+
+    def parse(text):
+        words = str(text).split(",")
+        if len(words) != count:
+            raise argparse.ArgumentTypeError(f"expected {count} comma-separated lengths, got '{text}'")
+        return tuple(one(word) for word in words)
+    return parse
+
+
+def _levels(text):
+    """An argparse type: clearance levels 1, 2 or 3, ascending, comma-separated."""
+    try:
+        levels = tuple(int(x) for x in str(text).split(","))
+    except ValueError:
+        levels = ()
+    if not levels or any(not 1 <= x <= 3 for x in levels) or list(levels) != sorted(set(levels)):
+        raise argparse.ArgumentTypeError(f"expected ascending levels of 1, 2 and 3 like 1,2,3, got '{text}'")
+    return levels
+
+
+#: The most threads a command may ask for (--threads): far beyond any machine's cores, far below what crashes.
+MAX_THREADS = 1024
+#: The largest grasp grid generate runs (samples): a grid beyond it is refused before any work, naming --step and
+#: --angle-step. 50 M samples hold 450 MB of per-sample results and take some 1000 s of one core (20 µs each).
+SAMPLE_BUDGET = 50_000_000
+#: The most of anything counted that a command takes (--eta, --top, --max).
+MAX_COUNT = 1_000_000
+#: The largest random seed (synth): what every random generator of the pile takes.
+MAX_SEED = 2**32 - 1
+
+# The types of the options several commands share.
+_THREADS = _integer(1, MAX_THREADS, zero="all cores")
+_THREADS_HELP = f"threads, 1..{MAX_THREADS} (default 0: all cores)"
+_STEP = _length("0.1mm", "1m")
+_EPSILON = _length("0", "100mm")
+_GAMMA = _real(1, 100)
+_MU = _real(0, 10)
+_EDGES = _integer(3, 64)
+_ETA = _integer(1, MAX_COUNT, zero="all")
+_SEED = _integer(0, MAX_SEED)
 
 
 def _print_funnel(funnel, out=sys.stdout):
@@ -211,24 +339,73 @@ def _explain_no_robust_grasps(grasps, out=sys.stdout):
 
 
 def _generation_options(args):
-    """The generation parameters of the command line, checked here so that a bad one is named as its option."""
-    options = {"step": parse_length(args.step), "epsilon": parse_length(args.epsilon),
-               "contact_spacing": parse_length(args.contact_spacing), "gamma": args.gamma, "mu": args.mu,
-               "edges": args.edges, "angle_step": args.angle_step}
-    checks = [("step", options["step"] > 0, "--step", args.step, "the step must be finite and > 0"),
-              ("epsilon", options["epsilon"] >= 0, "--epsilon", args.epsilon, "epsilon must be finite and >= 0"),
-              ("contact_spacing", options["contact_spacing"] >= 0, "--contact-spacing", args.contact_spacing,
-               "the contact spacing must be finite and >= 0"),
-              ("gamma", args.gamma >= 1, "--gamma", args.gamma, "gamma must be finite and >= 1"),
-              ("mu", args.mu >= 0, "--mu", args.mu, "mu must be finite and >= 0"),
-              ("edges", args.edges >= 3, "--edges", args.edges, "the friction cone needs >= 3 edges"),
-              ("angle_step", args.angle_step >= 0, "--angle-step", args.angle_step,
-               "the angle step must be finite and >= 0 (0: automatic)")]
-    for key, ok, flag, text, what in checks:
-        value = options[key]
-        if not (ok and math.isfinite(value)):
-            raise bestpick.InputError(f"{flag} {text}: {what}")
-    return options
+    """The generation parameters of the command line (each range-checked as argparse read it)."""
+    return {"step": args.step, "epsilon": args.epsilon, "contact_spacing": args.contact_spacing, "gamma": args.gamma,
+            "mu": args.mu, "edges": args.edges, "angle_step": args.angle_step}
+
+
+def grid_samples(lengths, step, angle_step):
+    """The samples of the grasp grid over segments of these lengths, counted as the core lays it out
+    (src/grasp/sampling_grid.cpp, README "The grid"): floor(length / Δd) + 1 positions per segment, each with
+    n_θ·n_φ = 4K·(2K + 1) directions, K = max(1, round(π / (2Δ)))."""
+    quarter = max(1, math.floor(math.pi / (2 * min(angle_step, math.pi)) + 0.5))
+    positions = sum(math.floor(length / step * (1 + 1e-12)) + 1 for length in lengths)
+    return positions * 4 * quarter * (2 * quarter + 1)
+
+
+def mean_surface_distance(mesh, wireframe, limit=200_000_000):
+    """r_avg, the area-weighted mean distance from the part's surface to the wire-frame, as the core computes it
+    (grasp::MeanSurfaceDistance: each triangle's centroid and the midpoints towards its corners, to the nearest
+    segment). None when it would take more than `limit` point-segment distances."""
+    import numpy as np
+
+    a, b = np.asarray(wireframe.a, dtype=float), np.asarray(wireframe.b, dtype=float)
+    corners = np.asarray(mesh.vertices, dtype=float)[np.asarray(mesh.faces)]
+    if len(a) == 0 or len(corners) == 0 or 4 * len(a) * len(corners) > limit:
+        return None
+    area = 0.5 * np.linalg.norm(np.cross(corners[:, 1] - corners[:, 0], corners[:, 2] - corners[:, 0]), axis=1)
+    centroid = corners.mean(axis=1)
+    points = np.stack([centroid] + [0.5 * (centroid + corners[:, i]) for i in range(3)], axis=1)
+    nearest = np.full(points.shape[:2], np.inf)
+    for sa, sb in zip(a, b):
+        ab = sb - sa
+        t = np.clip((points - sa) @ ab / (ab @ ab), 0.0, 1.0)
+        nearest = np.minimum(nearest, np.linalg.norm(sa + t[..., None] * ab - points, axis=-1))
+    total = area.sum()
+    return float((area * nearest.mean(axis=1)).sum() / total) if total > 0 else None
+
+
+#: generate's default grid step; finer grids without --wireframe are counted on the automatic wire-frame first.
+DEFAULT_STEP = 0.003
+
+
+def _check_sample_budget(args, part, wireframe):
+    """Refuses a grid beyond SAMPLE_BUDGET before the sweep, counted as the core will lay it out. Without a
+    wire-frame file the core makes the automatic one; for a step finer than the default or a given --angle-step
+    it is made here first to count (a fraction of such a sweep's time). At the default step and angle only a part
+    metres long could exceed the budget, and the core checks the same budget once it has the wire-frame."""
+    import numpy as np
+
+    if wireframe is None:
+        if args.step >= DEFAULT_STEP and not args.angle_step:
+            return
+        try:
+            wireframe, _, _ = bestpick.auto_wireframe(mesh=part, method=args.wireframe_method, step=args.step)
+        except bestpick.InputError as e:
+            raise bestpick.InputError(f"{args.part}: {e}") from None
+    lengths = np.linalg.norm(np.asarray(wireframe.b) - np.asarray(wireframe.a), axis=1).tolist()
+    angle_step = args.angle_step
+    if not angle_step:
+        r_avg = mean_surface_distance(part, wireframe)
+        if not r_avg:
+            return  # too large to count here: the core's check counts it
+        angle_step = args.step / r_avg
+    samples = grid_samples(lengths, args.step, angle_step)
+    if samples > SAMPLE_BUDGET:
+        angles = f"--angle-step {args.angle_step:g}" if args.angle_step else f"Δd / r_avg = {angle_step:.3g} rad"
+        raise bestpick.InputError(
+            f"generate: the grid of --step {args.step * 1000:g}mm and {angles} would hold {samples:.3g} samples, "
+            f"beyond the budget of {SAMPLE_BUDGET:,}: use a coarser --step or a larger --angle-step")
 
 
 def cmd_generate(args):
@@ -237,6 +414,7 @@ def cmd_generate(args):
     options = _generation_options(args)
     part = _load_part(args.part, args.unit)
     wireframe = bestpick.Wireframe.load(args.wireframe) if args.wireframe else None
+    _check_sample_budget(args, part, wireframe)
     gripper = bestpick.Gripper.load(args.gripper) if args.gripper else bestpick.Gripper.default()
     start = time.perf_counter()
     try:
@@ -277,8 +455,8 @@ def cmd_evaluate(args):
         result = bestpick.evaluate_grasps(part=part, gripper=gripper, poses=poses, names=names, reference=reference)
     else:
         result = bestpick.evaluate_grasps(
-            part=part, gripper=gripper, poses=poses, names=names, step=parse_length(args.step),
-            angle_step=args.angle_step, epsilon=parse_length(args.epsilon), gamma=args.gamma, mu=args.mu,
+            part=part, gripper=gripper, poses=poses, names=names, step=args.step,
+            angle_step=args.angle_step, epsilon=args.epsilon, gamma=args.gamma, mu=args.mu,
             edges=args.edges)
         print("(no --reference: Q is normalised over these grasps only)")
     result.part_name = Path(args.part).stem
@@ -296,11 +474,7 @@ def cmd_evaluate(args):
 
 
 def cmd_skeleton(args):
-    step = parse_length(args.step)
-    if not (step > 0 and math.isfinite(step)):
-        raise bestpick.InputError(f"--step {args.step}: the step must be finite and > 0")
-    if args.segments < 0:
-        raise bestpick.InputError(f"--segments {args.segments}: expected a count >= 0 (0: as the shape needs)")
+    step = args.step
     part = _load_part(args.part, args.unit)
     try:
         wireframe, _, description = bestpick.auto_wireframe(
@@ -395,25 +569,29 @@ def cmd_demo(args):
     best = max(nominal.Q)
     print(f"nominal grasps: {stable} of {len(nominal)} stable, best Q {best:.4f} "
           f"(generated set: {len(grasps)} robust grasps, best Q {grasps.Q[0]:.4f})")
-    nominal.save(str(out / "nominal_evaluated.json"))
-    picture = show_grasps(grasps, part, wireframe=wireframe, output=str(out / "grasps.png"))
+    # The results are renamed into place at the end, all or none (the grasp set above is a cache, kept alone).
+    with StagedOutputs() as results:
+        nominal.save(str(results.path(out / "nominal_evaluated.json")))
+        picture = out / "grasps.png"
+        show_grasps(grasps, part, wireframe=wireframe, output=str(results.path(picture)))
 
-    scene_path = Path(bestpick.data_path("demo_pile")) / "scene.json"
-    print(f"\nonline: one cycle on the demo pile ({scene_path.parent.name}: 13 con-rods, 3 candidates, "
-          "eta 120, clearance levels 1-3)")
-    start = time.perf_counter()
-    picks, scene, _, stages = plan_cycle(scene_path, grasps, gripper)
-    total = time.perf_counter() - start
-    document = picks_document(picks, scene, grasps, stages, scene_path, grasps_path)
-    document["timing"]["total"] = total
-    print(f"{len(picks['Q'])} clear picks ({picks['checks']} pick checks); per candidate: "
-          + ", ".join(f"{c['id']}: {c['clear']}" for c in document["candidates"]))
-    for p in document["picks"][:3]:
-        print(f"  #{p['rank'] + 1}: candidate {p['candidate']}, grasp {p['grasp']}, Q {p['Q']:.4f}, "
-              f"clear up to level {p['clearance_level']}")
-    _print_stages(stages, total)
-    write_json_atomic(document, out / "picks.json")
-    best_png = show_picks(scene, picks, gripper, output=str(out / "best.png"))
+        scene_path = Path(bestpick.data_path("demo_pile")) / "scene.json"
+        print(f"\nonline: one cycle on the demo pile ({scene_path.parent.name}: 13 con-rods, 3 candidates, "
+              "eta 120, clearance levels 1-3)")
+        start = time.perf_counter()
+        picks, scene, _, stages = plan_cycle(scene_path, grasps, gripper)
+        total = time.perf_counter() - start
+        document = picks_document(picks, scene, grasps, stages, scene_path, grasps_path)
+        document["timing"]["total"] = total
+        print(f"{len(picks['Q'])} clear picks ({picks['checks']} pick checks); per candidate: "
+              + ", ".join(f"{c['id']}: {c['clear']}" for c in document["candidates"]))
+        for p in document["picks"][:3]:
+            print(f"  #{p['rank'] + 1}: candidate {p['candidate']}, grasp {p['grasp']}, Q {p['Q']:.4f}, "
+                  f"clear up to level {p['clearance_level']}")
+        _print_stages(stages, total)
+        best_png = out / "best.png"
+        write_json_atomic(document, results.path(out / "picks.json"))
+        show_picks(scene, picks, gripper, output=str(results.path(best_png)))
     print(f"\nwrote {grasps_path}, {out / 'nominal_evaluated.json'}, {picture}, {out / 'picks.json'} and {best_png}")
     return 0
 
@@ -427,7 +605,7 @@ def cmd_synth(args):
 
     bin_ = bestpick.Bin()
     if args.bin:
-        inner_x, inner_y, height = (parse_length(x) for x in args.bin.split(","))
+        inner_x, inner_y, height = args.bin
         bin_ = bestpick.Bin(inner_x=inner_x, inner_y=inner_y, wall_height=height)
     if args.threads:
         bestpick.set_num_threads(args.threads)
@@ -444,8 +622,8 @@ def cmd_synth(args):
     command = "bestpick " + " ".join(shlex.quote(w) for w in words)
     start = time.perf_counter()
     result = synthesize(args.part, out, parts=args.parts, candidates=args.candidates, seed=args.seed,
-                        unit=args.unit, bin=bin_, height=parse_length(args.height),
-                        sigma_translation=parse_length(args.pose_noise_translation),
+                        unit=args.unit, bin=bin_, height=args.height,
+                        sigma_translation=args.pose_noise_translation,
                         sigma_rotation=math.radians(args.pose_noise_rotation), command=command, log=print)
     total = time.perf_counter() - start
     for candidate in result.scene.candidates:
@@ -457,7 +635,7 @@ def cmd_synth(args):
 
 def _pile_options(args):
     return bestpick.PileOptions(downsample=args.downsample, fill_method=args.fill,
-                                b_init_depth=parse_length(args.b_init_depth))
+                                b_init_depth=args.b_init_depth)
 
 
 def _print_stages(stages, total, out=sys.stdout):
@@ -497,14 +675,6 @@ def cmd_pile(args):
     return 0
 
 
-def _parse_levels(text):
-    try:
-        levels = tuple(int(x) for x in str(text).split(","))
-    except ValueError:
-        raise bestpick.InputError(f"--clearance '{text}': expected levels like 1,2,3") from None
-    return levels
-
-
 def cmd_pick(args):
     """One cycle: the pile model of a scene and the clear picks of a grasp set on its candidates."""
     from bestpick.picking import picks_document, plan_cycle, write_json_atomic
@@ -512,34 +682,39 @@ def cmd_pick(args):
     if args.threads:
         bestpick.set_num_threads(args.threads)
     out = Path(args.output)
-    if out.is_dir():
-        raise bestpick.InputError(f"{out}: is a folder, expected a file path for picks.json")
-    if not out.parent.is_dir():
-        raise bestpick.InputError(f"{out}: the folder {out.parent} does not exist")
     gripper = bestpick.Gripper.load(args.gripper) if args.gripper else None
-    levels = _parse_levels(args.clearance)
+    levels = args.clearance
     eta = None if args.eta == 0 else args.eta
     start = time.perf_counter()
     picks, scene, grasps, stages = plan_cycle(args.scene, args.grasps, gripper, eta=eta, clearance=levels)
     total = time.perf_counter() - start
     document = picks_document(picks, scene, grasps, stages, args.scene, args.grasps, eta=args.eta,
-                              clearance=levels)
+                              clearance=levels, progress=args.progress)
     document["timing"]["total"] = total
     n = len(picks["Q"])
     print(f"{n} clear picks on {len(scene.candidates)} candidates ({picks['checks']} pick checks); per candidate: "
-          + ", ".join(f"{c['id']}: {c['clear']}" for c in document["candidates"]))
+          + _per_candidate(document["candidates"]))
     print(" rank  candidate  grasp        Q        q        r  level")
     for p in document["picks"][:args.top]:
         print(f" {p['rank']:4d}  {p['candidate']:9d}  {p['grasp']:5d}  {p['Q']:7.4f}  {p['q']:7.4f}  {p['r']:7.1f}"
               f"  {p['clearance_level']:5d}")
     _print_stages(stages, total)
-    write_json_atomic(document, out)
-    print(f"wrote {out}")
-    if args.png:
-        from bestpick.plots import show_picks
+    # Both files or neither: picks.json is renamed into place only once the picture is drawn.
+    with StagedOutputs() as outputs:
+        write_json_atomic(document, outputs.path(out))
+        if args.png:
+            from bestpick.plots import show_picks
 
-        print(f"wrote {show_picks(scene, picks, gripper or bestpick.Gripper.default(), output=args.png)}")
+            show_picks(scene, picks, gripper or bestpick.Gripper.default(), output=outputs.path(args.png))
+    print(f"wrote {out}" + (f" and {args.png}" if args.png else ""))
     return 0
+
+
+def _per_candidate(candidates, limit=20):
+    """'0: 12, 1: 30, ...' for the first `limit` candidates, then how many more."""
+    text = ", ".join(f"{c['id']}: {c['clear']}" for c in candidates[:limit])
+    more = len(candidates) - limit
+    return text + (f" and {more} more (all in the output file)" if more > 0 else "")
 
 
 def _q_cell(best_q):
@@ -559,7 +734,7 @@ def cmd_compare(args):
     if out is not None and (out.is_dir() or not out.parent.is_dir()):
         raise bestpick.InputError(f"{out}: expected a file path in an existing folder")
     gripper = bestpick.Gripper.load(args.gripper) if args.gripper else None
-    levels = _parse_levels(args.clearance)
+    levels = args.clearance
     eta = None if args.eta == 0 else args.eta
     start = time.perf_counter()
     row = compare_grasp_sets(args.scene, args.grasps, args.nominal, gripper, eta=eta, clearance=levels)
@@ -605,16 +780,18 @@ def build_parser():
                    help="where the fingers touch: pad (default: anywhere on the finger pads, as a real gripper) or "
                         "plane (the paper's: the part's section by the plane of the pads' centre lines)")
     p.add_argument("--gripper", help="gripper JSON (default: the built-in default gripper)")
-    p.add_argument("--step", default="3mm", help="grid step Δd (default 3mm)")
-    p.add_argument("--angle-step", type=float, default=0.0,
-                   help="nominal Δθ = Δφ in radians (default 0: Δd / r_avg, the paper's rule)")
-    p.add_argument("--epsilon", default="3mm", help="soft-finger tolerance ε (default 3mm)")
-    p.add_argument("--gamma", type=float, default=2.0, help="γ of Q = q^γ·r (default 2)")
-    p.add_argument("--mu", type=float, default=0.5, help="friction coefficient (default 0.5)")
-    p.add_argument("--edges", type=int, default=8, help="friction cone edges (default 8)")
-    p.add_argument("--contact-spacing", default="0", help="sample contacts this far apart (default 0: section ends)")
+    p.add_argument("--step", type=_STEP, default="3mm", help="grid step Δd, 0.1mm..1m (default 3mm)")
+    p.add_argument("--angle-step", type=_real(0, math.pi, zero="automatic"), default=0.0,
+                   help="nominal Δθ = Δφ in radians, up to π (default 0: Δd / r_avg, the paper's rule); with "
+                        f"--step, the grid may hold at most {SAMPLE_BUDGET:,} samples")
+    p.add_argument("--epsilon", type=_EPSILON, default="3mm", help="soft-finger tolerance ε, 0..100mm (default 3mm)")
+    p.add_argument("--gamma", type=_GAMMA, default=2.0, help="γ of Q = q^γ·r, 1..100 (default 2)")
+    p.add_argument("--mu", type=_MU, default=0.5, help="friction coefficient, 0..10 (default 0.5)")
+    p.add_argument("--edges", type=_EDGES, default=8, help="friction cone edges, 3..64 (default 8)")
+    p.add_argument("--contact-spacing", type=_length("0.1mm", "1m", zero="the section's ends"), default="0",
+                   help="sample contacts this far apart, 0.1mm..1m (default 0: the section's ends)")
     p.add_argument("--method", default="fast", choices=["fast", "qhull"], help="epsilon quality implementation")
-    p.add_argument("--threads", type=int, default=0, help="threads (default: all cores)")
+    p.add_argument("--threads", type=_THREADS, default=0, help=_THREADS_HELP)
     p.add_argument("-o", "--output", required=True, help="grasp set JSON to write")
     p.set_defaults(run=cmd_generate)
 
@@ -626,12 +803,15 @@ def build_parser():
     p.add_argument("--reference",
                    help="generated grasp set of the same part and gripper: its parameters and normalisation are "
                         "used, so Q compares with it (default: normalise over the given grasps)")
-    p.add_argument("--step", default="3mm", help="stencil step Δd without --reference (default 3mm)")
-    p.add_argument("--angle-step", type=float, default=0.3, help="stencil Δθ = Δφ [rad] without --reference")
-    p.add_argument("--epsilon", default="3mm", help="soft-finger tolerance without --reference (default 3mm)")
-    p.add_argument("--gamma", type=float, default=2.0)
-    p.add_argument("--mu", type=float, default=0.5)
-    p.add_argument("--edges", type=int, default=8)
+    p.add_argument("--step", type=_STEP, default="3mm",
+                   help="stencil step Δd without --reference, 0.1mm..1m (default 3mm)")
+    p.add_argument("--angle-step", type=_real(0.0001, math.pi), default=0.3,
+                   help="stencil Δθ = Δφ [rad] without --reference, 0.0001..π (default 0.3)")
+    p.add_argument("--epsilon", type=_EPSILON, default="3mm",
+                   help="soft-finger tolerance without --reference, 0..100mm (default 3mm)")
+    p.add_argument("--gamma", type=_GAMMA, default=2.0, help="γ of Q = q^γ·r, 1..100 (default 2)")
+    p.add_argument("--mu", type=_MU, default=0.5, help="friction coefficient, 0..10 (default 0.5)")
+    p.add_argument("--edges", type=_EDGES, default=8, help="friction cone edges, 3..64 (default 8)")
     p.add_argument("-o", "--output", help="grasp set JSON to write")
     p.set_defaults(run=cmd_evaluate)
 
@@ -641,9 +821,10 @@ def build_parser():
     p.add_argument("--method", default="auto", choices=["auto", "curve", "plate", "ring"],
                    help="auto (default: per solid from its shape), curve (mean curvature flow skeleton), plate (medial "
                         "axis of a sheet's outline) or ring (chords around a rotational part)")
-    p.add_argument("--segments", type=int, default=0,
-                   help="curve method: about this many segments per solid (default 0: as the shape needs)")
-    p.add_argument("--step", default="3mm", help="the grid step Δd: no segment is shorter (default 3mm)")
+    p.add_argument("--segments", type=_integer(1, 200, zero="as the shape needs"), default=0,
+                   help="curve method: about this many segments per solid, 1..200 (default 0: as the shape needs)")
+    p.add_argument("--step", type=_STEP, default="3mm",
+                   help="the grid step Δd: no segment is shorter, 0.1mm..1m (default 3mm)")
     p.add_argument("-o", "--output", required=True, help="wire-frame JSON to write")
     p.set_defaults(run=cmd_skeleton)
 
@@ -659,22 +840,26 @@ def build_parser():
     p.add_argument("--part", help="the part mesh (default: the file the grasp set records)")
     p.add_argument("--unit", help="unit of --part (default m, or the unit the grasp set records)")
     p.add_argument("--wireframe", help="wire-frame JSON to draw too")
-    p.add_argument("--max", type=int, help="draw only the best MAX grasps")
+    p.add_argument("--max", type=_integer(1, MAX_COUNT), help=f"draw only the best MAX grasps, 1..{MAX_COUNT:,}")
     p.set_defaults(run=cmd_show_grasps)
 
     p = sub.add_parser("synth", help="a simulated pile of parts, its stereo pair, depth and candidates")
     p.add_argument("--part", required=True, help="closed part mesh")
     p.add_argument("--unit", default="m", help="unit of the part file (default m)")
-    p.add_argument("--parts", type=int, default=13, help="parts dropped into the bin (default 13)")
-    p.add_argument("--candidates", type=int, default=3, help="most visible parts reported (default 3)")
-    p.add_argument("--seed", type=int, default=7, help="random seed: the same seed gives the same files")
-    p.add_argument("--bin", help="inner length, width and wall height, e.g. 400mm,300mm,120mm (default)")
-    p.add_argument("--height", default="1m", help="camera height above the bin floor (default 1m)")
-    p.add_argument("--pose-noise-translation", default="0",
-                   help="σ of the candidates' position noise per axis (default 0)")
-    p.add_argument("--pose-noise-rotation", type=float, default=0.0,
-                   help="σ of the candidates' rotation noise in degrees (default 0)")
-    p.add_argument("--threads", type=int, default=0, help="threads (default: all cores)")
+    p.add_argument("--parts", type=_integer(1, 500), default=13, help="parts dropped into the bin, 1..500 (default 13)")
+    p.add_argument("--candidates", type=_integer(0, 500), default=3,
+                   help="most visible parts reported, 0..500 and at most --parts (default 3)")
+    p.add_argument("--seed", type=_SEED, default=7,
+                   help=f"random seed, 0..{MAX_SEED}: the same seed gives the same files (default 7)")
+    p.add_argument("--bin", type=_lengths(3, "1cm", "10m"),
+                   help="inner length, width and wall height, each 1cm..10m, e.g. 400mm,300mm,120mm (default)")
+    p.add_argument("--height", type=_length("10cm", "10m"), default="1m",
+                   help="camera height above the bin floor, 10cm..10m (default 1m)")
+    p.add_argument("--pose-noise-translation", type=_length("0", "100mm"), default="0",
+                   help="σ of the candidates' position noise per axis, 0..100mm (default 0)")
+    p.add_argument("--pose-noise-rotation", type=_real(0, 180), default=0.0,
+                   help="σ of the candidates' rotation noise in degrees, 0..180 (default 0)")
+    p.add_argument("--threads", type=_THREADS, default=0, help=_THREADS_HELP)
     p.add_argument("-o", "--output", required=True, help="output folder")
     p.set_defaults(run=cmd_synth)
 
@@ -683,11 +868,11 @@ def build_parser():
     p.add_argument("--depth", help="uint16 depth PNG (BOP style), instead of --scene")
     p.add_argument("--camera", help="BOP camera file of --depth (scene_camera.json or camera.json)")
     p.add_argument("--image-id", help="the entry of a per-image camera file (default: the lowest id)")
-    p.add_argument("--downsample", type=int, default=4, help="grid step in pixels (default 4)")
+    p.add_argument("--downsample", type=_integer(1, 64), default=4, help="grid step in pixels, 1..64 (default 4)")
     p.add_argument("--fill", default="fast", choices=["fast", "paper"], help="hole fill solver (default fast)")
-    p.add_argument("--b-init-depth", default="0",
-                   help="depth the fill assumes at the border (default 0: the nearest valid depth)")
-    p.add_argument("--threads", type=int, default=0, help="threads (default: all cores)")
+    p.add_argument("--b-init-depth", type=_length("1cm", "100m", zero="the nearest valid depth"), default="0",
+                   help="depth the fill assumes at the border, 1cm..100m (default 0: the nearest valid depth)")
+    p.add_argument("--threads", type=_THREADS, default=0, help=_THREADS_HELP)
     p.add_argument("-o", "--output", required=True, help="mesh to write (.ply, .stl, .obj)")
     p.set_defaults(run=cmd_pile)
 
@@ -695,11 +880,14 @@ def build_parser():
     p.add_argument("--grasps", required=True, help="grasp set JSON of the scene's part (bestpick generate)")
     p.add_argument("--scene", required=True, help="scene file (bestpick synth writes one)")
     p.add_argument("--gripper", help="gripper JSON (default: the built-in default gripper)")
-    p.add_argument("--eta", type=int, default=120, help="top grasps per candidate (default 120; 0 = all)")
-    p.add_argument("--clearance", default="1,2,3", help="clearance levels, ascending (default 1,2,3)")
-    p.add_argument("--top", type=int, default=10, help="picks printed (default 10)")
-    p.add_argument("--png", help="picture of the best picks over the left image")
-    p.add_argument("--threads", type=int, default=0, help="threads (default: all cores)")
+    p.add_argument("--eta", type=_ETA, default=120,
+                   help=f"top grasps per candidate, 1..{MAX_COUNT:,} (default 120; 0 = all)")
+    p.add_argument("--clearance", type=_levels, default="1,2,3",
+                   help="clearance levels of 1, 2 and 3, ascending (default 1,2,3)")
+    p.add_argument("--top", type=_integer(0, MAX_COUNT), default=10,
+                   help=f"picks printed, 0..{MAX_COUNT:,} (default 10)")
+    p.add_argument("--png", help="picture of the best picks over the left image (the depth map without one)")
+    p.add_argument("--threads", type=_THREADS, default=0, help=_THREADS_HELP)
     p.add_argument("-o", "--output", required=True, help="picks.json to write")
     p.set_defaults(run=cmd_pick)
 
@@ -709,9 +897,11 @@ def build_parser():
     p.add_argument("--nominal", required=True,
                    help="the nominal set {N}: a grasp set (bestpick evaluate) or a grasp pose file, evaluated here")
     p.add_argument("--gripper", help="gripper JSON (default: the built-in default gripper)")
-    p.add_argument("--eta", type=int, default=120, help="top grasps of {G} per candidate (default 120; 0 = all)")
-    p.add_argument("--clearance", default="1,2,3", help="clearance levels, ascending (default 1,2,3)")
-    p.add_argument("--threads", type=int, default=0, help="threads (default: all cores)")
+    p.add_argument("--eta", type=_ETA, default=120,
+                   help=f"top grasps of {{G}} per candidate, 1..{MAX_COUNT:,} (default 120; 0 = all)")
+    p.add_argument("--clearance", type=_levels, default="1,2,3",
+                   help="clearance levels of 1, 2 and 3, ascending (default 1,2,3)")
+    p.add_argument("--threads", type=_THREADS, default=0, help=_THREADS_HELP)
     p.add_argument("-o", "--output", help="the row as JSON (optional)")
     p.set_defaults(run=cmd_compare)
 
@@ -777,28 +967,58 @@ class _WarningBuffer(logging.Handler):
         self.messages.append(record.getMessage())
 
 
+def _one_line(text):
+    """A message as one line: its lines joined (FileStorage, libpng and a few others write several)."""
+    return " ".join(line.strip() for line in str(text).splitlines() if line.strip())
+
+
+def _command_of(argv):
+    """The sub-command of a command line, for messages that come before or without parsed arguments."""
+    return next((word for word in argv if not word.startswith("-")), "bestpick")
+
+
 def main(argv=None):
-    bestpick.set_progress_handler(ProgressBar())
+    progress = ProgressBar()
+    bestpick.set_progress_handler(progress)
     warnings = _WarningBuffer()
     logger = logging.getLogger("bestpick")
     logger.addHandler(warnings)
     logger.propagate = False
+    argv = list(sys.argv[1:] if argv is None else argv)
     try:
         args = build_parser().parse_args(argv)
-        args.argv = list(sys.argv[1:] if argv is None else argv)
+        args.argv = argv
+        args.progress = progress  # for the command's own long loops
         _check_outputs(args)
         status = args.run(args)
         for message in dict.fromkeys(warnings.messages):  # once each, in order
-            print(f"bestpick: warning: {message}", file=sys.stderr)
+            print(f"bestpick: warning: {_one_line(message)}", file=sys.stderr)
         return status
     except bestpick.InputError as e:
-        print(f"bestpick: error: {e}", file=sys.stderr)
+        print(f"bestpick: error: {_one_line(e)}", file=sys.stderr)
         return 2
     except KeyboardInterrupt:
         print("bestpick: interrupted", file=sys.stderr)
         return 130
+    except MemoryError:  # the core's std::bad_alloc: the input asks for more than the machine has
+        print(f"bestpick: error: {_command_of(argv)}: the input needs more memory than this machine has (see the "
+              "limits in --help)", file=sys.stderr)
+        return 2
+    except OverflowError as e:  # a number too large for the core
+        print(f"bestpick: error: {_command_of(argv)}: a number is too large ({_one_line(e)})", file=sys.stderr)
+        return 2
+    except UnicodeDecodeError as e:  # text of an input file that is not UTF-8 (quoted by the core in a message)
+        print(f"bestpick: error: {_command_of(argv)}: a file holds text that is not UTF-8 ({e.reason})",
+              file=sys.stderr)
+        return 2
+    except OSError as e:  # a file the system refuses (permissions, a full disk, a read-only folder)
+        if e.filename is None:
+            print(f"bestpick: internal error: {type(e).__name__}: {_one_line(e)}", file=sys.stderr)
+            return 1
+        print(f"bestpick: error: {e.filename}: {_one_line(e.strerror or e)}", file=sys.stderr)
+        return 2
     except Exception as e:  # a bug: say so in one line, exit 1
-        print(f"bestpick: internal error: {type(e).__name__}: {e}", file=sys.stderr)
+        print(f"bestpick: internal error: {type(e).__name__}: {_one_line(e)}", file=sys.stderr)
         return 1
     finally:
         bestpick.set_progress_handler(None)

@@ -161,15 +161,17 @@ def cmd_experiment(args):
     return 0
 
 
-def _integer(name, minimum):
-    """An argparse type: an integer >= `minimum`, else a one-line InputError naming the option."""
+def _integer(low, high):
+    """An argparse type: an integer in low..high (argparse names the option in its one-line message)."""
+    import argparse
+
     def parse(text):
         try:
             value = int(text)
         except ValueError:
             value = None
-        if value is None or value < minimum:
-            raise bestpick.InputError(f"{name}: expected an integer >= {minimum}, got {text!r}")
+        if value is None or not low <= value <= high:
+            raise argparse.ArgumentTypeError(f"expected an integer in {low}..{high}, got '{text}'")
         return value
     return parse
 
@@ -180,11 +182,12 @@ def register(subparsers):
     p.add_argument("which", choices=("all",) + PARTS, help="all, or one part: grasps, sim-piles, stereo-piles")
     p.add_argument("-o", "--output", required=True, help="folder for REPORT.md, summary.json and the figures")
     p.add_argument("--quick", action="store_true", help="the test suite's small sizes instead of the paper's")
-    p.add_argument("--seed", type=_integer("--seed", 0), default=1, help="first seed of the piles (default 1)")
-    p.add_argument("--sim-piles", type=_integer("--sim-piles", 1), default=None,
-                   help="number of simulated piles (default 100)")
-    p.add_argument("--stereo-piles", type=_integer("--stereo-piles", 1), default=None,
-                   help="number of stereo piles (default 30)")
+    p.add_argument("--seed", type=_integer(0, 2**32 - 1), default=1,
+                   help=f"first seed of the piles, 0..{2**32 - 1} (default 1)")
+    p.add_argument("--sim-piles", type=_integer(1, 10000), default=None,
+                   help="number of simulated piles, 1..10000 (default 100)")
+    p.add_argument("--stereo-piles", type=_integer(1, 10000), default=None,
+                   help="number of stereo piles, 1..10000 (default 30)")
     p.add_argument("--cache", default=None, help="cache folder of dropped piles (default ~/.cache/bestpick/piles)")
     p.set_defaults(run=cmd_experiment)
     return p

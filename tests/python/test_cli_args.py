@@ -1,0 +1,163 @@
+"""Command-line values out of range (issue 13): every number an option takes is checked against its documented
+range before any work, and a grid beyond the sample budget is refused naming its count. Each refusal is one line
+`bestpick: error: ...` naming the option and what was expected, exit 2, and no output file."""
+
+import pytest
+
+import bestpick
+from bestpick import cli
+from test_cli import run_cli
+
+PART = str(bestpick.data_path("conrod/conrod.ply"))
+WIREFRAME = str(bestpick.data_path("conrod/wireframe.json"))
+SCENE = str(bestpick.data_path("demo_pile") / "scene.json")
+
+
+def refusal(capsys, argv):
+    """Runs the CLI in this process; returns its one error line (asserting exit 2 and one line)."""
+    status = cli.main(argv)
+    err = capsys.readouterr().err
+    lines = err.strip().splitlines()
+    assert status == 2, err
+    assert len(lines) == 1, err
+    assert lines[0].startswith("bestpick: error: "), err
+    return lines[0]
+
+
+# (arguments after the command's required ones, the option named, what it says was expected)
+GENERATE = [
+    (["--threads", "100000"], "--threads", "expected an integer 0 (all cores) or 1..1024, got '100000'"),
+    (["--threads", "99999999999999999999"], "--threads", "expected an integer 0 (all cores) or 1..1024"),
+    (["--threads", "-3"], "--threads", "expected an integer"),
+    (["--threads", "two"], "--threads", "expected an integer"),
+    (["--edges", "2147483648"], "--edges", "expected an integer in 3..64, got '2147483648'"),
+    (["--edges", "1000000"], "--edges", "expected an integer in 3..64"),
+    (["--edges", "2"], "--edges", "expected an integer in 3..64"),
+    (["--step", "-1mm"], "--step", "expected a length in 0.1mm..1m"),
+    (["--step", "1e-9"], "--step", "expected a length in 0.1mm..1m"),
+    (["--step", "3furlong"], "--step", "with an optional unit m, cm, mm or inch), got '3furlong'"),
+    (["--step", "nan"], "--step", "expected a length"),
+    (["--angle-step", "-0.1"], "--angle-step", "expected a number 0 (automatic) or 0..3.14159"),
+    (["--angle-step", "4"], "--angle-step", "expected a number 0 (automatic) or 0..3.14159"),
+    (["--angle-step", "inf"], "--angle-step", "got 'inf'"),
+    (["--epsilon", "-1e-3"], "--epsilon", "expected a length in 0..100mm"),
+    (["--gamma", "0.5"], "--gamma", "expected a number in 1..100"),
+    (["--gamma", "1e999"], "--gamma", "expected a number in 1..100"),
+    (["--mu", "-.5"], "--mu", "expected a number in 0..10"),
+    (["--contact-spacing", "1e-9"], "--contact-spacing", "expected a length 0 (the section's ends) or 0.1mm..1m"),
+]
+
+
+@pytest.mark.parametrize("extra, flag, expected", GENERATE)
+def test_generate_options_out_of_range(extra, flag, expected, capsys, tmp_path):
+    out = tmp_path / "grasps.json"
+    line = refusal(capsys, ["generate", "--part", PART, "--wireframe", WIREFRAME, "-o", str(out)] + extra)
+    assert f"argument {flag}" in line and expected in line, line
+    assert not out.exists()
+
+
+OTHERS = [
+    (["evaluate", "--part", PART, "--grasps", "g.json", "--angle-step", "0"], "--angle-step",
+     "expected a number in 0.0001..3.14159"),
+    (["evaluate", "--part", PART, "--grasps", "g.json", "--edges", "-8"], "--edges", "expected an integer in 3..64"),
+    (["skeleton", PART, "-o", "w.json", "--segments", "100000"], "--segments",
+     "expected an integer 0 (as the shape needs) or 1..200"),
+    (["skeleton", PART, "-o", "w.json", "--step", "-3mm"], "--step", "expected a length in 0.1mm..1m"),
+    (["show-grasps", "g.json", "-o", "g.png", "--max", "0"], "--max", "expected an integer in 1..1000000"),
+    (["synth", "--part", PART, "-o", "pile", "--parts", "1000000"], "--parts", "expected an integer in 1..500"),
+    (["synth", "--part", PART, "-o", "pile", "--candidates", "-1"], "--candidates", "expected an integer in 0..500"),
+    (["synth", "--part", PART, "-o", "pile", "--seed", "99999999999999999999"], "--seed",
+     "expected an integer in 0..4294967295"),
+    (["synth", "--part", PART, "-o", "pile", "--bin", "400mm,300mm"], "--bin", "expected 3 comma-separated lengths"),
+    (["synth", "--part", PART, "-o", "pile", "--bin", "400mm,-300mm,120mm"], "--bin", "got '-300mm'"),
+    (["synth", "--part", PART, "-o", "pile", "--height", "0"], "--height", "expected a length in 10cm..10m"),
+    (["synth", "--part", PART, "-o", "pile", "--pose-noise-rotation", "-5"], "--pose-noise-rotation",
+     "expected a number in 0..180"),
+    (["synth", "--part", PART, "-o", "pile", "--threads", "100000"], "--threads", "1..1024"),
+    (["pile", "--scene", SCENE, "-o", "p.ply", "--downsample", "0"], "--downsample", "expected an integer in 1..64"),
+    (["pile", "--scene", SCENE, "-o", "p.ply", "--b-init-depth", "-1m"], "--b-init-depth",
+     "0 (the nearest valid depth) or 1cm..100m"),
+    (["pick", "--grasps", "g.json", "--scene", SCENE, "-o", "p.json", "--eta", "99999999999999999999"], "--eta",
+     "expected an integer 0 (all) or 1..1000000"),
+    (["pick", "--grasps", "g.json", "--scene", SCENE, "-o", "p.json", "--top", "-1"], "--top",
+     "expected an integer in 0..1000000"),
+    (["pick", "--grasps", "g.json", "--scene", SCENE, "-o", "p.json", "--clearance", "3,1"], "--clearance",
+     "expected ascending levels of 1, 2 and 3"),
+    (["pick", "--grasps", "g.json", "--scene", SCENE, "-o", "p.json", "--clearance", "99999999999999999999"],
+     "--clearance", "expected ascending levels"),
+    (["compare", "--scene", SCENE, "--grasps", "g.json", "--nominal", "n.json", "--eta", "-1"], "--eta",
+     "expected an integer 0 (all) or 1..1000000"),
+    (["experiment", "grasps", "-o", "x", "--seed", "-1"], "--seed", "expected an integer in 0..4294967295"),
+    (["experiment", "grasps", "-o", "x", "--sim-piles", "0"], "--sim-piles", "expected an integer in 1..10000"),
+]
+
+
+@pytest.mark.parametrize("argv, flag, expected", OTHERS)
+def test_every_command_checks_its_numbers(argv, flag, expected, capsys, tmp_path, monkeypatch):
+    monkeypatch.chdir(tmp_path)
+    line = refusal(capsys, argv)
+    assert f"argument {flag}" in line and expected in line, line
+    assert list(tmp_path.iterdir()) == []
+
+
+def test_the_ranges_are_in_the_help():
+    help_text = run_cli("generate", "--help").stdout
+    for text in ("threads, 1..1024", "3..64", "0.1mm..1m", "50,000,000 samples", "1..100", "0..10"):
+        assert text in " ".join(help_text.split()), text
+
+
+def test_dash_leading_values_reach_their_option(capsys):
+    parser = cli.build_parser()
+    args = parser.parse_args(["generate", "--part", "p.ply", "-o", "-x.json", "--mu", "-0", "--step", "0.3mm"])
+    assert args.output == "-x.json" and args.mu == 0 and args.step == pytest.approx(3e-4)
+    # A missing value followed by another option is still a missing value, not a file called --part.
+    line = refusal(capsys, ["generate", "-o", "--part", "p.ply"])
+    assert "-o/--output: expected one argument" in line
+
+
+def test_the_crashing_and_hanging_values_of_the_issue_exit_2_at_once(tmp_path):
+    """In a process of their own, as the campaign ran them: they used to crash (-11), hang or print an internal
+    error."""
+    out = tmp_path / "grasps.json"
+    base = ["generate", "--part", PART, "--wireframe", WIREFRAME, "-o", str(out)]
+    for extra in (["--threads", "100000"], ["--edges", "1000000"], ["--angle-step", "1e-6"], ["--step", "1e-9"]):
+        result = run_cli(*base, *extra)
+        lines = result.stderr.strip().splitlines()
+        assert result.returncode == 2 and len(lines) == 1 and lines[0].startswith("bestpick: error: "), \
+            (extra, result.returncode, result.stderr)
+        assert extra[0] in lines[0] and not out.exists()
+    result = run_cli("pick", "--grasps", "g.json", "--scene", SCENE, "-o", str(tmp_path / "p.json"), "--eta",
+                     "99999999999999999999")
+    assert result.returncode == 2 and "--eta" in result.stderr and "internal" not in result.stderr
+
+
+def test_grid_samples_counts_as_the_core_does():
+    # The demo con-rod's grid: 5 segments, 3 mm, r_avg 10.05 mm -> n_theta 20 x n_phi 11, 15,180 samples (README).
+    wire = bestpick.Wireframe.load(WIREFRAME)
+    part = bestpick.Mesh.load(PART)
+    r_avg = cli.mean_surface_distance(part, wire)
+    assert r_avg == pytest.approx(0.01005, abs=5e-5)
+    import numpy as np
+
+    lengths = np.linalg.norm(np.asarray(wire.b) - np.asarray(wire.a), axis=1)
+    assert cli.grid_samples(lengths, 0.003, 0.003 / r_avg) == 15180
+    assert cli.grid_samples([0.0], 0.003, 0.3) == 20 * 11  # one position, K = 5
+    assert cli.grid_samples([0.006], 0.003, 3.0) == 3 * 4 * 3  # K = 1: n_theta 4 x n_phi 3
+
+
+def test_a_grid_beyond_the_budget_is_refused_with_its_count(capsys, tmp_path):
+    out = tmp_path / "grasps.json"
+    base = ["generate", "--part", PART, "--wireframe", WIREFRAME, "-o", str(out)]
+    line = refusal(capsys, base + ["--angle-step", "1e-6"])
+    assert "--step 3mm and --angle-step 1e-06 would hold" in line and "beyond the budget of 50,000,000" in line
+    line = refusal(capsys, base + ["--step", "0.1mm"])
+    assert "--step 0.1mm and Δd / r_avg = 0.00995 rad" in line and "50,000,000" in line, line
+    count = float(line.split("would hold ")[1].split(" samples")[0])
+    assert count > cli.SAMPLE_BUDGET
+    # Without a wire-frame file the grid is counted on the automatic wire-frame (it used to be swept until the
+    # machine ran out of memory).
+    line = refusal(capsys, ["generate", "--part", PART, "-o", str(out), "--step", "0.2mm", "--angle-step", "0.001"])
+    assert "--step 0.2mm and --angle-step 0.001 would hold 2.38e+10 samples" in line, line
+    line = refusal(capsys, ["generate", "--part", PART, "-o", str(out), "--step", "0.1mm"])
+    assert "--step 0.1mm and Δd / r_avg = 0.00972 rad would hold 5.08e+08 samples" in line, line
+    assert not out.exists()
