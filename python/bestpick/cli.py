@@ -916,19 +916,30 @@ def build_parser():
 
 # Commands whose -o names a folder; every other -o (and pick's --png) names a file.
 _FOLDER_OUTPUTS = {"make-conrod", "synth", "demo", "experiment"}
+# Commands whose -o is a mesh, saved in the format its extension names.
+_MESH_OUTPUTS = {"pile", "example-part"}
+# The options that name files a command reads: an output may not overwrite one of them.
+_INPUTS = ("part", "wireframe", "gripper", "grasps", "reference", "scene", "nominal", "depth", "camera")
 
 
 def _check_outputs(args):
     """Refuses an output that cannot be written before any work is done, so that a failure never comes after the
-    work nor leaves a partial file."""
+    work nor leaves a partial file: an empty path, a folder where a file is expected, a missing or read-only
+    folder, a path under a file, a mesh format that cannot be saved, and an output that is one of the command's
+    inputs or another of its outputs."""
     import os
 
-    def writable_folder(folder, what):
-        if not folder.is_dir():
-            raise bestpick.InputError(f"{what}: {folder} is not a folder")
-        if not os.access(folder, os.W_OK | os.X_OK):
-            raise bestpick.InputError(f"{what}: cannot write into the folder {folder} (permission denied)")
+    def option(flag):
+        return "-o/--output" if flag == "output" else f"--{flag}"
 
+    def writable_folder(folder, flag, text):
+        if not folder.is_dir():
+            raise bestpick.InputError(f"{option(flag)} {text}: {folder} is not a folder")
+        if not os.access(folder, os.W_OK | os.X_OK):
+            raise bestpick.InputError(f"{option(flag)} {text}: cannot write into the folder {folder} "
+                                      "(permission denied or a read-only file system)")
+
+    seen = {}
     for flag in ("output", "png"):
         value = getattr(args, flag, None)
         if value is None:
@@ -937,22 +948,34 @@ def _check_outputs(args):
         path = Path(text)
         folder = flag == "output" and args.command in _FOLDER_OUTPUTS
         if not text.strip():
-            raise bestpick.InputError(f"--{flag} '': expected a {'folder' if folder else 'file'} path")
+            raise bestpick.InputError(f"{option(flag)} '': expected a {'folder' if folder else 'file'} path")
         if folder:
             if path.exists():
-                writable_folder(path, text)
+                writable_folder(path, flag, text)
                 continue
             ancestor = path.parent
             while not ancestor.exists() and ancestor != ancestor.parent:
                 ancestor = ancestor.parent
-            writable_folder(ancestor, text)
+            writable_folder(ancestor, flag, text)
             continue
-        if path.is_dir():
-            raise bestpick.InputError(f"{text}: is a folder, expected a file path")
+        if path.is_dir() or text.endswith(("/", os.sep)):
+            raise bestpick.InputError(f"{option(flag)} {text}: is a folder, expected a file path")
+        if flag == "output" and args.command in _MESH_OUTPUTS and path.suffix.lower() not in (".ply", ".stl", ".obj"):
+            raise bestpick.InputError(f"{option(flag)} {text}: expected a mesh file name ending in .ply, .stl or "
+                                      ".obj")
         parent = path.parent
         if not parent.exists():
-            raise bestpick.InputError(f"{text}: the folder {parent} does not exist")
-        writable_folder(parent, text)
+            raise bestpick.InputError(f"{option(flag)} {text}: the folder {parent} does not exist")
+        writable_folder(parent, flag, text)
+        target = os.path.realpath(path)
+        if target in seen:
+            raise bestpick.InputError(f"{option(flag)} {text}: is also the file of {option(seen[target])}")
+        seen[target] = flag
+        for name in _INPUTS:
+            source = getattr(args, name, None)
+            if isinstance(source, str) and source and os.path.realpath(source) == target:
+                raise bestpick.InputError(f"{option(flag)} {text}: is the input file of --{name}; "
+                                          "choose another output")
 
 
 class _WarningBuffer(logging.Handler):
