@@ -261,6 +261,9 @@ MAX_THREADS = 1024
 SAMPLE_BUDGET = 50_000_000
 #: The most of anything counted that a command takes (--eta, --top, --max).
 MAX_COUNT = 1_000_000
+#: The most candidates a scene may have for pick and compare: the sweep's time grows with the square of the count
+#: (the demo pile's part, eta 120: 0.4 s for 100 candidates, 11 s for 500, 41 s for 1000).
+MAX_CANDIDATES = 500
 #: The largest random seed (synth): what every random generator of the pile takes.
 MAX_SEED = 2**32 - 1
 
@@ -686,7 +689,8 @@ def cmd_pick(args):
     levels = args.clearance
     eta = None if args.eta == 0 else args.eta
     start = time.perf_counter()
-    picks, scene, grasps, stages = plan_cycle(args.scene, args.grasps, gripper, eta=eta, clearance=levels)
+    picks, scene, grasps, stages = plan_cycle(args.scene, args.grasps, gripper, eta=eta, clearance=levels,
+                                              max_candidates=MAX_CANDIDATES)
     total = time.perf_counter() - start
     document = picks_document(picks, scene, grasps, stages, args.scene, args.grasps, eta=args.eta,
                               clearance=levels, progress=args.progress)
@@ -737,7 +741,8 @@ def cmd_compare(args):
     levels = args.clearance
     eta = None if args.eta == 0 else args.eta
     start = time.perf_counter()
-    row = compare_grasp_sets(args.scene, args.grasps, args.nominal, gripper, eta=eta, clearance=levels)
+    row = compare_grasp_sets(args.scene, args.grasps, args.nominal, gripper, eta=eta, clearance=levels,
+                             max_candidates=MAX_CANDIDATES)
     total = time.perf_counter() - start
     print(f"{args.scene}: {row['candidates']} candidates; {{N}} all nominal grasps, {{G}} top "
           f"{args.eta if args.eta else 'all'} ({row['checks']['N']} + {row['checks']['G']} pick checks)")
@@ -878,7 +883,8 @@ def build_parser():
 
     p = sub.add_parser("pick", help="the clear picks of a grasp set on a scene's candidates, ranked")
     p.add_argument("--grasps", required=True, help="grasp set JSON of the scene's part (bestpick generate)")
-    p.add_argument("--scene", required=True, help="scene file (bestpick synth writes one)")
+    p.add_argument("--scene", required=True,
+                   help=f"scene file (bestpick synth writes one), at most {MAX_CANDIDATES} candidates")
     p.add_argument("--gripper", help="gripper JSON (default: the built-in default gripper)")
     p.add_argument("--eta", type=_ETA, default=120,
                    help=f"top grasps per candidate, 1..{MAX_COUNT:,} (default 120; 0 = all)")
@@ -892,7 +898,7 @@ def build_parser():
     p.set_defaults(run=cmd_pick)
 
     p = sub.add_parser("compare", help="nominal {N} against generated {G} grasps on one pile (a Table 4.7 row)")
-    p.add_argument("--scene", required=True, help="scene file")
+    p.add_argument("--scene", required=True, help=f"scene file, at most {MAX_CANDIDATES} candidates")
     p.add_argument("--grasps", required=True, help="the generated grasp set {G} (bestpick generate)")
     p.add_argument("--nominal", required=True,
                    help="the nominal set {N}: a grasp set (bestpick evaluate) or a grasp pose file, evaluated here")

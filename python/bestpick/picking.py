@@ -20,15 +20,26 @@ def _pose_json(matrix):
     return json.loads(bestpick.pose_to_json(matrix))
 
 
-def plan_cycle(scene_path, grasps, gripper=None, eta=120, clearance=(1, 2, 3), margin=None, pile_options=None):
+def _check_candidates(scene, scene_path, max_candidates):
+    if max_candidates is not None and len(scene.candidates) > max_candidates:
+        raise bestpick.InputError(
+            f"{os.fspath(scene_path)}: {len(scene.candidates)} candidates, more than the {max_candidates} a cycle "
+            "plans (the sweep checks every pick against every other instance, so its time grows with the square "
+            "of the count)")
+
+
+def plan_cycle(scene_path, grasps, gripper=None, eta=120, clearance=(1, 2, 3), margin=None, pile_options=None,
+               max_candidates=None):
     """Builds the pile model of `scene_path` and sweeps `grasps` (a GraspSet or a path) over its candidates.
+    A scene with more than `max_candidates` candidates (None: no limit) is refused before the pile model.
     Returns (picks dict of plan_picks, the scene, the grasp set, stage times [(name, seconds)])."""
     stages = []
     start = time.perf_counter()
+    scene = bestpick.Scene.load(os.fspath(scene_path))
+    _check_candidates(scene, scene_path, max_candidates)
     if not isinstance(grasps, bestpick.GraspSet):
         grasps = bestpick.GraspSet.load(os.fspath(grasps))
     gripper = gripper or bestpick.Gripper.default()
-    scene = bestpick.Scene.load(os.fspath(scene_path))
     stages.append(("read scene and grasps", time.perf_counter() - start))
     pile = bestpick.PileModel.from_scene(os.fspath(scene_path), pile_options or bestpick.PileOptions())
     stages.extend(pile.stage_times)
@@ -134,18 +145,20 @@ def _nominal_set(nominal, part, gripper, reference):
     return bestpick.GraspSet.load(path)
 
 
-def compare_grasp_sets(scene_path, grasps, nominal, gripper=None, eta=120, clearance=(1, 2, 3), pile_options=None):
+def compare_grasp_sets(scene_path, grasps, nominal, gripper=None, eta=120, clearance=(1, 2, 3), pile_options=None,
+                       max_candidates=None):
     """The paper's comparison on one pile (a row of Table 4.7): one pile model, the generated set {G} (top `eta`,
     None = all) and the nominal set {N} (all of it) swept over its candidates. `nominal` is a GraspSet, a grasp set
     file or a grasp pose file. Returns {"N": cells, "G": cells, "checks": {...}, "timing": [...]}, the cells as
     clear_by_level gives them."""
     stages = []
     start = time.perf_counter()
+    scene_path = os.fspath(scene_path)
+    scene = bestpick.Scene.load(scene_path)
+    _check_candidates(scene, scene_path, max_candidates)
     if not isinstance(grasps, bestpick.GraspSet):
         grasps = bestpick.GraspSet.load(os.fspath(grasps))
     gripper = gripper or bestpick.Gripper.default()
-    scene_path = os.fspath(scene_path)
-    scene = bestpick.Scene.load(scene_path)
     part = bestpick.Mesh.load(scene.resolve(scene.part_path), scene.part_unit) if scene.part_path else None
     if part is None:
         raise bestpick.InputError(f"{scene_path}: the scene names no part mesh (part.path)")

@@ -161,3 +161,26 @@ def test_a_grid_beyond_the_budget_is_refused_with_its_count(capsys, tmp_path):
     line = refusal(capsys, ["generate", "--part", PART, "-o", str(out), "--step", "0.1mm"])
     assert "--step 0.1mm and Δd / r_avg = 0.00972 rad would hold 5.08e+08 samples" in line, line
     assert not out.exists()
+
+
+def test_a_scene_beyond_the_candidate_limit_is_refused_before_the_pile(tmp_path):
+    """A scene of 5000 candidates used to run for many minutes without a word (the sweep is quadratic)."""
+    import json
+
+    source = bestpick.data_path("demo_pile")
+    scene = json.loads((source / "scene.json").read_text())
+    for key in ("left", "right", "calibration", "depth"):
+        scene["images"][key] = str(source / scene["images"][key])
+    scene["part"]["path"] = PART
+    scene["candidates"] = [dict(scene["candidates"][i % 3], id=i) for i in range(5000)]
+    path = tmp_path / "scene.json"
+    path.write_text(json.dumps(scene))
+    out = tmp_path / "picks.json"
+    grasps = tmp_path / "g.json"  # never read: the scene is refused first
+    for argv in (["pick", "--grasps", str(grasps), "--scene", str(path), "-o", str(out)],
+                 ["compare", "--scene", str(path), "--grasps", str(grasps), "--nominal", str(grasps)]):
+        result = run_cli(*argv)
+        lines = result.stderr.strip().splitlines()
+        assert result.returncode == 2 and len(lines) == 1, result.stderr
+        assert f"{path}: 5000 candidates, more than the {cli.MAX_CANDIDATES} a cycle plans" in lines[0]
+    assert not out.exists()
