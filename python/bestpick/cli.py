@@ -243,6 +243,15 @@ def _lengths(count, low, high):
     return parse
 
 
+def _unit(text):
+    """An argparse type: a length unit the core knows (m, cm, mm, inch)."""
+    try:
+        bestpick.unit_scale(text)
+    except bestpick.InputError:
+        raise argparse.ArgumentTypeError(f"expected one of m, cm, mm, inch, got '{text}'") from None
+    return text
+
+
 def _levels(text):
     """An argparse type: clearance levels 1, 2 or 3, ascending, comma-separated."""
     try:
@@ -767,7 +776,7 @@ def build_parser():
 
     p = sub.add_parser("info", help="triangles, closedness, volume, centre of mass and extents of a mesh")
     p.add_argument("part", help="mesh file (STL, OBJ, PLY, OFF, ...)")
-    p.add_argument("--unit", default="m", help="unit of the file: m, cm, mm or inch (default m)")
+    p.add_argument("--unit", type=_unit, default="m", help="unit of the file: m, cm, mm or inch (default m)")
     p.add_argument("--json", action="store_true", help="print the figures as JSON (SI units)")
     p.set_defaults(run=cmd_info)
 
@@ -777,7 +786,7 @@ def build_parser():
 
     p = sub.add_parser("generate", help="the ranked robust grasp set of a part (offline, DESIGN §4)")
     p.add_argument("--part", required=True, help="closed part mesh")
-    p.add_argument("--unit", default="m", help="unit of the part file (default m)")
+    p.add_argument("--unit", type=_unit, default="m", help="unit of the part file: m, cm, mm or inch (default m)")
     p.add_argument("--wireframe", help="wire-frame JSON (default: chosen from the part's shape, as bestpick skeleton)")
     p.add_argument("--wireframe-method", default="auto", choices=["auto", "curve", "plate", "ring"],
                    help="without --wireframe: how to make it (default auto: from the part's shape)")
@@ -802,7 +811,7 @@ def build_parser():
 
     p = sub.add_parser("evaluate", help="evaluate given grasps (e.g. the nominal set) like generated ones")
     p.add_argument("--part", required=True)
-    p.add_argument("--unit", default="m")
+    p.add_argument("--unit", type=_unit, default="m", help="unit of the part file: m, cm, mm or inch (default m)")
     p.add_argument("--gripper", help="gripper JSON (default: the built-in default gripper)")
     p.add_argument("--grasps", required=True, help="grasp pose file (format bestpick.grasp_poses)")
     p.add_argument("--reference",
@@ -822,7 +831,7 @@ def build_parser():
 
     p = sub.add_parser("skeleton", help="a wire-frame chosen from the part's shape (curve skeleton, plate, rings)")
     p.add_argument("part", help="part mesh (repaired first when it is not a closed solid)")
-    p.add_argument("--unit", default="m", help="unit of the part file (default m)")
+    p.add_argument("--unit", type=_unit, default="m", help="unit of the part file: m, cm, mm or inch (default m)")
     p.add_argument("--method", default="auto", choices=["auto", "curve", "plate", "ring"],
                    help="auto (default: per solid from its shape), curve (mean curvature flow skeleton), plate (medial "
                         "axis of a sheet's outline) or ring (chords around a rotational part)")
@@ -843,14 +852,15 @@ def build_parser():
     p.add_argument("grasps", help="grasp set JSON")
     p.add_argument("-o", "--output", required=True, help="PNG to write")
     p.add_argument("--part", help="the part mesh (default: the file the grasp set records)")
-    p.add_argument("--unit", help="unit of --part (default m, or the unit the grasp set records)")
+    p.add_argument("--unit", type=_unit, help="unit of --part: m, cm, mm or inch (default m, or the unit the grasp "
+                   "set records)")
     p.add_argument("--wireframe", help="wire-frame JSON to draw too")
     p.add_argument("--max", type=_integer(1, MAX_COUNT), help=f"draw only the best MAX grasps, 1..{MAX_COUNT:,}")
     p.set_defaults(run=cmd_show_grasps)
 
     p = sub.add_parser("synth", help="a simulated pile of parts, its stereo pair, depth and candidates")
     p.add_argument("--part", required=True, help="closed part mesh")
-    p.add_argument("--unit", default="m", help="unit of the part file (default m)")
+    p.add_argument("--unit", type=_unit, default="m", help="unit of the part file: m, cm, mm or inch (default m)")
     p.add_argument("--parts", type=_integer(1, 500), default=13, help="parts dropped into the bin, 1..500 (default 13)")
     p.add_argument("--candidates", type=_integer(0, 500), default=3,
                    help="most visible parts reported, 0..500 and at most --parts (default 3)")

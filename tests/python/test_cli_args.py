@@ -60,6 +60,8 @@ OTHERS = [
     (["evaluate", "--part", PART, "--grasps", "g.json", "--angle-step", "0"], "--angle-step",
      "expected a number in 0.0001..3.14159"),
     (["evaluate", "--part", PART, "--grasps", "g.json", "--edges", "-8"], "--edges", "expected an integer in 3..64"),
+    (["generate", "--part", PART, "-o", "g.json", "--unit", "furlong"], "--unit",
+     "expected one of m, cm, mm, inch, got 'furlong'"),
     (["skeleton", PART, "-o", "w.json", "--segments", "100000"], "--segments",
      "expected an integer 0 (as the shape needs) or 1..200"),
     (["skeleton", PART, "-o", "w.json", "--step", "-3mm"], "--step", "expected a length in 0.1mm..1m"),
