@@ -222,11 +222,10 @@ def _length(low, high, zero=None):
     def parse(text):
         try:
             value = parse_length(text)
-        except bestpick.InputError:
-            value = math.nan
+        except bestpick.InputError as e:  # not a length: say what one looks like
+            raise argparse.ArgumentTypeError(str(e)) from None
         if not (lo <= value <= hi or (zero and value == 0)):
-            raise argparse.ArgumentTypeError(f"expected a length {_allowed(low, high, zero)} (a number with an "
-                                             f"optional unit m, cm, mm or inch), got '{text}'")
+            raise argparse.ArgumentTypeError(f"expected a length {_allowed(low, high, zero)}, got '{text}'")
         return value
     return parse
 

@@ -137,7 +137,7 @@ def test_cli_generate_bad_input_exits_2(tmp_path):
     wire = str(bestpick.data_path("conrod/wireframe.json"))
     for args, pattern in [
         (["--step", "three"], "length 'three'"),
-        (["--step=-3mm"], "step must be finite and > 0"),
+        (["--step=-3mm"], "argument --step: expected a length in 0.1mm..1m, got '-3mm'"),
         (["--wireframe", str(tmp_path / "none.json")], "none.json: no such file"),
     ]:
         base = {"--part": part, "--wireframe": wire}

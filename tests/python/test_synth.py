@@ -87,10 +87,10 @@ def test_pose_noise_perturbs_the_candidates_only(tmp_path):
 
 
 @pytest.mark.parametrize("args, message", [
-    (["--parts", "0"], "parts: expected a number of parts >= 1"),
+    (["--parts", "0"], "argument --parts: expected an integer in 1..500, got '0'"),
     (["--parts", "2", "--candidates", "3"], "candidates: expected a number in 0..2"),
     (["--bin", "50mm,50mm,50mm"], "bin"),
-    (["--height", "-1"], "camera height"),
+    (["--height", "-1"], "argument --height: expected a length in 10cm..10m"),
 ])
 def test_bad_arguments_exit_2_with_one_line(tmp_path, args, message):
     result = run_cli("synth", "--part", CONROD, "-o", tmp_path / "x", *args)
