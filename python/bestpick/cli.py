@@ -282,7 +282,7 @@ _STEP = _length("0.1mm", "1m")
 _EPSILON = _length("0", "100mm")
 _GAMMA = _real(1, 100)
 _MU = _real(0, 10)
-_EDGES = _integer(3, 64)
+_EDGES = _integer(3, 32)
 _ETA = _integer(1, MAX_COUNT, zero="all")
 _SEED = _integer(0, MAX_SEED)
 
@@ -800,7 +800,7 @@ def build_parser():
     p.add_argument("--epsilon", type=_EPSILON, default="3mm", help="soft-finger tolerance ε, 0..100mm (default 3mm)")
     p.add_argument("--gamma", type=_GAMMA, default=2.0, help="γ of Q = q^γ·r, 1..100 (default 2)")
     p.add_argument("--mu", type=_MU, default=0.5, help="friction coefficient, 0..10 (default 0.5)")
-    p.add_argument("--edges", type=_EDGES, default=8, help="friction cone edges, 3..64 (default 8)")
+    p.add_argument("--edges", type=_EDGES, default=8, help="friction cone edges, 3..32 (default 8)")
     p.add_argument("--contact-spacing", type=_length("0.1mm", "1m", zero="the section's ends"), default="0",
                    help="sample contacts this far apart, 0.1mm..1m (default 0: the section's ends)")
     p.add_argument("--method", default="fast", choices=["fast", "qhull"], help="epsilon quality implementation")
@@ -824,7 +824,7 @@ def build_parser():
                    help="soft-finger tolerance without --reference, 0..100mm (default 3mm)")
     p.add_argument("--gamma", type=_GAMMA, default=2.0, help="γ of Q = q^γ·r, 1..100 (default 2)")
     p.add_argument("--mu", type=_MU, default=0.5, help="friction coefficient, 0..10 (default 0.5)")
-    p.add_argument("--edges", type=_EDGES, default=8, help="friction cone edges, 3..64 (default 8)")
+    p.add_argument("--edges", type=_EDGES, default=8, help="friction cone edges, 3..32 (default 8)")
     p.add_argument("-o", "--output", help="grasp set JSON to write")
     p.set_defaults(run=cmd_evaluate)
 
@@ -860,9 +860,10 @@ def build_parser():
     p = sub.add_parser("synth", help="a simulated pile of parts, its stereo pair, depth and candidates")
     p.add_argument("--part", required=True, help="closed part mesh")
     p.add_argument("--unit", type=_unit, default="m", help="unit of the part file: m, cm, mm or inch (default m)")
-    p.add_argument("--parts", type=_integer(1, 500), default=13, help="parts dropped into the bin, 1..500 (default 13)")
-    p.add_argument("--candidates", type=_integer(0, 500), default=3,
-                   help="most visible parts reported, 0..500 and at most --parts (default 3)")
+    p.add_argument("--parts", type=_integer(1, 100), default=13,
+                   help="parts dropped into the bin, 1..100 (default 13)")
+    p.add_argument("--candidates", type=_integer(0, 100), default=3,
+                   help="most visible parts reported, 0..100 and at most --parts (default 3)")
     p.add_argument("--seed", type=_SEED, default=7,
                    help=f"random seed, 0..{MAX_SEED}: the same seed gives the same files (default 7)")
     p.add_argument("--bin", type=_lengths(3, "1cm", "10m"),

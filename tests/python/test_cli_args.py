@@ -30,9 +30,9 @@ GENERATE = [
     (["--threads", "99999999999999999999"], "--threads", "expected an integer 0 (all cores) or 1..1024"),
     (["--threads", "-3"], "--threads", "expected an integer"),
     (["--threads", "two"], "--threads", "expected an integer"),
-    (["--edges", "2147483648"], "--edges", "expected an integer in 3..64, got '2147483648'"),
-    (["--edges", "1000000"], "--edges", "expected an integer in 3..64"),
-    (["--edges", "2"], "--edges", "expected an integer in 3..64"),
+    (["--edges", "2147483648"], "--edges", "expected an integer in 3..32, got '2147483648'"),
+    (["--edges", "1000000"], "--edges", "expected an integer in 3..32"),
+    (["--edges", "2"], "--edges", "expected an integer in 3..32"),
     (["--step", "-1mm"], "--step", "expected a length in 0.1mm..1m"),
     (["--step", "1e-9"], "--step", "expected a length in 0.1mm..1m"),
     (["--step", "3furlong"], "--step", "length '3furlong': expected a number with an optional unit m, cm, mm or inch"),
@@ -60,15 +60,15 @@ def test_generate_options_out_of_range(extra, flag, expected, capsys, tmp_path):
 OTHERS = [
     (["evaluate", "--part", PART, "--grasps", "g.json", "--angle-step", "0"], "--angle-step",
      "expected a number in 0.0001..3.14159"),
-    (["evaluate", "--part", PART, "--grasps", "g.json", "--edges", "-8"], "--edges", "expected an integer in 3..64"),
+    (["evaluate", "--part", PART, "--grasps", "g.json", "--edges", "-8"], "--edges", "expected an integer in 3..32"),
     (["generate", "--part", PART, "-o", "g.json", "--unit", "furlong"], "--unit",
      "expected one of m, cm, mm, inch, got 'furlong'"),
     (["skeleton", PART, "-o", "w.json", "--segments", "100000"], "--segments",
      "expected an integer 0 (as the shape needs) or 1..200"),
     (["skeleton", PART, "-o", "w.json", "--step", "-3mm"], "--step", "expected a length in 0.1mm..1m"),
     (["show-grasps", "g.json", "-o", "g.png", "--max", "0"], "--max", "expected an integer in 1..1000000"),
-    (["synth", "--part", PART, "-o", "pile", "--parts", "1000000"], "--parts", "expected an integer in 1..500"),
-    (["synth", "--part", PART, "-o", "pile", "--candidates", "-1"], "--candidates", "expected an integer in 0..500"),
+    (["synth", "--part", PART, "-o", "pile", "--parts", "1000000"], "--parts", "expected an integer in 1..100"),
+    (["synth", "--part", PART, "-o", "pile", "--candidates", "-1"], "--candidates", "expected an integer in 0..100"),
     (["synth", "--part", PART, "-o", "pile", "--seed", "99999999999999999999"], "--seed",
      "expected an integer in 0..4294967295"),
     (["synth", "--part", PART, "-o", "pile", "--bin", "400mm,300mm"], "--bin", "expected 3 comma-separated lengths"),
@@ -105,7 +105,7 @@ def test_every_command_checks_its_numbers(argv, flag, expected, capsys, tmp_path
 
 def test_the_ranges_are_in_the_help():
     help_text = run_cli("generate", "--help").stdout
-    for text in ("threads, 1..1024", "3..64", "0.1mm..1m", "50,000,000 samples", "1..100", "0..10"):
+    for text in ("threads, 1..1024", "3..32", "0.1mm..1m", "50,000,000 samples", "1..100", "0..10"):
         assert text in " ".join(help_text.split()), text
 
 

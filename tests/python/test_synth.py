@@ -87,7 +87,7 @@ def test_pose_noise_perturbs_the_candidates_only(tmp_path):
 
 
 @pytest.mark.parametrize("args, message", [
-    (["--parts", "0"], "argument --parts: expected an integer in 1..500, got '0'"),
+    (["--parts", "0"], "argument --parts: expected an integer in 1..100, got '0'"),
     (["--parts", "2", "--candidates", "3"], "candidates: expected a number in 0..2"),
     (["--bin", "50mm,50mm,50mm"], "bin"),
     (["--height", "-1"], "argument --height: expected a length in 10cm..10m"),
