@@ -20,15 +20,26 @@ def _pose_json(matrix):
     return json.loads(bestpick.pose_to_json(matrix))
 
 
-def plan_cycle(scene_path, grasps, gripper=None, eta=120, clearance=(1, 2, 3), margin=None, pile_options=None):
+def _check_candidates(scene, scene_path, max_candidates):
+    if max_candidates is not None and len(scene.candidates) > max_candidates:
+        raise bestpick.InputError(
+            f"{os.fspath(scene_path)}: {len(scene.candidates)} candidates, more than the {max_candidates} a cycle "
+            "plans (the sweep checks every pick against every other instance, so its time grows with the square "
+            "of the count)")
+
+
+def plan_cycle(scene_path, grasps, gripper=None, eta=120, clearance=(1, 2, 3), margin=None, pile_options=None,
+               max_candidates=None):
     """Builds the pile model of `scene_path` and sweeps `grasps` (a GraspSet or a path) over its candidates.
+    A scene with more than `max_candidates` candidates (None: no limit) is refused before the pile model.
     Returns (picks dict of plan_picks, the scene, the grasp set, stage times [(name, seconds)])."""
     stages = []
     start = time.perf_counter()
+    scene = bestpick.Scene.load(os.fspath(scene_path))
+    _check_candidates(scene, scene_path, max_candidates)
     if not isinstance(grasps, bestpick.GraspSet):
         grasps = bestpick.GraspSet.load(os.fspath(grasps))
     gripper = gripper or bestpick.Gripper.default()
-    scene = bestpick.Scene.load(os.fspath(scene_path))
     stages.append(("read scene and grasps", time.perf_counter() - start))
     pile = bestpick.PileModel.from_scene(os.fspath(scene_path), pile_options or bestpick.PileOptions())
     stages.extend(pile.stage_times)
@@ -39,17 +50,26 @@ def plan_cycle(scene_path, grasps, gripper=None, eta=120, clearance=(1, 2, 3), m
 
 
 def picks_document(picks, scene, grasps, stages, scene_path="", grasps_path="", eta=120, clearance=(1, 2, 3),
-                   margin=None):
+                   margin=None, progress=None):
     """The picks.json content: every clear pick (ranked) with its candidate and grasp ids, Q, q, r, cHg, the
-    contacts in the camera frame and the highest clearance level it passed; per-candidate counts; stage times."""
+    contacts in the camera frame and the highest clearance level it passed; per-candidate counts; stage times.
+    `progress(stage, done, total)`, when given, is told how far the picks are (a pile of thousands of candidates
+    has hundreds of thousands)."""
     candidates = scene.candidates
+    contacts = {}  # per grasp id: many candidates share a grasp
     out_picks = []
-    for rank in range(len(picks["Q"])):
+    total = len(picks["Q"])
+    for rank in range(total):
+        if progress is not None and rank % 1000 == 0:
+            progress("picks.json", rank, total)
         c, g = int(picks["candidate"][rank]), int(picks["grasp"][rank])
         camera_from_part = candidates[c].camera_from_part
-        points, normals = grasps.contacts(g)
-        points_c = (camera_from_part[:3, :3] @ np.asarray(points).T).T + camera_from_part[:3, 3]
-        normals_c = (camera_from_part[:3, :3] @ np.asarray(normals).T).T
+        if g not in contacts:
+            points, normals = grasps.contacts(g)
+            contacts[g] = (np.asarray(points), np.asarray(normals))
+        points, normals = contacts[g]
+        points_c = (camera_from_part[:3, :3] @ points.T).T + camera_from_part[:3, 3]
+        normals_c = (camera_from_part[:3, :3] @ normals.T).T
         out_picks.append({
             "rank": rank,
             "candidate": candidates[c].id,
@@ -61,6 +81,8 @@ def picks_document(picks, scene, grasps, stages, scene_path="", grasps_path="", 
             "camera_from_gripper": _pose_json(picks["camera_from_gripper"][rank]),
             "contacts": {"points": points_c.tolist(), "normals": normals_c.tolist()},
         })
+    if progress is not None:
+        progress("picks.json", total, total)
     return {
         "format": FORMAT,
         "version": VERSION,
@@ -113,28 +135,30 @@ def _nominal_set(nominal, part, gripper, reference):
         return nominal
     path = os.fspath(nominal)
     try:
-        with open(path) as f:
+        with open(path, encoding="utf-8") as f:
             kind = json.load(f).get("format")
-    except (OSError, ValueError, AttributeError):
-        kind = None  # the loader below names what is wrong
+    except (OSError, ValueError, AttributeError, RecursionError):  # not UTF-8, not JSON, not an object, too deep
+        kind = None  # the grasp set loader below names the file and what is wrong
     if kind == "bestpick.grasp_poses":
         names, poses = bestpick.load_grasp_poses(path)
         return bestpick.evaluate_grasps(part=part, gripper=gripper, poses=poses, names=names, reference=reference)
     return bestpick.GraspSet.load(path)
 
 
-def compare_grasp_sets(scene_path, grasps, nominal, gripper=None, eta=120, clearance=(1, 2, 3), pile_options=None):
+def compare_grasp_sets(scene_path, grasps, nominal, gripper=None, eta=120, clearance=(1, 2, 3), pile_options=None,
+                       max_candidates=None):
     """The paper's comparison on one pile (a row of Table 4.7): one pile model, the generated set {G} (top `eta`,
     None = all) and the nominal set {N} (all of it) swept over its candidates. `nominal` is a GraspSet, a grasp set
     file or a grasp pose file. Returns {"N": cells, "G": cells, "checks": {...}, "timing": [...]}, the cells as
     clear_by_level gives them."""
     stages = []
     start = time.perf_counter()
+    scene_path = os.fspath(scene_path)
+    scene = bestpick.Scene.load(scene_path)
+    _check_candidates(scene, scene_path, max_candidates)
     if not isinstance(grasps, bestpick.GraspSet):
         grasps = bestpick.GraspSet.load(os.fspath(grasps))
     gripper = gripper or bestpick.Gripper.default()
-    scene_path = os.fspath(scene_path)
-    scene = bestpick.Scene.load(scene_path)
     part = bestpick.Mesh.load(scene.resolve(scene.part_path), scene.part_unit) if scene.part_path else None
     if part is None:
         raise bestpick.InputError(f"{scene_path}: the scene names no part mesh (part.path)")
