@@ -264,9 +264,8 @@ def _levels(text):
 
 #: The most threads a command may ask for (--threads): far beyond any machine's cores, far below what crashes.
 MAX_THREADS = 1024
-#: The largest grasp grid generate runs (samples): a grid beyond it is refused before any work, naming --step and
-#: --angle-step. 50 M samples hold 450 MB of per-sample results and take some 1000 s of one core (20 µs each).
-SAMPLE_BUDGET = 50_000_000
+#: The largest grasp grid generate runs (samples): the core refuses a larger one before its sweep.
+SAMPLE_BUDGET = bestpick.MAX_GRID_SAMPLES
 #: The most of anything counted that a command takes (--eta, --top, --max).
 MAX_COUNT = 1_000_000
 #: The most candidates a scene may have for pick and compare: the sweep's time grows with the square of the count
@@ -355,77 +354,12 @@ def _generation_options(args):
             "mu": args.mu, "edges": args.edges, "angle_step": args.angle_step}
 
 
-def grid_samples(lengths, step, angle_step):
-    """The samples of the grasp grid over segments of these lengths, counted as the core lays it out
-    (src/grasp/sampling_grid.cpp, README "The grid"): floor(length / Δd) + 1 positions per segment, each with
-    n_θ·n_φ = 4K·(2K + 1) directions, K = max(1, round(π / (2Δ)))."""
-    quarter = max(1, math.floor(math.pi / (2 * min(angle_step, math.pi)) + 0.5))
-    positions = sum(math.floor(length / step * (1 + 1e-12)) + 1 for length in lengths)
-    return positions * 4 * quarter * (2 * quarter + 1)
-
-
-def mean_surface_distance(mesh, wireframe, limit=200_000_000):
-    """r_avg, the area-weighted mean distance from the part's surface to the wire-frame, as the core computes it
-    (grasp::MeanSurfaceDistance: each triangle's centroid and the midpoints towards its corners, to the nearest
-    segment). None when it would take more than `limit` point-segment distances."""
-    import numpy as np
-
-    a, b = np.asarray(wireframe.a, dtype=float), np.asarray(wireframe.b, dtype=float)
-    corners = np.asarray(mesh.vertices, dtype=float)[np.asarray(mesh.faces)]
-    if len(a) == 0 or len(corners) == 0 or 4 * len(a) * len(corners) > limit:
-        return None
-    area = 0.5 * np.linalg.norm(np.cross(corners[:, 1] - corners[:, 0], corners[:, 2] - corners[:, 0]), axis=1)
-    centroid = corners.mean(axis=1)
-    points = np.stack([centroid] + [0.5 * (centroid + corners[:, i]) for i in range(3)], axis=1)
-    nearest = np.full(points.shape[:2], np.inf)
-    for sa, sb in zip(a, b):
-        ab = sb - sa
-        t = np.clip((points - sa) @ ab / (ab @ ab), 0.0, 1.0)
-        nearest = np.minimum(nearest, np.linalg.norm(sa + t[..., None] * ab - points, axis=-1))
-    total = area.sum()
-    return float((area * nearest.mean(axis=1)).sum() / total) if total > 0 else None
-
-
-#: generate's default grid step; finer grids without --wireframe are counted on the automatic wire-frame first.
-DEFAULT_STEP = 0.003
-
-
-def _check_sample_budget(args, part, wireframe):
-    """Refuses a grid beyond SAMPLE_BUDGET before the sweep, counted as the core will lay it out. Without a
-    wire-frame file the core makes the automatic one; for a step finer than the default or a given --angle-step
-    it is made here first to count (a fraction of such a sweep's time). At the default step and angle only a part
-    metres long could exceed the budget, and the core checks the same budget once it has the wire-frame."""
-    import numpy as np
-
-    if wireframe is None:
-        if args.step >= DEFAULT_STEP and not args.angle_step:
-            return
-        try:
-            wireframe, _, _ = bestpick.auto_wireframe(mesh=part, method=args.wireframe_method, step=args.step)
-        except bestpick.InputError as e:
-            raise bestpick.InputError(f"{args.part}: {e}") from None
-    lengths = np.linalg.norm(np.asarray(wireframe.b) - np.asarray(wireframe.a), axis=1).tolist()
-    angle_step = args.angle_step
-    if not angle_step:
-        r_avg = mean_surface_distance(part, wireframe)
-        if not r_avg:
-            return  # too large to count here: the core's check counts it
-        angle_step = args.step / r_avg
-    samples = grid_samples(lengths, args.step, angle_step)
-    if samples > SAMPLE_BUDGET:
-        angles = f"--angle-step {args.angle_step:g}" if args.angle_step else f"Δd / r_avg = {angle_step:.3g} rad"
-        raise bestpick.InputError(
-            f"generate: the grid of --step {args.step * 1000:g}mm and {angles} would hold {samples:.3g} samples, "
-            f"beyond the budget of {SAMPLE_BUDGET:,}: use a coarser --step or a larger --angle-step")
-
-
 def cmd_generate(args):
     if args.threads:
         bestpick.set_num_threads(args.threads)
     options = _generation_options(args)
     part = _load_part(args.part, args.unit)
     wireframe = bestpick.Wireframe.load(args.wireframe) if args.wireframe else None
-    _check_sample_budget(args, part, wireframe)
     gripper = bestpick.Gripper.load(args.gripper) if args.gripper else bestpick.Gripper.default()
     start = time.perf_counter()
     try:
@@ -433,7 +367,8 @@ def cmd_generate(args):
             part=part, wireframe=wireframe, gripper=gripper, method=args.method, contact_model=args.contact_model,
             wireframe_method=args.wireframe_method, **options)
     except bestpick.InputError as e:  # what is left is about the part and its grasps: name the part's file
-        raise bestpick.InputError(f"{args.part}: {e}") from None
+        grid = " (--step, --angle-step)" if str(e).startswith("the grid would have") else ""
+        raise bestpick.InputError(f"{args.part}: {e}{grid}") from None
     seconds = time.perf_counter() - start
     grasps.part_name = Path(args.part).stem
     grasps.part_path = str(Path(args.part).resolve())

@@ -5,6 +5,7 @@
 #include "bestpick/core/error.hpp"
 #include "bestpick/core/pose.hpp"
 #include "bestpick/io/grasp_set_json.hpp"
+#include "bestpick/grasp/sampling_grid.hpp"
 #include "bestpick/quality/generate.hpp"
 #include "bestpick/mesh/auto_wireframe.hpp"
 #include "bindings.hpp"
@@ -178,6 +179,7 @@ void DefineGrasp(py::module_& m) {
                (s.part_name.empty() ? std::string("a part") : s.part_name) + ">";
       });
 
+  m.attr("MAX_GRID_SAMPLES") = grasp::kMaxGridSamples;
   m.def(
       "generate_grasps",
       [](const mesh::TriangleMesh& part, const mesh::Wireframe* wireframe, const gripper::Gripper& gripper,

@@ -9,14 +9,12 @@
 #include <filesystem>
 #include <vector>
 
-#include <assimp/Importer.hpp>
-#include <assimp/postprocess.h>
-#include <assimp/scene.h>
 
 #include "bestpick/core/error.hpp"
 #include "bestpick/core/file_io.hpp"
 #include "bestpick/core/progress.hpp"
 #include "bestpick/core/units.hpp"
+#include "mesh/assimp_import_internal.hpp"
 #include "mesh/mesh_readers_internal.hpp"
 
 namespace bestpick::mesh {
@@ -28,21 +26,6 @@ namespace {
 std::string Lowercase(std::string s) {
   std::transform(s.begin(), s.end(), s.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
   return s;
-}
-
-// Appends the triangles of one assimp mesh, its vertices mapped by the node's (pre-transformed) placement.
-void AppendTriangles(const aiMesh& in, double scale, std::vector<double>& vertices, std::vector<std::int32_t>& faces) {
-  const auto base = static_cast<std::int32_t>(vertices.size() / 3);
-  for (unsigned i = 0; i < in.mNumVertices; ++i) {
-    vertices.push_back(scale * static_cast<double>(in.mVertices[i].x));
-    vertices.push_back(scale * static_cast<double>(in.mVertices[i].y));
-    vertices.push_back(scale * static_cast<double>(in.mVertices[i].z));
-  }
-  for (unsigned f = 0; f < in.mNumFaces; ++f) {
-    const aiFace& face = in.mFaces[f];
-    if (face.mNumIndices != 3) continue;  // points and lines carry no surface
-    for (int c = 0; c < 3; ++c) faces.push_back(base + static_cast<std::int32_t>(face.mIndices[c]));
-  }
 }
 
 }  // namespace
@@ -70,15 +53,11 @@ TriangleMesh LoadMesh(const std::string& path, const MeshLoadOptions& options) {
     vertices = std::move(raw.vertices);
     faces = std::move(raw.triangles);
   } else {
-    // Other formats through assimp. Keep its hands off the geometry: no vertex joining (we weld on positions
-    // only), no validation that could drop faces silently. Triangulate polygons and flatten the node hierarchy.
-    Assimp::Importer importer;
-    const aiScene* scene = importer.ReadFile(path, aiProcess_Triangulate | aiProcess_PreTransformVertices);
-    if (scene == nullptr) {
-      throw InputError(path + ": not a readable mesh (" + std::string(importer.GetErrorString()) + ")");
-    }
-    for (unsigned m = 0; m < scene->mNumMeshes; ++m)
-      AppendTriangles(*scene->mMeshes[m], options.scale, vertices, faces);
+    // Other formats through assimp, isolated in a child process (assimp_import_internal.hpp).
+    internal::RawMesh raw = internal::ImportWithAssimp(path);
+    for (double& c : raw.vertices) c *= options.scale;
+    vertices = std::move(raw.vertices);
+    faces = std::move(raw.triangles);
   }
   progress.Advance();
   if (faces.empty()) throw InputError(path + ": the file holds no triangles, expected a triangle mesh");

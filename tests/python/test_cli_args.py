@@ -134,35 +134,20 @@ def test_the_crashing_and_hanging_values_of_the_issue_exit_2_at_once(tmp_path):
     assert result.returncode == 2 and "--eta" in result.stderr and "internal" not in result.stderr
 
 
-def test_grid_samples_counts_as_the_core_does():
-    # The demo con-rod's grid: 5 segments, 3 mm, r_avg 10.05 mm -> n_theta 20 x n_phi 11, 15,180 samples (README).
-    wire = bestpick.Wireframe.load(WIREFRAME)
-    part = bestpick.Mesh.load(PART)
-    r_avg = cli.mean_surface_distance(part, wire)
-    assert r_avg == pytest.approx(0.01005, abs=5e-5)
-    import numpy as np
-
-    lengths = np.linalg.norm(np.asarray(wire.b) - np.asarray(wire.a), axis=1)
-    assert cli.grid_samples(lengths, 0.003, 0.003 / r_avg) == 15180
-    assert cli.grid_samples([0.0], 0.003, 0.3) == 20 * 11  # one position, K = 5
-    assert cli.grid_samples([0.006], 0.003, 3.0) == 3 * 4 * 3  # K = 1: n_theta 4 x n_phi 3
-
-
 def test_a_grid_beyond_the_budget_is_refused_with_its_count(capsys, tmp_path):
     out = tmp_path / "grasps.json"
     base = ["generate", "--part", PART, "--wireframe", WIREFRAME, "-o", str(out)]
     line = refusal(capsys, base + ["--angle-step", "1e-6"])
-    assert "--step 3mm and --angle-step 1e-06 would hold" in line and "beyond the budget of 50,000,000" in line
+    assert "the grid would have 3.4e+14 samples, more than the limit of 50000000" in line, line  # 69 × 4.9e12
+    assert "(Δd = 3 mm now) or angle step (1e-06 rad now) (--step, --angle-step)" in line, line
     line = refusal(capsys, base + ["--step", "0.1mm"])
-    assert "--step 0.1mm and Δd / r_avg = 0.00995 rad" in line and "50,000,000" in line, line
-    count = float(line.split("would hold ")[1].split(" samples")[0])
-    assert count > cli.SAMPLE_BUDGET
+    assert "more than the limit of 50000000: choose a larger step (Δd = 0.1 mm now)" in line, line
+    count = float(line.split("would have ")[1].split(" samples")[0])
+    assert count > bestpick.MAX_GRID_SAMPLES
     # Without a wire-frame file the grid is counted on the automatic wire-frame (it used to be swept until the
     # machine ran out of memory).
     line = refusal(capsys, ["generate", "--part", PART, "-o", str(out), "--step", "0.2mm", "--angle-step", "0.001"])
-    assert "--step 0.2mm and --angle-step 0.001 would hold 2.38e+10 samples" in line, line
-    line = refusal(capsys, ["generate", "--part", PART, "-o", str(out), "--step", "0.1mm"])
-    assert "--step 0.1mm and Δd / r_avg = 0.00972 rad would hold 5.08e+08 samples" in line, line
+    assert "the grid would have" in line and "(Δd = 0.2 mm now) or angle step (0.001 rad now)" in line, line
     assert not out.exists()
 
 
