@@ -7,6 +7,8 @@ packages=(
   libeigen3-dev libfcl-dev libccd-dev libassimp-dev libopencv-dev libcgal-dev libgmp-dev libmpfr-dev libboost-dev
   libqhull-dev nlohmann-json3-dev libgtest-dev pybind11-dev
   python3 python3-dev python3-venv python3-pip
+  # The fuzz targets (scripts/test-fuzz.sh): clang's libFuzzer and sanitizer runtimes, its OpenMP.
+  clang-14 libclang-rt-14-dev libomp-14-dev llvm-14
 )
 
 missing=()

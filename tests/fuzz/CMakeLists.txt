@@ -1,0 +1,78 @@
+# libFuzzer targets of bestpick's file loaders, under AddressSanitizer + UndefinedBehaviorSanitizer.
+# A project of its own, so that the normal build is untouched:
+#   cmake -S tests/fuzz -B build/fuzz -G Ninja -DCMAKE_CXX_COMPILER=clang++-14 && cmake --build build/fuzz
+# scripts/test-fuzz.sh builds and runs them; targets.txt lists them.
+cmake_minimum_required(VERSION 3.22)
+project(bestpick_fuzz LANGUAGES CXX)
+
+if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+  message(FATAL_ERROR "the fuzz targets need clang (libFuzzer): configure with -DCMAKE_CXX_COMPILER=clang++-14")
+endif()
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE RelWithDebInfo CACHE STRING "Build type" FORCE)
+endif()
+# -O1: fast enough to fuzz, still readable stacks.
+set(CMAKE_CXX_FLAGS_RELWITHDEBINFO "-O1 -g")
+
+get_filename_component(BESTPICK_ROOT "${CMAKE_CURRENT_SOURCE_DIR}/../.." ABSOLUTE)
+list(APPEND CMAKE_MODULE_PATH "${BESTPICK_ROOT}/cmake")
+
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(assimp REQUIRED)
+find_package(OpenCV REQUIRED COMPONENTS core imgcodecs calib3d)
+find_package(OpenMP REQUIRED COMPONENTS CXX)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(Threads REQUIRED)
+
+set(SANITIZERS -fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
+
+# The library code the loaders run, with libFuzzer's coverage. Only these sources, not the whole library: the
+# CGAL-heavy modules (solid preparation, skeleton, plate axis, repair) would multiply the build time.
+# core/ and io/ are globbed so that new files of the JSON reader are picked up.
+file(GLOB FUZZ_LOADER_SOURCES CONFIGURE_DEPENDS ${BESTPICK_ROOT}/src/core/*.cpp ${BESTPICK_ROOT}/src/io/*.cpp)
+list(APPEND FUZZ_LOADER_SOURCES
+  ${BESTPICK_ROOT}/src/mesh/mesh_io.cpp
+  ${BESTPICK_ROOT}/src/mesh/mesh_readers.cpp
+  ${BESTPICK_ROOT}/src/mesh/triangle_mesh.cpp
+  ${BESTPICK_ROOT}/src/mesh/wireframe.cpp
+  ${BESTPICK_ROOT}/src/gripper/gripper.cpp
+  ${BESTPICK_ROOT}/src/scene/bin.cpp
+  ${BESTPICK_ROOT}/src/scene/camera.cpp
+  ${BESTPICK_ROOT}/src/scene/disparity.cpp
+  ${BESTPICK_ROOT}/src/scene/image.cpp
+  ${BESTPICK_ROOT}/src/scene/scene_description.cpp
+  ${BESTPICK_ROOT}/src/scene/stereo_calibration.cpp)
+# The grasp-set reader needs quality/generate.cpp for the contact-model names only. It is compiled with the
+# sanitizers but without coverage, and in function sections: --gc-sections then drops the generator itself, whose
+# callees (CGAL, fcl, qhull) are not built here. (Coverage tables would keep every function alive.)
+set(FUZZ_SUPPORT_SOURCES ${BESTPICK_ROOT}/src/quality/generate.cpp)
+
+add_library(bestpick_fuzz_support STATIC ${FUZZ_LOADER_SOURCES} ${FUZZ_SUPPORT_SOURCES})
+target_include_directories(bestpick_fuzz_support PUBLIC ${BESTPICK_ROOT}/include ${BESTPICK_ROOT}/src)
+target_compile_options(bestpick_fuzz_support PRIVATE ${SANITIZERS} -ffunction-sections -fdata-sections)
+set_source_files_properties(${FUZZ_LOADER_SOURCES} PROPERTIES COMPILE_OPTIONS -fsanitize=fuzzer-no-link)
+target_compile_definitions(bestpick_fuzz_support PRIVATE BESTPICK_VERSION="fuzz")
+target_link_libraries(bestpick_fuzz_support
+  PUBLIC Eigen3::Eigen assimp::assimp ${OpenCV_LIBS} nlohmann_json::nlohmann_json OpenMP::OpenMP_CXX
+         Threads::Threads)
+
+# The harness (fuzz_loaders.cpp): sanitizers, no coverage (its own branches would only distract the fuzzer).
+add_library(bestpick_fuzz_harness STATIC ${CMAKE_CURRENT_SOURCE_DIR}/fuzz_loaders.cpp)
+target_compile_options(bestpick_fuzz_harness PRIVATE ${SANITIZERS})
+target_link_libraries(bestpick_fuzz_harness PUBLIC bestpick_fuzz_support)
+
+# One executable per line of targets.txt: its name and the extension its input is saved with.
+file(STRINGS ${CMAKE_CURRENT_SOURCE_DIR}/targets.txt FUZZ_TARGET_LINES REGEX "^[a-z]")
+foreach(line IN LISTS FUZZ_TARGET_LINES)
+  string(REGEX REPLACE "[ \t]+" ";" fields "${line}")
+  list(GET fields 0 name)
+  list(GET fields 1 extension)
+  add_executable(fuzz_${name} ${CMAKE_CURRENT_SOURCE_DIR}/fuzz_main.cpp)
+  target_compile_definitions(fuzz_${name} PRIVATE BESTPICK_FUZZ_TARGET="${name}" BESTPICK_FUZZ_EXTENSION="${extension}")
+  target_compile_options(fuzz_${name} PRIVATE ${SANITIZERS})
+  target_link_options(fuzz_${name} PRIVATE -fsanitize=fuzzer,address,undefined -Wl,--gc-sections)
+  target_link_libraries(fuzz_${name} PRIVATE bestpick_fuzz_harness)
+endforeach()
