@@ -93,6 +93,12 @@ void RemoveScratchFolder() {
   fs::remove_all(ScratchFolder(), ec);
 }
 
+// BESTPICK_FUZZ_VERBOSE=1 prints each input's outcome (to check that the seeds load, or to read a refusal).
+bool Verbose() {
+  static const bool verbose = std::getenv("BESTPICK_FUZZ_VERBOSE") != nullptr;
+  return verbose;
+}
+
 std::string Demangled(const char* name) {
   int status = 0;
   char* text = abi::__cxa_demangle(name, nullptr, nullptr, &status);
@@ -122,8 +128,10 @@ void CheckLoader(const std::string& target, const std::string& extension, const 
   }
   try {
     Loaders().at(target)(target, path);
+    if (Verbose()) std::fprintf(stderr, "==bestpick-fuzz== %s: accepted\n", target.c_str());
   } catch (const InputError& e) {
     const std::string message = e.what();
+    if (Verbose()) std::fprintf(stderr, "==bestpick-fuzz== %s: refused: %s\n", target.c_str(), e.what());
     if (message.empty()) Violation(target, "an InputError without a message");
     if (message.find('\n') != std::string::npos)
       Violation(target, "an InputError message of more than one line:\n" + message);
