@@ -25,7 +25,7 @@ echo "test-fuzz: build took $((built - start)) s"
 mapfile -t lines < <(grep -E '^[a-z]' "$fuzz_dir/targets.txt")
 selected=()
 for line in "${lines[@]}"; do
-  read -r name _ _ _ <<<"$line"
+  read -r name _ _ _ extra <<<"$line"
   if [ -z "${FUZZ_TARGETS:-}" ] || [[ " $FUZZ_TARGETS " == *" $name "* ]]; then selected+=("$line"); fi
 done
 
@@ -44,13 +44,14 @@ mkdir -p "$logs"
 # 1. Every input that once broke a loader is replayed first (one run each, same limits).
 failed=0
 for line in "${selected[@]}"; do
-  read -r name _ _ _ <<<"$line"
+  read -r name _ _ _ extra <<<"$line"
   inputs=()
   if [ -d "$fuzz_dir/regressions/$name" ]; then
     mapfile -t inputs < <(find "$fuzz_dir/regressions/$name" -type f ! -name '*.md' ! -name '.gitkeep' | sort)
   fi
   [ ${#inputs[@]} -eq 0 ] && continue
-  if "$build/fuzz_$name" -timeout=10 -rss_limit_mb=2048 "${inputs[@]}" >"$logs/$name.regressions.log" 2>&1; then
+  # shellcheck disable=SC2086  # $extra: the target's own libFuzzer flags (targets.txt), one word each
+  if "$build/fuzz_$name" -timeout=10 -rss_limit_mb=2048 $extra "${inputs[@]}" >"$logs/$name.regressions.log" 2>&1; then
     echo "test-fuzz: $name: ${#inputs[@]} regression inputs pass"
   else
     echo "test-fuzz: $name: a regression input fails, see $logs/$name.regressions.log"
@@ -61,7 +62,7 @@ done
 
 # 2. Fuzz each target for $seconds from a scratch copy of its seeds.
 fuzz_one() {
-  local name=$1 max_len=$2 dict=$3
+  local name=$1 max_len=$2 dict=$3 extra=$4
   local corpus=$build/corpus-run/$name artifacts=$build/artifacts/$name/
   mkdir -p "$corpus" "$artifacts"
   cp -r "$fuzz_dir/corpus/$name/." "$corpus/"
@@ -69,7 +70,7 @@ fuzz_one() {
   # cannot interrupt.
   timeout --signal=KILL $((seconds + 120)) "$build/fuzz_$name" "$corpus" \
     -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 -detect_leaks=1 -max_len="$max_len" \
-    -dict="$fuzz_dir/dict/$dict" -artifact_prefix="$artifacts" -print_final_stats=1 >"$logs/$name.log" 2>&1
+    -dict="$fuzz_dir/dict/$dict" -artifact_prefix="$artifacts" -print_final_stats=1 $extra >"$logs/$name.log" 2>&1
 }
 
 pids=()
@@ -93,8 +94,8 @@ report() {  # waits for the oldest run and prints its result
   fi
 }
 for line in "${selected[@]}"; do
-  read -r name _ max_len dict <<<"$line"
-  fuzz_one "$name" "$max_len" "$dict" &
+  read -r name _ max_len dict extra <<<"$line"
+  fuzz_one "$name" "$max_len" "$dict" "$extra" &
   pids+=($!)
   names+=("$name")
   [ ${#pids[@]} -ge "$parallel" ] && report

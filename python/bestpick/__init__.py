@@ -11,6 +11,8 @@ from pathlib import Path as _Path
 from . import _core
 from ._core import (  # noqa: F401  (the public API)
     BIN_ID,
+    MAX_CANDIDATES,
+    MAX_GRID_SAMPLES,
     NOTHING_ID,
     Bin,
     ConrodParams,

@@ -268,9 +268,9 @@ MAX_THREADS = 1024
 SAMPLE_BUDGET = bestpick.MAX_GRID_SAMPLES
 #: The most of anything counted that a command takes (--eta, --top, --max).
 MAX_COUNT = 1_000_000
-#: The most candidates a scene may have for pick and compare: the sweep's time grows with the square of the count
-#: (the demo pile's part, eta 120: 0.4 s for 100 candidates, 11 s for 500, 41 s for 1000).
-MAX_CANDIDATES = 500
+#: The most candidates a scene may have (the scene reader's limit): the sweep's time grows with the square of the
+#: count (the demo pile's part, eta 120: 0.4 s for 100 candidates, 11 s for 500, 41 s for 1000).
+MAX_CANDIDATES = bestpick.MAX_CANDIDATES
 #: The largest random seed (synth): what every random generator of the pile takes.
 MAX_SEED = 2**32 - 1
 

@@ -78,6 +78,7 @@ py::list StageList(const scene::StageTimes& times) {
 }  // namespace
 
 void DefineScene(py::module_& m) {
+  m.attr("MAX_CANDIDATES") = scene::kMaxCandidates;
   py::class_<PinholeCamera>(m, "PinholeCamera",
                             "An ideal pinhole camera (OpenCV frame: x right, y down, z forward; pixel centres at "
                             "integer coordinates).")

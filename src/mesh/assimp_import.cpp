@@ -51,6 +51,9 @@ bool WriteAll(int fd, const void* data, size_t size) {
 
 // Runs in the child: import, send, and leave without running any of the parent's exit handlers.
 [[noreturn]] void ImportAndSend(const std::string& path, int fd) {
+  // The parent's handlers (a sanitizer's or a fuzzer's, which would report the child's crash or time-out as their
+  // own) give way to the default: the child just dies, and the parent reads its status.
+  for (const int signal : {SIGSEGV, SIGBUS, SIGFPE, SIGILL, SIGABRT, SIGALRM, SIGTRAP}) std::signal(signal, SIG_DFL);
   const int null = ::open("/dev/null", O_WRONLY);
   if (null >= 0) ::dup2(null, STDERR_FILENO);  // assimp's (or a sanitizer's) words are not the user's message
   ::alarm(kAssimpSeconds);

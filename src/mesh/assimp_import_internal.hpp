@@ -10,8 +10,12 @@
 
 namespace bestpick::mesh::internal {
 
-/// The child's limits: 60 s and 4 GiB of address space.
+/// The child's limits: 60 s (a build may set another, as the fuzz targets do) and 4 GiB of address space.
+#ifdef BESTPICK_ASSIMP_SECONDS
+inline constexpr unsigned kAssimpSeconds = BESTPICK_ASSIMP_SECONDS;
+#else
 inline constexpr unsigned kAssimpSeconds = 60;
+#endif
 inline constexpr unsigned long kAssimpMemoryBytes = 4ul << 30;
 
 /// The triangles of a mesh file assimp reads (polygons triangulated, the node hierarchy flattened; points and

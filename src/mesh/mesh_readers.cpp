@@ -333,6 +333,7 @@ void ReadPly(std::string_view bytes, const std::string& what, RawMesh& out) {
           values.push_back(read(p.type));
           continue;
         }
+        values.push_back(0);  // a list holds no scalar: keeps values[k] the k-th property's for xyz[]
         const double n = read(p.count_type);
         if (!(n >= 0 && n <= kMaxPolygonVertices) || n != std::floor(n))
           Fail(what, entry + ": a list of " + std::to_string(n) + " values, expected 0 to " + Count(kMaxPolygonVertices));

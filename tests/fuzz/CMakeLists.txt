@@ -26,6 +26,7 @@ find_package(OpenCV REQUIRED COMPONENTS core imgcodecs calib3d)
 find_package(OpenMP REQUIRED COMPONENTS CXX)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(Threads REQUIRED)
+find_package(PNG REQUIRED)
 
 set(SANITIZERS -fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
 
@@ -34,6 +35,7 @@ set(SANITIZERS -fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-
 # core/ and io/ are globbed so that new files of the JSON reader are picked up.
 file(GLOB FUZZ_LOADER_SOURCES CONFIGURE_DEPENDS ${BESTPICK_ROOT}/src/core/*.cpp ${BESTPICK_ROOT}/src/io/*.cpp)
 list(APPEND FUZZ_LOADER_SOURCES
+  ${BESTPICK_ROOT}/src/mesh/assimp_import.cpp
   ${BESTPICK_ROOT}/src/mesh/mesh_io.cpp
   ${BESTPICK_ROOT}/src/mesh/mesh_readers.cpp
   ${BESTPICK_ROOT}/src/mesh/triangle_mesh.cpp
@@ -43,6 +45,7 @@ list(APPEND FUZZ_LOADER_SOURCES
   ${BESTPICK_ROOT}/src/scene/camera.cpp
   ${BESTPICK_ROOT}/src/scene/disparity.cpp
   ${BESTPICK_ROOT}/src/scene/image.cpp
+  ${BESTPICK_ROOT}/src/scene/png_codec.cpp
   ${BESTPICK_ROOT}/src/scene/scene_description.cpp
   ${BESTPICK_ROOT}/src/scene/stereo_calibration.cpp)
 # The grasp-set reader needs quality/generate.cpp for the contact-model names only. It is compiled with the
@@ -54,10 +57,11 @@ add_library(bestpick_fuzz_support STATIC ${FUZZ_LOADER_SOURCES} ${FUZZ_SUPPORT_S
 target_include_directories(bestpick_fuzz_support PUBLIC ${BESTPICK_ROOT}/include ${BESTPICK_ROOT}/src)
 target_compile_options(bestpick_fuzz_support PRIVATE ${SANITIZERS} -ffunction-sections -fdata-sections)
 set_source_files_properties(${FUZZ_LOADER_SOURCES} PROPERTIES COMPILE_OPTIONS -fsanitize=fuzzer-no-link)
-target_compile_definitions(bestpick_fuzz_support PRIVATE BESTPICK_VERSION="fuzz")
+# assimp's child process gets 5 s, well inside libFuzzer's time-out for one input (the product's is 60 s).
+target_compile_definitions(bestpick_fuzz_support PRIVATE BESTPICK_VERSION="fuzz" BESTPICK_ASSIMP_SECONDS=5)
 target_link_libraries(bestpick_fuzz_support
   PUBLIC Eigen3::Eigen assimp::assimp ${OpenCV_LIBS} nlohmann_json::nlohmann_json OpenMP::OpenMP_CXX
-         Threads::Threads)
+         Threads::Threads PNG::PNG)
 
 # The harness (fuzz_loaders.cpp): sanitizers, no coverage (its own branches would only distract the fuzzer).
 add_library(bestpick_fuzz_harness STATIC ${CMAKE_CURRENT_SOURCE_DIR}/fuzz_loaders.cpp)

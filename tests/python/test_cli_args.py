@@ -138,7 +138,7 @@ def test_a_grid_beyond_the_budget_is_refused_with_its_count(capsys, tmp_path):
     out = tmp_path / "grasps.json"
     base = ["generate", "--part", PART, "--wireframe", WIREFRAME, "-o", str(out)]
     line = refusal(capsys, base + ["--angle-step", "1e-6"])
-    assert "the grid would have 3.4e+14 samples, more than the limit of 50000000" in line, line  # 69 × 4.9e12
+    assert "the grid would have 1.36e+15 samples, more than the limit of 50000000" in line, line  # 276 × 4.9e12
     assert "(Δd = 3 mm now) or angle step (1e-06 rad now) (--step, --angle-step)" in line, line
     line = refusal(capsys, base + ["--step", "0.1mm"])
     assert "more than the limit of 50000000: choose a larger step (Δd = 0.1 mm now)" in line, line
@@ -170,5 +170,5 @@ def test_a_scene_beyond_the_candidate_limit_is_refused_before_the_pile(tmp_path)
         result = run_cli(*argv)
         lines = result.stderr.strip().splitlines()
         assert result.returncode == 2 and len(lines) == 1, result.stderr
-        assert f"{path}: 5000 candidates, more than the {cli.MAX_CANDIDATES} a cycle plans" in lines[0]
+        assert f"{path}: candidates: expected an array of 1 to {cli.MAX_CANDIDATES}, got 5000" in lines[0]
     assert not out.exists()

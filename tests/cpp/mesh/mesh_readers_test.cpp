@@ -181,5 +181,36 @@ TEST(MeshReaders, LoadMeshUsesThemForTheirExtensions) {
   EXPECT_TRUE(ReadsExtension(".ply") && ReadsExtension(".off") && !ReadsExtension(".dae"));
 }
 
+// Found by the fuzzer: a list property among the vertex's coordinates shifted z's slot past the values read.
+TEST(MeshReaders, AListPropertyAmongTheCoordinatesKeepsTheirPlaces) {
+  const std::string ply =
+      "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\n"
+      "property list uchar int tags\nproperty float z\nelement face 1\nproperty list uchar int vertex_indices\n"
+      "end_header\n0 0 2 7 7 5\n1 0 0 6\n0 1 1 9 4\n3 0 1 2\n";
+  const RawMesh raw = ReadMeshBytes(ply, ".ply", "tags.ply");
+  ASSERT_EQ(raw.vertices.size(), 9u);
+  EXPECT_EQ(raw.vertices[2], 5.0);
+  EXPECT_EQ(raw.vertices[5], 6.0);
+  EXPECT_EQ(raw.vertices[8], 4.0);
+  EXPECT_FALSE(Reads(ReadFile(std::string(BESTPICK_SOURCE_DIR) +
+                              "/tests/fuzz/regressions/mesh_ply/list-property-between-vertex-coordinates.ply"),
+                     ".ply"));
+}
+
+// assimp runs in a child process: its null dereference, its gigabyte request and its leak on the fuzzer's COLLADA
+// files end there, as one InputError line here; a valid file still loads.
+TEST(MeshReaders, AssimpCrashesAndHugeRequestsEndInTheChildProcess) {
+  const std::string regressions = std::string(BESTPICK_SOURCE_DIR) + "/tests/fuzz/regressions/mesh_dae/";
+  BESTPICK_EXPECT_THROWS_MESSAGE(LoadMesh(regressions + "misspelt-count-null-deref.dae"), InputError,
+                                 "misspelt-count-null-deref.dae: not a readable mesh: assimp could not read it: it "
+                                 "crashed \\(Segmentation fault\\)$");
+  BESTPICK_EXPECT_THROWS_MESSAGE(LoadMesh(regressions + "broken-vertex-source-2gb-alloc.dae"), InputError,
+                                 "broken-vertex-source-2gb-alloc.dae: not a readable mesh: assimp could not read it");
+  BESTPICK_EXPECT_THROWS_MESSAGE(LoadMesh(regressions + "leak.dae"), InputError,
+                                 "leak.dae: not a readable mesh: assimp could not read it: Cannot parse");
+  const TriangleMesh cube = LoadMesh(std::string(BESTPICK_SOURCE_DIR) + "/tests/fuzz/corpus/mesh_dae/cube.dae");
+  EXPECT_EQ(cube.num_faces(), 12);
+}
+
 }  // namespace
 }  // namespace bestpick::mesh::internal
