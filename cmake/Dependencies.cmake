@@ -3,7 +3,7 @@
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(fcl 0.6 REQUIRED)
 find_package(assimp REQUIRED)
-find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs calib3d)
+find_package(OpenCV REQUIRED COMPONENTS core imgproc calib3d)  # PNG through libpng, not imgcodecs
 find_package(CGAL REQUIRED)
 find_package(Qhull REQUIRED)
 find_package(OpenMP REQUIRED COMPONENTS CXX)

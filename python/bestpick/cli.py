@@ -633,6 +633,7 @@ def cmd_pick(args):
     eta = None if args.eta == 0 else args.eta
     start = time.perf_counter()
     picks, scene, grasps, stages = plan_cycle(args.scene, args.grasps, gripper, eta=eta, clearance=levels,
+                                              check_hashes=not args.no_hash_check,
                                               max_candidates=MAX_CANDIDATES)
     total = time.perf_counter() - start
     document = picks_document(picks, scene, grasps, stages, args.scene, args.grasps, eta=args.eta,
@@ -837,6 +838,9 @@ def build_parser():
                    help="clearance levels of 1, 2 and 3, ascending (default 1,2,3)")
     p.add_argument("--top", type=_integer(0, MAX_COUNT), default=10,
                    help=f"picks printed, 0..{MAX_COUNT:,} (default 10)")
+    p.add_argument("--no-hash-check", action="store_true",
+                   help="use a grasp set made for another part or gripper (their content hashes differ): only when "
+                        "you know they have the same geometry")
     p.add_argument("--png", help="picture of the best picks over the left image (the depth map without one)")
     p.add_argument("--threads", type=_THREADS, default=0, help=_THREADS_HELP)
     p.add_argument("-o", "--output", required=True, help="picks.json to write")

@@ -29,7 +29,7 @@ def _check_candidates(scene, scene_path, max_candidates):
 
 
 def plan_cycle(scene_path, grasps, gripper=None, eta=120, clearance=(1, 2, 3), margin=None, pile_options=None,
-               max_candidates=None):
+               max_candidates=None, check_hashes=True):
     """Builds the pile model of `scene_path` and sweeps `grasps` (a GraspSet or a path) over its candidates.
     A scene with more than `max_candidates` candidates (None: no limit) is refused before the pile model.
     Returns (picks dict of plan_picks, the scene, the grasp set, stage times [(name, seconds)])."""
@@ -44,7 +44,8 @@ def plan_cycle(scene_path, grasps, gripper=None, eta=120, clearance=(1, 2, 3), m
     pile = bestpick.PileModel.from_scene(os.fspath(scene_path), pile_options or bestpick.PileOptions())
     stages.extend(pile.stage_times)
     start = time.perf_counter()
-    picks = bestpick.plan_picks(grasps, pile, gripper, eta=eta, clearance=list(clearance), margin=margin)
+    picks = bestpick.plan_picks(grasps, pile, gripper, eta=eta, clearance=list(clearance), margin=margin,
+                                check_hashes=check_hashes)
     stages.append(("sweep", time.perf_counter() - start))
     return picks, scene, grasps, stages
 

@@ -20,10 +20,11 @@ void DefinePicks(py::module_& m) {
          const py::object& eta, const std::vector<int>& clearance, const std::optional<double>& margin,
          const std::optional<Eigen::Vector3d>& approach_axis, double approach_half_angle,
          const std::optional<Eigen::Matrix<double, 2, 3, Eigen::RowMajor>>& workspace,
-         const std::optional<std::vector<int>>& candidates) {
+         const std::optional<std::vector<int>>& candidates, bool check_hashes) {
         picks::PickOptions options;
         options.eta = eta.is_none() ? 0 : IntArgument(eta, "eta", 1, std::numeric_limits<int>::max());
         options.clearance_levels = clearance;
+        options.check_hashes = check_hashes;
         options.margin = margin;
         options.approach_axis = approach_axis;
         options.approach_half_angle = approach_half_angle;
@@ -72,12 +73,13 @@ void DefinePicks(py::module_& m) {
       py::arg("grasp_set"), py::arg("pile_model"), py::arg("gripper"), py::arg("eta") = 120,
       py::arg("clearance") = std::vector<int>{1, 2, 3}, py::arg("margin") = py::none(),
       py::arg("approach_axis") = py::none(), py::arg("approach_half_angle") = 0.0,
-      py::arg("workspace") = py::none(), py::arg("candidates") = py::none(),
+      py::arg("workspace") = py::none(), py::arg("candidates") = py::none(), py::arg("check_hashes") = true,
       "The clear picks of every candidate of the pile model with the top eta grasps (None: the whole set), ranked "
       "by Q (then candidate, then grasp): a dict of arrays (candidate, grasp, Q, q, r, camera_from_gripper N x 4 x "
       "4, clearance_level = the highest level clear) and the number of pick checks made. Optional filters: the "
       "approach within approach_half_angle of approach_axis (camera frame), the tool centre point inside "
-      "workspace = [[xmin, ymin, zmin], [xmax, ymax, zmax]]. candidates: the instance indices to plan on (None: "
+      "workspace = [[xmin, ymin, zmin], [xmax, ymax, zmax]]. check_hashes=False uses a set made for another part "
+      "or gripper (refused otherwise). candidates: the instance indices to plan on (None: "
       "every instance); every instance is an obstacle either way, and 'candidate' in the result and the "
       "per-candidate counts (one per instance) are instance indices.");
 }

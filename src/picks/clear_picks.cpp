@@ -46,11 +46,12 @@ PickResult PlanPicks(const quality::GraspSet& grasps, const scene::PileModel& pi
   // An empty hash is a set built in memory without provenance (a GraspSet{} filled by hand): nothing to compare.
   // A set read from a file always has a well-formed hash (io::LoadGraspSet refuses an empty or malformed one), so
   // for it these checks always run; a malformed hash given in memory never equals ContentHash() and is refused.
-  if (!grasps.gripper_hash.empty() && grasps.gripper_hash != quality::ContentHash(gripper)) {
+  if (options.check_hashes && !grasps.gripper_hash.empty() && grasps.gripper_hash != quality::ContentHash(gripper)) {
     throw InputError("grasp set: made for gripper " + grasps.gripper_name + " (hash " + grasps.gripper_hash +
                      "), not for this one (" + quality::ContentHash(gripper) + ")");
   }
-  if (pile.part() && !grasps.part_hash.empty() && grasps.part_hash != quality::ContentHash(pile.part()->mesh())) {
+  if (options.check_hashes && pile.part() && !grasps.part_hash.empty() &&
+      grasps.part_hash != quality::ContentHash(pile.part()->mesh())) {
     throw InputError("grasp set: made for part " + grasps.part_name + " (hash " + grasps.part_hash +
                      "), not for the pile's part (" + quality::ContentHash(pile.part()->mesh()) + ")");
   }

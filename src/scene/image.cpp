@@ -4,8 +4,6 @@
 #include <filesystem>
 #include <string>
 
-#include <opencv2/imgcodecs.hpp>
-
 #include "bestpick/core/error.hpp"
 #include "bestpick/core/file_io.hpp"
 #include "scene/png_codec_internal.hpp"
@@ -22,29 +20,11 @@ std::string ReadImageBytes(const std::string& path) {
   return ReadFile(path);
 }
 
-// Formats other than PNG go to OpenCV; its error text is its own, so only the fact is passed on.
-cv::Mat DecodeWithOpenCv(const std::string& bytes, const std::string& path) {
-  cv::Mat image;
-  try {
-    const cv::Mat buffer(1, static_cast<int>(bytes.size()), CV_8UC1, const_cast<char*>(bytes.data()));
-    image = cv::imdecode(buffer, cv::IMREAD_GRAYSCALE);
-  } catch (const cv::Exception&) {
-    image.release();
-  }
-  if (image.empty() || image.depth() != CV_8U) throw InputError(path + ": not an image file bestpick can read");
-  return image;
-}
-
 }  // namespace
 
-ImageU8 ReadGrayImage(const std::string& path) {
-  const std::string bytes = ReadImageBytes(path);
-  if (internal::LooksLikePng(bytes)) return internal::DecodeGrayPng(bytes, path);
-  const cv::Mat image = DecodeWithOpenCv(bytes, path);
-  ImageU8 out(image.rows, image.cols);
-  for (int r = 0; r < image.rows; ++r) std::copy_n(image.ptr<std::uint8_t>(r), image.cols, out.row(r).data());
-  return out;
-}
+// PNG only: OpenCV's decoders for the other formats (GDAL, DICOM, ...) are a large surface that a damaged file
+// drives to gigabyte allocations.
+ImageU8 ReadGrayImage(const std::string& path) { return internal::DecodeGrayPng(ReadImageBytes(path), path); }
 
 ImageU16 ReadDepthPng(const std::string& path) { return internal::DecodeDepthPng(ReadImageBytes(path), path); }
 

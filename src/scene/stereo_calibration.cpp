@@ -85,7 +85,9 @@ void SaveStereoCalibration(const StereoCamera& camera, const std::string& path) 
   CommitTemporaryFile(temporary, path);
 }
 
-StereoCamera LoadStereoCalibration(const std::string& path) {
+namespace {
+
+StereoCamera ReadCalibration(const std::string& path) {
   std::error_code ec;
   if (!std::filesystem::is_regular_file(path, ec)) throw InputError(path + ": no such calibration file");
   const auto size = std::filesystem::file_size(path, ec);
@@ -138,6 +140,21 @@ StereoCamera LoadStereoCalibration(const std::string& path) {
   camera.intrinsics.height = SizeEntry(fs, "image_height", camera.intrinsics.height);
   camera.Validate(path);
   return camera;
+}
+
+}  // namespace
+
+StereoCamera LoadStereoCalibration(const std::string& path) {
+  // OpenCV's parser throws more than cv::Exception on a damaged file (a std::length_error was seen by the fuzzer).
+  try {
+    return ReadCalibration(path);
+  } catch (const InputError&) {
+    throw;
+  } catch (const cv::Exception& e) {
+    throw InputError(path + ": not a readable OpenCV FileStorage file (" + OneLine(e.err) + ")");
+  } catch (const std::exception&) {
+    throw InputError(path + ": not a readable OpenCV FileStorage file");
+  }
 }
 
 }  // namespace bestpick::scene

@@ -22,7 +22,7 @@ list(APPEND CMAKE_MODULE_PATH "${BESTPICK_ROOT}/cmake")
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(assimp REQUIRED)
-find_package(OpenCV REQUIRED COMPONENTS core imgcodecs calib3d)
+find_package(OpenCV REQUIRED COMPONENTS core calib3d)
 find_package(OpenMP REQUIRED COMPONENTS CXX)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(Threads REQUIRED)

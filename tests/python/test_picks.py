@@ -96,6 +96,14 @@ def test_pick_cli_writes_picks_json_and_the_picture(demo, tmp_path):
     bad = run_cli("pick", "--grasps", tmp_path / "other.json", "--scene", DEMO_SCENE, "-o", tmp_path / "p.json")
     assert bad.returncode == 2 and "not for the pile's part" in bad.stderr
     assert not (tmp_path / "p.json").exists()
+    # Only the explicit option uses it; an empty hash is no way around the check (the file is refused).
+    forced = run_cli("pick", "--grasps", tmp_path / "other.json", "--scene", DEMO_SCENE, "-o", tmp_path / "p.json",
+                     "--no-hash-check")
+    assert forced.returncode == 0, forced.stderr
+    data["part"]["hash"] = ""
+    (tmp_path / "empty.json").write_text(json.dumps(data))
+    empty = run_cli("pick", "--grasps", tmp_path / "empty.json", "--scene", DEMO_SCENE, "-o", tmp_path / "q.json")
+    assert empty.returncode == 2 and "empty.json: part.hash" in empty.stderr, empty.stderr
 
 
 def test_compare_counts_clear_picks_per_level_for_both_sets(demo, tmp_path):

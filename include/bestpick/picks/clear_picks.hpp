@@ -42,6 +42,9 @@ struct PickOptions {
   /// clearance only in Section 4.2.2, "this approach did not provide an explicit computation of clearance"), and
   /// its poses are exact, so there is no pose or stereo error for a buffer to absorb.
   std::vector<int> candidates;
+  /// Whether a grasp set made for another part or gripper (its content hashes differ from theirs) is refused. The
+  /// explicit way to use one anyway, e.g. a part exported again with the same geometry in another vertex order.
+  bool check_hashes = true;
 
   /// \throws InputError naming the field: η < 0, an unknown level, levels not ascending, a negative margin, a bad
   ///         cone or an empty workspace

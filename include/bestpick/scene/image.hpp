@@ -1,7 +1,7 @@
 #pragma once
 /// \file
 /// Images as row-major Eigen matrices (row = image row v, column = image column u), and PNG / image file I/O.
-/// OpenCV stays behind this header.
+/// PNG through libpng (src/scene/png_codec.cpp).
 
 #include <cstdint>
 #include <string>
@@ -21,8 +21,8 @@ using Mask = Image<std::uint8_t>;       ///< 0 / 1
 /// The largest image file the readers accept.
 inline constexpr std::uintmax_t kMaxImageFileBytes = std::uintmax_t{1} << 30;
 
-/// Reads an 8-bit grey image: a PNG (colour converted to grey, at most 20000 pixels a side and 100 M pixels), or
-/// another format OpenCV reads.
+/// Reads an 8-bit grey PNG (colour converted to grey, 16 bits to their high byte; at most 20000 pixels a side and
+/// 100 M pixels).
 /// \throws InputError naming the path when the file is missing, too large, or not a readable image
 ImageU8 ReadGrayImage(const std::string& path);
 /// Reads a 16-bit single-channel PNG as it is stored (a depth map in counts).

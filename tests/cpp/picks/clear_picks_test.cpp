@@ -153,6 +153,10 @@ TEST(ClearPicks, RefusesAGraspSetOfAnotherPartOrGripperAndBadOptions) {
   quality::GraspSet set = testing::GraspSetFor(testing::MakeBox(0.05, 0.04, 0.02), {FromAbove(0, 0.01, 0.5)});
   BESTPICK_EXPECT_THROWS_MESSAGE(PlanPicks(set, pile, gripper::Gripper::Default()), InputError,
                                  "not for the pile's part");
+  // The explicit override plans with it anyway.
+  PickOptions unchecked;
+  unchecked.check_hashes = false;
+  EXPECT_NO_THROW(PlanPicks(set, pile, gripper::Gripper::Default(), unchecked));
   set = testing::GraspSetFor(scene.part, {FromAbove(0, 0.01, 0.5)});
   gripper::ParallelGripperParams wide;
   wide.opening = 0.1;

@@ -85,7 +85,7 @@ TEST(PngCodec, RefusesTruncatedFlippedAndOversizedFilesInOneLine) {
   for (size_t length = 0; length < good.size(); length += 7) {
     dir.write("cut.png", good.substr(0, length));
     ExpectRefused(ReadDepthPng, dir.file("cut.png"), length < 8 ? "not a PNG file" : "not a readable PNG file");
-    ExpectRefused(ReadGrayImage, dir.file("cut.png"), length < 8 ? "not an image file" : "not a readable PNG file");
+    ExpectRefused(ReadGrayImage, dir.file("cut.png"), length < 8 ? "not a PNG file" : "not a readable PNG file");
   }
   // A flipped bit in the image data fails its CRC (libpng's "IDAT: CRC error", which it used to print itself).
   std::string flipped = good;

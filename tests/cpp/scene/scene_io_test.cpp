@@ -90,7 +90,7 @@ TEST(Image, PngRoundTripsEightAndSixteenBits) {
   BESTPICK_EXPECT_THROWS_MESSAGE(ReadDepthPng(dir.file("grey.png")), InputError, "16-bit single-channel");
   BESTPICK_EXPECT_THROWS_MESSAGE(ReadGrayImage(dir.file("none.png")), InputError, "none.png: no such image");
   WriteFileAtomic(dir.file("junk.png"), "not a png");
-  BESTPICK_EXPECT_THROWS_MESSAGE(ReadGrayImage(dir.file("junk.png")), InputError, "junk.png: not an image");
+  BESTPICK_EXPECT_THROWS_MESSAGE(ReadGrayImage(dir.file("junk.png")), InputError, "junk.png: not a PNG file");
   // Only the two images and the junk file: no temporary left behind.
   EXPECT_EQ(std::distance(std::filesystem::directory_iterator(dir.path_string()), {}), 3);
 }
