@@ -45,6 +45,17 @@ void WriteToMemory(png_structp png, png_bytep data, png_size_t length) {
 
 void FlushNothing(png_structp) {}
 
+// Bounds on what a file can make the decoder do: its size, and no text or colour-profile chunks, which are
+// compressed and which the fuzzer inflated to 2 GB (an iCCP of 100 bytes). Their pixels are all we read.
+void LimitDecoder(png_structp png) {
+  png_set_user_limits(png, kMaxPngSide, kMaxPngSide);
+  png_set_chunk_malloc_max(png, 1 << 20);
+  png_set_chunk_cache_max(png, 128);
+  static const png_byte kIgnored[] = {'i', 'C', 'C', 'P', 0, 'z', 'T', 'X', 't', 0, 'i', 'T', 'X', 't', 0,
+                                      't', 'E', 'X', 't', 0, 's', 'P', 'L', 'T', 0};
+  png_set_keep_unknown_chunks(png, PNG_HANDLE_CHUNK_NEVER, kIgnored, 5);
+}
+
 // What the reader does to the stored pixels.
 enum class Target { kGray8, kGray16Exact };
 
@@ -73,7 +84,7 @@ Image<Pixel> Decode(const std::string& bytes, const std::string& where, Target t
     throw InputError(where + ": not a readable PNG file (" + state->messages.error + ")");
   }
   if (info == nullptr) png_error(png, "out of memory");
-  png_set_user_limits(png, kMaxPngSide, kMaxPngSide);
+  LimitDecoder(png);
   png_set_read_fn(png, &state->cursor, ReadFromMemory);
   png_read_info(png, info);
   const png_uint_32 width = png_get_image_width(png, info), height = png_get_image_height(png, info);
@@ -117,7 +128,7 @@ PngHeader ReadHeader(const std::string& bytes, const std::string& where) {
     throw InputError(where + ": not a readable PNG file (" + state->messages.error + ")");
   }
   if (info == nullptr) png_error(png, "out of memory");
-  png_set_user_limits(png, kMaxPngSide, kMaxPngSide);
+  LimitDecoder(png);
   png_set_read_fn(png, &state->cursor, ReadFromMemory);
   png_read_info(png, info);
   PngHeader header;

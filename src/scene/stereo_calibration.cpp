@@ -20,6 +20,13 @@ Eigen::MatrixXd Entry(const cv::FileStorage& fs, const char* name, int rows, int
   cv::Mat m;
   try {
     if (node.empty() || !node.isMap()) throw InputError(path + ": entry '" + std::string(name) + "' is missing");
+    // The declared size first: OpenCV allocates rows × cols before it reads the data (the fuzzer's 17 GB).
+    const cv::FileNode node_rows = node["rows"], node_cols = node["cols"];
+    const int declared_rows = node_rows.isInt() ? static_cast<int>(node_rows) : -1;
+    const int declared_cols = node_cols.isInt() ? static_cast<int>(node_cols) : -1;
+    if (declared_rows < 1 || declared_cols < 1 || declared_rows > 16 || declared_cols > 16)
+      throw InputError(path + ": entry '" + std::string(name) + "': expected a matrix of at most 16 x 16, got " +
+                       std::to_string(declared_rows) + " x " + std::to_string(declared_cols));
     node >> m;
   } catch (const cv::Exception&) {
     throw InputError(path + ": entry '" + std::string(name) + "' is not an OpenCV matrix");

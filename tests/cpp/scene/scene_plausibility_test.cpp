@@ -73,6 +73,20 @@ TEST_F(CalibrationFiles, RefuseAQBesideK1ThatIsNanZeroOrDisagrees) {
                                  "other.yml: entry 'Q' disagrees with 'K1' and 'T'");
 }
 
+// The fuzzer's calibrations: a damaged matrix size made OpenCV allocate 17 GB; a damaged tag threw std::length_error.
+TEST_F(CalibrationFiles, RefuseDamagedMatricesBeforeOpenCvAllocatesThem) {
+  const std::string regressions = std::string(BESTPICK_SOURCE_DIR) + "/tests/fuzz/regressions/calibration/";
+  BESTPICK_EXPECT_THROWS_MESSAGE(LoadStereoCalibration(regressions + "matrix-of-17-gb.yml"), InputError,
+                                 "matrix-of-17-gb.yml: entry 'T': expected a matrix of at most 16 x 16");
+  BESTPICK_EXPECT_THROWS_MESSAGE(LoadStereoCalibration(regressions + "length-error.yml"), InputError,
+                                 "length-error.yml: ");
+  std::string huge = good;
+  huge.replace(huge.find("rows: 3"), 7, "rows: 2000000000");
+  dir.write("huge.yml", huge);
+  BESTPICK_EXPECT_THROWS_MESSAGE(LoadStereoCalibration(dir.file("huge.yml")), InputError,
+                                 "huge.yml: entry 'K1': expected a matrix of at most 16 x 16, got 2000000000 x 3");
+}
+
 TEST_F(CalibrationFiles, RefuseBrokenYamlInOneLineWithoutOpenCvsText) {
   dir.write("broken.yml", "%YAML:1.0\n---\nK1: !!opencv-matrix\n   rows: [3\n  cols: {\n");
   try {
