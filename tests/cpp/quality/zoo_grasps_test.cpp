@@ -101,10 +101,18 @@ TEST(ZooGrasps, RefusalsSayWhy) {
   BESTPICK_EXPECT_THROWS_MESSAGE(GenerateGrasps(block, gripper, Options()), InputError,
                                  "the part is 100 mm across even along its thinnest axis, wider than the gripper's "
                                  "opening of 80 mm");
-  // A wire-frame 1 m away from the part: every section is empty.
+  // A wire-frame 1 m away from the part is refused before any work, naming the distance.
+  const mesh::TriangleMesh ring = mesh::MakeExamplePart("ring");
   const mesh::Wireframe away({{Eigen::Vector3d(1, 0, 0), Eigen::Vector3d(1.05, 0, 0)}});
-  BESTPICK_EXPECT_THROWS_MESSAGE(GenerateGrasps(mesh::MakeExamplePart("ring"), away, gripper, Options()),
-                                 InputError, "every cross-section is empty");
+  BESTPICK_EXPECT_THROWS_MESSAGE(GenerateGrasps(ring, away, gripper, Options()), InputError,
+                                 "wire-frame: segment 0 lies 9[0-9]+ mm from the part, beyond the 61 mm the gripper "
+                                 "reaches");
+  // One within that reach whose grasp regions still miss the part (59 mm beyond it; the pads reach 57 mm): every
+  // section is empty.
+  const double x = ring.bounds().max().x() + 0.059;
+  const mesh::Wireframe beside({{Eigen::Vector3d(x, -0.02, 0), Eigen::Vector3d(x, 0.02, 0)}});
+  BESTPICK_EXPECT_THROWS_MESSAGE(GenerateGrasps(ring, beside, gripper, Options()), InputError,
+                                 "every cross-section is empty");
   // Smaller than the step.
   BESTPICK_EXPECT_THROWS_MESSAGE(GenerateGrasps(testing::MakeBox(0.002, 0.002, 0.002), gripper, Options()),
                                  InputError, "smaller than the grid step");
