@@ -1,66 +1,26 @@
 #include "mesh/assimp_import_internal.hpp"
 
-#include <cerrno>
-#include <csignal>
 #include <cstdint>
 #include <cstring>
 #include <string>
-
-#include <fcntl.h>
-#include <sys/resource.h>
-#include <sys/wait.h>
-#include <unistd.h>
 
 #include <assimp/Importer.hpp>
 #include <assimp/postprocess.h>
 #include <assimp/scene.h>
 
 #include "bestpick/core/error.hpp"
+#include "core/child_process_internal.hpp"
 #include "mesh/mesh_readers_internal.hpp"
 
 namespace bestpick::mesh::internal {
 namespace {
 
-#if defined(__SANITIZE_ADDRESS__)
-constexpr bool kSanitized = true;
-#elif defined(__has_feature)
-#if __has_feature(address_sanitizer)
-constexpr bool kSanitized = true;
-#else
-constexpr bool kSanitized = false;
-#endif
-#else
-constexpr bool kSanitized = false;
-#endif
-
 // The child's answer on the pipe: a status byte, then the message or the counts and the arrays.
 constexpr char kImported = 'M', kRefused = 'E';
 constexpr const char* kNoMemory = "it needs more memory than a mesh within the size limits";
 
-bool WriteAll(int fd, const void* data, size_t size) {
-  const char* bytes = static_cast<const char*>(data);
-  while (size > 0) {
-    const ssize_t n = ::write(fd, bytes, size);
-    if (n < 0 && errno == EINTR) continue;
-    if (n <= 0) return false;
-    bytes += n;
-    size -= static_cast<size_t>(n);
-  }
-  return true;
-}
-
-// Runs in the child: import, send, and leave without running any of the parent's exit handlers.
-[[noreturn]] void ImportAndSend(const std::string& path, int fd) {
-  // The parent's handlers (a sanitizer's or a fuzzer's, which would report the child's crash or time-out as their
-  // own) give way to the default: the child just dies, and the parent reads its status.
-  for (const int signal : {SIGSEGV, SIGBUS, SIGFPE, SIGILL, SIGABRT, SIGALRM, SIGTRAP}) std::signal(signal, SIG_DFL);
-  const int null = ::open("/dev/null", O_WRONLY);
-  if (null >= 0) ::dup2(null, STDERR_FILENO);  // assimp's (or a sanitizer's) words are not the user's message
-  ::alarm(kAssimpSeconds);
-  if (!kSanitized) {  // a sanitizer's shadow memory exceeds any address-space limit
-    const rlimit memory{kAssimpMemoryBytes, kAssimpMemoryBytes};
-    ::setrlimit(RLIMIT_AS, &memory);
-  }
+// Runs in the child: the triangles as bytes, or kRefused and assimp's reason.
+std::string ImportToBytes(const std::string& path) {
   std::string answer;
   try {
     // Keep assimp's hands off the geometry: no vertex joining (we weld on positions only), no validation that could
@@ -108,57 +68,22 @@ bool WriteAll(int fd, const void* data, size_t size) {
   } catch (const std::exception& e) {
     answer = kRefused + std::string(e.what());
   }
-  const bool sent = WriteAll(fd, answer.data(), answer.size());
-  ::_exit(sent ? 0 : 3);
-}
-
-std::string Describe(int status) {
-  if (WIFSIGNALED(status)) {
-    const int signal = WTERMSIG(status);
-    if (signal == SIGALRM) return "it did not finish within " + std::to_string(kAssimpSeconds) + " s";
-    return std::string("it crashed (") + ::strsignal(signal) + ")";
-  }
-  return "it failed (exit code " + std::to_string(WEXITSTATUS(status)) + ")";
+  return answer;
 }
 
 }  // namespace
 
 RawMesh ImportWithAssimp(const std::string& path) {
   const std::string refused = path + ": not a readable mesh: assimp could not read it: ";
-  int fds[2];
-  if (::pipe2(fds, O_CLOEXEC) != 0) throw Error(path + ": cannot start the mesh importer: " + std::strerror(errno));
-  const pid_t child = ::fork();
-  if (child < 0) {
-    ::close(fds[0]);
-    ::close(fds[1]);
-    throw Error(path + ": cannot start the mesh importer: " + std::strerror(errno));
-  }
-  if (child == 0) {
-    ::close(fds[0]);
-    ImportAndSend(path, fds[1]);
-  }
-  ::close(fds[1]);
-  std::string answer;
-  char buffer[1 << 16];
-  bool too_large = false;
-  for (;;) {
-    const ssize_t n = ::read(fds[0], buffer, sizeof buffer);
-    if (n < 0 && errno == EINTR) continue;
-    if (n <= 0) break;
-    // 24 bytes a vertex and 12 a triangle, at most kMaxMeshTriangles of each.
-    if (answer.size() + static_cast<size_t>(n) > 17 + 36 * static_cast<size_t>(kMaxMeshTriangles)) {
-      too_large = true;
-      ::kill(child, SIGKILL);
-      break;
-    }
-    answer.append(buffer, static_cast<size_t>(n));
-  }
-  ::close(fds[0]);
-  int status = 0;
-  while (::waitpid(child, &status, 0) < 0 && errno == EINTR) {
-  }
-  if (too_large) throw InputError(path + ": not a readable mesh: more than the limit of 50 million triangles");
-  if (!WIFEXITED(status) || WEXITSTATUS(status) != 0 || answer.empty()) throw InputError(refused + Describe(status));
+  const std::string too_many = path + ": not a readable mesh: more than the limit of 50 million triangles";
+  // 24 bytes a vertex and 12 a triangle, at most kMaxMeshTriangles of each.
+  const bestpick::internal::ChildLimits limits{kAssimpSeconds, kAssimpMemoryBytes,
+                                     17 + 36 * static_cast<size_t>(kMaxMeshTriangles)};
+  const bestpick::internal::ChildOutcome outcome =
+      bestpick::internal::RunInChild([&] { return ImportToBytes(path); }, limits, path);
+  if (outcome.too_large) throw InputError(too_many);
+  if (!outcome.answered || outcome.answer.empty()) throw InputError(refused + outcome.failure);
+  const std::string& answer = outcome.answer;
   if (answer[0] == kRefused) throw InputError(refused + answer.substr(1));
   std::uint64_t num_vertices = 0, num_triangles = 0;
   if (answer[0] != kImported || answer.size() < 17) throw InputError(refused + "its answer was cut short");
@@ -166,7 +91,7 @@ RawMesh ImportWithAssimp(const std::string& path) {
   std::memcpy(&num_triangles, answer.data() + 9, 8);
   if (num_vertices > static_cast<std::uint64_t>(kMaxMeshTriangles) ||
       num_triangles > static_cast<std::uint64_t>(kMaxMeshTriangles))
-    throw InputError(path + ": not a readable mesh: more than the limit of 50 million triangles");
+    throw InputError(too_many);
   if (answer.size() != 17 + 24 * num_vertices + 12 * num_triangles)
     throw InputError(refused + "its answer was cut short");
   RawMesh raw;

@@ -58,7 +58,7 @@ target_include_directories(bestpick_fuzz_support PUBLIC ${BESTPICK_ROOT}/include
 target_compile_options(bestpick_fuzz_support PRIVATE ${SANITIZERS} -ffunction-sections -fdata-sections)
 set_source_files_properties(${FUZZ_LOADER_SOURCES} PROPERTIES COMPILE_OPTIONS -fsanitize=fuzzer-no-link)
 # assimp's child process gets 5 s, well inside libFuzzer's time-out for one input (the product's is 60 s).
-target_compile_definitions(bestpick_fuzz_support PRIVATE BESTPICK_VERSION="fuzz" BESTPICK_ASSIMP_SECONDS=5)
+target_compile_definitions(bestpick_fuzz_support PRIVATE BESTPICK_VERSION="fuzz" BESTPICK_CHILD_SECONDS_CAP=5)
 target_link_libraries(bestpick_fuzz_support
   PUBLIC Eigen3::Eigen assimp::assimp ${OpenCV_LIBS} nlohmann_json::nlohmann_json OpenMP::OpenMP_CXX
          Threads::Threads PNG::PNG)

@@ -33,7 +33,7 @@ LOADERS = {
     "grasp_poses": "load_grasp_poses",
     "scene": "Scene.load",
     "bop_camera": "load_bop_camera",
-    # calibration (load_stereo_calibration): set aside with its target, tests/fuzz/known-crashes/README.md
+    "calibration": "load_stereo_calibration",
     "depth_png": "read_depth_png",
     "gray_image": "read_gray_image",
 }

@@ -101,6 +101,27 @@ TEST_F(CalibrationFiles, RefuseBrokenYamlInOneLineWithoutOpenCvsText) {
   }
 }
 
+TEST_F(CalibrationFiles, ACrashOfOpenCvsParserIsAnInputErrorNamingTheFile) {
+  // The fuzzer's input that made cv::FileStorage dereference null: it now crashes only the parser's child process.
+  const std::string crash =
+      std::string(BESTPICK_SOURCE_DIR) + "/tests/fuzz/regressions/calibration/opencv-filestorage-segv.yml";
+  ASSERT_TRUE(std::filesystem::is_regular_file(crash));
+  BESTPICK_EXPECT_THROWS_MESSAGE(LoadStereoCalibration(crash), InputError,
+                                 "^" + crash + ": not a readable OpenCV FileStorage file: OpenCV could not parse it: "
+                                 "it crashed \\(Segmentation fault\\)$");
+}
+
+TEST_F(CalibrationFiles, AnEntryThatIsNotAMatrixIsNamed) {
+  dir.write("scalar.yml", "%YAML:1.0\n---\nQ: 3\n");
+  BESTPICK_EXPECT_THROWS_MESSAGE(LoadStereoCalibration(dir.file("scalar.yml")), InputError,
+                                 "scalar.yml: entry 'Q' is not an OpenCV matrix$");
+  dir.write("channels.yml", "%YAML:1.0\n---\nQ: !!opencv-matrix\n   rows: 4\n   cols: 4\n   dt: \"3d\"\n   data: [" +
+                                std::string("0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, ") +
+                                "0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0]\n");
+  BESTPICK_EXPECT_THROWS_MESSAGE(LoadStereoCalibration(dir.file("channels.yml")), InputError,
+                                 "channels.yml: entry 'Q' is not an OpenCV matrix$");
+}
+
 class DemoScene : public ::testing::Test {
  protected:
   SceneDescription scene = io::LoadScene(testing::ProjectData("demo_pile/scene.json"));
