@@ -39,9 +39,9 @@ void SgbmParameters::Validate(const std::string& what) const {
 
 ImageF ComputeDisparity(const ImageU8& left, const ImageU8& right, const SgbmParameters& parameters) {
   parameters.Validate();
-  if (left.size() == 0 || right.size() == 0) throw InputError("ComputeDisparity: the images are empty");
+  if (left.size() == 0 || right.size() == 0) throw InputError("stereo pair: the images are empty");
   if (left.rows() != right.rows() || left.cols() != right.cols()) {
-    throw InputError("ComputeDisparity: the left image is " + std::to_string(left.cols()) + " x " +
+    throw InputError("stereo pair: the left image is " + std::to_string(left.cols()) + " x " +
                      std::to_string(left.rows()) + ", the right one " + std::to_string(right.cols()) + " x " +
                      std::to_string(right.rows()) + ": expected the same size");
   }

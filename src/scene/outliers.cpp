@@ -98,9 +98,9 @@ int CullByLocalMedian(const ImageF& map, Mask& invalid, const OutlierOptions& op
 
 OutlierReport CullOutliers(const ImageF& map, Mask& invalid, const OutlierOptions& options) {
   options.Validate();
-  if (map.size() == 0) throw InputError("CullOutliers: the map is empty");
+  if (map.size() == 0) throw InputError("depth map: the map is empty");
   if (invalid.rows() != map.rows() || invalid.cols() != map.cols()) {
-    throw InputError("CullOutliers: the invalid mask is " + std::to_string(invalid.cols()) + " x " +
+    throw InputError("depth map: the invalid mask is " + std::to_string(invalid.cols()) + " x " +
                      std::to_string(invalid.rows()) + ", the map " + std::to_string(map.cols()) + " x " +
                      std::to_string(map.rows()) + ": expected the same size");
   }

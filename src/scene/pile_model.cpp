@@ -314,9 +314,9 @@ mesh::TriangleMesh PileModel::Mesh() const {
 }
 
 bool PileModel::Collides(const Eigen::Vector3d& size, const Eigen::Isometry3d& camera_from_box) const {
-  if (!camera_from_box.matrix().allFinite()) throw InputError("PileModel::Collides: the box pose is not finite");
+  if (!camera_from_box.matrix().allFinite()) throw InputError("box pose: expected finite values");
   if (!(size.allFinite() && (size.array() > 0).all())) {
-    throw InputError("PileModel::Collides: expected box sizes > 0");
+    throw InputError("box size: expected three finite lengths > 0");
   }
   const Impl& impl = *impl_;
   if (!impl.surface) {
@@ -350,11 +350,11 @@ std::vector<std::uint8_t> PileModel::CollidesMany(const Eigen::Vector3d& size,
                                                   const std::vector<Eigen::Isometry3d>& camera_from_boxes) const {
   // Check every argument here: nothing may throw inside the parallel loop.
   if (!(size.allFinite() && (size.array() > 0).all())) {
-    throw InputError("PileModel::CollidesMany: expected box sizes > 0");
+    throw InputError("box size: expected three finite lengths > 0");
   }
   for (size_t i = 0; i < camera_from_boxes.size(); ++i) {
     if (!camera_from_boxes[i].matrix().allFinite()) {
-      throw InputError("PileModel::CollidesMany: pose " + std::to_string(i) + " is not finite");
+      throw InputError("box poses[" + std::to_string(i) + "]: expected finite values");
     }
   }
   std::vector<std::uint8_t> out(camera_from_boxes.size());

@@ -13,19 +13,19 @@
 namespace bestpick::scene {
 
 int RenderScene::AddMesh(const mesh::TriangleMesh& mesh) {
-  BESTPICK_CHECK_ARG(!mesh.empty(), "RenderScene::AddMesh: expected a mesh with triangles, got an empty mesh");
+  BESTPICK_CHECK_ARG(!mesh.empty(), "mesh: expected a mesh with triangles, got an empty mesh");
   meshes_.push_back(std::make_shared<const mesh::TriangleBvh>(mesh));
   return num_meshes() - 1;
 }
 
 void RenderScene::AddInstance(int mesh, const Eigen::Isometry3d& world_from_mesh, int id) {
-  BESTPICK_CHECK_ARG(mesh >= 0 && mesh < num_meshes(), "RenderScene::AddInstance: mesh index " +
+  BESTPICK_CHECK_ARG(mesh >= 0 && mesh < num_meshes(), "mesh index " +
                                                            std::to_string(mesh) + " out of range [0, " +
                                                            std::to_string(num_meshes()) + ")");
-  BESTPICK_CHECK_ARG(id >= 0 || id == kBinId, "RenderScene::AddInstance: id must be a part index >= 0 or " +
+  BESTPICK_CHECK_ARG(id >= 0 || id == kBinId, "id: expected a part index >= 0 or " +
                                                   std::to_string(kBinId) + " (the bin), got " + std::to_string(id));
   // Checks finiteness and orthonormality alike.
-  const Eigen::Isometry3d pose = PoseFromMatrix(world_from_mesh.matrix(), "RenderScene::AddInstance: world_from_mesh");
+  const Eigen::Isometry3d pose = PoseFromMatrix(world_from_mesh.matrix(), "world_from_mesh");
   Instance instance{mesh, id, pose, pose.inverse(), {}};
   const Eigen::AlignedBox3d& local = meshes_[mesh]->bounds();
   for (int c = 0; c < 8; ++c) {
@@ -44,7 +44,7 @@ RenderScene RenderScene::FromParts(const mesh::TriangleMesh& part,
     }
   }
   if (bin != nullptr) {
-    bin->Validate("RenderScene::FromParts: bin");
+    bin->Validate("bin");
     scene.AddInstance(scene.AddMesh(bin->Mesh()), bin->world_from_bin, kBinId);
   }
   return scene;
@@ -101,9 +101,9 @@ bool RenderScene::Raycast(const Eigen::Vector3d& origin, const Eigen::Vector3d& 
 
 namespace {
 
-void CheckView(const PinholeCamera& camera, const Eigen::Isometry3d& world_from_camera, const char* function) {
-  camera.Validate(std::string(function) + ": camera");
-  PoseFromMatrix(world_from_camera.matrix(), std::string(function) + ": world_from_camera");
+void CheckView(const PinholeCamera& camera, const Eigen::Isometry3d& world_from_camera) {
+  camera.Validate("camera");
+  PoseFromMatrix(world_from_camera.matrix(), "world_from_camera");
 }
 
 // The ground-truth render without the "sees nothing" check (VisibleFractions renders single parts that may be out
@@ -130,10 +130,10 @@ DepthView CastDepth(const RenderScene& scene, const PinholeCamera& camera, const
 
 DepthView RenderDepth(const RenderScene& scene, const PinholeCamera& camera,
                       const Eigen::Isometry3d& world_from_camera) {
-  CheckView(camera, world_from_camera, "RenderDepth");
+  CheckView(camera, world_from_camera);
   DepthView view = CastDepth(scene, camera, world_from_camera);
   if (!(view.depth.array() > 0).any()) {
-    throw InputError("RenderDepth: the camera sees nothing (no pixel's ray meets the scene's " +
+    throw InputError("the camera sees nothing (no pixel's ray meets the scene's " +
                      std::to_string(scene.num_instances()) + " instances): check world_from_camera");
   }
   return view;
@@ -146,7 +146,7 @@ std::vector<double> VisibleFractions(const RenderScene& scene, const PinholeCame
   fractions.reserve(ids.size());
   for (int id : ids) {
     BESTPICK_CHECK_ARG(id >= 0 || id == kBinId,
-                       "VisibleFractions: ids must be part indices >= 0 or " + std::to_string(kBinId) +
+                       "ids: expected part indices >= 0 or " + std::to_string(kBinId) +
                            " (the bin), got " + std::to_string(id));
     const long seen = (full.instance.array() == id).count();
     const long alone = (CastDepth(scene.OnlyId(id), camera, world_from_camera).instance.array() == id).count();

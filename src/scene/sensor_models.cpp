@@ -171,8 +171,8 @@ void DepthSensorOptions::Validate() const {
 
 StereoView RenderStereo(const RenderScene& scene, const StereoCamera& camera, const StereoRenderOptions& options) {
   options.Validate();
-  camera.Validate("RenderStereo: camera");
-  CheckPose(camera.world_from_left, "RenderStereo: camera.world_from_left");
+  camera.Validate("camera");
+  CheckPose(camera.world_from_left, "camera.world_from_left");
   StereoView view;
   DepthView truth = RenderDepth(scene, camera.intrinsics, camera.world_from_left);
   view.depth = std::move(truth.depth);

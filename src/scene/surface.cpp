@@ -42,7 +42,9 @@ Eigen::Matrix<double, Eigen::Dynamic, 3, Eigen::RowMajor> ReprojectDisparity(con
 void DownsampleMap(const ImageF& map, const Mask& invalid, int factor, ImageF& out, Mask& out_invalid) {
   if (factor < 1) throw InputError("down-sampling factor: expected an integer >= 1, got " + std::to_string(factor));
   if (invalid.rows() != map.rows() || invalid.cols() != map.cols()) {
-    throw InputError("DownsampleMap: the mask and the map differ in size");
+    throw InputError("depth map: the invalid mask is " + std::to_string(invalid.cols()) + " x " +
+                     std::to_string(invalid.rows()) + ", the map " + std::to_string(map.cols()) + " x " +
+                     std::to_string(map.rows()) + ": expected the same size");
   }
   const int rows = static_cast<int>(map.rows()) / factor, cols = static_cast<int>(map.cols()) / factor;
   if (rows < 2 || cols < 2) throw InputError("down-sampling factor " + std::to_string(factor) + " leaves no grid");

@@ -129,5 +129,5 @@ def test_bad_input_raises_input_error(scene, camera, box_mesh):
     with pytest.raises(bestpick.InputError, match=r"world_from_parts\[1\]"):
         bestpick.RenderScene.from_parts(part=box_mesh, world_from_parts=[np.eye(4), bad])
     empty = bestpick.RenderScene()
-    with pytest.raises(bestpick.InputError, match="id must be"):
+    with pytest.raises(bestpick.InputError, match="id: expected a part index >= 0"):
         empty.add_instance(mesh=empty.add_mesh(mesh=box_mesh), world_from_mesh=np.eye(4), id=-1)

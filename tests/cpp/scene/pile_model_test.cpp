@@ -139,8 +139,8 @@ TEST(PileModel, RefusesBadInput) {
   const PileModel pile =
       PileModel::FromDisparity(PlaneDisparity(camera, 1.0), camera, 10.0, {}, nullptr, std::nullopt);
   BESTPICK_EXPECT_THROWS_MESSAGE(pile.Collides(Eigen::Vector3d(0.01, 0.01, 0.01), nan_pose), InputError,
-                                 "not finite");
-  BESTPICK_EXPECT_THROWS_MESSAGE(pile.CollidesMany(Eigen::Vector3d(0.01, -1, 0.01), {}), InputError, "sizes > 0");
+                                 "box pose: expected finite values");
+  BESTPICK_EXPECT_THROWS_MESSAGE(pile.CollidesMany(Eigen::Vector3d(0.01, -1, 0.01), {}), InputError, "box size: expected three finite lengths > 0");
   PileOptions options;
   options.downsample = 0;
   BESTPICK_EXPECT_THROWS_MESSAGE(PileModel::FromDepth(ImageF::Ones(120, 160), camera, {}, nullptr, std::nullopt,

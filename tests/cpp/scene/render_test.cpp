@@ -195,7 +195,7 @@ TEST(Render, SceneRaycastAndBadInstances) {
   EXPECT_NEAR(std::abs(hit.normal.z()), 1.0, 1e-12);
   EXPECT_FALSE(scene.Raycast({0.5, 0.5, 0}, {0, 0, -1}, kInf, hit));
   BESTPICK_EXPECT_THROWS_MESSAGE(scene.AddInstance(7, Eigen::Isometry3d::Identity(), 0), InputError, "mesh index");
-  BESTPICK_EXPECT_THROWS_MESSAGE(scene.AddInstance(m, Eigen::Isometry3d::Identity(), -1), InputError, "id must be");
+  BESTPICK_EXPECT_THROWS_MESSAGE(scene.AddInstance(m, Eigen::Isometry3d::Identity(), -1), InputError, "id: expected a part index >= 0");
   Eigen::Isometry3d sheared = Eigen::Isometry3d::Identity();
   sheared.linear()(0, 1) = 0.5;
   EXPECT_THROW(scene.AddInstance(m, sheared, 0), InputError);

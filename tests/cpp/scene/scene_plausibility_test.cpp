@@ -3,6 +3,7 @@
 // stereo pair. Each is refused with one line naming the file or field.
 #include <cmath>
 #include <filesystem>
+#include <functional>
 #include <limits>
 
 #include <gtest/gtest.h>
@@ -10,7 +11,10 @@
 #include "bestpick/core/error.hpp"
 #include "bestpick/core/file_io.hpp"
 #include "bestpick/io/scene_json.hpp"
+#include "bestpick/scene/disparity.hpp"
+#include "bestpick/scene/outliers.hpp"
 #include "bestpick/scene/pile_model.hpp"
+#include "bestpick/scene/surface.hpp"
 #include "bestpick/scene/stereo_calibration.hpp"
 #include "test_util.hpp"
 
@@ -160,6 +164,35 @@ TEST_F(DemoScene, RefusesABrokenDepthMapBesideTheStereoPair) {
     broken.depth_path = c.path;
     BESTPICK_EXPECT_THROWS_MESSAGE(PileModel::FromScene(broken), InputError, c.expected);
   }
+}
+
+// The online functions' refusals speak of the user's data (the stereo pair, the depth map, the box), not of C++
+// function names, which used to start them ("ComputeDisparity: ...", "PileModel::Collides: ...").
+TEST_F(DemoScene, OnlineRefusalsNameTheDataNotTheFunction) {
+  const PileModel model = PileModel::FromScene(scene);
+  ImageF map = ImageF::Constant(48, 64, 1.0f), out;
+  Mask invalid = Mask::Zero(24, 32), out_invalid;
+  const struct {
+    std::function<void()> call;
+    std::string expected;
+  } cases[] = {
+      {[] { ComputeDisparity(ImageU8(), ImageU8()); }, "^stereo pair: the images are empty$"},
+      {[] { ComputeDisparity(ImageU8::Zero(48, 64), ImageU8::Zero(48, 32)); },
+       "^stereo pair: the left image is 64 x 48, the right one 32 x 48: expected the same size$"},
+      {[&] { CullOutliers(map, invalid); },
+       "^depth map: the invalid mask is 32 x 24, the map 64 x 48: expected the same size$"},
+      {[&] { DownsampleMap(map, invalid, 2, out, out_invalid); },
+       "^depth map: the invalid mask is 32 x 24, the map 64 x 48: expected the same size$"},
+      {[&] { model.Collides(Eigen::Vector3d(0.01, 0, 0.01), Eigen::Isometry3d::Identity()); },
+       "^box size: expected three finite lengths > 0$"},
+      {[&] {
+         Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
+         pose.translation().x() = std::nan("");
+         model.Collides(Eigen::Vector3d::Constant(0.01), pose);
+       },
+       "^box pose: expected finite values$"},
+  };
+  for (const auto& c : cases) BESTPICK_EXPECT_THROWS_MESSAGE(c.call(), InputError, c.expected);
 }
 
 }  // namespace
