@@ -2,6 +2,7 @@
 
 #include "bestpick/core/error.hpp"
 #include "bestpick/core/file_io.hpp"
+#include "bestpick/core/units.hpp"
 #include "core/json_internal.hpp"
 
 namespace bestpick::io {
@@ -19,16 +20,33 @@ gripper::Gripper GripperFromValue(const Json& json, const std::string& where) {
   if (type.string() != "parallel") type.Fail("\"parallel\"");
   gripper::ParallelGripperParams p;
   p.name = j.field("name").string();
-  // Every dimension in metres, at most kMaxCoordinate: a finger 2^64 m wide used to hang the sweep.
-  p.opening = j.field("opening").length();
+  // Every dimension in metres within the plausible range, named by its field here (Gripper::Parallel checks the
+  // same, in its own words): a finger 2^64 m wide used to hang the sweep.
+  const std::string range = FormatLength(gripper::kMinDimension) + " to " + FormatLength(gripper::kMaxDimension);
+  const auto dimension = [&range](const internal::JsonView& field) {
+    const double x = field.length();
+    if (x < gripper::kMinDimension || x > gripper::kMaxDimension)
+      field.Fail("a length of " + range, FormatLength(x));
+    return x;
+  };
+  p.opening = dimension(j.field("opening"));
   const internal::JsonView finger = j.field("finger");
-  p.finger_thickness = finger.field("thickness").length();
-  p.finger_width = finger.field("width").length();
-  p.finger_length = finger.field("length").length();
-  p.tip = j.field("tip").coordinate();
+  p.finger_thickness = dimension(finger.field("thickness"));
+  p.finger_width = dimension(finger.field("width"));
+  p.finger_length = dimension(finger.field("length"));
+  const internal::JsonView tip = j.field("tip");
+  p.tip = tip.coordinate();
+  if (!(p.tip >= gripper::kMinDimension && p.tip < p.finger_length))
+    tip.Fail("at least " + FormatLength(gripper::kMinDimension) + " and shorter than finger.length (" +
+                 FormatLength(p.finger_length) + ")",
+             FormatLength(p.tip));
   const internal::JsonView palm_size = j.field("palm").field("size");
   palm_size.array(3, 3);
-  p.palm_size = {palm_size.at(0).length(), palm_size.at(1).length(), palm_size.at(2).length()};
+  p.palm_size = {dimension(palm_size.at(0)), dimension(palm_size.at(1)), dimension(palm_size.at(2))};
+  if (p.palm_size.x() < p.opening + 2 * p.finger_thickness - 1e-12)
+    palm_size.at(0).Fail("at least opening + 2 × finger.thickness = " +
+                             FormatLength(p.opening + 2 * p.finger_thickness) + " (the palm spans the open fingers)",
+                         FormatLength(p.palm_size.x()));
   try {
     return gripper::Gripper::Parallel(p);
   } catch (const InputError& e) {

@@ -1,7 +1,5 @@
 #include "bestpick/io/wireframe_json.hpp"
 
-#include <limits>
-
 #include "bestpick/core/error.hpp"
 #include "bestpick/core/file_io.hpp"
 #include "bestpick/core/units.hpp"
@@ -29,13 +27,15 @@ mesh::Wireframe WireframeFromValue(const Json& json, const std::string& where) {
     }
   }
   const internal::JsonView segments = j.field("segments");
-  // No count limit beyond the file's size: every segment is in memory already, parsed.
-  const std::size_t n = segments.array(std::numeric_limits<std::size_t>::max(), 1);
+  const std::size_t n = segments.array(static_cast<std::size_t>(mesh::kMaxWireframeSegments), 1);
   std::vector<mesh::Segment> out;
   out.reserve(n);
   for (std::size_t i = 0; i < n; ++i) {
     const internal::JsonView segment = segments.at(i);
-    out.push_back({segment.field("a").point(scale), segment.field("b").point(scale)});
+    const mesh::Segment s{segment.field("a").point(scale), segment.field("b").point(scale)};
+    // The Wireframe checks this too, but here the message can name the field.
+    if (!(s.length() > 0)) segment.Fail("a segment of length > 0", "a = b");
+    out.push_back(s);
   }
   try {
     return mesh::Wireframe(std::move(out));

@@ -1,4 +1,5 @@
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 
 #include "bestpick/core/error.hpp"
 #include "bestpick/gripper/gripper.hpp"
@@ -111,6 +112,24 @@ TEST(GripperJson, BadFiles) {
                                  "g.json: opening: expected a length .*, got nothing \\(the field is missing\\)");
   BESTPICK_EXPECT_THROWS_MESSAGE(io::GripperFromJson(replaced("\"parallel\"", "\"vacuum\""), "g.json"), InputError,
                                  "g.json: type: expected \"parallel\", got \"vacuum\"");
+  // Implausible dimensions are named by their field, in the file's terms.
+  const nlohmann::json good = nlohmann::json::parse(text);
+  const auto with = [&](const nlohmann::json::json_pointer& field, double value) {
+    nlohmann::json j = good;
+    j[field] = value;
+    return j.dump();
+  };
+  using Pointer = nlohmann::json::json_pointer;
+  BESTPICK_EXPECT_THROWS_MESSAGE(io::GripperFromJson(with(Pointer("/finger/width"), 1e-6), "g.json"), InputError,
+                                 "^g.json: finger.width: expected a length of 0.1 mm to 10 m, got 0.001 mm$");
+  BESTPICK_EXPECT_THROWS_MESSAGE(io::GripperFromJson(with(Pointer("/palm/size/2"), 100), "g.json"), InputError,
+                                 "^g.json: palm.size\\[2\\]: expected a length of 0.1 mm to 10 m, got 100 m$");
+  BESTPICK_EXPECT_THROWS_MESSAGE(io::GripperFromJson(with(Pointer("/tip"), 0), "g.json"), InputError,
+                                 "^g.json: tip: expected at least 0.1 mm and shorter than finger.length \\(.* mm\\), "
+                                 "got 0 mm$");
+  BESTPICK_EXPECT_THROWS_MESSAGE(io::GripperFromJson(with(Pointer("/palm/size/0"), 0.05), "g.json"), InputError,
+                                 "^g.json: palm.size\\[0\\]: expected at least opening \\+ 2 × finger.thickness = "
+                                 ".* mm \\(the palm spans the open fingers\\), got 50 mm$");
 }
 
 }  // namespace

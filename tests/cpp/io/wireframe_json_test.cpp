@@ -35,7 +35,11 @@ TEST(WireframeJson, BadFiles) {
   BESTPICK_EXPECT_THROWS_MESSAGE(WireframeFromJson(head + R"([{"a": [0, 0, 0], "b": [0, 0]}]})", "w.json"),
                                  InputError, "w.json: segments\\[0\\].b: expected 3 coordinates, got 2");
   BESTPICK_EXPECT_THROWS_MESSAGE(WireframeFromJson(head + R"([{"a": [0, 0, 0], "b": [0, 0, 0]}]})", "w.json"),
-                                 InputError, "w.json: wire-frame: segment 0 has zero length");
+                                 InputError, "^w.json: segments\\[0\\]: expected a segment of length > 0, got a = b$");
+  std::string many = head + "[";
+  for (int i = 0; i <= mesh::kMaxWireframeSegments; ++i) many += std::string(i ? ", " : "") + R"({"a": [0, 0, 0], "b": [0, 0, 0.01]})";
+  BESTPICK_EXPECT_THROWS_MESSAGE(WireframeFromJson(many + "]}", "w.json"), InputError,
+                                 "^w.json: segments: expected an array of 1 to 1000, got 1001$");
   BESTPICK_EXPECT_THROWS_MESSAGE(WireframeFromJson(R"({"format": "bestpick.gripper", "version": 1})", "w.json"),
                                  InputError, "w.json: format: expected \"bestpick.wireframe\", got \"bestpick.gripper\"");
   BESTPICK_EXPECT_THROWS_MESSAGE(WireframeFromJson(head + R"([{"a": [0, 0, 0], "b": [0, 0, 1]})", "w.json"),
