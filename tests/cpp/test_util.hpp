@@ -34,6 +34,13 @@ inline mesh::TriangleMesh MakeBox(double sx = 1, double sy = 1, double sz = 1) {
   return mesh::TriangleMesh(v, f);
 }
 
+/// The same box centred at the origin.
+inline mesh::TriangleMesh CentredBox(double sx, double sy, double sz) {
+  Eigen::Isometry3d shift = Eigen::Isometry3d::Identity();
+  shift.translation() = Eigen::Vector3d(-sx / 2, -sy / 2, -sz / 2);
+  return MakeBox(sx, sy, sz).Transformed(shift);
+}
+
 /// A fresh empty folder under the system temporary folder, removed at destruction.
 class ScratchDir {
  public:

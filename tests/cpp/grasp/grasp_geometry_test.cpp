@@ -20,12 +20,7 @@ constexpr double kPi = 3.14159265358979323846;
 
 mesh::Wireframe OneSegment(const Eigen::Vector3d& a, const Eigen::Vector3d& b) { return mesh::Wireframe({{a, b}}); }
 
-// A box centred at the origin.
-mesh::TriangleMesh CentredBox(double sx, double sy, double sz) {
-  Eigen::Isometry3d shift = Eigen::Isometry3d::Identity();
-  shift.translation() = Eigen::Vector3d(-sx / 2, -sy / 2, -sz / 2);
-  return testing::MakeBox(sx, sy, sz).Transformed(shift);
-}
+using testing::CentredBox;
 
 TEST(SamplingGrid, StepsDivideTheirRangesAndPosesFollowDesign) {
   const SamplingGrid grid(OneSegment({0, 0, 0}, {0.1, 0, 0}), 0.003, 0.25);

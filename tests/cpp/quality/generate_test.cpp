@@ -14,11 +14,7 @@
 namespace bestpick::quality {
 namespace {
 
-mesh::TriangleMesh CentredBox(double sx, double sy, double sz) {
-  Eigen::Isometry3d shift = Eigen::Isometry3d::Identity();
-  shift.translation() = Eigen::Vector3d(-sx / 2, -sy / 2, -sz / 2);
-  return testing::MakeBox(sx, sy, sz).Transformed(shift);
-}
+using testing::CentredBox;
 
 TEST(Robustness, StencilExistenceWrapAndFloor) {
   const grasp::SamplingGrid grid(mesh::Wireframe({{Eigen::Vector3d(0, 0, 0), Eigen::Vector3d(0.012, 0, 0)}}), 0.003,

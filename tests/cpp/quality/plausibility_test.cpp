@@ -17,11 +17,7 @@
 namespace bestpick::quality {
 namespace {
 
-mesh::TriangleMesh CentredBox(double sx, double sy, double sz) {
-  Eigen::Isometry3d shift = Eigen::Isometry3d::Identity();
-  shift.translation() = Eigen::Vector3d(-sx / 2, -sy / 2, -sz / 2);
-  return testing::MakeBox(sx, sy, sz).Transformed(shift);
-}
+using testing::CentredBox;
 
 GenerateOptions WithAngleStep(double angle_step) {
   GenerateOptions o;
