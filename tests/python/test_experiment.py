@@ -151,14 +151,23 @@ def test_quick_run_sim_piles(quick_run):
     for pile in s["piles"]:
         for name in ("G", "N"):
             assert len(pile[f"clear_{name}"]) == sizes.sim_candidates
-            assert all(c >= 0 for c in pile[f"clear_{name}"])
             assert pile[f"valid_{name}"] == sum(c > 0 for c in pile[f"clear_{name}"])
             assert 0 <= pile[f"valid_{name}"] <= sizes.sim_candidates
         # {N} has 12 grasps, {G} the top 10 % of the robust set: no candidate has more clear grasps than that.
         assert max(pile["clear_N"]) <= 12
         assert max(pile["clear_G"]) <= s["sizes"]["grasps_G"]
-    assert s["mean_valid_G"] >= 0 and s["mean_valid_N"] >= 0
-    assert s["p"] is None or 0 <= s["p"] <= 1
+    # The summary is the piles' own statistics, recomputed here from the per-pile counts.
+    valid_G = np.array([pile["valid_G"] for pile in s["piles"]], dtype=float)
+    valid_N = np.array([pile["valid_N"] for pile in s["piles"]], dtype=float)
+    assert s["mean_valid_G"] == pytest.approx(valid_G.mean()) and s["mean_valid_N"] == pytest.approx(valid_N.mean())
+    assert s["std_valid_G"] == pytest.approx(valid_G.std(ddof=1))
+    d = valid_G - valid_N
+    assert s["df"] == sizes.sim_piles - 1
+    if d.std(ddof=1) > 0:
+        assert s["t"] == pytest.approx(d.mean() / (d.std(ddof=1) / np.sqrt(d.size)))
+        assert 0 < s["p"] < 1
+    else:  # no spread: p is 1 for equal means and 0 otherwise
+        assert s["p"] == (1.0 if d.mean() == 0 else 0.0)
     assert s["piles_G_more"] + s["piles_equal"] + s["piles_N_more"] == sizes.sim_piles
 
 
@@ -171,7 +180,6 @@ def test_quick_run_stereo_piles(quick_run):
         assert len(pile["candidates"]) == sizes.stereo_candidates
         for name in ("N", "G"):
             counts = [pile["levels"][str(L)][name][0] for L in levels]
-            assert all(c >= 0 for c in counts)
             assert counts == sorted(counts, reverse=True)  # monotone in the clearance level
             for L in levels:
                 count, best = pile["levels"][str(L)][name]
@@ -183,11 +191,22 @@ def test_quick_run_stereo_piles(quick_run):
         assert pile["cycle_seconds"] > 0
     for L in levels:
         m = s["summary"][str(L)]
-        for key in ("mean_N", "mean_G", "sigma_gamma_N", "sigma_gamma_G", "std_N", "std_G"):
-            assert m[key] >= 0
-        assert 0 <= m["percent_G_more"] <= 100
+        n = np.array([p["levels"][str(L)]["N"][0] for p in s["piles"]], dtype=float)
+        g = np.array([p["levels"][str(L)]["G"][0] for p in s["piles"]], dtype=float)
+        assert m["mean_N"] == pytest.approx(n.mean()) and m["mean_G"] == pytest.approx(g.mean())
+        assert m["std_N"] == pytest.approx(n.std(ddof=1)) and m["std_G"] == pytest.approx(g.std(ddof=1))
+        # Appendix A's gamma fit with alpha = 2: sigma = mean / sqrt(2).
+        assert m["sigma_gamma_N"] == pytest.approx(n.mean() / np.sqrt(2))
+        assert m["sigma_gamma_G"] == pytest.approx(g.mean() / np.sqrt(2))
+        assert m["percent_G_more"] == pytest.approx(100 * np.mean(g > n))
+        assert m["percent_G_at_least"] == pytest.approx(100 * np.mean(g >= n))
     assert [o["number"] for o in s["observations"]] == [1, 2, 3, 4, 5]
-    assert all(isinstance(o["holds"], bool) for o in s["observations"])
+    # Observation 2, recomputed: {G} finds more picks in most piles at every level.
+    assert s["observations"][1]["holds"] == all(s["summary"][str(L)]["percent_G_more"] > 50 for L in levels)
+    # Observation 3, recomputed: wherever both sets found a pick, {G}'s best is better.
+    both = [(p["levels"][str(L)]["G"][1], p["levels"][str(L)]["N"][1]) for p in s["piles"] for L in levels
+            if p["levels"][str(L)]["G"][0] > 0 and p["levels"][str(L)]["N"][0] > 0]
+    assert s["observations"][2]["holds"] == all(qg > qn for qg, qn in both)
     assert s["observations"][4]["holds"]  # monotone by construction
     assert s["cycle_time"]["total"]["mean"] > 0
     assert len(s["noise"]) == len(sizes.noise)
