@@ -11,7 +11,7 @@ namespace bestpick::scene {
 
 struct OutlierOptions {
   /// Speckles: 4-connected blobs of valid pixels whose neighbours differ by at most `speckle_range` (map units)
-  /// and that have fewer than `speckle_size` pixels are invalidated (cv::filterSpeckles). 0 disables.
+  /// and that have at most `speckle_size` pixels are invalidated (cv::filterSpeckles). 0 disables.
   int speckle_size = 50;
   double speckle_range = 1.0;
   /// Local median test: within the (2r+1)² window, a valid pixel is invalidated when
