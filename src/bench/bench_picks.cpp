@@ -1,6 +1,8 @@
 // The clear-pick sweep (Procedure 3) on the demo pile: the paper's online case (3 candidates × 120 grasps × 3
 // clearance levels) and the sweep at scale (15 candidates × the whole robust set), with the speed-up from 1 to 2
 // threads.
+#include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <optional>
@@ -13,6 +15,8 @@
 #include "bestpick/core/parallel.hpp"
 #include "bestpick/io/scene_json.hpp"
 #include "bestpick/picks/clear_picks.hpp"
+#include "bestpick/scene/pile_model.hpp"
+#include "bestpick/scene/scene_description.hpp"
 #include "bestpick/scene/surface.hpp"
 
 namespace bestpick::bench {
@@ -107,7 +111,73 @@ void BenchPicks(const BenchOptions& options) {
   if (crossing[0] != crossing[1]) PrintLine("  the pyramid and the exhaustive test disagree");
 }
 
+// A scene file's largest pile (scene::kMaxCandidates = 500 con-rods in a grid, no surface, every one a candidate):
+// planning on all of them, and the instance test alone, the spheres sorted by x against every instance (what
+// PileModel::Collides did before; planning was quadratic in the candidates).
+void BenchManyCandidates(const BenchOptions& options) {
+  const std::optional<DemoPicksData> demo = LoadDemoPicksData(options);
+  if (!demo) return;
+  const scene::PartModel model(demo->part);
+  picks::PickOptions pick_options;  // η = 120, levels 1-3
+  double seconds[2] = {0, 0};
+  const int sizes[2] = {50, scene::kMaxCandidates};
+  std::vector<Eigen::Isometry3d> poses;
+  picks::PickResult result;
+  for (int s = 0; s < 2; ++s) {
+    const int n = sizes[s], side = static_cast<int>(std::ceil(std::sqrt(n)));
+    poses.clear();
+    for (int i = 0; i < n; ++i)
+      poses.emplace_back(Eigen::Translation3d(0.17 * (i % side), 0.08 * (i / side), 1.0));
+    const scene::PileModel pile = scene::PileModel::FromParts(model, poses, std::nullopt);
+    seconds[s] = MedianSeconds([&] { result = picks::PlanPicks(demo->grasps, pile, demo->gripper, pick_options); },
+                               options.quick ? 1 : 3);
+    PrintRow(Format("plan picks on all of %.0f con-rods (no surface), eta 120, levels 1-3", n), seconds[s],
+             Format("%.0f checks, %.0f clear picks", static_cast<double>(result.checks),
+                    static_cast<double>(result.picks.size())));
+  }
+  PrintLine(Format("  10x the candidates: %.1fx the time (linear: 10x)", seconds[1] / seconds[0]));
+
+  // The instance test alone on level-1 bodies of the top 120 grasps of 50 of the 500 parts.
+  const scene::PileModel pile = scene::PileModel::FromParts(model, poses, std::nullopt);
+  std::vector<std::pair<Eigen::Vector3d, Eigen::Isometry3d>> boxes;
+  for (int c = 0; c < 500; c += 10)
+    for (size_t g = 0; g < std::min<size_t>(120, demo->grasps.grasps.size()); ++g)
+      for (const gripper::Box& body : demo->gripper.Bodies(gripper::Clearance::Level(1)))
+        boxes.emplace_back(body.size, poses[c] * demo->grasps.grasps[g].X_PG * body.X_GB);
+  std::vector<Eigen::Isometry3d> parts_from_camera;
+  for (const auto& pose : poses) parts_from_camera.push_back(pose.inverse());
+  int hits[2] = {0, 0};
+  const int repeats = options.quick ? 1 : 3;
+  const double every = MedianSeconds(
+      [&] {
+        hits[0] = 0;
+        for (const auto& [size, pose] : boxes) {
+          bool hit = false;
+          for (const auto& part_from_camera : parts_from_camera)
+            if (model.BoxCollides(size, part_from_camera * pose)) {
+              hit = true;
+              break;
+            }
+          hits[0] += hit;
+        }
+      },
+      repeats);
+  PrintRow(Format("instance test, every instance: %.0f boxes among 500 parts (baseline)",
+                  static_cast<double>(boxes.size())),
+           every, Format("%.0f collide", hits[0]));
+  const double indexed = MedianSeconds(
+      [&] {
+        hits[1] = 0;
+        for (const auto& [size, pose] : boxes) hits[1] += pile.Collides(size, pose);
+      },
+      repeats);
+  PrintRow("instance test, spheres sorted by x first (PileModel::Collides)", indexed,
+           Format("%.0f collide; %.1fx faster", hits[1], every / indexed));
+  if (hits[0] != hits[1]) PrintLine("  the index and the exhaustive test disagree");
+}
+
 BESTPICK_BENCHMARK("picks", BenchPicks);
+BESTPICK_BENCHMARK("many-candidates", BenchManyCandidates);
 
 }  // namespace
 }  // namespace bestpick::bench

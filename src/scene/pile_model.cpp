@@ -13,6 +13,7 @@
 #include "bestpick/scene/disparity.hpp"
 #include "bestpick/scene/stereo_calibration.hpp"
 #include "mesh/solid_collider.hpp"
+#include "scene/instance_spheres_internal.hpp"
 #include "scene/png_codec_internal.hpp"
 
 namespace bestpick::scene {
@@ -81,6 +82,7 @@ struct PileModel::Impl {
 
   std::optional<PartModel> part;
   std::vector<Eigen::Isometry3d> camera_from_parts, parts_from_camera;
+  internal::InstanceSpheres instance_spheres;
 
   std::optional<Bin> bin;
   std::vector<fcl::Boxd> bin_boxes;
@@ -156,6 +158,7 @@ void PileModel::Impl::AddInstances(const std::vector<Eigen::Isometry3d>& poses, 
   part = *model;
   camera_from_parts = poses;
   for (const auto& pose : poses) parts_from_camera.push_back(pose.inverse());
+  instance_spheres = internal::InstanceSpheres(part->mesh().bounds(), camera_from_parts);
 }
 
 void PileModel::Impl::AddBin(const std::optional<Bin>& b, const Eigen::Isometry3d& world_from_camera, bool use) {
@@ -332,9 +335,11 @@ bool PileModel::Collides(const Eigen::Vector3d& size, const Eigen::Isometry3d& c
   } else if (impl.surface->BoxCollides(size, camera_from_box)) {
     return true;
   }
-  for (const auto& part_from_camera : impl.parts_from_camera) {
-    if (impl.part->BoxCollides(size, part_from_camera * camera_from_box)) return true;
-  }
+  const bool hits_an_instance =
+      impl.instance_spheres.AnyNear(camera_from_box.translation(), 0.5 * size.norm(), [&](int i) {
+        return impl.part->BoxCollides(size, impl.parts_from_camera[i] * camera_from_box);
+      });
+  if (hits_an_instance) return true;
   const fcl::Boxd box(size);
   fcl::CollisionRequestd request;
   for (size_t i = 0; i < impl.bin_boxes.size(); ++i) {

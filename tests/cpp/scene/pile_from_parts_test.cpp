@@ -1,7 +1,11 @@
 // PileModel::FromParts: a pile of known parts without a surface (Section 4.2.1 of the paper), every part an
 // obstacle, the bin's floor and walls too, and free space everywhere else.
 #include <cmath>
+#include <cstdlib>
 #include <limits>
+#include <optional>
+#include <random>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -61,6 +65,39 @@ TEST(PileFromParts, WithoutABinOnlyThePartsAreSolidAndTheFrameIsTheBinsWorld) {
   ASSERT_NE(pile.part(), nullptr);  // the part a grasp set is checked against, even for an empty pile
   EXPECT_FALSE(pile.Collides(kCube, At(0.0, 0.0, 0.002)));
   EXPECT_TRUE(pile.Collides(kCube, At(0.0, 0.0, 1.002)));
+}
+
+// Collides visits only the instances near a box (bounding spheres sorted by x): on a jumbled pile of 200 con-rod
+// sized bars, every answer for 20,000 random boxes of gripper sizes equals the test against every instance.
+TEST(PileFromParts, TheInstanceIndexGivesTheAnswersOfTheExhaustiveTest) {
+  const PartModel part(testing::CentredBox(0.15, 0.06, 0.02));
+  std::mt19937 random(7);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  std::srand(11);  // Eigen's UnitRandom draws from std::rand
+  const auto rotation = [] { return Eigen::Quaterniond::UnitRandom().toRotationMatrix(); };
+  std::vector<Eigen::Isometry3d> poses;
+  for (int i = 0; i < 200; ++i) {
+    Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
+    pose.linear() = rotation();
+    pose.translation() = Eigen::Vector3d(0.8 * unit(random), 0.6 * unit(random), 0.9 + 0.1 * unit(random));
+    poses.push_back(pose);
+  }
+  const PileModel pile = PileModel::FromParts(part, poses, std::nullopt);
+  int collisions = 0;
+  for (int k = 0; k < 20000; ++k) {
+    const Eigen::Vector3d size(0.005 + 0.03 * unit(random), 0.005 + 0.03 * unit(random), 0.01 + 0.1 * unit(random));
+    Eigen::Isometry3d box = Eigen::Isometry3d::Identity();
+    box.linear() = rotation();
+    box.translation() =
+        Eigen::Vector3d(-0.1 + 1.0 * unit(random), -0.1 + 0.8 * unit(random), 0.85 + 0.2 * unit(random));
+    bool exhaustive = false;
+    for (const auto& pose : poses) exhaustive = exhaustive || part.BoxCollides(size, pose.inverse() * box);
+    ASSERT_EQ(pile.Collides(size, box), exhaustive) << "box " << k;
+    collisions += exhaustive;
+  }
+  // Both answers occur often enough for the comparison to mean something.
+  EXPECT_GT(collisions, 2000);
+  EXPECT_LT(collisions, 18000);
 }
 
 TEST(PileFromParts, RefusesBadPosesAndBins) {
