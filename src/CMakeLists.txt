@@ -7,7 +7,8 @@ file(GLOB BESTPICK_SOURCES CONFIGURE_DEPENDS
   ${CMAKE_CURRENT_SOURCE_DIR}/quality/*.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/scene/*.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/picks/*.cpp
-  ${CMAKE_CURRENT_SOURCE_DIR}/io/*.cpp)
+  ${CMAKE_CURRENT_SOURCE_DIR}/io/*.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/cycle/*.cpp)
 add_library(bestpick ${BESTPICK_SOURCES})
 add_library(bestpick::bestpick ALIAS bestpick)
 set_target_properties(bestpick PROPERTIES

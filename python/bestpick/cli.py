@@ -472,7 +472,6 @@ def cmd_show_grasps(args):
 def cmd_demo(args):
     """The whole pipeline on the shipped data: the demo part and its grasp set (cached in the output folder after
     the first run), the nominal grasps, and one bin-picking cycle on the demo pile."""
-    from bestpick.picking import picks_document, plan_cycle, write_json_atomic
     from bestpick.plots import show_grasps, show_picks
 
     out = Path(args.output)
@@ -525,18 +524,19 @@ def cmd_demo(args):
         print(f"\nonline: one cycle on the demo pile ({scene_path.parent.name}: 13 con-rods, 3 candidates, "
               "eta 120, clearance levels 1-3)")
         start = time.perf_counter()
-        picks, scene, _, stages = plan_cycle(scene_path, grasps, gripper)
+        cycle = bestpick.run_cycle(str(scene_path), grasps, gripper)
         total = time.perf_counter() - start
-        document = picks_document(picks, scene, grasps, stages, scene_path, grasps_path)
-        document["timing"]["total"] = total
+        picks, scene = cycle.picks, cycle.scene
         print(f"{len(picks['Q'])} clear picks ({picks['checks']} pick checks); per candidate: "
-              + ", ".join(f"{c['id']}: {c['clear']}" for c in document["candidates"]))
-        for p in document["picks"][:3]:
-            print(f"  #{p['rank'] + 1}: candidate {p['candidate']}, grasp {p['grasp']}, Q {p['Q']:.4f}, "
-                  f"clear up to level {p['clearance_level']}")
-        _print_stages(stages, total)
+              + ", ".join(f"{c.id}: {picks['clear_per_candidate'][i]}" for i, c in enumerate(scene.candidates)))
+        for rank in range(min(3, len(picks["Q"]))):
+            print(f"  #{rank + 1}: candidate {scene.candidates[picks['candidate'][rank]].id}, grasp "
+                  f"{picks['grasp'][rank]}, Q {picks['Q'][rank]:.4f}, clear up to level "
+                  f"{picks['clearance_level'][rank]}")
+        _print_stages(cycle.stages, total)
         best_png = out / "best.png"
-        write_json_atomic(document, results.path(out / "picks.json"))
+        cycle.save(str(results.path(out / "picks.json")), extra_stages=[("total", total)],
+                   grasps_path=str(grasps_path))
         show_picks(scene, picks, gripper, output=str(results.path(best_png)))
     print(f"\nwrote {grasps_path}, {out / 'nominal_evaluated.json'}, {picture}, {out / 'picks.json'} and {best_png}")
     return 0
@@ -623,8 +623,6 @@ def cmd_pile(args):
 
 def cmd_pick(args):
     """One cycle: the pile model of a scene and the clear picks of a grasp set on its candidates."""
-    from bestpick.picking import picks_document, plan_cycle, write_json_atomic
-
     if args.threads:
         bestpick.set_num_threads(args.threads)
     out = Path(args.output)
@@ -632,24 +630,23 @@ def cmd_pick(args):
     levels = args.clearance
     eta = None if args.eta == 0 else args.eta
     start = time.perf_counter()
-    picks, scene, grasps, stages = plan_cycle(args.scene, args.grasps, gripper, eta=eta, clearance=levels,
-                                              check_hashes=not args.no_hash_check,
-                                              max_candidates=MAX_CANDIDATES)
+    cycle = bestpick.run_cycle(args.scene, args.grasps, gripper, eta=eta, clearance=levels,
+                               check_hashes=not args.no_hash_check)
     total = time.perf_counter() - start
-    document = picks_document(picks, scene, grasps, stages, args.scene, args.grasps, eta=args.eta,
-                              clearance=levels, progress=args.progress)
-    document["timing"]["total"] = total
+    picks, scene = cycle.picks, cycle.scene
+    candidates = [{"id": c.id, "clear": int(picks["clear_per_candidate"][i])} for i, c in enumerate(scene.candidates)]
     n = len(picks["Q"])
     print(f"{n} clear picks on {len(scene.candidates)} candidates ({picks['checks']} pick checks); per candidate: "
-          + _per_candidate(document["candidates"]))
+          + _per_candidate(candidates))
     print(" rank  candidate  grasp        Q        q        r  level")
-    for p in document["picks"][:args.top]:
-        print(f" {p['rank']:4d}  {p['candidate']:9d}  {p['grasp']:5d}  {p['Q']:7.4f}  {p['q']:7.4f}  {p['r']:7.1f}"
-              f"  {p['clearance_level']:5d}")
-    _print_stages(stages, total)
+    for rank in range(min(args.top, n)):
+        print(f" {rank:4d}  {scene.candidates[picks['candidate'][rank]].id:9d}  {picks['grasp'][rank]:5d}  "
+              f"{picks['Q'][rank]:7.4f}  {picks['q'][rank]:7.4f}  {picks['r'][rank]:7.1f}"
+              f"  {picks['clearance_level'][rank]:5d}")
+    _print_stages(cycle.stages, total)
     # Both files or neither: picks.json is renamed into place only once the picture is drawn.
     with StagedOutputs() as outputs:
-        write_json_atomic(document, outputs.path(out))
+        cycle.save(str(outputs.path(out)), extra_stages=[("total", total)])
         if args.png:
             from bestpick.plots import show_picks
 

@@ -15,11 +15,6 @@ FORMAT = "bestpick.picks"
 VERSION = 1
 
 
-def _pose_json(matrix):
-    """A 4x4 pose as {"position", "quaternion" (x, y, z, w)} (DESIGN §3), through the core's converter."""
-    return json.loads(bestpick.pose_to_json(matrix))
-
-
 def _check_candidates(scene, scene_path, max_candidates):
     if max_candidates is not None and len(scene.candidates) > max_candidates:
         raise bestpick.InputError(
@@ -30,75 +25,32 @@ def _check_candidates(scene, scene_path, max_candidates):
 
 def plan_cycle(scene_path, grasps, gripper=None, eta=120, clearance=(1, 2, 3), margin=None, pile_options=None,
                max_candidates=None, check_hashes=True):
-    """Builds the pile model of `scene_path` and sweeps `grasps` (a GraspSet or a path) over its candidates.
-    A scene with more than `max_candidates` candidates (None: no limit) is refused before the pile model.
-    Returns (picks dict of plan_picks, the scene, the grasp set, stage times [(name, seconds)])."""
-    stages = []
-    start = time.perf_counter()
-    scene = bestpick.Scene.load(os.fspath(scene_path))
-    _check_candidates(scene, scene_path, max_candidates)
-    if not isinstance(grasps, bestpick.GraspSet):
-        grasps = bestpick.GraspSet.load(os.fspath(grasps))
-    gripper = gripper or bestpick.Gripper.default()
-    stages.append(("read scene and grasps", time.perf_counter() - start))
-    pile = bestpick.PileModel.from_scene(os.fspath(scene_path), pile_options or bestpick.PileOptions())
-    stages.extend(pile.stage_times)
-    start = time.perf_counter()
-    picks = bestpick.plan_picks(grasps, pile, gripper, eta=eta, clearance=list(clearance), margin=margin,
-                                check_hashes=check_hashes)
-    stages.append(("sweep", time.perf_counter() - start))
-    return picks, scene, grasps, stages
+    """One cycle (the C++ run_cycle): the pile model of `scene_path` and the sweep of `grasps` (a GraspSet or a
+    path) over its candidates. A scene with more than `max_candidates` candidates (None: the scene file's own limit,
+    bestpick.MAX_CANDIDATES) is refused before the pile model.
+    Returns (picks dict of plan_picks, the scene, the grasp set, stage times [(name, seconds)]); run_cycle itself
+    gives the CycleResult, whose save() writes picks.json."""
+    if max_candidates is not None:
+        _check_candidates(bestpick.Scene.load(os.fspath(scene_path)), scene_path, max_candidates)
+    result = bestpick.run_cycle(os.fspath(scene_path), grasps if isinstance(grasps, bestpick.GraspSet)
+                                else os.fspath(grasps), gripper, eta=eta, clearance=list(clearance), margin=margin,
+                                pile_options=pile_options or bestpick.PileOptions(), check_hashes=check_hashes)
+    return result.picks, result.scene, result.grasps, result.stages
 
 
 def picks_document(picks, scene, grasps, stages, scene_path="", grasps_path="", eta=120, clearance=(1, 2, 3),
                    margin=None, progress=None):
-    """The picks.json content: every clear pick (ranked) with its candidate and grasp ids, Q, q, r, cHg, the
-    contacts in the camera frame and the highest clearance level it passed; per-candidate counts; stage times.
-    `progress(stage, done, total)`, when given, is told how far the picks are (a pile of thousands of candidates
-    has hundreds of thousands)."""
-    candidates = scene.candidates
-    contacts = {}  # per grasp id: many candidates share a grasp
-    out_picks = []
+    """The picks.json content as a dict (see the README): every clear pick (ranked) with its candidate and grasp
+    ids, Q, q, r, cHg, the contacts in the camera frame and the highest clearance level it passed; per-candidate
+    counts; stage times. Written by the C++ writer that CycleResult.save() uses, so both give the same file.
+    `progress(stage, done, total)`, when given, is told when the document is done."""
+    text = bestpick.picks_to_json(picks, scene, grasps, [(name, float(seconds)) for name, seconds in stages],
+                                  str(scene_path), str(grasps_path), 0 if eta is None else int(eta), list(clearance),
+                                  margin)
     total = len(picks["Q"])
-    for rank in range(total):
-        if progress is not None and rank % 1000 == 0:
-            progress("picks.json", rank, total)
-        c, g = int(picks["candidate"][rank]), int(picks["grasp"][rank])
-        camera_from_part = candidates[c].camera_from_part
-        if g not in contacts:
-            points, normals = grasps.contacts(g)
-            contacts[g] = (np.asarray(points), np.asarray(normals))
-        points, normals = contacts[g]
-        points_c = (camera_from_part[:3, :3] @ points.T).T + camera_from_part[:3, 3]
-        normals_c = (camera_from_part[:3, :3] @ normals.T).T
-        out_picks.append({
-            "rank": rank,
-            "candidate": candidates[c].id,
-            "grasp": g,
-            "Q": float(picks["Q"][rank]),
-            "q": float(picks["q"][rank]),
-            "r": float(picks["r"][rank]),
-            "clearance_level": int(picks["clearance_level"][rank]),
-            "camera_from_gripper": _pose_json(picks["camera_from_gripper"][rank]),
-            "contacts": {"points": points_c.tolist(), "normals": normals_c.tolist()},
-        })
     if progress is not None:
         progress("picks.json", total, total)
-    return {
-        "format": FORMAT,
-        "version": VERSION,
-        "scene": str(scene_path),
-        "grasps": str(grasps_path),
-        "part_hash": grasps.part_hash,
-        "gripper_hash": grasps.gripper_hash,
-        "options": {"eta": eta, "clearance_levels": list(clearance), "margin": margin},
-        "checks": int(picks["checks"]),
-        "candidates": [{"id": c.id, "clear": int(picks["clear_per_candidate"][i]),
-                        "filtered": int(picks["filtered_per_candidate"][i])}
-                       for i, c in enumerate(candidates)],
-        "timing": {name: seconds for name, seconds in stages},
-        "picks": out_picks,
-    }
+    return json.loads(text)
 
 
 def write_json_atomic(document, path):

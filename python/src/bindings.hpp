@@ -1,9 +1,16 @@
 #pragma once
 // One Define<Module>() per binding file, called from module.cpp. The bindings are thin: convert, call, return.
 
+#include <optional>
 #include <string>
+#include <vector>
 
+#include <Eigen/Core>
 #include <pybind11/pybind11.h>
+
+#include "bestpick/picks/clear_picks.hpp"
+#include "bestpick/scene/part_model.hpp"
+#include "bestpick/scene/pile_model.hpp"
 
 namespace bestpick::python {
 
@@ -11,6 +18,21 @@ namespace bestpick::python {
 /// ("incompatible function arguments"); this says which argument and what was expected.
 /// \throws InputError "<name>: expected an integer from lo to hi, got ..."
 int IntArgument(const pybind11::handle& value, const std::string& name, int lo, int hi);
+
+/// A bestpick.Mesh or a bestpick.PartModel as a part model; nullopt for None.
+/// \throws InputError "part: expected a bestpick.Mesh or a bestpick.PartModel"
+std::optional<scene::PartModel> PartArg(const pybind11::object& part);
+/// Stage times as a list of (name, seconds) tuples.
+pybind11::list StageList(const scene::StageTimes& times);
+/// The pick options shared by plan_picks and run_cycle.
+picks::PickOptions PickOptionsArg(const pybind11::object& eta, const std::vector<int>& clearance,
+                                  const std::optional<double>& margin,
+                                  const std::optional<Eigen::Vector3d>& approach_axis, double approach_half_angle,
+                                  const std::optional<Eigen::Matrix<double, 2, 3, Eigen::RowMajor>>& workspace,
+                                  bool check_hashes);
+/// A sweep's result as the dict plan_picks returns (arrays candidate, grasp, Q, q, r, camera_from_gripper,
+/// clearance_level; checks; the per-candidate counts).
+pybind11::dict PicksDict(const picks::PickResult& result);
 
 void DefineCore(pybind11::module_& m);
 void DefineMesh(pybind11::module_& m);
@@ -23,5 +45,6 @@ void DefineScene(pybind11::module_& m);   // cameras, bin, images, disparity, sc
 void DefineRender(pybind11::module_& m);  // ray-cast rendering of synthetic bins
 void DefineFill(pybind11::module_& m);    // hole fill of disparity maps
 void DefinePicks(pybind11::module_& m);   // the clear-pick sweep
+void DefineCycle(pybind11::module_& m);   // one online cycle from files
 
 }  // namespace bestpick::python

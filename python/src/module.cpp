@@ -16,4 +16,5 @@ PYBIND11_MODULE(_core, m) {
   bestpick::python::DefineRender(m);
   bestpick::python::DefineFill(m);
   bestpick::python::DefinePicks(m);
+  bestpick::python::DefineCycle(m);
 }

@@ -13,6 +13,54 @@ namespace py = pybind11;
 
 namespace bestpick::python {
 
+picks::PickOptions PickOptionsArg(const py::object& eta, const std::vector<int>& clearance,
+                                  const std::optional<double>& margin,
+                                  const std::optional<Eigen::Vector3d>& approach_axis, double approach_half_angle,
+                                  const std::optional<Eigen::Matrix<double, 2, 3, Eigen::RowMajor>>& workspace,
+                                  bool check_hashes) {
+  picks::PickOptions options;
+  options.eta = eta.is_none() ? 0 : IntArgument(eta, "eta", 1, std::numeric_limits<int>::max());
+  options.clearance_levels = clearance;
+  options.check_hashes = check_hashes;
+  options.margin = margin;
+  options.approach_axis = approach_axis;
+  options.approach_half_angle = approach_half_angle;
+  if (workspace) {
+    options.workspace = Eigen::AlignedBox3d(workspace->row(0).transpose(), workspace->row(1).transpose());
+  }
+  return options;
+}
+
+py::dict PicksDict(const picks::PickResult& result) {
+  const py::ssize_t n = static_cast<py::ssize_t>(result.picks.size());
+  py::array_t<int> candidate(n), grasp(n), level(n);
+  py::array_t<double> Q(n), q(n), r(n), poses({n, py::ssize_t{4}, py::ssize_t{4}});
+  for (py::ssize_t i = 0; i < n; ++i) {
+    const picks::Pick& p = result.picks[i];
+    candidate.mutable_at(i) = p.candidate;
+    grasp.mutable_at(i) = p.grasp;
+    level.mutable_at(i) = p.clearance_level;
+    Q.mutable_at(i) = p.Q;
+    q.mutable_at(i) = p.q;
+    r.mutable_at(i) = p.r;
+    for (int a = 0; a < 4; ++a) {
+      for (int b = 0; b < 4; ++b) poses.mutable_at(i, a, b) = p.camera_from_gripper.matrix()(a, b);
+    }
+  }
+  py::dict out;
+  out["candidate"] = candidate;
+  out["grasp"] = grasp;
+  out["Q"] = Q;
+  out["q"] = q;
+  out["r"] = r;
+  out["camera_from_gripper"] = poses;
+  out["clearance_level"] = level;
+  out["checks"] = result.checks;
+  out["clear_per_candidate"] = result.clear_per_candidate;
+  out["filtered_per_candidate"] = result.filtered_per_candidate;
+  return out;
+}
+
 void DefinePicks(py::module_& m) {
   m.def(
       "plan_picks",
@@ -21,16 +69,8 @@ void DefinePicks(py::module_& m) {
          const std::optional<Eigen::Vector3d>& approach_axis, double approach_half_angle,
          const std::optional<Eigen::Matrix<double, 2, 3, Eigen::RowMajor>>& workspace,
          const std::optional<std::vector<int>>& candidates, bool check_hashes) {
-        picks::PickOptions options;
-        options.eta = eta.is_none() ? 0 : IntArgument(eta, "eta", 1, std::numeric_limits<int>::max());
-        options.clearance_levels = clearance;
-        options.check_hashes = check_hashes;
-        options.margin = margin;
-        options.approach_axis = approach_axis;
-        options.approach_half_angle = approach_half_angle;
-        if (workspace) {
-          options.workspace = Eigen::AlignedBox3d(workspace->row(0).transpose(), workspace->row(1).transpose());
-        }
+        picks::PickOptions options =
+            PickOptionsArg(eta, clearance, margin, approach_axis, approach_half_angle, workspace, check_hashes);
         if (candidates) {
           if (candidates->empty()) {
             throw InputError("plan_picks: candidates must name at least one instance, or be None for all");
@@ -42,33 +82,7 @@ void DefinePicks(py::module_& m) {
           py::gil_scoped_release release;
           result = picks::PlanPicks(grasps, pile, gripper, options);
         }
-        const py::ssize_t n = static_cast<py::ssize_t>(result.picks.size());
-        py::array_t<int> candidate(n), grasp(n), level(n);
-        py::array_t<double> Q(n), q(n), r(n), poses({n, py::ssize_t{4}, py::ssize_t{4}});
-        for (py::ssize_t i = 0; i < n; ++i) {
-          const picks::Pick& p = result.picks[i];
-          candidate.mutable_at(i) = p.candidate;
-          grasp.mutable_at(i) = p.grasp;
-          level.mutable_at(i) = p.clearance_level;
-          Q.mutable_at(i) = p.Q;
-          q.mutable_at(i) = p.q;
-          r.mutable_at(i) = p.r;
-          for (int a = 0; a < 4; ++a) {
-            for (int b = 0; b < 4; ++b) poses.mutable_at(i, a, b) = p.camera_from_gripper.matrix()(a, b);
-          }
-        }
-        py::dict out;
-        out["candidate"] = candidate;
-        out["grasp"] = grasp;
-        out["Q"] = Q;
-        out["q"] = q;
-        out["r"] = r;
-        out["camera_from_gripper"] = poses;
-        out["clearance_level"] = level;
-        out["checks"] = result.checks;
-        out["clear_per_candidate"] = result.clear_per_candidate;
-        out["filtered_per_candidate"] = result.filtered_per_candidate;
-        return out;
+        return PicksDict(result);
       },
       py::arg("grasp_set"), py::arg("pile_model"), py::arg("gripper"), py::arg("eta") = 120,
       py::arg("clearance") = std::vector<int>{1, 2, 3}, py::arg("margin") = py::none(),

@@ -61,6 +61,8 @@ std::vector<Eigen::Isometry3d> PoseList(const py::object& poses, const char* wha
   return out;
 }
 
+}  // namespace
+
 // A bestpick.Mesh or a bestpick.PartModel (or None).
 std::optional<PartModel> PartArg(const py::object& part) {
   if (part.is_none()) return std::nullopt;
@@ -75,7 +77,6 @@ py::list StageList(const scene::StageTimes& times) {
   return out;
 }
 
-}  // namespace
 
 void DefineScene(py::module_& m) {
   m.attr("MAX_CANDIDATES") = scene::kMaxCandidates;

@@ -1,6 +1,7 @@
-// One whole online cycle as a cell runs it (issue 6: under 200 ms on 2 cores): read the scene file and its stereo
-// pair, SGBM, the pile model, the clear-pick sweep (3 candidates × 120 grasps × 3 levels), picks.json written. The
-// part model and the grasp set are loaded once, before the cycles. Beside it, the same cycle on FCL's tree of the
+// One whole online cycle as a cell runs it (issue 6: under 200 ms on 2 cores), through cycle::RunCycle as
+// `bestpick pick` does: read the scene file and its stereo pair, SGBM, the pile model, the clear-pick sweep
+// (3 candidates × 120 grasps × 3 levels), picks.json written. The part model and the grasp set are loaded once,
+// before the cycles. Beside it, the same cycle on FCL's tree of the
 // surface (the baseline).
 #include <chrono>
 #include <cstdio>
@@ -10,26 +11,10 @@
 
 #include "bench.hpp"
 #include "demo_picks_data.hpp"
-#include "bestpick/io/picks_json.hpp"
-#include "bestpick/io/scene_json.hpp"
-#include "bestpick/picks/clear_picks.hpp"
+#include "bestpick/cycle/run_cycle.hpp"
 
 namespace bestpick::bench {
 namespace {
-
-// Seconds since the last call (or since construction).
-class LapTimer {
- public:
-  double Lap() {
-    const auto now = std::chrono::steady_clock::now();
-    const double seconds = std::chrono::duration<double>(now - last_).count();
-    last_ = now;
-    return seconds;
-  }
-
- private:
-  std::chrono::steady_clock::time_point last_ = std::chrono::steady_clock::now();
-};
 
 void BenchCycle(const BenchOptions& options) {
   const std::optional<DemoPicksData> demo = LoadDemoPicksData(options);
@@ -41,29 +26,22 @@ void BenchCycle(const BenchOptions& options) {
   const scene::PartModel model(part);
   const std::string out = (std::filesystem::temp_directory_path() / "bestpick-bench-picks.json").string();
 
-  const picks::PickOptions pick_options;
   double baseline = 0;
   for (const auto surface : {scene::PileOptions::SurfaceCollision::kFcl, scene::PileOptions::SurfaceCollision::kHeightField}) {
-    scene::PileOptions pile_options;
-    pile_options.surface_collision = surface;
+    cycle::CycleOptions cycle_options;
+    cycle_options.pile.surface_collision = surface;
     scene::StageTimes stages;
     size_t num_picks = 0;
     const double seconds = MedianSeconds(
         [&] {
-          stages.clear();
-          LapTimer timer;
-          const scene::SceneDescription scene = io::LoadScene(scene_path);
-          stages.emplace_back("read scene.json", timer.Lap());
-          const scene::PileModel pile = scene::PileModel::FromScene(scene, pile_options, &model);
-          stages.insert(stages.end(), pile.stage_times().begin(), pile.stage_times().end());
-          timer.Lap();
-          const picks::PickResult result = picks::PlanPicks(grasps, pile, gripper, pick_options);
-          stages.emplace_back("sweep", timer.Lap());
-          io::PicksContext context{scene_path, "(generated)", {}, stages};
-          for (const scene::SceneCandidate& c : scene.candidates) context.candidate_ids.push_back(c.id);
-          io::SavePicks(result, pick_options, grasps, pile.camera_from_parts(), context, out);
-          stages.emplace_back("write picks.json", timer.Lap());
-          num_picks = result.picks.size();
+          // What `bestpick pick` runs: RunCycle, then the picks file.
+          const cycle::CycleResult result = cycle::RunCycle(scene_path, grasps, gripper, cycle_options, &model);
+          const auto written = std::chrono::steady_clock::now();
+          cycle::SaveCycle(result, cycle_options, grasps, "(generated)", out);
+          stages = result.stages;
+          stages.emplace_back("write picks.json",
+                              std::chrono::duration<double>(std::chrono::steady_clock::now() - written).count());
+          num_picks = result.picks.picks.size();
         },
         options.quick ? 2 : 9);
     if (surface == scene::PileOptions::SurfaceCollision::kFcl) {

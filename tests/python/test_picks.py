@@ -106,6 +106,55 @@ def test_pick_cli_writes_picks_json_and_the_picture(demo, tmp_path):
     assert empty.returncode == 2 and "empty.json: part.hash" in empty.stderr, empty.stderr
 
 
+def test_one_cycle_and_one_writer_on_every_path(demo, tmp_path):
+    """`bestpick pick`, run_cycle (the C++ RunCycle) and picks_document of plan_cycle give the same picks.json on the
+    demo pile: one cycle, one writer. Only the stage times differ."""
+    import json
+
+    grasps, pile, gripper = demo
+    grasps_path = tmp_path / "grasps.json"
+    grasps.save(str(grasps_path))
+    result = run_cli("pick", "--grasps", grasps_path, "--scene", DEMO_SCENE, "-o", tmp_path / "picks.json")
+    assert result.returncode == 0, result.stderr
+    from_cli = json.loads((tmp_path / "picks.json").read_text())
+
+    cycle = bestpick.run_cycle(str(DEMO_SCENE), str(grasps_path))
+    assert repr(cycle).startswith(f"<bestpick.CycleResult: {len(cycle.picks['Q'])} clear picks on 3 candidates")
+    cycle.save(str(tmp_path / "run_cycle.json"))
+    from_run_cycle = json.loads((tmp_path / "run_cycle.json").read_text())
+    assert json.loads(cycle.to_json()) == from_run_cycle
+
+    from bestpick.picking import picks_document, plan_cycle
+
+    picks, scene, loaded, stages = plan_cycle(DEMO_SCENE, grasps_path)
+    from_python = picks_document(picks, scene, loaded, stages, str(DEMO_SCENE), str(grasps_path))
+
+    timings = [doc.pop("timing") for doc in (from_cli, from_run_cycle, from_python)]
+    assert from_cli == from_run_cycle == from_python
+    assert len(from_cli["picks"]) > 10
+    # The stages: reading the scene and the grasps, the pile model's, the sweep (and the command's total).
+    assert list(timings[1]) == [name for name, _ in cycle.stages]
+    assert [name for name, _ in cycle.stages][:2] == ["read scene.json", "read grasps"]
+    assert cycle.stages[-1][0] == "sweep" and "total" in timings[0]
+    # The same picks as plan_picks on the pile model built by hand.
+    by_hand = bestpick.plan_picks(grasps, pile, gripper)
+    for key in ("candidate", "grasp", "Q", "clearance_level"):
+        assert np.array_equal(cycle.picks[key], by_hand[key])
+    assert cycle.pile.num_instances == pile.num_instances
+
+
+def test_run_cycle_refuses_bad_input_by_name(demo, tmp_path):
+    grasps, _, _ = demo
+    with pytest.raises(bestpick.InputError, match="none.json: no such file"):
+        bestpick.run_cycle(str(tmp_path / "none.json"), grasps)
+    with pytest.raises(bestpick.InputError, match="g.json: no such file"):
+        bestpick.run_cycle(str(DEMO_SCENE), str(tmp_path / "g.json"))
+    with pytest.raises(bestpick.InputError, match="grasps: expected a bestpick.GraspSet or the path of a grasp file"):
+        bestpick.run_cycle(str(DEMO_SCENE), 42)
+    with pytest.raises(bestpick.InputError, match="clearance"):
+        bestpick.run_cycle(str(tmp_path / "none.json"), grasps, clearance=[4])  # options before any file
+
+
 def test_compare_counts_clear_picks_per_level_for_both_sets(demo, tmp_path):
     """bestpick compare: the Table 4.7 row of the demo pile, checked against plan_picks run by hand."""
     import json

@@ -99,14 +99,15 @@ def run_stereo_piles(ctx):
             scene_path, fractions, camera_from_parts = _render_scene(ctx, poses, seed, folder)
             render_seconds = time.perf_counter() - start
 
-            # The online cycle as production runs it: the part model built once, the pile model from the stereo
-            # pair, the sweep of {G} (top eta); {N} swept on the same pile model.
+            # The online cycle as production runs it (run_cycle, as `bestpick pick`): the part model built once,
+            # the pile model from the stereo pair, the sweep of {G} (top eta); {N} swept on the same pile model.
             start = time.perf_counter()
-            pile = bestpick.PileModel.from_scene(str(scene_path), options, part=ctx.part_model)
-            pile_seconds = time.perf_counter() - start
-            start = time.perf_counter()
-            picks_G = bestpick.plan_picks(G, pile, ctx.gripper, eta=s.eta, clearance=levels)
-            sweep_G = time.perf_counter() - start
+            cycle = bestpick.run_cycle(str(scene_path), G, ctx.gripper, eta=s.eta, clearance=levels,
+                                       pile_options=options, part=ctx.part_model)
+            cycle_seconds = time.perf_counter() - start
+            pile, picks_G = cycle.pile, cycle.picks
+            sweep_G = dict(cycle.stages)["sweep"]
+            pile_seconds = cycle_seconds - sweep_G
             start = time.perf_counter()
             picks_N = bestpick.plan_picks(N, pile, ctx.gripper, eta=None, clearance=levels)
             sweep_N = time.perf_counter() - start
@@ -119,7 +120,7 @@ def run_stereo_piles(ctx):
                 "filled_fraction": float(pile.filled_fraction),
                 "stages": [[name, float(sec)] for name, sec in pile.stage_times],
                 "pile_model_seconds": pile_seconds, "sweep_G_seconds": sweep_G, "sweep_N_seconds": sweep_N,
-                "cycle_seconds": pile_seconds + sweep_G,
+                "cycle_seconds": cycle_seconds,
                 "checks_G": int(picks_G["checks"]), "checks_N": int(picks_N["checks"]),
                 "levels": {str(L): {"N": list(counts_N[L]), "G": list(counts_G[L])} for L in levels},
                 "mirror": {str(L): list(counts_M[L]) for L in levels},

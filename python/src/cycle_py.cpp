@@ -1,0 +1,181 @@
+#include <chrono>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <pybind11/eigen.h>
+#include <pybind11/stl.h>
+
+#include "bestpick/core/error.hpp"
+#include "bestpick/cycle/run_cycle.hpp"
+#include "bestpick/io/grasp_set_json.hpp"
+#include "bestpick/io/picks_json.hpp"
+#include "bestpick/io/scene_json.hpp"
+#include "bindings.hpp"
+
+namespace py = pybind11;
+
+namespace bestpick::python {
+namespace {
+
+// A cycle's result with what save() needs: the grasp set it ran with (kept alive here) and its options.
+struct BoundCycle {
+  cycle::CycleResult result;
+  cycle::CycleOptions options;
+  py::object grasps;  // a bestpick.GraspSet
+  std::string grasps_path;
+};
+
+scene::StageTimes StagesArg(const std::vector<std::pair<std::string, double>>& stages) {
+  return scene::StageTimes(stages.begin(), stages.end());
+}
+
+// The dict of plan_picks back as the C++ result, for the one picks.json writer.
+picks::PickResult PickResultArg(const py::dict& d) {
+  const auto column = [&](const char* key) { return d[key].cast<std::vector<double>>(); };
+  const std::vector<double> Q = column("Q"), q = column("q"), r = column("r");
+  const auto candidate = d["candidate"].cast<std::vector<int>>(), grasp = d["grasp"].cast<std::vector<int>>(),
+             level = d["clearance_level"].cast<std::vector<int>>();
+  const auto poses = d["camera_from_gripper"].cast<std::vector<Eigen::Matrix4d>>();
+  const size_t n = Q.size();
+  if (q.size() != n || r.size() != n || candidate.size() != n || grasp.size() != n || level.size() != n ||
+      poses.size() != n)
+    throw InputError("picks: expected the dict of plan_picks (its arrays differ in length)");
+  picks::PickResult result;
+  for (size_t i = 0; i < n; ++i) {
+    picks::Pick pick;
+    pick.candidate = candidate[i];
+    pick.grasp = grasp[i];
+    pick.Q = Q[i];
+    pick.q = q[i];
+    pick.r = r[i];
+    pick.clearance_level = level[i];
+    pick.camera_from_gripper = Eigen::Isometry3d(poses[i]);
+    result.picks.push_back(pick);
+  }
+  result.checks = d["checks"].cast<decltype(result.checks)>();
+  result.clear_per_candidate = d["clear_per_candidate"].cast<std::vector<int>>();
+  result.filtered_per_candidate = d["filtered_per_candidate"].cast<std::vector<int>>();
+  return result;
+}
+
+}  // namespace
+
+void DefineCycle(py::module_& m) {
+  py::class_<BoundCycle>(m, "CycleResult",
+                         "One cycle's pile model, clear picks and stage times (run_cycle); save() writes picks.json.")
+      .def_property_readonly("scene_path", [](const BoundCycle& c) { return c.result.scene_path; })
+      .def_property_readonly("scene", [](const BoundCycle& c) { return c.result.scene; })
+      .def_property_readonly(
+          "pile", [](const BoundCycle& c) -> const scene::PileModel& { return c.result.pile; },
+          py::return_value_policy::reference_internal)
+      .def_property_readonly("picks", [](const BoundCycle& c) { return PicksDict(c.result.picks); },
+                             "The dict plan_picks returns (candidate indices are the scene's candidate order).")
+      .def_property_readonly("stages", [](const BoundCycle& c) { return StageList(c.result.stages); })
+      .def_property_readonly("grasps", [](const BoundCycle& c) { return c.grasps; })
+      .def(
+          "to_json",
+          [](const BoundCycle& c, const std::vector<std::pair<std::string, double>>& extra_stages,
+             const std::optional<std::string>& grasps_path) {
+            const quality::GraspSet& grasps = c.grasps.cast<const quality::GraspSet&>();
+            return cycle::CycleToJson(c.result, c.options, grasps, grasps_path.value_or(c.grasps_path),
+                                      StagesArg(extra_stages));
+          },
+          py::arg("extra_stages") = std::vector<std::pair<std::string, double>>{},
+          py::arg("grasps_path") = py::none(),
+          "The picks file's text (format bestpick.picks, version 1); extra_stages [(name, seconds)] are added to "
+          "its timing; grasps_path is recorded (default: the grasp file run_cycle read, else empty).")
+      .def(
+          "save",
+          [](const BoundCycle& c, const std::string& path,
+             const std::vector<std::pair<std::string, double>>& extra_stages,
+             const std::optional<std::string>& grasps_path) {
+            const quality::GraspSet& grasps = c.grasps.cast<const quality::GraspSet&>();
+            cycle::SaveCycle(c.result, c.options, grasps, grasps_path.value_or(c.grasps_path), path,
+                             StagesArg(extra_stages));
+          },
+          py::arg("path"), py::arg("extra_stages") = std::vector<std::pair<std::string, double>>{},
+          py::arg("grasps_path") = py::none(), "Writes picks.json atomically (the text of to_json).")
+      .def("__repr__", [](const BoundCycle& c) {
+        return "<bestpick.CycleResult: " + std::to_string(c.result.picks.picks.size()) + " clear picks on " +
+               std::to_string(c.result.scene.candidates.size()) + " candidates of " + c.result.scene_path + ">";
+      });
+
+  m.def(
+      "picks_to_json",
+      [](const py::dict& picks, const scene::SceneDescription& scene, const quality::GraspSet& grasps,
+         const std::vector<std::pair<std::string, double>>& stages, const std::string& scene_path,
+         const std::string& grasps_path, int eta, const std::vector<int>& clearance,
+         const std::optional<double>& margin) {
+        picks::PickOptions options;
+        options.eta = eta;
+        options.clearance_levels = clearance;
+        options.margin = margin;
+        io::PicksContext context{scene_path, grasps_path, {}, StagesArg(stages)};
+        std::vector<Eigen::Isometry3d> camera_from_parts;
+        for (const scene::SceneCandidate& c : scene.candidates) {
+          context.candidate_ids.push_back(c.id);
+          camera_from_parts.push_back(c.camera_from_part);
+        }
+        return io::PicksToJson(PickResultArg(picks), options, grasps, camera_from_parts, context);
+      },
+      py::arg("picks"), py::arg("scene"), py::arg("grasps"), py::arg("stages"), py::arg("scene_path") = "",
+      py::arg("grasps_path") = "", py::arg("eta") = 120, py::arg("clearance") = std::vector<int>{1, 2, 3},
+      py::arg("margin") = py::none(),
+      "The picks file's text for plan_picks' dict on a scene's candidates (the C++ writer CycleResult.save uses).");
+
+  m.def(
+      "run_cycle",
+      [](const std::string& scene_path, const py::object& grasps, const py::object& gripper, const py::object& eta,
+         const std::vector<int>& clearance, const std::optional<double>& margin,
+         const std::optional<Eigen::Vector3d>& approach_axis, double approach_half_angle,
+         const std::optional<Eigen::Matrix<double, 2, 3, Eigen::RowMajor>>& workspace,
+         const scene::PileOptions& pile_options, const py::object& part, bool check_hashes) {
+        cycle::CycleOptions options;
+        options.picks =
+            PickOptionsArg(eta, clearance, margin, approach_axis, approach_half_angle, workspace, check_hashes);
+        options.pile = pile_options;
+        options.picks.Validate();
+        // The scene first, then the grasp file: a bad scene is named even when the grasp file is bad too.
+        auto lap = [start = std::chrono::steady_clock::now()]() mutable {
+          const auto now = std::chrono::steady_clock::now();
+          const double seconds = std::chrono::duration<double>(now - start).count();
+          start = now;
+          return seconds;
+        };
+        scene::SceneDescription scene = io::LoadScene(scene_path);
+        scene::StageTimes stages{{"read scene.json", lap()}};
+        py::object set = grasps;
+        std::string grasps_path;
+        if (!py::isinstance<quality::GraspSet>(grasps)) {
+          if (!py::isinstance<py::str>(grasps) && !py::hasattr(grasps, "__fspath__"))
+            throw InputError("grasps: expected a bestpick.GraspSet or the path of a grasp file");
+          grasps_path = py::str(py::module_::import("os").attr("fspath")(grasps));
+          lap();
+          set = py::cast(io::LoadGraspSet(grasps_path));
+          stages.emplace_back("read grasps", lap());
+        }
+        const gripper::Gripper chosen =
+            gripper.is_none() ? gripper::Gripper::Default() : gripper.cast<gripper::Gripper>();
+        const std::optional<scene::PartModel> model = PartArg(part);
+        const quality::GraspSet& grasp_set = set.cast<const quality::GraspSet&>();
+        cycle::CycleResult result = [&] {
+          py::gil_scoped_release release;
+          return cycle::RunCycle(std::move(scene), grasp_set, chosen, options, model ? &*model : nullptr);
+        }();
+        result.scene_path = scene_path;
+        result.stages.insert(result.stages.begin(), stages.begin(), stages.end());
+        return BoundCycle{std::move(result), options, set, grasps_path};
+      },
+      py::arg("scene"), py::arg("grasps"), py::arg("gripper") = py::none(), py::arg("eta") = 120,
+      py::arg("clearance") = std::vector<int>{1, 2, 3}, py::arg("margin") = py::none(),
+      py::arg("approach_axis") = py::none(), py::arg("approach_half_angle") = 0.0,
+      py::arg("workspace") = py::none(), py::arg("pile_options") = scene::PileOptions(),
+      py::arg("part") = py::none(), py::arg("check_hashes") = true,
+      "One online cycle (C++ RunCycle): reads the scene file, builds its pile model (SGBM on the stereo pair, else "
+      "the depth map), sweeps grasps (a GraspSet or a grasp file's path) over its candidates with the options of "
+      "plan_picks. gripper None: the default gripper; part: a Mesh or PartModel built once (default the scene's "
+      "part file). Returns a CycleResult; result.save(path) writes picks.json.");
+}
+
+}  // namespace bestpick::python

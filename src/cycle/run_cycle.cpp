@@ -1,0 +1,65 @@
+#include "bestpick/cycle/run_cycle.hpp"
+
+#include <chrono>
+
+#include "bestpick/core/file_io.hpp"
+#include "bestpick/io/picks_json.hpp"
+#include "bestpick/io/scene_json.hpp"
+
+namespace bestpick::cycle {
+namespace {
+
+// Seconds since the last call (or since construction).
+class LapTimer {
+ public:
+  double Lap() {
+    const auto now = std::chrono::steady_clock::now();
+    const double seconds = std::chrono::duration<double>(now - last_).count();
+    last_ = now;
+    return seconds;
+  }
+
+ private:
+  std::chrono::steady_clock::time_point last_ = std::chrono::steady_clock::now();
+};
+
+}  // namespace
+
+CycleResult RunCycle(const std::string& scene_path, const quality::GraspSet& grasps, const gripper::Gripper& gripper,
+                     const CycleOptions& options, const scene::PartModel* part) {
+  // The options first: a bad one is refused before any file is read.
+  options.picks.Validate();
+  LapTimer timer;
+  scene::SceneDescription scene = io::LoadScene(scene_path);
+  const double read = timer.Lap();
+  CycleResult result = RunCycle(std::move(scene), grasps, gripper, options, part);
+  result.scene_path = scene_path;
+  result.stages.insert(result.stages.begin(), {"read scene.json", read});
+  return result;
+}
+
+CycleResult RunCycle(scene::SceneDescription scene, const quality::GraspSet& grasps, const gripper::Gripper& gripper,
+                     const CycleOptions& options, const scene::PartModel* part) {
+  options.picks.Validate();
+  scene::PileModel pile = scene::PileModel::FromScene(scene, options.pile, part);
+  scene::StageTimes stages = pile.stage_times();
+  LapTimer timer;
+  picks::PickResult result = picks::PlanPicks(grasps, pile, gripper, options.picks);
+  stages.emplace_back("sweep", timer.Lap());
+  return CycleResult{"", std::move(scene), std::move(pile), std::move(result), std::move(stages)};
+}
+
+std::string CycleToJson(const CycleResult& result, const CycleOptions& options, const quality::GraspSet& grasps,
+                        const std::string& grasps_path, const scene::StageTimes& extra_stages) {
+  io::PicksContext context{result.scene_path, grasps_path, {}, result.stages};
+  context.timing.insert(context.timing.end(), extra_stages.begin(), extra_stages.end());
+  for (const scene::SceneCandidate& c : result.scene.candidates) context.candidate_ids.push_back(c.id);
+  return io::PicksToJson(result.picks, options.picks, grasps, result.pile.camera_from_parts(), context);
+}
+
+void SaveCycle(const CycleResult& result, const CycleOptions& options, const quality::GraspSet& grasps,
+               const std::string& grasps_path, const std::string& path, const scene::StageTimes& extra_stages) {
+  WriteFileAtomic(path, CycleToJson(result, options, grasps, grasps_path, extra_stages));
+}
+
+}  // namespace bestpick::cycle

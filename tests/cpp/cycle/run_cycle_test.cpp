@@ -1,0 +1,125 @@
+// cycle::RunCycle: the online cycle that `bestpick pick`, the demo and `bestpick-bench --filter cycle` run, on the
+// demo pile, against the same steps taken one by one.
+#include <filesystem>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "bestpick/core/error.hpp"
+#include "bestpick/core/file_io.hpp"
+#include "bestpick/cycle/run_cycle.hpp"
+#include "bestpick/io/scene_json.hpp"
+#include "bestpick/mesh/mesh_io.hpp"
+#include "bestpick/mesh/wireframe.hpp"
+#include "bestpick/io/wireframe_json.hpp"
+#include "bestpick/quality/generate.hpp"
+#include "test_util.hpp"
+
+namespace bestpick::cycle {
+namespace {
+
+class DemoCycle : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    part_ = new mesh::TriangleMesh(mesh::LoadMesh(testing::ProjectData("conrod/conrod.ply"), "m"));
+    grasps_ = new quality::GraspSet(quality::GenerateGrasps(
+        *part_, io::LoadWireframe(testing::ProjectData("conrod/wireframe.json")), gripper::Gripper::Default()));
+  }
+  static void TearDownTestSuite() {
+    delete grasps_;
+    delete part_;
+  }
+  static mesh::TriangleMesh* part_;
+  static quality::GraspSet* grasps_;
+  const std::string scene_path = testing::ProjectData("demo_pile/scene.json");
+  const gripper::Gripper gripper = gripper::Gripper::Default();
+  testing::ScratchDir dir;
+};
+mesh::TriangleMesh* DemoCycle::part_ = nullptr;
+quality::GraspSet* DemoCycle::grasps_ = nullptr;
+
+TEST_F(DemoCycle, GivesThePicksOfTheStepsTakenOneByOne) {
+  const CycleResult result = RunCycle(scene_path, *grasps_, gripper);
+  const scene::SceneDescription scene = io::LoadScene(scene_path);
+  const scene::PileModel pile = scene::PileModel::FromScene(scene);
+  const picks::PickResult expected = picks::PlanPicks(*grasps_, pile, gripper);
+  ASSERT_EQ(result.picks.picks.size(), expected.picks.size());
+  ASSERT_GT(expected.picks.size(), 10u);
+  for (size_t i = 0; i < expected.picks.size(); ++i) {
+    EXPECT_EQ(result.picks.picks[i].candidate, expected.picks[i].candidate);
+    EXPECT_EQ(result.picks.picks[i].grasp, expected.picks[i].grasp);
+    EXPECT_EQ(result.picks.picks[i].clearance_level, expected.picks[i].clearance_level);
+    EXPECT_EQ(result.picks.picks[i].Q, expected.picks[i].Q);
+  }
+  EXPECT_EQ(result.picks.checks, expected.checks);
+  EXPECT_EQ(result.picks.clear_per_candidate, expected.clear_per_candidate);
+  EXPECT_EQ(result.scene_path, scene_path);
+  EXPECT_EQ(result.scene.candidates.size(), scene.candidates.size());
+  EXPECT_EQ(result.pile.num_instances(), pile.num_instances());
+  // The stages: reading, the pile model's own, the sweep.
+  ASSERT_EQ(result.stages.size(), pile.stage_times().size() + 2);
+  EXPECT_EQ(result.stages.front().first, "read scene.json");
+  EXPECT_EQ(result.stages.back().first, "sweep");
+  for (size_t i = 0; i < pile.stage_times().size(); ++i)
+    EXPECT_EQ(result.stages[i + 1].first, pile.stage_times()[i].first);
+}
+
+TEST_F(DemoCycle, ASceneInMemoryGivesTheSamePicks) {
+  const CycleResult from_file = RunCycle(scene_path, *grasps_, gripper);
+  const CycleResult in_memory = RunCycle(io::LoadScene(scene_path), *grasps_, gripper);
+  EXPECT_TRUE(in_memory.scene_path.empty());
+  ASSERT_EQ(in_memory.picks.picks.size(), from_file.picks.picks.size());
+  for (size_t i = 0; i < from_file.picks.picks.size(); ++i)
+    EXPECT_EQ(in_memory.picks.picks[i].grasp, from_file.picks.picks[i].grasp);
+  EXPECT_EQ(in_memory.stages.size() + 1, from_file.stages.size());  // no reading stage
+}
+
+TEST_F(DemoCycle, ThePicksFileRecordsTheCycle) {
+  const scene::PartModel model(*part_);
+  CycleOptions options;
+  options.picks.eta = 60;
+  const CycleResult result = RunCycle(scene_path, *grasps_, gripper, options, &model);
+  const std::string path = dir.file("picks.json");
+  SaveCycle(result, options, *grasps_, "grasps.json", path, {{"total", 0.25}});
+  const nlohmann::json doc = nlohmann::json::parse(ReadFile(path));
+  EXPECT_EQ(doc["format"], "bestpick.picks");
+  EXPECT_EQ(doc["version"], 1);
+  EXPECT_EQ(doc["scene"], scene_path);
+  EXPECT_EQ(doc["grasps"], "grasps.json");
+  EXPECT_EQ(doc["options"]["eta"], 60);
+  EXPECT_EQ(doc["picks"].size(), result.picks.picks.size());
+  EXPECT_EQ(doc["candidates"].size(), result.scene.candidates.size());
+  for (size_t c = 0; c < result.scene.candidates.size(); ++c) {
+    EXPECT_EQ(doc["candidates"][c]["id"], result.scene.candidates[c].id);
+    EXPECT_EQ(doc["candidates"][c]["clear"], result.picks.clear_per_candidate[c]);
+  }
+  EXPECT_EQ(doc["timing"]["total"], 0.25);
+  for (const auto& [stage, seconds] : result.stages) EXPECT_EQ(doc["timing"][stage], seconds);
+  // The first pick's candidate is the scene's id, its contacts in the camera frame.
+  const picks::Pick& best = result.picks.picks[0];
+  EXPECT_EQ(doc["picks"][0]["candidate"], result.scene.candidates[best.candidate].id);
+  const Eigen::Vector3d expected =
+      result.scene.candidates[best.candidate].camera_from_part * Eigen::Vector3d(grasps_->grasps[best.grasp].points.row(0).transpose());
+  for (int k = 0; k < 3; ++k)
+    EXPECT_NEAR(doc["picks"][0]["contacts"]["points"][0][k].get<double>(), expected[k], 1e-12);
+  EXPECT_EQ(CycleToJson(result, options, *grasps_, "grasps.json", {{"total", 0.25}}), ReadFile(path));
+}
+
+TEST_F(DemoCycle, RefusesBadOptionsBeforeReadingAndBadScenesByName) {
+  CycleOptions options;
+  options.picks.eta = -1;
+  BESTPICK_EXPECT_THROWS_MESSAGE(RunCycle(dir.file("none.json"), *grasps_, gripper, options), InputError,
+                                 "eta");
+  BESTPICK_EXPECT_THROWS_MESSAGE(RunCycle(dir.file("none.json"), *grasps_, gripper), InputError,
+                                 "none.json: no such file");
+  // A grasp set made for another part is refused unless the check is switched off.
+  quality::GraspSet other = *grasps_;
+  other.part_hash = std::string(other.part_hash.size(), '0');
+  BESTPICK_EXPECT_THROWS_MESSAGE(RunCycle(scene_path, other, gripper), InputError, "part");
+  CycleOptions unchecked;
+  unchecked.picks.check_hashes = false;
+  EXPECT_NO_THROW(RunCycle(scene_path, other, gripper, unchecked));
+}
+
+}  // namespace
+}  // namespace bestpick::cycle
