@@ -256,6 +256,8 @@ void DefineScene(py::module_& m) {
                         "shared by every cycle's pile model.")
       .def(py::init<const mesh::TriangleMesh&>(), py::arg("mesh"))
       .def_property_readonly("mesh", &PartModel::mesh)
+      .def_property_readonly("content_hash", &PartModel::content_hash,
+                             "The mesh's content hash (content_hash(mesh)), computed once.")
       .def(
           "collides",
           [](const PartModel& part, const Eigen::Vector3d& size, const Eigen::Matrix4d& part_from_box) {

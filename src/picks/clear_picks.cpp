@@ -51,9 +51,9 @@ PickResult PlanPicks(const quality::GraspSet& grasps, const scene::PileModel& pi
                      "), not for this one (" + quality::ContentHash(gripper) + ")");
   }
   if (options.check_hashes && pile.part() && !grasps.part_hash.empty() &&
-      grasps.part_hash != quality::ContentHash(pile.part()->mesh())) {
+      grasps.part_hash != pile.part()->content_hash()) {
     throw InputError("grasp set: made for part " + grasps.part_name + " (hash " + grasps.part_hash +
-                     "), not for the pile's part (" + quality::ContentHash(pile.part()->mesh()) + ")");
+                     "), not for the pile's part (" + pile.part()->content_hash() + ")");
   }
   const int num_instances = pile.num_instances();
   // The instances to plan on, in the order given (the ranking below does not depend on it).

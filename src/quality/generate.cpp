@@ -10,6 +10,7 @@
 
 #include <omp.h>
 
+#include "bestpick/core/content_hash.hpp"
 #include "bestpick/core/error.hpp"
 #include "bestpick/core/units.hpp"
 #include "bestpick/core/progress.hpp"
@@ -18,6 +19,7 @@
 #include "bestpick/grasp/pad_contacts.hpp"
 #include "bestpick/io/gripper_json.hpp"
 #include "bestpick/mesh/auto_wireframe.hpp"
+#include "bestpick/mesh/content_hash.hpp"
 #include "bestpick/mesh/mass_properties.hpp"
 #include "bestpick/mesh/resting_poses.hpp"
 #include "bestpick/mesh/solid_preparation.hpp"
@@ -30,17 +32,6 @@
 namespace bestpick::quality {
 
 namespace {
-
-std::string Fnv1a64(const std::string& bytes) {
-  std::uint64_t h = 1469598103934665603ULL;
-  for (const unsigned char c : bytes) {
-    h ^= c;
-    h *= 1099511628211ULL;
-  }
-  char text[40];
-  std::snprintf(text, sizeof text, "fnv1a64:%016llx", static_cast<unsigned long long>(h));
-  return text;
-}
 
 void CheckOptions(const GenerateOptions& o) {
   auto positive = [](double x) { return std::isfinite(x) && x > 0; };
@@ -272,13 +263,9 @@ ContactModel ParseContactModel(const std::string& name) {
   throw InputError("contact model: expected 'plane' or 'pad', got '" + name + "'");
 }
 
-std::string ContentHash(const mesh::TriangleMesh& mesh) {
-  std::string bytes(reinterpret_cast<const char*>(mesh.vertices().data()), mesh.vertices().size() * sizeof(double));
-  bytes.append(reinterpret_cast<const char*>(mesh.faces().data()), mesh.faces().size() * sizeof(std::int32_t));
-  return Fnv1a64(bytes);
-}
+std::string ContentHash(const mesh::TriangleMesh& mesh) { return mesh::ComputeContentHash(mesh); }
 
-std::string ContentHash(const gripper::Gripper& gripper) { return Fnv1a64(io::GripperToJson(gripper)); }
+std::string ContentHash(const gripper::Gripper& gripper) { return ContentHashOfBytes(io::GripperToJson(gripper)); }
 
 GraspSet GraspSet::Top(int eta) const {
   BESTPICK_CHECK_ARG(eta >= 0, "eta must be >= 0, got " + std::to_string(eta));

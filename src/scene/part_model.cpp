@@ -1,6 +1,7 @@
 #include "bestpick/scene/part_model.hpp"
 
 #include "bestpick/core/error.hpp"
+#include "bestpick/mesh/content_hash.hpp"
 #include "bestpick/mesh/triangle_bvh.hpp"
 #include "mesh/solid_collider.hpp"
 
@@ -10,8 +11,10 @@ struct PartModel::Impl {
   mesh::TriangleMesh mesh;
   mesh::TriangleBvh bvh;
   mesh::SolidCollider solid;
+  std::string hash;
 
-  explicit Impl(const mesh::TriangleMesh& m) : mesh(m), bvh(mesh), solid(mesh, bvh) {}
+  explicit Impl(const mesh::TriangleMesh& m)
+      : mesh(m), bvh(mesh), solid(mesh, bvh), hash(mesh::ComputeContentHash(mesh)) {}
 };
 
 PartModel::PartModel(const mesh::TriangleMesh& mesh) {
@@ -20,6 +23,7 @@ PartModel::PartModel(const mesh::TriangleMesh& mesh) {
 }
 
 const mesh::TriangleMesh& PartModel::mesh() const { return impl_->mesh; }
+const std::string& PartModel::content_hash() const { return impl_->hash; }
 
 bool PartModel::BoxCollides(const Eigen::Vector3d& size, const Eigen::Isometry3d& part_from_box) const {
   const fcl::Boxd box(size);

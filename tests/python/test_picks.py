@@ -141,6 +141,8 @@ def test_one_cycle_and_one_writer_on_every_path(demo, tmp_path):
     for key in ("candidate", "grasp", "Q", "clearance_level"):
         assert np.array_equal(cycle.picks[key], by_hand[key])
     assert cycle.pile.num_instances == pile.num_instances
+    part = bestpick.Mesh.load(str(bestpick.data_path("conrod/conrod.ply")))
+    assert bestpick.PartModel(part).content_hash == bestpick.content_hash(part) == grasps.part_hash
 
 
 def test_run_cycle_refuses_bad_input_by_name(demo, tmp_path):

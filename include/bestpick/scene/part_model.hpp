@@ -4,6 +4,7 @@
 /// transforms of it).
 
 #include <memory>
+#include <string>
 
 #include <Eigen/Geometry>
 
@@ -18,6 +19,8 @@ class PartModel {
   explicit PartModel(const mesh::TriangleMesh& mesh);
 
   const mesh::TriangleMesh& mesh() const;
+  /// mesh::ComputeContentHash() of the mesh, computed once (every cycle compares it with the grasp set's).
+  const std::string& content_hash() const;
   /// Whether a box (full sizes `size`) at `part_from_box` crosses the part's surface, lies inside it or encloses it.
   bool BoxCollides(const Eigen::Vector3d& size, const Eigen::Isometry3d& part_from_box) const;
 

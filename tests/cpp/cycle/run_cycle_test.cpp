@@ -13,6 +13,7 @@
 #include "bestpick/mesh/wireframe.hpp"
 #include "bestpick/io/wireframe_json.hpp"
 #include "bestpick/quality/generate.hpp"
+#include "bestpick/scene/part_model.hpp"
 #include "test_util.hpp"
 
 namespace bestpick::cycle {
@@ -103,6 +104,16 @@ TEST_F(DemoCycle, ThePicksFileRecordsTheCycle) {
   for (int k = 0; k < 3; ++k)
     EXPECT_NEAR(doc["picks"][0]["contacts"]["points"][0][k].get<double>(), expected[k], 1e-12);
   EXPECT_EQ(CycleToJson(result, options, *grasps_, "grasps.json", {{"total", 0.25}}), ReadFile(path));
+}
+
+// The hashes grasp files record: computed once per part model, and the same values as before (grasp files written by
+// earlier versions, such as a cached demo set, keep matching).
+TEST_F(DemoCycle, ContentHashesAreComputedOnceAndStable) {
+  const scene::PartModel model(*part_);
+  EXPECT_EQ(model.content_hash(), quality::ContentHash(*part_));
+  EXPECT_EQ(model.content_hash(), "fnv1a64:ebb07212eb65189a");
+  EXPECT_EQ(quality::ContentHash(gripper), "fnv1a64:5da8548251f4324f");
+  EXPECT_EQ(grasps_->part_hash, model.content_hash());
 }
 
 TEST_F(DemoCycle, RefusesBadOptionsBeforeReadingAndBadScenesByName) {
