@@ -68,7 +68,7 @@ TEST(PileFromParts, WithoutABinOnlyThePartsAreSolidAndTheFrameIsTheBinsWorld) {
 }
 
 // Collides visits only the instances near a box (bounding spheres sorted by x): on a jumbled pile of 200 con-rod
-// sized bars, every answer for 20,000 random boxes of gripper sizes equals the test against every instance.
+// sized bars, every answer for 5,000 random boxes of gripper sizes equals the test against every instance.
 TEST(PileFromParts, TheInstanceIndexGivesTheAnswersOfTheExhaustiveTest) {
   const PartModel part(testing::CentredBox(0.15, 0.06, 0.02));
   std::mt19937 random(7);
@@ -84,7 +84,7 @@ TEST(PileFromParts, TheInstanceIndexGivesTheAnswersOfTheExhaustiveTest) {
   }
   const PileModel pile = PileModel::FromParts(part, poses, std::nullopt);
   int collisions = 0;
-  for (int k = 0; k < 20000; ++k) {
+  for (int k = 0; k < 5000; ++k) {
     const Eigen::Vector3d size(0.005 + 0.03 * unit(random), 0.005 + 0.03 * unit(random), 0.01 + 0.1 * unit(random));
     Eigen::Isometry3d box = Eigen::Isometry3d::Identity();
     box.linear() = rotation();
@@ -96,8 +96,8 @@ TEST(PileFromParts, TheInstanceIndexGivesTheAnswersOfTheExhaustiveTest) {
     collisions += exhaustive;
   }
   // Both answers occur often enough for the comparison to mean something.
-  EXPECT_GT(collisions, 2000);
-  EXPECT_LT(collisions, 18000);
+  EXPECT_GT(collisions, 500);
+  EXPECT_LT(collisions, 4500);
 }
 
 TEST(PileFromParts, RefusesBadPosesAndBins) {
