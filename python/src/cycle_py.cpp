@@ -1,4 +1,3 @@
-#include <chrono>
 #include <optional>
 #include <string>
 #include <vector>
@@ -7,6 +6,7 @@
 #include <pybind11/stl.h>
 
 #include "bestpick/core/error.hpp"
+#include "bestpick/core/stage_timer.hpp"
 #include "bestpick/cycle/run_cycle.hpp"
 #include "bestpick/io/grasp_set_json.hpp"
 #include "bestpick/io/picks_json.hpp"
@@ -137,23 +137,18 @@ void DefineCycle(py::module_& m) {
         options.pile = pile_options;
         options.picks.Validate();
         // The scene first, then the grasp file: a bad scene is named even when the grasp file is bad too.
-        auto lap = [start = std::chrono::steady_clock::now()]() mutable {
-          const auto now = std::chrono::steady_clock::now();
-          const double seconds = std::chrono::duration<double>(now - start).count();
-          start = now;
-          return seconds;
-        };
+        StageTimes stages;
+        StageTimer timer(stages);
         scene::SceneDescription scene = io::LoadScene(scene_path);
-        scene::StageTimes stages{{"read scene.json", lap()}};
+        timer.Lap("read scene.json");
         py::object set = grasps;
         std::string grasps_path;
         if (!py::isinstance<quality::GraspSet>(grasps)) {
           if (!py::isinstance<py::str>(grasps) && !py::hasattr(grasps, "__fspath__"))
             throw InputError("grasps: expected a bestpick.GraspSet or the path of a grasp file");
           grasps_path = py::str(py::module_::import("os").attr("fspath")(grasps));
-          lap();
           set = py::cast(io::LoadGraspSet(grasps_path));
-          stages.emplace_back("read grasps", lap());
+          timer.Lap("read grasps");
         }
         const gripper::Gripper chosen =
             gripper.is_none() ? gripper::Gripper::Default() : gripper.cast<gripper::Gripper>();

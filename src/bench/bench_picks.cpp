@@ -137,10 +137,10 @@ void BenchManyCandidates(const BenchOptions& options) {
   }
   PrintLine(Format("  10x the candidates: %.1fx the time (linear: 10x)", seconds[1] / seconds[0]));
 
-  // The instance test alone on level-1 bodies of the top 120 grasps of 50 of the 500 parts.
+  // The instance test alone on level-1 bodies of the top 120 grasps of every tenth part.
   const scene::PileModel pile = scene::PileModel::FromParts(model, poses, std::nullopt);
   std::vector<std::pair<Eigen::Vector3d, Eigen::Isometry3d>> boxes;
-  for (int c = 0; c < 500; c += 10)
+  for (size_t c = 0; c < poses.size(); c += 10)
     for (size_t g = 0; g < std::min<size_t>(120, demo->grasps.grasps.size()); ++g)
       for (const gripper::Box& body : demo->gripper.Bodies(gripper::Clearance::Level(1)))
         boxes.emplace_back(body.size, poses[c] * demo->grasps.grasps[g].X_PG * body.X_GB);
@@ -162,8 +162,8 @@ void BenchManyCandidates(const BenchOptions& options) {
         }
       },
       repeats);
-  PrintRow(Format("instance test, every instance: %.0f boxes among 500 parts (baseline)",
-                  static_cast<double>(boxes.size())),
+  PrintRow(Format("instance test, every instance: %.0f boxes among %.0f parts (baseline)",
+                  static_cast<double>(boxes.size()), static_cast<double>(poses.size())),
            every, Format("%.0f collide", hits[0]));
   const double indexed = MedianSeconds(
       [&] {

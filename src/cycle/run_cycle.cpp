@@ -1,40 +1,23 @@
 #include "bestpick/cycle/run_cycle.hpp"
 
-#include <chrono>
-
 #include "bestpick/core/file_io.hpp"
+#include "bestpick/core/stage_timer.hpp"
 #include "bestpick/io/picks_json.hpp"
 #include "bestpick/io/scene_json.hpp"
 
 namespace bestpick::cycle {
-namespace {
-
-// Seconds since the last call (or since construction).
-class LapTimer {
- public:
-  double Lap() {
-    const auto now = std::chrono::steady_clock::now();
-    const double seconds = std::chrono::duration<double>(now - last_).count();
-    last_ = now;
-    return seconds;
-  }
-
- private:
-  std::chrono::steady_clock::time_point last_ = std::chrono::steady_clock::now();
-};
-
-}  // namespace
 
 CycleResult RunCycle(const std::string& scene_path, const quality::GraspSet& grasps, const gripper::Gripper& gripper,
                      const CycleOptions& options, const scene::PartModel* part) {
   // The options first: a bad one is refused before any file is read.
   options.picks.Validate();
-  LapTimer timer;
+  StageTimes reading;
+  StageTimer timer(reading);
   scene::SceneDescription scene = io::LoadScene(scene_path);
-  const double read = timer.Lap();
+  timer.Lap("read scene.json");
   CycleResult result = RunCycle(std::move(scene), grasps, gripper, options, part);
   result.scene_path = scene_path;
-  result.stages.insert(result.stages.begin(), {"read scene.json", read});
+  result.stages.insert(result.stages.begin(), reading.begin(), reading.end());
   return result;
 }
 
@@ -43,9 +26,9 @@ CycleResult RunCycle(scene::SceneDescription scene, const quality::GraspSet& gra
   options.picks.Validate();
   scene::PileModel pile = scene::PileModel::FromScene(scene, options.pile, part);
   scene::StageTimes stages = pile.stage_times();
-  LapTimer timer;
+  StageTimer timer(stages);
   picks::PickResult result = picks::PlanPicks(grasps, pile, gripper, options.picks);
-  stages.emplace_back("sweep", timer.Lap());
+  timer.Lap("sweep");
   return CycleResult{"", std::move(scene), std::move(pile), std::move(result), std::move(stages)};
 }
 

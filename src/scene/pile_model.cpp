@@ -1,6 +1,5 @@
 #include "bestpick/scene/pile_model.hpp"
 
-#include <chrono>
 #include <cmath>
 
 #include <fcl/geometry/shape/box.h>
@@ -18,22 +17,6 @@
 
 namespace bestpick::scene {
 namespace {
-
-using Clock = std::chrono::steady_clock;
-
-class StageTimer {
- public:
-  explicit StageTimer(StageTimes& times) : times_(times), start_(Clock::now()) {}
-  void Lap(const std::string& stage) {
-    const auto now = Clock::now();
-    times_.emplace_back(stage, std::chrono::duration<double>(now - start_).count());
-    start_ = now;
-  }
-
- private:
-  StageTimes& times_;
-  Clock::time_point start_;
-};
 
 mesh::TriangleMesh Concatenate(const std::vector<mesh::TriangleMesh>& parts) {
   int vertices = 0, faces = 0;

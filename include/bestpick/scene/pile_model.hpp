@@ -16,6 +16,7 @@
 
 #include <Eigen/Geometry>
 
+#include "bestpick/core/stage_timer.hpp"
 #include "bestpick/mesh/triangle_mesh.hpp"
 #include "bestpick/scene/bin.hpp"
 #include "bestpick/scene/camera.hpp"
@@ -52,7 +53,7 @@ struct PileOptions {
 };
 
 /// Seconds per stage, in order.
-using StageTimes = std::vector<std::pair<std::string, double>>;
+using StageTimes = bestpick::StageTimes;  // (stage, seconds), in order
 
 class PileModel {
  public:
