@@ -9,8 +9,8 @@
 #include <pybind11/pybind11.h>
 
 #include "bestpick/picks/clear_picks.hpp"
-#include "bestpick/scene/part_model.hpp"
-#include "bestpick/scene/pile_model.hpp"
+#include "bestpick/mesh/part_model.hpp"
+#include "bestpick/pile/pile_model.hpp"
 
 namespace bestpick::python {
 
@@ -21,9 +21,9 @@ int IntArgument(const pybind11::handle& value, const std::string& name, int lo, 
 
 /// A bestpick.Mesh or a bestpick.PartModel as a part model; nullopt for None.
 /// \throws InputError "part: expected a bestpick.Mesh or a bestpick.PartModel"
-std::optional<scene::PartModel> PartArg(const pybind11::object& part);
+std::optional<mesh::PartModel> PartArg(const pybind11::object& part);
 /// Stage times as a list of (name, seconds) tuples.
-pybind11::list StageList(const scene::StageTimes& times);
+pybind11::list StageList(const pile::StageTimes& times);
 /// The pick options shared by plan_picks and run_cycle.
 picks::PickOptions PickOptionsArg(const pybind11::object& eta, const std::vector<int>& clearance,
                                   const std::optional<double>& margin,

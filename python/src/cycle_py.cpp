@@ -26,8 +26,8 @@ struct BoundCycle {
   std::string grasps_path;
 };
 
-scene::StageTimes StagesArg(const std::vector<std::pair<std::string, double>>& stages) {
-  return scene::StageTimes(stages.begin(), stages.end());
+pile::StageTimes StagesArg(const std::vector<std::pair<std::string, double>>& stages) {
+  return pile::StageTimes(stages.begin(), stages.end());
 }
 
 // The dict of plan_picks back as the C++ result, for the one picks.json writer.
@@ -67,7 +67,7 @@ void DefineCycle(py::module_& m) {
       .def_property_readonly("scene_path", [](const BoundCycle& c) { return c.result.scene_path; })
       .def_property_readonly("scene", [](const BoundCycle& c) { return c.result.scene; })
       .def_property_readonly(
-          "pile", [](const BoundCycle& c) -> const scene::PileModel& { return c.result.pile; },
+          "pile", [](const BoundCycle& c) -> const pile::PileModel& { return c.result.pile; },
           py::return_value_policy::reference_internal)
       .def_property_readonly("picks", [](const BoundCycle& c) { return PicksDict(c.result.picks); },
                              "The dict plan_picks returns (candidate indices are the scene's candidate order).")
@@ -103,7 +103,7 @@ void DefineCycle(py::module_& m) {
 
   m.def(
       "picks_to_json",
-      [](const py::dict& picks, const scene::SceneDescription& scene, const quality::GraspSet& grasps,
+      [](const py::dict& picks, const io::SceneDescription& scene, const quality::GraspSet& grasps,
          const std::vector<std::pair<std::string, double>>& stages, const std::string& scene_path,
          const std::string& grasps_path, int eta, const std::vector<int>& clearance,
          const std::optional<double>& margin) {
@@ -113,7 +113,7 @@ void DefineCycle(py::module_& m) {
         options.margin = margin;
         io::PicksContext context{scene_path, grasps_path, {}, StagesArg(stages)};
         std::vector<Eigen::Isometry3d> camera_from_parts;
-        for (const scene::SceneCandidate& c : scene.candidates) {
+        for (const io::SceneCandidate& c : scene.candidates) {
           context.candidate_ids.push_back(c.id);
           camera_from_parts.push_back(c.camera_from_part);
         }
@@ -130,7 +130,7 @@ void DefineCycle(py::module_& m) {
          const std::vector<int>& clearance, const std::optional<double>& margin,
          const std::optional<Eigen::Vector3d>& approach_axis, double approach_half_angle,
          const std::optional<Eigen::Matrix<double, 2, 3, Eigen::RowMajor>>& workspace,
-         const scene::PileOptions& pile_options, const py::object& part, bool check_hashes) {
+         const pile::PileOptions& pile_options, const py::object& part, bool check_hashes) {
         cycle::CycleOptions options;
         options.picks =
             PickOptionsArg(eta, clearance, margin, approach_axis, approach_half_angle, workspace, check_hashes);
@@ -139,7 +139,7 @@ void DefineCycle(py::module_& m) {
         // The scene first, then the grasp file: a bad scene is named even when the grasp file is bad too.
         StageTimes stages;
         StageTimer timer(stages);
-        scene::SceneDescription scene = io::LoadScene(scene_path);
+        io::SceneDescription scene = io::LoadScene(scene_path);
         timer.Lap("read scene.json");
         py::object set = grasps;
         std::string grasps_path;
@@ -152,7 +152,7 @@ void DefineCycle(py::module_& m) {
         }
         const gripper::Gripper chosen =
             gripper.is_none() ? gripper::Gripper::Default() : gripper.cast<gripper::Gripper>();
-        const std::optional<scene::PartModel> model = PartArg(part);
+        const std::optional<mesh::PartModel> model = PartArg(part);
         const quality::GraspSet& grasp_set = set.cast<const quality::GraspSet&>();
         cycle::CycleResult result = [&] {
           py::gil_scoped_release release;
@@ -165,7 +165,7 @@ void DefineCycle(py::module_& m) {
       py::arg("scene"), py::arg("grasps"), py::arg("gripper") = py::none(), py::arg("eta") = 120,
       py::arg("clearance") = std::vector<int>{1, 2, 3}, py::arg("margin") = py::none(),
       py::arg("approach_axis") = py::none(), py::arg("approach_half_angle") = 0.0,
-      py::arg("workspace") = py::none(), py::arg("pile_options") = scene::PileOptions(),
+      py::arg("workspace") = py::none(), py::arg("pile_options") = pile::PileOptions(),
       py::arg("part") = py::none(), py::arg("check_hashes") = true,
       "One online cycle (C++ RunCycle): reads the scene file, builds its pile model (SGBM on the stereo pair, else "
       "the depth map), sweeps grasps (a GraspSet or a grasp file's path) over its candidates with the options of "

@@ -5,7 +5,7 @@
 #include <pybind11/numpy.h>
 
 #include "bestpick/core/error.hpp"
-#include "bestpick/scene/fill.hpp"
+#include "bestpick/perception/fill.hpp"
 #include "bindings.hpp"
 
 namespace py = pybind11;
@@ -20,9 +20,9 @@ std::string Shape(const py::array& a) {
   return s.empty() ? "()" : s;
 }
 
-scene::FillMethod FillMethodArg(const std::string& method) {
-  if (method == "fast") return scene::FillMethod::kFast;
-  if (method == "paper") return scene::FillMethod::kPaper;
+perception::FillMethod FillMethodArg(const std::string& method) {
+  if (method == "fast") return perception::FillMethod::kFast;
+  if (method == "paper") return perception::FillMethod::kPaper;
   throw InputError("fill_invalid: method must be 'fast' or 'paper', got '" + method + "'");
 }
 
@@ -33,7 +33,7 @@ void DefineFill(py::module_& m) {
       "fill_invalid",
       [](const py::array& disparity, const py::array& invalid_mask, double b_init, double dx, double thres_stop,
          const std::string& method) {
-        scene::FillOptions options;
+        perception::FillOptions options;
         options.method = FillMethodArg(method);
         options.dx = dx;
         options.thres_stop = thres_stop;
@@ -52,12 +52,12 @@ void DefineFill(py::module_& m) {
         if (!d) throw InputError("fill_invalid: disparity: expected a numeric array");
         const auto mask = py::array_t<std::uint8_t, py::array::c_style | py::array::forcecast>::ensure(invalid_mask);
         const auto rows = static_cast<Eigen::Index>(d.shape(0)), cols = static_cast<Eigen::Index>(d.shape(1));
-        const scene::ImageF map = Eigen::Map<const scene::ImageF>(d.data(), rows, cols);
-        const scene::Mask invalid = Eigen::Map<const scene::Mask>(mask.data(), mask.shape(0), mask.shape(1));
-        scene::FillResult result;
+        const perception::ImageF map = Eigen::Map<const perception::ImageF>(d.data(), rows, cols);
+        const perception::Mask invalid = Eigen::Map<const perception::Mask>(mask.data(), mask.shape(0), mask.shape(1));
+        perception::FillResult result;
         {
           py::gil_scoped_release release;
-          result = scene::FillInvalid(map, invalid, b_init, options);
+          result = perception::FillInvalid(map, invalid, b_init, options);
         }
         py::array_t<float> out({rows, cols});
         std::memcpy(out.mutable_data(), result.filled.data(), sizeof(float) * result.filled.size());

@@ -64,7 +64,7 @@ py::dict PicksDict(const picks::PickResult& result) {
 void DefinePicks(py::module_& m) {
   m.def(
       "plan_picks",
-      [](const quality::GraspSet& grasps, const scene::PileModel& pile, const gripper::Gripper& gripper,
+      [](const quality::GraspSet& grasps, const pile::PileModel& pile, const gripper::Gripper& gripper,
          const py::object& eta, const std::vector<int>& clearance, const std::optional<double>& margin,
          const std::optional<Eigen::Vector3d>& approach_axis, double approach_half_angle,
          const std::optional<Eigen::Matrix<double, 2, 3, Eigen::RowMajor>>& workspace,

@@ -10,17 +10,17 @@
 
 #include "bestpick/core/error.hpp"
 #include "bestpick/core/pose.hpp"
-#include "bestpick/scene/render.hpp"
+#include "bestpick/synth/render.hpp"
 #include "bindings.hpp"
 
 namespace py = pybind11;
 
 namespace bestpick::python {
 
-using scene::DepthSensorOptions;
-using scene::RenderScene;
-using scene::StereoCamera;
-using scene::StereoRenderOptions;
+using synth::DepthSensorOptions;
+using synth::RenderScene;
+using perception::StereoCamera;
+using synth::StereoRenderOptions;
 
 namespace {
 
@@ -75,8 +75,8 @@ const std::vector<std::string> kSensorFields = {"max_incidence",      "edge_jump
 }  // namespace
 
 void DefineRender(py::module_& m) {
-  m.attr("NOTHING_ID") = scene::kNothingId;
-  m.attr("BIN_ID") = scene::kBinId;
+  m.attr("NOTHING_ID") = synth::kNothingId;
+  m.attr("BIN_ID") = synth::kBinId;
 
   py::class_<RenderScene>(m, "RenderScene",
                           "Meshes (one BVH each) and instances of them at world poses, each with an id: a part index "
@@ -93,7 +93,7 @@ void DefineRender(py::module_& m) {
           "Places mesh `mesh` at the 4x4 pose world_from_mesh with id (>= 0 a part, -2 the bin).")
       .def_static(
           "from_parts",
-          [](const mesh::TriangleMesh& part, const py::object& world_from_parts, const scene::Bin* bin) {
+          [](const mesh::TriangleMesh& part, const py::object& world_from_parts, const pile::Bin* bin) {
             const std::vector<Eigen::Isometry3d> poses = PosesArg(world_from_parts, "world_from_parts");
             py::gil_scoped_release release;
             return RenderScene::FromParts(part, poses, bin);
@@ -109,7 +109,7 @@ void DefineRender(py::module_& m) {
             if (!(origin.allFinite() && direction.allFinite() && direction.norm() > 0)) {
               throw InputError("raycast: expected a finite origin and a finite nonzero direction");
             }
-            scene::SceneHit hit;
+            synth::SceneHit hit;
             if (!s.Raycast(origin, direction, t_max, hit)) return py::none();
             py::dict d;
             d["t"] = hit.t;
@@ -193,10 +193,10 @@ void DefineRender(py::module_& m) {
         py::dict out;
         if (mode == "stereo") {
           const auto options = OptionsArg<StereoRenderOptions>(kwargs, kStereoFields, mode);
-          scene::StereoView view;
+          synth::StereoView view;
           {
             py::gil_scoped_release release;
-            view = scene::RenderStereo(s, camera, options);
+            view = synth::RenderStereo(s, camera, options);
           }
           out["left"] = std::move(view.left);
           out["right"] = std::move(view.right);
@@ -204,21 +204,21 @@ void DefineRender(py::module_& m) {
           out["instance"] = std::move(view.instance);
         } else if (mode == "depth") {
           if (!kwargs.empty()) throw InputError("render: mode 'depth' (the ground truth) takes no options");
-          scene::DepthView view;
+          synth::DepthView view;
           {
             py::gil_scoped_release release;
             camera.Validate("render: camera");
-            view = scene::RenderDepth(s, camera.intrinsics, camera.world_from_left);
+            view = synth::RenderDepth(s, camera.intrinsics, camera.world_from_left);
           }
           out["depth"] = std::move(view.depth);
           out["instance"] = std::move(view.instance);
         } else if (mode == "depth_sensor") {
           const auto options = OptionsArg<DepthSensorOptions>(kwargs, kSensorFields, mode);
-          scene::ImageF depth;
+          perception::ImageF depth;
           {
             py::gil_scoped_release release;
             camera.Validate("render: camera");
-            depth = scene::RenderDepthSensor(s, camera.intrinsics, camera.world_from_left, options);
+            depth = synth::RenderDepthSensor(s, camera.intrinsics, camera.world_from_left, options);
           }
           out["depth"] = std::move(depth);
         } else {
@@ -238,7 +238,7 @@ void DefineRender(py::module_& m) {
       "visible_fractions",
       [](const RenderScene& s, const StereoCamera& camera, const std::vector<int>& ids) {
         camera.Validate("visible_fractions: camera");
-        return scene::VisibleFractions(s, camera.intrinsics, camera.world_from_left, ids);
+        return synth::VisibleFractions(s, camera.intrinsics, camera.world_from_left, ids);
       },
       py::arg("scene"), py::arg("camera"), py::arg("ids"), py::call_guard<py::gil_scoped_release>(),
       "For each id: its pixels in the left camera's full render over the pixels it covers rendered alone (0 when "

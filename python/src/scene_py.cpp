@@ -4,34 +4,36 @@
 #include <pybind11/numpy.h>
 #include <pybind11/stl.h>
 
+#include "bestpick/io/image_io.hpp"
+#include "bestpick/io/pile_from_scene.hpp"
 #include "bestpick/core/error.hpp"
 #include "bestpick/core/error.hpp"
 #include "bestpick/core/pose.hpp"
 #include "bestpick/io/bop_camera.hpp"
 #include "bestpick/io/scene_json.hpp"
-#include "bestpick/scene/stereo_calibration.hpp"
-#include "bestpick/scene/bin.hpp"
-#include "bestpick/scene/camera.hpp"
-#include "bestpick/scene/disparity.hpp"
-#include "bestpick/scene/image.hpp"
-#include "bestpick/scene/part_model.hpp"
-#include "bestpick/scene/pile_model.hpp"
-#include "bestpick/scene/scene_description.hpp"
+#include "bestpick/io/stereo_calibration.hpp"
+#include "bestpick/pile/bin.hpp"
+#include "bestpick/perception/camera.hpp"
+#include "bestpick/perception/disparity.hpp"
+#include "bestpick/perception/image.hpp"
+#include "bestpick/mesh/part_model.hpp"
+#include "bestpick/pile/pile_model.hpp"
+#include "bestpick/io/scene_description.hpp"
 #include "bindings.hpp"
 
 namespace py = pybind11;
 
 namespace bestpick::python {
 
-using scene::Bin;
-using scene::PartModel;
-using scene::PileModel;
-using scene::PileOptions;
-using scene::PinholeCamera;
-using scene::SceneCandidate;
-using scene::SceneDescription;
-using scene::SgbmParameters;
-using scene::StereoCamera;
+using pile::Bin;
+using mesh::PartModel;
+using pile::PileModel;
+using pile::PileOptions;
+using perception::PinholeCamera;
+using io::SceneCandidate;
+using io::SceneDescription;
+using perception::SgbmParameters;
+using perception::StereoCamera;
 
 namespace {
 
@@ -71,7 +73,7 @@ std::optional<PartModel> PartArg(const py::object& part) {
   throw InputError("part: expected a bestpick.Mesh or a bestpick.PartModel");
 }
 
-py::list StageList(const scene::StageTimes& times) {
+py::list StageList(const pile::StageTimes& times) {
   py::list out;
   for (const auto& [stage, seconds] : times) out.append(py::make_tuple(stage, seconds));
   return out;
@@ -79,7 +81,7 @@ py::list StageList(const scene::StageTimes& times) {
 
 
 void DefineScene(py::module_& m) {
-  m.attr("MAX_CANDIDATES") = scene::kMaxCandidates;
+  m.attr("MAX_CANDIDATES") = io::kMaxCandidates;
   py::class_<PinholeCamera>(m, "PinholeCamera",
                             "An ideal pinhole camera (OpenCV frame: x right, y down, z forward; pixel centres at "
                             "integer coordinates).")
@@ -198,7 +200,7 @@ void DefineScene(py::module_& m) {
       .def_readwrite("speckle_range", &SgbmParameters::speckle_range)
       .def_readwrite("mode", &SgbmParameters::mode);
 
-  m.def("compute_disparity", &scene::ComputeDisparity, py::arg("left"), py::arg("right"),
+  m.def("compute_disparity", &perception::ComputeDisparity, py::arg("left"), py::arg("right"),
         py::arg("parameters") = SgbmParameters(), py::call_guard<py::gil_scoped_release>(),
         "Disparity in pixels of a rectified pair (uint8 arrays) by StereoSGBM; invalid pixels hold "
         "min_disparity - 1.");
@@ -252,12 +254,25 @@ void DefineScene(py::module_& m) {
           py::arg("candidate"));
 
   py::class_<PartModel>(m, "PartModel",
-                        "A part's collision model (solid: surface, inside, enclosing), built once per part and "
-                        "shared by every cycle's pile model.")
+                        "A part as both stages use it, computed once: the mesh and its hash, the solid made of it "
+                        "(prepare_solid), the centre of mass and rho. generate_grasps and evaluate_grasps rate "
+                        "grasps on it; every cycle's pile model places instances of it.")
       .def(py::init<const mesh::TriangleMesh&>(), py::arg("mesh"))
       .def_property_readonly("mesh", &PartModel::mesh)
       .def_property_readonly("content_hash", &PartModel::content_hash,
                              "The mesh's content hash (content_hash(mesh)), computed once.")
+      .def_property_readonly("surface", &PartModel::surface, "The surface contacts are computed on.")
+      .def_property_readonly("solid", &PartModel::solid,
+                             "The solid for feasibility, containment and the centre of mass.")
+      .def_property_readonly("is_closed", &PartModel::is_closed, "Whether the mesh was a solid as given.")
+      .def_property_readonly("preparation", [](const PartModel& p) { return p.prepared().actions; },
+                             "What was done to make the solid (empty when nothing).")
+      .def_property_readonly("center_of_mass", &PartModel::center_of_mass)
+      .def_property_readonly("rho", &PartModel::rho, "The largest distance of the surface from the centre of mass.")
+      .def("__repr__", [](const PartModel& p) {
+        return "PartModel(" + std::to_string(p.mesh().num_faces()) + " triangles, " +
+               (p.is_closed() ? std::string("closed") : p.prepared().Summary()) + ", " + p.content_hash() + ")";
+      })
       .def(
           "collides",
           [](const PartModel& part, const Eigen::Vector3d& size, const Eigen::Matrix4d& part_from_box) {
@@ -274,9 +289,9 @@ void DefineScene(py::module_& m) {
              o.downsample = downsample;
              o.b_init_depth = b_init_depth;
              if (fill_method == "fast") {
-               o.fill.method = scene::FillMethod::kFast;
+               o.fill.method = perception::FillMethod::kFast;
              } else if (fill_method == "paper") {
-               o.fill.method = scene::FillMethod::kPaper;
+               o.fill.method = perception::FillMethod::kPaper;
              } else {
                throw InputError("fill_method: expected 'fast' or 'paper', got '" + fill_method + "'");
              }
@@ -313,14 +328,14 @@ void DefineScene(py::module_& m) {
             const SceneDescription scene = io::LoadScene(path);
             const std::optional<PartModel> model = PartArg(part);
             py::gil_scoped_release release;
-            return PileModel::FromScene(scene, options, model ? &*model : nullptr);
+            return io::PileModelFromScene(scene, options, model ? &*model : nullptr);
           },
           py::arg("scene"), py::arg("options") = PileOptions(), py::arg("part") = py::none(),
           "From a scene file: its stereo pair through SGBM, else its depth PNG; candidates become part "
           "instances (part: a Mesh or PartModel, default the scene's part file).")
       .def_static(
           "from_depth",
-          [](const scene::ImageF& depth, const Eigen::Matrix3d& K, const py::object& candidates,
+          [](const perception::ImageF& depth, const Eigen::Matrix3d& K, const py::object& candidates,
              const py::object& part, const std::optional<Bin>& bin, const Eigen::Matrix4d& world_from_camera,
              const PileOptions& options) {
             if (depth.size() == 0) throw InputError("PileModel.from_depth: the depth map is empty");
@@ -340,7 +355,7 @@ void DefineScene(py::module_& m) {
           "(N x 4 x 4); the bin's pose is in the world frame of world_from_camera.")
       .def_static(
           "from_disparity",
-          [](const scene::ImageF& disparity, const StereoCamera& camera, double min_disparity,
+          [](const perception::ImageF& disparity, const StereoCamera& camera, double min_disparity,
              const py::object& candidates, const py::object& part, const std::optional<Bin>& bin,
              const PileOptions& options) {
             const auto poses = PoseList(candidates, "candidates");
@@ -421,20 +436,20 @@ void DefineScene(py::module_& m) {
       py::arg("path"), py::arg("image_id") = "",
       "(K, metres per depth count) of a BOP camera file (scene_camera.json entry or camera.json).");
 
-  m.def("save_stereo_calibration", &scene::SaveStereoCalibration, py::arg("camera"), py::arg("path"),
+  m.def("save_stereo_calibration", &io::SaveStereoCalibration, py::arg("camera"), py::arg("path"),
         "Writes calib.yml (OpenCV FileStorage: K1, D1, K2, D2, R, T, Q) of a rectified pair, atomically.");
-  m.def("load_stereo_calibration", &scene::LoadStereoCalibration, py::arg("path"),
+  m.def("load_stereo_calibration", &io::LoadStereoCalibration, py::arg("path"),
         "The intrinsics and baseline of a rectified pair from an OpenCV FileStorage file.");
-  m.def("depth_to_counts", &scene::DepthToCounts, py::arg("depth"), py::arg("metres_per_count"));
-  m.def("counts_to_depth", &scene::CountsToDepth, py::arg("counts"), py::arg("metres_per_count"));
+  m.def("depth_to_counts", &io::DepthToCounts, py::arg("depth"), py::arg("metres_per_count"));
+  m.def("counts_to_depth", &io::CountsToDepth, py::arg("counts"), py::arg("metres_per_count"));
 
-  m.def("read_gray_image", &scene::ReadGrayImage, py::arg("path"), "An 8-bit grey image as a uint8 array.");
-  m.def("read_depth_png", &scene::ReadDepthPng, py::arg("path"), "A 16-bit depth PNG as stored (uint16 counts).");
+  m.def("read_gray_image", &io::ReadGrayImage, py::arg("path"), "An 8-bit grey image as a uint8 array.");
+  m.def("read_depth_png", &io::ReadDepthPng, py::arg("path"), "A 16-bit depth PNG as stored (uint16 counts).");
   m.def(
-      "write_png", [](const scene::ImageU8& image, const std::string& path) { scene::WritePng(image, path); },
+      "write_png", [](const perception::ImageU8& image, const std::string& path) { io::WritePng(image, path); },
       py::arg("image"), py::arg("path"));
   m.def(
-      "write_png", [](const scene::ImageU16& image, const std::string& path) { scene::WritePng(image, path); },
+      "write_png", [](const perception::ImageU16& image, const std::string& path) { io::WritePng(image, path); },
       py::arg("image"), py::arg("path"), "Writes a uint8 or uint16 array as a PNG, atomically.");
 }
 

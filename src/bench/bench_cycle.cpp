@@ -23,14 +23,14 @@ void BenchCycle(const BenchOptions& options) {
   const mesh::TriangleMesh& part = demo->part;
   const gripper::Gripper& gripper = demo->gripper;
   const quality::GraspSet& grasps = demo->grasps;
-  const scene::PartModel model(part);
+  const mesh::PartModel model(part);
   const std::string out = (std::filesystem::temp_directory_path() / "bestpick-bench-picks.json").string();
 
   double baseline = 0;
-  for (const auto surface : {scene::PileOptions::SurfaceCollision::kFcl, scene::PileOptions::SurfaceCollision::kHeightField}) {
+  for (const auto surface : {pile::PileOptions::SurfaceCollision::kFcl, pile::PileOptions::SurfaceCollision::kHeightField}) {
     cycle::CycleOptions cycle_options;
     cycle_options.pile.surface_collision = surface;
-    scene::StageTimes stages;
+    pile::StageTimes stages;
     size_t num_picks = 0;
     const double seconds = MedianSeconds(
         [&] {
@@ -44,7 +44,7 @@ void BenchCycle(const BenchOptions& options) {
           num_picks = result.picks.picks.size();
         },
         options.quick ? 2 : 9);
-    if (surface == scene::PileOptions::SurfaceCollision::kFcl) {
+    if (surface == pile::PileOptions::SurfaceCollision::kFcl) {
       baseline = seconds;
       PrintRow("cycle with FCL's tree of the surface (the baseline)", seconds, Format("%.0f clear picks", static_cast<double>(num_picks)));
     } else {

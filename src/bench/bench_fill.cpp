@@ -10,17 +10,17 @@
 
 #include "bench.hpp"
 #include "bestpick/core/parallel.hpp"
-#include "bestpick/scene/fill.hpp"
+#include "bestpick/perception/fill.hpp"
 
 namespace bestpick::bench {
 namespace {
 
-using scene::FillInvalid;
-using scene::FillMethod;
-using scene::FillOptions;
-using scene::FillResult;
-using scene::ImageF;
-using scene::Mask;
+using perception::FillInvalid;
+using perception::FillMethod;
+using perception::FillOptions;
+using perception::FillResult;
+using perception::ImageF;
+using perception::Mask;
 
 constexpr double kBInit = 145;  // above the pile's top: the conservative border of the paper
 

@@ -12,12 +12,13 @@
 
 #include "bench.hpp"
 #include "demo_picks_data.hpp"
+#include "bestpick/io/pile_from_scene.hpp"
 #include "bestpick/core/parallel.hpp"
 #include "bestpick/io/scene_json.hpp"
 #include "bestpick/picks/clear_picks.hpp"
-#include "bestpick/scene/pile_model.hpp"
-#include "bestpick/scene/scene_description.hpp"
-#include "bestpick/scene/surface.hpp"
+#include "bestpick/pile/pile_model.hpp"
+#include "bestpick/io/scene_description.hpp"
+#include "bestpick/perception/surface.hpp"
 
 namespace bestpick::bench {
 namespace {
@@ -29,9 +30,9 @@ void BenchPicks(const BenchOptions& options) {
   const mesh::TriangleMesh& part = demo->part;
   const gripper::Gripper& gripper = demo->gripper;
   const quality::GraspSet& grasps = demo->grasps;
-  const scene::SceneDescription scene = io::LoadScene(scene_path);
-  const scene::PartModel model(part);
-  const scene::PileModel pile = scene::PileModel::FromScene(scene, {}, &model);
+  const io::SceneDescription scene = io::LoadScene(scene_path);
+  const mesh::PartModel model(part);
+  const pile::PileModel pile = io::PileModelFromScene(scene, {}, &model);
   const int repeats = options.quick ? 3 : 21;
 
   picks::PickResult result;
@@ -45,13 +46,13 @@ void BenchPicks(const BenchOptions& options) {
   for (int i = 0; i < 15; ++i) {
     candidates.push_back(scene.camera.world_from_left.inverse() * scene.world_from_parts[i % 13]);
   }
-  scene::SceneDescription all_parts = scene;
+  io::SceneDescription all_parts = scene;
   all_parts.candidates.clear();
   for (int i = 0; i < 15; ++i) all_parts.candidates.push_back({i, candidates[i], i % 13, 1.0});
-  const scene::PileModel big = scene::PileModel::FromScene(all_parts, {}, &model);
-  scene::PileOptions fcl_options;
-  fcl_options.surface_collision = scene::PileOptions::SurfaceCollision::kFcl;
-  const scene::PileModel big_fcl = scene::PileModel::FromScene(all_parts, fcl_options, &model);
+  const pile::PileModel big = io::PileModelFromScene(all_parts, {}, &model);
+  pile::PileOptions fcl_options;
+  fcl_options.surface_collision = pile::PileOptions::SurfaceCollision::kFcl;
+  const pile::PileModel big_fcl = io::PileModelFromScene(all_parts, fcl_options, &model);
   picks::PickOptions all;
   all.eta = 0;
   const int threads = GetNumThreads();
@@ -84,7 +85,7 @@ void BenchPicks(const BenchOptions& options) {
 
   // The surface crossing test alone, on every gripper body of the sweep at scale (level 1): the min/max pyramid
   // against the exhaustive test of every cell under the box's footprint.
-  const scene::HeightField& field = big.surface();
+  const perception::HeightField& field = big.surface();
   std::vector<std::pair<Eigen::Vector3d, Eigen::Isometry3d>> boxes;
   for (const Eigen::Isometry3d& camera_from_part : candidates) {
     for (const quality::Grasp& grasp : grasps.grasps) {
@@ -111,16 +112,16 @@ void BenchPicks(const BenchOptions& options) {
   if (crossing[0] != crossing[1]) PrintLine("  the pyramid and the exhaustive test disagree");
 }
 
-// A scene file's largest pile (scene::kMaxCandidates = 500 con-rods in a grid, no surface, every one a candidate):
+// A scene file's largest pile (io::kMaxCandidates = 500 con-rods in a grid, no surface, every one a candidate):
 // planning on all of them, and the instance test alone, the spheres sorted by x against every instance (what
 // PileModel::Collides did before; planning was quadratic in the candidates).
 void BenchManyCandidates(const BenchOptions& options) {
   const std::optional<DemoPicksData> demo = LoadDemoPicksData(options);
   if (!demo) return;
-  const scene::PartModel model(demo->part);
+  const mesh::PartModel model(demo->part);
   picks::PickOptions pick_options;  // η = 120, levels 1-3
   double seconds[2] = {0, 0};
-  const int sizes[2] = {50, scene::kMaxCandidates};
+  const int sizes[2] = {50, io::kMaxCandidates};
   std::vector<Eigen::Isometry3d> poses;
   picks::PickResult result;
   for (int s = 0; s < 2; ++s) {
@@ -128,7 +129,7 @@ void BenchManyCandidates(const BenchOptions& options) {
     poses.clear();
     for (int i = 0; i < n; ++i)
       poses.emplace_back(Eigen::Translation3d(0.17 * (i % side), 0.08 * (i / side), 1.0));
-    const scene::PileModel pile = scene::PileModel::FromParts(model, poses, std::nullopt);
+    const pile::PileModel pile = pile::PileModel::FromParts(model, poses, std::nullopt);
     seconds[s] = MedianSeconds([&] { result = picks::PlanPicks(demo->grasps, pile, demo->gripper, pick_options); },
                                options.quick ? 1 : 3);
     PrintRow(Format("plan picks on all of %.0f con-rods (no surface), eta 120, levels 1-3", n), seconds[s],
@@ -138,7 +139,7 @@ void BenchManyCandidates(const BenchOptions& options) {
   PrintLine(Format("  10x the candidates: %.1fx the time (linear: 10x)", seconds[1] / seconds[0]));
 
   // The instance test alone on level-1 bodies of the top 120 grasps of every tenth part.
-  const scene::PileModel pile = scene::PileModel::FromParts(model, poses, std::nullopt);
+  const pile::PileModel pile = pile::PileModel::FromParts(model, poses, std::nullopt);
   std::vector<std::pair<Eigen::Vector3d, Eigen::Isometry3d>> boxes;
   for (size_t c = 0; c < poses.size(); c += 10)
     for (size_t g = 0; g < std::min<size_t>(120, demo->grasps.grasps.size()); ++g)

@@ -8,19 +8,20 @@
 #include <string>
 
 #include "bench.hpp"
+#include "bestpick/io/pile_from_scene.hpp"
 #include "bestpick/io/scene_json.hpp"
 #include "bestpick/mesh/conrod.hpp"
-#include "bestpick/scene/pile_model.hpp"
+#include "bestpick/pile/pile_model.hpp"
 
 namespace bestpick::bench {
 namespace {
 
 // A pile-like disparity of the default stereo head: a floor 1 m away with bumps (parts), and blob holes.
-scene::ImageF SyntheticDisparity(const scene::StereoCamera& camera, double hole_fraction) {
+perception::ImageF SyntheticDisparity(const perception::StereoCamera& camera, double hole_fraction) {
   const int w = camera.intrinsics.width, h = camera.intrinsics.height;
   std::mt19937 rng(11);
   std::uniform_real_distribution<double> uniform(0, 1);
-  scene::ImageF z = scene::ImageF::Constant(h, w, 1.0f);
+  perception::ImageF z = perception::ImageF::Constant(h, w, 1.0f);
   for (int k = 0; k < 40; ++k) {
     const double cu = uniform(rng) * w, cv = uniform(rng) * h, r = 15 + 30 * uniform(rng), top = 0.02 * uniform(rng);
     for (int v = 0; v < h; ++v) {
@@ -30,7 +31,7 @@ scene::ImageF SyntheticDisparity(const scene::StereoCamera& camera, double hole_
       }
     }
   }
-  scene::ImageF disparity = (camera.intrinsics.fx * camera.baseline / z.array().cast<double>()).cast<float>();
+  perception::ImageF disparity = (camera.intrinsics.fx * camera.baseline / z.array().cast<double>()).cast<float>();
   int holes = 0;
   while (holes < hole_fraction * w * h) {
     const int cu = static_cast<int>(uniform(rng) * w), cv = static_cast<int>(uniform(rng) * h);
@@ -47,25 +48,25 @@ scene::ImageF SyntheticDisparity(const scene::StereoCamera& camera, double hole_
   return disparity;
 }
 
-void PrintStages(const scene::StageTimes& times) {
+void PrintStages(const pile::StageTimes& times) {
   for (const auto& [stage, seconds] : times) PrintRow("  " + stage, seconds);
 }
 
 void BenchPile(const BenchOptions& options) {
   const int repeats = options.quick ? 3 : 15;
-  const scene::StereoCamera camera = scene::StereoCamera::LookingDown(Eigen::Vector3d::Zero());
-  const scene::PartModel part(mesh::MakeConrod());  // once per part, not per cycle
+  const perception::StereoCamera camera = perception::StereoCamera::LookingDown(Eigen::Vector3d::Zero());
+  const mesh::PartModel part(mesh::MakeConrod());  // once per part, not per cycle
   const std::vector<Eigen::Isometry3d> candidates = {
       Eigen::Isometry3d(Eigen::Translation3d(0.05, 0.02, 0.95)), Eigen::Isometry3d(Eigen::Translation3d(-0.1, 0, 0.96)),
       Eigen::Isometry3d(Eigen::Translation3d(0.0, -0.08, 0.97))};
-  const scene::Bin bin;
+  const pile::Bin bin;
   for (const double holes : {0.25, 0.45}) {
-    const scene::ImageF disparity = SyntheticDisparity(camera, holes);
-    scene::StageTimes stages;
+    const perception::ImageF disparity = SyntheticDisparity(camera, holes);
+    pile::StageTimes stages;
     const double seconds = MedianSeconds(
         [&] {
-          const scene::PileModel pile =
-              scene::PileModel::FromDisparity(disparity, camera, 80, candidates, &part, bin);
+          const pile::PileModel pile =
+              pile::PileModel::FromDisparity(disparity, camera, 80, candidates, &part, bin);
           stages = pile.stage_times();
         },
         repeats);
@@ -78,11 +79,11 @@ void BenchPile(const BenchOptions& options) {
     PrintLine("(no " + scene_path + ": the stereo case is skipped)");
     return;
   }
-  const scene::SceneDescription scene = io::LoadScene(scene_path);
-  scene::StageTimes stages;
+  const io::SceneDescription scene = io::LoadScene(scene_path);
+  pile::StageTimes stages;
   const double seconds = MedianSeconds(
       [&] {
-        const scene::PileModel pile = scene::PileModel::FromScene(scene, {}, &part);
+        const pile::PileModel pile = io::PileModelFromScene(scene, {}, &part);
         stages = pile.stage_times();
       },
       options.quick ? 2 : 7);

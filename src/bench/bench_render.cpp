@@ -13,7 +13,7 @@
 #include "bench.hpp"
 #include "bestpick/core/parallel.hpp"
 #include "bestpick/mesh/conrod.hpp"
-#include "bestpick/scene/render.hpp"
+#include "bestpick/synth/render.hpp"
 
 namespace bestpick::bench {
 namespace {
@@ -44,10 +44,10 @@ std::vector<Eigen::Isometry3d> ConrodPoses() {
 void BenchRender(const BenchOptions& options) {
   const mesh::TriangleMesh part = mesh::MakeConrod();
   const std::vector<Eigen::Isometry3d> poses = ConrodPoses();
-  const scene::Bin bin;
-  const scene::RenderScene render_scene = scene::RenderScene::FromParts(part, poses, &bin);
-  const scene::StereoCamera head = scene::StereoCamera::LookingDown(Eigen::Vector3d::Zero(), 1.0);
-  const scene::PinholeCamera& camera = head.intrinsics;
+  const pile::Bin bin;
+  const synth::RenderScene render_scene = synth::RenderScene::FromParts(part, poses, &bin);
+  const perception::StereoCamera head = perception::StereoCamera::LookingDown(Eigen::Vector3d::Zero(), 1.0);
+  const perception::PinholeCamera& camera = head.intrinsics;
 
   // CGAL's tree over the world-frame triangles of every instance.
   std::vector<Kernel::Triangle_3> triangles;
@@ -77,7 +77,7 @@ void BenchRender(const BenchOptions& options) {
   const double inf = std::numeric_limits<double>::infinity();
   const double own = MedianSeconds(
       [&] {
-        scene::SceneHit hit;
+        synth::SceneHit hit;
         for (std::size_t i = 0; i < dirs.size(); ++i) {
           own_t[i] = render_scene.Raycast(origin, dirs[i], inf, hit) ? hit.t : inf;
         }
@@ -117,21 +117,21 @@ void BenchRender(const BenchOptions& options) {
 
   std::snprintf(note, sizeof note, "640x480, %d threads", GetNumThreads());
   PrintRow("RenderDepth (depth + instance map)",
-           MedianSeconds([&] { scene::RenderDepth(render_scene, camera, head.world_from_left); }, repeats), note);
+           MedianSeconds([&] { synth::RenderDepth(render_scene, camera, head.world_from_left); }, repeats), note);
   for (const int s : {2, 3}) {
-    scene::StereoRenderOptions stereo;
+    synth::StereoRenderOptions stereo;
     stereo.supersampling = s;
     std::snprintf(note, sizeof note, "640x480 pair, %dx%d samples, shadow rays, %d threads", s, s, GetNumThreads());
     PrintRow("RenderStereo (supersampling " + std::to_string(s) + ")",
-             MedianSeconds([&] { scene::RenderStereo(render_scene, head, stereo); }, repeats), note);
+             MedianSeconds([&] { synth::RenderStereo(render_scene, head, stereo); }, repeats), note);
   }
   PrintRow("RenderDepthSensor",
-           MedianSeconds([&] { scene::RenderDepthSensor(render_scene, camera, head.world_from_left); }, repeats),
+           MedianSeconds([&] { synth::RenderDepthSensor(render_scene, camera, head.world_from_left); }, repeats),
            "640x480");
   std::vector<int> ids;
   for (int i = 0; i < static_cast<int>(poses.size()); ++i) ids.push_back(i);
   PrintRow("VisibleFractions (13 parts)",
-           MedianSeconds([&] { scene::VisibleFractions(render_scene, camera, head.world_from_left, ids); }, repeats),
+           MedianSeconds([&] { synth::VisibleFractions(render_scene, camera, head.world_from_left, ids); }, repeats),
            "640x480");
 }
 

@@ -3,17 +3,18 @@
 #include "bestpick/core/file_io.hpp"
 #include "bestpick/core/stage_timer.hpp"
 #include "bestpick/io/picks_json.hpp"
+#include "bestpick/io/pile_from_scene.hpp"
 #include "bestpick/io/scene_json.hpp"
 
 namespace bestpick::cycle {
 
 CycleResult RunCycle(const std::string& scene_path, const quality::GraspSet& grasps, const gripper::Gripper& gripper,
-                     const CycleOptions& options, const scene::PartModel* part) {
+                     const CycleOptions& options, const mesh::PartModel* part) {
   // The options first: a bad one is refused before any file is read.
   options.picks.Validate();
   StageTimes reading;
   StageTimer timer(reading);
-  scene::SceneDescription scene = io::LoadScene(scene_path);
+  io::SceneDescription scene = io::LoadScene(scene_path);
   timer.Lap("read scene.json");
   CycleResult result = RunCycle(std::move(scene), grasps, gripper, options, part);
   result.scene_path = scene_path;
@@ -21,11 +22,11 @@ CycleResult RunCycle(const std::string& scene_path, const quality::GraspSet& gra
   return result;
 }
 
-CycleResult RunCycle(scene::SceneDescription scene, const quality::GraspSet& grasps, const gripper::Gripper& gripper,
-                     const CycleOptions& options, const scene::PartModel* part) {
+CycleResult RunCycle(io::SceneDescription scene, const quality::GraspSet& grasps, const gripper::Gripper& gripper,
+                     const CycleOptions& options, const mesh::PartModel* part) {
   options.picks.Validate();
-  scene::PileModel pile = scene::PileModel::FromScene(scene, options.pile, part);
-  scene::StageTimes stages = pile.stage_times();
+  pile::PileModel pile = io::PileModelFromScene(scene, options.pile, part);
+  pile::StageTimes stages = pile.stage_times();
   StageTimer timer(stages);
   picks::PickResult result = picks::PlanPicks(grasps, pile, gripper, options.picks);
   timer.Lap("sweep");
@@ -33,15 +34,15 @@ CycleResult RunCycle(scene::SceneDescription scene, const quality::GraspSet& gra
 }
 
 std::string CycleToJson(const CycleResult& result, const CycleOptions& options, const quality::GraspSet& grasps,
-                        const std::string& grasps_path, const scene::StageTimes& extra_stages) {
+                        const std::string& grasps_path, const pile::StageTimes& extra_stages) {
   io::PicksContext context{result.scene_path, grasps_path, {}, result.stages};
   context.timing.insert(context.timing.end(), extra_stages.begin(), extra_stages.end());
-  for (const scene::SceneCandidate& c : result.scene.candidates) context.candidate_ids.push_back(c.id);
+  for (const io::SceneCandidate& c : result.scene.candidates) context.candidate_ids.push_back(c.id);
   return io::PicksToJson(result.picks, options.picks, grasps, result.pile.camera_from_parts(), context);
 }
 
 void SaveCycle(const CycleResult& result, const CycleOptions& options, const quality::GraspSet& grasps,
-               const std::string& grasps_path, const std::string& path, const scene::StageTimes& extra_stages) {
+               const std::string& grasps_path, const std::string& path, const pile::StageTimes& extra_stages) {
   WriteFileAtomic(path, CycleToJson(result, options, grasps, grasps_path, extra_stages));
 }
 

@@ -2,7 +2,7 @@
 
 #include <vector>
 
-#include "mesh/solid_collider.hpp"
+#include "mesh/solid_collider_internal.hpp"
 
 namespace bestpick::grasp {
 

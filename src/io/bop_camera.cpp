@@ -16,9 +16,9 @@ namespace {
 
 // Plausible intrinsics of a real depth sensor or camera (documented in the README). A focal length of 1e-300 or
 // 1e300 pixels, or an image side of 10^6, is a damaged file, and the image size decides allocations downstream.
-using scene::kMaxFocalPixels;
-using scene::kMaxImageSide;
-using scene::kMinFocalPixels;
+using perception::kMaxFocalPixels;
+using perception::kMaxImageSide;
+using perception::kMinFocalPixels;
 // depth_scale is in millimetres per count; 1000 (1 m per count) is far beyond any sensor.
 constexpr double kMaxDepthScale = 1e3;
 
@@ -50,7 +50,7 @@ BopCamera FromEntry(const internal::JsonView& entry) {
   const bool sized = entry.has("width") || entry.has("height");
   const int width = sized ? entry.field("width").integer(1, kMaxImageSide) : 1;
   const int height = sized ? entry.field("height").integer(1, kMaxImageSide) : 1;
-  camera.intrinsics = scene::PinholeCamera::FromK(K, width, height, entry.where() + (entry.has("cam_K") ? ".cam_K" : ""));
+  camera.intrinsics = perception::PinholeCamera::FromK(K, width, height, entry.where() + (entry.has("cam_K") ? ".cam_K" : ""));
   if (!sized) camera.intrinsics.width = camera.intrinsics.height = 0;
   if (entry.has("depth_scale")) {
     const internal::JsonView scale = entry.field("depth_scale");

@@ -12,7 +12,7 @@
 namespace bestpick::io {
 
 using internal::Json;
-using scene::SceneDescription;
+using io::SceneDescription;
 
 namespace {
 constexpr const char* kFormat = "bestpick.scene";
@@ -22,9 +22,9 @@ constexpr int kVersion = 1;
 // Parts of a simulated pile's ground truth.
 constexpr std::size_t kMaxParts = 100000;
 // Intrinsics: the plausible camera of scene/camera.hpp (the image size decides allocations downstream).
-using scene::kMaxFocalPixels;
-using scene::kMaxImageSide;
-using scene::kMinFocalPixels;
+using perception::kMaxFocalPixels;
+using perception::kMaxImageSide;
+using perception::kMinFocalPixels;
 // A depth PNG holds 16-bit counts: 1 m per count is far beyond any sensor.
 constexpr double kMaxMetresPerCount = 1.0;
 
@@ -32,8 +32,8 @@ std::string OptionalString(const internal::JsonView& object, const char* key) {
   return object.has(key) ? object.field(key).string() : std::string();
 }
 
-Json CameraToJson(const scene::StereoCamera& camera) {
-  const scene::PinholeCamera& c = camera.intrinsics;
+Json CameraToJson(const perception::StereoCamera& camera) {
+  const perception::PinholeCamera& c = camera.intrinsics;
   return {{"width", c.width},
           {"height", c.height},
           {"K", Json::array({Json::array({c.fx, 0.0, c.cx}), Json::array({0.0, c.fy, c.cy}), Json::array({0.0, 0.0, 1.0})})},
@@ -41,8 +41,8 @@ Json CameraToJson(const scene::StereoCamera& camera) {
           {"world_from_camera", internal::PoseToJsonValue(camera.world_from_left)}};
 }
 
-scene::StereoCamera CameraFromJson(const internal::JsonView& j) {
-  scene::StereoCamera camera;
+perception::StereoCamera CameraFromJson(const internal::JsonView& j) {
+  perception::StereoCamera camera;
   const internal::JsonView rows = j.field("K");
   rows.array(3, 3);
   Eigen::Matrix3d K;
@@ -52,14 +52,14 @@ scene::StereoCamera CameraFromJson(const internal::JsonView& j) {
   rows.at(1).at(1).in_range(kMinFocalPixels, kMaxFocalPixels);
   rows.at(0).at(2).in_range(-2.0 * kMaxImageSide, 2.0 * kMaxImageSide);
   rows.at(1).at(2).in_range(-2.0 * kMaxImageSide, 2.0 * kMaxImageSide);
-  camera.intrinsics = scene::PinholeCamera::FromK(K, j.field("width").integer(1, kMaxImageSide),
+  camera.intrinsics = perception::PinholeCamera::FromK(K, j.field("width").integer(1, kMaxImageSide),
                                                   j.field("height").integer(1, kMaxImageSide), rows.where());
   if (j.has("baseline")) camera.baseline = j.field("baseline").length();
   if (j.has("world_from_camera")) camera.world_from_left = j.field("world_from_camera").pose();
   return camera;
 }
 
-Json StereoToJson(const scene::SgbmParameters& p) {
+Json StereoToJson(const perception::SgbmParameters& p) {
   return {{"min_disparity", p.min_disparity},         {"num_disparities", p.num_disparities},
           {"block_size", p.block_size},               {"p1", p.p1},
           {"p2", p.p2},                               {"disp12_max_diff", p.disp12_max_diff},
@@ -69,8 +69,8 @@ Json StereoToJson(const scene::SgbmParameters& p) {
 }
 
 // Every field optional: absent ones keep their defaults.
-scene::SgbmParameters StereoFromJson(const internal::JsonView& j) {
-  scene::SgbmParameters p;
+perception::SgbmParameters StereoFromJson(const internal::JsonView& j) {
+  perception::SgbmParameters p;
   if (j.missing() || !j.json().is_object()) j.Fail("an object of StereoSGBM parameters");
   const std::pair<const char*, int*> ints[] = {{"min_disparity", &p.min_disparity},
                                                {"block_size", &p.block_size},
@@ -91,7 +91,7 @@ scene::SgbmParameters StereoFromJson(const internal::JsonView& j) {
   return p;
 }
 
-Json BinToJson(const scene::Bin& bin) {
+Json BinToJson(const pile::Bin& bin) {
   return {{"inner_size", Json::array({bin.inner_x, bin.inner_y})},
           {"wall_height", bin.wall_height},
           {"wall_thickness", bin.wall_thickness},
@@ -99,8 +99,8 @@ Json BinToJson(const scene::Bin& bin) {
           {"world_from_bin", internal::PoseToJsonValue(bin.world_from_bin)}};
 }
 
-scene::Bin BinFromJson(const internal::JsonView& j) {
-  scene::Bin bin;
+pile::Bin BinFromJson(const internal::JsonView& j) {
+  pile::Bin bin;
   const internal::JsonView inner = j.field("inner_size");
   inner.array(2, 2);
   bin.inner_x = inner.at(0).length();
@@ -203,10 +203,10 @@ SceneDescription SceneFromJson(const std::string& json_text, const std::string& 
   }
   const internal::JsonView candidates = j.field("candidates");
   // At least one candidate: a scene without one has nothing to pick.
-  const std::size_t n = candidates.array(scene::kMaxCandidates, 1);
+  const std::size_t n = candidates.array(io::kMaxCandidates, 1);
   for (std::size_t i = 0; i < n; ++i) {
     const internal::JsonView candidate = candidates.at(i);
-    scene::SceneCandidate c;
+    io::SceneCandidate c;
     c.id = candidate.field("id").integer(std::numeric_limits<int>::min(), std::numeric_limits<int>::max());
     c.camera_from_part = candidate.field("camera_from_part").pose();
     if (candidate.has("part_index")) {

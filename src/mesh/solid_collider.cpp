@@ -1,4 +1,4 @@
-#include "mesh/solid_collider.hpp"
+#include "mesh/solid_collider_internal.hpp"
 
 #include <vector>
 

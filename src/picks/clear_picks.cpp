@@ -40,7 +40,7 @@ void PickOptions::Validate(const std::string& what) const {
   }
 }
 
-PickResult PlanPicks(const quality::GraspSet& grasps, const scene::PileModel& pile, const gripper::Gripper& gripper,
+PickResult PlanPicks(const quality::GraspSet& grasps, const pile::PileModel& pile, const gripper::Gripper& gripper,
                      const PickOptions& options) {
   options.Validate();
   // An empty hash is a set built in memory without provenance (a GraspSet{} filled by hand): nothing to compare.

@@ -17,9 +17,10 @@
 #include "bestpick/grasp/cross_section.hpp"
 #include "bestpick/grasp/feasibility.hpp"
 #include "bestpick/grasp/pad_contacts.hpp"
-#include "bestpick/io/gripper_json.hpp"
+#include "bestpick/gripper/content_hash.hpp"
 #include "bestpick/mesh/auto_wireframe.hpp"
 #include "bestpick/mesh/content_hash.hpp"
+#include "bestpick/mesh/part_model.hpp"
 #include "bestpick/mesh/mass_properties.hpp"
 #include "bestpick/mesh/resting_poses.hpp"
 #include "bestpick/mesh/solid_preparation.hpp"
@@ -110,25 +111,14 @@ GraspParameters ParametersOf(const GenerateOptions& options) {
   return p;
 }
 
-// The part as every evaluation needs it: its surface for contacts, a solid for feasibility, containment and the
-// centre of mass (the same mesh unless it had to be repaired or wrapped), their BVHs, and the torque radius.
-struct PartModel {
-  mesh::PreparedSolid prepared;
-  mesh::TriangleBvh bvh;        // of the surface: cross-sections and contacts
-  mesh::TriangleBvh solid_bvh;  // of the solid: containment
-  Eigen::Vector3d com;
-  double rho;
+// The part as every evaluation needs it (mesh::PartModel: surface, solid, their trees, centre of mass, ρ) with the
+// gripper's feasibility test on its solid.
+struct RatedPart {
+  const mesh::PartModel& model;
   grasp::FeasibilityChecker checker;
 
-  PartModel(const mesh::TriangleMesh& part, const gripper::Gripper& gripper)
-      : prepared(Prepare(part)), bvh(prepared.surface), solid_bvh(prepared.solid),
-        com(mesh::ComputeMassProperties(prepared.solid).center_of_mass),
-        rho(mesh::MaxRadius(prepared.surface, com)), checker(prepared.solid, solid_bvh, gripper) {}
-
-  static mesh::PreparedSolid Prepare(const mesh::TriangleMesh& part) {
-    CheckPartPlausible(part);
-    return mesh::PrepareSolid(part);  // as given when solid; else it logs a warning with what it did
-  }
+  RatedPart(const mesh::PartModel& part, const gripper::Gripper& gripper)
+      : model(part), checker(part.solid(), part.solid_bvh(), gripper) {}
 };
 
 // The space the pads sweep when the fingers close (the pad contact model).
@@ -145,7 +135,7 @@ grasp::PadFootprint PadOf(const gripper::Gripper& gripper) {
 // Per-thread evaluation of poses: feasibility, contacts, q. Owns its scratch buffers.
 class PoseEvaluator {
  public:
-  PoseEvaluator(const PartModel& part, const gripper::Gripper& gripper, const GenerateOptions& options)
+  PoseEvaluator(const RatedPart& part, const gripper::Gripper& gripper, const GenerateOptions& options)
       : part_(part), checker_(part.checker), half_extents_(gripper.psi_half_extents()), pad_(PadOf(gripper)),
         model_(options.contact_model) {
     contact_options_.epsilon = options.epsilon;
@@ -163,9 +153,9 @@ class PoseEvaluator {
   /// The contacts of a pose; `hull_only` keeps just those that span the wrench space (the same q, less work).
   const std::vector<grasp::Contact>& Contacts(const Eigen::Isometry3d& X_PG, bool hull_only) {
     if (model_ == ContactModel::kPad) {
-      contacts_ = grasp::ComputePadContacts(part_.bvh, X_PG, pad_, contact_options_.epsilon, scratch_);
+      contacts_ = grasp::ComputePadContacts(part_.model.surface_bvh(), X_PG, pad_, contact_options_.epsilon, scratch_);
     } else {
-      grasp::ComputeCrossSection(part_.bvh, X_PG, half_extents_, section_, scratch_);
+      grasp::ComputeCrossSection(part_.model.surface_bvh(), X_PG, half_extents_, section_, scratch_);
       contact_options_.hull_only = hull_only;
       contacts_ = grasp::ComputeContacts(section_, X_PG, contact_options_);
     }
@@ -184,7 +174,7 @@ class PoseEvaluator {
       points_.row(static_cast<Eigen::Index>(i)) = contacts[i].point_P.transpose();
       normals_.row(static_cast<Eigen::Index>(i)) = contacts[i].normal_P.transpose();
     }
-    return epsilon_.Evaluate(points_, normals_, part_.com, part_.rho, epsilon_options_);
+    return epsilon_.Evaluate(points_, normals_, part_.model.center_of_mass(), part_.model.rho(), epsilon_options_);
   }
 
   /// q of the pose (−1 when not stable), or −1 with feasible = false.
@@ -194,7 +184,7 @@ class PoseEvaluator {
   }
 
  private:
-  const PartModel& part_;
+  const RatedPart& part_;
   const grasp::FeasibilityChecker& checker_;
   Eigen::Vector2d half_extents_;
   grasp::PadFootprint pad_;
@@ -228,7 +218,7 @@ void FillContacts(const std::vector<grasp::Contact>& contacts, Grasp& grasp) {
 // Runs body(i, evaluator) for i in [0, n) over OpenMP threads, each with its own PoseEvaluator; the first exception
 // thrown is rethrown after the loop (an exception must not leave an OpenMP region).
 template <typename Body>
-bool ParallelOverPoses(std::int64_t n, const PartModel& part, const gripper::Gripper& gripper,
+bool ParallelOverPoses(std::int64_t n, const RatedPart& part, const gripper::Gripper& gripper,
                        const GenerateOptions& options, ProgressReporter* progress, int poses_per_item,
                        const Body& body) {
   std::exception_ptr failure;
@@ -265,7 +255,7 @@ ContactModel ParseContactModel(const std::string& name) {
 
 std::string ContentHash(const mesh::TriangleMesh& mesh) { return mesh::ComputeContentHash(mesh); }
 
-std::string ContentHash(const gripper::Gripper& gripper) { return ContentHashOfBytes(io::GripperToJson(gripper)); }
+std::string ContentHash(const gripper::Gripper& gripper) { return gripper::ComputeContentHash(gripper); }
 
 GraspSet GraspSet::Top(int eta) const {
   BESTPICK_CHECK_ARG(eta >= 0, "eta must be >= 0, got " + std::to_string(eta));
@@ -283,9 +273,10 @@ GraspSet GraspSet::TopFraction(double fraction) const {
 namespace {
 
 // The report of a generated set: its coverage of the part, and what is pickable from above in each resting pose.
-void Analyse(const PartModel& part, const gripper::Gripper& gripper, GraspSet& set) {
-  set.analysis.coverage = ComputeCoverage(part.prepared.surface, set.grasps);
-  const std::vector<mesh::RestingPose> poses = mesh::ComputeRestingPoses(part.prepared.solid, part.com);
+void Analyse(const RatedPart& part, const gripper::Gripper& gripper, GraspSet& set) {
+  set.analysis.coverage = ComputeCoverage(part.model.surface(), set.grasps);
+  const std::vector<mesh::RestingPose> poses =
+      mesh::ComputeRestingPoses(part.model.solid(), part.model.center_of_mass());
   PickabilityOptions from_above;
   // The pads touch the part wherever they meet it: the gripper may stop short of a thin part's support plane.
   if (set.parameters.contact_model == ContactModel::kPad) from_above.max_lift = gripper.params().tip;
@@ -296,26 +287,27 @@ void Analyse(const PartModel& part, const gripper::Gripper& gripper, GraspSet& s
 
 }  // namespace
 
-GraspSet GenerateGrasps(const mesh::TriangleMesh& part_mesh, const mesh::Wireframe& wireframe,
+GraspSet GenerateGrasps(const mesh::PartModel& model, const mesh::Wireframe& wireframe,
                         const gripper::Gripper& gripper, const GenerateOptions& options) {
   CheckOptions(options);
+  const mesh::TriangleMesh& part_mesh = model.mesh();
   CheckPartPlausible(part_mesh);
   CheckWireframeNearPart(wireframe, part_mesh, gripper);
-  const PartModel part(part_mesh, gripper);
+  const RatedPart part(model, gripper);
   GraspSet set;
-  set.analysis.preparation = part.prepared.actions;
+  set.analysis.preparation = model.prepared().actions;
   GraspParameters& p = set.parameters;
   p = ParametersOf(options);
-  p.center_of_mass = part.com;
-  p.rho = part.rho;
-  p.r_avg = grasp::MeanSurfaceDistance(part.prepared.surface, wireframe);
+  p.center_of_mass = model.center_of_mass();
+  p.rho = model.rho();
+  p.r_avg = grasp::MeanSurfaceDistance(model.surface(), wireframe);
   const double angle_step = options.angle_step > 0 ? options.angle_step : options.step / p.r_avg;
   const grasp::SamplingGrid grid(wireframe, options.step, std::min(angle_step, 3.14159265358979323846));
   p.delta_theta = grid.delta_theta();
   p.delta_phi = grid.delta_phi();
   p.n_theta = grid.n_theta();
   p.n_phi = grid.n_phi();
-  set.part_hash = ContentHash(part_mesh);
+  set.part_hash = model.content_hash();
   set.gripper_hash = ContentHash(gripper);
   set.gripper_name = gripper.name();
 
@@ -356,7 +348,7 @@ GraspSet GenerateGrasps(const mesh::TriangleMesh& part_mesh, const mesh::Wirefra
   set.funnel.feasible = std::count(qualities.feasible.begin(), qualities.feasible.end(), 1);
   // Nothing to rank is a user's problem with a reason, not an empty file.
   if (set.funnel.feasible == 0) {
-    const Eigen::Vector3d extents = part.prepared.solid.bounds().sizes();
+    const Eigen::Vector3d extents = model.solid().bounds().sizes();
     throw InputError("no grasp sample is feasible: the open gripper collides with the part in all " +
                      std::to_string(n) + " poses" +
                      (extents.minCoeff() > gripper.opening()
@@ -408,14 +400,28 @@ GraspSet GenerateGrasps(const mesh::TriangleMesh& part_mesh, const mesh::Wirefra
   return set;
 }
 
+GraspSet GenerateGrasps(const mesh::TriangleMesh& part, const mesh::Wireframe& wireframe,
+                        const gripper::Gripper& gripper, const GenerateOptions& options) {
+  CheckOptions(options);
+  CheckPartPlausible(part);  // before the solid is prepared
+  return GenerateGrasps(mesh::PartModel(part), wireframe, gripper, options);
+}
+
 GraspSet GenerateGrasps(const mesh::TriangleMesh& part, const gripper::Gripper& gripper,
                         const GenerateOptions& options) {
   CheckOptions(options);
   CheckPartPlausible(part);
+  return GenerateGrasps(mesh::PartModel(part), gripper, options);
+}
+
+GraspSet GenerateGrasps(const mesh::PartModel& part, const gripper::Gripper& gripper,
+                        const GenerateOptions& options) {
+  CheckOptions(options);
+  CheckPartPlausible(part.mesh());
   mesh::AutoWireframeOptions wire;
   wire.method = options.wireframe_method;
   wire.step = options.step;
-  const mesh::AutoWireframe automatic = mesh::ComputeWireframe(part, wire);
+  const mesh::AutoWireframe automatic = mesh::ComputeWireframe(part.mesh(), wire);
   GraspSet set = GenerateGrasps(part, automatic.wireframe, gripper, options);
   set.analysis.wireframe = automatic.Describe();
   return set;
@@ -438,18 +444,19 @@ GenerateOptions OptionsOf(const GraspParameters& p) {
 }
 
 // Contacts, q and the standard deviation of q over the pose-only stencil of every pose (Q is left to the caller).
-GraspSet EvaluatePoses(const mesh::TriangleMesh& part_mesh, const gripper::Gripper& gripper,
+GraspSet EvaluatePoses(const mesh::PartModel& model, const gripper::Gripper& gripper,
                        const std::vector<GraspPose>& poses, const GraspParameters& p, std::vector<double>& spread) {
   const GenerateOptions options = OptionsOf(p);
   CheckOptions(options);
-  const PartModel part(part_mesh, gripper);
+  CheckPartPlausible(model.mesh());
+  const RatedPart part(model, gripper);
   GraspSet set;
-  set.part_hash = ContentHash(part_mesh);
+  set.part_hash = model.content_hash();
   set.gripper_hash = ContentHash(gripper);
   set.gripper_name = gripper.name();
   set.parameters = p;
-  set.parameters.center_of_mass = part.com;
-  set.parameters.rho = part.rho;
+  set.parameters.center_of_mass = model.center_of_mass();
+  set.parameters.rho = model.rho();
   set.funnel.samples = static_cast<std::int64_t>(poses.size());
   set.grasps.resize(poses.size());
   spread.assign(poses.size(), 0.0);
@@ -494,9 +501,21 @@ void AssignQualities(GraspSet& set, const std::vector<double>& spread) {
 
 }  // namespace
 
-GraspSet EvaluateGrasps(const mesh::TriangleMesh& part_mesh, const gripper::Gripper& gripper,
+GraspSet EvaluateGrasps(const mesh::TriangleMesh& part, const gripper::Gripper& gripper,
                         const std::vector<GraspPose>& poses, const GraspSet& reference) {
-  const std::string part_hash = ContentHash(part_mesh), gripper_hash = ContentHash(gripper);
+  CheckPartPlausible(part);  // before the solid is prepared
+  return EvaluateGrasps(mesh::PartModel(part), gripper, poses, reference);
+}
+
+GraspSet EvaluateGrasps(const mesh::TriangleMesh& part, const gripper::Gripper& gripper,
+                        const std::vector<GraspPose>& poses, const GenerateOptions& options) {
+  CheckPartPlausible(part);
+  return EvaluateGrasps(mesh::PartModel(part), gripper, poses, options);
+}
+
+GraspSet EvaluateGrasps(const mesh::PartModel& part, const gripper::Gripper& gripper,
+                        const std::vector<GraspPose>& poses, const GraspSet& reference) {
+  const std::string part_hash = part.content_hash(), gripper_hash = ContentHash(gripper);
   if (reference.part_hash != part_hash)
     throw InputError("the reference grasp set is for another part (hash " + reference.part_hash + ", this part " +
                      part_hash + ")");
@@ -504,13 +523,13 @@ GraspSet EvaluateGrasps(const mesh::TriangleMesh& part_mesh, const gripper::Grip
     throw InputError("the reference grasp set is for another gripper (hash " + reference.gripper_hash +
                      ", this gripper " + gripper_hash + ")");
   std::vector<double> spread;
-  GraspSet set = EvaluatePoses(part_mesh, gripper, poses, reference.parameters, spread);
+  GraspSet set = EvaluatePoses(part, gripper, poses, reference.parameters, spread);
   set.part_name = reference.part_name;
   AssignQualities(set, spread);
   return set;
 }
 
-GraspSet EvaluateGrasps(const mesh::TriangleMesh& part_mesh, const gripper::Gripper& gripper,
+GraspSet EvaluateGrasps(const mesh::PartModel& part, const gripper::Gripper& gripper,
                         const std::vector<GraspPose>& poses, const GenerateOptions& options) {
   CheckOptions(options);
   BESTPICK_CHECK_ARG(options.angle_step > 0,
@@ -518,7 +537,7 @@ GraspSet EvaluateGrasps(const mesh::TriangleMesh& part_mesh, const gripper::Grip
   GraspParameters p = ParametersOf(options);
   p.delta_theta = p.delta_phi = options.angle_step;
   std::vector<double> spread;
-  GraspSet set = EvaluatePoses(part_mesh, gripper, poses, p, spread);
+  GraspSet set = EvaluatePoses(part, gripper, poses, p, spread);
   // Normalise over the set itself: s_min from its stable grasps' median q, q_max and r_max over them.
   std::vector<double> stable;
   for (const Grasp& g : set.grasps)

@@ -41,13 +41,11 @@ list(APPEND FUZZ_LOADER_SOURCES
   ${BESTPICK_ROOT}/src/mesh/triangle_mesh.cpp
   ${BESTPICK_ROOT}/src/mesh/wireframe.cpp
   ${BESTPICK_ROOT}/src/gripper/gripper.cpp
-  ${BESTPICK_ROOT}/src/scene/bin.cpp
-  ${BESTPICK_ROOT}/src/scene/camera.cpp
-  ${BESTPICK_ROOT}/src/scene/disparity.cpp
-  ${BESTPICK_ROOT}/src/scene/image.cpp
-  ${BESTPICK_ROOT}/src/scene/png_codec.cpp
-  ${BESTPICK_ROOT}/src/scene/scene_description.cpp
-  ${BESTPICK_ROOT}/src/scene/stereo_calibration.cpp)
+  ${BESTPICK_ROOT}/src/pile/bin.cpp
+  ${BESTPICK_ROOT}/src/perception/camera.cpp
+  ${BESTPICK_ROOT}/src/perception/disparity.cpp)
+# Building a pile model from a scene is not a loader (and needs the whole pile module).
+list(FILTER FUZZ_LOADER_SOURCES EXCLUDE REGEX "/io/pile_from_scene\\.cpp$")
 # The grasp-set reader needs quality/generate.cpp for the contact-model names only. It is compiled with the
 # sanitizers but without coverage, and in function sections: --gc-sections then drops the generator itself, whose
 # callees (CGAL, fcl, qhull) are not built here. (Coverage tables would keep every function alive.)

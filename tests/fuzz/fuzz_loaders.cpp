@@ -14,6 +14,7 @@
 
 #include <opencv2/core/utils/logger.hpp>
 
+#include "bestpick/io/image_io.hpp"
 #include "bestpick/core/error.hpp"
 #include "bestpick/core/log.hpp"
 #include "bestpick/io/bop_camera.hpp"
@@ -22,8 +23,8 @@
 #include "bestpick/io/scene_json.hpp"
 #include "bestpick/io/wireframe_json.hpp"
 #include "bestpick/mesh/mesh_io.hpp"
-#include "bestpick/scene/image.hpp"
-#include "bestpick/scene/stereo_calibration.hpp"
+#include "bestpick/perception/image.hpp"
+#include "bestpick/io/stereo_calibration.hpp"
 
 namespace bestpick::fuzz {
 namespace {
@@ -65,9 +66,9 @@ const std::map<std::string, Loader>& Loaders() {
         {"grasp_poses", [](const std::string&, const std::string& path) { io::LoadGraspPoses(path); }},
         {"scene", [](const std::string&, const std::string& path) { io::LoadScene(path); }},
         {"bop_camera", [](const std::string&, const std::string& path) { io::LoadBopCamera(path); }},
-        {"calibration", [](const std::string&, const std::string& path) { scene::LoadStereoCalibration(path); }},
-        {"depth_png", [](const std::string&, const std::string& path) { scene::ReadDepthPng(path); }},
-        {"gray_image", [](const std::string&, const std::string& path) { scene::ReadGrayImage(path); }},
+        {"calibration", [](const std::string&, const std::string& path) { io::LoadStereoCalibration(path); }},
+        {"depth_png", [](const std::string&, const std::string& path) { io::ReadDepthPng(path); }},
+        {"gray_image", [](const std::string&, const std::string& path) { io::ReadGrayImage(path); }},
     };
   }();
   return *loaders;

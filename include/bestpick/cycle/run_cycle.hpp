@@ -9,25 +9,25 @@
 #include "bestpick/gripper/gripper.hpp"
 #include "bestpick/picks/clear_picks.hpp"
 #include "bestpick/quality/grasp_set.hpp"
-#include "bestpick/scene/part_model.hpp"
-#include "bestpick/scene/pile_model.hpp"
-#include "bestpick/scene/scene_description.hpp"
+#include "bestpick/mesh/part_model.hpp"
+#include "bestpick/pile/pile_model.hpp"
+#include "bestpick/io/scene_description.hpp"
 
 namespace bestpick::cycle {
 
 struct CycleOptions {
-  scene::PileOptions pile;
+  pile::PileOptions pile;
   picks::PickOptions picks;
 };
 
 /// What one cycle found, and the time of each of its stages.
 struct CycleResult {
   std::string scene_path;
-  scene::SceneDescription scene;
-  scene::PileModel pile;
+  io::SceneDescription scene;
+  pile::PileModel pile;
   picks::PickResult picks;
-  /// "read scene.json", the pile model's stages (scene::PileModel::stage_times()), "sweep".
-  scene::StageTimes stages;
+  /// "read scene.json", the pile model's stages (pile::PileModel::stage_times()), "sweep".
+  pile::StageTimes stages;
 };
 
 /// Runs the cycle on the scene file at `scene_path`. The part is the scene's mesh (`part_path`) unless `part` is
@@ -35,20 +35,20 @@ struct CycleResult {
 /// \throws InputError naming the file or field: a bad scene file, images, calibration or part; a grasp set made for
 ///         another part or gripper (unless options.picks.check_hashes is false); bad options
 CycleResult RunCycle(const std::string& scene_path, const quality::GraspSet& grasps, const gripper::Gripper& gripper,
-                     const CycleOptions& options = {}, const scene::PartModel* part = nullptr);
+                     const CycleOptions& options = {}, const mesh::PartModel* part = nullptr);
 
 /// The same on a scene already read (or made in memory: its paths resolve against scene.directory);
 /// result.scene_path is left empty and the stages start with the pile model's.
-CycleResult RunCycle(scene::SceneDescription scene, const quality::GraspSet& grasps, const gripper::Gripper& gripper,
-                     const CycleOptions& options = {}, const scene::PartModel* part = nullptr);
+CycleResult RunCycle(io::SceneDescription scene, const quality::GraspSet& grasps, const gripper::Gripper& gripper,
+                     const CycleOptions& options = {}, const mesh::PartModel* part = nullptr);
 
 /// The picks file of a cycle (format "bestpick.picks", version 1; the README documents it). `grasps` is the set the
 /// cycle ran with (the contacts are written in the camera frame); `grasps_path` is recorded for the reader.
 /// `extra_stages` are appended to the timing (a caller's own, such as "total").
 std::string CycleToJson(const CycleResult& result, const CycleOptions& options, const quality::GraspSet& grasps,
-                        const std::string& grasps_path, const scene::StageTimes& extra_stages = {});
+                        const std::string& grasps_path, const pile::StageTimes& extra_stages = {});
 /// The same, written atomically.
 void SaveCycle(const CycleResult& result, const CycleOptions& options, const quality::GraspSet& grasps,
-               const std::string& grasps_path, const std::string& path, const scene::StageTimes& extra_stages = {});
+               const std::string& grasps_path, const std::string& path, const pile::StageTimes& extra_stages = {});
 
 }  // namespace bestpick::cycle

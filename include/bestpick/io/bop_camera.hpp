@@ -7,12 +7,12 @@
 
 #include <string>
 
-#include "bestpick/scene/camera.hpp"
+#include "bestpick/perception/camera.hpp"
 
 namespace bestpick::io {
 
 struct BopCamera {
-  scene::PinholeCamera intrinsics;  ///< width × height: the file's, else 0 (take them from the depth image)
+  perception::PinholeCamera intrinsics;  ///< width × height: the file's, else 0 (take them from the depth image)
   double depth_metres_per_count = 1e-3;  ///< depth_scale × 1 mm (1 mm when the file has no depth_scale)
 };
 

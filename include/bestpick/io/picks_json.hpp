@@ -10,7 +10,7 @@
 
 #include "bestpick/picks/clear_picks.hpp"
 #include "bestpick/quality/grasp_set.hpp"
-#include "bestpick/scene/pile_model.hpp"
+#include "bestpick/pile/pile_model.hpp"
 
 namespace bestpick::io {
 
@@ -19,7 +19,7 @@ struct PicksContext {
   std::string scene_path;   ///< as given (for the reader's reference)
   std::string grasps_path;
   std::vector<int> candidate_ids;  ///< the scene's id of each candidate, in the pile's order (empty: 0, 1, …)
-  scene::StageTimes timing;        ///< seconds per stage, in order
+  pile::StageTimes timing;        ///< seconds per stage, in order
 };
 
 /// \param camera_from_parts the candidates' poses (cHp), in the pile's order: the contacts are written in the

@@ -4,7 +4,7 @@
 
 #include <string>
 
-#include "bestpick/scene/scene_description.hpp"
+#include "bestpick/io/scene_description.hpp"
 
 namespace bestpick::io {
 
@@ -13,10 +13,10 @@ namespace bestpick::io {
 ///         file, malformed JSON, a wrong format or version, a missing or mistyped field, a bad pose or one beyond
 ///         1 km, a bad camera (fx, fy in [1, 1e6] px, cx, cy within ±40000 px, width and height in 1..20000), bin or
 ///         stereo parameter, no candidate or more than 1000, a candidate whose part index is out of range
-scene::SceneDescription LoadScene(const std::string& path);
-scene::SceneDescription SceneFromJson(const std::string& json_text, const std::string& where = "scene");
-std::string SceneToJson(const scene::SceneDescription& scene);
+io::SceneDescription LoadScene(const std::string& path);
+io::SceneDescription SceneFromJson(const std::string& json_text, const std::string& where = "scene");
+std::string SceneToJson(const io::SceneDescription& scene);
 /// Written atomically.
-void SaveScene(const scene::SceneDescription& scene, const std::string& path);
+void SaveScene(const io::SceneDescription& scene, const std::string& path);
 
 }  // namespace bestpick::io

@@ -12,7 +12,7 @@
 
 #include "bestpick/gripper/gripper.hpp"
 #include "bestpick/quality/grasp_set.hpp"
-#include "bestpick/scene/pile_model.hpp"
+#include "bestpick/pile/pile_model.hpp"
 
 namespace bestpick::picks {
 
@@ -76,7 +76,7 @@ struct PickResult {
 /// \throws InputError for bad options (also a candidate index outside the pile model's instances, or one given
 ///         twice), or a grasp set made for another part (the pile's) or another gripper (their content hashes
 ///         differ)
-PickResult PlanPicks(const quality::GraspSet& grasps, const scene::PileModel& pile, const gripper::Gripper& gripper,
+PickResult PlanPicks(const quality::GraspSet& grasps, const pile::PileModel& pile, const gripper::Gripper& gripper,
                      const PickOptions& options = {});
 
 }  // namespace bestpick::picks

@@ -7,6 +7,7 @@
 
 #include "bestpick/gripper/gripper.hpp"
 #include "bestpick/mesh/auto_wireframe.hpp"
+#include "bestpick/mesh/part_model.hpp"
 #include "bestpick/mesh/triangle_mesh.hpp"
 #include "bestpick/mesh/wireframe.hpp"
 #include "bestpick/quality/grasp_set.hpp"
@@ -55,10 +56,15 @@ struct GenerateOptions {
 ///   cross-section is empty (the wire-frame misses the part)
 GraspSet GenerateGrasps(const mesh::TriangleMesh& part, const mesh::Wireframe& wireframe,
                         const gripper::Gripper& gripper, const GenerateOptions& options = {});
+/// The same on a part model built once (its solid, trees, centre of mass and hash are reused).
+GraspSet GenerateGrasps(const mesh::PartModel& part, const mesh::Wireframe& wireframe,
+                        const gripper::Gripper& gripper, const GenerateOptions& options = {});
 
 /// The same with the wire-frame computed from the part's shape (ComputeWireframe(), options.wireframe_method, step
 /// Δd); analysis.wireframe says how.
 GraspSet GenerateGrasps(const mesh::TriangleMesh& part, const gripper::Gripper& gripper,
+                        const GenerateOptions& options = {});
+GraspSet GenerateGrasps(const mesh::PartModel& part, const gripper::Gripper& gripper,
                         const GenerateOptions& options = {});
 
 /// A grasp given by its pose and name.
@@ -74,11 +80,15 @@ struct GraspPose {
 /// \throws InputError on an open mesh or a reference of another part or gripper
 GraspSet EvaluateGrasps(const mesh::TriangleMesh& part, const gripper::Gripper& gripper,
                         const std::vector<GraspPose>& poses, const GraspSet& reference);
+GraspSet EvaluateGrasps(const mesh::PartModel& part, const gripper::Gripper& gripper,
+                        const std::vector<GraspPose>& poses, const GraspSet& reference);
 
 /// The same without a reference: the stencil steps are options.step and options.angle_step (> 0) and Q is normalised
 /// over the given grasps' stable members themselves (s_min, q_max, r_max from them). Q then ranks the given grasps
 /// among themselves but does not compare with a generated set.
 GraspSet EvaluateGrasps(const mesh::TriangleMesh& part, const gripper::Gripper& gripper,
+                        const std::vector<GraspPose>& poses, const GenerateOptions& options);
+GraspSet EvaluateGrasps(const mesh::PartModel& part, const gripper::Gripper& gripper,
                         const std::vector<GraspPose>& poses, const GenerateOptions& options);
 
 /// A short content hash ("fnv1a64:…") of a mesh's vertices and faces, or of a gripper's description.

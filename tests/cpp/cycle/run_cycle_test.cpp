@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include "bestpick/io/pile_from_scene.hpp"
 #include "bestpick/core/error.hpp"
 #include "bestpick/core/file_io.hpp"
 #include "bestpick/cycle/run_cycle.hpp"
@@ -13,7 +14,7 @@
 #include "bestpick/mesh/wireframe.hpp"
 #include "bestpick/io/wireframe_json.hpp"
 #include "bestpick/quality/generate.hpp"
-#include "bestpick/scene/part_model.hpp"
+#include "bestpick/mesh/part_model.hpp"
 #include "test_util.hpp"
 
 namespace bestpick::cycle {
@@ -41,8 +42,8 @@ quality::GraspSet* DemoCycle::grasps_ = nullptr;
 
 TEST_F(DemoCycle, GivesThePicksOfTheStepsTakenOneByOne) {
   const CycleResult result = RunCycle(scene_path, *grasps_, gripper);
-  const scene::SceneDescription scene = io::LoadScene(scene_path);
-  const scene::PileModel pile = scene::PileModel::FromScene(scene);
+  const io::SceneDescription scene = io::LoadScene(scene_path);
+  const pile::PileModel pile = io::PileModelFromScene(scene);
   const picks::PickResult expected = picks::PlanPicks(*grasps_, pile, gripper);
   ASSERT_EQ(result.picks.picks.size(), expected.picks.size());
   ASSERT_GT(expected.picks.size(), 10u);
@@ -76,7 +77,7 @@ TEST_F(DemoCycle, ASceneInMemoryGivesTheSamePicks) {
 }
 
 TEST_F(DemoCycle, ThePicksFileRecordsTheCycle) {
-  const scene::PartModel model(*part_);
+  const mesh::PartModel model(*part_);
   CycleOptions options;
   options.picks.eta = 60;
   const CycleResult result = RunCycle(scene_path, *grasps_, gripper, options, &model);
@@ -109,7 +110,7 @@ TEST_F(DemoCycle, ThePicksFileRecordsTheCycle) {
 // The hashes grasp files record: computed once per part model, and the same values as before (grasp files written by
 // earlier versions, such as a cached demo set, keep matching).
 TEST_F(DemoCycle, ContentHashesAreComputedOnceAndStable) {
-  const scene::PartModel model(*part_);
+  const mesh::PartModel model(*part_);
   EXPECT_EQ(model.content_hash(), quality::ContentHash(*part_));
   EXPECT_EQ(model.content_hash(), "fnv1a64:ebb07212eb65189a");
   EXPECT_EQ(quality::ContentHash(gripper), "fnv1a64:5da8548251f4324f");

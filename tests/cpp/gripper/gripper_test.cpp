@@ -1,7 +1,9 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include "bestpick/core/content_hash.hpp"
 #include "bestpick/core/error.hpp"
+#include "bestpick/gripper/content_hash.hpp"
 #include "bestpick/gripper/gripper.hpp"
 #include "bestpick/io/gripper_json.hpp"
 #include "test_util.hpp"
@@ -21,6 +23,24 @@ TEST(Gripper, DefaultGeometryFollowsDesign) {
   EXPECT_NEAR(palm.X_GB.translation().z() + palm.size.z() / 2, right.X_GB.translation().z() - right.size.z() / 2, 1e-15);
   EXPECT_EQ(g.Bodies().size(), 3u);
   EXPECT_EQ(g.psi_half_extents(), Eigen::Vector2d(0.04, 0.01));
+}
+
+// The hash comes from the parameters, in the frozen text of gripper file version 1: for a version-1 file it is the
+// hash of the file's own text, as grasp files written before the hash moved to the gripper module recorded it.
+TEST(Gripper, ContentHashIsTheHashOfTheVersionOneFileText) {
+  ParallelGripperParams odd;
+  odd.name = "odd \"name\" \u00e9";
+  odd.opening = 0.0731;
+  odd.finger_thickness = 1.0 / 3.0 * 0.01;
+  odd.finger_width = 0.0125;
+  odd.finger_length = 0.0451;
+  odd.tip = 0.002;
+  odd.palm_size = {0.1, 0.0333, 1.5e-3};
+  for (const Gripper& g : {Gripper::Default(), Gripper::Parallel(odd)}) {
+    EXPECT_EQ(ComputeContentHash(g), ContentHashOfBytes(io::GripperToJson(g))) << g.name();
+  }
+  EXPECT_EQ(ComputeContentHash(Gripper::Default()), "fnv1a64:5da8548251f4324f");  // data/grippers/default.json's
+  EXPECT_NE(ComputeContentHash(Gripper::Default()), ComputeContentHash(Gripper::Parallel(odd)));
 }
 
 TEST(Gripper, ClearanceLevelsScaleFingersAboutTheirCentres) {

@@ -7,6 +7,7 @@
 #include "test_util.hpp"
 
 namespace bestpick::io {
+// The test speaks the modules around this one.
 namespace {
 
 class BopCameraFiles : public ::testing::Test {

@@ -21,6 +21,9 @@
 #include "test_util.hpp"
 
 namespace bestpick::io {
+// The test speaks the modules around this one.
+using namespace bestpick::perception;
+using namespace bestpick::pile;
 namespace {
 
 using Json = nlohmann::ordered_json;
@@ -80,10 +83,10 @@ std::string GraspSetText() {
   return GraspSetToJson(set);
 }
 
-scene::SceneDescription Scene() {
-  scene::SceneDescription scene;
-  scene.camera = scene::StereoCamera::LookingDown(Eigen::Vector3d::Zero());
-  scene::SceneCandidate c;
+io::SceneDescription Scene() {
+  io::SceneDescription scene;
+  scene.camera = perception::StereoCamera::LookingDown(Eigen::Vector3d::Zero());
+  io::SceneCandidate c;
   c.camera_from_part = Eigen::Translation3d(0, 0, 0.9) * Eigen::Isometry3d::Identity();
   scene.candidates = {c};
   return scene;
@@ -182,7 +185,7 @@ TEST(JsonInputs, DeepNestingIsRefusedWithItsPlace) {
                 "cHp: line 1, column 65: arrays and objects nested deeper than 64 levels");
   // Brackets in strings are no nesting; 60 levels are fine.
   const std::string shallow = std::string(59, '[') + "\"[[[[[[[[[[\"" + std::string(59, ']');
-  const scene::SceneDescription back = SceneFromJson(With(SceneText(), "/generator", shallow), sc);
+  const io::SceneDescription back = SceneFromJson(With(SceneText(), "/generator", shallow), sc);
   EXPECT_EQ(back.generator_json.size(), shallow.size());
 }
 

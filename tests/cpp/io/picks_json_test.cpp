@@ -12,6 +12,7 @@
 #include "test_util.hpp"
 
 namespace bestpick::io {
+// The test speaks the modules around this one.
 namespace {
 
 struct Fixture {

@@ -5,6 +5,7 @@
 #include "test_util.hpp"
 
 namespace bestpick::io {
+// The test speaks the modules around this one.
 namespace {
 
 TEST(WireframeJson, RoundTripIsExact) {

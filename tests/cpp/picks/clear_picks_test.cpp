@@ -19,29 +19,29 @@ constexpr double kFloor = 1.0;  // the floor's depth [m]
 
 struct Scene {
   mesh::TriangleMesh part = testing::MakeBox(0.04, 0.04, 0.02);  // 40 × 40 × 20 mm, lying on its big face
-  scene::StereoCamera camera;
+  perception::StereoCamera camera;
   Eigen::Isometry3d camera_from_part = Eigen::Isometry3d::Identity();
 
   Scene() {
-    camera.intrinsics = scene::PinholeCamera{160, 120, 400.0, 400.0, 79.5, 59.5};
+    camera.intrinsics = perception::PinholeCamera{160, 120, 400.0, 400.0, 79.5, 59.5};
     // Part z up towards the camera, its bottom on the floor, its centre on the optical axis.
     camera_from_part.linear() = Eigen::Vector3d(1, -1, -1).asDiagonal();
     camera_from_part.translation() = Eigen::Vector3d(-0.02, 0.02, kFloor);
   }
 
-  scene::PileModel Pile(std::vector<Eigen::Isometry3d> candidates) const {
+  pile::PileModel Pile(std::vector<Eigen::Isometry3d> candidates) const {
     // The depth map: the floor, and the box's top where it lies.
-    scene::ImageF depth = scene::ImageF::Constant(120, 160, static_cast<float>(kFloor));
+    perception::ImageF depth = perception::ImageF::Constant(120, 160, static_cast<float>(kFloor));
     for (int v = 0; v < 120; ++v) {
       for (int u = 0; u < 160; ++u) {
         const Eigen::Vector3d p = camera.intrinsics.PixelRay(u, v) * (kFloor - 0.02);
         if (std::abs(p.x()) < 0.02 && std::abs(p.y()) < 0.02) depth(v, u) = static_cast<float>(kFloor - 0.02);
       }
     }
-    scene::PileOptions options;
+    pile::PileOptions options;
     options.downsample = 2;
-    const scene::PartModel model(part);
-    return scene::PileModel::FromDepth(depth, camera, candidates, &model, std::nullopt, options);
+    const mesh::PartModel model(part);
+    return pile::PileModel::FromDepth(depth, camera, candidates, &model, std::nullopt, options);
   }
 };
 
@@ -59,7 +59,7 @@ quality::Grasp FromAbove(int id, double height, double Q, double yaw = 0) {
 
 TEST(ClearPicks, AGraspAboveTheFloorIsClearAFingerBehindTheSurfaceIsNot) {
   const Scene scene;
-  const scene::PileModel pile = scene.Pile({scene.camera_from_part});
+  const pile::PileModel pile = scene.Pile({scene.camera_from_part});
   // Fingertips end 5 mm past Ψ_g: at mid-height they stop 5 mm above the floor; at the bottom, 5 mm below it.
   const quality::GraspSet set = testing::GraspSetFor(scene.part, {FromAbove(0, 0.010, 0.5), FromAbove(1, 0.0, 0.9)});
   const PickResult result = PlanPicks(set, pile, gripper::Gripper::Default());
@@ -79,7 +79,7 @@ TEST(ClearPicks, ClearanceLevelsAreMonotoneAndRankingIsDeterministic) {
   const Scene scene;
   std::vector<Eigen::Isometry3d> candidates = {scene.camera_from_part,
                                                Eigen::Translation3d(0.06, 0, 0) * scene.camera_from_part};
-  const scene::PileModel pile = scene.Pile(candidates);
+  const pile::PileModel pile = scene.Pile(candidates);
   std::mt19937 rng(2);
   std::uniform_real_distribution<double> uniform(-1, 1);
   std::vector<quality::Grasp> grasps;
@@ -131,7 +131,7 @@ TEST(ClearPicks, ClearanceLevelsAreMonotoneAndRankingIsDeterministic) {
 TEST(ClearPicks, FiltersAndPosesOutsideTheImage) {
   const Scene scene;
   const Eigen::Isometry3d far_away = Eigen::Translation3d(3.0, -2.0, 0) * scene.camera_from_part;
-  const scene::PileModel pile = scene.Pile({scene.camera_from_part, far_away});
+  const pile::PileModel pile = scene.Pile({scene.camera_from_part, far_away});
   const quality::GraspSet set = testing::GraspSetFor(scene.part, {FromAbove(0, 0.010, 0.5)});
   const PickResult result = PlanPicks(set, pile, gripper::Gripper::Default());
   EXPECT_EQ(result.clear_per_candidate, (std::vector<int>{1, 1}));  // outside the view: nothing but its own part
@@ -149,7 +149,7 @@ TEST(ClearPicks, FiltersAndPosesOutsideTheImage) {
 
 TEST(ClearPicks, RefusesAGraspSetOfAnotherPartOrGripperAndBadOptions) {
   const Scene scene;
-  const scene::PileModel pile = scene.Pile({scene.camera_from_part});
+  const pile::PileModel pile = scene.Pile({scene.camera_from_part});
   quality::GraspSet set = testing::GraspSetFor(testing::MakeBox(0.05, 0.04, 0.02), {FromAbove(0, 0.01, 0.5)});
   BESTPICK_EXPECT_THROWS_MESSAGE(PlanPicks(set, pile, gripper::Gripper::Default()), InputError,
                                  "not for the pile's part");

@@ -28,11 +28,11 @@ quality::Grasp FromAbove(int id, double sx, double sy, double Q) {
 
 TEST(PickCandidates, OnlyTheCandidatesArePlannedAndEveryOtherPartBlocks) {
   const mesh::TriangleMesh box = testing::MakeBox(0.04, 0.04, 0.02);
-  const scene::PartModel part(box);
+  const mesh::PartModel part(box);
   // Part 0 lies 15 mm left of part 1: inside the swept −x finger of a grasp on part 1 (its inner face 20 mm left
   // of part 1), so part 1 can be picked alone but not beside it. Part 2 lies far away.
   const std::vector<Eigen::Isometry3d> poses = {OnFloor(-0.055, 0.04), OnFloor(0.0, 0.04), OnFloor(0.11, 0.04)};
-  const scene::PileModel pile = scene::PileModel::FromParts(part, poses, scene::Bin());
+  const pile::PileModel pile = pile::PileModel::FromParts(part, poses, pile::Bin());
   const quality::GraspSet set = testing::GraspSetFor(box, {FromAbove(0, 0.04, 0.04, 0.5)});
   const gripper::Gripper gripper = gripper::Gripper::Default();
 
@@ -43,7 +43,7 @@ TEST(PickCandidates, OnlyTheCandidatesArePlannedAndEveryOtherPartBlocks) {
   EXPECT_EQ(result.clear_per_candidate, (std::vector<int>{0, 0, 0}));  // one entry per instance
   EXPECT_EQ(result.checks, 1);
   // Alone (the same pose), part 1 is clear at every level: its own instance blocks nothing.
-  const scene::PileModel alone = scene::PileModel::FromParts(part, {poses[1]}, scene::Bin());
+  const pile::PileModel alone = pile::PileModel::FromParts(part, {poses[1]}, pile::Bin());
   result = PlanPicks(set, alone, gripper);
   ASSERT_EQ(result.picks.size(), 1u);
   EXPECT_EQ(result.picks[0].clearance_level, 3);
@@ -69,8 +69,8 @@ TEST(PickCandidates, TheEnlargedFingersMustClearTheTargetPartToo) {
   // A 77 mm wide box in the 80 mm opening: 1.5 mm on each side. Level 2 thickens each 10 mm finger by 1 mm on
   // each side, level 3 by 2 mm: level 3 touches the part being picked.
   const mesh::TriangleMesh box = testing::MakeBox(0.077, 0.02, 0.02);
-  const scene::PartModel part(box);
-  const scene::PileModel pile = scene::PileModel::FromParts(part, {OnFloor(-0.0385, 0.02)}, scene::Bin());
+  const mesh::PartModel part(box);
+  const pile::PileModel pile = pile::PileModel::FromParts(part, {OnFloor(-0.0385, 0.02)}, pile::Bin());
   const quality::GraspSet set = testing::GraspSetFor(box, {FromAbove(0, 0.077, 0.02, 0.5)});
   const PickResult result = PlanPicks(set, pile, gripper::Gripper::Default());
   ASSERT_EQ(result.picks.size(), 1u);
@@ -80,8 +80,8 @@ TEST(PickCandidates, TheEnlargedFingersMustClearTheTargetPartToo) {
 
 TEST(PickCandidates, RefusesIndicesOutsideThePileAndRepeats) {
   const mesh::TriangleMesh box = testing::MakeBox(0.04, 0.04, 0.02);
-  const scene::PartModel part(box);
-  const scene::PileModel pile = scene::PileModel::FromParts(part, {OnFloor(0.0, 0.04), OnFloor(0.1, 0.04)});
+  const mesh::PartModel part(box);
+  const pile::PileModel pile = pile::PileModel::FromParts(part, {OnFloor(0.0, 0.04), OnFloor(0.1, 0.04)});
   const quality::GraspSet set = testing::GraspSetFor(box, {FromAbove(0, 0.04, 0.04, 0.5)});
   PickOptions options;
   options.candidates = {2};

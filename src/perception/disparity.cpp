@@ -1,0 +1,81 @@
+#include "bestpick/perception/disparity.hpp"
+
+#include <cmath>
+
+#include <opencv2/calib3d.hpp>
+
+#include "bestpick/core/error.hpp"
+
+namespace bestpick::perception {
+namespace {
+
+int SgbmMode(const std::string& mode, const std::string& what) {
+  if (mode == "sgbm") return cv::StereoSGBM::MODE_SGBM;
+  if (mode == "hh") return cv::StereoSGBM::MODE_HH;
+  if (mode == "3way") return cv::StereoSGBM::MODE_SGBM_3WAY;
+  throw InputError(what + ".mode: expected 'sgbm', 'hh' or '3way', got '" + mode + "'");
+}
+
+}  // namespace
+
+void SgbmParameters::Validate(const std::string& what) const {
+  if (num_disparities <= 0 || num_disparities % 16 != 0) {
+    throw InputError(what + ".num_disparities: expected a positive multiple of 16, got " +
+                     std::to_string(num_disparities));
+  }
+  if (block_size < 1 || block_size > 255 || block_size % 2 == 0) {
+    throw InputError(what + ".block_size: expected an odd number in 1..255, got " + std::to_string(block_size));
+  }
+  if (p1 < 0 || p2 < 0 || (p1 > 0 && p2 > 0 && p2 <= p1)) {
+    throw InputError(what + ".p1/p2: expected 0 (automatic) or 0 < p1 < p2, got " + std::to_string(p1) + ", " +
+                     std::to_string(p2));
+  }
+  if (pre_filter_cap < 1 || uniqueness_ratio < 0 || speckle_window_size < 0 || speckle_range < 0) {
+    throw InputError(what + ": expected pre_filter_cap >= 1 and non-negative uniqueness_ratio, "
+                            "speckle_window_size, speckle_range");
+  }
+  SgbmMode(mode, what);
+}
+
+ImageF ComputeDisparity(const ImageU8& left, const ImageU8& right, const SgbmParameters& parameters) {
+  parameters.Validate();
+  if (left.size() == 0 || right.size() == 0) throw InputError("stereo pair: the images are empty");
+  if (left.rows() != right.rows() || left.cols() != right.cols()) {
+    throw InputError("stereo pair: the left image is " + std::to_string(left.cols()) + " x " +
+                     std::to_string(left.rows()) + ", the right one " + std::to_string(right.cols()) + " x " +
+                     std::to_string(right.rows()) + ": expected the same size");
+  }
+  const int block = parameters.block_size;
+  const int p1 = parameters.p1 > 0 ? parameters.p1 : 8 * block * block;
+  const int p2 = parameters.p2 > 0 ? parameters.p2 : 32 * block * block;
+  cv::Ptr<cv::StereoSGBM> sgbm = cv::StereoSGBM::create(
+      parameters.min_disparity, parameters.num_disparities, block, p1, p2, parameters.disp12_max_diff,
+      parameters.pre_filter_cap, parameters.uniqueness_ratio, parameters.speckle_window_size,
+      parameters.speckle_range, SgbmMode(parameters.mode, "stereo"));
+  const int rows = static_cast<int>(left.rows()), cols = static_cast<int>(left.cols());
+  const cv::Mat l(rows, cols, CV_8UC1, const_cast<std::uint8_t*>(left.data()));
+  const cv::Mat r(rows, cols, CV_8UC1, const_cast<std::uint8_t*>(right.data()));
+  cv::Mat fixed;  // CV_16S, disparity × 16; invalid = (min_disparity − 1) × 16
+  sgbm->compute(l, r, fixed);
+  ImageF disparity(rows, cols);
+  const float invalid = static_cast<float>(parameters.min_disparity - 1);
+  for (int v = 0; v < rows; ++v) {
+    const std::int16_t* in = fixed.ptr<std::int16_t>(v);
+    for (int u = 0; u < cols; ++u) {
+      const float d = in[u] / 16.0f;
+      disparity(v, u) = d < parameters.min_disparity ? invalid : d;
+    }
+  }
+  return disparity;
+}
+
+Mask InvalidDisparity(const ImageF& disparity, int min_disparity) {
+  Mask mask(disparity.rows(), disparity.cols());
+  for (Eigen::Index i = 0; i < disparity.size(); ++i) {
+    const float d = disparity.data()[i];
+    mask.data()[i] = !(std::isfinite(d) && d >= min_disparity);
+  }
+  return mask;
+}
+
+}  // namespace bestpick::perception

@@ -1,0 +1,288 @@
+#include "bestpick/pile/pile_model.hpp"
+
+#include <cmath>
+
+#include <fcl/geometry/shape/box.h>
+#include <fcl/narrowphase/collision.h>
+
+#include "bestpick/core/error.hpp"
+#include "bestpick/mesh/triangle_bvh.hpp"
+#include "bestpick/perception/disparity.hpp"
+#include "mesh/solid_collider_internal.hpp"
+#include "pile/instance_spheres_internal.hpp"
+
+namespace bestpick::pile {
+
+// The pile model is made of perception's maps and surfaces.
+using namespace perception;
+namespace {
+
+mesh::TriangleMesh Concatenate(const std::vector<mesh::TriangleMesh>& parts) {
+  int vertices = 0, faces = 0;
+  for (const auto& m : parts) {
+    vertices += m.num_vertices();
+    faces += m.num_faces();
+  }
+  mesh::Vertices v(vertices, 3);
+  mesh::Faces f(faces, 3);
+  int vo = 0, fo = 0;
+  for (const auto& m : parts) {
+    v.middleRows(vo, m.num_vertices()) = m.vertices();
+    f.middleRows(fo, m.num_faces()) = m.faces().array() + vo;
+    vo += m.num_vertices();
+    fo += m.num_faces();
+  }
+  return mesh::TriangleMesh(std::move(v), std::move(f));
+}
+
+// The checks every entry point makes on its map, camera and options.
+void CheckInput(const ImageF& map, const std::string& what, const StereoCamera& camera, const PileOptions& options) {
+  options.Validate();
+  camera.Validate("pile model camera");
+  if (map.size() == 0) throw InputError("pile model: the " + what + " is empty");
+  if (map.rows() != camera.intrinsics.height || map.cols() != camera.intrinsics.width) {
+    throw InputError("pile model: the " + what + " is " + std::to_string(map.cols()) + " x " +
+                     std::to_string(map.rows()) + ", the camera " + std::to_string(camera.intrinsics.width) +
+                     " x " + std::to_string(camera.intrinsics.height) + ": expected the same size");
+  }
+}
+
+}  // namespace
+
+void PileOptions::Validate(const std::string& what) const {
+  if (downsample < 1) throw InputError(what + ".downsample: expected an integer >= 1, got " + std::to_string(downsample));
+  if (!(std::isfinite(b_init_depth) && b_init_depth >= 0)) {
+    throw InputError(what + ".b_init_depth: expected a depth in metres > 0, or 0 for the nearest valid depth");
+  }
+  outliers.Validate(what + ".outliers");
+  smoothing.Validate(what + ".smoothing");
+}
+
+struct PileModel::Impl {
+  std::optional<HeightField> surface;
+  std::shared_ptr<fcl::BVHModel<fcl::OBBRSSd>> surface_fcl;  // only with SurfaceCollision::kFcl
+
+  std::optional<PartModel> part;
+  std::vector<Eigen::Isometry3d> camera_from_parts, parts_from_camera;
+  internal::InstanceSpheres instance_spheres;
+
+  std::optional<Bin> bin;
+  std::vector<fcl::Boxd> bin_boxes;
+  std::vector<Eigen::Isometry3d> camera_from_bin_boxes;
+  Eigen::Isometry3d camera_from_bin = Eigen::Isometry3d::Identity();
+
+  StageTimes times;
+  double filled_fraction = 0;
+
+  // The pipeline from a disparity-like map (fx · baseline / z) at full resolution.
+  void Build(const ImageF& map, Mask invalid, const StereoCamera& camera, const PileOptions& options);
+  void AddInstances(const std::vector<Eigen::Isometry3d>& poses, const PartModel* model,
+                    const std::string& noun = "candidate");
+  void AddBin(const std::optional<Bin>& bin, const Eigen::Isometry3d& world_from_camera, bool use);
+};
+
+void PileModel::Impl::Build(const ImageF& map, Mask invalid, const StereoCamera& camera,
+                            const PileOptions& options) {
+  StageTimer timer(times);
+  const int s = options.downsample;
+  OutlierOptions speckles = options.outliers;
+  speckles.median_radius = 0;
+  CullOutliers(map, invalid, speckles);
+  ImageF small;
+  Mask small_invalid;
+  DownsampleMap(map, invalid, s, small, small_invalid);
+  OutlierOptions median = options.outliers;
+  median.speckle_size = 0;
+  CullOutliers(small, small_invalid, median);
+  timer.Lap("cull + down-sample");
+
+  const double fb = camera.intrinsics.fx * camera.baseline;
+  double nearest = 0;  // the largest valid disparity
+  int holes = 0;
+  for (Eigen::Index i = 0; i < small.size(); ++i) {
+    if (small_invalid.data()[i]) {
+      ++holes;
+    } else {
+      nearest = std::max<double>(nearest, small.data()[i]);
+    }
+  }
+  if (holes == small.size() || !(nearest > 0)) {
+    throw InputError("pile model: the map has no valid pixel after the outlier cull");
+  }
+  filled_fraction = static_cast<double>(holes) / static_cast<double>(small.size());
+  const double b_init = options.b_init_depth > 0 ? fb / options.b_init_depth : nearest;
+  const ImageF filled = FillInvalid(small, small_invalid, b_init, options.fill).filled;
+  timer.Lap("fill");
+
+  ImageF depth(filled.rows(), filled.cols());
+  for (Eigen::Index i = 0; i < filled.size(); ++i) {
+    depth.data()[i] = static_cast<float>(fb / std::max<double>(filled.data()[i], 1e-6));
+  }
+  surface.emplace(DownsampledCamera(camera.intrinsics, s), SmoothDepth(depth, options.smoothing));
+  timer.Lap("surface");
+  if (options.surface_collision == PileOptions::SurfaceCollision::kFcl) {
+    surface_fcl = mesh::MakeFclModel(surface->Mesh());
+    timer.Lap("surface FCL tree");
+  }
+}
+
+void PileModel::Impl::AddInstances(const std::vector<Eigen::Isometry3d>& poses, const PartModel* model,
+                                   const std::string& noun) {
+  if (poses.empty()) return;
+  if (model == nullptr) {
+    throw InputError("pile model: " + std::to_string(poses.size()) + " candidates but no part mesh");
+  }
+  for (size_t i = 0; i < poses.size(); ++i) {
+    if (!poses[i].matrix().allFinite()) {
+      throw InputError("pile model: " + noun + " " + std::to_string(i) + " has a non-finite pose");
+    }
+  }
+  part = *model;
+  camera_from_parts = poses;
+  for (const auto& pose : poses) parts_from_camera.push_back(pose.inverse());
+  instance_spheres = internal::InstanceSpheres(part->mesh().bounds(), camera_from_parts);
+}
+
+void PileModel::Impl::AddBin(const std::optional<Bin>& b, const Eigen::Isometry3d& world_from_camera, bool use) {
+  if (!b || !use) return;
+  b->Validate();
+  bin = b;
+  camera_from_bin = world_from_camera.inverse() * b->world_from_bin;
+  for (int i = 0; i < Bin::kNumBoxes; ++i) {
+    Eigen::Vector3d center, half;
+    b->Box(i, center, half);
+    bin_boxes.emplace_back(2 * half);
+    camera_from_bin_boxes.push_back(camera_from_bin * Eigen::Translation3d(center));
+  }
+}
+
+PileModel::PileModel(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
+PileModel::PileModel(PileModel&&) noexcept = default;
+PileModel& PileModel::operator=(PileModel&&) noexcept = default;
+PileModel::~PileModel() = default;
+
+PileModel PileModel::FromDisparity(const ImageF& disparity, const StereoCamera& camera, double min_disparity,
+                                   const std::vector<Eigen::Isometry3d>& camera_from_parts,
+                                   const PartModel* part, const std::optional<Bin>& bin,
+                                   const PileOptions& options) {
+  CheckInput(disparity, "disparity map", camera, options);
+  auto impl = std::make_unique<Impl>();
+  impl->Build(disparity, InvalidDisparity(disparity, static_cast<int>(std::ceil(min_disparity))), camera, options);
+  impl->AddInstances(camera_from_parts, part);
+  impl->AddBin(bin, camera.world_from_left, options.use_bin);
+  return PileModel(std::move(impl));
+}
+
+PileModel PileModel::FromDepth(const ImageF& depth, const StereoCamera& camera,
+                               const std::vector<Eigen::Isometry3d>& camera_from_parts,
+                               const PartModel* part, const std::optional<Bin>& bin,
+                               const PileOptions& options) {
+  CheckInput(depth, "depth map", camera, options);
+  // The same pipeline in disparity-like units fx · baseline / z: the fill interpolates inverse depth either way.
+  const double fb = camera.intrinsics.fx * camera.baseline;
+  ImageF map(depth.rows(), depth.cols());
+  Mask invalid(depth.rows(), depth.cols());
+  for (Eigen::Index i = 0; i < depth.size(); ++i) {
+    const float z = depth.data()[i];
+    const bool ok = std::isfinite(z) && z > 0;
+    invalid.data()[i] = !ok;
+    map.data()[i] = ok ? static_cast<float>(fb / z) : 0.0f;
+  }
+  auto impl = std::make_unique<Impl>();
+  impl->Build(map, std::move(invalid), camera, options);
+  impl->AddInstances(camera_from_parts, part);
+  impl->AddBin(bin, camera.world_from_left, options.use_bin);
+  return PileModel(std::move(impl));
+}
+
+PileModel PileModel::FromParts(const PartModel& part, const std::vector<Eigen::Isometry3d>& frame_from_parts,
+                               const std::optional<Bin>& bin) {
+  auto impl = std::make_unique<Impl>();
+  // No surface: only the parts (every one of them, not just the candidates) and the bin occupy space. The frame
+  // plays the camera's role, so the bin's world_from_bin is taken in it (world_from_camera = identity).
+  impl->AddInstances(frame_from_parts, &part, "part");
+  impl->part = part;  // also for an empty pile: the part a grasp set is checked against
+  impl->AddBin(bin, Eigen::Isometry3d::Identity(), true);
+  return PileModel(std::move(impl));
+}
+
+void PileModel::PrependStageTimes(const StageTimes& earlier) {
+  impl_->times.insert(impl_->times.begin(), earlier.begin(), earlier.end());
+}
+
+bool PileModel::has_surface() const { return impl_->surface.has_value(); }
+const HeightField& PileModel::surface() const {
+  if (!impl_->surface) throw Error("PileModel::surface: this pile model has no surface (made by FromParts)");
+  return *impl_->surface;
+}
+const PartModel* PileModel::part() const { return impl_->part ? &*impl_->part : nullptr; }
+int PileModel::num_instances() const { return static_cast<int>(impl_->camera_from_parts.size()); }
+const std::vector<Eigen::Isometry3d>& PileModel::camera_from_parts() const { return impl_->camera_from_parts; }
+bool PileModel::has_bin() const { return impl_->bin.has_value(); }
+const StageTimes& PileModel::stage_times() const { return impl_->times; }
+double PileModel::filled_fraction() const { return impl_->filled_fraction; }
+
+mesh::TriangleMesh PileModel::Mesh() const {
+  std::vector<mesh::TriangleMesh> pieces;
+  if (impl_->surface) pieces.push_back(impl_->surface->Mesh());
+  for (const auto& pose : impl_->camera_from_parts) pieces.push_back(impl_->part->mesh().Transformed(pose));
+  if (impl_->bin) {
+    pieces.push_back(impl_->bin->Mesh().Transformed(impl_->camera_from_bin));
+  }
+  return Concatenate(pieces);
+}
+
+bool PileModel::Collides(const Eigen::Vector3d& size, const Eigen::Isometry3d& camera_from_box) const {
+  if (!camera_from_box.matrix().allFinite()) throw InputError("box pose: expected finite values");
+  if (!(size.allFinite() && (size.array() > 0).all())) {
+    throw InputError("box size: expected three finite lengths > 0");
+  }
+  const Impl& impl = *impl_;
+  if (!impl.surface) {
+    // FromParts(): no surface, only the instances and the bin below.
+  } else if (impl.surface_fcl) {
+    if (impl.surface->BoxBehindSurface(size, camera_from_box)) return true;
+    const fcl::Boxd box(size);
+    fcl::CollisionRequestd request;
+    fcl::CollisionResultd result;
+    fcl::collide(&box, fcl::Transform3d(camera_from_box.matrix()), impl.surface_fcl.get(),
+                 fcl::Transform3d::Identity(), request, result);
+    if (result.isCollision()) return true;
+  } else if (impl.surface->BoxCollides(size, camera_from_box)) {
+    return true;
+  }
+  const bool hits_an_instance =
+      impl.instance_spheres.AnyNear(camera_from_box.translation(), 0.5 * size.norm(), [&](int i) {
+        return impl.part->BoxCollides(size, impl.parts_from_camera[i] * camera_from_box);
+      });
+  if (hits_an_instance) return true;
+  const fcl::Boxd box(size);
+  fcl::CollisionRequestd request;
+  for (size_t i = 0; i < impl.bin_boxes.size(); ++i) {
+    fcl::CollisionResultd result;
+    fcl::collide(&box, fcl::Transform3d(camera_from_box.matrix()), &impl.bin_boxes[i],
+                 fcl::Transform3d(impl.camera_from_bin_boxes[i].matrix()), request, result);
+    if (result.isCollision()) return true;
+  }
+  return false;
+}
+
+std::vector<std::uint8_t> PileModel::CollidesMany(const Eigen::Vector3d& size,
+                                                  const std::vector<Eigen::Isometry3d>& camera_from_boxes) const {
+  // Check every argument here: nothing may throw inside the parallel loop.
+  if (!(size.allFinite() && (size.array() > 0).all())) {
+    throw InputError("box size: expected three finite lengths > 0");
+  }
+  for (size_t i = 0; i < camera_from_boxes.size(); ++i) {
+    if (!camera_from_boxes[i].matrix().allFinite()) {
+      throw InputError("box poses[" + std::to_string(i) + "]: expected finite values");
+    }
+  }
+  std::vector<std::uint8_t> out(camera_from_boxes.size());
+  const int n = static_cast<int>(camera_from_boxes.size());
+#pragma omp parallel for schedule(dynamic, 64)
+  for (int i = 0; i < n; ++i) out[i] = Collides(size, camera_from_boxes[i]);
+  return out;
+}
+
+}  // namespace bestpick::pile
