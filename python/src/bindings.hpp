@@ -9,6 +9,7 @@
 #include <pybind11/pybind11.h>
 
 #include "bestpick/picks/clear_picks.hpp"
+#include "bestpick/quality/generate_options.hpp"
 #include "bestpick/mesh/part_model.hpp"
 #include "bestpick/pile/pile_model.hpp"
 
@@ -22,6 +23,9 @@ int IntArgument(const pybind11::handle& value, const std::string& name, int lo, 
 /// A bestpick.Mesh or a bestpick.PartModel as a part model; nullopt for None.
 /// \throws InputError "part: expected a bestpick.Mesh or a bestpick.PartModel"
 std::optional<mesh::PartModel> PartArg(const pybind11::object& part);
+/// GenerateOptions from `options` (a GenerateOptions or None: the defaults) with `keywords` (parameter names or
+/// keywords, e.g. step=0.006, edges=8) set on it, each checked.
+quality::GenerateOptions GenerateOptionsArg(const pybind11::object& options, const pybind11::kwargs& keywords);
 /// Stage times as a list of (name, seconds) tuples.
 pybind11::list StageList(const pile::StageTimes& times);
 /// The pick options shared by plan_picks and run_cycle.
@@ -39,6 +43,7 @@ void DefineMesh(pybind11::module_& m);
 void DefineGripper(pybind11::module_& m);
 void DefineGrasp(pybind11::module_& m);
 void DefineQuality(pybind11::module_& m);
+void DefineGenerateOptions(pybind11::module_& m);  // the grasp-generation parameters
 void DefineSkeleton(pybind11::module_& m);  // the curve skeleton and the automatic wire-frame
 void DefineShapes(pybind11::module_& m);    // extrusions, revolutions, example parts, solid preparation, resting poses
 void DefineScene(pybind11::module_& m);   // cameras, bin, images, disparity, scene files

@@ -18,12 +18,6 @@ using quality::GraspSet;
 
 namespace {
 
-quality::EpsilonMethod ParseMethod(const std::string& method) {
-  if (method == "fast") return quality::EpsilonMethod::kFast;
-  if (method == "qhull") return quality::EpsilonMethod::kQhull;
-  throw InputError("method: expected 'fast' or 'qhull', got '" + method + "'");
-}
-
 template <typename Get>
 py::array_t<double> Column(const GraspSet& set, const Get& get) {
   py::array_t<double> out(static_cast<py::ssize_t>(set.grasps.size()));
@@ -182,40 +176,26 @@ void DefineGrasp(py::module_& m) {
   m.attr("MAX_GRID_SAMPLES") = grasp::kMaxGridSamples;
   m.def(
       "generate_grasps",
-      [](const mesh::TriangleMesh& part, const mesh::Wireframe* wireframe, const gripper::Gripper& gripper,
-         double step, double epsilon, double gamma, double mu, const py::object& edges, double contact_spacing,
-         double angle_step,
-         const std::string& method, const std::string& contact_model, const std::string& wireframe_method) {
-        quality::GenerateOptions o;
-        o.step = step;
-        o.epsilon = epsilon;
-        o.gamma = gamma;
-        o.mu = mu;
-        o.cone_edges = IntArgument(edges, "edges", 3, quality::kMaxConeEdges);
-        o.contact_spacing = contact_spacing;
-        o.angle_step = angle_step;
-        o.method = ParseMethod(method);
-        o.contact_model = quality::ParseContactModel(contact_model);
-        o.wireframe_method = mesh::ParseWireframeMethod(wireframe_method);
+      [](const py::object& part, const mesh::Wireframe* wireframe, const gripper::Gripper& gripper,
+         const py::object& options, const py::kwargs& keywords) {
+        const quality::GenerateOptions o = GenerateOptionsArg(options, keywords);
+        const mesh::PartModel model = *PartArg(part);
         py::gil_scoped_release release;
-        return wireframe ? quality::GenerateGrasps(part, *wireframe, gripper, o)
-                         : quality::GenerateGrasps(part, gripper, o);
+        return wireframe ? quality::GenerateGrasps(model, *wireframe, gripper, o)
+                         : quality::GenerateGrasps(model, gripper, o);
       },
-      py::arg("part"), py::arg("wireframe") = nullptr, py::arg("gripper"), py::arg("step") = 0.003,
-      py::arg("epsilon") = 0.003, py::arg("gamma") = 2.0, py::arg("mu") = 0.5, py::arg("edges") = 8,
-      py::arg("contact_spacing") = 0.0, py::arg("angle_step") = 0.0, py::arg("method") = "fast",
-      py::arg("contact_model") = "plane", py::arg("wireframe_method") = "auto",
-      "The ranked robust grasp set of a part along a wire-frame (DESIGN §4); without one (wireframe=None) the "
-      "wire-frame is chosen from the part's shape (wireframe_method 'auto', 'curve', 'plate' or 'ring'). Lengths in "
-      "metres; angle_step 0 means Δd / r_avg; method 'fast' or 'qhull' for the epsilon quality; contact_model "
-      "'plane' (the paper's Ψ_g) or 'pad' (the whole finger pads). A mesh that is not a solid is repaired or wrapped "
-      "first (GraspSet.analysis['preparation'] says how).");
+      py::arg("part"), py::arg("wireframe") = nullptr, py::arg("gripper"), py::arg("options") = py::none(),
+      "The ranked robust grasp set of a part (a Mesh or a PartModel) along a wire-frame (DESIGN §4); without one "
+      "(wireframe=None) the wire-frame is chosen from the part's shape (wireframe_method). The parameters are "
+      "those of GenerateOptions, given as options= and/or as keywords (step=0.006, mu=0.3, edges=8, "
+      "contact_model='pad', ...; GenerateOptions.parameters() lists them). A mesh that is not a solid is repaired or "
+      "wrapped first (GraspSet.analysis['preparation'] says how).");
 
   m.def(
       "evaluate_grasps",
-      [](const mesh::TriangleMesh& part, const gripper::Gripper& gripper, const std::vector<Eigen::Matrix4d>& poses,
-         std::vector<std::string> names, const GraspSet* reference, double step, double angle_step, double epsilon,
-         double gamma, double mu, const py::object& edges) {
+      [](const py::object& part, const gripper::Gripper& gripper, const std::vector<Eigen::Matrix4d>& poses,
+         std::vector<std::string> names, const GraspSet* reference, const py::object& options,
+         const py::kwargs& keywords) {
         if (!names.empty() && names.size() != poses.size())
           throw InputError("names: expected one per pose (" + std::to_string(poses.size()) + "), got " +
                            std::to_string(names.size()));
@@ -223,23 +203,18 @@ void DefineGrasp(py::module_& m) {
         for (size_t i = 0; i < poses.size(); ++i)
           given.push_back({names.empty() ? "grasp " + std::to_string(i) : names[i],
                            PoseFromMatrix(poses[i], "poses[" + std::to_string(i) + "]")});
+        const quality::GenerateOptions o = GenerateOptionsArg(options, keywords);
+        const mesh::PartModel model = *PartArg(part);
         py::gil_scoped_release release;
-        if (reference) return quality::EvaluateGrasps(part, gripper, given, *reference);
-        quality::GenerateOptions o;
-        o.step = step;
-        o.angle_step = angle_step;
-        o.epsilon = epsilon;
-        o.gamma = gamma;
-        o.mu = mu;
-        o.cone_edges = IntArgument(edges, "edges", 3, quality::kMaxConeEdges);
-        return quality::EvaluateGrasps(part, gripper, given, o);
+        if (reference) return quality::EvaluateGrasps(model, gripper, given, *reference);
+        return quality::EvaluateGrasps(model, gripper, given, o);
       },
       py::arg("part"), py::arg("gripper"), py::arg("poses"), py::arg("names") = std::vector<std::string>{},
-      py::arg("reference") = nullptr, py::arg("step") = 0.003, py::arg("angle_step") = 0.3,
-      py::arg("epsilon") = 0.003, py::arg("gamma") = 2.0, py::arg("mu") = 0.5, py::arg("edges") = 8,
+      py::arg("reference") = nullptr, py::arg("options") = py::none(),
       "Evaluates given grasp poses (4x4, part frame) with the generator's code. With a reference set (same part and "
-      "gripper) its parameters and normalisation are used, so Q compares with it; without one the keyword "
-      "parameters are used and Q is normalised over the given grasps. An unstable grasp has Q = −1.");
+      "gripper) its parameters and normalisation are used, so Q compares with it; without one the parameters are "
+      "those of generate_grasps (options= and/or keywords; angle_step 0 = automatic, as generation chooses it) and "
+      "Q is normalised over the given grasps. An unstable grasp has Q = −1.");
 
   m.def(
       "load_grasp_poses",

@@ -11,6 +11,7 @@ PYBIND11_MODULE(_core, m) {
   bestpick::python::DefineSkeleton(m);
   bestpick::python::DefineShapes(m);
   bestpick::python::DefineQuality(m);
+  bestpick::python::DefineGenerateOptions(m);
   bestpick::python::DefineGrasp(m);
   bestpick::python::DefineScene(m);
   bestpick::python::DefineRender(m);

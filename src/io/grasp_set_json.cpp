@@ -9,6 +9,7 @@
 #include "bestpick/core/file_io.hpp"
 #include "bestpick/core/units.hpp"
 #include "bestpick/quality/generate.hpp"
+#include "bestpick/quality/generate_options.hpp"
 #include "core/json_internal.hpp"
 
 namespace bestpick::io {
@@ -24,7 +25,6 @@ constexpr int kVersion = 1;
 // A unit normal or quaternion written by bestpick is unit to ~1e-15; a hand-edited one may be rounded.
 constexpr double kUnitTolerance = 1e-3;
 // The friction cone's edges: each one is a wrench per contact, so a damaged count would size the quality's work.
-using quality::kMaxConeEdges;  // what GenerateGrasps accepts
 // The angle steps' counts: a full turn in steps of 1e-4 rad is 62 832.
 constexpr int kMaxAngleSteps = 1'000'000;
 // A content hash, as quality::ContentHash() writes it: "fnv1a64:" and 16 lower-case hex digits.
@@ -70,43 +70,49 @@ quality::ContactMatrix ParseRows(const internal::JsonView& rows, bool normals) {
   return m;
 }
 
+// The recorded generation parameters (quality::GenerateParameters(), in its order), then what was derived.
 Json ParametersToJson(const quality::GraspParameters& p) {
-  return {{"step", p.step},
-          {"epsilon", p.epsilon},
-          {"contact_spacing", p.contact_spacing},
-          {"contact_model", quality::ContactModelName(p.contact_model)},
-          {"gamma", p.gamma},
-          {"mu", p.mu},
-          {"cone_edges", p.cone_edges},
-          {"s_min_factor", p.s_min_factor},
-          {"r_avg", p.r_avg},
-          {"delta_theta", p.delta_theta},
-          {"delta_phi", p.delta_phi},
-          {"n_theta", p.n_theta},
-          {"n_phi", p.n_phi},
-          {"center_of_mass", internal::VectorToJson(p.center_of_mass)},
-          {"rho", p.rho},
-          {"s_min", p.s_min},
-          {"q_max", p.q_max},
-          {"r_max", p.r_max}};
+  quality::GenerateOptions recorded;
+  static_cast<quality::GenerationParameters&>(recorded) = p;
+  Json j = Json::object();
+  for (const quality::GenerateParameter& parameter : quality::GenerateParameters()) {
+    if (!parameter.recorded) continue;
+    const quality::ParameterValue value = parameter.Get(recorded);
+    if (parameter.kind == quality::ParameterKind::kChoice)
+      j[parameter.name] = std::get<std::string>(value);
+    else if (parameter.kind == quality::ParameterKind::kInteger)
+      j[parameter.name] = static_cast<int>(std::get<double>(value));
+    else
+      j[parameter.name] = std::get<double>(value);
+  }
+  j["r_avg"] = p.r_avg;
+  j["delta_theta"] = p.delta_theta;
+  j["delta_phi"] = p.delta_phi;
+  j["n_theta"] = p.n_theta;
+  j["n_phi"] = p.n_phi;
+  j["center_of_mass"] = internal::VectorToJson(p.center_of_mass);
+  j["rho"] = p.rho;
+  j["s_min"] = p.s_min;
+  j["q_max"] = p.q_max;
+  j["r_max"] = p.r_max;
+  return j;
 }
 
 quality::GraspParameters ParametersFromJson(const internal::JsonView& j) {
-  quality::GraspParameters p;
-  p.step = j.field("step").length();
-  p.epsilon = j.field("epsilon").in_range(0, internal::kMaxCoordinate);
-  p.contact_spacing = j.field("contact_spacing").in_range(0, internal::kMaxCoordinate);
-  // Optional: files written before the pad model existed used the plane.
-  if (j.has("contact_model")) {
-    const internal::JsonView model = j.field("contact_model");
-    const std::string name = model.string();
-    if (name != "plane" && name != "pad") model.Fail("\"plane\" or \"pad\"");
-    p.contact_model = quality::ParseContactModel(name);
+  quality::GenerateOptions recorded;
+  for (const quality::GenerateParameter& parameter : quality::GenerateParameters()) {
+    if (!parameter.recorded) continue;
+    // Optional: files written before the pad model existed used the plane (the default).
+    if (parameter.name == "contact_model" && !j.has(parameter.name)) continue;
+    const internal::JsonView field = j.field(parameter.name);
+    const quality::ParameterValue value = parameter.kind == quality::ParameterKind::kChoice
+                                              ? quality::ParameterValue(field.string())
+                                              : quality::ParameterValue(field.number());
+    if (!parameter.Accepts(value)) field.Fail(parameter.Expected());
+    parameter.Set(recorded, value);
   }
-  p.gamma = j.field("gamma").number();
-  p.mu = j.field("mu").in_range(0, std::numeric_limits<double>::max());
-  p.cone_edges = j.field("cone_edges").integer(3, kMaxConeEdges);
-  p.s_min_factor = j.field("s_min_factor").positive();
+  quality::GraspParameters p;
+  static_cast<quality::GenerationParameters&>(p) = recorded;
   p.r_avg = j.field("r_avg").in_range(0, internal::kMaxCoordinate);
   p.delta_theta = j.field("delta_theta").in_range(0, 2 * M_PI);
   p.delta_phi = j.field("delta_phi").in_range(0, 2 * M_PI);

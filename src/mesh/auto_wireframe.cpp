@@ -141,23 +141,6 @@ std::vector<Segment> Apply(WireframeMethod method, const TriangleMesh& solid, co
 
 }  // namespace
 
-const char* WireframeMethodName(WireframeMethod method) {
-  switch (method) {
-    case WireframeMethod::kAuto: return "auto";
-    case WireframeMethod::kCurve: return "curve";
-    case WireframeMethod::kPlate: return "plate";
-    case WireframeMethod::kRing: return "ring";
-  }
-  return "?";
-}
-
-WireframeMethod ParseWireframeMethod(const std::string& name) {
-  for (const WireframeMethod m :
-       {WireframeMethod::kAuto, WireframeMethod::kCurve, WireframeMethod::kPlate, WireframeMethod::kRing})
-    if (name == WireframeMethodName(m)) return m;
-  throw InputError("wire-frame method: expected auto, curve, plate or ring, got '" + name + "'");
-}
-
 std::vector<std::string> AutoWireframe::Describe() const {
   std::vector<std::string> lines;
   for (size_t i = 0; i < solids.size(); ++i) {

@@ -34,25 +34,7 @@ namespace bestpick::quality {
 
 namespace {
 
-void CheckOptions(const GenerateOptions& o) {
-  auto positive = [](double x) { return std::isfinite(x) && x > 0; };
-  BESTPICK_CHECK_ARG(positive(o.step), "step must be finite and > 0 [m], got " + std::to_string(o.step));
-  BESTPICK_CHECK_ARG(std::isfinite(o.angle_step) && o.angle_step >= 0,
-                     "angle step must be finite and >= 0 [rad] (0: automatic), got " + std::to_string(o.angle_step));
-  BESTPICK_CHECK_ARG(std::isfinite(o.epsilon) && o.epsilon >= 0,
-                     "epsilon must be finite and >= 0 [m], got " + std::to_string(o.epsilon));
-  // Spacing: 0 (the extreme points only) or a plausible length; 1e-9 m would make 10^7 contacts of every piece.
-  BESTPICK_CHECK_ARG(o.contact_spacing == 0 || (std::isfinite(o.contact_spacing) && o.contact_spacing >= kMinPartSize &&
-                                                o.contact_spacing <= kMaxPartSize),
-                     "contact spacing must be 0 or between " + FormatLength(kMinPartSize) + " and " +
-                         FormatLength(kMaxPartSize) + ", got " + FormatLength(o.contact_spacing));
-  BESTPICK_CHECK_ARG(std::isfinite(o.gamma) && o.gamma >= 1, "gamma must be finite and >= 1, got " + std::to_string(o.gamma));
-  BESTPICK_CHECK_ARG(std::isfinite(o.mu) && o.mu >= 0, "mu must be finite and >= 0, got " + std::to_string(o.mu));
-  // The wrench space's hull grows with the edges: 64 take minutes on the demo part, 10^6 for ever.
-  BESTPICK_CHECK_ARG(o.cone_edges >= 3 && o.cone_edges <= kMaxConeEdges,
-                     "cone edges must be 3 to " + std::to_string(kMaxConeEdges) + ", got " + std::to_string(o.cone_edges));
-  BESTPICK_CHECK_ARG(positive(o.s_min_factor), "s_min factor must be finite and > 0, got " + std::to_string(o.s_min_factor));
-}
+void CheckOptions(const GenerateOptions& o) { CheckGenerateOptions(o); }
 
 // Refuses a part of implausible size or place (kMinPartSize, kMaxPartSize, kMaxPartOffset) before any work.
 void CheckPartPlausible(const mesh::TriangleMesh& part) {
@@ -100,14 +82,7 @@ void CheckWireframeNearPart(const mesh::Wireframe& wireframe, const mesh::Triang
 // The inputs of a run as the grasp set records them (the derived fields are filled in later).
 GraspParameters ParametersOf(const GenerateOptions& options) {
   GraspParameters p;
-  p.step = options.step;
-  p.epsilon = options.epsilon;
-  p.contact_spacing = options.contact_spacing;
-  p.contact_model = options.contact_model;
-  p.gamma = options.gamma;
-  p.mu = options.mu;
-  p.cone_edges = options.cone_edges;
-  p.s_min_factor = options.s_min_factor;
+  static_cast<GenerationParameters&>(p) = options;
   return p;
 }
 
@@ -244,14 +219,6 @@ bool ParallelOverPoses(std::int64_t n, const RatedPart& part, const gripper::Gri
 }
 
 }  // namespace
-
-const char* ContactModelName(ContactModel model) { return model == ContactModel::kPad ? "pad" : "plane"; }
-
-ContactModel ParseContactModel(const std::string& name) {
-  if (name == "plane") return ContactModel::kPlane;
-  if (name == "pad") return ContactModel::kPad;
-  throw InputError("contact model: expected 'plane' or 'pad', got '" + name + "'");
-}
 
 std::string ContentHash(const mesh::TriangleMesh& mesh) { return mesh::ComputeContentHash(mesh); }
 
@@ -431,15 +398,8 @@ namespace {
 
 GenerateOptions OptionsOf(const GraspParameters& p) {
   GenerateOptions options;
-  options.step = p.step;
+  static_cast<GenerationParameters&>(options) = p;
   options.angle_step = p.delta_theta;
-  options.epsilon = p.epsilon;
-  options.contact_spacing = p.contact_spacing;
-  options.contact_model = p.contact_model;
-  options.gamma = p.gamma;
-  options.mu = p.mu;
-  options.cone_edges = p.cone_edges;
-  options.s_min_factor = p.s_min_factor;
   return options;
 }
 
@@ -532,10 +492,20 @@ GraspSet EvaluateGrasps(const mesh::PartModel& part, const gripper::Gripper& gri
 GraspSet EvaluateGrasps(const mesh::PartModel& part, const gripper::Gripper& gripper,
                         const std::vector<GraspPose>& poses, const GenerateOptions& options) {
   CheckOptions(options);
-  BESTPICK_CHECK_ARG(options.angle_step > 0,
-                     "evaluating grasps without a reference set needs an angle step > 0 for the stencil");
   GraspParameters p = ParametersOf(options);
-  p.delta_theta = p.delta_phi = options.angle_step;
+  if (options.angle_step > 0) {
+    p.delta_theta = p.delta_phi = options.angle_step;
+  } else {
+    // Automatic, as generation would choose it: Δd / r_avg along the wire-frame made from the part's shape.
+    mesh::AutoWireframeOptions wire;
+    wire.method = options.wireframe_method;
+    wire.step = options.step;
+    const mesh::Wireframe wireframe = mesh::ComputeWireframe(part.mesh(), wire).wireframe;
+    p.r_avg = grasp::MeanSurfaceDistance(part.surface(), wireframe);
+    const grasp::SamplingGrid grid(wireframe, options.step, std::min(options.step / p.r_avg, 3.14159265358979323846));
+    p.delta_theta = grid.delta_theta();
+    p.delta_phi = grid.delta_phi();
+  }
   std::vector<double> spread;
   GraspSet set = EvaluatePoses(part, gripper, poses, p, spread);
   // Normalise over the set itself: s_min from its stable grasps' median q, q_max and r_max over them.

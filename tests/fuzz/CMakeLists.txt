@@ -40,20 +40,19 @@ list(APPEND FUZZ_LOADER_SOURCES
   ${BESTPICK_ROOT}/src/mesh/mesh_readers.cpp
   ${BESTPICK_ROOT}/src/mesh/triangle_mesh.cpp
   ${BESTPICK_ROOT}/src/mesh/wireframe.cpp
+  ${BESTPICK_ROOT}/src/mesh/wireframe_method.cpp
+  ${BESTPICK_ROOT}/src/quality/generate_options.cpp
   ${BESTPICK_ROOT}/src/gripper/gripper.cpp
   ${BESTPICK_ROOT}/src/pile/bin.cpp
   ${BESTPICK_ROOT}/src/perception/camera.cpp
   ${BESTPICK_ROOT}/src/perception/disparity.cpp)
 # Building a pile model from a scene is not a loader (and needs the whole pile module).
 list(FILTER FUZZ_LOADER_SOURCES EXCLUDE REGEX "/io/pile_from_scene\\.cpp$")
-# The grasp-set reader needs quality/generate.cpp for the contact-model names only. It is compiled with the
-# sanitizers but without coverage, and in function sections: --gc-sections then drops the generator itself, whose
-# callees (CGAL, fcl, qhull) are not built here. (Coverage tables would keep every function alive.)
-set(FUZZ_SUPPORT_SOURCES ${BESTPICK_ROOT}/src/quality/generate.cpp)
-
-add_library(bestpick_fuzz_support STATIC ${FUZZ_LOADER_SOURCES} ${FUZZ_SUPPORT_SOURCES})
+# The grasp-set reader checks the recorded parameters against quality/generate_options.cpp's table, which needs
+# only the names of the wire-frame methods (mesh/wireframe_method.cpp), not the generator.
+add_library(bestpick_fuzz_support STATIC ${FUZZ_LOADER_SOURCES})
 target_include_directories(bestpick_fuzz_support PUBLIC ${BESTPICK_ROOT}/include ${BESTPICK_ROOT}/src)
-target_compile_options(bestpick_fuzz_support PRIVATE ${SANITIZERS} -ffunction-sections -fdata-sections)
+target_compile_options(bestpick_fuzz_support PRIVATE ${SANITIZERS})
 set_source_files_properties(${FUZZ_LOADER_SOURCES} PROPERTIES COMPILE_OPTIONS -fsanitize=fuzzer-no-link)
 # assimp's child process gets 5 s, well inside libFuzzer's time-out for one input (the product's is 60 s).
 target_compile_definitions(bestpick_fuzz_support PRIVATE BESTPICK_VERSION="fuzz" BESTPICK_CHILD_SECONDS_CAP=5)
@@ -75,6 +74,6 @@ foreach(line IN LISTS FUZZ_TARGET_LINES)
   add_executable(fuzz_${name} ${CMAKE_CURRENT_SOURCE_DIR}/fuzz_main.cpp)
   target_compile_definitions(fuzz_${name} PRIVATE BESTPICK_FUZZ_TARGET="${name}" BESTPICK_FUZZ_EXTENSION="${extension}")
   target_compile_options(fuzz_${name} PRIVATE ${SANITIZERS})
-  target_link_options(fuzz_${name} PRIVATE -fsanitize=fuzzer,address,undefined -Wl,--gc-sections)
+  target_link_options(fuzz_${name} PRIVATE -fsanitize=fuzzer,address,undefined)
   target_link_libraries(fuzz_${name} PRIVATE bestpick_fuzz_harness)
 endforeach()

@@ -10,6 +10,7 @@
 #include "bestpick/mesh/part_model.hpp"
 #include "bestpick/mesh/triangle_mesh.hpp"
 #include "bestpick/mesh/wireframe.hpp"
+#include "bestpick/quality/generate_options.hpp"
 #include "bestpick/quality/grasp_set.hpp"
 
 namespace bestpick::quality {
@@ -20,23 +21,9 @@ namespace bestpick::quality {
 inline constexpr double kMinPartSize = 1e-4;
 inline constexpr double kMaxPartSize = 10.0;
 inline constexpr double kMaxPartOffset = 10.0;
-/// The most edges of the linearised friction cone (GenerateOptions::cone_edges).
+/// The most edges of the linearised friction cone (GenerateOptions::cone_edges; GenerateParameters() has the range).
 inline constexpr int kMaxConeEdges = 32;
 
-/// Options of GenerateGrasps() and EvaluateGrasps().
-struct GenerateOptions {
-  double step = 0.003;            ///< Δd [m] (the robot's positional accuracy; 3 mm in the paper)
-  double angle_step = 0.0;        ///< nominal Δθ = Δφ [rad]; 0: Δd / r_avg (DESIGN §4)
-  double epsilon = 0.003;         ///< ε, soft-finger tolerance [m]
-  double contact_spacing = 0.0;   ///< 0: contacts at section end points; else sampled this far apart, 0.1 mm to 10 m
-  ContactModel contact_model = ContactModel::kPlane;  ///< the paper's plane Ψ_g, or the whole finger pads
-  mesh::WireframeMethod wireframe_method = mesh::WireframeMethod::kAuto;  ///< when no wire-frame is given
-  double gamma = 2.0;             ///< γ of Q = q̂^γ · r̂, > 1
-  double mu = 0.5;                ///< friction coefficient, >= 0
-  int cone_edges = 8;             ///< friction cone edges, 3 to kMaxConeEdges
-  double s_min_factor = 1e-3;     ///< s_min = factor × median q of the stable samples
-  EpsilonMethod method = EpsilonMethod::kFast;
-};
 
 /// The ranked robust grasp set {G_FULL} of a part (closed mesh, part frame) along a wire-frame. Parallel over
 /// samples (OpenMP) and deterministic: the same set, bit for bit, for any number of threads. Reports progress as
@@ -83,7 +70,8 @@ GraspSet EvaluateGrasps(const mesh::TriangleMesh& part, const gripper::Gripper& 
 GraspSet EvaluateGrasps(const mesh::PartModel& part, const gripper::Gripper& gripper,
                         const std::vector<GraspPose>& poses, const GraspSet& reference);
 
-/// The same without a reference: the stencil steps are options.step and options.angle_step (> 0) and Q is normalised
+/// The same without a reference: the stencil steps are options.step and options.angle_step (0: automatic, Δd / r_avg
+/// along the automatic wire-frame, as GenerateGrasps() without a wire-frame would choose) and Q is normalised
 /// over the given grasps' stable members themselves (s_min, q_max, r_max from them). Q then ranks the given grasps
 /// among themselves but does not compare with a generated set.
 GraspSet EvaluateGrasps(const mesh::TriangleMesh& part, const gripper::Gripper& gripper,

@@ -12,6 +12,7 @@
 
 #include "bestpick/grasp/sampling_grid.hpp"
 #include "bestpick/quality/epsilon.hpp"
+#include "bestpick/quality/generate_options.hpp"
 #include "bestpick/quality/grasp_set_analysis.hpp"
 
 namespace bestpick::quality {
@@ -30,28 +31,8 @@ struct Grasp {
   double Q = -1;                           ///< overall quality q̂^γ · r̂, −1 when unstable
 };
 
-/// Where the fingers touch the part (DESIGN §4).
-enum class ContactModel {
-  kPlane,  ///< the paper's: the section of the part by the plane Ψ_g (z = 0 of g), each pad a line
-  kPad,    ///< beyond the paper: the part's extreme points along ±x anywhere in the pads' footprint (|y| <= b/2,
-           ///< from the fingertip z = +tip back along the finger length L), within ε
-};
-
-/// "plane" or "pad".
-const char* ContactModelName(ContactModel model);
-/// \throws InputError for a name other than "plane" or "pad"
-ContactModel ParseContactModel(const std::string& name);
-
 /// Everything that decided the grasps: inputs, derived grid steps, normalisation.
-struct GraspParameters {
-  double step = 0.003;              ///< Δd [m]
-  double epsilon = 0.003;           ///< ε [m]
-  double contact_spacing = 0.0;     ///< 0: section end points; > 0: sampled contacts [m]
-  ContactModel contact_model = ContactModel::kPlane;  ///< how contacts were found
-  double gamma = 2.0;               ///< γ of Q
-  double mu = 0.5;                  ///< friction coefficient
-  int cone_edges = 8;               ///< friction cone edges
-  double s_min_factor = 1e-3;       ///< s_min = factor × median stable q
+struct GraspParameters : GenerationParameters {
   double r_avg = 0;                 ///< mean surface distance to the wire-frame [m]
   double delta_theta = 0, delta_phi = 0;  ///< grid steps [rad]
   int n_theta = 0, n_phi = 0;

@@ -175,8 +175,13 @@ TEST(Generate, EvaluateGivenPosesAgainstReference) {
   EXPECT_NEAR(alone.grasps[0].q, evaluated.grasps[0].q, 1e-12);
   EXPECT_DOUBLE_EQ(alone.grasps[0].Q, 1.0);  // the only stable grasp is its own best in q and in r
   EXPECT_EQ(alone.grasps[1].Q, -1);
+  // Angle step 0: automatic, the Δθ that generation with the automatic wire-frame chooses (one default for both).
   own.angle_step = 0;
-  BESTPICK_EXPECT_THROWS_MESSAGE(EvaluateGrasps(box, gripper, {{"x", across}}, own), InputError, "angle step > 0");
+  const GraspSet automatic = EvaluateGrasps(box, gripper, {{"x", across}}, own);
+  const GraspSet generated = GenerateGrasps(box, gripper, own);
+  EXPECT_GT(automatic.parameters.delta_theta, 0);
+  EXPECT_DOUBLE_EQ(automatic.parameters.delta_theta, generated.parameters.delta_theta);
+  EXPECT_DOUBLE_EQ(automatic.parameters.r_avg, generated.parameters.r_avg);
   const auto other = CentredBox(0.03, 0.1, 0.021);
   BESTPICK_EXPECT_THROWS_MESSAGE(EvaluateGrasps(other, gripper, {{"x", across}}, reference), InputError,
                                  "for another part");
@@ -238,10 +243,10 @@ TEST(Generate, RejectsOpenPartAndBadOptions) {
   GenerateOptions o;
   o.step = -1;
   BESTPICK_EXPECT_THROWS_MESSAGE(GenerateGrasps(box, wire, gripper::Gripper::Default(), o), InputError,
-                                 "step must be finite and > 0");
+                                 "step: expected 0.1 mm to 1000 mm, got -1000 mm");
   o = {};
   o.mu = NAN;
-  BESTPICK_EXPECT_THROWS_MESSAGE(GenerateGrasps(box, wire, gripper::Gripper::Default(), o), InputError, "mu must be");
+  BESTPICK_EXPECT_THROWS_MESSAGE(GenerateGrasps(box, wire, gripper::Gripper::Default(), o), InputError, "mu: expected 0 to 10, got nan");
 }
 
 }  // namespace
