@@ -1,12 +1,64 @@
-"""Outputs written all together or not at all (DESIGN §6: bad input never leaves a partial output file)."""
+"""Output files written atomically (DESIGN §6: bad input never leaves a partial output file): each is made under a
+temporary name beside its target and renamed into place once it is whole. One file: :func:`atomic_path` or
+:func:`write_text_atomic`; several files all together or not at all: :class:`StagedOutputs`."""
 
+import itertools
 import os
+from contextlib import contextmanager
 from pathlib import Path
+
+from ._core import InputError
+
+_serial = itertools.count()
+
+
+def temporary_path(target):
+    """A new temporary name for `target`, ``.{stem}.tmp{pid}-{n}{suffix}``: in the same folder, so that the rename
+    into place is atomic, and with the same extension, which names the format to the writers that go by it (a mesh,
+    a PNG). The process id and a counter keep two writers of one target apart."""
+    target = Path(target)
+    return target.with_name(f".{target.stem}.tmp{os.getpid()}-{next(_serial)}{target.suffix}")
+
+
+@contextmanager
+def atomic_path(target):
+    """A temporary path to write `target` under (:func:`temporary_path`), renamed over `target` when the block ends
+    without an exception. On any exception (KeyboardInterrupt too) the temporary file is removed and `target`
+    stays as it was, missing or whole.
+
+        with atomic_path("grasps.png") as path:
+            figure.savefig(path)
+    """
+    temporary = temporary_path(target)
+    try:
+        yield temporary
+        os.replace(temporary, target)
+    finally:
+        temporary.unlink(missing_ok=True)
+
+
+def write_text_atomic(path, text):
+    """Writes `text` (UTF-8) to the file `path` atomically (:func:`atomic_path`). Returns `path` as a Path."""
+    with atomic_path(path) as temporary:
+        temporary.write_text(text, encoding="utf-8")
+    return Path(path)
+
+
+def output_folder(path, create=True):
+    """The output folder `path` as a Path, made with its parents when missing (unless `create` is false). Raises
+    InputError when it exists and is not a folder."""
+    folder = Path(path)
+    if folder.exists() and not folder.is_dir():
+        raise InputError(f"{folder}: exists and is not a folder")
+    if create:
+        folder.mkdir(parents=True, exist_ok=True)
+    return folder
 
 
 class StagedOutputs:
-    """Files written under temporary names beside their targets and renamed into place only once every one of
-    them is made: a failure on the way leaves none of them, and the files that were there stay as they were.
+    """Files written under temporary names beside their targets (:func:`temporary_path`) and renamed into place
+    only once every one of them is made: a failure on the way leaves none of them, and the files that were there
+    stay as they were.
 
         with StagedOutputs() as outputs:
             save(outputs.path("picks.json"))
@@ -19,7 +71,7 @@ class StagedOutputs:
     def path(self, target):
         """The temporary name to write `target` under: the same folder and extension (which names the format)."""
         target = Path(target)
-        temporary = target.with_name(f".{target.stem}.tmp{os.getpid()}{target.suffix}")
+        temporary = temporary_path(target)
         self._pending.append((temporary, target))
         return temporary
 

@@ -3,13 +3,12 @@ candidates, written as ``picks.json`` (format ``bestpick.picks``, version 1)."""
 
 import json
 import os
-import tempfile
 import time
-from pathlib import Path
 
 import numpy as np
 
 import bestpick
+from bestpick._outputs import write_text_atomic
 
 FORMAT = "bestpick.picks"
 VERSION = 1
@@ -54,18 +53,8 @@ def picks_document(picks, scene, grasps, stages, scene_path="", grasps_path="", 
 
 
 def write_json_atomic(document, path):
-    path = Path(path)
-    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=str(path.parent or "."))
-    try:
-        with os.fdopen(fd, "w") as f:
-            json.dump(document, f, indent=1)
-            f.write("\n")
-        os.replace(tmp, path)
-    except BaseException:
-        if os.path.exists(tmp):
-            os.unlink(tmp)
-        raise
-    return path
+    """Writes `document` as JSON (indent 1) to the file `path` atomically; returns `path` as a Path."""
+    return write_text_atomic(path, json.dumps(document, indent=1) + "\n")
 
 
 def clear_by_level(picks, levels=(1, 2, 3)):

@@ -7,12 +7,12 @@ given by the grasp's overall quality Q; the part is a light silhouette underneat
 
 import math
 import os
-import tempfile
 from pathlib import Path
 
 import numpy as np
 
 from ._core import InputError
+from ._outputs import atomic_path
 
 __all__ = ["show_grasps", "show_scene", "show_picks", "VIEWS", "FIGURE_WIDTH", "DPI"]
 
@@ -284,17 +284,8 @@ def show_grasps(grasps, part, wireframe=None, output="grasps.png", views=("top",
 
 def _save_atomic(fig, output, dpi):
     """Renders into a temporary file beside the output, then renames it over the output."""
-    fd, tmp = tempfile.mkstemp(prefix=f".{output.name}.", suffix=".tmp", dir=str(output.parent))
-    try:
-        with os.fdopen(fd, "wb") as f:
-            fig.savefig(f, format="png", dpi=dpi)
-        os.replace(tmp, output)
-    except BaseException:
-        try:
-            os.unlink(tmp)
-        except FileNotFoundError:
-            pass
-        raise
+    with atomic_path(output) as path:
+        fig.savefig(path, format="png", dpi=dpi)
     return output
 
 

@@ -32,7 +32,6 @@ import hashlib
 import json
 import numbers
 import os
-import tempfile
 import time
 from dataclasses import dataclass
 from pathlib import Path
@@ -42,6 +41,7 @@ import numpy as np
 
 from . import _core
 from ._core import Error, InputError, Mesh
+from ._outputs import atomic_path
 
 DENSITY = 7850.0  # kg/m³, steel
 FRICTION = 0.5  # sliding friction coefficient, dry steel
@@ -145,14 +145,8 @@ def _save_pieces(path: Path, pieces) -> None:
     for i, (v, f) in enumerate(pieces):
         arrays[f"v{i}"], arrays[f"f{i}"] = v, f
     # Written to a temporary file in the same folder and renamed, so a reader never sees half a file.
-    fd, tmp = tempfile.mkstemp(prefix=path.name + ".", suffix=".tmp", dir=path.parent)
-    try:
-        with os.fdopen(fd, "wb") as out:
-            np.savez(out, **arrays)
-        os.replace(tmp, path)
-    except BaseException:
-        Path(tmp).unlink(missing_ok=True)
-        raise
+    with atomic_path(path) as temporary, open(temporary, "wb") as out:
+        np.savez(out, **arrays)
 
 
 def convex_decomposition(part, *, cache_dir=None) -> Decomposition:

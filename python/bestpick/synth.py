@@ -14,7 +14,7 @@ from pathlib import Path
 import numpy as np
 
 import bestpick
-from bestpick._outputs import StagedOutputs
+from bestpick._outputs import StagedOutputs, output_folder
 
 #: The depth PNG's scale: 0.1 mm per count (6.5 m of range in 16 bits).
 DEPTH_METRES_PER_COUNT = 1e-4
@@ -121,8 +121,7 @@ def synthesize(part, out_dir, parts=13, candidates=3, seed=7, unit="m", bin=None
     bin.validate()
     part_path = Path(part)
     mesh = bestpick.Mesh.load(str(part_path), unit=unit)
-    out = Path(out_dir)
-    out.mkdir(parents=True, exist_ok=True)
+    out = output_folder(out_dir)
     timings = {}
     say = log or (lambda message: None)
 

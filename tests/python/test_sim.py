@@ -91,7 +91,7 @@ def test_same_seed_same_pile_in_a_new_process(pile, cache, tmp_path):
 def test_decomposition_is_cached_where_asked(pile, conrod, cache, monkeypatch):
     files = list(cache.glob("*.npz"))
     assert len(files) == 1 and files[0].name == sim.decomposition_key(conrod) + ".npz"
-    assert not list(cache.glob("*.tmp"))
+    assert not list(cache.glob("*.tmp*"))  # no temporary file left
 
     def no_coacd(*args, **kwargs):
         raise AssertionError("CoACD called although the decomposition is cached")

@@ -17,14 +17,12 @@ default gripper: ``bestpick experiment {all,grasps,sim-piles,stereo-piles} -o DI
 
 Dropped piles are cached (``$BESTPICK_CACHE_DIR/piles`` or ``~/.cache/bestpick/piles``), keyed by everything that
 decides them, so a rerun only redoes the planning. Outputs (``REPORT.md``, ``summary.json``, PNG figures) are
-written to a staging folder inside DIR and moved into place at the end: a failed run leaves no partial file.
+written under temporary names inside DIR and renamed into place together at the end (:class:`StagedOutputs`): a
+failed run leaves no partial file.
 """
 
 import json
-import os
-import shutil
 import subprocess
-import tempfile
 import time
 from dataclasses import asdict, replace
 from pathlib import Path
@@ -32,6 +30,7 @@ from pathlib import Path
 import numpy as np
 
 import bestpick
+from bestpick._outputs import StagedOutputs, output_folder
 
 from .config import FULL, PARTS, QUICK, STEREO_SEED_OFFSET, Context, Sizes, _prepare, mirror_twins  # noqa: F401
 from .figures import _pyplot
@@ -88,9 +87,7 @@ def run(which, output, quick=False, seed=1, sizes=None, cache_dir=None, log=None
         raise bestpick.InputError(f"experiment sizes: top_fraction must be in (0, 1], got {sizes.top_fraction}")
     if not 1 <= sizes.stereo_candidates <= sizes.stereo_parts:
         raise bestpick.InputError(f"experiment sizes: expected 1..{sizes.stereo_parts} stereo candidates")
-    out = Path(output)
-    if out.exists() and not out.is_dir():
-        raise bestpick.InputError(f"{out}: exists and is not a folder")
+    out = output_folder(output, create=False)  # made once the dependencies are there
     log = log or (lambda message: None)
     # Fail fast on a missing optional dependency, not after an hour of piles: matplotlib for every part's figures,
     # MuJoCo and CoACD for the piles (ImportError naming the extra to install).
@@ -103,12 +100,11 @@ def run(which, output, quick=False, seed=1, sizes=None, cache_dir=None, log=None
 
         sim._import_mujoco()
         sim._import_coacd()
-    out.mkdir(parents=True, exist_ok=True)
-    staging = Path(tempfile.mkdtemp(prefix=".experiment-", suffix=".tmp", dir=str(out)))
+    output_folder(out)
     started = time.gmtime()
     start = time.perf_counter()
-    try:
-        ctx = Context(sizes=sizes, seed=int(seed), staging=staging, cache_dir=cache_dir, log=log)
+    with StagedOutputs() as outputs:
+        ctx = Context(sizes=sizes, seed=int(seed), output=out, outputs=outputs, cache_dir=cache_dir, log=log)
         _prepare(ctx)
         summary = {"run": {"command": command or f"bestpick experiment {which}", "which": which,
                            "quick": bool(quick), "seed": int(seed), "sizes": asdict(sizes),
@@ -125,13 +121,9 @@ def run(which, output, quick=False, seed=1, sizes=None, cache_dir=None, log=None
         summary["failures"] = ctx.failures
         summary["run"]["seconds"] = time.perf_counter() - start
         summary["figures"] = list(ctx.figures)
-        (staging / "summary.json").write_text(json.dumps(summary, indent=1, default=_json_default) + "\n")
-        (staging / "REPORT.md").write_text(_report(summary))
-        for name in ["summary.json", "REPORT.md"] + list(ctx.figures):
-            os.chmod(staging / name, 0o644)  # the figures' temporary files are private (mkstemp)
-            os.replace(staging / name, out / name)
-    finally:
-        shutil.rmtree(staging, ignore_errors=True)
+        outputs.path(out / "summary.json").write_text(json.dumps(summary, indent=1, default=_json_default) + "\n",
+                                                      encoding="utf-8")
+        outputs.path(out / "REPORT.md").write_text(_report(summary), encoding="utf-8")
     log(f"wrote {out / 'REPORT.md'}, {out / 'summary.json'} and {len(ctx.figures)} figures "
         f"in {summary['run']['seconds'] / 60:.1f} min")
     return summary

@@ -48,7 +48,8 @@ STEREO_SEED_OFFSET = 10000
 class Context:
     sizes: Sizes
     seed: int
-    staging: Path
+    output: Path                   # the folder of REPORT.md, summary.json and the figures
+    outputs: object                # their StagedOutputs: renamed into the folder together at the end
     cache_dir: object
     log: object
     part_path: Path = None
@@ -62,6 +63,12 @@ class Context:
     generation_seconds: float = 0.0
     failures: list = field(default_factory=list)
     figures: list = field(default_factory=list)
+
+    def figure(self, name):
+        """The path to draw the figure `name` at: a temporary name in the output folder, renamed to `name` with the
+        report at the end of the run (and listed in summary.json)."""
+        self.figures.append(name)
+        return self.outputs.path(self.output / name)
 
     def progress(self, stage):
         bar = ProgressBar()

@@ -30,9 +30,7 @@ def run_grasps(ctx):
             "best_Q": float(np.max(ctx.nominal.Q)),
         },
     }
-    path = ctx.staging / "fig4_1_grasps.png"
-    show_grasps(g, ctx.part, wireframe=ctx.wireframe, output=str(path), dpi=80)
-    ctx.figures.append(path.name)
+    show_grasps(g, ctx.part, wireframe=ctx.wireframe, output=str(ctx.figure("fig4_1_grasps.png")), dpi=80)
     ctx.log(f"grasps: {funnel['samples']} samples, {funnel['feasible']} feasible, {funnel['stable']} stable, "
             f"{funnel['robust']} robust ({out['percent']['robust']:.1f} %) in {ctx.generation_seconds:.1f} s; "
             f"best Q {out['best_Q']:.4f}")

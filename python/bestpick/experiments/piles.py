@@ -2,14 +2,13 @@
 
 import hashlib
 import json
-import os
-import tempfile
 import time
 from pathlib import Path
 
 import numpy as np
 
 import bestpick
+from bestpick._outputs import atomic_path
 
 
 def pile_cache_dir():
@@ -43,15 +42,8 @@ def _pile_key(mesh, n, seed, bin):
 
 def _save_npz_atomic(path, **arrays):
     path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(prefix=path.name + ".", suffix=".tmp", dir=str(path.parent))
-    try:
-        with os.fdopen(fd, "wb") as f:
-            np.savez(f, **arrays)
-        os.replace(tmp, path)
-    except BaseException:
-        if os.path.exists(tmp):
-            os.unlink(tmp)
-        raise
+    with atomic_path(path) as temporary, open(temporary, "wb") as f:
+        np.savez(f, **arrays)
 
 
 def simulated_pile(mesh, n, seed, bin, cache_dir=None):

@@ -73,9 +73,7 @@ def run_sim_piles(ctx):
         "planning_seconds_mean": float(np.mean([p_["planning_seconds"] for p_ in piles])),
         "piles": piles,
     }
-    path = ctx.staging / "fig4_3_sim_pile.png"
-    _plot_sim_pile(ctx, example[0], example[1], candidates, path)
-    ctx.figures.append(path.name)
+    _plot_sim_pile(ctx, example[0], example[1], candidates, ctx.figure("fig4_3_sim_pile.png"))
     ctx.log(f"sim piles: {len(piles)} piles of {s.sim_parts}, mean valid candidates {{G}} {out['mean_valid_G']:.2f} "
             f"vs {{N}} {out['mean_valid_N']:.2f}, paired t-test p = {format_p(p)}")
     return out

@@ -131,9 +131,8 @@ def run_stereo_piles(ctx):
                 for name, picks in (("N", picks_N), ("G", picks_G)):
                     mask = np.asarray(picks["clearance_level"]) >= top
                     chosen = {k: (np.asarray(v)[mask] if isinstance(v, np.ndarray) else v) for k, v in picks.items()}
-                    path = ctx.staging / f"fig4_5_pile{i + 1}_{name}.png"
-                    show_picks(scene, chosen, ctx.gripper, output=str(path), top=1, dpi=55)
-                    ctx.figures.append(path.name)
+                    show_picks(scene, chosen, ctx.gripper, output=str(ctx.figure(f"fig4_5_pile{i + 1}_{name}.png")),
+                               top=1, dpi=55)
             noise_rows.append(_noise_study(ctx, scene_path, fractions, camera_from_parts, seed, levels))
             progress(i + 1, s.stereo_piles)
     finally:
@@ -157,10 +156,8 @@ def run_stereo_piles(ctx):
                                  "percent_GM_more": 100.0 * float((g + m > n).mean())}
     out["noise"] = _noise_summary(noise_rows, s.noise, levels)
     for name, plot in (("fig4_4_clear_picks.png", _plot_fig4_4), ("figB_1_histograms.png", _plot_figB_1)):
-        plot(out["summary"], piles, levels, ctx.staging / name)
-        ctx.figures.append(name)
-    _plot_noise(out["noise"], levels, ctx.staging / "noise_clear_picks.png")
-    ctx.figures.append("noise_clear_picks.png")
+        plot(out["summary"], piles, levels, ctx.figure(name))
+    _plot_noise(out["noise"], levels, ctx.figure("noise_clear_picks.png"))
     summary = out["summary"]
     ctx.log("stereo piles: " + "; ".join(
         f"level {L}: {{N}} {summary[str(L)]['mean_N']:.1f} vs {{G}} {summary[str(L)]['mean_G']:.1f} clear picks"
