@@ -1,5 +1,6 @@
-"""The ``bestpick`` command line. Bad input prints one line ``bestpick: error: ...`` and exits with 2; an
-internal error exits with 1 (DESIGN §6)."""
+"""The ``bestpick`` command line: the parsing of its arguments and the printing of its results; the work is done
+by the core and the Python modules beside this one (nominal, demo, parts, picking, synth, plots, experiments). Bad
+input prints one line ``bestpick: error: ...`` and exits with 2; an internal error exits with 1 (DESIGN §6)."""
 
 import argparse
 import json
@@ -13,6 +14,9 @@ from pathlib import Path
 import bestpick
 from bestpick._outputs import StagedOutputs
 from bestpick._progress import ProgressBar
+from bestpick.demo import run_demo, save_conrod_files
+from bestpick.nominal import conrod_nominal_poses  # noqa: F401  (bestpick.cli.conrod_nominal_poses, as before)
+from bestpick.parts import mesh_info, record_part_file
 
 
 class _OneLineParser(argparse.ArgumentParser):
@@ -51,28 +55,6 @@ class _OneLineParser(argparse.ArgumentParser):
         return out
 
 
-def _mesh_info(mesh, path, unit):
-    topology = mesh.topology()
-    lo, hi = mesh.bounds
-    info = {
-        "path": str(path),
-        "unit": unit,
-        "triangles": mesh.num_faces,
-        "vertices": mesh.num_vertices,
-        "closed": topology["closed"],
-        "oriented": topology["oriented"],
-        "topology": topology["summary"],
-        "extents": [float(x) for x in (hi - lo)],
-        "bounds_min": [float(x) for x in lo],
-        "bounds_max": [float(x) for x in hi],
-        "surface_area": mesh.surface_area,
-        "center_of_mass": [float(x) for x in mesh.center_of_mass],
-        "volume": mesh.volume if topology["closed"] and topology["oriented"] else None,
-        "repair": bestpick.diagnose_solid(mesh=mesh),
-    }
-    return info
-
-
 def _print_info(info, out=sys.stdout):
     vec = lambda v, scale=1000.0: " x ".join(f"{scale * x:.2f}" for x in v)  # noqa: E731
     print(f"part:           {info['path']} (unit {info['unit']})", file=out)
@@ -100,7 +82,7 @@ def _print_info(info, out=sys.stdout):
 
 def cmd_info(args):
     mesh = bestpick.Mesh.load(args.part, unit=args.unit)
-    info = _mesh_info(mesh, args.part, args.unit)
+    info = mesh_info(mesh, args.part, args.unit)
     if args.json:
         print(json.dumps(info, indent=2))
     else:
@@ -108,59 +90,10 @@ def cmd_info(args):
     return 0
 
 
-def conrod_nominal_poses(params=None):
-    """The 12 nominal "intuitive" grasps {N} of the demo con-rod (Figure 4.2 of the paper): 6 pinch positions and
-    directions, each with 2 opposed approach directions. Returns [(name, 4x4 pHg)]."""
-    import numpy as np
-
-    p = params or bestpick.ConrodParams()
-    shank_x = 0.5 * (p.big_outer_radius + p.center_distance - p.small_outer_radius)
-    ring_back = -0.5 * (p.big_bore_radius + p.big_outer_radius)
-    ring_tip = p.center_distance + 0.5 * (p.small_bore_radius + p.small_outer_radius)
-    x, y, z = np.eye(3)
-    positions = [  # (name, centre, pinch direction, the two approach directions and their names)
-        ("shank across width", (shank_x, 0, 0), y, ((-z, "from +z"), (z, "from -z"))),
-        ("big end across width", (0, 0, 0), y, ((-z, "from +z"), (z, "from -z"))),
-        ("small end across width", (p.center_distance, 0, 0), y, ((-z, "from +z"), (z, "from -z"))),
-        ("shank across thickness", (shank_x, 0, 0), z, ((-y, "from +y"), (y, "from -y"))),
-        ("big-end ring across thickness", (ring_back, 0, 0), z, ((-y, "from +y"), (y, "from -y"))),
-        ("small-end ring across thickness", (ring_tip, 0, 0), z, ((-y, "from +y"), (y, "from -y"))),
-    ]
-    poses = []
-    for name, centre, pinch, approaches in positions:
-        for approach, side in approaches:
-            pose = np.eye(4)
-            pose[:3, 0] = pinch
-            pose[:3, 1] = np.cross(approach, pinch)
-            pose[:3, 2] = approach
-            pose[:3, 3] = centre
-            poses.append((f"{name}, {side}", pose))
-    return poses
-
-
-def _write_grasp_poses(poses, path):
-    """A grasp pose file (format bestpick.grasp_poses), written atomically."""
-    import os
-
-    entries = [{"name": name, "pose": json.loads(bestpick.pose_to_json(matrix=pose))} for name, pose in poses]
-    text = json.dumps({"format": "bestpick.grasp_poses", "version": 1, "poses": entries}, indent=2) + "\n"
-    tmp = Path(path).with_name(f".{Path(path).name}.tmp{os.getpid()}")
-    tmp.write_text(text)
-    os.replace(tmp, path)
-
-
 def cmd_make_conrod(args):
-    out = Path(args.output)
-    if out.exists() and not out.is_dir():
-        raise bestpick.InputError(f"{out}: exists and is not a folder")
-    out.mkdir(parents=True, exist_ok=True)
-    mesh = bestpick.make_conrod()
-    with StagedOutputs() as outputs:  # the three files or none
-        mesh.save(str(outputs.path(out / "conrod.ply")))
-        bestpick.conrod_wireframe().save(str(outputs.path(out / "wireframe.json")))
-        _write_grasp_poses(conrod_nominal_poses(), outputs.path(out / "nominal.json"))
-    print(f"wrote {out / 'conrod.ply'} ({mesh.num_faces} triangles), {out / 'wireframe.json'} and "
-          f"{out / 'nominal.json'} (12 nominal grasps)")
+    files = save_conrod_files(args.output)
+    print(f"wrote {files.part} ({files.mesh.num_faces} triangles), {files.wireframe} and {files.nominal} "
+          "(12 nominal grasps)")
     return 0
 
 
@@ -286,6 +219,7 @@ _ETA = _integer(1, MAX_COUNT, zero="all")
 _SEED = _integer(0, MAX_SEED)
 
 
+
 def _print_funnel(funnel, out=sys.stdout):
     """The funnel of Table 4.2 of the paper."""
     total = max(funnel["samples"], 1)
@@ -294,10 +228,6 @@ def _print_funnel(funnel, out=sys.stdout):
     print(f"{'':22}{'count':>10}{'%':>9}", file=out)
     for name, count in rows:
         print(f"{name:22}{count:>10}{100.0 * count / total:>8.1f}%", file=out)
-
-
-def _load_part(path, unit):
-    return bestpick.Mesh.load(str(path), unit=unit)
 
 
 def _print_wireframe_report(lines, out=sys.stdout):
@@ -358,7 +288,7 @@ def cmd_generate(args):
     if args.threads:
         bestpick.set_num_threads(args.threads)
     options = _generation_options(args)
-    part = _load_part(args.part, args.unit)
+    part = bestpick.Mesh.load(args.part, unit=args.unit)
     wireframe = bestpick.Wireframe.load(args.wireframe) if args.wireframe else None
     gripper = bestpick.Gripper.load(args.gripper) if args.gripper else bestpick.Gripper.default()
     start = time.perf_counter()
@@ -370,9 +300,7 @@ def cmd_generate(args):
         grid = " (--step, --angle-step)" if str(e).startswith("the grid would have") else ""
         raise bestpick.InputError(f"{args.part}: {e}{grid}") from None
     seconds = time.perf_counter() - start
-    grasps.part_name = Path(args.part).stem
-    grasps.part_path = str(Path(args.part).resolve())
-    grasps.part_unit = args.unit
+    record_part_file(grasps, args.part, args.unit)
     grasps.save(args.output)
     analysis = grasps.analysis
     for action in analysis["preparation"]:
@@ -393,7 +321,7 @@ def cmd_generate(args):
 
 
 def cmd_evaluate(args):
-    part = _load_part(args.part, args.unit)
+    part = bestpick.Mesh.load(args.part, unit=args.unit)
     gripper = bestpick.Gripper.load(args.gripper) if args.gripper else bestpick.Gripper.default()
     names, poses = bestpick.load_grasp_poses(args.grasps)
     if args.reference:
@@ -405,9 +333,7 @@ def cmd_evaluate(args):
             angle_step=args.angle_step, epsilon=args.epsilon, gamma=args.gamma, mu=args.mu,
             edges=args.edges)
         print("(no --reference: Q is normalised over these grasps only)")
-    result.part_name = Path(args.part).stem
-    result.part_path = str(Path(args.part).resolve())
-    result.part_unit = args.unit
+    record_part_file(result, args.part, args.unit)
     print(f"{'grasp':42}{'feasible':>9}{'q':>11}{'r':>11}{'Q':>9}")
     for name, feasible, q, r, Q in zip(result.names, result.feasible, result.q, result.r, result.Q):
         q_text = f"{q:.5f}" if q > 0 else "x"
@@ -421,7 +347,7 @@ def cmd_evaluate(args):
 
 def cmd_skeleton(args):
     step = args.step
-    part = _load_part(args.part, args.unit)
+    part = bestpick.Mesh.load(args.part, unit=args.unit)
     try:
         wireframe, _, description = bestpick.auto_wireframe(
             mesh=part, method=args.method, step=step, segments=args.segments)
@@ -470,75 +396,36 @@ def cmd_show_grasps(args):
 
 
 def cmd_demo(args):
-    """The whole pipeline on the shipped data: the demo part and its grasp set (cached in the output folder after
-    the first run), the nominal grasps, and one bin-picking cycle on the demo pile."""
-    from bestpick.plots import show_grasps, show_picks
+    """The whole pipeline on the shipped data (bestpick.demo.run_demo), printed once it has run."""
+    demo = run_demo(args.output)
+    _print_info(mesh_info(demo.part, demo.part_path, "m"))
+    print(f"wire-frame:     {len(demo.wireframe)} segments, {1000 * demo.wireframe.total_length:.1f} mm in all")
+    print(f"gripper:        {demo.gripper!r}")
 
-    out = Path(args.output)
-    if out.exists() and not out.is_dir():
-        raise bestpick.InputError(f"{out}: exists and is not a folder")
-    out.mkdir(parents=True, exist_ok=True)
-    part_path = bestpick.data_path("conrod/conrod.ply")
-    part = bestpick.Mesh.load(str(part_path))
-    _print_info(_mesh_info(part, part_path, "m"))
-    wireframe = bestpick.Wireframe.load(str(bestpick.data_path("conrod/wireframe.json")))
-    gripper = bestpick.Gripper.load(str(bestpick.data_path("grippers/default.json")))
-    print(f"wire-frame:     {len(wireframe)} segments, {1000 * wireframe.total_length:.1f} mm in all")
-    print(f"gripper:        {gripper!r}")
-
+    grasps = demo.grasps
     print("\noffline: the ranked robust grasp set (step 3 mm, epsilon 3 mm, 3x3x3 stencil, gamma 2)")
-    grasps_path = out / "grasps.json"
-    grasps = None
-    if grasps_path.exists():
-        try:
-            cached = bestpick.GraspSet.load(str(grasps_path))
-            if (cached.part_hash == bestpick.content_hash(part)
-                    and cached.gripper_hash == bestpick.content_hash(gripper)):
-                grasps = cached
-        except bestpick.InputError:
-            grasps = None  # a damaged cache is made anew
-    if grasps is not None:
-        print(f"cached:         {grasps_path} ({len(grasps)} robust grasps, same part and gripper)")
+    if demo.cached:
+        print(f"cached:         {demo.grasps_path} ({len(grasps)} robust grasps, same part and gripper)")
     else:
-        start = time.perf_counter()
-        grasps = bestpick.generate_grasps(part=part, wireframe=wireframe, gripper=gripper)
-        seconds = time.perf_counter() - start
-        grasps.part_name, grasps.part_path, grasps.part_unit = "conrod", str(part_path), "m"
         _print_funnel(grasps.funnel)
-        print(f"time: {seconds:.2f} s on {bestpick.get_num_threads()} threads; best Q {grasps.Q[0]:.4f}")
-        grasps.save(str(grasps_path))
-
-    names, poses = bestpick.load_grasp_poses(str(bestpick.data_path("conrod/nominal.json")))
-    nominal = bestpick.evaluate_grasps(part=part, gripper=gripper, poses=poses, names=names, reference=grasps)
-    stable = int((nominal.Q >= 0).sum())
-    best = max(nominal.Q)
-    print(f"nominal grasps: {stable} of {len(nominal)} stable, best Q {best:.4f} "
+        print(f"time: {demo.generation_seconds:.2f} s on {bestpick.get_num_threads()} threads; "
+              f"best Q {grasps.Q[0]:.4f}")
+    nominal = demo.nominal
+    print(f"nominal grasps: {int((nominal.Q >= 0).sum())} of {len(nominal)} stable, best Q {max(nominal.Q):.4f} "
           f"(generated set: {len(grasps)} robust grasps, best Q {grasps.Q[0]:.4f})")
-    # The results are renamed into place at the end, all or none (the grasp set above is a cache, kept alone).
-    with StagedOutputs() as results:
-        nominal.save(str(results.path(out / "nominal_evaluated.json")))
-        picture = out / "grasps.png"
-        show_grasps(grasps, part, wireframe=wireframe, output=str(results.path(picture)))
 
-        scene_path = Path(bestpick.data_path("demo_pile")) / "scene.json"
-        print(f"\nonline: one cycle on the demo pile ({scene_path.parent.name}: 13 con-rods, 3 candidates, "
-              "eta 120, clearance levels 1-3)")
-        start = time.perf_counter()
-        cycle = bestpick.run_cycle(str(scene_path), grasps, gripper)
-        total = time.perf_counter() - start
-        picks, scene = cycle.picks, cycle.scene
-        print(f"{len(picks['Q'])} clear picks ({picks['checks']} pick checks); per candidate: "
-              + ", ".join(f"{c.id}: {picks['clear_per_candidate'][i]}" for i, c in enumerate(scene.candidates)))
-        for rank in range(min(3, len(picks["Q"]))):
-            print(f"  #{rank + 1}: candidate {scene.candidates[picks['candidate'][rank]].id}, grasp "
-                  f"{picks['grasp'][rank]}, Q {picks['Q'][rank]:.4f}, clear up to level "
-                  f"{picks['clearance_level'][rank]}")
-        _print_stages(cycle.stages, total)
-        best_png = out / "best.png"
-        cycle.save(str(results.path(out / "picks.json")), extra_stages=[("total", total)],
-                   grasps_path=str(grasps_path))
-        show_picks(scene, picks, gripper, output=str(results.path(best_png)))
-    print(f"\nwrote {grasps_path}, {out / 'nominal_evaluated.json'}, {picture}, {out / 'picks.json'} and {best_png}")
+    picks, scene = demo.cycle.picks, demo.cycle.scene
+    print(f"\nonline: one cycle on the demo pile ({demo.scene_path.parent.name}: 13 con-rods, 3 candidates, "
+          "eta 120, clearance levels 1-3)")
+    print(f"{len(picks['Q'])} clear picks ({picks['checks']} pick checks); per candidate: "
+          + ", ".join(f"{c.id}: {picks['clear_per_candidate'][i]}" for i, c in enumerate(scene.candidates)))
+    for rank in range(min(3, len(picks["Q"]))):
+        print(f"  #{rank + 1}: candidate {scene.candidates[picks['candidate'][rank]].id}, grasp "
+              f"{picks['grasp'][rank]}, Q {picks['Q'][rank]:.4f}, clear up to level "
+              f"{picks['clearance_level'][rank]}")
+    _print_stages(demo.cycle.stages, demo.cycle_seconds)
+    *written, last = [demo.grasps_path] + demo.results
+    print(f"\nwrote {', '.join(map(str, written))} and {last}")
     return 0
 
 

@@ -198,12 +198,12 @@ def test_pick_png_on_a_depth_only_scene(tmp_path, capsys):
 
 
 def test_make_conrod_leaves_no_partial_folder(tmp_path, monkeypatch, capsys):
-    from bestpick import cli
+    from bestpick import cli, nominal
 
     def broken(*args, **kwargs):
         raise bestpick.InputError("nominal: cannot write")
 
-    monkeypatch.setattr(cli, "_write_grasp_poses", broken)
+    monkeypatch.setattr(nominal, "save_grasp_poses", broken)
     assert cli.main(["make-conrod", "-o", str(tmp_path)]) == 2
     assert list(tmp_path.iterdir()) == []
 

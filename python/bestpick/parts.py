@@ -1,0 +1,41 @@
+"""The part's file: the figures of its mesh (what ``bestpick info`` prints) and the record of it a grasp set keeps,
+so that a later command (``bestpick show-grasps``) finds the part again."""
+
+from pathlib import Path
+
+import bestpick
+
+__all__ = ["mesh_info", "record_part_file"]
+
+
+def mesh_info(mesh, path, unit):
+    """The figures of `mesh`, loaded from `path` in `unit`, as a JSON-ready dict (SI units): triangles, vertices,
+    closed, oriented, topology (its summary), extents, bounds_min, bounds_max, surface_area, center_of_mass, volume
+    (None unless the mesh is closed and oriented) and repair (:func:`bestpick.diagnose_solid`)."""
+    topology = mesh.topology()
+    lo, hi = mesh.bounds
+    return {
+        "path": str(path),
+        "unit": unit,
+        "triangles": mesh.num_faces,
+        "vertices": mesh.num_vertices,
+        "closed": topology["closed"],
+        "oriented": topology["oriented"],
+        "topology": topology["summary"],
+        "extents": [float(x) for x in (hi - lo)],
+        "bounds_min": [float(x) for x in lo],
+        "bounds_max": [float(x) for x in hi],
+        "surface_area": mesh.surface_area,
+        "center_of_mass": [float(x) for x in mesh.center_of_mass],
+        "volume": mesh.volume if topology["closed"] and topology["oriented"] else None,
+        "repair": bestpick.diagnose_solid(mesh=mesh),
+    }
+
+
+def record_part_file(grasps, path, unit):
+    """Records in `grasps` (a GraspSet) the part file it was made from: its name (the file's stem), its absolute
+    path and the unit it was loaded in."""
+    path = Path(path)
+    grasps.part_name = path.stem
+    grasps.part_path = str(path.resolve())
+    grasps.part_unit = unit
