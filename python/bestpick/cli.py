@@ -219,6 +219,33 @@ _ETA = _integer(1, MAX_COUNT, zero="all")
 _SEED = _integer(0, MAX_SEED)
 
 
+# The options several commands share, each declared once.
+
+def _add_unit(parser, of="the part file"):
+    parser.add_argument("--unit", type=_unit, default="m", help=f"unit of {of}: m, cm, mm or inch (default m)")
+
+
+def _add_gripper(parser):
+    parser.add_argument("--gripper", help="gripper JSON (default: the built-in default gripper)")
+
+
+def _load_gripper(args):
+    """The gripper of --gripper, or None for the built-in default one."""
+    return bestpick.Gripper.load(args.gripper) if args.gripper else None
+
+
+def _add_threads(parser):
+    """--threads; main() sets the core's thread count from it before the command runs."""
+    parser.add_argument("--threads", type=_THREADS, default=0, help=_THREADS_HELP)
+
+
+def _add_sweep(parser, grasps="top grasps"):
+    """The clear-pick sweep's --eta (0 for all, which the commands pass on as None) and --clearance."""
+    parser.add_argument("--eta", type=_ETA, default=120,
+                        help=f"{grasps} per candidate, 1..{MAX_COUNT:,} (default 120; 0 = all)")
+    parser.add_argument("--clearance", type=_levels, default="1,2,3",
+                        help="clearance levels of 1, 2 and 3, ascending (default 1,2,3)")
+
 
 def _print_funnel(funnel, out=sys.stdout):
     """The funnel of Table 4.2 of the paper."""
@@ -285,12 +312,10 @@ def _generation_options(args):
 
 
 def cmd_generate(args):
-    if args.threads:
-        bestpick.set_num_threads(args.threads)
     options = _generation_options(args)
     part = bestpick.Mesh.load(args.part, unit=args.unit)
     wireframe = bestpick.Wireframe.load(args.wireframe) if args.wireframe else None
-    gripper = bestpick.Gripper.load(args.gripper) if args.gripper else bestpick.Gripper.default()
+    gripper = _load_gripper(args) or bestpick.Gripper.default()
     start = time.perf_counter()
     try:
         grasps = bestpick.generate_grasps(
@@ -322,7 +347,7 @@ def cmd_generate(args):
 
 def cmd_evaluate(args):
     part = bestpick.Mesh.load(args.part, unit=args.unit)
-    gripper = bestpick.Gripper.load(args.gripper) if args.gripper else bestpick.Gripper.default()
+    gripper = _load_gripper(args) or bestpick.Gripper.default()
     names, poses = bestpick.load_grasp_poses(args.grasps)
     if args.reference:
         reference = bestpick.GraspSet.load(args.reference)
@@ -440,11 +465,7 @@ def cmd_synth(args):
     if args.bin:
         inner_x, inner_y, height = args.bin
         bin_ = bestpick.Bin(inner_x=inner_x, inner_y=inner_y, wall_height=height)
-    if args.threads:
-        bestpick.set_num_threads(args.threads)
     out = Path(args.output)
-    if out.exists() and not out.is_dir():
-        raise bestpick.InputError(f"{out}: exists and is not a folder")
     # The command that made the files, without the output folder: the same command gives the same files anywhere.
     words, skip = [], False
     for word in args.argv:
@@ -482,8 +503,6 @@ def cmd_pile(args):
     """The pile model of one cycle (Procedure 2), written as a mesh for a viewer."""
     if bool(args.scene) == bool(args.depth):
         raise bestpick.InputError("pile: give --scene, or --depth with --camera")
-    if args.threads:
-        bestpick.set_num_threads(args.threads)
     options = _pile_options(args)
     start = time.perf_counter()
     if args.scene:
@@ -510,14 +529,10 @@ def cmd_pile(args):
 
 def cmd_pick(args):
     """One cycle: the pile model of a scene and the clear picks of a grasp set on its candidates."""
-    if args.threads:
-        bestpick.set_num_threads(args.threads)
     out = Path(args.output)
-    gripper = bestpick.Gripper.load(args.gripper) if args.gripper else None
-    levels = args.clearance
-    eta = None if args.eta == 0 else args.eta
+    gripper = _load_gripper(args)
     start = time.perf_counter()
-    cycle = bestpick.run_cycle(args.scene, args.grasps, gripper, eta=eta, clearance=levels,
+    cycle = bestpick.run_cycle(args.scene, args.grasps, gripper, eta=args.eta or None, clearance=args.clearance,
                                check_hashes=not args.no_hash_check)
     total = time.perf_counter() - start
     picks, scene = cycle.picks, cycle.scene
@@ -560,17 +575,9 @@ def cmd_compare(args):
     """The paper's comparison of the nominal set {N} and the generated set {G} on one pile (a row of Table 4.7)."""
     from bestpick.picking import compare_grasp_sets, write_json_atomic
 
-    if args.threads:
-        bestpick.set_num_threads(args.threads)
-    out = Path(args.output) if args.output else None
-    if out is not None and (out.is_dir() or not out.parent.is_dir()):
-        raise bestpick.InputError(f"{out}: expected a file path in an existing folder")
-    gripper = bestpick.Gripper.load(args.gripper) if args.gripper else None
-    levels = args.clearance
-    eta = None if args.eta == 0 else args.eta
     start = time.perf_counter()
-    row = compare_grasp_sets(args.scene, args.grasps, args.nominal, gripper, eta=eta, clearance=levels,
-                             max_candidates=MAX_CANDIDATES)
+    row = compare_grasp_sets(args.scene, args.grasps, args.nominal, _load_gripper(args), eta=args.eta or None,
+                             clearance=args.clearance, max_candidates=MAX_CANDIDATES)
     total = time.perf_counter() - start
     print(f"{args.scene}: {row['candidates']} candidates; {{N}} all nominal grasps, {{G}} top "
           f"{args.eta if args.eta else 'all'} ({row['checks']['N']} + {row['checks']['G']} pick checks)")
@@ -581,10 +588,9 @@ def cmd_compare(args):
     cells = [f"{c['clear']} {_q_cell(c['best_Q'])}" for n, g in zip(row["N"], row["G"]) for c in (n, g)]
     print("Table 4.7 row (per level: {N} picks, Q; {G} picks, Q): " + " | ".join(cells))
     _print_stages(row["timing"], total)
-    if out is not None:
+    if args.output:
         row["timing"] = dict(row["timing"], total=total)
-        write_json_atomic(row, out)
-        print(f"wrote {out}")
+        print(f"wrote {write_json_atomic(row, args.output)}")
     return 0
 
 
@@ -595,7 +601,7 @@ def build_parser():
 
     p = sub.add_parser("info", help="triangles, closedness, volume, centre of mass and extents of a mesh")
     p.add_argument("part", help="mesh file (STL, OBJ, PLY, OFF, ...)")
-    p.add_argument("--unit", type=_unit, default="m", help="unit of the file: m, cm, mm or inch (default m)")
+    _add_unit(p, of="the file")
     p.add_argument("--json", action="store_true", help="print the figures as JSON (SI units)")
     p.set_defaults(run=cmd_info)
 
@@ -605,14 +611,14 @@ def build_parser():
 
     p = sub.add_parser("generate", help="the ranked robust grasp set of a part (offline, DESIGN §4)")
     p.add_argument("--part", required=True, help="closed part mesh")
-    p.add_argument("--unit", type=_unit, default="m", help="unit of the part file: m, cm, mm or inch (default m)")
+    _add_unit(p)
     p.add_argument("--wireframe", help="wire-frame JSON (default: chosen from the part's shape, as bestpick skeleton)")
     p.add_argument("--wireframe-method", default="auto", choices=["auto", "curve", "plate", "ring"],
                    help="without --wireframe: how to make it (default auto: from the part's shape)")
     p.add_argument("--contact-model", default="pad", choices=["plane", "pad"],
                    help="where the fingers touch: pad (default: anywhere on the finger pads, as a real gripper) or "
                         "plane (the paper's: the part's section by the plane of the pads' centre lines)")
-    p.add_argument("--gripper", help="gripper JSON (default: the built-in default gripper)")
+    _add_gripper(p)
     p.add_argument("--step", type=_STEP, default="3mm", help="grid step Δd, 0.1mm..1m (default 3mm)")
     p.add_argument("--angle-step", type=_real(0, math.pi, zero="automatic"), default=0.0,
                    help="nominal Δθ = Δφ in radians, up to π (default 0: Δd / r_avg, the paper's rule); with "
@@ -624,14 +630,14 @@ def build_parser():
     p.add_argument("--contact-spacing", type=_length("0.1mm", "1m", zero="the section's ends"), default="0",
                    help="sample contacts this far apart, 0.1mm..1m (default 0: the section's ends)")
     p.add_argument("--method", default="fast", choices=["fast", "qhull"], help="epsilon quality implementation")
-    p.add_argument("--threads", type=_THREADS, default=0, help=_THREADS_HELP)
+    _add_threads(p)
     p.add_argument("-o", "--output", required=True, help="grasp set JSON to write")
     p.set_defaults(run=cmd_generate)
 
     p = sub.add_parser("evaluate", help="evaluate given grasps (e.g. the nominal set) like generated ones")
     p.add_argument("--part", required=True)
-    p.add_argument("--unit", type=_unit, default="m", help="unit of the part file: m, cm, mm or inch (default m)")
-    p.add_argument("--gripper", help="gripper JSON (default: the built-in default gripper)")
+    _add_unit(p)
+    _add_gripper(p)
     p.add_argument("--grasps", required=True, help="grasp pose file (format bestpick.grasp_poses)")
     p.add_argument("--reference",
                    help="generated grasp set of the same part and gripper: its parameters and normalisation are "
@@ -650,7 +656,7 @@ def build_parser():
 
     p = sub.add_parser("skeleton", help="a wire-frame chosen from the part's shape (curve skeleton, plate, rings)")
     p.add_argument("part", help="part mesh (repaired first when it is not a closed solid)")
-    p.add_argument("--unit", type=_unit, default="m", help="unit of the part file: m, cm, mm or inch (default m)")
+    _add_unit(p)
     p.add_argument("--method", default="auto", choices=["auto", "curve", "plate", "ring"],
                    help="auto (default: per solid from its shape), curve (mean curvature flow skeleton), plate (medial "
                         "axis of a sheet's outline) or ring (chords around a rotational part)")
@@ -679,7 +685,7 @@ def build_parser():
 
     p = sub.add_parser("synth", help="a simulated pile of parts, its stereo pair, depth and candidates")
     p.add_argument("--part", required=True, help="closed part mesh")
-    p.add_argument("--unit", type=_unit, default="m", help="unit of the part file: m, cm, mm or inch (default m)")
+    _add_unit(p)
     p.add_argument("--parts", type=_integer(1, 100), default=13,
                    help="parts dropped into the bin, 1..100 (default 13)")
     p.add_argument("--candidates", type=_integer(0, 100), default=3,
@@ -694,7 +700,7 @@ def build_parser():
                    help="σ of the candidates' position noise per axis, 0..100mm (default 0)")
     p.add_argument("--pose-noise-rotation", type=_real(0, 180), default=0.0,
                    help="σ of the candidates' rotation noise in degrees, 0..180 (default 0)")
-    p.add_argument("--threads", type=_THREADS, default=0, help=_THREADS_HELP)
+    _add_threads(p)
     p.add_argument("-o", "--output", required=True, help="output folder")
     p.set_defaults(run=cmd_synth)
 
@@ -707,7 +713,7 @@ def build_parser():
     p.add_argument("--fill", default="fast", choices=["fast", "paper"], help="hole fill solver (default fast)")
     p.add_argument("--b-init-depth", type=_length("1cm", "100m", zero="the nearest valid depth"), default="0",
                    help="depth the fill assumes at the border, 1cm..100m (default 0: the nearest valid depth)")
-    p.add_argument("--threads", type=_THREADS, default=0, help=_THREADS_HELP)
+    _add_threads(p)
     p.add_argument("-o", "--output", required=True, help="mesh to write (.ply, .stl, .obj)")
     p.set_defaults(run=cmd_pile)
 
@@ -715,18 +721,15 @@ def build_parser():
     p.add_argument("--grasps", required=True, help="grasp set JSON of the scene's part (bestpick generate)")
     p.add_argument("--scene", required=True,
                    help=f"scene file (bestpick synth writes one), at most {MAX_CANDIDATES} candidates")
-    p.add_argument("--gripper", help="gripper JSON (default: the built-in default gripper)")
-    p.add_argument("--eta", type=_ETA, default=120,
-                   help=f"top grasps per candidate, 1..{MAX_COUNT:,} (default 120; 0 = all)")
-    p.add_argument("--clearance", type=_levels, default="1,2,3",
-                   help="clearance levels of 1, 2 and 3, ascending (default 1,2,3)")
+    _add_gripper(p)
+    _add_sweep(p)
     p.add_argument("--top", type=_integer(0, MAX_COUNT), default=10,
                    help=f"picks printed, 0..{MAX_COUNT:,} (default 10)")
     p.add_argument("--no-hash-check", action="store_true",
                    help="use a grasp set made for another part or gripper (their content hashes differ): only when "
                         "you know they have the same geometry")
     p.add_argument("--png", help="picture of the best picks over the left image (the depth map without one)")
-    p.add_argument("--threads", type=_THREADS, default=0, help=_THREADS_HELP)
+    _add_threads(p)
     p.add_argument("-o", "--output", required=True, help="picks.json to write")
     p.set_defaults(run=cmd_pick)
 
@@ -735,12 +738,9 @@ def build_parser():
     p.add_argument("--grasps", required=True, help="the generated grasp set {G} (bestpick generate)")
     p.add_argument("--nominal", required=True,
                    help="the nominal set {N}: a grasp set (bestpick evaluate) or a grasp pose file, evaluated here")
-    p.add_argument("--gripper", help="gripper JSON (default: the built-in default gripper)")
-    p.add_argument("--eta", type=_ETA, default=120,
-                   help=f"top grasps of {{G}} per candidate, 1..{MAX_COUNT:,} (default 120; 0 = all)")
-    p.add_argument("--clearance", type=_levels, default="1,2,3",
-                   help="clearance levels of 1, 2 and 3, ascending (default 1,2,3)")
-    p.add_argument("--threads", type=_THREADS, default=0, help=_THREADS_HELP)
+    _add_gripper(p)
+    _add_sweep(p, grasps="top grasps of {G}")
+    _add_threads(p)
     p.add_argument("-o", "--output", help="the row as JSON (optional)")
     p.set_defaults(run=cmd_compare)
 
@@ -852,6 +852,8 @@ def main(argv=None):
         args.argv = argv
         args.progress = progress  # for the command's own long loops
         _check_outputs(args)
+        if getattr(args, "threads", 0):
+            bestpick.set_num_threads(args.threads)
         status = args.run(args)
         for message in dict.fromkeys(warnings.messages):  # once each, in order
             print(f"bestpick: warning: {_one_line(message)}", file=sys.stderr)

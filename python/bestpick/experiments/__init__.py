@@ -153,23 +153,10 @@ def cmd_experiment(args):
     return 0
 
 
-def _integer(low, high):
-    """An argparse type: an integer in low..high (argparse names the option in its one-line message)."""
-    import argparse
-
-    def parse(text):
-        try:
-            value = int(text)
-        except ValueError:
-            value = None
-        if value is None or not low <= value <= high:
-            raise argparse.ArgumentTypeError(f"expected an integer in {low}..{high}, got '{text}'")
-        return value
-    return parse
-
-
 def register(subparsers):
     """Adds ``bestpick experiment`` to the CLI's sub-commands."""
+    from bestpick.cli import _integer  # the CLI's checked integers, with its messages
+
     p = subparsers.add_parser("experiment", help="rerun the paper's experiments (Chapter 4) and write a report")
     p.add_argument("which", choices=("all",) + PARTS, help="all, or one part: grasps, sim-piles, stereo-piles")
     p.add_argument("-o", "--output", required=True, help="folder for REPORT.md, summary.json and the figures")
