@@ -16,7 +16,7 @@ from bestpick._outputs import StagedOutputs
 from bestpick._progress import ProgressBar
 from bestpick.demo import run_demo, save_conrod_files
 from bestpick.nominal import conrod_nominal_poses  # noqa: F401  (bestpick.cli.conrod_nominal_poses, as before)
-from bestpick.parts import mesh_info, record_part_file
+from bestpick.parts import load_recorded_part, mesh_info, record_part_file
 
 
 class _OneLineParser(argparse.ArgumentParser):
@@ -407,13 +407,7 @@ def cmd_show_grasps(args):
     from bestpick.plots import show_grasps
 
     grasps = bestpick.GraspSet.load(args.grasps)
-    part_path = args.part or grasps.part_path
-    if not part_path:
-        raise bestpick.InputError(f"{args.grasps}: records no part file; give it with --part")
-    unit = args.unit or (grasps.part_unit if not args.part else "m")
-    part = bestpick.Mesh.load(part_path, unit=unit)
-    if bestpick.content_hash(mesh=part) != grasps.part_hash:
-        raise bestpick.InputError(f"{part_path}: is not the part of {args.grasps} (its content hash differs)")
+    part = load_recorded_part(grasps, args.part, args.unit, source=args.grasps)
     wireframe = bestpick.Wireframe.load(args.wireframe) if args.wireframe else None
     out = show_grasps(grasps, part, wireframe=wireframe, output=args.output, max_grasps=args.max)
     print(f"wrote {out} ({len(grasps) if args.max is None else min(args.max, len(grasps))} grasps)")

@@ -5,7 +5,7 @@ from pathlib import Path
 
 import bestpick
 
-__all__ = ["mesh_info", "record_part_file"]
+__all__ = ["load_recorded_part", "mesh_info", "record_part_file"]
 
 
 def mesh_info(mesh, path, unit):
@@ -39,3 +39,18 @@ def record_part_file(grasps, path, unit):
     grasps.part_name = path.stem
     grasps.part_path = str(path.resolve())
     grasps.part_unit = unit
+
+
+def load_recorded_part(grasps, path=None, unit=None, source="the grasp set"):
+    """The part mesh of `grasps` (a GraspSet): the file `path` in `unit` (default m), or without `path` the file
+    the grasp set records (:func:`record_part_file`) in its unit, or `unit` when given. Raises InputError, naming
+    `source` (the grasp set's file), when the grasp set records no file, or when the mesh is not the part the grasp
+    set was made for (their content hashes differ)."""
+    part_path = path or grasps.part_path
+    if not part_path:
+        raise bestpick.InputError(f"{source}: records no part file; give it with --part")
+    unit = unit or (grasps.part_unit if not path else "m")
+    part = bestpick.Mesh.load(str(part_path), unit=unit)
+    if bestpick.content_hash(mesh=part) != grasps.part_hash:
+        raise bestpick.InputError(f"{part_path}: is not the part of {source} (its content hash differs)")
+    return part

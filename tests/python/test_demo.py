@@ -82,6 +82,14 @@ def test_run_demo_result_and_its_cache(tmp_path):
     assert np.array_equal(again.grasps.Q, first.grasps.Q)
     assert np.array_equal(again.cycle.picks["Q"], first.cycle.picks["Q"])
 
+    # The grasp set finds its part again, and refuses another one.
+    part = parts.load_recorded_part(again.grasps)
+    assert bestpick.content_hash(mesh=part) == again.grasps.part_hash
+    other = tmp_path / "gear.ply"
+    bestpick.example_part("gear").save(str(other))
+    with pytest.raises(bestpick.InputError, match="is not the part of grasps.json"):
+        parts.load_recorded_part(again.grasps, other, source="grasps.json")
+
 
 def test_run_demo_refuses_a_file_as_its_folder(tmp_path):
     (tmp_path / "demo").write_text("x")
