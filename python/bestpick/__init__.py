@@ -19,6 +19,7 @@ from ._core import (  # noqa: F401  (the public API)
     CycleResult,
     DepthSensorOptions,
     Error,
+    GenerateOptions,
     GraspSet,
     Gripper,
     InputError,

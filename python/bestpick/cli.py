@@ -211,10 +211,6 @@ MAX_SEED = 2**32 - 1
 _THREADS = _integer(1, MAX_THREADS, zero="all cores")
 _THREADS_HELP = f"threads, 1..{MAX_THREADS} (default 0: all cores)"
 _STEP = _length("0.1mm", "1m")
-_EPSILON = _length("0", "100mm")
-_GAMMA = _real(1, 100)
-_MU = _real(0, 10)
-_EDGES = _integer(3, 32)
 _ETA = _integer(1, MAX_COUNT, zero="all")
 _SEED = _integer(0, MAX_SEED)
 
@@ -305,10 +301,52 @@ def _explain_no_robust_grasps(grasps, out=sys.stdout):
     print(f"0 robust grasps: {reason}", file=out)
 
 
+def _format_length(metres):
+    """A range end as the CLI writes lengths: 0, 0.1mm, 100mm, 1m."""
+    if metres == 0:
+        return "0"
+    return f"{metres:g}m" if metres >= 1 else f"{1000 * metres:g}mm"
+
+
+def _parameter_type(parameter):
+    """The argparse type of a generation parameter (bestpick.GenerateOptions.parameters()): its kind and range."""
+    zero = parameter["zero_means"] or None
+    low, high = parameter["low"], parameter["high"]
+    if parameter["kind"] == "length":
+        return _length(_format_length(low), _format_length(high), zero)
+    if parameter["kind"] == "integer":
+        return _integer(int(low), int(high), zero)
+    return _real(low, high, zero)
+
+
+def _add_generation_options(parser, defaults=None, title=None, notes=None):
+    """Every generation parameter as an option (--step, --edges, ...), made from the one description of the core
+    (bestpick.GenerateOptions.parameters()): its range, its default (unless `defaults` overrides it) and its help,
+    with `notes` appended by name."""
+    group = parser.add_argument_group(title) if title else parser
+    for parameter in bestpick.GenerateOptions.parameters():
+        name = parameter["name"]
+        default = (defaults or {}).get(name, parameter["default"])
+        flag = "--" + parameter["keyword"].replace("_", "-")
+        note = f"; {notes[name]}" if notes and name in notes else ""
+        if parameter["kind"] == "choice":
+            group.add_argument(flag, default=default, choices=parameter["choices"],
+                               help=f"{parameter['help']} (default {default}){note}")
+            continue
+        if parameter["kind"] == "length":
+            low, high, shown = (_format_length(x) for x in (parameter["low"], parameter["high"], default))
+        else:
+            low, high, shown = (f"{x:g}" for x in (parameter["low"], parameter["high"], default))
+        if default == 0 and parameter["zero_means"]:
+            shown += f": {parameter['zero_means']}"
+        group.add_argument(flag, type=_parameter_type(parameter), default=default,
+                           help=f"{parameter['help']}, {low}..{high} (default {shown}){note}")
+
+
 def _generation_options(args):
-    """The generation parameters of the command line (each range-checked as argparse read it)."""
-    return {"step": args.step, "epsilon": args.epsilon, "contact_spacing": args.contact_spacing, "gamma": args.gamma,
-            "mu": args.mu, "edges": args.edges, "angle_step": args.angle_step}
+    """The GenerateOptions of the command line (each parameter range-checked as argparse read it)."""
+    return bestpick.GenerateOptions(**{p["name"]: getattr(args, p["keyword"])
+                                       for p in bestpick.GenerateOptions.parameters()})
 
 
 def cmd_generate(args):
@@ -318,9 +356,7 @@ def cmd_generate(args):
     gripper = _load_gripper(args) or bestpick.Gripper.default()
     start = time.perf_counter()
     try:
-        grasps = bestpick.generate_grasps(
-            part=part, wireframe=wireframe, gripper=gripper, method=args.method, contact_model=args.contact_model,
-            wireframe_method=args.wireframe_method, **options)
+        grasps = bestpick.generate_grasps(part=part, wireframe=wireframe, gripper=gripper, options=options)
     except bestpick.InputError as e:  # what is left is about the part and its grasps: name the part's file
         grid = " (--step, --angle-step)" if str(e).startswith("the grid would have") else ""
         raise bestpick.InputError(f"{args.part}: {e}{grid}") from None
@@ -353,10 +389,8 @@ def cmd_evaluate(args):
         reference = bestpick.GraspSet.load(args.reference)
         result = bestpick.evaluate_grasps(part=part, gripper=gripper, poses=poses, names=names, reference=reference)
     else:
-        result = bestpick.evaluate_grasps(
-            part=part, gripper=gripper, poses=poses, names=names, step=args.step,
-            angle_step=args.angle_step, epsilon=args.epsilon, gamma=args.gamma, mu=args.mu,
-            edges=args.edges)
+        result = bestpick.evaluate_grasps(part=part, gripper=gripper, poses=poses, names=names,
+                                          options=_generation_options(args))
         print("(no --reference: Q is normalised over these grasps only)")
     record_part_file(result, args.part, args.unit)
     print(f"{'grasp':42}{'feasible':>9}{'q':>11}{'r':>11}{'Q':>9}")
@@ -607,23 +641,10 @@ def build_parser():
     p.add_argument("--part", required=True, help="closed part mesh")
     _add_unit(p)
     p.add_argument("--wireframe", help="wire-frame JSON (default: chosen from the part's shape, as bestpick skeleton)")
-    p.add_argument("--wireframe-method", default="auto", choices=["auto", "curve", "plate", "ring"],
-                   help="without --wireframe: how to make it (default auto: from the part's shape)")
-    p.add_argument("--contact-model", default="pad", choices=["plane", "pad"],
-                   help="where the fingers touch: pad (default: anywhere on the finger pads, as a real gripper) or "
-                        "plane (the paper's: the part's section by the plane of the pads' centre lines)")
     _add_gripper(p)
-    p.add_argument("--step", type=_STEP, default="3mm", help="grid step Δd, 0.1mm..1m (default 3mm)")
-    p.add_argument("--angle-step", type=_real(0, math.pi, zero="automatic"), default=0.0,
-                   help="nominal Δθ = Δφ in radians, up to π (default 0: Δd / r_avg, the paper's rule); with "
-                        f"--step, the grid may hold at most {SAMPLE_BUDGET:,} samples")
-    p.add_argument("--epsilon", type=_EPSILON, default="3mm", help="soft-finger tolerance ε, 0..100mm (default 3mm)")
-    p.add_argument("--gamma", type=_GAMMA, default=2.0, help="γ of Q = q^γ·r, 1..100 (default 2)")
-    p.add_argument("--mu", type=_MU, default=0.5, help="friction coefficient, 0..10 (default 0.5)")
-    p.add_argument("--edges", type=_EDGES, default=8, help="friction cone edges, 3..32 (default 8)")
-    p.add_argument("--contact-spacing", type=_length("0.1mm", "1m", zero="the section's ends"), default="0",
-                   help="sample contacts this far apart, 0.1mm..1m (default 0: the section's ends)")
-    p.add_argument("--method", default="fast", choices=["fast", "qhull"], help="epsilon quality implementation")
+    # The CLI's one default of its own: pad contacts, as a real gripper touches (the library's is the paper's plane).
+    _add_generation_options(p, defaults={"contact_model": "pad"}, title="generation parameters",
+                            notes={"angle_step": f"with --step, the grid may hold at most {SAMPLE_BUDGET:,} samples"})
     _add_threads(p)
     p.add_argument("-o", "--output", required=True, help="grasp set JSON to write")
     p.set_defaults(run=cmd_generate)
@@ -636,15 +657,7 @@ def build_parser():
     p.add_argument("--reference",
                    help="generated grasp set of the same part and gripper: its parameters and normalisation are "
                         "used, so Q compares with it (default: normalise over the given grasps)")
-    p.add_argument("--step", type=_STEP, default="3mm",
-                   help="stencil step Δd without --reference, 0.1mm..1m (default 3mm)")
-    p.add_argument("--angle-step", type=_real(0.0001, math.pi), default=0.3,
-                   help="stencil Δθ = Δφ [rad] without --reference, 0.0001..π (default 0.3)")
-    p.add_argument("--epsilon", type=_EPSILON, default="3mm",
-                   help="soft-finger tolerance without --reference, 0..100mm (default 3mm)")
-    p.add_argument("--gamma", type=_GAMMA, default=2.0, help="γ of Q = q^γ·r, 1..100 (default 2)")
-    p.add_argument("--mu", type=_MU, default=0.5, help="friction coefficient, 0..10 (default 0.5)")
-    p.add_argument("--edges", type=_EDGES, default=8, help="friction cone edges, 3..32 (default 8)")
+    _add_generation_options(p, title="generation parameters (without --reference; with one, its own are used)")
     p.add_argument("-o", "--output", help="grasp set JSON to write")
     p.set_defaults(run=cmd_evaluate)
 

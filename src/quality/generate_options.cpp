@@ -45,8 +45,9 @@ std::vector<GenerateParameter> MakeTable() {
                "s_min = factor × the median q of the stable samples (the floor of r's standard deviation)", true,
                BESTPICK_NUMBER_MEMBER(s_min_factor)});
   // How to compute: not recorded as such (the grid's Δθ, Δφ are).
-  t.push_back({"angle_step", "angle_step", K::kAngle, 1e-4, kPi, "automatic: Δd / r_avg, the paper's rule", {},
-               "nominal Δθ = Δφ", false, BESTPICK_NUMBER_MEMBER(angle_step)});
+  t.push_back({"angle_step", "angle_step", K::kAngle, 0.0, kPi, "automatic", {},
+               "nominal Δθ = Δφ in radians (0: Δd / r_avg, the paper's rule)", false,
+               BESTPICK_NUMBER_MEMBER(angle_step)});
   t.push_back({"wireframe_method", "wireframe_method", K::kChoice, 0, 0, "", {"auto", "curve", "plate", "ring"},
                "without a wire-frame: how to make it (auto: from the part's shape)", false,
                [](const GenerateOptions& o) -> ParameterValue {

@@ -58,8 +58,8 @@ def test_generate_options_out_of_range(extra, flag, expected, capsys, tmp_path):
 
 
 OTHERS = [
-    (["evaluate", "--part", PART, "--grasps", "g.json", "--angle-step", "0"], "--angle-step",
-     "expected a number in 0.0001..3.14159"),
+    (["evaluate", "--part", PART, "--grasps", "g.json", "--angle-step", "4"], "--angle-step",
+     "expected a number 0 (automatic) or 0..3.14159"),
     (["evaluate", "--part", PART, "--grasps", "g.json", "--edges", "-8"], "--edges", "expected an integer in 3..32"),
     (["generate", "--part", PART, "-o", "g.json", "--unit", "furlong"], "--unit",
      "expected one of m, cm, mm, inch, got 'furlong'"),
