@@ -1,3 +1,4 @@
+#include <algorithm>
 #include <limits>
 
 #include <pybind11/eigen.h>
@@ -173,32 +174,38 @@ void DefineScene(py::module_& m) {
                std::to_string(b.wall_height) + " m>";
       });
 
-  py::class_<SgbmParameters>(m, "SgbmParameters",
-                              "OpenCV StereoSGBM parameters (p1 = p2 = 0: OpenCV's suggested 8 and 32 x block_size^2).")
-      .def(py::init([](int min_disparity, int num_disparities, int block_size, int p1, int p2, int disp12_max_diff,
-                       int pre_filter_cap, int uniqueness_ratio, int speckle_window_size, int speckle_range,
-                       const std::string& mode) {
-             SgbmParameters p{min_disparity,       num_disparities,   block_size,     p1,
-                              p2,                  disp12_max_diff,   pre_filter_cap, uniqueness_ratio,
-                              speckle_window_size, speckle_range,     mode};
-             p.Validate();
-             return p;
-           }),
-           py::arg("min_disparity") = 80, py::arg("num_disparities") = 48, py::arg("block_size") = 5,
-           py::arg("p1") = 0, py::arg("p2") = 0, py::arg("disp12_max_diff") = 1, py::arg("pre_filter_cap") = 63,
-           py::arg("uniqueness_ratio") = 10, py::arg("speckle_window_size") = 100, py::arg("speckle_range") = 2,
-           py::arg("mode") = "sgbm")
-      .def_readwrite("min_disparity", &SgbmParameters::min_disparity)
-      .def_readwrite("num_disparities", &SgbmParameters::num_disparities)
-      .def_readwrite("block_size", &SgbmParameters::block_size)
-      .def_readwrite("p1", &SgbmParameters::p1)
-      .def_readwrite("p2", &SgbmParameters::p2)
-      .def_readwrite("disp12_max_diff", &SgbmParameters::disp12_max_diff)
-      .def_readwrite("pre_filter_cap", &SgbmParameters::pre_filter_cap)
-      .def_readwrite("uniqueness_ratio", &SgbmParameters::uniqueness_ratio)
-      .def_readwrite("speckle_window_size", &SgbmParameters::speckle_window_size)
-      .def_readwrite("speckle_range", &SgbmParameters::speckle_range)
-      .def_readwrite("mode", &SgbmParameters::mode);
+  py::class_<SgbmParameters> sgbm(m, "SgbmParameters",
+                                   "OpenCV StereoSGBM parameters (p1 = p2 = 0: OpenCV's suggested 8 and 32 x "
+                                   "block_size^2); SgbmParameters(block_size=7) overrides the defaults.");
+  sgbm.def(py::init([](const py::kwargs& keywords) {
+    SgbmParameters p;  // the C++ defaults
+    for (const auto& [key, value] : keywords) {
+      const std::string name = key.cast<std::string>();
+      if (name == "mode") {
+        p.mode = value.cast<std::string>();
+        continue;
+      }
+      const auto& fields = perception::SgbmFields();
+      const auto field = std::find_if(fields.begin(), fields.end(), [&](const auto& f) { return name == f.name; });
+      if (field == fields.end()) throw InputError("'" + name + "': no such StereoSGBM parameter");
+      p.*(field->member) = IntArgument(value, name, field->low, field->high);
+    }
+    p.Validate();
+    return p;
+  }));
+  for (const perception::SgbmField& field : perception::SgbmFields()) {
+    const auto member = field.member;
+    sgbm.def_property(
+        field.name, [member](const SgbmParameters& p) { return p.*member; },
+        [member](SgbmParameters& p, int value) { p.*member = value; }, field.help);
+  }
+  sgbm.def_readwrite("mode", &SgbmParameters::mode, "'sgbm' (5 directions), 'hh' (8, full) or '3way'")
+      .def("__repr__", [](const SgbmParameters& p) {
+        std::string text = "SgbmParameters(";
+        for (const perception::SgbmField& field : perception::SgbmFields())
+          text += std::string(field.name) + "=" + std::to_string(p.*field.member) + ", ";
+        return text + "mode='" + p.mode + "')";
+      });
 
   m.def("compute_disparity", &perception::ComputeDisparity, py::arg("left"), py::arg("right"),
         py::arg("parameters") = SgbmParameters(), py::call_guard<py::gil_scoped_release>(),

@@ -59,33 +59,20 @@ perception::StereoCamera CameraFromJson(const internal::JsonView& j) {
   return camera;
 }
 
+// The fields of perception::SgbmFields(), then the mode.
 Json StereoToJson(const perception::SgbmParameters& p) {
-  return {{"min_disparity", p.min_disparity},         {"num_disparities", p.num_disparities},
-          {"block_size", p.block_size},               {"p1", p.p1},
-          {"p2", p.p2},                               {"disp12_max_diff", p.disp12_max_diff},
-          {"pre_filter_cap", p.pre_filter_cap},       {"uniqueness_ratio", p.uniqueness_ratio},
-          {"speckle_window_size", p.speckle_window_size}, {"speckle_range", p.speckle_range},
-          {"mode", p.mode}};
+  Json j = Json::object();
+  for (const perception::SgbmField& field : perception::SgbmFields()) j[field.name] = p.*field.member;
+  j["mode"] = p.mode;
+  return j;
 }
 
 // Every field optional: absent ones keep their defaults.
 perception::SgbmParameters StereoFromJson(const internal::JsonView& j) {
   perception::SgbmParameters p;
   if (j.missing() || !j.json().is_object()) j.Fail("an object of StereoSGBM parameters");
-  const std::pair<const char*, int*> ints[] = {{"min_disparity", &p.min_disparity},
-                                               {"block_size", &p.block_size},
-                                               {"p1", &p.p1},
-                                               {"p2", &p.p2},
-                                               {"disp12_max_diff", &p.disp12_max_diff},
-                                               {"pre_filter_cap", &p.pre_filter_cap},
-                                               {"uniqueness_ratio", &p.uniqueness_ratio},
-                                               {"speckle_window_size", &p.speckle_window_size},
-                                               {"speckle_range", &p.speckle_range}};
-  for (const auto& [key, field] : ints) {
-    if (j.has(key)) *field = j.field(key).integer(std::numeric_limits<int>::min(), std::numeric_limits<int>::max());
-  }
-  // The disparity range is a width in pixels (OpenCV allocates per disparity); Validate checks the rest.
-  if (j.has("num_disparities")) p.num_disparities = j.field("num_disparities").integer(1, kMaxImageSide);
+  for (const perception::SgbmField& field : perception::SgbmFields())
+    if (j.has(field.name)) p.*field.member = j.field(field.name).integer(field.low, field.high);
   if (j.has("mode")) p.mode = j.field("mode").string();
   p.Validate(j.where());
   return p;

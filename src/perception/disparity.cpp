@@ -1,10 +1,12 @@
 #include "bestpick/perception/disparity.hpp"
 
 #include <cmath>
+#include <limits>
 
 #include <opencv2/calib3d.hpp>
 
 #include "bestpick/core/error.hpp"
+#include "bestpick/perception/camera.hpp"
 
 namespace bestpick::perception {
 namespace {
@@ -17,6 +19,25 @@ int SgbmMode(const std::string& mode, const std::string& what) {
 }
 
 }  // namespace
+
+const std::vector<SgbmField>& SgbmFields() {
+  constexpr int kAny = std::numeric_limits<int>::max();
+  using P = SgbmParameters;
+  static const std::vector<SgbmField> fields = {
+      {"min_disparity", &P::min_disparity, -kAny, kAny, "the smallest disparity searched [px]"},
+      // A width in pixels (OpenCV allocates per disparity).
+      {"num_disparities", &P::num_disparities, 1, kMaxImageSide, "the disparities searched, a multiple of 16"},
+      {"block_size", &P::block_size, -kAny, kAny, "the matched block's side, odd, 1..255"},
+      {"p1", &P::p1, -kAny, kAny, "smoothness penalty of a 1-pixel disparity change (0: 8 x block_size^2)"},
+      {"p2", &P::p2, -kAny, kAny, "smoothness penalty of a larger change (0: 32 x block_size^2)"},
+      {"disp12_max_diff", &P::disp12_max_diff, -kAny, kAny, "left-right check tolerance [px], < 0: off"},
+      {"pre_filter_cap", &P::pre_filter_cap, -kAny, kAny, "the pre-filter's clip, >= 1"},
+      {"uniqueness_ratio", &P::uniqueness_ratio, -kAny, kAny, "margin [%] of the best match over the second"},
+      {"speckle_window_size", &P::speckle_window_size, -kAny, kAny, "largest speckle removed [px], 0: none"},
+      {"speckle_range", &P::speckle_range, -kAny, kAny, "disparity range within a speckle"},
+  };
+  return fields;
+}
 
 void SgbmParameters::Validate(const std::string& what) const {
   if (num_disparities <= 0 || num_disparities % 16 != 0) {

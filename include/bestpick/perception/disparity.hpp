@@ -3,6 +3,7 @@
 /// Disparity from a rectified stereo pair with OpenCV's semi-global block matching (DESIGN §5, step 1).
 
 #include <string>
+#include <vector>
 
 #include "bestpick/perception/image.hpp"
 
@@ -26,6 +27,17 @@ struct SgbmParameters {
   /// \throws InputError naming `what` and the field when a value is out of OpenCV's range
   void Validate(const std::string& what = "stereo") const;
 };
+
+/// One integer field of SgbmParameters, described once for the scene file and the bindings.
+struct SgbmField {
+  const char* name;  ///< the member, the scene file's key and the Python attribute
+  int SgbmParameters::*member;
+  int low, high;     ///< what a scene file may hold (Validate() checks the combinations)
+  const char* help;
+};
+
+/// Every integer field, in the scene file's order (`mode`, the one string, follows them).
+const std::vector<SgbmField>& SgbmFields();
 
 /// The disparity of every left pixel in pixels (sub-pixel, 1/16 steps). Invalid pixels (no match, failed
 /// uniqueness or left-right check, speckles removed, the left border where the search leaves the right image)

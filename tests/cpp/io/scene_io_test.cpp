@@ -176,6 +176,24 @@ SceneDescription ExampleScene() {
   return scene;
 }
 
+// The SGBM parameters are described once (perception::SgbmFields()): every one of them is written and read back.
+TEST(SceneJson, RoundTripsEveryStereoParameter) {
+  SceneDescription scene = ExampleScene();
+  const std::vector<int> values = {7, 64, 9, 100, 400, 3, 31, 5, 50, 4};  // valid together, none the default
+  ASSERT_EQ(perception::SgbmFields().size(), values.size());
+  const perception::SgbmParameters defaults;
+  for (size_t i = 0; i < values.size(); ++i) {
+    EXPECT_NE(defaults.*(perception::SgbmFields()[i].member), values[i]) << perception::SgbmFields()[i].name;
+    scene.stereo.*(perception::SgbmFields()[i].member) = values[i];
+  }
+  scene.stereo.mode = "hh";
+  scene.stereo.Validate();
+  const SceneDescription back = io::SceneFromJson(io::SceneToJson(scene));
+  for (size_t i = 0; i < values.size(); ++i)
+    EXPECT_EQ(back.stereo.*(perception::SgbmFields()[i].member), values[i]) << perception::SgbmFields()[i].name;
+  EXPECT_EQ(back.stereo.mode, "hh");
+}
+
 TEST(SceneJson, RoundTripsEveryField) {
   ScratchDir dir;
   const SceneDescription scene = ExampleScene();
