@@ -1,6 +1,7 @@
 """bestpick: grasp planning for vision-guided randomized bin-picking with a two-fingered gripper.
 
-The C++ core is ``bestpick._core``; this package re-exports it. Units are SI (metres, radians); poses are 4x4
+The C++ core is ``bestpick._core``, one submodule per C++ module; this package re-exports them as
+``bestpick.mesh``, ``bestpick.quality``, ``bestpick.pile``, ... and their names at its top level. Units are SI (metres, radians); poses are 4x4
 float64 arrays. Bad input raises :class:`InputError` (a :class:`ValueError`).
 """
 
@@ -8,75 +9,95 @@ import atexit as _atexit
 import logging as _logging
 from pathlib import Path as _Path
 
+import sys as _sys
+
 from . import _core
-from ._core import (  # noqa: F401  (the public API)
-    BIN_ID,
-    MAX_CANDIDATES,
-    MAX_GRID_SAMPLES,
-    NOTHING_ID,
-    Bin,
-    ConrodParams,
-    CycleResult,
-    DepthSensorOptions,
+
+# The public API: the core's names by module (bestpick.mesh, bestpick.quality, ... hold them too).
+from ._core.core import (  # noqa: F401
     Error,
-    GenerateOptions,
-    GraspSet,
-    Gripper,
     InputError,
     LogLevel,
+    get_num_threads,
+    pose_from_json,
+    pose_from_matrix,
+    pose_to_json,
+    set_log_threshold,
+    set_num_threads,
+    set_progress_handler,
+    unit_scale,
+)
+from ._core.mesh import (  # noqa: F401
+    ConrodParams,
     Mesh,
     PartModel,
-    PileModel,
-    PileOptions,
-    PinholeCamera,
-    RenderScene,
-    Scene,
-    SceneCandidate,
-    SgbmParameters,
-    StereoCamera,
-    StereoRenderOptions,
+    Topology,
     Wireframe,
     auto_wireframe,
-    compute_disparity,
     conrod_wireframe,
-    content_hash,
-    counts_to_depth,
-    depth_to_counts,
     diagnose_solid,
-    epsilon_quality,
     example_part,
     example_part_description,
     example_part_names,
     extrude,
+    make_conrod,
+    prepare_solid,
+    resting_poses,
+    revolve,
+    skeleton,
+)
+from ._core.gripper import Gripper  # noqa: F401
+from ._core.grasp import MAX_GRID_SAMPLES  # noqa: F401
+from ._core.quality import (  # noqa: F401
+    Funnel,
+    GenerateOptions,
+    GraspParameters,
+    GraspSet,
+    content_hash,
+    epsilon_quality,
     evaluate_grasps,
-    fill_invalid,
     generate_grasps,
-    get_num_threads,
+)
+from ._core.perception import (  # noqa: F401
+    PinholeCamera,
+    SgbmParameters,
+    StereoCamera,
+    compute_disparity,
+    fill_invalid,
+)
+from ._core.pile import Bin, PileModel, PileOptions  # noqa: F401
+from ._core.picks import Picks, plan_picks  # noqa: F401
+from ._core.io import (  # noqa: F401
+    MAX_CANDIDATES,
+    Scene,
+    SceneCandidate,
+    counts_to_depth,
+    depth_to_counts,
     load_bop_camera,
     load_grasp_poses,
     load_stereo_calibration,
-    make_conrod,
     picks_to_json,
-    plan_picks,
-    prepare_solid,
-    pose_from_json,
-    pose_from_matrix,
-    pose_to_json,
     read_depth_png,
     read_gray_image,
-    render,
-    resting_poses,
-    revolve,
-    run_cycle,
     save_stereo_calibration,
-    set_log_threshold,
-    set_num_threads,
-    set_progress_handler,
-    skeleton,
-    unit_scale,
-    visible_fractions,
     write_png,
 )
+from ._core.cycle import CycleResult, run_cycle  # noqa: F401
+from ._core.synth import (  # noqa: F401
+    BIN_ID,
+    NOTHING_ID,
+    DepthSensorOptions,
+    RenderScene,
+    Rendering,
+    StereoRenderOptions,
+    render,
+    visible_fractions,
+)
+
+# The core's modules as modules of the package: `import bestpick.mesh`, `from bestpick.pile import PileModel`.
+# (bestpick.synth is the Python module of synthetic bins, which re-exports the core's rendering.)
+for _name in ("core", "mesh", "gripper", "grasp", "quality", "perception", "pile", "picks", "io", "cycle"):
+    _sys.modules[f"{__name__}.{_name}"] = globals()[_name] = getattr(_core, _name)
 
 __version__ = _core.__version__
 
@@ -94,10 +115,10 @@ def _forward_log(level, message):
 
 
 # The core's warnings (an open mesh, a repaired one) go to the "bestpick" logger.
-_core.set_log_handler(_forward_log)
+_core.core.set_log_handler(_forward_log)
 # Hand the handlers back to C++ before the interpreter goes away.
-_atexit.register(_core.set_log_handler, None)
-_atexit.register(_core.set_progress_handler, None)
+_atexit.register(_core.core.set_log_handler, None)
+_atexit.register(_core.core.set_progress_handler, None)
 
 
 def data_dir() -> _Path:

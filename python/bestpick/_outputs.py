@@ -7,7 +7,7 @@ import os
 from contextlib import contextmanager
 from pathlib import Path
 
-from ._core import InputError
+from ._core.core import InputError
 
 _serial = itertools.count()
 

@@ -11,7 +11,7 @@ from pathlib import Path
 
 import numpy as np
 
-from ._core import InputError
+from . import InputError, Scene, counts_to_depth, read_depth_png, read_gray_image
 from ._outputs import atomic_path
 
 __all__ = ["show_grasps", "show_scene", "show_picks", "VIEWS", "FIGURE_WIDTH", "DPI"]
@@ -297,15 +297,13 @@ def show_scene(scene, output="scene.png", dpi=110):
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    from . import _core
-
     output = _output(output)
-    if not isinstance(scene, _core.Scene):
-        scene = _core.Scene.load(os.fspath(scene))
+    if not isinstance(scene, Scene):
+        scene = Scene.load(os.fspath(scene))
     if not scene.left_path or not scene.depth_path:
         raise InputError("show_scene: the scene has no left image or no depth map")
-    left = _core.read_gray_image(scene.resolve(scene.left_path))
-    depth = _core.counts_to_depth(_core.read_depth_png(scene.resolve(scene.depth_path)),
+    left = read_gray_image(scene.resolve(scene.left_path))
+    depth = counts_to_depth(read_depth_png(scene.resolve(scene.depth_path)),
                                   scene.depth_metres_per_count)
     fig, (ax_left, ax_depth) = plt.subplots(1, 2, figsize=(12, 4.6))
     ax_left.imshow(left, cmap="gray", vmin=0, vmax=255)
@@ -359,20 +357,18 @@ def show_picks(scene, picks, gripper, output="best.png", top=5, dpi=110):
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    from . import _core
-
     output = _output(output)
-    if not isinstance(scene, _core.Scene):
-        scene = _core.Scene.load(os.fspath(scene))
+    if not isinstance(scene, Scene):
+        scene = Scene.load(os.fspath(scene))
     if not scene.left_path and not scene.depth_path:
         raise InputError("show_picks: the scene names no image to draw on (images.left or images.depth)")
     camera = scene.camera.intrinsics
     fig, ax = plt.subplots(figsize=(8, 6.2))
     if scene.left_path:
-        ax.imshow(_core.read_gray_image(scene.resolve(scene.left_path)), cmap="gray", vmin=0, vmax=255)
+        ax.imshow(read_gray_image(scene.resolve(scene.left_path)), cmap="gray", vmin=0, vmax=255)
         over = "camera view"
     else:
-        depth = _core.counts_to_depth(_core.read_depth_png(scene.resolve(scene.depth_path)),
+        depth = counts_to_depth(read_depth_png(scene.resolve(scene.depth_path)),
                                       scene.depth_metres_per_count)
         ax.imshow(np.where(depth > 0, depth, np.nan), cmap="gray_r")
         over = "over the depth map"

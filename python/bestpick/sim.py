@@ -39,8 +39,7 @@ from typing import List, Optional, Tuple
 
 import numpy as np
 
-from . import _core
-from ._core import Error, InputError, Mesh
+from . import Bin, Error, InputError, Mesh, content_hash
 from ._outputs import atomic_path
 
 DENSITY = 7850.0  # kg/m³, steel
@@ -123,7 +122,7 @@ def _coacd_version() -> str:
 def decomposition_key(part: Mesh) -> str:
     """The cache key: a hash of the mesh (vertices and faces), CoACD's parameters and CoACD's version."""
     text = json.dumps(
-        {"mesh": _core.content_hash(part), "coacd": _coacd_version(), "params": COACD_PARAMS}, sort_keys=True
+        {"mesh": content_hash(part), "coacd": _coacd_version(), "params": COACD_PARAMS}, sort_keys=True
     )
     return hashlib.sha256(text.encode()).hexdigest()[:32]
 
@@ -328,8 +327,8 @@ def drop_pile(
         (tolerance, "tolerance"),
     ]:
         _check_positive(value, name)
-    bin_ = _core.Bin() if bin is None else bin
-    if not isinstance(bin_, _core.Bin):
+    bin_ = Bin() if bin is None else bin
+    if not isinstance(bin_, Bin):
         raise InputError(f"bin: expected a bestpick.Bin, got {type(bin_).__name__}")
     bin_.validate("bin")
     mesh = _as_mesh(part)

@@ -1,11 +1,11 @@
 #pragma once
-// One Define<Module>() per binding file, called from module.cpp. The bindings are thin: convert, call, return.
+// What the binding files share. The bindings are thin: convert, call, return.
 
 #include <optional>
 #include <string>
 #include <vector>
 
-#include <Eigen/Core>
+#include <Eigen/Geometry>
 #include <pybind11/pybind11.h>
 
 #include "bestpick/picks/clear_picks.hpp"
@@ -19,6 +19,14 @@ namespace bestpick::python {
 /// ("incompatible function arguments"); this says which argument and what was expected.
 /// \throws InputError "<name>: expected an integer from lo to hi, got ..."
 int IntArgument(const pybind11::handle& value, const std::string& name, int lo, int hi);
+
+/// The pose converters every binding shares: a 4x4 array as a checked rigid pose (naming `what` when it is not
+/// one), a pose as a 4x4 array, and None / [] / an N x 4 x 4 array (or, with `one_pose`, a 4x4) as a list of poses.
+Eigen::Isometry3d PoseArg(const Eigen::Matrix4d& matrix, const std::string& what);
+Eigen::Matrix4d MatrixOf(const Eigen::Isometry3d& pose);
+std::vector<Eigen::Matrix4d> Matrices(const std::vector<Eigen::Isometry3d>& poses);
+std::vector<Eigen::Isometry3d> PosesArg(const pybind11::object& poses, const std::string& what,
+                                        bool one_pose = true);
 
 /// A bestpick.Mesh or a bestpick.PartModel as a part model; nullopt for None.
 /// \throws InputError "part: expected a bestpick.Mesh or a bestpick.PartModel"
@@ -37,19 +45,32 @@ picks::PickOptions PickOptionsArg(const pybind11::object& eta, const std::vector
 /// A sweep's result as the dict plan_picks returns (arrays candidate, grasp, Q, q, r, camera_from_gripper,
 /// clearance_level; checks; the per-candidate counts).
 pybind11::dict PicksDict(const picks::PickResult& result);
+/// The inverse of PicksDict (what picks_to_json and CycleResult are given back).
+picks::PickResult PickResultArg(const pybind11::object& picks);
+/// The tag of the Picks result class (record.hpp).
+struct PicksTag {};
+/// A list of (name, seconds) pairs as stage times.
+pile::StageTimes StagesArg(const std::vector<std::pair<std::string, double>>& stages);
 
+// One Define<Module>() per C++ module, each filling the submodule bestpick._core.<module> (module.cpp), bottom to
+// top; the Bind*() parts of a module live in files named after it (mesh_shapes_py.cpp, ...).
 void DefineCore(pybind11::module_& m);
 void DefineMesh(pybind11::module_& m);
 void DefineGripper(pybind11::module_& m);
 void DefineGrasp(pybind11::module_& m);
 void DefineQuality(pybind11::module_& m);
-void DefineGenerateOptions(pybind11::module_& m);  // the grasp-generation parameters
-void DefineSkeleton(pybind11::module_& m);  // the curve skeleton and the automatic wire-frame
-void DefineShapes(pybind11::module_& m);    // extrusions, revolutions, example parts, solid preparation, resting poses
-void DefineScene(pybind11::module_& m);   // cameras, bin, images, disparity, scene files
-void DefineRender(pybind11::module_& m);  // ray-cast rendering of synthetic bins
-void DefineFill(pybind11::module_& m);    // hole fill of disparity maps
-void DefinePicks(pybind11::module_& m);   // the clear-pick sweep
-void DefineCycle(pybind11::module_& m);   // one online cycle from files
+void DefinePerception(pybind11::module_& m);
+void DefinePile(pybind11::module_& m);
+void DefinePicks(pybind11::module_& m);
+void DefineIo(pybind11::module_& m);
+void DefineCycle(pybind11::module_& m);
+void DefineSynth(pybind11::module_& m);
+
+void BindMeshShapes(pybind11::module_& m);    // extrusions, revolutions, example parts, solid preparation, resting poses
+void BindMeshSkeleton(pybind11::module_& m);  // the curve skeleton and the automatic wire-frame
+void BindPartModel(pybind11::module_& m);
+void BindGraspSet(pybind11::module_& m);          // grasp sets, their generation and evaluation
+void BindGenerateOptions(pybind11::module_& m);   // the grasp-generation parameters
+void BindFill(pybind11::module_& m);              // hole fill of disparity maps
 
 }  // namespace bestpick::python

@@ -1,6 +1,7 @@
 #include <cstring>
 #include <limits>
 
+#include <pybind11/numpy.h>
 #include <pybind11/eigen.h>
 #include <pybind11/functional.h>
 #include <pybind11/stl.h>
@@ -46,6 +47,39 @@ void SetErrorText(PyObject* type, const char* message) {
 }
 
 }  // namespace
+
+Eigen::Isometry3d PoseArg(const Eigen::Matrix4d& matrix, const std::string& what) {
+  return PoseFromMatrix(matrix, what);
+}
+
+Eigen::Matrix4d MatrixOf(const Eigen::Isometry3d& pose) { return pose.matrix(); }
+
+std::vector<Eigen::Matrix4d> Matrices(const std::vector<Eigen::Isometry3d>& poses) {
+  std::vector<Eigen::Matrix4d> out;
+  for (const auto& pose : poses) out.push_back(pose.matrix());
+  return out;
+}
+
+std::vector<Eigen::Isometry3d> PosesArg(const py::object& poses, const std::string& what, bool one_pose) {
+  std::vector<Eigen::Isometry3d> out;
+  if (poses.is_none()) return out;
+  const auto array = py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(poses);
+  const std::string expected = one_pose ? "a 4x4 pose or an N x 4 x 4 array of poses" : "an N x 4 x 4 array of poses";
+  if (!array) throw InputError(what + ": expected " + expected);
+  if (array.ndim() == 1 && array.size() == 0) return out;  // an empty list: no pose
+  if (!((array.ndim() == 3 && array.shape(1) == 4 && array.shape(2) == 4) ||
+        (one_pose && array.ndim() == 2 && array.shape(0) == 4 && array.shape(1) == 4))) {
+    std::string shape;
+    for (py::ssize_t k = 0; k < array.ndim(); ++k) shape += (k ? " x " : "") + std::to_string(array.shape(k));
+    throw InputError(what + ": expected " + expected + ", got shape " + shape);
+  }
+  const py::ssize_t n = array.ndim() == 3 ? array.shape(0) : 1;
+  for (py::ssize_t i = 0; i < n; ++i) {
+    const Eigen::Map<const Eigen::Matrix<double, 4, 4, Eigen::RowMajor>> m(array.data() + 16 * i);
+    out.push_back(PoseFromMatrix(m, what + "[" + std::to_string(i) + "]"));
+  }
+  return out;
+}
 
 int IntArgument(const py::handle& value, const std::string& name, int lo, int hi) {
   const std::string expected =

@@ -12,6 +12,7 @@
 #include "bestpick/io/picks_json.hpp"
 #include "bestpick/io/scene_json.hpp"
 #include "bindings.hpp"
+#include "record.hpp"
 
 namespace py = pybind11;
 
@@ -26,39 +27,6 @@ struct BoundCycle {
   std::string grasps_path;
 };
 
-pile::StageTimes StagesArg(const std::vector<std::pair<std::string, double>>& stages) {
-  return pile::StageTimes(stages.begin(), stages.end());
-}
-
-// The dict of plan_picks back as the C++ result, for the one picks.json writer.
-picks::PickResult PickResultArg(const py::dict& d) {
-  const auto column = [&](const char* key) { return d[key].cast<std::vector<double>>(); };
-  const std::vector<double> Q = column("Q"), q = column("q"), r = column("r");
-  const auto candidate = d["candidate"].cast<std::vector<int>>(), grasp = d["grasp"].cast<std::vector<int>>(),
-             level = d["clearance_level"].cast<std::vector<int>>();
-  const auto poses = d["camera_from_gripper"].cast<std::vector<Eigen::Matrix4d>>();
-  const size_t n = Q.size();
-  if (q.size() != n || r.size() != n || candidate.size() != n || grasp.size() != n || level.size() != n ||
-      poses.size() != n)
-    throw InputError("picks: expected the dict of plan_picks (its arrays differ in length)");
-  picks::PickResult result;
-  for (size_t i = 0; i < n; ++i) {
-    picks::Pick pick;
-    pick.candidate = candidate[i];
-    pick.grasp = grasp[i];
-    pick.Q = Q[i];
-    pick.q = q[i];
-    pick.r = r[i];
-    pick.clearance_level = level[i];
-    pick.camera_from_gripper = Eigen::Isometry3d(poses[i]);
-    result.picks.push_back(pick);
-  }
-  result.checks = d["checks"].cast<decltype(result.checks)>();
-  result.clear_per_candidate = d["clear_per_candidate"].cast<std::vector<int>>();
-  result.filtered_per_candidate = d["filtered_per_candidate"].cast<std::vector<int>>();
-  return result;
-}
-
 }  // namespace
 
 void DefineCycle(py::module_& m) {
@@ -69,7 +37,7 @@ void DefineCycle(py::module_& m) {
       .def_property_readonly(
           "pile", [](const BoundCycle& c) -> const pile::PileModel& { return c.result.pile; },
           py::return_value_policy::reference_internal)
-      .def_property_readonly("picks", [](const BoundCycle& c) { return PicksDict(c.result.picks); },
+      .def_property_readonly("picks", [](const BoundCycle& c) { return Record<PicksTag>{PicksDict(c.result.picks)}; },
                              "The dict plan_picks returns (candidate indices are the scene's candidate order).")
       .def_property_readonly("stages", [](const BoundCycle& c) { return StageList(c.result.stages); })
       .def_property_readonly("grasps", [](const BoundCycle& c) { return c.grasps; })
@@ -100,29 +68,6 @@ void DefineCycle(py::module_& m) {
         return "<bestpick.CycleResult: " + std::to_string(c.result.picks.picks.size()) + " clear picks on " +
                std::to_string(c.result.scene.candidates.size()) + " candidates of " + c.result.scene_path + ">";
       });
-
-  m.def(
-      "picks_to_json",
-      [](const py::dict& picks, const io::SceneDescription& scene, const quality::GraspSet& grasps,
-         const std::vector<std::pair<std::string, double>>& stages, const std::string& scene_path,
-         const std::string& grasps_path, int eta, const std::vector<int>& clearance,
-         const std::optional<double>& margin) {
-        picks::PickOptions options;
-        options.eta = eta;
-        options.clearance_levels = clearance;
-        options.margin = margin;
-        io::PicksContext context{scene_path, grasps_path, {}, StagesArg(stages)};
-        std::vector<Eigen::Isometry3d> camera_from_parts;
-        for (const io::SceneCandidate& c : scene.candidates) {
-          context.candidate_ids.push_back(c.id);
-          camera_from_parts.push_back(c.camera_from_part);
-        }
-        return io::PicksToJson(PickResultArg(picks), options, grasps, camera_from_parts, context);
-      },
-      py::arg("picks"), py::arg("scene"), py::arg("grasps"), py::arg("stages"), py::arg("scene_path") = "",
-      py::arg("grasps_path") = "", py::arg("eta") = 120, py::arg("clearance") = std::vector<int>{1, 2, 3},
-      py::arg("margin") = py::none(),
-      "The picks file's text for plan_picks' dict on a scene's candidates (the C++ writer CycleResult.save uses).");
 
   m.def(
       "run_cycle",
@@ -162,9 +107,9 @@ void DefineCycle(py::module_& m) {
         result.stages.insert(result.stages.begin(), stages.begin(), stages.end());
         return BoundCycle{std::move(result), options, set, grasps_path};
       },
-      py::arg("scene"), py::arg("grasps"), py::arg("gripper") = py::none(), py::arg("eta") = 120,
-      py::arg("clearance") = std::vector<int>{1, 2, 3}, py::arg("margin") = py::none(),
-      py::arg("approach_axis") = py::none(), py::arg("approach_half_angle") = 0.0,
+      py::arg("scene"), py::arg("grasps"), py::arg("gripper") = py::none(), py::arg("eta") = picks::PickOptions().eta,
+      py::arg("clearance") = picks::PickOptions().clearance_levels, py::arg("margin") = py::none(),
+      py::arg("approach_axis") = py::none(), py::arg("approach_half_angle") = picks::PickOptions().approach_half_angle,
       py::arg("workspace") = py::none(), py::arg("pile_options") = pile::PileOptions(),
       py::arg("part") = py::none(), py::arg("check_hashes") = true,
       "One online cycle (C++ RunCycle): reads the scene file, builds its pile model (SGBM on the stereo pair, else "

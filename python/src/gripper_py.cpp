@@ -49,9 +49,11 @@ void DefineGripper(py::module_& m) {
              p.palm_size = palm_size;
              return Gripper::Parallel(p);
            }),
-           py::kw_only(), py::arg("name") = "parallel", py::arg("opening") = 0.08, py::arg("finger_thickness") = 0.01,
-           py::arg("finger_width") = 0.02, py::arg("finger_length") = 0.045, py::arg("tip") = 0.005,
-           py::arg("palm_size") = Eigen::Vector3d(0.12, 0.04, 0.03),
+           py::kw_only(), py::arg("name") = gripper::ParallelGripperParams().name, py::arg("opening") = gripper::ParallelGripperParams().opening,
+           py::arg("finger_thickness") = gripper::ParallelGripperParams().finger_thickness,
+           py::arg("finger_width") = gripper::ParallelGripperParams().finger_width, py::arg("finger_length") = gripper::ParallelGripperParams().finger_length,
+           py::arg("tip") = gripper::ParallelGripperParams().tip,
+           py::arg("palm_size") = gripper::ParallelGripperParams().palm_size,
            "A parametric gripper; dimensions in metres. Raises InputError on a dimension that is not > 0.")
       .def_static("default", &Gripper::Default, "The default gripper (80 mm opening), sized for the demo con-rod.")
       .def_static("load", &io::LoadGripper, py::arg("path"), "Reads a gripper JSON file (format bestpick.gripper).")

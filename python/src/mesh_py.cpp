@@ -14,6 +14,7 @@
 #include "bestpick/mesh/topology.hpp"
 #include "bestpick/mesh/wireframe.hpp"
 #include "bindings.hpp"
+#include "record.hpp"
 
 namespace py = pybind11;
 
@@ -34,6 +35,8 @@ py::array ReadOnlyView(const Matrix& data, py::handle owner) {
   return std::move(view);
 }
 
+struct TopologyTag {};
+
 py::dict TopologyDict(const mesh::TopologyReport& t) {
   py::dict d;
   d["closed"] = t.is_closed();
@@ -53,6 +56,8 @@ py::dict TopologyDict(const mesh::TopologyReport& t) {
 }  // namespace
 
 void DefineMesh(py::module_& m) {
+  BindRecord<TopologyTag>(m, "Topology",
+                          "A mesh's topology: closed, oriented, solid, edge and face counts, signed volume, summary.");
   py::class_<TriangleMesh>(m, "Mesh",
                            "A triangle mesh: float64 vertices (N x 3, metres) and int32 faces (M x 3), immutable.")
       .def(py::init([](const mesh::Vertices& vertices, const mesh::Faces& faces) {
@@ -114,7 +119,8 @@ void DefineMesh(py::module_& m) {
           "is_oriented", [](const TriangleMesh& mesh) { return mesh::AnalyzeTopology(mesh).is_oriented(); },
           "Neighbouring faces agree on orientation.")
       .def(
-          "topology", [](const TriangleMesh& mesh) { return TopologyDict(mesh::AnalyzeTopology(mesh)); },
+          "topology",
+          [](const TriangleMesh& mesh) { return Record<TopologyTag>{TopologyDict(mesh::AnalyzeTopology(mesh))}; },
           "The topological checks as a dict (closed, oriented, boundary_edges, degenerate_faces, ..., summary).")
       .def(
           "repaired",
@@ -196,6 +202,10 @@ void DefineMesh(py::module_& m) {
         "The demo con-rod mesh (closed; coordinates rounded to float32).");
   m.def("conrod_wireframe", &mesh::ConrodWireframe, py::arg("params") = mesh::ConrodParams(),
         "The con-rod's 5-segment wire-frame.");
+
+  BindMeshShapes(m);
+  BindMeshSkeleton(m);
+  BindPartModel(m);
 }
 
 }  // namespace bestpick::python

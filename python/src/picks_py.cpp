@@ -8,6 +8,7 @@
 #include "bestpick/core/error.hpp"
 #include "bestpick/picks/clear_picks.hpp"
 #include "bindings.hpp"
+#include "record.hpp"
 
 namespace py = pybind11;
 
@@ -61,7 +62,45 @@ py::dict PicksDict(const picks::PickResult& result) {
   return out;
 }
 
+pile::StageTimes StagesArg(const std::vector<std::pair<std::string, double>>& stages) {
+  return pile::StageTimes(stages.begin(), stages.end());
+}
+
+// The dict of plan_picks back as the C++ result, for the one picks.json writer.
+picks::PickResult PickResultArg(const py::object& picks) {
+  const py::dict d = py::isinstance<Record<PicksTag>>(picks) ? picks.cast<const Record<PicksTag>&>().fields
+                                                             : picks.cast<py::dict>();
+  const auto column = [&](const char* key) { return d[key].cast<std::vector<double>>(); };
+  const std::vector<double> Q = column("Q"), q = column("q"), r = column("r");
+  const auto candidate = d["candidate"].cast<std::vector<int>>(), grasp = d["grasp"].cast<std::vector<int>>(),
+             level = d["clearance_level"].cast<std::vector<int>>();
+  const auto poses = d["camera_from_gripper"].cast<std::vector<Eigen::Matrix4d>>();
+  const size_t n = Q.size();
+  if (q.size() != n || r.size() != n || candidate.size() != n || grasp.size() != n || level.size() != n ||
+      poses.size() != n)
+    throw InputError("picks: expected the dict of plan_picks (its arrays differ in length)");
+  picks::PickResult result;
+  for (size_t i = 0; i < n; ++i) {
+    picks::Pick pick;
+    pick.candidate = candidate[i];
+    pick.grasp = grasp[i];
+    pick.Q = Q[i];
+    pick.q = q[i];
+    pick.r = r[i];
+    pick.clearance_level = level[i];
+    pick.camera_from_gripper = Eigen::Isometry3d(poses[i]);
+    result.picks.push_back(pick);
+  }
+  result.checks = d["checks"].cast<decltype(result.checks)>();
+  result.clear_per_candidate = d["clear_per_candidate"].cast<std::vector<int>>();
+  result.filtered_per_candidate = d["filtered_per_candidate"].cast<std::vector<int>>();
+  return result;
+}
+
 void DefinePicks(py::module_& m) {
+  BindRecord<PicksTag>(m, "Picks",
+                       "The clear picks, ranked: arrays candidate, grasp, Q, q, r, camera_from_gripper, "
+                       "clearance_level; checks; clear_per_candidate.");
   m.def(
       "plan_picks",
       [](const quality::GraspSet& grasps, const pile::PileModel& pile, const gripper::Gripper& gripper,
@@ -82,11 +121,11 @@ void DefinePicks(py::module_& m) {
           py::gil_scoped_release release;
           result = picks::PlanPicks(grasps, pile, gripper, options);
         }
-        return PicksDict(result);
+        return Record<PicksTag>{PicksDict(result)};
       },
-      py::arg("grasp_set"), py::arg("pile_model"), py::arg("gripper"), py::arg("eta") = 120,
-      py::arg("clearance") = std::vector<int>{1, 2, 3}, py::arg("margin") = py::none(),
-      py::arg("approach_axis") = py::none(), py::arg("approach_half_angle") = 0.0,
+      py::arg("grasp_set"), py::arg("pile_model"), py::arg("gripper"), py::arg("eta") = picks::PickOptions().eta,
+      py::arg("clearance") = picks::PickOptions().clearance_levels, py::arg("margin") = py::none(),
+      py::arg("approach_axis") = py::none(), py::arg("approach_half_angle") = picks::PickOptions().approach_half_angle,
       py::arg("workspace") = py::none(), py::arg("candidates") = py::none(), py::arg("check_hashes") = true,
       "The clear picks of every candidate of the pile model with the top eta grasps (None: the whole set), ranked "
       "by Q (then candidate, then grasp): a dict of arrays (candidate, grasp, Q, q, r, camera_from_gripper N x 4 x "

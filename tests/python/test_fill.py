@@ -7,7 +7,7 @@ import pytest
 import bestpick
 from bestpick import _core
 
-fill_invalid = getattr(bestpick, "fill_invalid", _core.fill_invalid)
+fill_invalid = bestpick.fill_invalid
 
 
 def _plane_with_hole(rows=40, cols=50):

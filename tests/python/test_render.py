@@ -7,9 +7,9 @@ import bestpick
 from bestpick import _core
 
 # The scene classes (cameras, bin) come from the scene module's bindings.
-StereoCamera = getattr(bestpick, "StereoCamera", _core.StereoCamera)
-PinholeCamera = getattr(bestpick, "PinholeCamera", _core.PinholeCamera)
-Bin = getattr(bestpick, "Bin", _core.Bin)
+StereoCamera = bestpick.StereoCamera
+PinholeCamera = bestpick.PinholeCamera
+Bin = bestpick.Bin
 
 
 def _translation(x, y, z):

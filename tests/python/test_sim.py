@@ -128,7 +128,7 @@ def test_bad_seed(conrod, cache, seed):
 
 
 def test_bin_smaller_than_the_part(conrod, cache):
-    small = bestpick._core.Bin(inner_x=0.10, inner_y=0.10, wall_height=0.10)
+    small = bestpick.Bin(inner_x=0.10, inner_y=0.10, wall_height=0.10)
     with pytest.raises(bestpick.InputError, match="bin"):
         sim.drop_pile(conrod, 1, SEED, small, cache_dir=cache)
 

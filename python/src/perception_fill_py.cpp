@@ -28,7 +28,7 @@ perception::FillMethod FillMethodArg(const std::string& method) {
 
 }  // namespace
 
-void DefineFill(py::module_& m) {
+void BindFill(py::module_& m) {
   m.def(
       "fill_invalid",
       [](const py::array& disparity, const py::array& invalid_mask, double b_init, double dx, double thres_stop,
@@ -63,8 +63,8 @@ void DefineFill(py::module_& m) {
         std::memcpy(out.mutable_data(), result.filled.data(), sizeof(float) * result.filled.size());
         return out;
       },
-      py::arg("disparity"), py::arg("invalid_mask"), py::arg("b_init"), py::arg("dx") = 0.5,
-      py::arg("thres_stop") = 1e-3, py::arg("method") = "fast",
+      py::arg("disparity"), py::arg("invalid_mask"), py::arg("b_init"), py::arg("dx") = perception::FillOptions().dx,
+      py::arg("thres_stop") = perception::FillOptions().thres_stop, py::arg("method") = "fast",
       "Fills the invalid pixels of an h x w disparity map by the paper's Iterative Averaging (DESIGN §5 step 3): the "
       "border is set to b_init, valid pixels are kept, invalid_mask (bool or uint8, nonzero = invalid, same shape) "
       "marks the holes, which become the harmonic interpolation of their rim. method 'fast' (default) solves the "

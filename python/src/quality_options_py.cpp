@@ -61,7 +61,7 @@ GenerateOptions GenerateOptionsArg(const py::object& options, const py::kwargs& 
   return o;
 }
 
-void DefineGenerateOptions(py::module_& m) {
+void BindGenerateOptions(py::module_& m) {
   py::class_<GenerateOptions> options(
       m, "GenerateOptions",
       "The grasp-generation parameters (GenerateOptions.parameters() describes each: range, meaning of 0, "

@@ -12,6 +12,7 @@
 #include "bestpick/core/pose.hpp"
 #include "bestpick/synth/render.hpp"
 #include "bindings.hpp"
+#include "record.hpp"
 
 namespace py = pybind11;
 
@@ -24,24 +25,7 @@ using synth::StereoRenderOptions;
 
 namespace {
 
-// N × 4 × 4 array (or a list of 4 × 4 arrays; an empty list is no part) → checked poses.
-std::vector<Eigen::Isometry3d> PosesArg(const py::object& object, const std::string& what) {
-  using Matrix4r = Eigen::Matrix<double, 4, 4, Eigen::RowMajor>;
-  const auto array = py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(object);
-  if (!array) throw InputError(what + ": expected an N x 4 x 4 array of poses");
-  std::vector<Eigen::Isometry3d> poses;
-  if (array.ndim() == 1 && array.size() == 0) return poses;
-  if (array.ndim() != 3 || array.shape(1) != 4 || array.shape(2) != 4) {
-    std::ostringstream shape;
-    for (py::ssize_t k = 0; k < array.ndim(); ++k) shape << (k ? " x " : "") << array.shape(k);
-    throw InputError(what + ": expected an N x 4 x 4 array of poses, got shape " + shape.str());
-  }
-  for (py::ssize_t i = 0; i < array.shape(0); ++i) {
-    const Eigen::Map<const Matrix4r> m(array.data(i, 0, 0));
-    poses.push_back(PoseFromMatrix(m, what + "[" + std::to_string(i) + "]"));
-  }
-  return poses;
-}
+struct RenderingTag {};
 
 // Options of a mode from `options=` (an options object) or from keyword fields over the defaults.
 template <typename Options>
@@ -74,7 +58,8 @@ const std::vector<std::string> kSensorFields = {"max_incidence",      "edge_jump
 
 }  // namespace
 
-void DefineRender(py::module_& m) {
+void DefineSynth(py::module_& m) {
+  BindRecord<RenderingTag>(m, "Rendering", "What render() made: left, right, depth, instance (by mode), numpy arrays.");
   m.attr("NOTHING_ID") = synth::kNothingId;
   m.attr("BIN_ID") = synth::kBinId;
 
@@ -94,7 +79,7 @@ void DefineRender(py::module_& m) {
       .def_static(
           "from_parts",
           [](const mesh::TriangleMesh& part, const py::object& world_from_parts, const pile::Bin* bin) {
-            const std::vector<Eigen::Isometry3d> poses = PosesArg(world_from_parts, "world_from_parts");
+            const std::vector<Eigen::Isometry3d> poses = PosesArg(world_from_parts, "world_from_parts", /*one_pose=*/false);
             py::gil_scoped_release release;
             return RenderScene::FromParts(part, poses, bin);
           },
@@ -138,9 +123,10 @@ void DefineRender(py::module_& m) {
              o.Validate();
              return o;
            }),
-           py::arg("supersampling") = 2, py::arg("speckle_size") = 2.5, py::arg("pattern_seed") = 1,
-           py::arg("noise_seed") = 0, py::arg("albedo") = 0.8, py::arg("projector_power") = 1.0,
-           py::arg("ambient") = 0.08, py::arg("noise_sigma") = 2.0)
+           py::arg("supersampling") = StereoRenderOptions().supersampling, py::arg("speckle_size") = StereoRenderOptions().speckle_size,
+           py::arg("pattern_seed") = StereoRenderOptions().pattern_seed, py::arg("noise_seed") = StereoRenderOptions().noise_seed,
+           py::arg("albedo") = StereoRenderOptions().albedo, py::arg("projector_power") = StereoRenderOptions().projector_power,
+           py::arg("ambient") = StereoRenderOptions().ambient, py::arg("noise_sigma") = StereoRenderOptions().noise_sigma)
       .def_readwrite("supersampling", &StereoRenderOptions::supersampling)
       .def_readwrite("speckle_size", &StereoRenderOptions::speckle_size)
       .def_readwrite("pattern_seed", &StereoRenderOptions::pattern_seed)
@@ -169,9 +155,9 @@ void DefineRender(py::module_& m) {
              o.Validate();
              return o;
            }),
-           py::arg("max_incidence") = DepthSensorOptions().max_incidence, py::arg("edge_jump") = 0.01,
-           py::arg("edge_dilation") = 1, py::arg("projector_baseline") = 0.075, py::arg("sigma_1m") = 0.0005,
-           py::arg("noise_seed") = 0)
+           py::arg("max_incidence") = DepthSensorOptions().max_incidence, py::arg("edge_jump") = DepthSensorOptions().edge_jump,
+           py::arg("edge_dilation") = DepthSensorOptions().edge_dilation, py::arg("projector_baseline") = DepthSensorOptions().projector_baseline,
+           py::arg("sigma_1m") = DepthSensorOptions().sigma_1m, py::arg("noise_seed") = DepthSensorOptions().noise_seed)
       .def_readwrite("max_incidence", &DepthSensorOptions::max_incidence)
       .def_readwrite("edge_jump", &DepthSensorOptions::edge_jump)
       .def_readwrite("edge_dilation", &DepthSensorOptions::edge_dilation)
@@ -224,7 +210,7 @@ void DefineRender(py::module_& m) {
         } else {
           throw InputError("render: mode must be 'stereo', 'depth' or 'depth_sensor', got '" + mode + "'");
         }
-        return out;
+        return Record<RenderingTag>{out};
       },
       py::arg("scene"), py::arg("camera"), py::arg("mode") = "stereo",
       "Renders `scene` seen by the StereoCamera `camera` (depth modes use its left camera) and returns a dict of "

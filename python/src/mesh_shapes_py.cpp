@@ -26,7 +26,7 @@ using Points2 = Eigen::Matrix<double, Eigen::Dynamic, 2, Eigen::RowMajor>;
 
 }  // namespace
 
-void DefineShapes(py::module_& m) {
+void BindMeshShapes(py::module_& m) {
   m.def(
       "extrude",
       [](const Points2& outer, const std::vector<Points2>& holes, double z0, double z1, double max_edge) {

@@ -9,7 +9,7 @@ namespace py = pybind11;
 
 namespace bestpick::python {
 
-void DefineSkeleton(py::module_& m) {
+void BindMeshSkeleton(py::module_& m) {
   m.def(
       "skeleton",
       [](const mesh::TriangleMesh& mesh, int segments, double spur_ratio) {

@@ -1,0 +1,155 @@
+// Bindings of the io module: scene files, images, calibration, BOP cameras, grasp poses, picks.json.
+#include <algorithm>
+#include <limits>
+
+#include <pybind11/eigen.h>
+#include <pybind11/numpy.h>
+#include <pybind11/stl.h>
+
+#include "bestpick/io/image_io.hpp"
+#include "bestpick/io/pile_from_scene.hpp"
+#include "bestpick/core/error.hpp"
+#include "bestpick/core/error.hpp"
+#include "bestpick/core/pose.hpp"
+#include "bestpick/io/bop_camera.hpp"
+#include "bestpick/io/grasp_set_json.hpp"
+#include "bestpick/io/picks_json.hpp"
+#include "bestpick/io/scene_json.hpp"
+#include "bestpick/io/stereo_calibration.hpp"
+#include "bestpick/pile/bin.hpp"
+#include "bestpick/perception/camera.hpp"
+#include "bestpick/perception/disparity.hpp"
+#include "bestpick/perception/image.hpp"
+#include "bestpick/mesh/part_model.hpp"
+#include "bestpick/pile/pile_model.hpp"
+#include "bestpick/io/scene_description.hpp"
+#include "bindings.hpp"
+
+namespace py = pybind11;
+
+namespace bestpick::python {
+
+using pile::Bin;
+using mesh::PartModel;
+using pile::PileModel;
+using pile::PileOptions;
+using perception::PinholeCamera;
+using io::SceneCandidate;
+using io::SceneDescription;
+using perception::SgbmParameters;
+using perception::StereoCamera;
+
+void DefineIo(py::module_& m) {
+  m.attr("MAX_CANDIDATES") = io::kMaxCandidates;
+  py::class_<SceneCandidate>(m, "SceneCandidate", "A part the vision system localised.")
+      .def(py::init([](int id, const Eigen::Matrix4d& camera_from_part, int part_index, double visible_fraction) {
+             return SceneCandidate{id, PoseArg(camera_from_part, "camera_from_part"), part_index, visible_fraction};
+           }),
+           py::arg("id"), py::arg("camera_from_part"), py::arg("part_index") = -1,
+           py::arg("visible_fraction") = std::numeric_limits<double>::quiet_NaN())
+      .def_readwrite("id", &SceneCandidate::id)
+      .def_property(
+          "camera_from_part", [](const SceneCandidate& c) { return MatrixOf(c.camera_from_part); },
+          [](SceneCandidate& c, const Eigen::Matrix4d& pose) {
+            c.camera_from_part = PoseArg(pose, "camera_from_part");
+          })
+      .def_readwrite("part_index", &SceneCandidate::part_index)
+      .def_readwrite("visible_fraction", &SceneCandidate::visible_fraction);
+
+  py::class_<SceneDescription>(m, "Scene",
+                               "One cycle's input, the scene file (format bestpick.scene v1): camera, images, "
+                               "candidate poses, bin, and for synthetic scenes the ground truth.")
+      .def(py::init<>())
+      .def_static("load", &io::LoadScene, py::arg("path"))
+      .def_static("from_json", &io::SceneFromJson, py::arg("text"), py::arg("where") = "scene")
+      .def("save", &io::SaveScene, py::arg("path"), "Writes the scene file atomically.")
+      .def("to_json", &io::SceneToJson)
+      .def("resolve", &SceneDescription::Resolve, py::arg("path"),
+           "A path of the file resolved against the scene file's folder.")
+      .def_readwrite("directory", &SceneDescription::directory)
+      .def_readwrite("part_path", &SceneDescription::part_path)
+      .def_readwrite("part_unit", &SceneDescription::part_unit)
+      .def_readwrite("camera", &SceneDescription::camera)
+      .def_readwrite("left_path", &SceneDescription::left_path)
+      .def_readwrite("right_path", &SceneDescription::right_path)
+      .def_readwrite("calibration_path", &SceneDescription::calibration_path)
+      .def_readwrite("depth_path", &SceneDescription::depth_path)
+      .def_readwrite("depth_metres_per_count", &SceneDescription::depth_metres_per_count)
+      .def_readwrite("stereo", &SceneDescription::stereo)
+      .def_readwrite("bin", &SceneDescription::bin)
+      .def_readwrite("candidates", &SceneDescription::candidates)
+      .def_property(
+          "world_from_parts", [](const SceneDescription& s) { return Matrices(s.world_from_parts); },
+          [](SceneDescription& s, const std::vector<Eigen::Matrix4d>& poses) {
+            s.world_from_parts.clear();
+            for (const auto& pose : poses) s.world_from_parts.push_back(PoseArg(pose, "world_from_parts"));
+          })
+      .def_readwrite("generator_json", &SceneDescription::generator_json)
+      .def(
+          "true_camera_from_part", [](const SceneDescription& s, int i) { return MatrixOf(s.TrueCameraFromPart(i)); },
+          py::arg("candidate"));
+
+  m.def(
+      "load_bop_camera",
+      [](const std::string& path, const std::string& image_id) {
+        const io::BopCamera camera = io::LoadBopCamera(path, image_id);
+        return py::make_tuple(camera.intrinsics.K(), camera.depth_metres_per_count);
+      },
+      py::arg("path"), py::arg("image_id") = "",
+      "(K, metres per depth count) of a BOP camera file (scene_camera.json entry or camera.json).");
+
+  m.def("save_stereo_calibration", &io::SaveStereoCalibration, py::arg("camera"), py::arg("path"),
+        "Writes calib.yml (OpenCV FileStorage: K1, D1, K2, D2, R, T, Q) of a rectified pair, atomically.");
+  m.def("load_stereo_calibration", &io::LoadStereoCalibration, py::arg("path"),
+        "The intrinsics and baseline of a rectified pair from an OpenCV FileStorage file.");
+  m.def("depth_to_counts", &io::DepthToCounts, py::arg("depth"), py::arg("metres_per_count"));
+  m.def("counts_to_depth", &io::CountsToDepth, py::arg("counts"), py::arg("metres_per_count"));
+
+  m.def("read_gray_image", &io::ReadGrayImage, py::arg("path"), "An 8-bit grey image as a uint8 array.");
+  m.def("read_depth_png", &io::ReadDepthPng, py::arg("path"), "A 16-bit depth PNG as stored (uint16 counts).");
+  m.def(
+      "write_png", [](const perception::ImageU8& image, const std::string& path) { io::WritePng(image, path); },
+      py::arg("image"), py::arg("path"));
+  m.def(
+      "write_png", [](const perception::ImageU16& image, const std::string& path) { io::WritePng(image, path); },
+      py::arg("image"), py::arg("path"), "Writes a uint8 or uint16 array as a PNG, atomically.");
+
+  m.def(
+      "load_grasp_poses",
+      [](const std::string& path) {
+        const auto poses = io::LoadGraspPoses(path);
+        std::vector<std::string> names;
+        std::vector<Eigen::Matrix4d> matrices;
+        for (const auto& p : poses) {
+          names.push_back(p.name);
+          matrices.push_back(p.X_PG.matrix());
+        }
+        return std::make_pair(names, matrices);
+      },
+      py::arg("path"), "(names, 4x4 poses) of a grasp pose file (format bestpick.grasp_poses).");
+  m.def(
+      "picks_to_json",
+      [](const py::object& picks, const io::SceneDescription& scene, const quality::GraspSet& grasps,
+         const std::vector<std::pair<std::string, double>>& stages, const std::string& scene_path,
+         const std::string& grasps_path, int eta, const std::vector<int>& clearance,
+         const std::optional<double>& margin) {
+        picks::PickOptions options;
+        options.eta = eta;
+        options.clearance_levels = clearance;
+        options.margin = margin;
+        io::PicksContext context{scene_path, grasps_path, {}, StagesArg(stages)};
+        std::vector<Eigen::Isometry3d> camera_from_parts;
+        for (const io::SceneCandidate& c : scene.candidates) {
+          context.candidate_ids.push_back(c.id);
+          camera_from_parts.push_back(c.camera_from_part);
+        }
+        return io::PicksToJson(PickResultArg(picks), options, grasps, camera_from_parts, context);
+      },
+      py::arg("picks"), py::arg("scene"), py::arg("grasps"), py::arg("stages"), py::arg("scene_path") = "",
+      py::arg("grasps_path") = "", py::arg("eta") = picks::PickOptions().eta,
+      py::arg("clearance") = picks::PickOptions().clearance_levels,
+      py::arg("margin") = py::none(),
+      "The picks file's text for plan_picks' dict on a scene's candidates (the C++ writer CycleResult.save uses).");
+}
+
+}  // namespace bestpick::python
