@@ -9,6 +9,7 @@ import json
 import os
 import time
 from dataclasses import dataclass, field
+from typing import Optional
 from pathlib import Path
 
 import numpy as np
@@ -39,7 +40,7 @@ class Synthesis:
     scene: "bestpick.Scene"
     left: np.ndarray
     right: np.ndarray
-    depth: np.ndarray  # the depth sensor's map, metres, 0 = no depth
+    depth: Optional[np.ndarray]  # the depth sensor's map, metres, 0 = no depth (None when not rendered)
     true_depth: np.ndarray  # the exact depth of the left camera, metres
     instance: np.ndarray  # -1 nothing, -2 the bin or its table, i = part i
     visible_fractions: np.ndarray
@@ -141,53 +142,74 @@ def synthesize(part, out_dir, parts=13, candidates=3, seed=7, unit="m", bin=None
     timings["simulate"] = time.perf_counter() - start
     say(f"simulate: {parts} parts dropped and at rest in {timings['simulate']:.1f} s")
 
+    synthesis = render_pile(mesh, pile.world_from_parts, out, _relative(part_path.resolve(), out.resolve()),
+                            candidates=candidates, seed=seed, unit=unit, bin=bin, height=height,
+                            sigma_translation=sigma_translation, sigma_rotation=sigma_rotation, generator={
+                                "command": command or "bestpick.synth.synthesize",
+                                "seed": int(seed),
+                                "parts": int(parts),
+                                "candidates": int(candidates),
+                                "camera_height": float(height),
+                                "pose_noise": {"sigma_translation": float(sigma_translation),
+                                               "sigma_rotation": float(sigma_rotation)},
+                                "versions": _versions(),
+                            }, log=say)
+    synthesis.timings = {**timings, **synthesis.timings}
+    return synthesis
+
+
+def render_pile(mesh, world_from_parts, out, part_path, candidates, seed, unit="m", bin=None, height=1.0,
+                sigma_translation=0.0, sigma_rotation=0.0, depth_sensor=True, generator=None, log=None):
+    """The scene of a pile already dropped, as :func:`synthesize` writes it: the default stereo head `height` above
+    the bin's floor, the rendered active-stereo pair (and a depth sensor's map with `depth_sensor`), the
+    `candidates` most visible parts (their poses noisy by the sigmas), and left.png, right.png (depth.png),
+    calib.yml and scene.json written into the folder `out`, all or none. `part_path` is the scene's part path as
+    written. Returns a :class:`Synthesis`."""
+    say = log or (lambda message: None)
+    out = Path(out)
+    timings = {}
+    parts = len(world_from_parts)
     start = time.perf_counter()
     floor_centre = bin.world_from_bin[:3, 3]
     camera = bestpick.StereoCamera.looking_down(floor_centre, height)
-    render_scene = bestpick.RenderScene.from_parts(mesh, pile.world_from_parts, bin)
+    render_scene = bestpick.RenderScene.from_parts(mesh, world_from_parts, bin)
     table = render_scene.add_mesh(table_mesh(bin))
     render_scene.add_instance(table, bin.world_from_bin, bestpick.BIN_ID)  # the cell's fixed structure
     stereo = bestpick.render(render_scene, camera, mode="stereo")
-    sensor = bestpick.render(render_scene, camera, mode="depth_sensor")
+    sensor = bestpick.render(render_scene, camera, mode="depth_sensor")["depth"] if depth_sensor else None
     fractions = np.asarray(bestpick.visible_fractions(render_scene, camera, list(range(parts))))
     timings["render"] = time.perf_counter() - start
-    say(f"render:   stereo pair, depth sensor and visibility in {timings['render']:.2f} s")
+    say(f"render:   stereo pair, {'depth sensor ' if depth_sensor else ''}and visibility in {timings['render']:.2f} s")
 
     start = time.perf_counter()
     camera_from_world = np.linalg.inv(camera.world_from_left)
-    camera_from_parts = [camera_from_world @ pose for pose in pile.world_from_parts]
+    camera_from_parts = [camera_from_world @ pose for pose in world_from_parts]
     chosen = choose_candidates(fractions, candidates, camera_from_parts, seed, sigma_translation, sigma_rotation)
 
     scene = bestpick.Scene()
-    scene.part_path = _relative(part_path.resolve(), out.resolve())
+    scene.part_path = str(part_path)
     scene.part_unit = unit
     scene.camera = camera
     scene.left_path, scene.right_path = "left.png", "right.png"
     scene.calibration_path = "calib.yml"
-    scene.depth_path = "depth.png"
-    scene.depth_metres_per_count = DEPTH_METRES_PER_COUNT
+    if depth_sensor:
+        scene.depth_path = "depth.png"
+        scene.depth_metres_per_count = DEPTH_METRES_PER_COUNT
     scene.bin = bin
-    scene.world_from_parts = list(pile.world_from_parts)
+    scene.world_from_parts = list(world_from_parts)
     scene.candidates = chosen
-    scene.generator_json = json.dumps({
-        "command": command or "bestpick.synth.synthesize",
-        "seed": int(seed),
-        "parts": int(parts),
-        "candidates": int(candidates),
-        "camera_height": float(height),
-        "pose_noise": {"sigma_translation": float(sigma_translation), "sigma_rotation": float(sigma_rotation)},
-        "versions": _versions(),
-    })
+    scene.generator_json = json.dumps(generator or {"command": "bestpick.synth.render_pile", "seed": int(seed)})
 
-    with StagedOutputs() as outputs:  # the five files or none
+    with StagedOutputs() as outputs:  # every file or none
         bestpick.write_png(stereo["left"], str(outputs.path(out / "left.png")))
         bestpick.write_png(stereo["right"], str(outputs.path(out / "right.png")))
-        bestpick.write_png(bestpick.depth_to_counts(sensor["depth"], DEPTH_METRES_PER_COUNT),
-                           str(outputs.path(out / "depth.png")))
+        if depth_sensor:
+            bestpick.write_png(bestpick.depth_to_counts(sensor, DEPTH_METRES_PER_COUNT),
+                               str(outputs.path(out / "depth.png")))
         bestpick.save_stereo_calibration(camera, str(outputs.path(out / "calib.yml")))
         scene.save(str(outputs.path(out / "scene.json")))
     scene.directory = str(out)
     timings["write"] = time.perf_counter() - start
-    say(f"write:    {len(chosen)} candidates, 5 files in {timings['write']:.2f} s")
-    return Synthesis(scene, stereo["left"], stereo["right"], sensor["depth"], stereo["depth"], stereo["instance"],
+    say(f"write:    {len(chosen)} candidates, {5 if depth_sensor else 4} files in {timings['write']:.2f} s")
+    return Synthesis(scene, stereo["left"], stereo["right"], sensor, stereo["depth"], stereo["instance"],
                      fractions, timings)

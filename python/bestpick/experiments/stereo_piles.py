@@ -1,7 +1,6 @@
 """Part 3: stereo piles (Section 4.2.2, Tables 4.5-4.8, Figures 4.4, 4.5, B.1, the four observations), and the
 beyond-the-paper studies on them (cycle time, pose noise, mirror twins)."""
 
-import json
 import shutil
 import tempfile
 import time
@@ -14,53 +13,29 @@ import bestpick
 from .config import STEREO_SEED_OFFSET, mirror_twins
 from .figures import _plot_fig4_4, _plot_figB_1, _plot_noise
 from .paper import paper_table_4_7
+from ..picking import clear_by_level
 from .piles import _piles
 from .stats import format_p, gamma_sigma, paired_t_test
 
 
 def _render_scene(ctx, poses, seed, folder):
-    """What ``bestpick synth`` writes (:func:`bestpick.synth.synthesize`) for a pile already dropped: the default
-    stereo head 1 m above the bin, the rendered active-stereo pair, the most visible parts as candidates (exact
-    poses), calib.yml and scene.json. Returns (scene path, visible fractions, camera_from_parts of every part)."""
+    """What ``bestpick synth`` writes (:func:`bestpick.synth.render_pile`) for a pile already dropped, without the
+    depth sensor: the default stereo head 1 m above the bin, the most visible parts as candidates (exact poses).
+    Returns (scene path, visible fractions, camera_from_parts of every part)."""
     from bestpick import synth
 
-    s = ctx.sizes
-    camera = bestpick.StereoCamera.looking_down(ctx.bin.world_from_bin[:3, 3], 1.0)
-    render_scene = bestpick.RenderScene.from_parts(ctx.part, poses, ctx.bin)
-    table = render_scene.add_mesh(synth.table_mesh(ctx.bin))
-    render_scene.add_instance(table, ctx.bin.world_from_bin, bestpick.BIN_ID)
-    stereo = bestpick.render(render_scene, camera, mode="stereo")
-    fractions = np.asarray(bestpick.visible_fractions(render_scene, camera, list(range(len(poses)))))
-    camera_from_world = np.linalg.inv(camera.world_from_left)
+    rendered = synth.render_pile(ctx.part, poses, folder, Path(ctx.part_path).resolve(), ctx.sizes.stereo_candidates,
+                                 seed, bin=ctx.bin, depth_sensor=False, generator={
+                                     "command": "bestpick experiment stereo-piles", "seed": int(seed),
+                                     "parts": len(poses), "candidates": ctx.sizes.stereo_candidates})
+    camera_from_world = np.linalg.inv(rendered.scene.camera.world_from_left)
     camera_from_parts = np.array([camera_from_world @ pose for pose in poses])
-    chosen = synth.choose_candidates(fractions, s.stereo_candidates, list(camera_from_parts), seed)
-    scene = bestpick.Scene()
-    scene.part_path = str(Path(ctx.part_path).resolve())
-    scene.part_unit = "m"
-    scene.camera = camera
-    scene.left_path, scene.right_path, scene.calibration_path = "left.png", "right.png", "calib.yml"
-    scene.bin = ctx.bin
-    scene.world_from_parts = list(poses)
-    scene.candidates = chosen
-    scene.generator_json = json.dumps({"command": "bestpick experiment stereo-piles", "seed": int(seed),
-                                       "parts": len(poses), "candidates": s.stereo_candidates})
-    bestpick.write_png(stereo["left"], str(folder / "left.png"))
-    bestpick.write_png(stereo["right"], str(folder / "right.png"))
-    bestpick.save_stereo_calibration(camera, str(folder / "calib.yml"))
-    scene.save(str(folder / "scene.json"))
-    return folder / "scene.json", fractions, camera_from_parts
+    return folder / "scene.json", rendered.visible_fractions, camera_from_parts
 
 
 def _level_counts(picks, levels):
-    """Per clearance level L: (clear picks at L, Q of the best of them or None). A pick clear up to level l is
-    clear at every level <= l."""
-    level = np.asarray(picks["clearance_level"])
-    Q = np.asarray(picks["Q"])
-    out = {}
-    for L in levels:
-        mask = level >= L
-        out[L] = (int(mask.sum()), float(Q[mask].max()) if mask.any() else None)
-    return out
+    """Per clearance level L: (clear picks at L, Q of the best of them or None), from picking.clear_by_level."""
+    return {row["level"]: (row["clear"], row["best_Q"]) for row in clear_by_level(picks, levels)}
 
 
 def _true_collisions(ctx, picks, truth):
