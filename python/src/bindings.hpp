@@ -34,6 +34,8 @@ std::optional<mesh::PartModel> PartArg(const pybind11::object& part);
 /// GenerateOptions from `options` (a GenerateOptions or None: the defaults) with `keywords` (parameter names or
 /// keywords, e.g. step=0.006, edges=8) set on it, each checked.
 quality::GenerateOptions GenerateOptionsArg(const pybind11::object& options, const pybind11::kwargs& keywords);
+/// The recorded generation parameters as a dict, by their names.
+pybind11::dict GenerationParametersDict(const quality::GenerationParameters& recorded);
 /// Stage times as a list of (name, seconds) tuples.
 pybind11::list StageList(const pile::StageTimes& times);
 /// The pick options shared by plan_picks and run_cycle.

@@ -6,38 +6,24 @@
 #include <pybind11/numpy.h>
 #include <pybind11/stl.h>
 
-#include "bestpick/io/image_io.hpp"
-#include "bestpick/io/pile_from_scene.hpp"
-#include "bestpick/core/error.hpp"
 #include "bestpick/core/error.hpp"
 #include "bestpick/core/pose.hpp"
 #include "bestpick/io/bop_camera.hpp"
 #include "bestpick/io/grasp_set_json.hpp"
+#include "bestpick/io/image_io.hpp"
 #include "bestpick/io/picks_json.hpp"
+#include "bestpick/io/scene_description.hpp"
 #include "bestpick/io/scene_json.hpp"
 #include "bestpick/io/stereo_calibration.hpp"
-#include "bestpick/pile/bin.hpp"
-#include "bestpick/perception/camera.hpp"
-#include "bestpick/perception/disparity.hpp"
 #include "bestpick/perception/image.hpp"
-#include "bestpick/mesh/part_model.hpp"
-#include "bestpick/pile/pile_model.hpp"
-#include "bestpick/io/scene_description.hpp"
 #include "bindings.hpp"
 
 namespace py = pybind11;
 
 namespace bestpick::python {
 
-using pile::Bin;
-using mesh::PartModel;
-using pile::PileModel;
-using pile::PileOptions;
-using perception::PinholeCamera;
 using io::SceneCandidate;
 using io::SceneDescription;
-using perception::SgbmParameters;
-using perception::StereoCamera;
 
 void DefineIo(py::module_& m) {
   m.attr("MAX_CANDIDATES") = io::kMaxCandidates;

@@ -136,7 +136,8 @@ void DefineMesh(py::module_& m) {
             }
             return std::make_pair(out, report.Summary());
           },
-          py::arg("weld_tolerance") = 0.0, py::arg("max_hole_edges") = 32,
+          py::arg("weld_tolerance") = mesh::RepairOptions().weld_tolerance,
+          py::arg("max_hole_edges") = mesh::RepairOptions().max_hole_edges,
           "(repaired mesh, summary of what was done): weld, remove degenerate and duplicate faces, orient, stitch, "
           "fill holes of at most max_hole_edges edges (CGAL).")
       .def(

@@ -18,7 +18,8 @@ void BindMeshSkeleton(py::module_& m) {
         options.spur_ratio = spur_ratio;
         return mesh::ComputeSkeleton(mesh, options);
       },
-      py::arg("mesh"), py::arg("segments") = 5, py::arg("spur_ratio") = mesh::SkeletonOptions().spur_ratio,
+      py::arg("mesh"), py::arg("segments") = mesh::SkeletonOptions().segments,
+      py::arg("spur_ratio") = mesh::SkeletonOptions().spur_ratio,
       py::call_guard<py::gil_scoped_release>(),
       "A Wireframe of about `segments` straight segments [m] along the mean curvature flow skeleton of a closed "
       "mesh (CGAL), deterministic. Dead-end branches shorter than spur_ratio x the local radius are dropped as noise. "
@@ -49,7 +50,8 @@ void BindMeshSkeleton(py::module_& m) {
         }
         return py::make_tuple(result.wireframe, solids, result.Describe());
       },
-      py::arg("mesh"), py::arg("method") = "auto", py::arg("step") = 0.003, py::arg("segments") = 0,
+      py::arg("mesh"), py::arg("method") = mesh::WireframeMethodName(mesh::AutoWireframeOptions().method),
+      py::arg("step") = mesh::AutoWireframeOptions().step, py::arg("segments") = mesh::AutoWireframeOptions().segments,
       "(wireframe, solids, description): a wire-frame chosen from the part's shape, per solid: 'ring' for rotational "
       "parts, 'plate' for sheet metal, 'curve' (the curve skeleton) otherwise, or the method given. No segment is "
       "shorter than step [m]; segments > 0 asks the curve method for about that many per solid. `solids` says which "

@@ -31,15 +31,7 @@ py::array_t<double> Column(const GraspSet& set, const Get& get) {
 }
 
 py::dict ParametersDict(const quality::GraspParameters& p) {
-  py::dict d;
-  d["step"] = p.step;
-  d["epsilon"] = p.epsilon;
-  d["contact_spacing"] = p.contact_spacing;
-  d["contact_model"] = quality::ContactModelName(p.contact_model);
-  d["gamma"] = p.gamma;
-  d["mu"] = p.mu;
-  d["cone_edges"] = p.cone_edges;
-  d["s_min_factor"] = p.s_min_factor;
+  py::dict d = GenerationParametersDict(p);  // the recorded ones, from their one description
   d["r_avg"] = p.r_avg;
   d["delta_theta"] = p.delta_theta;
   d["delta_phi"] = p.delta_phi;

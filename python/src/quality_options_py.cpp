@@ -61,6 +61,15 @@ GenerateOptions GenerateOptionsArg(const py::object& options, const py::kwargs& 
   return o;
 }
 
+py::dict GenerationParametersDict(const quality::GenerationParameters& recorded) {
+  GenerateOptions o;
+  static_cast<quality::GenerationParameters&>(o) = recorded;
+  py::dict d;
+  for (const GenerateParameter& p : quality::GenerateParameters())
+    if (p.recorded) d[p.name.c_str()] = ToPython(p, p.Get(o));
+  return d;
+}
+
 void BindGenerateOptions(py::module_& m) {
   py::class_<GenerateOptions> options(
       m, "GenerateOptions",
