@@ -112,6 +112,49 @@ def parse_length(text):
     return value * bestpick.unit_scale(match.group(2) or "m")
 
 
+_ANGLE = re.compile(r"^\s*([-+0-9.eE]+)\s*(deg|°|rad)?\s*$")
+
+
+def _approach_cone(text):
+    """An argparse type: the approach cone's half-angle, '60deg' or radians, in (0°, 180°] -> radians."""
+    match = _ANGLE.match(str(text))
+    try:
+        value = float(match.group(1)) if match else math.nan
+    except ValueError:
+        value = math.nan
+    if match and match.group(2) in ("deg", "°"):
+        value = math.radians(value)
+    if not 0 < value <= math.pi:
+        raise argparse.ArgumentTypeError(f"expected a half-angle in (0deg, 180deg] such as 60deg (or radians), "
+                                         f"got '{text}'")
+    return value
+
+
+def _approach_axis(text):
+    """An argparse type: 'view' (the camera's optical axis, into the bin) or a direction x,y,z of the scene's world
+    frame."""
+    if text == "view":
+        return text
+    try:
+        axis = [float(word) for word in str(text).split(",")]
+    except ValueError:
+        axis = []
+    if len(axis) != 3 or not all(math.isfinite(a) for a in axis) or not any(axis):
+        raise argparse.ArgumentTypeError(f"expected 'view' or a non-zero direction x,y,z, got '{text}'")
+    return axis
+
+
+def _approach_in_camera(scene_path, axis):
+    """The approach axis in the camera frame: the optical axis for 'view', else a world direction turned by the
+    scene's camera pose (camera.world_from_camera)."""
+    import numpy as np
+
+    if axis == "view":
+        return [0.0, 0.0, 1.0]
+    world_from_camera = np.asarray(bestpick.Scene.load(scene_path).camera.world_from_left)
+    return list(world_from_camera[:3, :3].T @ np.asarray(axis, dtype=float))
+
+
 # Option values. Every number the command line takes is checked against a documented range as argparse reads it,
 # so that a bad one is named as its option with what was expected (argparse prefixes "argument --flag: "), before
 # any work and before the core sees a value it cannot hold (an int beyond 32 bits, a thread count that crashes).
@@ -560,11 +603,19 @@ def cmd_pick(args):
     out = Path(args.output)
     gripper = _load_gripper(args)
     start = time.perf_counter()
+    cone = {}
+    if args.approach_cone is not None:
+        cone = {"approach_axis": _approach_in_camera(args.scene, args.approach_axis),
+                "approach_half_angle": args.approach_cone}
     cycle = bestpick.run_cycle(args.scene, args.grasps, gripper, eta=args.eta or None, clearance=args.clearance,
-                               check_hashes=not args.no_hash_check)
+                               check_hashes=not args.no_hash_check, **cone)
     total = time.perf_counter() - start
     picks, scene = cycle.picks, cycle.scene
     candidates = [{"id": c.id, "clear": int(picks["clear_per_candidate"][i])} for i, c in enumerate(scene.candidates)]
+    if cone:
+        reachable = ", ".join(f"{c.id}: {picks['reachable_per_candidate'][i]}" for i, c in enumerate(scene.candidates[:20]))
+        print(f"approach within {math.degrees(args.approach_cone):g}deg of {args.approach_axis}: reachable grasps per "
+              f"candidate {reachable} (eta counts the best reachable ones)")
     n = len(picks["Q"])
     print(f"{n} clear picks on {len(scene.candidates)} candidates ({picks['checks']} pick checks); per candidate: "
           + _per_candidate(candidates))
@@ -735,6 +786,12 @@ def build_parser():
     p.add_argument("--no-hash-check", action="store_true",
                    help="use a grasp set made for another part or gripper (their content hashes differ): only when "
                         "you know they have the same geometry")
+    p.add_argument("--approach-cone", type=_approach_cone, default=None,
+                   help="keep only grasps approaching within this half-angle of --approach-axis, e.g. 60deg; eta "
+                        "then counts the best of those per candidate (default: no filter, the paper's top eta)")
+    p.add_argument("--approach-axis", type=_approach_axis, default="view",
+                   help="the cone's axis: view (default: the camera's optical axis, into the bin) or x,y,z in the "
+                        "scene's world frame")
     p.add_argument("--png", help="picture of the best picks over the left image (the depth map without one)")
     _add_threads(p)
     p.add_argument("-o", "--output", required=True, help="picks.json to write")

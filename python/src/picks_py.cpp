@@ -59,6 +59,7 @@ py::dict PicksDict(const picks::PickResult& result) {
   out["checks"] = result.checks;
   out["clear_per_candidate"] = result.clear_per_candidate;
   out["filtered_per_candidate"] = result.filtered_per_candidate;
+  out["reachable_per_candidate"] = result.reachable_per_candidate;
   return out;
 }
 
@@ -94,6 +95,8 @@ picks::PickResult PickResultArg(const py::object& picks) {
   result.checks = d["checks"].cast<decltype(result.checks)>();
   result.clear_per_candidate = d["clear_per_candidate"].cast<std::vector<int>>();
   result.filtered_per_candidate = d["filtered_per_candidate"].cast<std::vector<int>>();
+  if (d.contains("reachable_per_candidate"))
+    result.reachable_per_candidate = d["reachable_per_candidate"].cast<std::vector<int>>();
   return result;
 }
 

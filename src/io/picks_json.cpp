@@ -33,7 +33,8 @@ std::string PicksToJson(const picks::PickResult& result, const picks::PickOption
     const auto count = [c](const std::vector<int>& counts) { return c < static_cast<int>(counts.size()) ? counts[c] : 0; };
     candidates.push_back({{"id", id_of(c)},
                           {"clear", count(result.clear_per_candidate)},
-                          {"filtered", count(result.filtered_per_candidate)}});
+                          {"filtered", count(result.filtered_per_candidate)},
+                          {"reachable", count(result.reachable_per_candidate)}});
   }
   Json timing = Json::object();
   for (const auto& [stage, seconds] : context.timing) timing[stage] = seconds;
@@ -71,7 +72,11 @@ std::string PicksToJson(const picks::PickResult& result, const picks::PickOption
       {"part_hash", grasps.part_hash},
       {"gripper_hash", grasps.gripper_hash},
       {"options",
-       {{"eta", options.eta}, {"clearance_levels", levels}, {"margin", options.margin ? Json(*options.margin) : Json()}}},
+       {{"eta", options.eta},
+        {"clearance_levels", levels},
+        {"margin", options.margin ? Json(*options.margin) : Json()},
+        {"approach_axis", options.approach_axis ? internal::VectorToJson(options.approach_axis->normalized()) : Json()},
+        {"approach_half_angle", options.approach_axis ? Json(options.approach_half_angle) : Json()}}},
       {"checks", result.checks},
       {"candidates", candidates},
       {"timing", timing},

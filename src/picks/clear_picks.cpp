@@ -70,10 +70,6 @@ PickResult PlanPicks(const quality::GraspSet& grasps, const pile::PileModel& pil
       if (seen[c]++) throw InputError("pick options.candidates: instance " + std::to_string(c) + " given twice");
     }
   }
-  const int num_candidates = static_cast<int>(candidates.size());
-  const int num_grasps =
-      options.eta == 0 ? static_cast<int>(grasps.grasps.size())
-                       : std::min(options.eta, static_cast<int>(grasps.grasps.size()));
   // The bodies of every clearance tried, in ascending order (the palm is the same at every level).
   std::vector<std::vector<gripper::Box>> levels;
   std::vector<int> level_numbers;
@@ -88,19 +84,45 @@ PickResult PlanPicks(const quality::GraspSet& grasps, const pile::PileModel& pil
   }
   const double cos_cone = std::cos(options.approach_half_angle);
   const Eigen::Vector3d axis = options.approach_axis ? options.approach_axis->normalized() : Eigen::Vector3d::UnitZ();
-
-  const int pairs = num_candidates * num_grasps;
-  std::vector<int> passed(pairs, 0);  // highest index into `levels` passed + 1; −1 = filtered out
-  std::vector<std::int64_t> checks(pairs, 0);
-#pragma omp parallel for schedule(dynamic, 16)
-  for (int k = 0; k < pairs; ++k) {
-    const int c = candidates[k / num_grasps], g = k % num_grasps;
+  const bool filtered = options.approach_axis.has_value() || options.workspace.has_value();
+  const auto reachable = [&](int c, int g) {
     const Eigen::Isometry3d camera_from_gripper = pile.camera_from_parts()[c] * grasps.grasps[g].X_PG;
-    if ((options.approach_axis && camera_from_gripper.linear().col(2).dot(axis) < cos_cone) ||
-        (options.workspace && !options.workspace->contains(camera_from_gripper.translation()))) {
-      passed[k] = -1;
-      continue;
+    return !((options.approach_axis && camera_from_gripper.linear().col(2).dot(axis) < cos_cone) ||
+             (options.workspace && !options.workspace->contains(camera_from_gripper.translation())));
+  };
+
+  // Reachability before η: per candidate, the approach cone and the workspace run over the whole set in rank order
+  // and η counts the best grasps that pass them, so a cone cannot leave a candidate with fewer grasps than it could
+  // use. Without a filter this is the paper's top η of the set.
+  PickResult result;
+  result.clear_per_candidate.assign(num_instances, 0);
+  result.filtered_per_candidate.assign(num_instances, 0);
+  result.reachable_per_candidate.assign(num_instances, 0);
+  const int set_size = static_cast<int>(grasps.grasps.size());
+  const int eta = options.eta == 0 ? set_size : std::min(options.eta, set_size);
+  std::vector<std::vector<int>> chosen(candidates.size());
+#pragma omp parallel for schedule(dynamic, 1)
+  for (int i = 0; i < static_cast<int>(candidates.size()); ++i) {
+    const int c = candidates[i];
+    for (int g = 0; g < set_size && (filtered || static_cast<int>(chosen[i].size()) < eta); ++g) {
+      if (filtered && !reachable(c, g)) continue;
+      if (static_cast<int>(chosen[i].size()) < eta) chosen[i].push_back(g);
+      ++result.reachable_per_candidate[c];
     }
+    if (!filtered) result.reachable_per_candidate[c] = set_size;
+    result.filtered_per_candidate[c] = set_size - result.reachable_per_candidate[c];
+  }
+  std::vector<std::pair<int, int>> pairs;  // (candidate, grasp), candidates in order, grasps best first
+  for (size_t i = 0; i < candidates.size(); ++i)
+    for (const int g : chosen[i]) pairs.emplace_back(candidates[i], g);
+
+  const int num_pairs = static_cast<int>(pairs.size());
+  std::vector<int> passed(num_pairs, 0);  // highest index into `levels` passed + 1
+  std::vector<std::int64_t> checks(num_pairs, 0);
+#pragma omp parallel for schedule(dynamic, 16)
+  for (int k = 0; k < num_pairs; ++k) {
+    const auto [c, g] = pairs[k];
+    const Eigen::Isometry3d camera_from_gripper = pile.camera_from_parts()[c] * grasps.grasps[g].X_PG;
     for (size_t l = 0; l < levels.size(); ++l) {
       ++checks[k];
       bool clear = true;
@@ -115,16 +137,9 @@ PickResult PlanPicks(const quality::GraspSet& grasps, const pile::PileModel& pil
     }
   }
 
-  PickResult result;
-  result.clear_per_candidate.assign(num_instances, 0);
-  result.filtered_per_candidate.assign(num_instances, 0);
-  for (int k = 0; k < pairs; ++k) {
-    const int c = candidates[k / num_grasps], g = k % num_grasps;
+  for (int k = 0; k < num_pairs; ++k) {
+    const auto [c, g] = pairs[k];
     result.checks += checks[k];
-    if (passed[k] < 0) {
-      ++result.filtered_per_candidate[c];
-      continue;
-    }
     if (passed[k] == 0) continue;
     ++result.clear_per_candidate[c];
     const quality::Grasp& grasp = grasps.grasps[g];

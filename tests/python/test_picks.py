@@ -1,5 +1,6 @@
 """The clear-pick sweep from Python (issue 6, first part): plan_picks on the demo pile."""
 
+import math
 from pathlib import Path
 
 import numpy as np
@@ -206,3 +207,37 @@ def test_clear_by_level_marks_unstable_and_empty_cells():
                                                 {"level": 3, "clear": 1, "best_Q": -1.0}]
     empty = {"Q": np.zeros(0), "clearance_level": np.zeros(0, dtype=int)}
     assert clear_by_level(empty, (1, 2))[1] == {"level": 2, "clear": 0, "best_Q": None}
+
+
+def test_eta_counts_the_grasps_within_the_approach_cone(demo, tmp_path):
+    """Reachability before eta (issue 15): with a cone, every candidate gets up to eta grasps that pass it."""
+    import json
+
+    grasps, pile, gripper = demo
+    view = [0.0, 0.0, 1.0]
+    unfiltered = bestpick.plan_picks(grasps, pile, gripper, eta=20)
+    coned = bestpick.plan_picks(grasps, pile, gripper, eta=20, approach_axis=view, approach_half_angle=math.radians(30))
+    n = len(grasps)
+    for i in range(pile.num_instances):
+        reachable, filtered = coned["reachable_per_candidate"][i], coned["filtered_per_candidate"][i]
+        assert reachable + filtered == n and 0 < reachable < n
+        assert unfiltered["reachable_per_candidate"][i] == n and unfiltered["filtered_per_candidate"][i] == 0
+    # Every pick approaches within the cone, and the sweep checked eta reachable grasps per candidate.
+    approach = np.asarray(coned["camera_from_gripper"])[:, :3, 2]
+    assert len(approach) > 0 and np.all(approach @ np.asarray(view) >= math.cos(math.radians(30)) - 1e-12)
+    assert coned["checks"] >= 20 * pile.num_instances
+    grasps.save(str(tmp_path / "grasps.json"))
+    result = run_cli("pick", "--grasps", tmp_path / "grasps.json", "--scene", DEMO_SCENE, "-o", tmp_path / "p.json",
+                     "--eta", "20", "--approach-cone", "30deg")
+    assert result.returncode == 0, result.stderr
+    assert "reachable grasps per candidate" in result.stdout
+    written = json.loads((tmp_path / "p.json").read_text())
+    assert written["options"]["approach_axis"] == [0, 0, 1]
+    assert written["options"]["approach_half_angle"] == pytest.approx(math.radians(30))
+    assert [c["reachable"] for c in written["candidates"]] == list(coned["reachable_per_candidate"])
+    assert len(written["picks"]) == len(coned["Q"])
+    for bad in ("0", "200deg", "abc"):
+        refused = run_cli("pick", "--grasps", tmp_path / "grasps.json", "--scene", DEMO_SCENE, "-o",
+                          tmp_path / "q.json", "--approach-cone", bad)
+        assert refused.returncode == 2 and "--approach-cone: expected a half-angle in (0deg, 180deg]" in refused.stderr
+    assert not (tmp_path / "q.json").exists()

@@ -17,7 +17,8 @@
 namespace bestpick::picks {
 
 struct PickOptions {
-  /// The top η grasps of the set per candidate (the paper's 120); 0 = the whole set.
+  /// The best η grasps per candidate that pass the approach cone and the workspace (the paper's top 120 of the set
+  /// when there is no filter, as in its experiments); 0 = every grasp that passes.
   int eta = 120;
   /// Clearance levels of Table 4.6, tested in ascending order (a pick clear at a level is clear at every lower one:
   /// each level's fingers contain the lower levels'). The first one decides whether a pick is clear at all.
@@ -68,7 +69,10 @@ struct PickResult {
   /// Clear picks per instance of the pile model (one entry per instance; 0 for an instance not among
   /// PickOptions::candidates).
   std::vector<int> clear_per_candidate;
-  std::vector<int> filtered_per_candidate;  ///< grasps the approach cone or the workspace removed, per instance
+  /// Per instance: the grasps of the whole set the approach cone or the workspace removed, and those they kept
+  /// (before η; filtered + reachable = the set's size for a candidate, 0 + 0 for an instance that is not one).
+  std::vector<int> filtered_per_candidate;
+  std::vector<int> reachable_per_candidate;
 };
 
 /// The sweep. OpenMP over (candidate, grasp) pairs; the ranking and every count are the same for any number of

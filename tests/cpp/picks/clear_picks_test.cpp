@@ -147,6 +147,32 @@ TEST(ClearPicks, FiltersAndPosesOutsideTheImage) {
   EXPECT_EQ(in_box.picks.size(), 1u);
 }
 
+// Reachability before η: η counts the best grasps that pass the approach cone, so a cone that removes the best
+// grasps of the set leaves the candidate the next best ones instead of nothing.
+TEST(ClearPicks, EtaCountsTheGraspsThatPassTheApproachCone) {
+  const Scene scene;
+  const pile::PileModel pile = scene.Pile({scene.camera_from_part});
+  quality::Grasp tilted = FromAbove(0, 0.010, 0.9);
+  tilted.X_PG = tilted.X_PG * Eigen::AngleAxisd(1.2, Eigen::Vector3d::UnitX());  // approach 69° off the view axis
+  const quality::GraspSet set = testing::GraspSetFor(scene.part, {tilted, FromAbove(1, 0.010, 0.5)});
+  PickOptions options;
+  options.eta = 1;
+  options.approach_axis = Eigen::Vector3d(0, 0, 2);  // the camera's view, into the bin (normalised)
+  options.approach_half_angle = 0.5;
+  const PickResult coned = PlanPicks(set, pile, gripper::Gripper::Default(), options);
+  EXPECT_EQ(coned.filtered_per_candidate, (std::vector<int>{1}));
+  EXPECT_EQ(coned.reachable_per_candidate, (std::vector<int>{1}));
+  ASSERT_EQ(coned.picks.size(), 1u);
+  EXPECT_EQ(coned.picks[0].grasp, 1);  // the best reachable grasp, not the best of the set
+  // Without a filter: the paper's top η of the set, the tilted grasp alone.
+  options.approach_axis.reset();
+  const PickResult top = PlanPicks(set, pile, gripper::Gripper::Default(), options);
+  EXPECT_EQ(top.filtered_per_candidate, (std::vector<int>{0}));
+  EXPECT_EQ(top.reachable_per_candidate, (std::vector<int>{2}));
+  for (const Pick& p : top.picks) EXPECT_EQ(p.grasp, 0);
+  EXPECT_LE(top.checks, 3);  // one grasp swept, at most three levels
+}
+
 TEST(ClearPicks, RefusesAGraspSetOfAnotherPartOrGripperAndBadOptions) {
   const Scene scene;
   const pile::PileModel pile = scene.Pile({scene.camera_from_part});
