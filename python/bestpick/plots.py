@@ -303,8 +303,7 @@ def show_scene(scene, output="scene.png", dpi=110):
     if not scene.left_path or not scene.depth_path:
         raise InputError("show_scene: the scene has no left image or no depth map")
     left = read_gray_image(scene.resolve(scene.left_path))
-    depth = counts_to_depth(read_depth_png(scene.resolve(scene.depth_path)),
-                                  scene.depth_metres_per_count)
+    depth = counts_to_depth(read_depth_png(scene.resolve(scene.depth_path)), scene.depth_metres_per_count)
     fig, (ax_left, ax_depth) = plt.subplots(1, 2, figsize=(12, 4.6))
     ax_left.imshow(left, cmap="gray", vmin=0, vmax=255)
     ax_left.set_title("left image (active stereo: projected speckle)", fontsize=10, loc="left")
@@ -368,8 +367,7 @@ def show_picks(scene, picks, gripper, output="best.png", top=5, dpi=110):
         ax.imshow(read_gray_image(scene.resolve(scene.left_path)), cmap="gray", vmin=0, vmax=255)
         over = "camera view"
     else:
-        depth = counts_to_depth(read_depth_png(scene.resolve(scene.depth_path)),
-                                      scene.depth_metres_per_count)
+        depth = counts_to_depth(read_depth_png(scene.resolve(scene.depth_path)), scene.depth_metres_per_count)
         ax.imshow(np.where(depth > 0, depth, np.nan), cmap="gray_r")
         over = "over the depth map"
     colours = plt.get_cmap("autumn")(np.linspace(0, 0.8, max(top, 1)))
