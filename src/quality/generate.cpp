@@ -34,7 +34,6 @@ namespace bestpick::quality {
 
 namespace {
 
-void CheckOptions(const GenerateOptions& o) { CheckGenerateOptions(o); }
 
 // Refuses a part of implausible size or place (kMinPartSize, kMaxPartSize, kMaxPartOffset) before any work.
 void CheckPartPlausible(const mesh::TriangleMesh& part) {
@@ -256,7 +255,7 @@ void Analyse(const RatedPart& part, const gripper::Gripper& gripper, GraspSet& s
 
 GraspSet GenerateGrasps(const mesh::PartModel& model, const mesh::Wireframe& wireframe,
                         const gripper::Gripper& gripper, const GenerateOptions& options) {
-  CheckOptions(options);
+  CheckGenerateOptions(options);
   const mesh::TriangleMesh& part_mesh = model.mesh();
   CheckPartPlausible(part_mesh);
   CheckWireframeNearPart(wireframe, part_mesh, gripper);
@@ -369,21 +368,21 @@ GraspSet GenerateGrasps(const mesh::PartModel& model, const mesh::Wireframe& wir
 
 GraspSet GenerateGrasps(const mesh::TriangleMesh& part, const mesh::Wireframe& wireframe,
                         const gripper::Gripper& gripper, const GenerateOptions& options) {
-  CheckOptions(options);
+  CheckGenerateOptions(options);
   CheckPartPlausible(part);  // before the solid is prepared
   return GenerateGrasps(mesh::PartModel(part), wireframe, gripper, options);
 }
 
 GraspSet GenerateGrasps(const mesh::TriangleMesh& part, const gripper::Gripper& gripper,
                         const GenerateOptions& options) {
-  CheckOptions(options);
+  CheckGenerateOptions(options);
   CheckPartPlausible(part);
   return GenerateGrasps(mesh::PartModel(part), gripper, options);
 }
 
 GraspSet GenerateGrasps(const mesh::PartModel& part, const gripper::Gripper& gripper,
                         const GenerateOptions& options) {
-  CheckOptions(options);
+  CheckGenerateOptions(options);
   CheckPartPlausible(part.mesh());
   mesh::AutoWireframeOptions wire;
   wire.method = options.wireframe_method;
@@ -407,7 +406,7 @@ GenerateOptions OptionsOf(const GraspParameters& p) {
 GraspSet EvaluatePoses(const mesh::PartModel& model, const gripper::Gripper& gripper,
                        const std::vector<GraspPose>& poses, const GraspParameters& p, std::vector<double>& spread) {
   const GenerateOptions options = OptionsOf(p);
-  CheckOptions(options);
+  CheckGenerateOptions(options);
   CheckPartPlausible(model.mesh());
   const RatedPart part(model, gripper);
   GraspSet set;
@@ -491,7 +490,7 @@ GraspSet EvaluateGrasps(const mesh::PartModel& part, const gripper::Gripper& gri
 
 GraspSet EvaluateGrasps(const mesh::PartModel& part, const gripper::Gripper& gripper,
                         const std::vector<GraspPose>& poses, const GenerateOptions& options) {
-  CheckOptions(options);
+  CheckGenerateOptions(options);
   GraspParameters p = ParametersOf(options);
   if (options.angle_step > 0) {
     p.delta_theta = p.delta_phi = options.angle_step;
