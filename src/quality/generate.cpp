@@ -34,7 +34,6 @@ namespace bestpick::quality {
 
 namespace {
 
-
 // Refuses a part of implausible size or place (kMinPartSize, kMaxPartSize, kMaxPartOffset) before any work.
 void CheckPartPlausible(const mesh::TriangleMesh& part) {
   if (part.empty()) throw InputError("the part mesh has no triangles");
