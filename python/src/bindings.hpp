@@ -8,10 +8,10 @@
 #include <Eigen/Geometry>
 #include <pybind11/pybind11.h>
 
-#include "bestpick/picks/clear_picks.hpp"
-#include "bestpick/quality/generate_options.hpp"
 #include "bestpick/mesh/part_model.hpp"
+#include "bestpick/picks/clear_picks.hpp"
 #include "bestpick/pile/pile_model.hpp"
+#include "bestpick/quality/generate_options.hpp"
 
 namespace bestpick::python {
 

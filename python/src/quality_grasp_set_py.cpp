@@ -4,10 +4,10 @@
 
 #include "bestpick/core/error.hpp"
 #include "bestpick/core/pose.hpp"
-#include "bestpick/io/grasp_set_json.hpp"
 #include "bestpick/grasp/sampling_grid.hpp"
-#include "bestpick/quality/generate.hpp"
+#include "bestpick/io/grasp_set_json.hpp"
 #include "bestpick/mesh/auto_wireframe.hpp"
+#include "bestpick/quality/generate.hpp"
 #include "bindings.hpp"
 #include "record.hpp"
 

@@ -12,13 +12,13 @@
 
 #include "bench.hpp"
 #include "demo_picks_data.hpp"
-#include "bestpick/io/pile_from_scene.hpp"
 #include "bestpick/core/parallel.hpp"
+#include "bestpick/io/pile_from_scene.hpp"
+#include "bestpick/io/scene_description.hpp"
 #include "bestpick/io/scene_json.hpp"
+#include "bestpick/perception/surface.hpp"
 #include "bestpick/picks/clear_picks.hpp"
 #include "bestpick/pile/pile_model.hpp"
-#include "bestpick/io/scene_description.hpp"
-#include "bestpick/perception/surface.hpp"
 
 namespace bestpick::bench {
 namespace {

@@ -29,8 +29,8 @@
 #include <CGAL/exceptions.h>
 
 #include "bestpick/core/error.hpp"
-#include "bestpick/core/units.hpp"
 #include "bestpick/core/log.hpp"
+#include "bestpick/core/units.hpp"
 #include "bestpick/mesh/repair.hpp"
 #include "bestpick/mesh/topology.hpp"
 #include "bestpick/mesh/triangle_bvh.hpp"

@@ -14,17 +14,17 @@
 
 #include <opencv2/core/utils/logger.hpp>
 
-#include "bestpick/io/image_io.hpp"
 #include "bestpick/core/error.hpp"
 #include "bestpick/core/log.hpp"
 #include "bestpick/io/bop_camera.hpp"
 #include "bestpick/io/grasp_set_json.hpp"
 #include "bestpick/io/gripper_json.hpp"
+#include "bestpick/io/image_io.hpp"
 #include "bestpick/io/scene_json.hpp"
+#include "bestpick/io/stereo_calibration.hpp"
 #include "bestpick/io/wireframe_json.hpp"
 #include "bestpick/mesh/mesh_io.hpp"
 #include "bestpick/perception/image.hpp"
-#include "bestpick/io/stereo_calibration.hpp"
 
 namespace bestpick::fuzz {
 namespace {

@@ -7,11 +7,11 @@
 #include <string>
 
 #include "bestpick/gripper/gripper.hpp"
-#include "bestpick/picks/clear_picks.hpp"
-#include "bestpick/quality/grasp_set.hpp"
-#include "bestpick/mesh/part_model.hpp"
-#include "bestpick/pile/pile_model.hpp"
 #include "bestpick/io/scene_description.hpp"
+#include "bestpick/mesh/part_model.hpp"
+#include "bestpick/picks/clear_picks.hpp"
+#include "bestpick/pile/pile_model.hpp"
+#include "bestpick/quality/grasp_set.hpp"
 
 namespace bestpick::cycle {
 

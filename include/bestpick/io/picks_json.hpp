@@ -9,8 +9,8 @@
 #include <Eigen/Geometry>
 
 #include "bestpick/picks/clear_picks.hpp"
-#include "bestpick/quality/grasp_set.hpp"
 #include "bestpick/pile/pile_model.hpp"
+#include "bestpick/quality/grasp_set.hpp"
 
 namespace bestpick::io {
 

@@ -10,9 +10,9 @@
 
 #include <Eigen/Geometry>
 
-#include "bestpick/pile/bin.hpp"
 #include "bestpick/perception/camera.hpp"
 #include "bestpick/perception/disparity.hpp"
+#include "bestpick/pile/bin.hpp"
 
 namespace bestpick::io {
 

@@ -11,8 +11,8 @@
 #include <Eigen/Geometry>
 
 #include "bestpick/gripper/gripper.hpp"
-#include "bestpick/quality/grasp_set.hpp"
 #include "bestpick/pile/pile_model.hpp"
+#include "bestpick/quality/grasp_set.hpp"
 
 namespace bestpick::picks {
 

@@ -17,14 +17,14 @@
 #include <Eigen/Geometry>
 
 #include "bestpick/core/stage_timer.hpp"
+#include "bestpick/mesh/part_model.hpp"
 #include "bestpick/mesh/triangle_mesh.hpp"
-#include "bestpick/pile/bin.hpp"
 #include "bestpick/perception/camera.hpp"
 #include "bestpick/perception/fill.hpp"
 #include "bestpick/perception/image.hpp"
 #include "bestpick/perception/outliers.hpp"
-#include "bestpick/mesh/part_model.hpp"
 #include "bestpick/perception/surface.hpp"
+#include "bestpick/pile/bin.hpp"
 
 namespace bestpick::pile {
 

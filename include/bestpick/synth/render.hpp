@@ -12,9 +12,9 @@
 
 #include "bestpick/mesh/triangle_bvh.hpp"
 #include "bestpick/mesh/triangle_mesh.hpp"
-#include "bestpick/pile/bin.hpp"
 #include "bestpick/perception/camera.hpp"
 #include "bestpick/perception/image.hpp"
+#include "bestpick/pile/bin.hpp"
 
 namespace bestpick::synth {
 

@@ -5,16 +5,16 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
-#include "bestpick/io/pile_from_scene.hpp"
 #include "bestpick/core/error.hpp"
 #include "bestpick/core/file_io.hpp"
 #include "bestpick/cycle/run_cycle.hpp"
+#include "bestpick/io/pile_from_scene.hpp"
 #include "bestpick/io/scene_json.hpp"
-#include "bestpick/mesh/mesh_io.hpp"
-#include "bestpick/mesh/wireframe.hpp"
 #include "bestpick/io/wireframe_json.hpp"
-#include "bestpick/quality/generate.hpp"
+#include "bestpick/mesh/mesh_io.hpp"
 #include "bestpick/mesh/part_model.hpp"
+#include "bestpick/mesh/wireframe.hpp"
+#include "bestpick/quality/generate.hpp"
 #include "test_util.hpp"
 
 namespace bestpick::cycle {

@@ -5,9 +5,9 @@
 
 #include <gtest/gtest.h>
 
-#include "bestpick/io/image_io.hpp"
 #include "bestpick/core/error.hpp"
 #include "bestpick/core/file_io.hpp"
+#include "bestpick/io/image_io.hpp"
 #include "bestpick/perception/image.hpp"
 #include "test_util.hpp"
 

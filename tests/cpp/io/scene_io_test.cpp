@@ -4,16 +4,16 @@
 
 #include <gtest/gtest.h>
 
-#include "bestpick/io/image_io.hpp"
 #include "bestpick/core/error.hpp"
 #include "bestpick/core/file_io.hpp"
+#include "bestpick/io/image_io.hpp"
 #include "bestpick/io/scene_json.hpp"
 #include "bestpick/io/stereo_calibration.hpp"
 #include "bestpick/mesh/mass_properties.hpp"
-#include "bestpick/pile/bin.hpp"
 #include "bestpick/perception/camera.hpp"
 #include "bestpick/perception/disparity.hpp"
 #include "bestpick/perception/image.hpp"
+#include "bestpick/pile/bin.hpp"
 #include "test_util.hpp"
 
 namespace bestpick::io {

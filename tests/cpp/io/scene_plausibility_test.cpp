@@ -8,16 +8,16 @@
 
 #include <gtest/gtest.h>
 
-#include "bestpick/io/image_io.hpp"
-#include "bestpick/io/pile_from_scene.hpp"
 #include "bestpick/core/error.hpp"
 #include "bestpick/core/file_io.hpp"
+#include "bestpick/io/image_io.hpp"
+#include "bestpick/io/pile_from_scene.hpp"
 #include "bestpick/io/scene_json.hpp"
+#include "bestpick/io/stereo_calibration.hpp"
 #include "bestpick/perception/disparity.hpp"
 #include "bestpick/perception/outliers.hpp"
-#include "bestpick/pile/pile_model.hpp"
 #include "bestpick/perception/surface.hpp"
-#include "bestpick/io/stereo_calibration.hpp"
+#include "bestpick/pile/pile_model.hpp"
 #include "test_util.hpp"
 
 namespace bestpick::io {

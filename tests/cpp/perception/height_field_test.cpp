@@ -7,8 +7,8 @@
 #include "bestpick/io/pile_from_scene.hpp"
 #include "bestpick/io/scene_json.hpp"
 #include "bestpick/mesh/mesh_io.hpp"
-#include "bestpick/pile/pile_model.hpp"
 #include "bestpick/perception/surface.hpp"
+#include "bestpick/pile/pile_model.hpp"
 #include "test_util.hpp"
 
 namespace bestpick::perception {

@@ -6,10 +6,10 @@
 
 #include <gtest/gtest.h>
 
-#include "bestpick/io/pile_from_scene.hpp"
 #include "bestpick/core/error.hpp"
-#include "bestpick/pile/pile_model.hpp"
+#include "bestpick/io/pile_from_scene.hpp"
 #include "bestpick/perception/surface.hpp"
+#include "bestpick/pile/pile_model.hpp"
 #include "test_util.hpp"
 
 namespace bestpick::pile {
