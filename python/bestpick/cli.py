@@ -608,7 +608,7 @@ def cmd_pick(args):
         cone = {"approach_axis": _approach_in_camera(args.scene, args.approach_axis),
                 "approach_half_angle": args.approach_cone}
     cycle = bestpick.run_cycle(args.scene, args.grasps, gripper, eta=args.eta or None, clearance=args.clearance,
-                               check_hashes=not args.no_hash_check, **cone)
+                               check_hashes=not args.no_hash_check, pregrasp=args.pregrasp, **cone)
     total = time.perf_counter() - start
     picks, scene = cycle.picks, cycle.scene
     candidates = [{"id": c.id, "clear": int(picks["clear_per_candidate"][i])} for i, c in enumerate(scene.candidates)]
@@ -789,6 +789,9 @@ def build_parser():
     p.add_argument("--approach-cone", type=_approach_cone, default=None,
                    help="keep only grasps approaching within this half-angle of --approach-axis, e.g. 60deg; eta "
                         "then counts the best of those per candidate (default: no filter, the paper's top eta)")
+    p.add_argument("--pregrasp", type=_length("0", "1m"), default="0",
+                   help="check a pre-grasp this far back along each grasp's approach like the grasp itself, and "
+                        "write it (camera_from_pregrasp), 0..1m (default 0: none)")
     p.add_argument("--approach-axis", type=_approach_axis, default="view",
                    help="the cone's axis: view (default: the camera's optical axis, into the bin) or x,y,z in the "
                         "scene's world frame")

@@ -43,7 +43,7 @@ picks::PickOptions PickOptionsArg(const pybind11::object& eta, const std::vector
                                   const std::optional<double>& margin,
                                   const std::optional<Eigen::Vector3d>& approach_axis, double approach_half_angle,
                                   const std::optional<Eigen::Matrix<double, 2, 3, Eigen::RowMajor>>& workspace,
-                                  bool check_hashes);
+                                  bool check_hashes, double pregrasp_distance);
 /// A sweep's result as the dict plan_picks returns (arrays candidate, grasp, Q, q, r, camera_from_gripper,
 /// clearance_level; checks; the per-candidate counts).
 pybind11::dict PicksDict(const picks::PickResult& result);

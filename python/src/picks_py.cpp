@@ -18,7 +18,7 @@ picks::PickOptions PickOptionsArg(const py::object& eta, const std::vector<int>&
                                   const std::optional<double>& margin,
                                   const std::optional<Eigen::Vector3d>& approach_axis, double approach_half_angle,
                                   const std::optional<Eigen::Matrix<double, 2, 3, Eigen::RowMajor>>& workspace,
-                                  bool check_hashes) {
+                                  bool check_hashes, double pregrasp_distance) {
   picks::PickOptions options;
   options.eta = eta.is_none() ? 0 : IntArgument(eta, "eta", 1, std::numeric_limits<int>::max());
   options.clearance_levels = clearance;
@@ -26,6 +26,7 @@ picks::PickOptions PickOptionsArg(const py::object& eta, const std::vector<int>&
   options.margin = margin;
   options.approach_axis = approach_axis;
   options.approach_half_angle = approach_half_angle;
+  options.pregrasp_distance = pregrasp_distance;
   if (workspace) {
     options.workspace = Eigen::AlignedBox3d(workspace->row(0).transpose(), workspace->row(1).transpose());
   }
@@ -35,7 +36,8 @@ picks::PickOptions PickOptionsArg(const py::object& eta, const std::vector<int>&
 py::dict PicksDict(const picks::PickResult& result) {
   const py::ssize_t n = static_cast<py::ssize_t>(result.picks.size());
   py::array_t<int> candidate(n), grasp(n), level(n);
-  py::array_t<double> Q(n), q(n), r(n), poses({n, py::ssize_t{4}, py::ssize_t{4}});
+  py::array_t<double> Q(n), q(n), r(n), poses({n, py::ssize_t{4}, py::ssize_t{4}}),
+      pregrasps({n, py::ssize_t{4}, py::ssize_t{4}});
   for (py::ssize_t i = 0; i < n; ++i) {
     const picks::Pick& p = result.picks[i];
     candidate.mutable_at(i) = p.candidate;
@@ -45,7 +47,10 @@ py::dict PicksDict(const picks::PickResult& result) {
     q.mutable_at(i) = p.q;
     r.mutable_at(i) = p.r;
     for (int a = 0; a < 4; ++a) {
-      for (int b = 0; b < 4; ++b) poses.mutable_at(i, a, b) = p.camera_from_gripper.matrix()(a, b);
+      for (int b = 0; b < 4; ++b) {
+        poses.mutable_at(i, a, b) = p.camera_from_gripper.matrix()(a, b);
+        pregrasps.mutable_at(i, a, b) = p.camera_from_pregrasp.matrix()(a, b);
+      }
     }
   }
   py::dict out;
@@ -55,6 +60,7 @@ py::dict PicksDict(const picks::PickResult& result) {
   out["q"] = q;
   out["r"] = r;
   out["camera_from_gripper"] = poses;
+  out["camera_from_pregrasp"] = pregrasps;
   out["clearance_level"] = level;
   out["checks"] = result.checks;
   out["clear_per_candidate"] = result.clear_per_candidate;
@@ -76,6 +82,9 @@ picks::PickResult PickResultArg(const py::object& picks) {
   const auto candidate = d["candidate"].cast<std::vector<int>>(), grasp = d["grasp"].cast<std::vector<int>>(),
              level = d["clearance_level"].cast<std::vector<int>>();
   const auto poses = d["camera_from_gripper"].cast<std::vector<Eigen::Matrix4d>>();
+  const auto pregrasps = d.contains("camera_from_pregrasp")
+                             ? d["camera_from_pregrasp"].cast<std::vector<Eigen::Matrix4d>>()
+                             : std::vector<Eigen::Matrix4d>{};
   const size_t n = Q.size();
   if (q.size() != n || r.size() != n || candidate.size() != n || grasp.size() != n || level.size() != n ||
       poses.size() != n)
@@ -90,6 +99,7 @@ picks::PickResult PickResultArg(const py::object& picks) {
     pick.r = r[i];
     pick.clearance_level = level[i];
     pick.camera_from_gripper = Eigen::Isometry3d(poses[i]);
+    pick.camera_from_pregrasp = pregrasps.empty() ? pick.camera_from_gripper : Eigen::Isometry3d(pregrasps[i]);
     result.picks.push_back(pick);
   }
   result.checks = d["checks"].cast<decltype(result.checks)>();
@@ -110,9 +120,9 @@ void DefinePicks(py::module_& m) {
          const py::object& eta, const std::vector<int>& clearance, const std::optional<double>& margin,
          const std::optional<Eigen::Vector3d>& approach_axis, double approach_half_angle,
          const std::optional<Eigen::Matrix<double, 2, 3, Eigen::RowMajor>>& workspace,
-         const std::optional<std::vector<int>>& candidates, bool check_hashes) {
-        picks::PickOptions options =
-            PickOptionsArg(eta, clearance, margin, approach_axis, approach_half_angle, workspace, check_hashes);
+         const std::optional<std::vector<int>>& candidates, bool check_hashes, double pregrasp) {
+        picks::PickOptions options = PickOptionsArg(eta, clearance, margin, approach_axis, approach_half_angle,
+                                                    workspace, check_hashes, pregrasp);
         if (candidates) {
           if (candidates->empty()) {
             throw InputError("plan_picks: candidates must name at least one instance, or be None for all");
@@ -130,6 +140,7 @@ void DefinePicks(py::module_& m) {
       py::arg("clearance") = picks::PickOptions().clearance_levels, py::arg("margin") = py::none(),
       py::arg("approach_axis") = py::none(), py::arg("approach_half_angle") = picks::PickOptions().approach_half_angle,
       py::arg("workspace") = py::none(), py::arg("candidates") = py::none(), py::arg("check_hashes") = true,
+      py::arg("pregrasp") = picks::PickOptions().pregrasp_distance,
       "The clear picks of every candidate of the pile model with the top eta grasps (None: the whole set), ranked "
       "by Q (then candidate, then grasp): a dict of arrays (candidate, grasp, Q, q, r, camera_from_gripper N x 4 x "
       "4, clearance_level = the highest level clear) and the number of pick checks made. Optional filters: the "

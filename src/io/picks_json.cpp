@@ -61,6 +61,8 @@ std::string PicksToJson(const picks::PickResult& result, const picks::PickOption
                      {"clearance_level", pick.clearance_level},
                      {"camera_from_gripper", internal::PoseToJsonValue(pick.camera_from_gripper)},
                      {"contacts", {{"points", RowsToJson(points)}, {"normals", RowsToJson(normals)}}}});
+    if (options.pregrasp_distance > 0)
+      picks.back()["camera_from_pregrasp"] = internal::PoseToJsonValue(pick.camera_from_pregrasp);
   }
   Json levels = Json::array();
   for (const int level : options.clearance_levels) levels.push_back(level);
@@ -76,7 +78,8 @@ std::string PicksToJson(const picks::PickResult& result, const picks::PickOption
         {"clearance_levels", levels},
         {"margin", options.margin ? Json(*options.margin) : Json()},
         {"approach_axis", options.approach_axis ? internal::VectorToJson(options.approach_axis->normalized()) : Json()},
-        {"approach_half_angle", options.approach_axis ? Json(options.approach_half_angle) : Json()}}},
+        {"approach_half_angle", options.approach_axis ? Json(options.approach_half_angle) : Json()},
+        {"pregrasp_distance", options.pregrasp_distance}}},
       {"checks", result.checks},
       {"candidates", candidates},
       {"timing", timing},

@@ -38,6 +38,9 @@ void PickOptions::Validate(const std::string& what) const {
   for (const int c : candidates) {
     if (c < 0) throw InputError(what + ".candidates: expected instance indices >= 0, got " + std::to_string(c));
   }
+  if (!(std::isfinite(pregrasp_distance) && pregrasp_distance >= 0 && pregrasp_distance <= 1)) {
+    throw InputError(what + ".pregrasp_distance: expected metres in [0, 1], got " + std::to_string(pregrasp_distance));
+  }
 }
 
 PickResult PlanPicks(const quality::GraspSet& grasps, const pile::PileModel& pile, const gripper::Gripper& gripper,
@@ -116,6 +119,8 @@ PickResult PlanPicks(const quality::GraspSet& grasps, const pile::PileModel& pil
   for (size_t i = 0; i < candidates.size(); ++i)
     for (const int g : chosen[i]) pairs.emplace_back(candidates[i], g);
 
+  // The pre-grasp pose in the gripper frame: Ψ_g moved back along the approach.
+  const Eigen::Isometry3d pregrasp_from_gripper(Eigen::Translation3d(0, 0, options.pregrasp_distance));
   const int num_pairs = static_cast<int>(pairs.size());
   std::vector<int> passed(num_pairs, 0);  // highest index into `levels` passed + 1
   std::vector<std::int64_t> checks(num_pairs, 0);
@@ -123,16 +128,16 @@ PickResult PlanPicks(const quality::GraspSet& grasps, const pile::PileModel& pil
   for (int k = 0; k < num_pairs; ++k) {
     const auto [c, g] = pairs[k];
     const Eigen::Isometry3d camera_from_gripper = pile.camera_from_parts()[c] * grasps.grasps[g].X_PG;
+    const Eigen::Isometry3d camera_from_pregrasp = camera_from_gripper * pregrasp_from_gripper.inverse();
+    const auto clear_at = [&](const std::vector<gripper::Box>& bodies, const Eigen::Isometry3d& camera_from_g) {
+      for (const gripper::Box& body : bodies)
+        if (pile.Collides(body.size, camera_from_g * body.X_GB)) return false;
+      return true;
+    };
     for (size_t l = 0; l < levels.size(); ++l) {
       ++checks[k];
-      bool clear = true;
-      for (const gripper::Box& body : levels[l]) {
-        if (pile.Collides(body.size, camera_from_gripper * body.X_GB)) {
-          clear = false;
-          break;
-        }
-      }
-      if (!clear) break;
+      if (!clear_at(levels[l], camera_from_gripper)) break;
+      if (options.pregrasp_distance > 0 && !clear_at(levels[l], camera_from_pregrasp)) break;
       passed[k] = static_cast<int>(l) + 1;
     }
   }
@@ -150,6 +155,7 @@ PickResult PlanPicks(const quality::GraspSet& grasps, const pile::PileModel& pil
     pick.q = grasp.q;
     pick.r = grasp.r;
     pick.camera_from_gripper = pile.camera_from_parts()[c] * grasp.X_PG;
+    pick.camera_from_pregrasp = pick.camera_from_gripper * pregrasp_from_gripper.inverse();
     pick.clearance_level = level_numbers[passed[k] - 1];
     result.picks.push_back(pick);
   }

@@ -241,3 +241,28 @@ def test_eta_counts_the_grasps_within_the_approach_cone(demo, tmp_path):
                           tmp_path / "q.json", "--approach-cone", bad)
         assert refused.returncode == 2 and "--approach-cone: expected a half-angle in (0deg, 180deg]" in refused.stderr
     assert not (tmp_path / "q.json").exists()
+
+
+def test_a_pregrasp_is_checked_and_written(demo, tmp_path):
+    import json
+
+    grasps, pile, gripper = demo
+    plain = bestpick.plan_picks(grasps, pile, gripper)
+    back = bestpick.plan_picks(grasps, pile, gripper, pregrasp=0.05)
+    assert 0 < len(back["Q"]) <= len(plain["Q"])
+    # Every pick with a pre-grasp is a pick without one, at a level no higher.
+    plain_level = {(c, g): l for c, g, l in zip(plain["candidate"], plain["grasp"], plain["clearance_level"])}
+    for c, g, l in zip(back["candidate"], back["grasp"], back["clearance_level"]):
+        assert (c, g) in plain_level and l <= plain_level[(c, g)]
+    offset = back["camera_from_pregrasp"][:, :3, 3] - back["camera_from_gripper"][:, :3, 3]
+    assert np.allclose(offset, -0.05 * back["camera_from_gripper"][:, :3, 2], atol=1e-12)
+    grasps.save(str(tmp_path / "grasps.json"))
+    result = run_cli("pick", "--grasps", tmp_path / "grasps.json", "--scene", DEMO_SCENE, "-o", tmp_path / "p.json",
+                     "--pregrasp", "50mm")
+    assert result.returncode == 0, result.stderr
+    written = json.loads((tmp_path / "p.json").read_text())
+    assert written["options"]["pregrasp_distance"] == pytest.approx(0.05)
+    assert len(written["picks"]) == len(back["Q"]) and "camera_from_pregrasp" in written["picks"][0]
+    refused = run_cli("pick", "--grasps", tmp_path / "grasps.json", "--scene", DEMO_SCENE, "-o", tmp_path / "q.json",
+                      "--pregrasp", "2m")
+    assert refused.returncode == 2 and "--pregrasp: expected a length in 0..1m" in refused.stderr

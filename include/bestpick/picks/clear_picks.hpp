@@ -43,12 +43,16 @@ struct PickOptions {
   /// clearance only in Section 4.2.2, "this approach did not provide an explicit computation of clearance"), and
   /// its poses are exact, so there is no pose or stereo error for a buffer to absorb.
   std::vector<int> candidates;
+  /// The pre-grasp: the gripper this far back along its approach (−z of Ψ_g) [m], where the robot stops before it
+  /// moves in; 0 = none. It is checked like the grasp, at the same levels: a pick's level is the highest at which
+  /// both are clear, and a pick whose pre-grasp collides at the first level is no pick.
+  double pregrasp_distance = 0.0;
   /// Whether a grasp set made for another part or gripper (its content hashes differ from theirs) is refused. The
   /// explicit way to use one anyway, e.g. a part exported again with the same geometry in another vertex order.
   bool check_hashes = true;
 
   /// \throws InputError naming the field: η < 0, an unknown level, levels not ascending, a negative margin, a bad
-  ///         cone or an empty workspace
+  ///         cone, an empty workspace or a pre-grasp distance outside [0, 1 m]
   void Validate(const std::string& what = "pick options") const;
 };
 
@@ -59,6 +63,8 @@ struct Pick {
   int grasp = 0;      ///< index into the grasp set (its rank in {G_FULL})
   double Q = 0, q = 0, r = 0;
   Eigen::Isometry3d camera_from_gripper = Eigen::Isometry3d::Identity();  ///< cHg = cHp · pHg
+  /// The pre-grasp: cHg moved PickOptions::pregrasp_distance back along the approach (cHg without one).
+  Eigen::Isometry3d camera_from_pregrasp = Eigen::Isometry3d::Identity();
   /// The highest clearance level of `clearance_levels` at which the gripper is clear (with `margin`: 1).
   int clearance_level = 0;
 };

@@ -173,6 +173,33 @@ TEST(ClearPicks, EtaCountsTheGraspsThatPassTheApproachCone) {
   EXPECT_LE(top.checks, 3);  // one grasp swept, at most three levels
 }
 
+// The pre-grasp is checked like the grasp: a part 100 mm above the candidate leaves the grasp clear (the palm ends
+// about 80 mm up) but not a pre-grasp 50 mm back along the approach.
+TEST(ClearPicks, APreGraspThatCollidesRemovesItsPick) {
+  const Scene scene;
+  const Eigen::Isometry3d above = scene.camera_from_part * Eigen::Translation3d(0, 0, 0.10);
+  const pile::PileModel pile = scene.Pile({scene.camera_from_part, above});
+  const quality::GraspSet set = testing::GraspSetFor(scene.part, {FromAbove(0, 0.010, 0.5)});
+  PickOptions options;
+  options.candidates = {0};
+  options.clearance_levels = {1};
+  ASSERT_EQ(PlanPicks(set, pile, gripper::Gripper::Default(), options).picks.size(), 1u);
+  options.pregrasp_distance = 0.005;
+  const PickResult near = PlanPicks(set, pile, gripper::Gripper::Default(), options);
+  ASSERT_EQ(near.picks.size(), 1u);
+  const Pick& pick = near.picks[0];
+  const Eigen::Vector3d approach = pick.camera_from_gripper.linear().col(2);
+  EXPECT_LT((pick.camera_from_pregrasp.translation() - (pick.camera_from_gripper.translation() - 0.005 * approach))
+                .norm(),
+            1e-12);
+  EXPECT_TRUE(pick.camera_from_pregrasp.linear().isApprox(pick.camera_from_gripper.linear(), 1e-12));
+  options.pregrasp_distance = 0.05;
+  EXPECT_TRUE(PlanPicks(set, pile, gripper::Gripper::Default(), options).picks.empty());
+  options.pregrasp_distance = -0.01;
+  BESTPICK_EXPECT_THROWS_MESSAGE(PlanPicks(set, pile, gripper::Gripper::Default(), options), InputError,
+                                 "pregrasp_distance: expected metres in \\[0, 1\\]");
+}
+
 TEST(ClearPicks, RefusesAGraspSetOfAnotherPartOrGripperAndBadOptions) {
   const Scene scene;
   const pile::PileModel pile = scene.Pile({scene.camera_from_part});
