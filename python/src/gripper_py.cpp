@@ -38,7 +38,8 @@ void DefineGripper(py::module_& m) {
                       "A parallel two-finger gripper (DESIGN §3): frame g at the centre of Ψ_g, x = pinch, "
                       "z = approach. Immutable.")
       .def(py::init([](const std::string& name, double opening, double finger_thickness, double finger_width,
-                       double finger_length, double tip, const Eigen::Vector3d& palm_size) {
+                       double finger_length, double tip, const Eigen::Vector3d& palm_size,
+                       const std::optional<Eigen::Matrix4d>& flange_from_tcp) {
              gripper::ParallelGripperParams p;
              p.name = name;
              p.opening = opening;
@@ -47,14 +48,16 @@ void DefineGripper(py::module_& m) {
              p.finger_length = finger_length;
              p.tip = tip;
              p.palm_size = palm_size;
+             if (flange_from_tcp) p.flange_from_tcp = PoseArg(*flange_from_tcp, "flange_from_tcp");
              return Gripper::Parallel(p);
            }),
            py::kw_only(), py::arg("name") = gripper::ParallelGripperParams().name, py::arg("opening") = gripper::ParallelGripperParams().opening,
            py::arg("finger_thickness") = gripper::ParallelGripperParams().finger_thickness,
            py::arg("finger_width") = gripper::ParallelGripperParams().finger_width, py::arg("finger_length") = gripper::ParallelGripperParams().finger_length,
            py::arg("tip") = gripper::ParallelGripperParams().tip,
-           py::arg("palm_size") = gripper::ParallelGripperParams().palm_size,
-           "A parametric gripper; dimensions in metres. Raises InputError on a dimension that is not > 0.")
+           py::arg("palm_size") = gripper::ParallelGripperParams().palm_size, py::arg("flange_from_tcp") = py::none(),
+           "A parametric gripper; dimensions in metres; flange_from_tcp (4x4, optional) is the pose of the TCP "
+           "(frame g) in the robot's flange frame. Raises InputError on a dimension that is not > 0.")
       .def_static("default", &Gripper::Default, "The default gripper (80 mm opening), sized for the demo con-rod.")
       .def_static("load", &io::LoadGripper, py::arg("path"), "Reads a gripper JSON file (format bestpick.gripper).")
       .def("save", [](const Gripper& g, const std::string& path) { io::SaveGripper(g, path); }, py::arg("path"),
@@ -67,6 +70,12 @@ void DefineGripper(py::module_& m) {
       .def_property_readonly("finger_length", [](const Gripper& g) { return g.params().finger_length; })
       .def_property_readonly("tip", [](const Gripper& g) { return g.params().tip; })
       .def_property_readonly("palm_size", [](const Gripper& g) { return g.params().palm_size; })
+      .def_property_readonly(
+          "flange_from_tcp",
+          [](const Gripper& g) -> py::object {
+            return g.params().flange_from_tcp ? py::cast(MatrixOf(*g.params().flange_from_tcp)) : py::none();
+          },
+          "The TCP's pose in the flange frame (4x4), or None.")
       .def(
           "bodies",
           [](const Gripper& g, py::object level, py::object margin) {

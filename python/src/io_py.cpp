@@ -8,6 +8,7 @@
 
 #include "bestpick/core/error.hpp"
 #include "bestpick/core/pose.hpp"
+#include "bestpick/gripper/gripper.hpp"
 #include "bestpick/io/bop_camera.hpp"
 #include "bestpick/io/grasp_set_json.hpp"
 #include "bestpick/io/image_io.hpp"
@@ -71,6 +72,8 @@ void DefineIo(py::module_& m) {
             for (const auto& pose : poses) s.world_from_parts.push_back(PoseArg(pose, "world_from_parts"));
           })
       .def_readwrite("generator_json", &SceneDescription::generator_json)
+      .def_readwrite("camera_pose_given", &SceneDescription::camera_pose_given,
+                     "Whether the scene gives the camera's pose (picks.json then gives world poses too).")
       .def(
           "true_camera_from_part", [](const SceneDescription& s, int i) { return MatrixOf(s.TrueCameraFromPart(i)); },
           py::arg("candidate"));
@@ -118,12 +121,14 @@ void DefineIo(py::module_& m) {
       [](const py::object& picks, const io::SceneDescription& scene, const quality::GraspSet& grasps,
          const std::vector<std::pair<std::string, double>>& stages, const std::string& scene_path,
          const std::string& grasps_path, int eta, const std::vector<int>& clearance,
-         const std::optional<double>& margin) {
+         const std::optional<double>& margin, const std::optional<gripper::Gripper>& gripper) {
         picks::PickOptions options;
         options.eta = eta;
         options.clearance_levels = clearance;
         options.margin = margin;
         io::PicksContext context{scene_path, grasps_path, {}, StagesArg(stages)};
+        if (scene.HasCameraPose()) context.world_from_camera = scene.camera.world_from_left;
+        if (gripper) context.flange_from_tcp = gripper->params().flange_from_tcp;
         std::vector<Eigen::Isometry3d> camera_from_parts;
         for (const io::SceneCandidate& c : scene.candidates) {
           context.candidate_ids.push_back(c.id);
@@ -134,7 +139,7 @@ void DefineIo(py::module_& m) {
       py::arg("picks"), py::arg("scene"), py::arg("grasps"), py::arg("stages"), py::arg("scene_path") = "",
       py::arg("grasps_path") = "", py::arg("eta") = picks::PickOptions().eta,
       py::arg("clearance") = picks::PickOptions().clearance_levels,
-      py::arg("margin") = py::none(),
+      py::arg("margin") = py::none(), py::arg("gripper") = py::none(),
       "The picks file's text for plan_picks' dict on a scene's candidates (the C++ writer CycleResult.save uses).");
 }
 

@@ -30,12 +30,14 @@ CycleResult RunCycle(io::SceneDescription scene, const quality::GraspSet& grasps
   StageTimer timer(stages);
   picks::PickResult result = picks::PlanPicks(grasps, pile, gripper, options.picks);
   timer.Lap("sweep");
-  return CycleResult{"", std::move(scene), std::move(pile), std::move(result), std::move(stages)};
+  return CycleResult{"", std::move(scene), std::move(pile), std::move(result), std::move(stages),
+                     gripper.params().flange_from_tcp};
 }
 
 std::string CycleToJson(const CycleResult& result, const CycleOptions& options, const quality::GraspSet& grasps,
                         const std::string& grasps_path, const pile::StageTimes& extra_stages) {
-  io::PicksContext context{result.scene_path, grasps_path, {}, result.stages};
+  io::PicksContext context{result.scene_path, grasps_path, {}, result.stages, std::nullopt, result.flange_from_tcp};
+  if (result.scene.HasCameraPose()) context.world_from_camera = result.scene.camera.world_from_left;
   context.timing.insert(context.timing.end(), extra_stages.begin(), extra_stages.end());
   for (const io::SceneCandidate& c : result.scene.candidates) context.candidate_ids.push_back(c.id);
   return io::PicksToJson(result.picks, options.picks, grasps, result.pile.camera_from_parts(), context);

@@ -47,6 +47,8 @@ gripper::Gripper GripperFromValue(const Json& json, const std::string& where) {
     palm_size.at(0).Fail("at least opening + 2 × finger.thickness = " +
                              FormatLength(p.opening + 2 * p.finger_thickness) + " (the palm spans the open fingers)",
                          FormatLength(p.palm_size.x()));
+  // Optional: the flange-to-tool-centre-point offset of the robot's mounting.
+  if (j.has("flange_from_tcp")) p.flange_from_tcp = j.field("flange_from_tcp").pose();
   try {
     return gripper::Gripper::Parallel(p);
   } catch (const InputError& e) {
@@ -72,6 +74,7 @@ std::string GripperToJson(const gripper::Gripper& g) {
   j["finger"] = {{"thickness", p.finger_thickness}, {"width", p.finger_width}, {"length", p.finger_length}};
   j["tip"] = p.tip;
   j["palm"] = {{"size", internal::VectorToJson(p.palm_size)}};
+  if (p.flange_from_tcp) j["flange_from_tcp"] = internal::PoseToJsonValue(*p.flange_from_tcp);
   return internal::DumpJson(j);
 }
 

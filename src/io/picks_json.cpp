@@ -61,8 +61,22 @@ std::string PicksToJson(const picks::PickResult& result, const picks::PickOption
                      {"clearance_level", pick.clearance_level},
                      {"camera_from_gripper", internal::PoseToJsonValue(pick.camera_from_gripper)},
                      {"contacts", {{"points", RowsToJson(points)}, {"normals", RowsToJson(normals)}}}});
-    if (options.pregrasp_distance > 0)
-      picks.back()["camera_from_pregrasp"] = internal::PoseToJsonValue(pick.camera_from_pregrasp);
+    Json& written = picks.back();
+    if (options.pregrasp_distance > 0) written["camera_from_pregrasp"] = internal::PoseToJsonValue(pick.camera_from_pregrasp);
+    if (context.world_from_camera) {
+      // wHg = wHc · cHg; the flange wHf = wHg · (fHg)⁻¹ (fHg: flange_from_tcp, the TCP being Ψ_g).
+      const Eigen::Isometry3d world_from_gripper = *context.world_from_camera * pick.camera_from_gripper;
+      written["world_from_gripper"] = internal::PoseToJsonValue(world_from_gripper);
+      if (context.flange_from_tcp)
+        written["world_from_flange"] = internal::PoseToJsonValue(world_from_gripper * context.flange_from_tcp->inverse());
+      if (options.pregrasp_distance > 0) {
+        const Eigen::Isometry3d world_from_pregrasp = *context.world_from_camera * pick.camera_from_pregrasp;
+        written["world_from_pregrasp"] = internal::PoseToJsonValue(world_from_pregrasp);
+        if (context.flange_from_tcp)
+          written["world_from_pregrasp_flange"] =
+              internal::PoseToJsonValue(world_from_pregrasp * context.flange_from_tcp->inverse());
+      }
+    }
   }
   Json levels = Json::array();
   for (const int level : options.clearance_levels) levels.push_back(level);

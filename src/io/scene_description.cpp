@@ -6,6 +6,10 @@
 
 namespace bestpick::io {
 
+bool SceneDescription::HasCameraPose() const {
+  return camera_pose_given || camera.world_from_left.matrix() != Eigen::Matrix4d::Identity();
+}
+
 std::string SceneDescription::Resolve(const std::string& path) const {
   if (path.empty() || directory.empty() || std::filesystem::path(path).is_absolute()) return path;
   return (std::filesystem::path(directory) / path).string();

@@ -32,13 +32,15 @@ std::string OptionalString(const internal::JsonView& object, const char* key) {
   return object.has(key) ? object.field(key).string() : std::string();
 }
 
-Json CameraToJson(const perception::StereoCamera& camera) {
+// The pose only when the scene has one (SceneDescription::HasCameraPose()).
+Json CameraToJson(const perception::StereoCamera& camera, bool with_pose) {
   const perception::PinholeCamera& c = camera.intrinsics;
-  return {{"width", c.width},
-          {"height", c.height},
-          {"K", Json::array({Json::array({c.fx, 0.0, c.cx}), Json::array({0.0, c.fy, c.cy}), Json::array({0.0, 0.0, 1.0})})},
-          {"baseline", camera.baseline},
-          {"world_from_camera", internal::PoseToJsonValue(camera.world_from_left)}};
+  Json j = {{"width", c.width},
+            {"height", c.height},
+            {"K", Json::array({Json::array({c.fx, 0.0, c.cx}), Json::array({0.0, c.fy, c.cy}), Json::array({0.0, 0.0, 1.0})})},
+            {"baseline", camera.baseline}};
+  if (with_pose) j["world_from_camera"] = internal::PoseToJsonValue(camera.world_from_left);
+  return j;
 }
 
 perception::StereoCamera CameraFromJson(const internal::JsonView& j) {
@@ -107,7 +109,7 @@ std::string SceneToJson(const SceneDescription& scene) {
   j["format"] = kFormat;
   j["version"] = kVersion;
   if (!scene.part_path.empty()) j["part"] = {{"path", scene.part_path}, {"unit", scene.part_unit}};
-  j["camera"] = CameraToJson(scene.camera);
+  j["camera"] = CameraToJson(scene.camera, scene.HasCameraPose());
   Json images = Json::object();
   if (!scene.left_path.empty()) images["left"] = scene.left_path;
   if (!scene.right_path.empty()) images["right"] = scene.right_path;
@@ -165,6 +167,7 @@ SceneDescription SceneFromJson(const std::string& json_text, const std::string& 
     }
   }
   scene.camera = CameraFromJson(j.field("camera"));
+  scene.camera_pose_given = j.field("camera").has("world_from_camera");
   if (j.has("images")) {
     const internal::JsonView images = j.field("images");
     if (!images.json().is_object()) images.Fail("an object");

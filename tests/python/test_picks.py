@@ -266,3 +266,54 @@ def test_a_pregrasp_is_checked_and_written(demo, tmp_path):
     refused = run_cli("pick", "--grasps", tmp_path / "grasps.json", "--scene", DEMO_SCENE, "-o", tmp_path / "q.json",
                       "--pregrasp", "2m")
     assert refused.returncode == 2 and "--pregrasp: expected a length in 0..1m" in refused.stderr
+
+
+def test_picks_in_the_world_and_flange_frames(demo, tmp_path):
+    """A scene with the camera's pose (the demo pile's) and a gripper with flange_from_tcp give world and flange
+    poses that compose exactly; a scene without the pose gives the camera frame only."""
+    import json
+
+    grasps, _, _ = demo
+    flange_from_tcp = np.eye(4)
+    flange_from_tcp[:3, 3] = [0.0, 0.0, 0.15]
+    mounted = bestpick.Gripper(flange_from_tcp=flange_from_tcp)
+    assert np.allclose(mounted.flange_from_tcp, flange_from_tcp)
+    assert bestpick.content_hash(mounted) == bestpick.content_hash(bestpick.Gripper())  # no grasp changes
+    scene = bestpick.Scene.load(str(DEMO_SCENE))
+    assert scene.camera_pose_given
+    part = bestpick.PartModel(bestpick.Mesh.load(str(bestpick.data_path("conrod/conrod.ply"))))
+    cycle = bestpick.run_cycle(str(DEMO_SCENE), grasps, bestpick.Gripper.default(), part=part, pregrasp=0.05)
+    cycle.save(str(tmp_path / "picks.json"))
+    plain = json.loads((tmp_path / "picks.json").read_text())
+    assert "world_from_gripper" in plain["picks"][0] and "world_from_flange" not in plain["picks"][0]
+
+    def matrix(pose):
+        m = np.eye(4)
+        x, y, z, w = pose["quaternion"]
+        m[:3, :3] = [[1 - 2 * (y * y + z * z), 2 * (x * y - z * w), 2 * (x * z + y * w)],
+                     [2 * (x * y + z * w), 1 - 2 * (x * x + z * z), 2 * (y * z - x * w)],
+                     [2 * (x * z - y * w), 2 * (y * z + x * w), 1 - 2 * (x * x + y * y)]]
+        m[:3, 3] = pose["position"]
+        return m
+
+    # The default gripper with the flange offset (same hash: the grasp set still fits it).
+    default = bestpick.Gripper.default()
+    mounted_default = bestpick.Gripper(name=default.name, opening=default.opening,
+                                       finger_thickness=default.finger_thickness, finger_width=default.finger_width,
+                                       finger_length=default.finger_length, tip=default.tip,
+                                       palm_size=default.palm_size, flange_from_tcp=flange_from_tcp)
+    cycle = bestpick.run_cycle(str(DEMO_SCENE), grasps, mounted_default, part=part, pregrasp=0.05)
+    cycle.save(str(tmp_path / "mounted.json"))
+    mounted_picks = json.loads((tmp_path / "mounted.json").read_text())["picks"]
+    world_from_camera = np.asarray(scene.camera.world_from_left)
+    for rank, pick in enumerate(mounted_picks[:10]):
+        world_from_gripper = matrix(pick["world_from_gripper"])
+        assert np.allclose(world_from_gripper, world_from_camera @ cycle.picks.camera_from_gripper[rank], atol=1e-9)
+        assert np.allclose(matrix(pick["world_from_flange"]) @ flange_from_tcp, world_from_gripper, atol=1e-9)
+        assert np.allclose(matrix(pick["world_from_pregrasp"]),
+                           world_from_camera @ cycle.picks.camera_from_pregrasp[rank], atol=1e-9)
+    # Without the camera's pose: the camera frame only.
+    scene.camera_pose_given = False
+    scene.camera.world_from_left = np.eye(4)
+    text = bestpick.picks_to_json(cycle.picks, scene, grasps, cycle.stages, gripper=mounted_default)
+    assert "world_from_gripper" not in text and "world_from_camera" not in scene.to_json()

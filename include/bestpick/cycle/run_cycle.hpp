@@ -4,6 +4,7 @@
 /// (SGBM on the stereo pair, or the depth map), sweep the grasp set over its candidates, and write picks.json.
 /// The command line (`bestpick pick`, `demo`), the experiments and `bestpick-bench --filter cycle` all run this.
 
+#include <optional>
 #include <string>
 
 #include "bestpick/gripper/gripper.hpp"
@@ -28,6 +29,8 @@ struct CycleResult {
   picks::PickResult picks;
   /// "read scene.json", the pile model's stages (pile::PileModel::stage_times()), "sweep".
   pile::StageTimes stages;
+  /// The gripper's flange-to-TCP offset, when its file gives one (for the flange poses of picks.json).
+  std::optional<Eigen::Isometry3d> flange_from_tcp;
 };
 
 /// Runs the cycle on the scene file at `scene_path`. The part is the scene's mesh (`part_path`) unless `part` is

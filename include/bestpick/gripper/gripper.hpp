@@ -3,6 +3,7 @@
 /// The two-fingered parallel gripper of DESIGN §3 as boxes in the gripper frame g, and the clearance levels of
 /// Table 4.6 of the paper.
 
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -32,6 +33,9 @@ struct ParallelGripperParams {
   double finger_length = 0.045;     ///< L: along z
   double tip = 0.005;               ///< the fingertips end at z = +tip, past Ψ_g
   Eigen::Vector3d palm_size{0.120, 0.040, 0.030};  ///< palm box behind the fingers (x, y, z)
+  /// The pose of Ψ_g (the tool centre point, frame g) in the robot's flange frame, when known: picks.json then gives
+  /// the flange pose a controller commands. It changes no grasp and is not part of the content hash.
+  std::optional<Eigen::Isometry3d> flange_from_tcp;
 };
 
 /// How much to enlarge the fingers for clearance (DESIGN §3): each finger's size is scaled by `finger_scale` about

@@ -3,6 +3,7 @@
 /// The picks file (JSON, format "bestpick.picks", version 1): the online stage's answer to the robot controller,
 /// every clear pick ranked, per-candidate counts and the time of every stage. The README documents it.
 
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -20,6 +21,10 @@ struct PicksContext {
   std::string grasps_path;
   std::vector<int> candidate_ids;  ///< the scene's id of each candidate, in the pile's order (empty: 0, 1, …)
   pile::StageTimes timing;        ///< seconds per stage, in order
+  /// The robot's frames, when known: the camera's pose in the world (the hand-eye calibration) gives every pick in
+  /// the world frame too, and with the gripper's flange-to-TCP offset the flange pose a controller commands.
+  std::optional<Eigen::Isometry3d> world_from_camera;
+  std::optional<Eigen::Isometry3d> flange_from_tcp;
 };
 
 /// \param camera_from_parts the candidates' poses (cHp), in the pile's order: the contacts are written in the

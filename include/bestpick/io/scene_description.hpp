@@ -41,6 +41,9 @@ struct SceneDescription {
 
   /// The (left) camera: intrinsics, baseline (used only with a stereo pair) and pose in the world frame.
   StereoCamera camera;
+  /// Whether the scene gives the camera's pose (camera.world_from_camera, e.g. the hand-eye calibration): picks.json
+  /// then gives the picks in the world frame too.
+  bool camera_pose_given = false;
 
   std::string left_path, right_path;  ///< the rectified stereo pair, optional
   std::string calibration_path;       ///< OpenCV FileStorage calibration of the pair, optional
@@ -56,6 +59,8 @@ struct SceneDescription {
   /// Free-form provenance (JSON text of an object): the command, the seed, the noise.
   std::string generator_json = "{}";
 
+  /// Whether the camera's pose is known: given in the file, or set to anything but the identity.
+  bool HasCameraPose() const;
   /// `path` resolved against `directory` unless it is absolute or empty.
   std::string Resolve(const std::string& path) const;
   /// The true camera-frame pose of candidate i. \throws InputError when its part index is unknown

@@ -43,6 +43,23 @@ TEST(Gripper, ContentHashIsTheHashOfTheVersionOneFileText) {
   EXPECT_NE(ComputeContentHash(Gripper::Default()), ComputeContentHash(Gripper::Parallel(odd)));
 }
 
+// The flange-to-TCP offset is read and written, and changes no grasp: it is not part of the hash.
+TEST(Gripper, FlangeFromTcpRoundTripsAndLeavesTheHash) {
+  ParallelGripperParams p;
+  p.flange_from_tcp = Eigen::Translation3d(0, 0.01, 0.12) * Eigen::AngleAxisd(0.5, Eigen::Vector3d::UnitZ());
+  const Gripper mounted = Gripper::Parallel(p);
+  const Gripper back = io::GripperFromJson(io::GripperToJson(mounted), "g.json");
+  ASSERT_TRUE(back.params().flange_from_tcp.has_value());
+  EXPECT_TRUE(back.params().flange_from_tcp->isApprox(*p.flange_from_tcp, 1e-12));
+  EXPECT_FALSE(io::GripperFromJson(io::GripperToJson(Gripper::Default()), "g.json").params().flange_from_tcp);
+  ParallelGripperParams bare = p;
+  bare.flange_from_tcp.reset();
+  EXPECT_EQ(ComputeContentHash(mounted), ComputeContentHash(Gripper::Parallel(bare)));
+  std::string broken = io::GripperToJson(mounted);
+  broken.replace(broken.find("\"quaternion\""), 12, "\"quaternium\"");
+  BESTPICK_EXPECT_THROWS_MESSAGE(io::GripperFromJson(broken, "g.json"), InputError, "g.json: flange_from_tcp");
+}
+
 TEST(Gripper, ClearanceLevelsScaleFingersAboutTheirCentres) {
   const Gripper g = Gripper::Default();
   const Box base = g.Finger(+1);

@@ -109,3 +109,48 @@ TEST(PicksFile, RefusesPicksThatNameNothingAndLeavesNoPartialFile) {
 
 }  // namespace
 }  // namespace bestpick::io
+
+namespace bestpick::io {
+namespace {
+
+Eigen::Isometry3d PoseOf(const nlohmann::json& j) {
+  const auto p = j["position"].get<std::vector<double>>();
+  const auto q = j["quaternion"].get<std::vector<double>>();
+  Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
+  pose.linear() = Eigen::Quaterniond(q[3], q[0], q[1], q[2]).toRotationMatrix();
+  pose.translation() = Eigen::Vector3d(p[0], p[1], p[2]);
+  return pose;
+}
+
+// The robot's frames (issue 15): with the camera's pose in the world and the gripper's flange-to-TCP offset, every
+// pick is also given as wHg = wHc · cHg and the flange as wHf = wHg · (fHg)⁻¹, so that wHf · fHg = wHg exactly.
+TEST(PicksFile, GivesTheWorldAndFlangePosesThatCompose) {
+  Fixture f;
+  const auto plain = nlohmann::json::parse(PicksToJson(f.result, f.options, f.grasps, f.camera_from_parts, f.context));
+  EXPECT_FALSE(plain["picks"][0].contains("world_from_gripper"));  // no camera pose: camera frame only
+  const Eigen::Isometry3d world_from_camera =
+      Eigen::Translation3d(0.4, -0.2, 1.5) * Eigen::AngleAxisd(M_PI, Eigen::Vector3d::UnitX());
+  const Eigen::Isometry3d flange_from_tcp =
+      Eigen::Translation3d(0, 0.01, 0.12) * Eigen::AngleAxisd(M_PI / 4, Eigen::Vector3d::UnitZ());
+  f.context.world_from_camera = world_from_camera;
+  const auto world = nlohmann::json::parse(PicksToJson(f.result, f.options, f.grasps, f.camera_from_parts, f.context));
+  EXPECT_FALSE(world["picks"][0].contains("world_from_flange"));  // no flange offset: no flange pose
+  f.context.flange_from_tcp = flange_from_tcp;
+  f.options.pregrasp_distance = 0.05;
+  for (picks::Pick& pick : f.result.picks)
+    pick.camera_from_pregrasp = pick.camera_from_gripper * Eigen::Translation3d(0, 0, -0.05);
+  const auto j = nlohmann::json::parse(PicksToJson(f.result, f.options, f.grasps, f.camera_from_parts, f.context));
+  for (size_t rank = 0; rank < f.result.picks.size(); ++rank) {
+    const auto& pick = j["picks"][rank];
+    const Eigen::Isometry3d world_from_gripper = PoseOf(pick["world_from_gripper"]);
+    const Eigen::Isometry3d world_from_flange = PoseOf(pick["world_from_flange"]);
+    EXPECT_TRUE(world_from_gripper.isApprox(world_from_camera * f.result.picks[rank].camera_from_gripper, 1e-12));
+    EXPECT_TRUE((world_from_flange * flange_from_tcp).isApprox(world_from_gripper, 1e-12));
+    const Eigen::Isometry3d world_from_pregrasp = PoseOf(pick["world_from_pregrasp"]);
+    EXPECT_TRUE(world_from_pregrasp.isApprox(world_from_gripper * Eigen::Translation3d(0, 0, -0.05), 1e-12));
+    EXPECT_TRUE((PoseOf(pick["world_from_pregrasp_flange"]) * flange_from_tcp).isApprox(world_from_pregrasp, 1e-12));
+  }
+}
+
+}  // namespace
+}  // namespace bestpick::io
