@@ -15,17 +15,8 @@ from pathlib import Path
 import numpy as np
 
 import bestpick
-# The core's rendering and sensor models (bestpick._core.synth), part of this module too.
-from bestpick._core.synth import (  # noqa: F401
-    BIN_ID,
-    NOTHING_ID,
-    DepthSensorOptions,
-    RenderScene,
-    Rendering,
-    StereoRenderOptions,
-    render,
-    visible_fractions,
-)
+# The core's rendering and sensor models (bestpick._core.synth: render, RenderScene, ...), part of this module too.
+from bestpick._core.synth import *  # noqa: F401,F403
 from bestpick._outputs import StagedOutputs, output_folder
 
 #: The depth PNG's scale: 0.1 mm per count (6.5 m of range in 16 bits).
