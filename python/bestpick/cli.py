@@ -795,7 +795,8 @@ def build_parser():
     p.add_argument("--approach-axis", type=_approach_axis, default="view",
                    help="the cone's axis: view (default: the camera's optical axis, into the bin) or x,y,z in the "
                         "scene's world frame")
-    p.add_argument("--png", help="picture of the best picks over the left image (the depth map without one)")
+    p.add_argument("--png", help="picture of the best picks over the left image (else images.color, else the "
+                                "depth map, colour-mapped)")
     _add_threads(p)
     p.add_argument("-o", "--output", required=True, help="picks.json to write")
     p.set_defaults(run=cmd_pick)

@@ -347,6 +347,22 @@ def _hull(points):
     return np.array(lower[:-1] + upper[:-1])
 
 
+def _read_color_image(path, camera):
+    """A colour or grey image (PNG, or JPEG through Pillow) of the camera's size, as matplotlib reads it."""
+    import matplotlib.image
+
+    try:
+        image = matplotlib.image.imread(path)
+    except FileNotFoundError:
+        raise InputError(f"{path}: no such image file") from None
+    except Exception as e:  # noqa: BLE001 (any decoder's refusal is bad input)
+        raise InputError(f"{path}: not a readable image ({e})") from None
+    if image.shape[:2] != (camera.height, camera.width):
+        raise InputError(f"{path}: the colour image is {image.shape[1]} x {image.shape[0]}, the camera's "
+                         f"{camera.width} x {camera.height}")
+    return image
+
+
 def show_picks(scene, picks, gripper, output="best.png", top=5, dpi=110):
     """The best `top` picks drawn over the scene's left image (its depth map when it has no stereo pair): each
     gripper body's outline projected into the image, with the pick's rank and Q beside its tool centre point.
@@ -359,16 +375,20 @@ def show_picks(scene, picks, gripper, output="best.png", top=5, dpi=110):
     output = _output(output)
     if not isinstance(scene, Scene):
         scene = Scene.load(os.fspath(scene))
-    if not scene.left_path and not scene.depth_path:
-        raise InputError("show_picks: the scene names no image to draw on (images.left or images.depth)")
+    if not scene.left_path and not scene.color_path and not scene.depth_path:
+        raise InputError("show_picks: the scene names no image to draw on (images.left, images.color or images.depth)")
     camera = scene.camera.intrinsics
     fig, ax = plt.subplots(figsize=(8, 6.2))
+    # The left image, else the colour image, else the depth map, colour-mapped.
     if scene.left_path:
         ax.imshow(read_gray_image(scene.resolve(scene.left_path)), cmap="gray", vmin=0, vmax=255)
         over = "camera view"
+    elif scene.color_path:
+        ax.imshow(_read_color_image(scene.resolve(scene.color_path), camera), cmap="gray")
+        over = "over the colour image"
     else:
         depth = counts_to_depth(read_depth_png(scene.resolve(scene.depth_path)), scene.depth_metres_per_count)
-        ax.imshow(np.where(depth > 0, depth, np.nan), cmap="gray_r")
+        ax.imshow(np.where(depth > 0, depth, np.nan), cmap="viridis_r")
         over = "over the depth map"
     colours = plt.get_cmap("autumn")(np.linspace(0, 0.8, max(top, 1)))
     n = min(top, len(picks["Q"]))

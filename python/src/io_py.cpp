@@ -61,6 +61,8 @@ void DefineIo(py::module_& m) {
       .def_readwrite("right_path", &SceneDescription::right_path)
       .def_readwrite("calibration_path", &SceneDescription::calibration_path)
       .def_readwrite("depth_path", &SceneDescription::depth_path)
+      .def_readwrite("color_path", &SceneDescription::color_path,
+                     "A colour or grey image of the camera's view (images.color), for pictures only; '' = none.")
       .def_readwrite("depth_metres_per_count", &SceneDescription::depth_metres_per_count)
       .def_readwrite("stereo", &SceneDescription::stereo)
       .def_readwrite("bin", &SceneDescription::bin)

@@ -114,6 +114,7 @@ std::string SceneToJson(const SceneDescription& scene) {
   if (!scene.left_path.empty()) images["left"] = scene.left_path;
   if (!scene.right_path.empty()) images["right"] = scene.right_path;
   if (!scene.calibration_path.empty()) images["calibration"] = scene.calibration_path;
+  if (!scene.color_path.empty()) images["color"] = scene.color_path;
   if (!scene.depth_path.empty()) {
     images["depth"] = scene.depth_path;
     images["depth_metres_per_count"] = scene.depth_metres_per_count;
@@ -175,6 +176,7 @@ SceneDescription SceneFromJson(const std::string& json_text, const std::string& 
     scene.right_path = OptionalString(images, "right");
     scene.calibration_path = OptionalString(images, "calibration");
     scene.depth_path = OptionalString(images, "depth");
+    scene.color_path = OptionalString(images, "color");
     if (images.has("depth_metres_per_count")) {
       const internal::JsonView scale = images.field("depth_metres_per_count");
       scene.depth_metres_per_count = scale.positive();

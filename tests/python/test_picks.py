@@ -317,3 +317,40 @@ def test_picks_in_the_world_and_flange_frames(demo, tmp_path):
     scene.camera.world_from_left = np.eye(4)
     text = bestpick.picks_to_json(cycle.picks, scene, grasps, cycle.stages, gripper=mounted_default)
     assert "world_from_gripper" not in text and "world_from_camera" not in scene.to_json()
+
+
+def test_png_on_stereo_depth_only_and_colour_scenes(demo, tmp_path):
+    """--png draws over the left image, else the scene's colour image (images.color), else the depth map."""
+    import matplotlib.image
+
+    grasps, _, _ = demo
+    grasps.save(str(tmp_path / "grasps.json"))
+    source = bestpick.Scene.load(str(DEMO_SCENE))
+    depth_only = bestpick.Scene.load(str(DEMO_SCENE))
+    depth_only.left_path = depth_only.right_path = depth_only.calibration_path = ""
+    depth_only.part_path = str(Path(source.resolve(source.part_path)).resolve())
+    depth_only.depth_path = str(Path(source.resolve(source.depth_path)).resolve())
+    (tmp_path / "depth").mkdir()
+    depth_only.save(str(tmp_path / "depth" / "scene.json"))
+    colour = bestpick.Scene.load(str(tmp_path / "depth" / "scene.json"))
+    grey = bestpick.read_gray_image(source.resolve(source.left_path))
+    matplotlib.image.imsave(str(tmp_path / "colour.png"), np.stack([grey, grey // 2, 255 - grey], axis=-1))
+    colour.color_path = str(tmp_path / "colour.png")
+    (tmp_path / "colour").mkdir()
+    colour.save(str(tmp_path / "colour" / "scene.json"))
+    assert bestpick.Scene.load(str(tmp_path / "colour" / "scene.json")).color_path == str(tmp_path / "colour.png")
+    for name, scene_path in (("stereo", DEMO_SCENE), ("depth", tmp_path / "depth" / "scene.json"),
+                             ("colour", tmp_path / "colour" / "scene.json")):
+        picture = tmp_path / f"{name}.png"
+        result = run_cli("pick", "--grasps", tmp_path / "grasps.json", "--scene", scene_path, "-o",
+                         tmp_path / f"{name}.json", "--png", picture)
+        assert result.returncode == 0, (name, result.stderr)
+        assert picture.stat().st_size > 1000 and (tmp_path / f"{name}.json").exists(), name
+    # A colour image of the wrong size: one line naming it, and neither output.
+    matplotlib.image.imsave(str(tmp_path / "small.png"), np.zeros((10, 10, 3)))
+    colour.color_path = str(tmp_path / "small.png")
+    colour.save(str(tmp_path / "colour" / "scene.json"))
+    bad = run_cli("pick", "--grasps", tmp_path / "grasps.json", "--scene", tmp_path / "colour" / "scene.json", "-o",
+                  tmp_path / "bad.json", "--png", tmp_path / "bad.png")
+    assert bad.returncode == 2 and "small.png: the colour image is 10 x 10" in bad.stderr
+    assert not (tmp_path / "bad.json").exists() and not (tmp_path / "bad.png").exists()

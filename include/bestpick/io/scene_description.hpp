@@ -48,6 +48,7 @@ struct SceneDescription {
   std::string left_path, right_path;  ///< the rectified stereo pair, optional
   std::string calibration_path;       ///< OpenCV FileStorage calibration of the pair, optional
   std::string depth_path;             ///< uint16 depth PNG, optional
+  std::string color_path;             ///< a colour or grey image of the camera's view, for pictures only, optional
   double depth_metres_per_count = 1e-4;
   SgbmParameters stereo;
 

@@ -194,6 +194,22 @@ TEST(SceneJson, RoundTripsEveryStereoParameter) {
   EXPECT_EQ(back.stereo.mode, "hh");
 }
 
+// images.color (issue 15): an optional picture of the camera's view, kept as written; the camera's pose is written
+// back only when the scene has one.
+TEST(SceneJson, KeepsTheColourImageAndTheCameraPoseGiven) {
+  SceneDescription scene = ExampleScene();
+  scene.color_path = "color.png";
+  const SceneDescription back = io::SceneFromJson(io::SceneToJson(scene));
+  EXPECT_EQ(back.color_path, "color.png");
+  EXPECT_TRUE(back.camera_pose_given);
+  SceneDescription unposed = ExampleScene();
+  unposed.camera.world_from_left = Eigen::Isometry3d::Identity();
+  const std::string text = io::SceneToJson(unposed);
+  EXPECT_EQ(text.find("world_from_camera"), std::string::npos);
+  EXPECT_FALSE(io::SceneFromJson(text).camera_pose_given);
+  EXPECT_EQ(io::SceneFromJson(text).color_path, "");
+}
+
 TEST(SceneJson, RoundTripsEveryField) {
   ScratchDir dir;
   const SceneDescription scene = ExampleScene();
