@@ -21,7 +21,7 @@ constexpr int kVersion = 1;
 // Plausibility limits of a scene file (documented in the README).
 // Parts of a simulated pile's ground truth.
 constexpr std::size_t kMaxParts = 100000;
-// Intrinsics: the plausible camera of scene/camera.hpp (the image size decides allocations downstream).
+// Intrinsics: the plausible camera of perception/camera.hpp (the image size decides allocations downstream).
 using perception::kMaxFocalPixels;
 using perception::kMaxImageSide;
 using perception::kMinFocalPixels;

@@ -87,7 +87,7 @@ PickResult PlanPicks(const quality::GraspSet& grasps, const pile::PileModel& pil
   }
   const double cos_cone = std::cos(options.approach_half_angle);
   const Eigen::Vector3d axis = options.approach_axis ? options.approach_axis->normalized() : Eigen::Vector3d::UnitZ();
-  const bool filtered = options.approach_axis.has_value() || options.workspace.has_value();
+  const bool has_filter = options.approach_axis.has_value() || options.workspace.has_value();
   const auto reachable = [&](int c, int g) {
     const Eigen::Isometry3d camera_from_gripper = pile.camera_from_parts()[c] * grasps.grasps[g].X_PG;
     return !((options.approach_axis && camera_from_gripper.linear().col(2).dot(axis) < cos_cone) ||
@@ -107,13 +107,18 @@ PickResult PlanPicks(const quality::GraspSet& grasps, const pile::PileModel& pil
 #pragma omp parallel for schedule(dynamic, 1)
   for (int i = 0; i < static_cast<int>(candidates.size()); ++i) {
     const int c = candidates[i];
-    for (int g = 0; g < set_size && (filtered || static_cast<int>(chosen[i].size()) < eta); ++g) {
-      if (filtered && !reachable(c, g)) continue;
-      if (static_cast<int>(chosen[i].size()) < eta) chosen[i].push_back(g);
-      ++result.reachable_per_candidate[c];
+    int& kept = result.reachable_per_candidate[c];
+    if (!has_filter) {
+      for (int g = 0; g < eta; ++g) chosen[i].push_back(g);
+      kept = set_size;
+      continue;
     }
-    if (!filtered) result.reachable_per_candidate[c] = set_size;
-    result.filtered_per_candidate[c] = set_size - result.reachable_per_candidate[c];
+    for (int g = 0; g < set_size; ++g) {
+      if (!reachable(c, g)) continue;
+      ++kept;
+      if (static_cast<int>(chosen[i].size()) < eta) chosen[i].push_back(g);
+    }
+    result.filtered_per_candidate[c] = set_size - kept;
   }
   std::vector<std::pair<int, int>> pairs;  // (candidate, grasp), candidates in order, grasps best first
   for (size_t i = 0; i < candidates.size(); ++i)
