@@ -68,6 +68,7 @@ from ._core.perception import (  # noqa: F401
     fill_invalid,
     pyramid_camera,
     pyramid_level,
+    refine_disparity,
     sgbm_at_level,
 )
 from ._core.pile import Bin, Burial, PileModel, PileOptions, measure_burial  # noqa: F401

@@ -562,7 +562,8 @@ def cmd_synth(args):
 
 def _pile_options(args):
     return bestpick.PileOptions(downsample=args.downsample, fill_method=args.fill,
-                                b_init_depth=args.b_init_depth, stereo_level=args.stereo_level)
+                                b_init_depth=args.b_init_depth, stereo_level=args.stereo_level,
+                                stereo_refine=args.stereo_refine == "on")
 
 
 def _choice_or_integer(words, low, high, what):
@@ -589,7 +590,10 @@ def _add_grid_options(p, fill=True):
     p.add_argument("--stereo-level", type=_choice_or_integer({"full": 0, "auto": -1}, 0, 4, "a pyramid level"),
                    default="full",
                    help="image pyramid level SGBM runs on: full (default), auto (the grid's: 320 x 240 for a 640 x "
-                        "480 pair at step 4; 5x faster SGBM, coarser edges) or 0..4")
+                        "480 pair at step 4; 5x faster SGBM) or 0..4")
+    p.add_argument("--stereo-refine", choices=["on", "off"], default="on",
+                   help="on a pyramid level, refine its disparity at full resolution (default on; off: the level's "
+                        "own disparity, whose rims bleed)")
     if fill:
         p.add_argument("--fill", default="fast", choices=["fast", "paper"], help="hole fill solver (default fast)")
         p.add_argument("--b-init-depth", type=_length("1cm", "100m", zero="the nearest valid depth"), default="0",

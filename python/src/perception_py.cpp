@@ -9,6 +9,7 @@
 #include "bestpick/core/error.hpp"
 #include "bestpick/perception/camera.hpp"
 #include "bestpick/perception/disparity.hpp"
+#include "bestpick/perception/disparity_refine.hpp"
 #include "bestpick/perception/downsample.hpp"
 #include "bestpick/perception/stereo_pyramid.hpp"
 #include "bestpick/perception/image.hpp"
@@ -121,6 +122,11 @@ void DefinePerception(py::module_& m) {
         "The pinhole camera of that pyramid level (pixel i is pixel 2i of the level above).");
   m.def("sgbm_at_level", &perception::SgbmAtLevel, py::arg("parameters"), py::arg("level"),
         "SGBM's parameters scaled to images `level` pyramid levels down (the range, the block, the penalties).");
+  m.def("refine_disparity", &perception::RefineDisparity, py::arg("left"), py::arg("right"), py::arg("coarse"),
+        py::arg("level"), py::arg("parameters") = SgbmParameters(), py::call_guard<py::gil_scoped_release>(),
+        "The full-resolution disparity of the pair from `coarse`, its disparity on pyramid level `level` "
+        "(pyramid_level's images, sgbm_at_level's parameters): each pixel searched again within the band its "
+        "coarse neighbourhood allows, with SGBM's cost and checks (parameters: the full resolution's).");
   m.def("downsample_depth",
         [](const perception::ImageF& depth, int factor) { return perception::DownsampleDepth(depth, factor); },
         py::arg("depth"), py::arg("factor"), py::call_guard<py::gil_scoped_release>(),

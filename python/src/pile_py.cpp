@@ -75,11 +75,13 @@ void DefinePile(py::module_& m) {
                           "Parameters of the pile model's stages (Procedure 2); the README lists the defaults.")
       .def(py::init([](int downsample, double b_init_depth, const std::string& fill_method, int smoothing_iterations,
                        double smoothing_jump, int speckle_size, double speckle_range, int median_radius,
-                       double mad_k, double mad_floor, bool use_bin, double cell_size, int stereo_level) {
+                       double mad_k, double mad_floor, bool use_bin, double cell_size, int stereo_level,
+                       bool stereo_refine) {
              PileOptions o;
              o.downsample = downsample;
              o.cell_size = cell_size;
              o.stereo_level = stereo_level;
+             o.stereo_refine = stereo_refine;
              o.b_init_depth = b_init_depth;
              if (fill_method == "fast") {
                o.fill.method = perception::FillMethod::kFast;
@@ -107,11 +109,14 @@ void DefinePile(py::module_& m) {
            py::arg("median_radius") = PileOptions().outliers.median_radius,
            py::arg("mad_k") = PileOptions().outliers.mad_k, py::arg("mad_floor") = PileOptions().outliers.mad_floor,
            py::arg("use_bin") = true, py::arg("cell_size") = PileOptions().cell_size,
-           py::arg("stereo_level") = PileOptions().stereo_level)
+           py::arg("stereo_level") = PileOptions().stereo_level,
+           py::arg("stereo_refine") = PileOptions().stereo_refine)
       .def_readwrite("downsample", &PileOptions::downsample, "grid step in pixels; 0 = automatic (cell_size)")
       .def_readwrite("cell_size", &PileOptions::cell_size, "metres: the cell the automatic step aims at")
       .def_readwrite("stereo_level", &PileOptions::stereo_level,
                      "pyramid level of the stereo disparity: -1 automatic (the grid's), 0 full resolution")
+      .def_readwrite("stereo_refine", &PileOptions::stereo_refine,
+                     "on a pyramid level: refine its disparity at full resolution (refine_disparity)")
       .def_readwrite("b_init_depth", &PileOptions::b_init_depth)
       .def_readwrite("use_bin", &PileOptions::use_bin);
 

@@ -10,6 +10,7 @@
 #include "bestpick/mesh/mesh_io.hpp"
 #include "bestpick/perception/disparity.hpp"
 #include "bestpick/perception/downsample.hpp"
+#include "bestpick/perception/disparity_refine.hpp"
 #include "bestpick/perception/stereo_pyramid.hpp"
 #include "io/png_codec_internal.hpp"
 
@@ -118,6 +119,18 @@ pile::PileModel PileModelFromScene(const SceneDescription& scene, const pile::Pi
     if (resolution.level > 0) timer.Lap("pyramid");
     const perception::ImageF disparity = perception::ComputeDisparity(left_level, right_level, stereo);
     timer.Lap("disparity (SGBM)");
+    if (resolution.level > 0 && options.stereo_refine) {
+      // Back to full resolution: the grid, the camera and the thresholds are the full resolution's again.
+      const perception::ImageF refined =
+          perception::RefineDisparity(left, right, disparity, resolution.level, scene.stereo);
+      timer.Lap("refine (full resolution)");
+      pile::PileOptions options_full = options;
+      options_full.downsample = resolution.step;
+      pile::PileModel model = pile::PileModel::FromDisparity(refined, camera, scene.stereo.min_disparity, poses, part,
+                                                             scene.bin, options_full);
+      model.PrependStageTimes(read_times);
+      return model;
+    }
     pile::PileModel model = pile::PileModel::FromDisparity(disparity, camera_level, stereo.min_disparity, poses, part,
                                                            scene.bin, options_level);
     model.PrependStageTimes(read_times);

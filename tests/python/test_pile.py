@@ -159,6 +159,33 @@ def test_the_grid_step_and_the_stereo_level(tmp_path):
         bestpick.PileModel.from_scene(str(DEMO_SCENE), bestpick.PileOptions(downsample=5, stereo_level=1))
     result = run_cli("pile", "--scene", DEMO_SCENE, "--stereo-level", "auto", "-o", tmp_path / "p.ply")
     assert result.returncode == 0 and "pyramid" in result.stdout, result.stderr
+    assert "refine (full resolution)" in result.stdout
+
+
+def test_the_refined_level_is_closer_to_full_resolution_than_the_level_alone(tmp_path):
+    """stereo_refine (the default on a level): the level's disparity searched again at full resolution. Its grid
+    agrees with the full-resolution one better than the level's own disparity does; without it there is no refine
+    stage; the CLI takes --stereo-refine on|off."""
+    full = np.asarray(bestpick.PileModel.from_scene(str(DEMO_SCENE)).measured_depth)
+    refined = bestpick.PileModel.from_scene(str(DEMO_SCENE), bestpick.PileOptions(stereo_level=-1))
+    raw = bestpick.PileModel.from_scene(str(DEMO_SCENE), bestpick.PileOptions(stereo_level=-1, stereo_refine=False))
+    assert "refine (full resolution)" in dict(refined.stage_times)
+    assert "refine (full resolution)" not in dict(raw.stage_times)
+    assert bestpick.PileOptions().stereo_refine
+
+    def differences(model):
+        depth = np.asarray(model.measured_depth)
+        both = (full > 0) & (depth > 0)
+        return np.abs(full - depth)[both]
+
+    refined_error, raw_error = differences(refined), differences(raw)
+    assert np.percentile(refined_error, 90) < np.percentile(raw_error, 90)
+    assert np.mean(refined_error > 0.01) < np.mean(raw_error > 0.01)  # fewer cells a part's thickness off
+    off = run_cli("pile", "--scene", DEMO_SCENE, "--stereo-level", "auto", "--stereo-refine", "off",
+                  "-o", tmp_path / "p.ply")
+    assert off.returncode == 0 and "pyramid" in off.stdout and "refine (full" not in off.stdout, off.stderr
+    bad = run_cli("pile", "--scene", DEMO_SCENE, "--stereo-refine", "maybe", "-o", tmp_path / "p.ply")
+    assert bad.returncode == 2 and "--stereo-refine" in bad.stderr
 
 
 def test_depth_counts_build_the_model_of_their_depths():

@@ -49,12 +49,14 @@ struct PileOptions {
   int downsample = 0;
   double cell_size = perception::kDefaultCellSize;  ///< metres, in (0, 1]: what the automatic step aims at
   /// A stereo scene's disparity (io::PileModelFromScene) is computed on this level of the image pyramid (each level
-  /// halves the images, cv::pyrDown), with the disparity range and block size scaled to it, and then down-sampled
-  /// to the grid. 0 = full resolution (the default); -1 = automatic: the largest level that leaves a block of at
-  /// least 2 × 2 of its pixels per grid cell (level 1, 320 × 240, on the demo pair); up to 4. Level 1 runs SGBM
-  /// 5 × faster, but its edges are coarser: on the demo pile it finds 22 % fewer clear picks (README, "Stereo at
-  /// the model's resolution"), so it is not the default.
+  /// halves the images, cv::pyrDown), with the disparity range and block size scaled to it. 0 = full resolution
+  /// (the default); -1 = automatic: the largest level that leaves a block of at least 2 × 2 of its pixels per grid
+  /// cell (level 1, 320 × 240, on the demo pair); up to 4.
   int stereo_level = 0;
+  /// On a level above 0: refine the level's disparity at full resolution (perception::RefineDisparity, SGBM's cost
+  /// and checks in the band the level allows) before the grid takes it. Without it the level's own disparity goes
+  /// to the grid; its rims bleed (README, "Sensor resolution").
+  bool stereo_refine = true;
   /// Both tests run on the grid, in the units of the map given (disparity pixels, or fx · baseline / z for a depth
   /// map): the speckle size (pixels) becomes ⌈size / step²⌉ cells and the speckle range (per pixel) × step per
   /// cell; the local-median test is per cell.
