@@ -128,7 +128,11 @@ void MatchStrip(const MatchInput& in, int y0, int y1, cv::Mat& fixed) {
         const std::int16_t* __restrict rr = in.right->ptr<std::int16_t>(y0 + ey) + x0 + in.d_max - d;
         Cost* __restrict a = &absolute[static_cast<std::size_t>(ey) * ew];
 #pragma omp simd
-        for (int ex = 0; ex < ew; ++ex) a[ex] = static_cast<Cost>(std::abs(l[ex] - rr[ex]));
+        for (int ex = 0; ex < ew; ++ex) {
+          // max − min: the absolute difference without leaving 16 bits (both sides are within ±pre_filter_cap).
+          const std::int16_t high = l[ex] > rr[ex] ? l[ex] : rr[ex], low = l[ex] > rr[ex] ? rr[ex] : l[ex];
+          a[ex] = static_cast<Cost>(high - low);
+        }
       }
       Cost* __restrict v = vertical.data();
 #pragma omp simd

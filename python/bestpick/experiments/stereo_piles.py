@@ -40,42 +40,57 @@ def _surface_error(pile, render_scene, camera):
     grid = bestpick.StereoCamera(pile.surface_camera, camera.baseline, camera.world_from_left)
     truth = np.asarray(bestpick.render(render_scene, grid, mode="depth")["depth"])
     measured = (np.asarray(pile.measured_depth) > 0) & (truth > 0)
-    error = 1000.0 * np.abs(np.asarray(pile.surface_depth) - truth)[measured]
+    everywhere = 1000.0 * np.abs(np.asarray(pile.surface_depth) - truth)
+    error = everywhere[measured]
     return {"mean_mm": float(error.mean()), "median_mm": float(np.median(error)),
-            "p95_mm": float(np.percentile(error, 95)), "measured_fraction": float(measured.mean())}
+            "p95_mm": float(np.percentile(error, 95)), "measured_fraction": float(measured.mean()),
+            "all_cells_mean_mm": float(everywhere[truth > 0].mean())}
 
 
 def _resolution_study(ctx, scene_path, render_scene, cycle, levels):
-    """Issue 15: the same cycle with SGBM on the pyramid level of the model's grid (stereo_level -1) beside the
-    default, full resolution: {G}'s clear picks per level, the surface error, SGBM's time."""
+    """Issue 15: the same cycle with SGBM on the pyramid level of the model's grid (stereo_level -1), refined at
+    full resolution ("model") and not ("model_raw"), beside the default, full resolution: {G}'s clear picks per
+    level, the surface error, SGBM's time."""
     s = ctx.sizes
-    model = bestpick.run_cycle(str(scene_path), ctx.grasps, ctx.gripper, eta=s.eta, clearance=levels,
-                               pile_options=bestpick.PileOptions(stereo_level=-1), part=ctx.part_model)
+
+    def on_level(refine):
+        return bestpick.run_cycle(str(scene_path), ctx.grasps, ctx.gripper, eta=s.eta, clearance=levels,
+                                  pile_options=bestpick.PileOptions(stereo_level=-1, stereo_refine=refine),
+                                  part=ctx.part_model)
+
     camera = cycle.scene.camera  # the scene as the cycle read it
     out = {}
-    for name, run in (("model", model), ("full", cycle)):
+    for name, run in (("model", on_level(True)), ("model_raw", on_level(False)), ("full", cycle)):
         counts = _level_counts(run.picks, levels)
         out[name] = {"clear": {str(L): int(counts[L][0]) for L in levels},
                      "surface": _surface_error(run.pile, render_scene, camera),
-                     "sgbm_seconds": float(dict(run.stages)["disparity (SGBM)"])}
+                     "sgbm_seconds": float(dict(run.stages)["disparity (SGBM)"]),
+                     "refine_seconds": float(dict(run.stages).get("refine (full resolution)", 0.0))}
     return out
 
 
 def resolution_summary(piles, levels):
-    """Over the piles: mean clear picks per level at each resolution and their change, the mean surface errors."""
+    """Over the piles: mean clear picks per level at each resolution and their change against full resolution, the
+    mean surface errors."""
     rows = [p["resolution"] for p in piles if "resolution" in p]
     out = {"piles": len(rows), "levels": {}}
     if not rows:
         return out
+    names = [name for name in ("full", "model", "model_raw") if name in rows[0]]
     for L in levels:
         full = np.array([r["full"]["clear"][str(L)] for r in rows], dtype=float)
-        model = np.array([r["model"]["clear"][str(L)] for r in rows], dtype=float)
-        out["levels"][str(L)] = {"mean_full": float(full.mean()), "mean_model": float(model.mean()),
-                                 "change_percent": 100.0 * float((model.sum() - full.sum()) / max(full.sum(), 1))}
-    for name in ("full", "model"):
+        out["levels"][str(L)] = {"mean_full": float(full.mean())}
+        for name in names[1:]:
+            other = np.array([r[name]["clear"][str(L)] for r in rows], dtype=float)
+            key = name[len("model"):]  # "" or "_raw"
+            out["levels"][str(L)]["mean_model" + key] = float(other.mean())
+            out["levels"][str(L)]["change_percent" + key] = 100.0 * float((other.sum() - full.sum()) /
+                                                                          max(full.sum(), 1))
+    for name in names:
         out[name] = {key: float(np.mean([r[name]["surface"][key] for r in rows]))
-                     for key in ("mean_mm", "median_mm", "p95_mm", "measured_fraction")}
+                     for key in rows[0][name]["surface"]}
         out[name]["sgbm_ms"] = 1000.0 * float(np.mean([r[name]["sgbm_seconds"] for r in rows]))
+        out[name]["refine_ms"] = 1000.0 * float(np.mean([r[name].get("refine_seconds", 0.0) for r in rows]))
     return out
 
 
