@@ -5,7 +5,11 @@
 #include <cstring>
 #include <filesystem>
 #include <iterator>
+#include <map>
+#include <mutex>
 #include <stdexcept>
+#include <string>
+#include <utility>
 #include <vector>
 
 #include <opencv2/core.hpp>
@@ -21,6 +25,7 @@ namespace {
 // A calibration is a few matrices: a larger file is not one, and OpenCV's parser would read all of it.
 constexpr std::uintmax_t kMaxCalibrationBytes = 1 << 20;
 constexpr int kMaxMatrixSide = 16;
+constexpr std::size_t kRememberedCalibrations = 16;
 // OpenCV's FileStorage parser is not hardened (a damaged file made it dereference null under the fuzzer), so it runs
 // in a child process (core/child_process_internal.hpp) that sends back the entries as plain numbers; every check
 // runs here, in the caller's process. A 1 MiB file parses in milliseconds and a few megabytes.
@@ -298,7 +303,24 @@ StereoCamera LoadStereoCalibration(const std::string& path) {
   const auto size = std::filesystem::file_size(path, ec);
   if (!ec && size > kMaxCalibrationBytes)
     throw InputError(path + ": " + std::to_string(size) + " bytes, more than a calibration file's limit of 1 MiB");
-  return CameraOf(ParseInChild(path), path);
+  // A cell reads the same calibration every cycle: a file whose path and bytes were parsed before is not parsed
+  // again (the child process costs a millisecond or two). Its bytes are compared before and after the parse, so a
+  // file rewritten meanwhile is not remembered with the other one's parse.
+  static std::mutex mutex;
+  static std::map<std::pair<std::string, std::string>, StereoCamera> parsed;
+  const std::string before = ReadFile(path);
+  {
+    const std::lock_guard<std::mutex> lock(mutex);
+    const auto found = parsed.find({path, before});
+    if (found != parsed.end()) return found->second;
+  }
+  StereoCamera camera = CameraOf(ParseInChild(path), path);
+  if (ReadFile(path) == before) {
+    const std::lock_guard<std::mutex> lock(mutex);
+    if (parsed.size() >= kRememberedCalibrations) parsed.clear();
+    parsed.emplace(std::make_pair(path, before), camera);
+  }
+  return camera;
 }
 
 }  // namespace bestpick::io

@@ -126,6 +126,27 @@ TEST(StereoCalibration, RoundTripsThroughOpenCvYaml) {
   EXPECT_LT((back.ReprojectionQ() - camera.ReprojectionQ()).cwiseAbs().maxCoeff(), 1e-12);
 }
 
+TEST(StereoCalibration, AFileReadAgainGivesItsOwnBytesCamera) {
+  // The parse of a path and its bytes is remembered: reading the file again gives the same camera, and a file
+  // rewritten under the same path gives the new one.
+  ScratchDir dir;
+  StereoCamera camera;
+  camera.intrinsics.fx = camera.intrinsics.fy = 700.5;
+  camera.baseline = 0.1;
+  SaveStereoCalibration(camera, dir.file("calib.yml"));
+  EXPECT_DOUBLE_EQ(LoadStereoCalibration(dir.file("calib.yml")).intrinsics.fx, 700.5);
+  EXPECT_DOUBLE_EQ(LoadStereoCalibration(dir.file("calib.yml")).intrinsics.fx, 700.5);
+  camera.intrinsics.fx = camera.intrinsics.fy = 650.0;
+  camera.baseline = 0.2;
+  SaveStereoCalibration(camera, dir.file("calib.yml"));
+  const StereoCamera rewritten = LoadStereoCalibration(dir.file("calib.yml"));
+  EXPECT_DOUBLE_EQ(rewritten.intrinsics.fx, 650.0);
+  EXPECT_DOUBLE_EQ(rewritten.baseline, 0.2);
+  // A broken file under a path that once held a good one is still refused.
+  WriteFileAtomic(dir.file("calib.yml"), "%YAML:1.0\n---\nK1: [1, 2\n");
+  EXPECT_THROW(LoadStereoCalibration(dir.file("calib.yml")), InputError);
+}
+
 TEST(StereoCalibration, ReadsQAloneAndRefusesBrokenFiles) {
   ScratchDir dir;
   WriteFileAtomic(dir.file("q.yml"),
