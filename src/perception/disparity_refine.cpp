@@ -166,14 +166,13 @@ void MatchStrip(const MatchInput& in, int y0, int y1, cv::Mat& fixed) {
     // pixel each disparity lands on keeps its best match for the left–right check (ties: the lower disparity).
     // Then SGBM's uniqueness test and the sub-pixel offset.
     for (int y = y0; y < y1; ++y) {
-      int plo[kTileCols], phi[kTileCols], best[kTileCols];
-      Cost best_cost[kTileCols];
-      int unique[kTileCols];  // int, not bool: the pass below vectorises
-      int limit[kTileCols];
+      // All of the cost's type (not int, not bool), so that the passes below vectorise over as many lanes as it
+      // allows: band offsets and disparity indices are below num_disparities ≤ kMaxImageSide < 2^15.
+      Cost plo[kTileCols], phi[kTileCols], best[kTileCols], best_cost[kTileCols], unique[kTileCols], limit[kTileCols];
       for (int tx = 0; tx < tw; ++tx) {
         const std::size_t c = coarse_at(y, x0 + tx);
-        plo[tx] = band_lo[c] - lo;
-        phi[tx] = std::min<int>(band_hi[c], x0 + tx) - lo;
+        plo[tx] = static_cast<Cost>(band_lo[c] - lo);
+        phi[tx] = static_cast<Cost>(std::min<int>(band_hi[c], x0 + tx) - lo);
         best[tx] = -1;
         best_cost[tx] = std::numeric_limits<Cost>::max();
         unique[tx] = plo[tx] <= phi[tx] ? 1 : 0;
@@ -185,13 +184,14 @@ void MatchStrip(const MatchInput& in, int y0, int y1, cv::Mat& fixed) {
         const Cost* __restrict cost = &volume[static_cast<std::size_t>(k) * slice + at];
         const int shift = x0 - lo - k;  // right pixel of tile pixel tx: tx + shift
         const auto d = static_cast<std::int16_t>(lo + k);
+        const auto kk = static_cast<Cost>(k);
 #pragma omp simd
         for (int tx = 0; tx < tw; ++tx) {  // branch-free, so that it vectorises
-          const bool in_band = (k >= plo[tx]) & (k <= phi[tx]);
+          const bool in_band = (kk >= plo[tx]) & (kk <= phi[tx]);
           const Cost c = cost[tx];
           const bool better = in_band & (c < best_cost[tx]);
           best_cost[tx] = better ? c : best_cost[tx];
-          best[tx] = better ? k : best[tx];
+          best[tx] = better ? kk : best[tx];
           const bool right_better = in_band & (c < rc[tx + shift]);
           rc[tx + shift] = right_better ? c : rc[tx + shift];
           rd[tx + shift] = right_better ? d : rd[tx + shift];
@@ -199,16 +199,18 @@ void MatchStrip(const MatchInput& in, int y0, int y1, cv::Mat& fixed) {
       }
       // SGBM's uniqueness: no disparity more than 1 away may cost less than best · 100 / (100 − ratio).
       for (int tx = 0; tx < tw; ++tx) {
-        // At most 2 · 63 · 255² · 100 / 1 < 2^31 for any valid block, cap and ratio.
-        limit[tx] = static_cast<int>((static_cast<std::int64_t>(best_cost[tx]) * 100 + (99 - in.uniqueness_ratio)) /
-                                     (100 - in.uniqueness_ratio));
+        // Capped at the type's maximum, which no block sum reaches (see `narrow`): the test below is unchanged.
+        const std::int64_t exact =
+            (static_cast<std::int64_t>(best_cost[tx]) * 100 + (99 - in.uniqueness_ratio)) / (100 - in.uniqueness_ratio);
+        limit[tx] = static_cast<Cost>(std::min<std::int64_t>(exact, std::numeric_limits<Cost>::max()));
       }
       for (int k = 0; k < nd; ++k) {
         const Cost* __restrict cost = &volume[static_cast<std::size_t>(k) * slice + at];
+        const auto kk = static_cast<Cost>(k);
 #pragma omp simd
         for (int tx = 0; tx < tw; ++tx) {
-          const bool rival = (k >= plo[tx]) & (k <= phi[tx]) & ((k < best[tx] - 1) | (k > best[tx] + 1));
-          unique[tx] = rival & (static_cast<int>(cost[tx]) < limit[tx]) ? 0 : unique[tx];
+          const bool rival = (kk >= plo[tx]) & (kk <= phi[tx]) & ((kk < best[tx] - 1) | (kk > best[tx] + 1));
+          unique[tx] = rival & (cost[tx] < limit[tx]) ? 0 : unique[tx];
         }
       }
       const std::size_t row = static_cast<std::size_t>(y - y0) * cols;
