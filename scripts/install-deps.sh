@@ -9,6 +9,8 @@ packages=(
   python3 python3-dev python3-venv python3-pip
   # The fuzz targets (scripts/test-fuzz.sh): clang's libFuzzer and sanitizer runtimes, its OpenMP.
   clang-14 libclang-rt-14-dev libomp-14-dev llvm-14
+  # The wheel's clean-room test (scripts/test-wheel.sh): a minimal Debian 12 root made with debootstrap.
+  debootstrap
 )
 
 missing=()
