@@ -14,7 +14,7 @@ from pathlib import Path
 import bestpick
 from bestpick._outputs import StagedOutputs
 from bestpick._progress import ProgressBar
-from bestpick.demo import run_demo, save_conrod_files
+from bestpick.demo import PICTURES_HINT, run_demo, save_conrod_files
 from bestpick.nominal import conrod_nominal_poses  # noqa: F401  (bestpick.cli.conrod_nominal_poses, as before)
 from bestpick.parts import load_recorded_part, mesh_info, record_part_file
 
@@ -524,6 +524,9 @@ def cmd_demo(args):
     _print_stages(demo.cycle.stages, demo.cycle_seconds)
     *written, last = [demo.grasps_path] + demo.results
     print(f"\nwrote {', '.join(map(str, written))} and {last}")
+    if demo.skipped:
+        print(f"pictures skipped ({' and '.join(p.name for p in demo.skipped)}): no matplotlib; "
+              f"{PICTURES_HINT} to draw them")
     return 0
 
 

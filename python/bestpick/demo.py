@@ -3,7 +3,7 @@ files, and the whole pipeline on them, offline (the ranked robust grasp set and 
 bin-picking cycle on the demo pile)."""
 
 import time
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
 from typing import List, Optional
 
@@ -12,7 +12,19 @@ from bestpick import nominal as _nominal
 from bestpick._outputs import StagedOutputs, output_folder
 from bestpick.parts import record_part_file
 
-__all__ = ["ConrodFiles", "DemoResult", "run_demo", "save_conrod_files"]
+__all__ = ["ConrodFiles", "DemoResult", "PICTURES_HINT", "have_matplotlib", "run_demo", "save_conrod_files"]
+
+#: How to get the demo's pictures when matplotlib is missing (the bare wheel has neither matplotlib nor MuJoCo).
+PICTURES_HINT = 'pip install "bestpick[plot]"'
+
+
+def have_matplotlib():
+    """Whether matplotlib can be imported (the ``plot`` extra): without it the demo skips its pictures."""
+    try:
+        import matplotlib  # noqa: F401
+    except ImportError:
+        return False
+    return True
 
 
 @dataclass
@@ -55,6 +67,7 @@ class DemoResult:
     cycle: "bestpick.CycleResult"  # the cycle on the demo pile
     cycle_seconds: float  # its wall time, run_cycle's call
     results: List[Path]  # nominal_evaluated.json, grasps.png, picks.json and best.png in the output folder
+    skipped: List[Path] = field(default_factory=list)  # the pictures not drawn (no matplotlib), not in results
 
 
 def _cached_grasps(path, part, gripper):
@@ -76,9 +89,12 @@ def run_demo(output="bestpick-demo"):
     its ranked robust grasp set (defaults of generate_grasps, cached in grasps.json after the first run), the
     nominal grasps evaluated alike (nominal_evaluated.json), the grasp set's picture (grasps.png), and one
     bin-picking cycle on the demo pile (picks.json) with a picture of its best picks (best.png). The results after
-    the cached grasp set are renamed into place together: a failure leaves none of them. Needs matplotlib (the
-    ``plot`` extra). Returns :class:`DemoResult`."""
-    from bestpick.plots import show_grasps, show_picks
+    the cached grasp set are renamed into place together: a failure leaves none of them. The pictures need
+    matplotlib (the ``plot`` extra): without it they are skipped (:attr:`DemoResult.skipped`) and the rest is the
+    same. Returns :class:`DemoResult`."""
+    pictures = have_matplotlib()
+    if pictures:
+        from bestpick.plots import show_grasps, show_picks
 
     out = output_folder(output)
     part_path = bestpick.data_path("conrod/conrod.ply")
@@ -99,15 +115,22 @@ def run_demo(output="bestpick-demo"):
     names, poses = bestpick.load_grasp_poses(str(bestpick.data_path("conrod/nominal.json")))
     nominal = bestpick.evaluate_grasps(part=part, gripper=gripper, poses=poses, names=names, reference=grasps)
     scene_path = Path(bestpick.data_path("demo_pile")) / "scene.json"
-    results = [out / name for name in ("nominal_evaluated.json", "grasps.png", "picks.json", "best.png")]
+    nominal_path, grasps_png, picks_path, best_png = (
+        out / name for name in ("nominal_evaluated.json", "grasps.png", "picks.json", "best.png"))
     with StagedOutputs() as staged:
-        nominal.save(str(staged.path(results[0])))
-        show_grasps(grasps, part, wireframe=wireframe, output=str(staged.path(results[1])))
+        nominal.save(str(staged.path(nominal_path)))
+        if pictures:
+            show_grasps(grasps, part, wireframe=wireframe, output=str(staged.path(grasps_png)))
         start = time.perf_counter()
         cycle = bestpick.run_cycle(str(scene_path), grasps, gripper)
         cycle_seconds = time.perf_counter() - start
-        cycle.save(str(staged.path(results[2])), extra_stages=[("total", cycle_seconds)],
+        cycle.save(str(staged.path(picks_path)), extra_stages=[("total", cycle_seconds)],
                    grasps_path=str(grasps_path))
-        show_picks(cycle.scene, cycle.picks, gripper, output=str(staged.path(results[3])))
+        if pictures:
+            show_picks(cycle.scene, cycle.picks, gripper, output=str(staged.path(best_png)))
+    if pictures:
+        results, skipped = [nominal_path, grasps_png, picks_path, best_png], []
+    else:
+        results, skipped = [nominal_path, picks_path], [grasps_png, best_png]
     return DemoResult(part_path, part, wireframe, gripper, grasps, grasps_path, cached, seconds, nominal,
-                      scene_path, cycle, cycle_seconds, results)
+                      scene_path, cycle, cycle_seconds, results, skipped)
