@@ -33,16 +33,17 @@ PYTHON=${PYTHON:-python3}
 work=build/wheel
 tools=$work/tools
 pins="$AUDITWHEEL $PATCHELF $BUILD $SCIKIT_BUILD_CORE $PYBIND11"
-# The tools venv, made once and kept while its pins are the same: the stamp file, written last, names them (a venv
-# cut short has none and is made anew).
-if [ ! -x "$tools/bin/python" ] || [ "$(cat "$tools/pins" 2>/dev/null)" != "$pins" ]; then
+stamp="$pins; $("$PYTHON" -VV | tr '\n' ' ')"  # the interpreter decides the wheel's tag (cp311 on Debian 12)
+# The tools venv, made once and kept while its pins and interpreter are the same: the stamp file, written last,
+# names them (a venv cut short has none and is made anew).
+if [ ! -x "$tools/bin/python" ] || [ "$(cat "$tools/pins" 2>/dev/null)" != "$stamp" ]; then
   echo "build-wheel: making the tools venv $tools ($pins)"
   rm -rf "$tools"
   mkdir -p "$work"
   "$PYTHON" -m venv "$tools"
   # shellcheck disable=SC2086
   "$tools/bin/python" -m pip install -q $pins || die "could not install $pins from PyPI into $tools"
-  echo "$pins" > "$tools/pins"
+  echo "$stamp" > "$tools/pins"
 fi
 
 raw=$work/raw

@@ -84,7 +84,8 @@ policies = json.loads(files("auditwheel.policy").joinpath("manylinux-policy.json
 print("\n".join(next(p for p in policies if p["name"] == sys.argv[1])["lib_whitelist"]))
 EOF
 
-# `python -c` on the shipped data: the API's grasp set and cycle, PNG (libpng) and mesh (assimp) round trips.
+# `python -c` on the shipped data: the API's grasp set and cycle, PNG (libpng) and mesh round trips, and a COLLADA
+# file, which only assimp reads.
 cat > "$share/api.py" <<'EOF'
 import json, os, tempfile
 import numpy as np
@@ -102,7 +103,27 @@ meshes = {}
 for ext in ("stl", "obj", "ply"):
     part.save(os.path.join(out, "part." + ext))
     back = bestpick.Mesh.load(os.path.join(out, "part." + ext))
-    meshes[ext] = [back.num_vertices, back.num_faces]
+    meshes[ext] = [back.num_vertices, back.num_faces, back.volume]
+# A format only assimp reads (COLLADA): a tetrahedron of 10 cm legs, volume 1/6000 m^3.
+with open(os.path.join(out, "tetra.dae"), "w") as dae:
+    dae.write("""<?xml version="1.0" encoding="utf-8"?>
+<COLLADA xmlns="http://www.collada.org/2005/11/COLLADASchema" version="1.4.1">
+  <asset><unit name="meter" meter="1"/><up_axis>Z_UP</up_axis></asset>
+  <library_geometries><geometry id="t"><mesh>
+    <source id="t-p"><float_array id="t-a" count="12">0 0 0 0.1 0 0 0 0.1 0 0 0 0.1</float_array>
+      <technique_common><accessor source="#t-a" count="4" stride="3">
+        <param name="X" type="float"/><param name="Y" type="float"/><param name="Z" type="float"/>
+      </accessor></technique_common></source>
+    <vertices id="t-v"><input semantic="POSITION" source="#t-p"/></vertices>
+    <triangles count="4"><input semantic="VERTEX" source="#t-v" offset="0"/><p>0 2 1 0 1 3 0 3 2 1 2 3</p></triangles>
+  </mesh></geometry></library_geometries>
+  <library_visual_scenes><visual_scene id="s"><node id="n"><instance_geometry url="#t"/></node></visual_scene>
+  </library_visual_scenes>
+  <scene><instance_visual_scene url="#s"/></scene>
+</COLLADA>
+""")
+tetra = bestpick.Mesh.load(os.path.join(out, "tetra.dae"))
+meshes["dae"] = [tetra.num_vertices, tetra.num_faces, round(tetra.volume * 6000, 6)]
 print(json.dumps({
     "version": bestpick.__version__,
     "grasps": len(grasps), "grasp_Q": [float(q) for q in grasps.Q],
@@ -253,6 +274,8 @@ check("demo: no one-line note on the skipped pictures",
 api_w, api_d = load(wheel / "api.json"), load(dev / "api.json")
 same("python -c: the results differ", api_w, api_d)
 check("python -c: the PNG round trip failed", api_w["png_round_trip"])
+check("python -c: the COLLADA tetrahedron (assimp) is not read right", api_w["meshes"]["dae"] == [4, 4, 1.0],
+      repr(api_w["meshes"]["dae"]))
 
 # The extension's libraries in the root: from the wheel, or on the policy's list (or the loader itself).
 libs = {}
@@ -278,7 +301,7 @@ top = ", ".join(f"#{r + 1} candidate {c} grasp {g} Q {q:.4f} level {lv}" for r, 
 print(f"test-wheel: the clean root's venv holds {' '.join(installed)}")
 print(f"test-wheel: demo: the developer build's {len(picks_w['picks'])} ranked picks ({top}, ...), its "
       f"{len(api_w['grasp_Q'])} robust grasps and nominal grasps; pictures skipped with the note")
-print("test-wheel: python -c: the same grasp set and picks; PNG and STL/OBJ/PLY round trips")
+print("test-wheel: python -c: the same grasp set and picks; PNG and STL/OBJ/PLY round trips, COLLADA through assimp")
 print(f"test-wheel: the extension loads {len(bundled)} libraries from the wheel and from the root only "
       f"{', '.join(from_root)}")
 EOF
