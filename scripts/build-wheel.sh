@@ -53,7 +53,8 @@ mkdir -p "$raw" "$out"
 
 # The sdist and the wheel, both from the source tree (so the wheel reuses build/python/<tag>). No build isolation:
 # the backend and pybind11 come pinned from the tools venv, at a path that stays the same from run to run, so a
-# second run rebuilds nothing.
+# second run rebuilds nothing. After a `pip install .` (scripts/setup.sh), whose isolated build had pybind11 at a
+# new temporary path, the binding files are compiled again; the library's objects are reused.
 echo "build-wheel: python -m build --sdist --wheel (reusing build/python/)"
 start=$SECONDS
 "$tools/bin/python" -m build --no-isolation --sdist --wheel --outdir "$raw" . > "$work/build.log" 2>&1 \

@@ -65,7 +65,9 @@ share=$tmp/share
 mkdir -p "$share/wheels" "$share/out" "$tmp/dev"
 
 # The wheel and its dependencies, for the root's interpreter (Debian 12: CPython 3.11).
-pyver=$(chroot "$root" /usr/bin/python3 -c 'import sys; print(f"{sys.version_info[0]}.{sys.version_info[1]}")')
+pyver=$(readlink "$root/usr/bin/python3")  # python3.11, read without running anything in the cached root
+pyver=${pyver#python}
+[[ "$pyver" =~ ^3\.[0-9]+$ ]] || die "cannot tell the clean root's Python version (usr/bin/python3 -> '$pyver')"
 plat=$(basename "$wheel" .whl | awk -F- '{print $NF}')  # manylinux_2_36_x86_64
 # pip takes the platform tags literally: the wheel's and every older glibc's (numpy's wheels are manylinux_2_28).
 platforms=()
