@@ -79,7 +79,8 @@ Bands SearchBands(const ImageF& coarse, float coarse_min, int scale, int d_min, 
 // What one strip of rows needs: the padded pre-filtered images, the bands, the parameters.
 struct MatchInput {
   const cv::Mat* left;   // pre-filtered, padded by r on every side
-  const cv::Mat* right;  // pre-filtered, padded by r, and by d_max more on the left
+  const cv::Mat* right;  // pre-filtered, padded by r, and by right_left more on the left (see RefineDisparity)
+  int right_left;         // the right image's extra left padding: max(d_max, 0)
   const Bands* bands;
   int rows, cols, scale, r, d_min, d_max, uniqueness_ratio, disp12_max_diff;
 };
@@ -91,8 +92,9 @@ template <typename Cost>
 void MatchStrip(const MatchInput& in, int y0, int y1, cv::Mat& fixed) {
   const int cols = in.cols, r = in.r, th = y1 - y0;
   // The right image's best match of every pixel of the strip's rows, over the left pixels that search it:
-  // offset by d_max, so that the vectorised passes below may index x − d for any d of a tile's band.
-  const std::size_t right_row = static_cast<std::size_t>(cols) + in.d_max + 1;
+  // offset by right_left and as long again right of the image for negative disparities, so that the vectorised
+  // passes below may index x − d for any d of a tile's band.
+  const std::size_t right_row = static_cast<std::size_t>(cols) + in.right_left + std::max(-in.d_min, 0) + 1;
   std::vector<Cost> right_cost(static_cast<std::size_t>(th) * right_row, std::numeric_limits<Cost>::max());
   std::vector<std::int16_t> right_disparity(right_cost.size(), -1);
   std::vector<std::int16_t> best_disparity(static_cast<std::size_t>(th) * cols, -1);
@@ -125,7 +127,7 @@ void MatchStrip(const MatchInput& in, int y0, int y1, cv::Mat& fixed) {
       const int d = lo + k;
       for (int ey = 0; ey < eh; ++ey) {
         const std::int16_t* __restrict l = in.left->ptr<std::int16_t>(y0 + ey) + x0;
-        const std::int16_t* __restrict rr = in.right->ptr<std::int16_t>(y0 + ey) + x0 + in.d_max - d;
+        const std::int16_t* __restrict rr = in.right->ptr<std::int16_t>(y0 + ey) + x0 + in.right_left - d;
         Cost* __restrict a = &absolute[static_cast<std::size_t>(ey) * ew];
 #pragma omp simd
         for (int ex = 0; ex < ew; ++ex) {
@@ -171,15 +173,16 @@ void MatchStrip(const MatchInput& in, int y0, int y1, cv::Mat& fixed) {
       Cost plo[kTileCols], phi[kTileCols], best[kTileCols], best_cost[kTileCols], unique[kTileCols], limit[kTileCols];
       for (int tx = 0; tx < tw; ++tx) {
         const std::size_t c = coarse_at(y, x0 + tx);
-        plo[tx] = static_cast<Cost>(band_lo[c] - lo);
+        // A disparity d matches right pixel x − d, which must lie in the image: x − (cols − 1) ≤ d ≤ x.
+        plo[tx] = static_cast<Cost>(std::max<int>(band_lo[c], x0 + tx - (cols - 1)) - lo);
         phi[tx] = static_cast<Cost>(std::min<int>(band_hi[c], x0 + tx) - lo);
         best[tx] = -1;
         best_cost[tx] = std::numeric_limits<Cost>::max();
         unique[tx] = plo[tx] <= phi[tx] ? 1 : 0;
       }
       const std::size_t at = static_cast<std::size_t>(y - y0) * tw;
-      Cost* __restrict rc = &right_cost[static_cast<std::size_t>(y - y0) * right_row + in.d_max];
-      std::int16_t* __restrict rd = &right_disparity[static_cast<std::size_t>(y - y0) * right_row + in.d_max];
+      Cost* __restrict rc = &right_cost[static_cast<std::size_t>(y - y0) * right_row + in.right_left];
+      std::int16_t* __restrict rd = &right_disparity[static_cast<std::size_t>(y - y0) * right_row + in.right_left];
       for (int k = 0; k < nd; ++k) {
         const Cost* __restrict cost = &volume[static_cast<std::size_t>(k) * slice + at];
         const int shift = x0 - lo - k;  // right pixel of tile pixel tx: tx + shift
@@ -236,7 +239,7 @@ void MatchStrip(const MatchInput& in, int y0, int y1, cv::Mat& fixed) {
       const int d = best_disparity[row + x];
       if (d < in.d_min) continue;
       if (in.disp12_max_diff >= 0) {
-        const int right = right_disparity[static_cast<std::size_t>(y - y0) * right_row + in.d_max + (x - d)];
+        const int right = right_disparity[static_cast<std::size_t>(y - y0) * right_row + in.right_left + (x - d)];
         if (right >= 0 && std::abs(right - d) > in.disp12_max_diff) continue;
       }
       const float offset = best_offset[row + x] * 16.0f;  // in (−8, 8): rounded half away from zero
@@ -285,11 +288,13 @@ ImageF RefineDisparity(const ImageU8& left, const ImageU8& right, const ImageF& 
                                   in.d_min, in.d_max);
   in.bands = &bands;
   // The pre-filtered images, padded so that every block of every searched disparity reads inside them: r rows
-  // above and below, r columns left and right, and d_max more left of the right image (edge pixels repeated).
+  // above and below, r columns left and right, and for the right image max(d_max, 0) more on the left and
+  // max(−d_min, 0) more on the right (a negative disparity looks right of the pixel; edge pixels repeated).
   cv::Mat lf, rf;
+  in.right_left = std::max(in.d_max, 0);
   cv::copyMakeBorder(Prefilter(left, full.pre_filter_cap), lf, in.r, in.r, in.r, in.r, cv::BORDER_REPLICATE);
-  cv::copyMakeBorder(Prefilter(right, full.pre_filter_cap), rf, in.r, in.r, in.r + std::max(in.d_max, 0), in.r,
-                     cv::BORDER_REPLICATE);
+  cv::copyMakeBorder(Prefilter(right, full.pre_filter_cap), rf, in.r, in.r, in.r + in.right_left,
+                     in.r + std::max(-in.d_min, 0), cv::BORDER_REPLICATE);
   in.left = &lf;
   in.right = &rf;
   const std::int16_t invalid16 = static_cast<std::int16_t>((in.d_min - 1) * 16);

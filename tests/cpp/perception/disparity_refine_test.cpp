@@ -157,6 +157,29 @@ TEST(DisparityRefine, WorksFromLevelTwo) {
   EXPECT_GT(exact, 0.8 * flat);
 }
 
+TEST(DisparityRefine, NegativeDisparities) {
+  // Verged cameras see parts at negative disparities: the right image shows a point 6 pixels right of the left's.
+  std::mt19937 rng(9);
+  std::uniform_int_distribution<int> grey(0, 255);
+  ImageU8 texture(kRows, kCols + 6);
+  for (Eigen::Index i = 0; i < texture.size(); ++i) texture.data()[i] = static_cast<std::uint8_t>(grey(rng));
+  const ImageU8 left = texture.rightCols(kCols), right = texture.leftCols(kCols);  // x_right = x_left + 6
+  SgbmParameters p = Parameters();
+  p.min_disparity = -16;
+  p.num_disparities = 32;
+  const ImageF coarse = ComputeDisparity(PyramidLevel(left, 1), PyramidLevel(right, 1), SgbmAtLevel(p, 1));
+  const ImageF refined = RefineDisparity(left, right, coarse, 1, p);
+  int inside = 0, exact = 0;
+  for (int y = 5; y < kRows - 5; ++y) {
+    // Away from the left border SGBM leaves invalid (min + count = 16 pixels) and the right one the matches leave.
+    for (int x = 20; x < kCols - 16; ++x) {
+      ++inside;
+      exact += std::abs(refined(y, x) + 6.0f) <= 0.25f;
+    }
+  }
+  EXPECT_GT(exact, 0.95 * inside);
+}
+
 TEST(DisparityRefine, RefusesBadInput) {
   ImageU8 left, right;
   ImageF truth;
