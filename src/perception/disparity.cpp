@@ -7,6 +7,7 @@
 
 #include "bestpick/core/error.hpp"
 #include "bestpick/perception/camera.hpp"
+#include "perception/disparity_internal.hpp"
 
 namespace bestpick::perception {
 namespace {
@@ -78,17 +79,25 @@ ImageF ComputeDisparity(const ImageU8& left, const ImageU8& right, const SgbmPar
   const cv::Mat r(rows, cols, CV_8UC1, const_cast<std::uint8_t*>(right.data()));
   cv::Mat fixed;  // CV_16S, disparity × 16; invalid = (min_disparity − 1) × 16
   sgbm->compute(l, r, fixed);
-  ImageF disparity(rows, cols);
-  const float invalid = static_cast<float>(parameters.min_disparity - 1);
-  for (int v = 0; v < rows; ++v) {
+  return internal::DisparityFromFixedPoint(fixed, parameters.min_disparity);
+}
+
+namespace internal {
+
+ImageF DisparityFromFixedPoint(const cv::Mat& fixed, int min_disparity) {
+  ImageF disparity(fixed.rows, fixed.cols);
+  const float invalid = static_cast<float>(min_disparity - 1);
+  for (int v = 0; v < fixed.rows; ++v) {
     const std::int16_t* in = fixed.ptr<std::int16_t>(v);
-    for (int u = 0; u < cols; ++u) {
+    for (int u = 0; u < fixed.cols; ++u) {
       const float d = in[u] / 16.0f;
-      disparity(v, u) = d < parameters.min_disparity ? invalid : d;
+      disparity(v, u) = d < min_disparity ? invalid : d;
     }
   }
   return disparity;
 }
+
+}  // namespace internal
 
 Mask InvalidDisparity(const ImageF& disparity, int min_disparity) {
   Mask mask(disparity.rows(), disparity.cols());

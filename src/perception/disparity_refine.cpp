@@ -12,6 +12,7 @@
 
 #include "bestpick/core/error.hpp"
 #include "bestpick/perception/stereo_pyramid.hpp"
+#include "perception/disparity_internal.hpp"
 
 namespace bestpick::perception {
 namespace {
@@ -315,16 +316,7 @@ ImageF RefineDisparity(const ImageU8& left, const ImageU8& right, const ImageF& 
   if (full.speckle_window_size > 0) {
     cv::filterSpeckles(fixed, invalid16, full.speckle_window_size, 16 * full.speckle_range);
   }
-  ImageF disparity(rows, cols);
-  const float invalid = static_cast<float>(in.d_min - 1);
-  for (int v = 0; v < rows; ++v) {
-    const std::int16_t* row = fixed.ptr<std::int16_t>(v);
-    for (int u = 0; u < cols; ++u) {
-      const float d = row[u] / 16.0f;
-      disparity(v, u) = d < in.d_min ? invalid : d;
-    }
-  }
-  return disparity;
+  return internal::DisparityFromFixedPoint(fixed, in.d_min);
 }
 
 }  // namespace bestpick::perception
