@@ -186,8 +186,14 @@ void DefineMesh(py::module_& m) {
         return "<bestpick.Wireframe with " + std::to_string(w.num_segments()) + " segments>";
       });
 
-  py::class_<mesh::ConrodParams>(m, "ConrodParams", "Dimensions [m] of the parametric demo con-rod.")
+  py::enum_<mesh::ConrodStyle>(m, "ConrodStyle", "How the demo con-rod's edges are made.")
+      .value("sharp", mesh::ConrodStyle::kSharp, "every edge a sharp 90° edge (the first version)")
+      .value("filleted", mesh::ConrodStyle::kFilleted, "rounded edges, blended bosses, draft (data/conrod)");
+  py::class_<mesh::ConrodParams>(m, "ConrodParams",
+                                 "Dimensions [m] of the parametric demo con-rod; ConrodParams() is the sharp style, "
+                                 "ConrodParams.demo() the filleted part that data/conrod ships.")
       .def(py::init<>())
+      .def_static("demo", &mesh::ConrodParams::Demo, "The shipped demo part's parameters (filleted style).")
       .def_readwrite("center_distance", &mesh::ConrodParams::center_distance)
       .def_readwrite("big_bore_radius", &mesh::ConrodParams::big_bore_radius)
       .def_readwrite("big_outer_radius", &mesh::ConrodParams::big_outer_radius)
@@ -198,11 +204,21 @@ void DefineMesh(py::module_& m) {
       .def_readwrite("shank_half_width_small", &mesh::ConrodParams::shank_half_width_small)
       .def_readwrite("flange_width", &mesh::ConrodParams::flange_width)
       .def_readwrite("web_thickness", &mesh::ConrodParams::web_thickness)
-      .def_readwrite("circle_segments", &mesh::ConrodParams::circle_segments);
+      .def_readwrite("circle_segments", &mesh::ConrodParams::circle_segments)
+      .def_readwrite("style", &mesh::ConrodParams::style)
+      .def_readwrite("edge_radius", &mesh::ConrodParams::edge_radius)
+      .def_readwrite("bore_edge_radius", &mesh::ConrodParams::bore_edge_radius)
+      .def_readwrite("blend_radius", &mesh::ConrodParams::blend_radius)
+      .def_readwrite("pocket_corner_radius", &mesh::ConrodParams::pocket_corner_radius)
+      .def_readwrite("pocket_rim_radius", &mesh::ConrodParams::pocket_rim_radius)
+      .def_readwrite("pocket_floor_radius", &mesh::ConrodParams::pocket_floor_radius)
+      .def_readwrite("draft_angle", &mesh::ConrodParams::draft_angle)
+      .def_readwrite("mesh_step", &mesh::ConrodParams::mesh_step)
+      .def_readwrite("fillet_segments", &mesh::ConrodParams::fillet_segments);
   m.def("make_conrod", &mesh::MakeConrod, py::arg("params") = mesh::ConrodParams(),
         "The demo con-rod mesh (closed; coordinates rounded to float32).");
   m.def("conrod_wireframe", &mesh::ConrodWireframe, py::arg("params") = mesh::ConrodParams(),
-        "The con-rod's 5-segment wire-frame.");
+        "The con-rod's 5-segment wire-frame (the filleted style's runs along the whole rod axis).");
 
   BindMeshShapes(m);
   BindMeshSkeleton(m);

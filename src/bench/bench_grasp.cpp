@@ -86,7 +86,8 @@ void BenchGrasp(const BenchOptions& options) {
   const mesh::TriangleMesh nut = mesh::LoadMesh(options.shared_dir + "/parts/hexnut_tn06_mm.obj", "mm");
   const mesh::Wireframe nut_axis({{Eigen::Vector3d(-0.01, 0, 0), Eigen::Vector3d(0.01, 0, 0)}});
   for (const auto& [label, mesh, wire] : {std::tuple<std::string, const mesh::TriangleMesh&, const mesh::Wireframe&>{
-                                              "con-rod, 1900 triangles", part, wireframe},
+                                              "demo con-rod, " + std::to_string(part.num_faces()) + " triangles",
+                                              part, wireframe},
                                           {"hex nut, 4400 triangles", nut, nut_axis}}) {
     const grasp::SamplingGrid grid(wire, 0.003, 0.003 / grasp::MeanSurfaceDistance(mesh, wire));
     const mesh::TriangleBvh bvh(mesh);

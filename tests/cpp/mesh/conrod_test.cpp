@@ -2,7 +2,11 @@
 
 #include <cmath>
 #include <cstring>
+#include <algorithm>
+#include <array>
 #include <functional>
+#include <map>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -274,6 +278,112 @@ TEST(ConrodTest, BadParametersThrow) {
                    p.flange_width = 0.00199;
                  }),
                  "no room for the pocket");
+}
+
+// --- the filleted style (issue 16) -------------------------------------------------------------------------------
+
+TEST(ConrodFilletedTest, IsAFineClosedSolidOfTheSameOutline) {
+  const ConrodParams p = ConrodParams::Demo();
+  const TriangleMesh m = MakeConrod(p);
+  const TopologyReport report = AnalyzeTopology(m);
+  EXPECT_TRUE(report.is_solid()) << report.Summary();
+  EXPECT_EQ(report.boundary_edges, 0);
+  EXPECT_EQ(report.non_manifold_edges, 0);
+  EXPECT_EQ(m.num_vertices() - m.num_faces() / 2, -2);  // genus 2: the two bores
+  EXPECT_GT(m.num_faces(), 20000);                        // fine enough for the contact rule
+  for (int f = 0; f < m.num_faces(); ++f) ASSERT_GT(m.face_area(f), 1e-12) << "face " << f;
+  // The outline is the sharp one's at the parting plane (the draft makes z = 0 the widest): the same extents.
+  const Eigen::AlignedBox3d box = m.bounds();
+  EXPECT_NEAR(box.min().x(), -p.big_outer_radius, 1e-7);
+  EXPECT_NEAR(box.max().x(), p.center_distance + p.small_outer_radius, 1e-7);
+  EXPECT_NEAR(box.max().y(), p.big_outer_radius, 1e-7);
+  EXPECT_NEAR(box.max().z(), 0.5 * p.thickness, 1e-7);
+  // Rounding, draft and blends: a little less steel than the sharp part, in the same place.
+  ConrodParams sharp_params = p;
+  sharp_params.style = ConrodStyle::kSharp;
+  const MassProperties sharp = ComputeMassProperties(MakeConrod(sharp_params));
+  const MassProperties filleted = ComputeMassProperties(m);
+  EXPECT_LT(filleted.volume, sharp.volume);
+  EXPECT_GT(filleted.volume, 0.9 * sharp.volume);
+  EXPECT_NEAR(filleted.center_of_mass.x(), sharp.center_of_mass.x(), 0.003);
+  EXPECT_NEAR(filleted.center_of_mass.y(), 0, 1e-9);
+  EXPECT_NEAR(filleted.center_of_mass.z(), 0, 1e-9);
+}
+
+TEST(ConrodFilletedTest, NormalsTurnGraduallyOverTheEdges) {
+  // No sharp edge: across every edge the two faces' normals differ by less than 30° (a fillet's arc step is 15°).
+  const TriangleMesh m = MakeConrod(ConrodParams::Demo());
+  std::map<std::pair<int, int>, int> first_face;
+  double worst = 0;
+  for (int f = 0; f < m.num_faces(); ++f)
+    for (int c = 0; c < 3; ++c) {
+      const int a = m.faces()(f, c), b = m.faces()(f, (c + 1) % 3);
+      const auto key = std::minmax(a, b);
+      const auto it = first_face.find(key);
+      if (it == first_face.end()) {
+        first_face.emplace(key, f);
+      } else {
+        const double cosine = m.face_normal(f).dot(m.face_normal(it->second));
+        worst = std::max(worst, std::acos(std::clamp(cosine, -1.0, 1.0)));
+      }
+    }
+  EXPECT_LT(worst, 30 * kPi / 180) << "largest dihedral turn " << worst * 180 / kPi << "°";
+}
+
+TEST(ConrodFilletedTest, SymmetricDeterministicAndFloat32) {
+  const TriangleMesh a = MakeConrod(ConrodParams::Demo()), b = MakeConrod(ConrodParams::Demo());
+  ASSERT_EQ(a.num_vertices(), b.num_vertices());
+  ASSERT_EQ(a.num_faces(), b.num_faces());
+  EXPECT_EQ(std::memcmp(a.vertices().data(), b.vertices().data(), sizeof(double) * a.vertices().size()), 0);
+  EXPECT_EQ(std::memcmp(a.faces().data(), b.faces().data(), sizeof(std::int32_t) * a.faces().size()), 0);
+  std::set<std::array<double, 3>> points;
+  for (int v = 0; v < a.num_vertices(); ++v) {
+    for (int c = 0; c < 3; ++c) EXPECT_TRUE(IsFloat32(a.vertices()(v, c)));
+    points.insert({a.vertices()(v, 0), a.vertices()(v, 1), a.vertices()(v, 2)});
+  }
+  for (const auto& q : points) {  // mirror-symmetric in y = 0 and in z = 0, vertex for vertex
+    EXPECT_TRUE(points.count({q[0], -q[1], q[2]})) << q[0] << " " << q[1] << " " << q[2];
+    EXPECT_TRUE(points.count({q[0], q[1], -q[2]})) << q[0] << " " << q[1] << " " << q[2];
+  }
+}
+
+TEST(ConrodFilletedTest, WireframeRunsThroughBothBoreCentres) {
+  const ConrodParams p = ConrodParams::Demo();
+  const Wireframe w = ConrodWireframe(p);
+  ASSERT_EQ(w.num_segments(), 5);
+  const Segment& axis = w.segments()[0];
+  EXPECT_NEAR(axis.a.x(), -p.big_bore_radius, 1e-15);
+  EXPECT_NEAR(axis.b.x(), p.center_distance + p.small_bore_radius, 1e-15);
+  // Both bore centres lie at whole multiples of the paper's Δd = 3 mm from its start: grid positions.
+  const double step = 0.003;
+  for (const double d : {p.big_bore_radius, p.big_bore_radius + p.center_distance})
+    EXPECT_NEAR(d / step, std::round(d / step), 1e-9);
+  // The other four segments are the sharp style's.
+  const Wireframe sharp = ConrodWireframe();
+  for (int i = 1; i < 5; ++i) {
+    EXPECT_EQ(w.segments()[i].a, sharp.segments()[i].a);
+    EXPECT_EQ(w.segments()[i].b, sharp.segments()[i].b);
+  }
+}
+
+TEST(ConrodFilletedTest, BadParametersThrow) {
+  const auto with = [](const std::function<void(ConrodParams&)>& change) {
+    ConrodParams p = ConrodParams::Demo();
+    change(p);
+    return p;
+  };
+  const auto rejected = [](const ConrodParams& p, const std::string& pattern) {
+    BESTPICK_EXPECT_THROWS_MESSAGE(MakeConrod(p), InputError, pattern);
+  };
+  rejected(with([](ConrodParams& p) { p.edge_radius = 0; }), "edge_radius = 0");
+  rejected(with([](ConrodParams& p) { p.blend_radius = std::nan(""); }), "blend_radius = nan");
+  rejected(with([](ConrodParams& p) { p.draft_angle = 0.5; }), "draft_angle = 0.5");
+  rejected(with([](ConrodParams& p) { p.mesh_step = 1e-5; }), "mesh_step = 1e-05");
+  rejected(with([](ConrodParams& p) { p.fillet_segments = 1; }), "fillet_segments = 1");
+  rejected(with([](ConrodParams& p) { p.edge_radius = 0.003; }), "no flat top on the flanges");
+  rejected(with([](ConrodParams& p) { p.edge_radius = 0.0105; }), "straight side");
+  rejected(with([](ConrodParams& p) { p.pocket_corner_radius = 0.006; }), "pocket_corner_radius");
+  rejected(with([](ConrodParams& p) { p.blend_radius = 0.2; }), "blend");
 }
 
 }  // namespace
