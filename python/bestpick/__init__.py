@@ -29,6 +29,7 @@ from ._core.core import (  # noqa: F401
 )
 from ._core.mesh import (  # noqa: F401
     ConrodParams,
+    ConrodStyle,
     Mesh,
     PartModel,
     Topology,
@@ -47,7 +48,7 @@ from ._core.mesh import (  # noqa: F401
     skeleton,
 )
 from ._core.gripper import Gripper  # noqa: F401
-from ._core.grasp import MAX_GRID_SAMPLES  # noqa: F401
+from ._core.grasp import MAX_GRID_SAMPLES, SamplingGrid  # noqa: F401
 from ._core.quality import (  # noqa: F401
     Funnel,
     GenerateOptions,

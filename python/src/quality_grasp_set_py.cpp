@@ -116,7 +116,14 @@ void BindGraspSet(py::module_& m) {
       .def_property_readonly("r", [](const GraspSet& s) { return Column(s, [](const auto& g) { return g.r; }); },
                              "Robustness values.")
       .def_property_readonly("Q", [](const GraspSet& s) { return Column(s, [](const auto& g) { return g.Q; }); },
-                             "Overall qualities (−1: unstable).")
+                             "Overall qualities (−1: not robust).")
+      .def_property_readonly(
+          "robust",
+          [](const GraspSet& s) {
+            return Column(s, [](const auto& g) { return g.robust ? 1.0 : 0.0; }).attr("astype")("bool");
+          },
+          "Whether each grasp is robust (feasible, stable, all 26 stencil neighbours feasible and stable); a given "
+          "grasp that is not has Q = −1 and keeps its q and r.")
       .def_property_readonly(
           "feasible", [](const GraspSet& s) { return Column(s, [](const auto& g) { return g.feasible ? 1.0 : 0.0; }).attr("astype")("bool"); })
       .def_property_readonly(

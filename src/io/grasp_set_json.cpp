@@ -265,6 +265,8 @@ quality::GraspSet GraspSetFromValue(const Json& json, const std::string& where) 
     grasp.q = g.field("q").number();
     grasp.r = g.field("r").number();
     grasp.Q = g.field("Q").number();
+    // Optional: files written before issue 16 say nothing, and a grasp with a Q was robust or rated as if it were.
+    grasp.robust = g.has("robust") ? g.field("robust").boolean() : grasp.Q >= 0;
     const internal::JsonView contacts = g.field("contacts");
     grasp.points = ParseRows(contacts.field("points"), /*normals=*/false);
     grasp.normals = ParseRows(contacts.field("normals"), /*normals=*/true);
@@ -297,6 +299,7 @@ std::string GraspSetToJson(const quality::GraspSet& set) {
                       {"q", g.q},
                       {"r", g.r},
                       {"Q", g.Q},
+                      {"robust", g.robust},
                       {"contacts", {{"points", MatrixRows(g.points)}, {"normals", MatrixRows(g.normals)}}}});
   }
   const Json j = {{"format", kFormat},

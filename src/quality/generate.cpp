@@ -428,6 +428,7 @@ GraspSet EvaluatePoses(const mesh::PartModel& model, const gripper::Gripper& gri
                       FillContacts(evaluator.Contacts(g.X_PG, /*hull_only=*/false), g);
                       double stencil[27];
                       int k = 0;
+                      bool robust = g.feasible && g.q > 0;
                       for (int dm = -1; dm <= 1; ++dm)
                         for (int dk = -1; dk <= 1; ++dk)
                           for (int dj = -1; dj <= 1; ++dj) {
@@ -437,13 +438,16 @@ GraspSet EvaluatePoses(const mesh::PartModel& model, const gripper::Gripper& gri
                                                  : evaluator.Evaluate(grasp::StencilPose(g.X_PG, dm, dk, dj, p.step,
                                                                                          p.delta_theta, p.delta_phi),
                                                                       &feasible);
+                            if (!(dm == 0 && dk == 0 && dj == 0)) robust = robust && feasible && q > 0;
                             stencil[k++] = std::max(q, 0.0);  // no resistance where a neighbour does not hold
                           }
                       spread[i] = SampleStandardDeviation(stencil, 27);
+                      g.robust = robust;
                     });
   for (const Grasp& g : set.grasps) {
     set.funnel.feasible += g.feasible;
     set.funnel.stable += g.feasible && g.q > 0;
+    set.funnel.robust += g.robust;
   }
   return set;
 }
@@ -453,7 +457,9 @@ void AssignQualities(GraspSet& set, const std::vector<double>& spread) {
   for (size_t i = 0; i < set.grasps.size(); ++i) {
     Grasp& g = set.grasps[i];
     g.r = 1.0 / std::max(spread[i], std::max(p.s_min, 1e-12));
-    g.Q = g.feasible && g.q > 0 && p.q_max > 0 ? OverallQuality(g.q, g.r, p.q_max, p.r_max, p.gamma) : -1.0;
+    // Q ranks robust grasps only (Eq. 3.2 normalises over the robust set): a stable grasp with an unstable or
+    // infeasible neighbour is flagged (robust = false) and has Q = −1, like an unstable one (issue 16).
+    g.Q = g.robust && p.q_max > 0 ? OverallQuality(g.q, g.r, p.q_max, p.r_max, p.gamma) : -1.0;
   }
 }
 

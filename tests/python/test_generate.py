@@ -96,8 +96,15 @@ def test_nominal_grasps_evaluate_like_generated_ones(demo, coarse_set):
     assert len(names) == 12
     nominal = bestpick.evaluate_grasps(part=part, gripper=gripper, poses=poses, names=names, reference=coarse_set)
     assert len(nominal) == 12
-    # Opposed approaches give the same contacts, so the same q (Section 4.2 of the paper).
-    assert np.allclose(nominal.q[0::2], nominal.q[1::2])
+    # Opposed approaches give the same contacts (Section 4.2 of the paper): on the z-symmetric demo part, mirror
+    # images of each other, point for point. Their q agree to the linearised friction cone's orientation, which
+    # the fixed tangent basis (DESIGN §4) does not mirror: within 10 % on the filleted part, whose normals are not
+    # axis-aligned like the sharp part's (where they agreed exactly). The generator shares one q between twins.
+    for i in range(0, 12, 2):
+        a, b = np.asarray(nominal.contacts(i)[0]), np.asarray(nominal.contacts(i + 1)[0])
+        mirrored = {tuple(p) for p in np.round(a * [1, 1, -1] * 1e7).astype(int)}
+        assert mirrored == {tuple(p) for p in np.round(b * 1e7).astype(int)} and len(mirrored) > 2
+    assert np.allclose(nominal.q[0::2], nominal.q[1::2], rtol=0.1)
     assert np.all((nominal.Q == -1) | (nominal.q > 0))
     # The best generated grasp, given back as a pose, gets the same q.
     again = bestpick.evaluate_grasps(part=part, gripper=gripper, poses=[coarse_set.poses[0]], reference=coarse_set)
@@ -116,7 +123,7 @@ def test_cli_generate_and_evaluate(tmp_path):
     result = run_cli("evaluate", "--part", part, "--grasps", str(bestpick.data_path("conrod/nominal.json")),
                      "--reference", str(out), "-o", str(tmp_path / "nominal.json"))
     assert result.returncode == 0, result.stderr
-    assert "big end across width" in result.stdout
+    assert "big end across, through the bore centre" in result.stdout  # {N} of the filleted part (issue 16)
     assert len(bestpick.GraspSet.load(str(tmp_path / "nominal.json"))) == 12
     # The issue's form, without a reference: Q is normalised over the nominal set itself.
     result = run_cli("evaluate", "--part", part, "--grasps", str(bestpick.data_path("conrod/nominal.json")))

@@ -62,8 +62,9 @@ struct GraspPose {
 
 /// Evaluates given grasps with the same code (DESIGN §4): contacts, q, and r over the pose-only stencil (±Δd along
 /// y, ±Δθ about y, ±Δφ about x; an infeasible or unstable neighbour counts q = 0), normalised with `reference`'s
-/// q_max and r_max (the robust set of the same part and gripper) so that Q compares with it; an unstable grasp has
-/// Q = −1. The steps Δd, Δθ, Δφ and s_min come from `reference`.
+/// q_max and r_max (the robust set of the same part and gripper) so that Q compares with it. A grasp that is not
+/// robust (unstable, or a stencil neighbour infeasible or unstable) has Q = −1 and Grasp::robust false; its q and r
+/// are kept (issue 16: it is reported as what it is, not rated as if it were robust). The steps Δd, Δθ, Δφ and s_min come from `reference`.
 /// \throws InputError on an open mesh or a reference of another part or gripper
 GraspSet EvaluateGrasps(const mesh::TriangleMesh& part, const gripper::Gripper& gripper,
                         const std::vector<GraspPose>& poses, const GraspSet& reference);

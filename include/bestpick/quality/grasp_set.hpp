@@ -28,7 +28,10 @@ struct Grasp {
   bool feasible = true;                    ///< the open gripper clears the part
   double q = -1;                           ///< Ferrari–Canny epsilon quality, −1 when not force-closed
   double r = 0;                            ///< robustness 1 / max(s, s_min)
-  double Q = -1;                           ///< overall quality q̂^γ · r̂, −1 when unstable
+  double Q = -1;                           ///< overall quality q̂^γ · r̂, −1 when not robust
+  /// Feasible, stable and all 26 stencil neighbours feasible and stable: every generated grasp; a given grasp
+  /// (EvaluateGrasps) that is not has Q = −1 but keeps its q and r (r over the stencil, failing neighbours q = 0).
+  bool robust = true;
 };
 
 /// Everything that decided the grasps: inputs, derived grid steps, normalisation.
