@@ -304,14 +304,18 @@ def drop_pile(
     max_settle_time: float = 5.0,
     retries: int = 3,
     tolerance: float = 1e-3,
+    drop_area: Optional[Tuple[float, float]] = None,
 ) -> Pile:
     """Drops ``n`` instances of ``part`` one at a time into ``bin`` and returns the pile at rest (module doc).
 
     ``part``: a :class:`bestpick.Mesh` (metres, part frame) or the path of a mesh file in metres; it must be closed.
     ``seed``: an integer >= 0; the same seed gives the same pile. ``bin``: a :class:`bestpick.Bin`, default
     ``bestpick.Bin()`` (0.40 × 0.30 × 0.12 m, which holds 25 demo con-rods). ``tolerance`` [m]: how far a vertex may
-    lie outside the bin's inner volume (contacts are soft). Raises :class:`bestpick.InputError` on bad arguments and
-    :class:`bestpick.Error` when a part does not come to rest inside the bin.
+    lie outside the bin's inner volume (contacts are soft). ``drop_area`` (x, y) [m]: release the parts over this
+    rectangle about the bin's centre instead of over its whole inner floor; with a bin much larger than the area it
+    drops a pile onto what is in effect a ground plane (the paper's Section 4.2.1). Raises
+    :class:`bestpick.InputError` on bad arguments and :class:`bestpick.Error` when a part does not come to rest inside
+    the bin.
     """
     n = _check_int(n, "n (number of parts; no parts to drop)", 1)
     seed = _check_int(seed, "seed", 0)
@@ -331,6 +335,17 @@ def drop_pile(
     if not isinstance(bin_, Bin):
         raise InputError(f"bin: expected a bestpick.Bin, got {type(bin_).__name__}")
     bin_.validate("bin")
+    if drop_area is None:
+        area = (bin_.inner_x, bin_.inner_y)
+    else:
+        try:
+            area = tuple(float(v) for v in drop_area)
+        except (TypeError, ValueError):
+            raise InputError(f"drop_area: expected (x, y) in metres, got {drop_area!r}") from None
+        if len(area) != 2 or not all(np.isfinite(v) and 0 < v for v in area) or area[0] > bin_.inner_x or \
+                area[1] > bin_.inner_y:
+            raise InputError(f"drop_area: expected (x, y) > 0 within the bin's inner {bin_.inner_x:g} x "
+                             f"{bin_.inner_y:g} m, got {drop_area!r}")
     mesh = _as_mesh(part)
     volume = mesh.volume  # raises InputError for an open mesh
     if not volume > 0:
@@ -363,7 +378,7 @@ def drop_pile(
         friction,
     )
     data = mujoco.MjData(model)
-    sim = _Simulation(mujoco, model, data, np.array(mesh.vertices), bin_, tolerance)
+    sim = _Simulation(mujoco, model, data, np.array(mesh.vertices), bin_, tolerance, area)
 
     rng = np.random.default_rng(seed)
     settle_times = np.zeros(n)
@@ -409,7 +424,7 @@ def drop_pile(
 class _Simulation:
     """The MuJoCo model and data of one pile, in the bin frame; body k + 1 is part k (body 0 is the world)."""
 
-    def __init__(self, mujoco, model, data, vertices, bin_, tolerance):
+    def __init__(self, mujoco, model, data, vertices, bin_, tolerance, area=None):
         self.mj, self.model, self.data = mujoco, model, data
         self.vertices = vertices
         # A rigid motion moves each point by an affine function of the point, so the largest displacement of any
@@ -419,6 +434,7 @@ class _Simulation:
             [[x, y, z] for x in (low[0], high[0]) for y in (low[1], high[1]) for z in (low[2], high[2])]
         )
         self.bin, self.tolerance = bin_, tolerance
+        self.area = area if area is not None else (bin_.inner_x, bin_.inner_y)
         self.n = model.nbody - 1
         self.chunk = max(1, int(round(CHECK_INTERVAL / model.opt.timestep)))
         mujoco.mj_forward(model, data)
@@ -461,7 +477,7 @@ class _Simulation:
         rotated = self.vertices @ rotation.T
         low, high = rotated.min(axis=0), rotated.max(axis=0)
         position = np.zeros(3)
-        for axis, half in ((0, self.bin.inner_x / 2), (1, self.bin.inner_y / 2)):
+        for axis, half in ((0, self.area[0] / 2), (1, self.area[1] / 2)):
             lo, hi = -half - low[axis] + self.tolerance, half - high[axis] - self.tolerance
             u = rng.uniform()  # drawn even when the range is empty, so that the stream does not depend on it
             position[axis] = lo + u * (hi - lo) if hi > lo else -(low[axis] + high[axis]) / 2

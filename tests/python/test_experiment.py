@@ -124,8 +124,8 @@ def test_quick_run_writes_the_report_and_nothing_else(quick_run):
     assert names == sorted(["REPORT.md", "summary.json"] + summary["figures"])  # no staging folder left
     for name in summary["figures"]:
         assert name.endswith(".png") and (out / name).stat().st_size > 1000
-    for figure in ("fig4_1_grasps.png", "fig4_3_sim_pile.png", "fig4_4_clear_picks.png", "figB_1_histograms.png",
-                   "noise_clear_picks.png"):
+    for figure in ("fig4_1_grasps.png", "fig4_3_sim_pile.png", "fig4_3_sim_pile_bin.png", "fig4_4_clear_picks.png",
+                   "figB_1_histograms.png", "noise_clear_picks.png"):
         assert figure in summary["figures"]
     report = (out / "REPORT.md").read_text()
     for heading in ("Table 4.2", "Table 4.4", "Table 4.7", "Table 4.8", "observations", "cycle time",
@@ -142,11 +142,30 @@ def test_quick_run_grasps(quick_run):
     assert f["samples"] >= f["feasible"] >= f["stable"] >= f["robust"] > 0
     assert g["nominal"]["count"] == 12 and 0 <= g["nominal"]["stable"] <= 12
     assert 0 < g["best_Q"] <= 1
+    assert g["parameters"]["mu"] == experiment.MU == quick_run[1]["run"]["mu"]
+    # Issue 16: the funnel at mu 0.3, 0.5 and 1.0 (and GraspIt's metal-metal 0.2). The cones decide stability
+    # only: every mu has the same samples and feasible ones, and a wider cone never loses a stable sample.
+    rows = {row["mu"]: row for row in g["mu_sensitivity"]}
+    assert {0.3, 0.5, 1.0} <= set(rows)
+    assert len({row["funnel"]["feasible"] for row in rows.values()}) == 1
+    stable = [rows[mu]["funnel"]["stable"] for mu in sorted(rows)]
+    assert stable == sorted(stable)
+    assert rows[experiment.MU]["funnel"] == f
+    # A nominal grasp that is not robust is flagged and has Q = -1; its q is kept.
+    for row in g["nominal"]["grasps"]:
+        assert (row["Q"] >= 0) == row["robust"]
+        assert row["stable"] == (row["feasible"] and row["q"] > 0)
+        if row["robust"]:
+            assert row["stable"]
+    assert g["nominal"]["robust"] == sum(row["robust"] for row in g["nominal"]["grasps"])
 
 
-def test_quick_run_sim_piles(quick_run):
-    s = quick_run[1]["sim_piles"]
+@pytest.mark.parametrize("variant", ["ground", "bin"])
+def test_quick_run_sim_piles(quick_run, variant):
+    s = quick_run[1]["sim_piles"][variant]
     sizes = experiment.QUICK
+    if variant == "ground":  # the thesis's ground plane: no part near the walls, so only the plane counts
+        assert s["min_wall_margin"] >= 0.3
     assert len(s["piles"]) == sizes.sim_piles
     for pile in s["piles"]:
         for name in ("G", "N"):
@@ -222,3 +241,35 @@ def test_quick_run_stereo_piles(quick_run):
         for name in ("N", "G"):
             mean = np.mean([p["levels"][str(L)][name][0] for p in s["piles"]])
             assert exact[name][str(L)]["mean_clear"] == pytest.approx(mean)
+
+
+# --- the piles in parallel, resumable (issue 16, item 5) -----------------------------------------------------------
+
+
+def test_parallel_piles_are_the_sequential_ones_and_a_rerun_resumes(tmp_path):
+    pytest.importorskip("mujoco")
+    pytest.importorskip("coacd")
+    from bestpick.experiments import piles
+
+    part = bestpick.Mesh.load(str(bestpick.data_path("conrod/conrod.ply")))
+    bin, parts, seeds = bestpick.Bin(), 3, [3, 4, 5]
+    sequential, parallel = tmp_path / "sequential", tmp_path / "parallel"
+    assert piles.simulate_piles(part, bin, seeds, parts, cache_dir=sequential, workers=1) == seeds
+    assert sorted(piles.simulate_piles(part, bin, seeds, parts, cache_dir=parallel, workers=2)) == seeds
+    for seed in seeds:  # the same piles, bit for bit, whatever the number of processes
+        a = piles.simulated_pile(part, parts, seed, bin, sequential)
+        b = piles.simulated_pile(part, parts, seed, bin, parallel)
+        assert a[2] and b[2]  # both read from the cache now
+        np.testing.assert_array_equal(a[0], b[0])
+    # Interrupted: every finished pile is in the cache, one is not. The rerun drops only that one, the same pile.
+    missing = next(parallel.glob(f"pile_{parts}_{seeds[1]}_*.npz"))
+    missing.unlink()
+    assert piles.simulate_piles(part, bin, seeds, parts, cache_dir=parallel, workers=2) == [seeds[1]]
+    assert piles.simulate_piles(part, bin, seeds, parts, cache_dir=parallel, workers=2) == []
+    np.testing.assert_array_equal(piles.simulated_pile(part, parts, seeds[1], bin, parallel)[0],
+                                  piles.simulated_pile(part, parts, seeds[1], bin, sequential)[0])
+    # The experiments' loop yields them in seed order, all from the cache.
+    yielded = list(piles.dropped_piles(part, bin, 3, parts, seeds[0], "test", parallel, workers=2))
+    assert [row[0] for row in yielded] == seeds and all(row[3] for row in yielded)
+    with pytest.raises(bestpick.InputError, match="workers"):
+        piles.simulate_piles(part, bin, [99], parts, cache_dir=parallel, workers=0)

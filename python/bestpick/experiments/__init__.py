@@ -1,13 +1,17 @@
 """The paper's experiments (Chapter 4 of the thesis, issue 7), rerun with bestpick on the demo con-rod and the
 default gripper: ``bestpick experiment {all,grasps,sim-piles,stereo-piles} -o DIR [--quick] [--seed N]``.
 
-1. **Grasp generation** (Section 4.1): the funnel of Table 4.2 and the T shapes of Figure 4.1.
+1. **Grasp generation** (Section 4.1): the funnel of Table 4.2 at the chosen μ (:data:`MU`, GraspIt!'s
+   rubber on metal) and at μ = 0.2, 0.3, 0.5 and 1.0 beside the paper's, the T shapes of Figure 4.1, and {N}
+   (Figure 4.2: on the grid; a nominal grasp that is not robust is flagged and has Q = −1).
 2. **Simulated piles** (Section 4.2.1, Tables 4.3-4.4): piles of 25 con-rods dropped one at a time (MuJoCo); the
    last 15 dropped are the candidates; {G} = the top 10 % of the robust set, {N} = the 12 nominal grasps. A
-   candidate is valid when at least one grasp of the set is collision-free against the floor, the bin and every
-   other part: exact meshes at the simulated poses, no camera (:meth:`bestpick.PileModel.from_parts`). The
-   gripper is the real one, clearance level 1 (unity scale factors): the earlier work this section reproduces had
-   no clearance computation, and the poses are exact. Mean valid candidates of {G} and {N} and a paired t-test.
+   candidate is valid when at least one grasp of the set is collision-free against the ground and every other
+   part: exact meshes at the simulated poses, no camera (:meth:`bestpick.PileModel.from_parts`). Run on a ground
+   plane as the thesis did (a bin so large that no part comes near its walls, :data:`GROUND`) and, the realistic
+   variant, in the default walled bin. The gripper is the real one, clearance level 1 (unity scale factors): the
+   earlier work this section reproduces had no clearance computation, and the poses are exact. Mean valid
+   candidates of {G} and {N} and a paired t-test, for each variant.
 3. **Stereo piles** (Section 4.2.2, Tables 4.5-4.8, Figure 4.4, Figure B.1): piles of 13 con-rods, rendered as an
    active stereo pair, the 3 most visible parts as candidates, the whole online stage (SGBM, cull, fill, surface,
    instances, bin), eta = 120, clearance levels 1-3; the per-pile table, the summary with the gamma fit (alpha = 2),
@@ -16,7 +20,10 @@ default gripper: ``bestpick experiment {all,grasps,sim-piles,stereo-piles} -o DI
    counts (and how many of the picks planned on noisy poses would really hit a part).
 
 Dropped piles are cached (``$BESTPICK_CACHE_DIR/piles`` or ``~/.cache/bestpick/piles``), keyed by everything that
-decides them, so a rerun only redoes the planning. Outputs (``REPORT.md``, ``summary.json``, PNG figures) are
+decides them, so a rerun only redoes the planning. They are dropped in parallel, one process per core
+(``--workers``), each pile written to the cache as soon as it is done: an interrupted run loses only the piles in
+flight, and the next run drops only the missing ones. A pile depends on its seed alone, so the piles, and every
+number of the report, are the same for any number of workers. Outputs (``REPORT.md``, ``summary.json``, PNG figures) are
 written under temporary names inside DIR and renamed into place together at the end (:class:`StagedOutputs`): a
 failed run leaves no partial file.
 """
@@ -32,20 +39,22 @@ import numpy as np
 import bestpick
 from bestpick._outputs import StagedOutputs, output_folder
 
-from .config import FULL, PARTS, QUICK, STEREO_SEED_OFFSET, Context, Sizes, _prepare, mirror_twins  # noqa: F401
+from .config import (FULL, GROUND, MU, MU_SENSITIVITY, PARTS, QUICK, STEREO_SEED_OFFSET, Context, Sizes,  # noqa: F401
+                     _prepare, mirror_twins)
 from .figures import _pyplot
 from .grasps import run_grasps
 from .paper import PAPER, paper_table_4_7  # noqa: F401
-from .piles import pile_cache_dir, simulated_pile  # noqa: F401
+from .piles import default_workers, dropped_piles, pile_cache_dir, simulate_piles, simulated_pile  # noqa: F401
 from .report import _report
 from .sim_piles import run_sim_piles
 from .stats import betainc, format_p, gamma_pdf, gamma_sigma, paired_t_test, student_t_two_sided  # noqa: F401
 from .stereo_piles import check_observations, run_stereo_piles, stereo_summary  # noqa: F401
 
-__all__ = ["FULL", "PAPER", "PARTS", "QUICK", "STEREO_SEED_OFFSET", "Sizes", "betainc", "check_observations",
-           "format_p", "gamma_pdf", "gamma_sigma", "mirror_twins", "paired_t_test", "paper_table_4_7",
-           "pile_cache_dir", "register", "run", "run_grasps", "run_sim_piles", "run_stereo_piles", "simulated_pile",
-           "stereo_summary", "student_t_two_sided"]
+__all__ = ["FULL", "GROUND", "MU", "MU_SENSITIVITY", "PAPER", "PARTS", "QUICK", "STEREO_SEED_OFFSET", "Sizes",
+           "betainc", "check_observations", "default_workers", "dropped_piles", "format_p", "gamma_pdf",
+           "gamma_sigma", "mirror_twins", "paired_t_test", "paper_table_4_7", "pile_cache_dir", "register", "run",
+           "run_grasps", "run_sim_piles", "run_stereo_piles", "simulate_piles", "simulated_pile", "stereo_summary",
+           "student_t_two_sided"]
 
 
 def _git_commit():
@@ -70,15 +79,19 @@ def _versions():
     return versions
 
 
-def run(which, output, quick=False, seed=1, sizes=None, cache_dir=None, log=None, command=None):
+def run(which, output, quick=False, seed=1, sizes=None, cache_dir=None, log=None, command=None, workers=None):
     """Runs `which` ("all", "grasps", "sim-piles" or "stereo-piles") and writes REPORT.md, summary.json and the
     PNG figures into the folder `output`, all at the end (a failed run writes nothing). `sizes` overrides the
-    sizes (:data:`FULL`, or :data:`QUICK` with `quick`). Returns the summary (what summary.json holds)."""
+    sizes (:data:`FULL`, or :data:`QUICK` with `quick`); `workers` is the number of processes the piles are dropped
+    in (default one per core). Returns the summary (what summary.json holds)."""
     if which not in ("all",) + PARTS:
         raise bestpick.InputError(f"experiment: expected one of all, {', '.join(PARTS)}; got {which!r}")
     if isinstance(seed, bool) or not isinstance(seed, (int, np.integer)) or seed < 0:
         raise bestpick.InputError(f"--seed: expected an integer >= 0, got {seed!r}")
     sizes = sizes or (QUICK if quick else FULL)
+    workers = default_workers() if workers is None else workers
+    if isinstance(workers, bool) or not isinstance(workers, (int, np.integer)) or workers < 1:
+        raise bestpick.InputError(f"--workers: expected an integer >= 1, got {workers!r}")
     for name in ("sim_piles", "sim_parts", "stereo_piles", "stereo_parts", "eta"):
         value = getattr(sizes, name)
         if isinstance(value, bool) or not isinstance(value, (int, np.integer)) or value < 1:
@@ -104,12 +117,13 @@ def run(which, output, quick=False, seed=1, sizes=None, cache_dir=None, log=None
     started = time.gmtime()
     start = time.perf_counter()
     with StagedOutputs() as outputs:
-        ctx = Context(sizes=sizes, seed=int(seed), output=out, outputs=outputs, cache_dir=cache_dir, log=log)
+        ctx = Context(sizes=sizes, seed=int(seed), output=out, outputs=outputs, cache_dir=cache_dir, log=log,
+                      workers=int(workers))
         _prepare(ctx)
         summary = {"run": {"command": command or f"bestpick experiment {which}", "which": which,
                            "quick": bool(quick), "seed": int(seed), "sizes": asdict(sizes),
                            "versions": _versions(), "commit": _git_commit(),
-                           "threads": bestpick.get_num_threads(),
+                           "threads": bestpick.get_num_threads(), "workers": int(workers), "mu": ctx.mu,
                            "started": time.strftime("%Y-%m-%d %H:%M", started)}}
         parts = PARTS if which == "all" else (which,)
         if "grasps" in parts:
@@ -149,7 +163,8 @@ def cmd_experiment(args):
     if overrides:
         sizes = replace(sizes, **overrides)
     run(args.which, args.output, quick=args.quick, seed=args.seed, sizes=sizes, cache_dir=args.cache,
-        log=print, command="bestpick " + " ".join(getattr(args, "argv", []) or ["experiment", args.which]))
+        log=print, command="bestpick " + " ".join(getattr(args, "argv", []) or ["experiment", args.which]),
+        workers=args.workers)
     return 0
 
 
@@ -168,5 +183,8 @@ def register(subparsers):
     p.add_argument("--stereo-piles", type=_integer(1, 10000), default=None,
                    help="number of stereo piles, 1..10000 (default 30)")
     p.add_argument("--cache", default=None, help="cache folder of dropped piles (default ~/.cache/bestpick/piles)")
+    p.add_argument("--workers", type=_integer(1, 1024), default=None,
+                   help="processes the piles are dropped in, 1..1024 (default: one per core); the piles do not "
+                        "depend on it")
     p.set_defaults(run=cmd_experiment)
     return p

@@ -28,9 +28,10 @@ def _pyplot():
     return plt
 
 
-def _plot_sim_pile(ctx, poses, row, candidates, path):
+def _plot_sim_pile(ctx, poses, row, candidates, path, walls=True):
     """Figure 4.3: the first simulated pile from above, its candidates outlined, the valid ones coloured and
-    numbered by their rating (the number of clear grasps), for {G} and {N}."""
+    numbered by their rating (the number of clear grasps), for {G} and {N}; with `walls` the default bin's outline,
+    without (a pile on the ground plane) the pile's own extent."""
     import matplotlib
 
     matplotlib.use("Agg")
@@ -41,6 +42,9 @@ def _plot_sim_pile(ctx, poses, row, candidates, path):
     fig, axes = plt.subplots(1, 2, figsize=(11, 4.6))
     order = np.argsort([pose[2, 3] for pose in poses])  # lowest first: the top ones drawn over them
     hx, hy = ctx.bin.inner_x / 2, ctx.bin.inner_y / 2
+    if not walls:
+        corners = np.concatenate([v @ pose[:3, :3].T + pose[:3, 3] for pose in poses])
+        hx, hy = np.abs(corners[:, 0]).max() + 0.005, np.abs(corners[:, 1]).max() + 0.005
     for ax, name in zip(axes, ("G", "N")):
         clear = dict(zip(candidates, row[f"clear_{name}"]))
         valid = sorted((c for c in candidates if clear[c] > 0), key=lambda c: (-clear[c], c))
@@ -61,7 +65,8 @@ def _plot_sim_pile(ctx, poses, row, candidates, path):
                 label = str(rank[k]) if k in rank else "-"
                 ax.text(centre[0], centre[1], label, ha="center", va="center", fontsize=8, fontweight="bold",
                         color="white" if k in rank else "black")
-        ax.plot([-hx, hx, hx, -hx, -hx], [-hy, -hy, hy, hy, -hy], color="black", linewidth=1)
+        if walls:
+            ax.plot([-hx, hx, hx, -hx, -hx], [-hy, -hy, hy, hy, -hy], color="black", linewidth=1)
         ax.set_xlim(-hx - 0.01, hx + 0.01)
         ax.set_ylim(-hy - 0.01, hy + 0.01)
         ax.set_aspect("equal")

@@ -1,20 +1,50 @@
-"""Part 1: grasp generation (Section 4.1, Table 4.2, Figure 4.1)."""
+"""Part 1: grasp generation (Section 4.1, Table 4.2, Figure 4.1), the funnel's sensitivity to μ, and {N}."""
 
 import numpy as np
 
 import bestpick
+
+from .config import MU_SENSITIVITY, generate_at
+
+
+def _funnel(g):
+    funnel = {k: int(v) for k, v in g.funnel.items()}
+    samples = max(funnel["samples"], 1)
+    return funnel, {k: 100.0 * funnel[k] / samples for k in ("feasible", "stable", "robust")}
+
+
+def nominal_rows(nominal):
+    """Per nominal grasp: name, feasible, stable, robust, q, r, Q (−1 when not robust)."""
+    rows = []
+    for name, feasible, robust, q, r, Q in zip(nominal.names, nominal.feasible, nominal.robust, nominal.q, nominal.r,
+                                               nominal.Q):
+        rows.append({"name": str(name), "feasible": bool(feasible), "stable": bool(feasible and q > 0),
+                     "robust": bool(robust), "q": float(q), "r": float(r), "Q": float(Q)})
+    return rows
 
 
 def run_grasps(ctx):
     from bestpick.plots import show_grasps
 
     g = ctx.grasps
-    funnel = {k: int(v) for k, v in g.funnel.items()}
-    samples = max(funnel["samples"], 1)
+    funnel, percent = _funnel(g)
     params = g.parameters
+    sensitivity = []
+    for mu in MU_SENSITIVITY:
+        other = g if abs(mu - ctx.mu) < 1e-12 else ctx.sensitivity.get(mu)
+        if other is None:
+            other = ctx.sensitivity[mu] = generate_at(ctx, mu)
+        f, pct = _funnel(other)
+        sensitivity.append({"mu": mu, "funnel": f, "percent": pct,
+                            "stable_of_feasible": 100.0 * f["stable"] / max(f["feasible"], 1),
+                            "best_Q": float(other.Q[0]) if len(other) else None,
+                            "best_q": float(np.max(other.q)) if len(other) else None})
+    nominal = nominal_rows(ctx.nominal)
+    rated = [row["Q"] for row in nominal if row["robust"]]
     out = {
         "funnel": funnel,
-        "percent": {k: 100.0 * funnel[k] / samples for k in ("feasible", "stable", "robust")},
+        "percent": percent,
+        "stable_of_feasible": 100.0 * funnel["stable"] / max(funnel["feasible"], 1),
         "best_Q": float(g.Q[0]) if len(g) else None,
         "best_q": float(np.max(g.q)) if len(g) else None,
         "seconds": ctx.generation_seconds,
@@ -22,16 +52,22 @@ def run_grasps(ctx):
         "parameters": {k: params[k] for k in ("step", "epsilon", "gamma", "mu", "cone_edges", "r_avg", "n_theta",
                                                "n_phi") if k in params},
         "wireframe_segments": len(ctx.wireframe),
+        "part": {"triangles": ctx.part.num_faces, "extents_mm": [1000.0 * e for e in np.asarray(ctx.part.extents)]},
+        "mu_sensitivity": sensitivity,
         "nominal": {
             "count": len(ctx.nominal),
-            "stable": int((ctx.nominal.Q >= 0).sum()),
-            "names": [str(n) for n in ctx.nominal.names] if hasattr(ctx.nominal, "names") else None,
-            "Q": [float(q) for q in ctx.nominal.Q],
-            "best_Q": float(np.max(ctx.nominal.Q)),
+            "stable": int(sum(row["stable"] for row in nominal)),
+            "robust": int(sum(row["robust"] for row in nominal)),
+            "grasps": nominal,
+            "names": [row["name"] for row in nominal],
+            "Q": [row["Q"] for row in nominal],
+            # Q of a non-robust nominal grasp is -1 (flagged robust: false); the best rated one:
+            "best_Q": float(max(rated)) if rated else -1.0,
         },
     }
     show_grasps(g, ctx.part, wireframe=ctx.wireframe, output=str(ctx.figure("fig4_1_grasps.png")), dpi=80)
     ctx.log(f"grasps: {funnel['samples']} samples, {funnel['feasible']} feasible, {funnel['stable']} stable, "
-            f"{funnel['robust']} robust ({out['percent']['robust']:.1f} %) in {ctx.generation_seconds:.1f} s; "
-            f"best Q {out['best_Q']:.4f}")
+            f"{funnel['robust']} robust ({percent['robust']:.1f} %) at mu {ctx.mu:g} in {ctx.generation_seconds:.1f} s; "
+            f"best Q {out['best_Q']:.4f}; mu sensitivity: " + ", ".join(
+                f"{s['mu']:g}: {s['percent']['robust']:.1f} % robust" for s in sensitivity))
     return out

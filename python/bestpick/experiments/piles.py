@@ -1,7 +1,10 @@
 """Simulated piles (MuJoCo, :func:`bestpick.sim.drop_pile`), cached by everything that decides them."""
 
+import concurrent.futures
 import hashlib
 import json
+import multiprocessing
+import os
 import time
 from pathlib import Path
 
@@ -18,9 +21,9 @@ def pile_cache_dir():
     return sim.default_cache_dir().parent / "piles"
 
 
-def _pile_key(mesh, n, seed, bin):
-    """A hash of what decides a dropped pile: the mesh, the number of parts, the seed, the bin, the simulation's
-    source and the versions of MuJoCo and CoACD."""
+def _pile_key(mesh, n, seed, bin, drop_area=None):
+    """A hash of what decides a dropped pile: the mesh, the number of parts, the seed, the bin (and the drop area
+    when it is not the bin's floor), the simulation's source and the versions of MuJoCo and CoACD."""
     from importlib import metadata
 
     from bestpick import sim
@@ -31,12 +34,15 @@ def _pile_key(mesh, n, seed, bin):
             versions[name] = metadata.version(name)
         except metadata.PackageNotFoundError:
             versions[name] = None
-    text = json.dumps({
+    what = {
         "mesh": bestpick.content_hash(mesh), "n": int(n), "seed": int(seed),
         "bin": [bin.inner_x, bin.inner_y, bin.wall_height, bin.wall_thickness, bin.floor_thickness,
                 np.asarray(bin.world_from_bin).round(12).tolist()],
         "sim": hashlib.sha256(Path(sim.__file__).read_bytes()).hexdigest(), "versions": versions,
-    }, sort_keys=True)
+    }
+    if drop_area is not None:
+        what["drop_area"] = [float(v) for v in drop_area]
+    text = json.dumps(what, sort_keys=True)
     return hashlib.sha256(text.encode()).hexdigest()[:24]
 
 
@@ -46,24 +52,37 @@ def _save_npz_atomic(path, **arrays):
         np.savez(f, **arrays)
 
 
-def simulated_pile(mesh, n, seed, bin, cache_dir=None):
-    """``n`` parts dropped one at a time (:func:`bestpick.sim.drop_pile`, seed ``seed``): (world_from_parts n x 4 x 4
-    in drop order, seconds the simulation took, whether it came from the cache). Cached by :func:`_pile_key`, a
-    failed drop too (its :class:`bestpick.Error` is raised again from the cache)."""
-    from bestpick import sim
-
+def _cache_path(mesh, n, seed, bin, cache_dir, drop_area=None):
     cache = Path(cache_dir) if cache_dir is not None else pile_cache_dir()
-    path = cache / f"pile_{n}_{seed}_{_pile_key(mesh, n, seed, bin)}.npz"
+    return cache / f"pile_{n}_{seed}_{_pile_key(mesh, n, seed, bin, drop_area)}.npz"
+
+
+def _read_cached(path):
+    """(world_from_parts, seconds) of a cached pile, raises bestpick.Error for a cached failure, None when the
+    cache has no (readable) entry."""
     try:
         with np.load(path) as z:
             if "error" in z.files:
                 raise bestpick.Error(str(z["error"]))
-            return np.array(z["world_from_parts"]), float(z["seconds"]), True
+            return np.array(z["world_from_parts"]), float(z["seconds"])
     except (FileNotFoundError, OSError, KeyError, ValueError):
-        pass
+        return None
+
+
+def simulated_pile(mesh, n, seed, bin, cache_dir=None, drop_area=None):
+    """``n`` parts dropped one at a time (:func:`bestpick.sim.drop_pile`, seed ``seed``, over ``drop_area`` when
+    given): (world_from_parts n x 4 x 4 in drop order, seconds the simulation took, whether it came from the cache).
+    Cached by :func:`_pile_key`, a failed drop too (its :class:`bestpick.Error` is raised again from the cache). Each
+    entry is written atomically when its pile is done, so an interrupted run keeps every pile it finished."""
+    from bestpick import sim
+
+    path = _cache_path(mesh, n, seed, bin, cache_dir, drop_area)
+    cached = _read_cached(path)
+    if cached is not None:
+        return cached[0], cached[1], True
     start = time.perf_counter()
     try:
-        pile = sim.drop_pile(mesh, n, seed, bin=bin)
+        pile = sim.drop_pile(mesh, n, seed, bin=bin, drop_area=drop_area)
     except bestpick.InputError:
         raise
     except bestpick.Error as e:
@@ -74,29 +93,102 @@ def simulated_pile(mesh, n, seed, bin, cache_dir=None):
     return poses, float(pile.simulation_seconds), False
 
 
-def dropped_piles(mesh, bin, count, parts, base_seed, what, cache_dir=None, failures=None):
+def _bin_fields(bin):
+    return (bin.inner_x, bin.inner_y, bin.wall_height, bin.wall_thickness, bin.floor_thickness,
+            np.asarray(bin.world_from_bin, dtype=np.float64))
+
+
+def _drop_in_worker(vertices, faces, n, seed, bin_fields, cache_dir, drop_area):
+    """One pile in a worker process (spawned: a fresh interpreter, no OpenMP state inherited): the mesh and the bin
+    rebuilt from their fields (the same content hash, so the same cache entry), the pile dropped and cached."""
+    mesh = bestpick.Mesh(vertices=vertices, faces=faces)
+    bin = bestpick.Bin(*bin_fields)
+    try:
+        simulated_pile(mesh, n, seed, bin, cache_dir, drop_area)
+    except bestpick.InputError:
+        raise
+    except bestpick.Error:
+        pass  # cached as a failure; the caller reads it from the cache
+    return seed
+
+
+def default_workers():
+    """The number of processes the piles are dropped in by default: one per core."""
+    return max(1, os.cpu_count() or 1)
+
+
+def simulate_piles(mesh, bin, seeds, parts, cache_dir=None, workers=None, drop_area=None):
+    """Drops into the cache every pile of `seeds` (`parts` copies of `mesh` each) that is not there yet, in
+    parallel over `workers` processes (default :func:`default_workers`; 1: here, one after the other). A pile is
+    decided by its seed alone, never by the worker or the order, so the cache holds the same piles for any number
+    of workers. Returns the seeds it dropped now (the others were cached)."""
+    from bestpick import sim
+
+    workers = default_workers() if workers is None else workers
+    if isinstance(workers, bool) or not isinstance(workers, (int, np.integer)) or workers < 1:
+        raise bestpick.InputError(f"workers: expected an integer >= 1, got {workers!r}")
+    missing = [int(s) for s in seeds if _read_cached_or_failure(_cache_path(mesh, parts, s, bin, cache_dir,
+                                                                            drop_area)) is None]
+    if not missing:
+        return []
+    if workers == 1 or len(missing) == 1:
+        for seed in missing:
+            try:
+                simulated_pile(mesh, parts, seed, bin, cache_dir, drop_area)
+            except bestpick.InputError:
+                raise
+            except bestpick.Error:
+                pass
+        return missing
+    sim.convex_decomposition(mesh)  # once, into its cache, before the workers read it
+    vertices, faces = np.array(mesh.vertices), np.array(mesh.faces)
+    context = multiprocessing.get_context("spawn")
+    with concurrent.futures.ProcessPoolExecutor(max_workers=min(int(workers), len(missing)),
+                                                mp_context=context) as pool:
+        futures = [pool.submit(_drop_in_worker, vertices, faces, parts, seed, _bin_fields(bin),
+                               None if cache_dir is None else str(cache_dir), drop_area) for seed in missing]
+        for future in concurrent.futures.as_completed(futures):
+            future.result()  # an InputError or a crash in a worker ends the run here
+    return missing
+
+
+def _read_cached_or_failure(path):
+    try:
+        return _read_cached(path)
+    except bestpick.Error:
+        return True  # a cached failure is a finished pile too
+
+
+def dropped_piles(mesh, bin, count, parts, base_seed, what, cache_dir=None, failures=None, workers=1,
+                  drop_area=None):
     """`count` piles of `parts` copies of `mesh` that dropped without error (seeds base_seed, base_seed + 1, ...; a
     failed drop takes the next seed and is appended to `failures`): [(seed, world_from_parts, seconds, cached)].
-    Yields them one at a time (the caller works on one while the progress bar moves)."""
+    The seeds still needed are dropped first, in parallel over `workers` processes (:func:`simulate_piles`), then
+    the piles are yielded one at a time in seed order (the caller works on one while the progress bar moves); the
+    piles are the same for any number of workers."""
     k = 0
     made = 0
     while made < count:
-        if k >= 2 * count + 10:
-            raise bestpick.Error(f"{what}: only {made} of {count} piles dropped without error in {k} tries")
-        seed = base_seed + k
-        k += 1
-        try:
-            poses, seconds, cached = simulated_pile(mesh, parts, seed, bin, cache_dir)
-        except bestpick.InputError:
-            raise
-        except bestpick.Error as e:
-            if failures is not None:
-                failures.append({"experiment": what, "seed": seed, "error": str(e)})
-            continue
-        made += 1
-        yield seed, poses, seconds, cached
+        batch = [base_seed + k + i for i in range(count - made)]
+        dropped_now = set(simulate_piles(mesh, bin, batch, parts, cache_dir, workers, drop_area))
+        for seed in batch:
+            if k >= 2 * count + 10:
+                raise bestpick.Error(f"{what}: only {made} of {count} piles dropped without error in {k} tries")
+            k += 1
+            try:
+                poses, seconds, _ = simulated_pile(mesh, parts, seed, bin, cache_dir, drop_area)
+            except bestpick.InputError:
+                raise
+            except bestpick.Error as e:
+                if failures is not None:
+                    failures.append({"experiment": what, "seed": seed, "error": str(e)})
+                continue
+            made += 1
+            yield seed, poses, seconds, seed not in dropped_now
 
 
-def _piles(ctx, count, parts, base_seed, what):
-    """:func:`dropped_piles` of the context's part and bin, failures listed in ctx.failures."""
-    return dropped_piles(ctx.part, ctx.bin, count, parts, base_seed, what, ctx.cache_dir, ctx.failures)
+def _piles(ctx, count, parts, base_seed, what, bin=None, drop_area=None):
+    """:func:`dropped_piles` of the context's part and bin (or `bin` over `drop_area`), failures listed in
+    ctx.failures, dropped over ctx.workers processes."""
+    return dropped_piles(ctx.part, ctx.bin if bin is None else bin, count, parts, base_seed, what, ctx.cache_dir,
+                         ctx.failures, ctx.workers, drop_area)

@@ -34,12 +34,19 @@ def _report(summary):
         lines += [f"{len(dropped)} dropped piles, {cached} of them read from the pile cache; dropping them took "
                   f"{minutes:.0f} min of MuJoCo simulation in all (when each was first made), not counted in the "
                   "time above.", ""]
+    g = summary.get("grasps", {})
+    part = g.get("part")
+    part_text = (f"{' × '.join(f'{e:.0f}' for e in part['extents_mm'])} mm, {part['triangles']} triangles"
+                 if part else "151 × 62 × 22 mm")
+    segments = g.get("wireframe_segments", 5)
     lines += [
-        "Inputs: the demo con-rod (`data/conrod/conrod.ply`, 151 × 62 × 22 mm, 1900 triangles) and its 5-segment "
-        "wire-frame, the default gripper (`data/grippers/default.json`: 80 mm opening, 10 × 20 × 45 mm fingers, "
-        "120 × 40 × 30 mm palm), the default bin (400 × 300 × 120 mm), piles dropped in MuJoCo, stereo pairs "
-        "rendered by bestpick's active-stereo ray caster (640 × 480, fx 811 px, baseline 0.12 m, 1 m above the "
-        "floor). The paper used a laser-scanned con-rod, its own gripper, a Bumblebee2 and real piles.",
+        f"Inputs: the demo con-rod (`data/conrod/conrod.ply`, filleted: rounded edges, blended bosses, 3° draft; "
+        f"{part_text}) and its {segments}-segment wire-frame, the default gripper (`data/grippers/default.json`: "
+        "80 mm opening, 10 × 20 × 45 mm fingers, 120 × 40 × 30 mm palm), μ = "
+        f"{run.get('mu', 0.5):g} (GraspIt!'s rubber on metal, section 1), piles dropped in MuJoCo onto a ground plane "
+        "and into the default bin (400 × 300 × 120 mm), stereo pairs rendered by bestpick's active-stereo ray "
+        "caster (640 × 480, fx 811 px, baseline 0.12 m, 1 m above the floor). The paper used a laser-scanned "
+        "con-rod, its own gripper, a Bumblebee2 and real piles.",
         ""]
     if "grasps" in summary:
         lines += _report_grasps(summary["grasps"])
@@ -63,59 +70,59 @@ def _discussion(summary):
     lines = ["## 5. What differs from the paper, and why", ""]
     g = summary.get("grasps")
     if g:
+        sens = {row["mu"]: row for row in g.get("mu_sensitivity", [])}
         lines.append(
-            f"- **Another con-rod, gripper and grid (Table 4.2).** {g['funnel']['robust']} robust grasps "
-            f"({g['percent']['robust']:.1f} %) against the paper's 5011 (18.8 %): our con-rod is a CAD-like 2.5-D "
-            "solid with sharp 90° edges and coarse triangles, where a pinch tilted off a flat face puts its contacts "
-            "on an edge whose normals leave the friction cones, and robustness needs all 26 neighbours stable; the "
-            "paper's was a finely tessellated laser scan with rounded edges. Our gripper's 120 × 40 mm palm also "
-            "makes fewer samples feasible (README, \"Offline\"). Q is normalised per set, so best-Q values compare "
-            "only within one part.")
+            f"- **The friction coefficient (Table 4.2).** At the chosen μ = {g['parameters'].get('mu', 0):g} "
+            f"{g['funnel']['robust']} grasps are robust ({g['percent']['robust']:.1f} %; the paper: 5011, 18.8 %) and "
+            f"{g['stable_of_feasible']:.0f} % of the feasible samples are stable (the paper: 85 %)"
+            + ("; at " + ", ".join(f"μ = {mu:g} {row['percent']['robust']:.1f} % robust and "
+                                   f"{row['stable_of_feasible']:.0f} % of the feasible stable"
+                                   for mu, row in sorted(sens.items()) if abs(mu - g['parameters'].get('mu', 0)) > 1e-9)
+               if sens else "")
+            + ". The feasible share does not depend on μ: the friction cones decide stability only. The thesis "
+            "does not state μ; GraspIt!, which rated its grasps, takes it from its material table (metal–metal 0.2, "
+            "rubber–metal 1.0), and only rubber on metal comes near the thesis's stable share.")
+        lines.append(
+            "- **The low robust share is a matter of faces, not edges.** A pinch whose direction is tilted off a "
+            "flat face's normal by more than the cone's half-angle (atan μ) puts the contacts within ε of the "
+            "section's extreme on that face, and their normals leave the friction cones: most unstable contacts of "
+            "the sharp con-rod are on such tilted flat faces, not on its edges. On a rounded surface the normal at "
+            "the extreme point follows the pinch direction instead, so stability fades gradually; robustness needs "
+            "all 26 neighbours stable, so the flat faces cut the robust share most. The filleted con-rod rounds "
+            "the edges but keeps its broad flat faces (the flanges' tops, the sides' drafted walls), so the effect "
+            "is smaller than on the sharp part but remains; the thesis's laser scan was curved almost everywhere.")
+        lines.append(
+            "- **The grid and the twins.** Our grid is closed under the mirror twin (n_θ = 4K, issue 12), so every "
+            "pinch is sampled from both sides. The thesis's was not: its 26,650 samples are 82 × 25 × 13, the loops "
+            "of Figure 3.4 at Δθ = Δφ = 0.25 rad, n_θ = 25, an odd number, so θ + π never came round; the pairs of "
+            "\"diametrically opposed approach directions\" it mentions are those of its {N}. Its rounded scan was "
+            "forgiving of a one-sided grid (a pinch and its near-twin have similar contacts); a flat-faced part is "
+            "not.")
         nominal = g["nominal"]
-        if nominal["best_Q"] > (g["best_Q"] or 0):
-            lines.append(
-                f"- **Our {{N}} is better than the paper's.** {nominal['stable']} of 12 nominal grasps are stable and "
-                f"the best has Q = {nominal['best_Q']:.3f}, above {{G_FULL}}'s best {g['best_Q']:.3f}: it pinches "
-                "across the whole 62 mm big end through the bore's centre, a pose the 5-segment wire-frame never "
-                "samples (its big-end segments are chords of the ring). The paper's {N} held unstable grasps and "
-                "its best Q (0.049) was below {G}'s (0.079). So observations 3 and 4, which compare the quality of "
-                "the best picks, test our nominal set rather than the method.")
+        lines.append(
+            f"- **{{N}} is Figure 4.2's shape and lies on the grid.** Six pinches in the top view, each from +z and "
+            f"from −z, every one a grid sample (section 1 says how each was chosen): {nominal['robust']} of 12 "
+            f"robust, {nominal['stable']} stable; a nominal grasp that is not robust has Q = −1 and is flagged, "
+            "where the previous report rated it with its failing neighbours counted as q = 0. Its best pick "
+            "through the big-end bore's centre is now a sample of {G_FULL}'s grid too, so observations 3 and 4 "
+            "compare the method's grasps with nominal grasps of the same grid.")
     sim = summary.get("sim_piles")
     if sim:
-        z = sim["sizes"]
-        verdict = ("more" if sim["mean_valid_G"] > sim["mean_valid_N"] else
-                   "fewer" if sim["mean_valid_G"] < sim["mean_valid_N"] else "as many")
-        full, gm = sim["full_set"]["mean_valid_F"], sim["mirror"]["mean_valid_GM"]
-        # The grid of this run (the grasps part records it; every grid since issue 12 is closed under the twin).
-        n_theta = int(summary.get("grasps", {}).get("parameters", {}).get("n_theta", 4))
-        n = sim["mean_valid_N"]
-        if full > n and sim["full_set"]["p"] is not None and sim["full_set"]["p"] < 0.05:
-            closing = "With the whole robust set the paper's hypothesis holds: more grasps, more valid candidates."
-        elif full >= n:
-            closing = ("The whole robust set only draws level with {N}: on these piles twelve well-chosen grasps are "
-                       "as good as our 308 generated ones.")
-        else:
-            closing = "Even the whole robust set finds fewer valid candidates than {N}."
-        lines.append(
-            f"- **Simulated piles (Table 4.4): {{G}} found {verdict} valid candidates than {{N}} "
-            f"({sim['mean_valid_G']:.2f} against {sim['mean_valid_N']:.2f} of {z['candidates']}; the paper: 8 "
-            f"against 5).** Three causes, measured: (1) our top {100 * z['top_fraction']:g} % is {z['grasps_G']} "
-            "grasps against the paper's 428, because our robust set is 16 times smaller (Table 4.2); (2) "
-            + (f"it is one-sided: the grid of the demo con-rod has n_θ = {n_theta}, an odd number, so θ + π is never "
-               "sampled and no pinch has its mirror twin (the same contacts approached from the other side; the "
-               "paper notes that such \"two grasps with diametrically opposed approach directions\" share one Q): "
-               if n_theta % 2 else
-               f"the grid is closed under the mirror twin (n_θ = {n_theta}), so both approaches of a pinch are "
-               "sampled and share one Q: ") +
-            f"{sim['approach_plus_z']} of the {z['grasps_G']} approach within 25° of the part's +z, "
-            f"{sim['approach_minus_z']} of its −z, so a con-rod lying on its −z face (about half of them) offers "
-            "those grasps only from below, while {N} has both approach directions; with the twins "
-            f"({{G+M}}, {2 * z['grasps_G']} grasps) {gm:.2f} candidates are valid, with the whole set {{G_FULL}} "
-            f"({sim['full_set']['grasps']} grasps) {full:.2f}. {closing} (3) Few candidates are valid at all (the "
-            "paper: 5 to 8 of 15): 25 con-rods fill our 400 × 300 mm bin densely, and the default gripper's "
-            "120 × 40 × 30 mm palm, wider than its 80 mm opening, must clear the neighbours too."
-            + (" Proposed fix for (2), outside this experiment: an even n_θ, or the twin of every grasp in {G_FULL}."
-               if n_theta % 2 else ""))
+        for variant in ("ground", "bin"):
+            v = sim.get(variant)
+            if not v:
+                continue
+            z = v["sizes"]
+            verdict = ("more" if v["mean_valid_G"] > v["mean_valid_N"] else
+                       "fewer" if v["mean_valid_G"] < v["mean_valid_N"] else "as many")
+            where = "on the ground plane, as the thesis ran it" if variant == "ground" else "in the walled bin"
+            lines.append(
+                f"- **Simulated piles {where} (Table 4.4): {{G}} found {verdict} valid candidates than {{N}}** "
+                f"({v['mean_valid_G']:.2f} against {v['mean_valid_N']:.2f} of {z['candidates']}, paired t-test "
+                f"p = {format_p(v['p'])}; the paper: 8 against 5). Our top {100 * z['top_fraction']:g} % is "
+                f"{z['grasps_G']} grasps against the paper's 428; the whole robust set ({v['full_set']['grasps']} "
+                f"grasps) makes {v['full_set']['mean_valid_F']:.2f} candidates valid. {v['approach_plus_z']} of "
+                f"{{G}}'s grasps approach within 25° of the part's +z and {v['approach_minus_z']} of its −z.")
     st = summary.get("stereo_piles")
     if st:
         levels = st["sizes"]["levels"]
@@ -126,8 +133,7 @@ def _discussion(summary):
             "most visible parts with their exact poses (the paper's came from eVisionFactory, with its pose errors); "
             "the bin is known; the camera is a 640 × 480 model of a Bumblebee2. Ratios {G} : {N} of the mean "
             "clear picks: " + ", ".join(f"level {L} ×{r:.1f}" for L, r in zip(levels, ratios)) +
-            " (the paper: ×9.2, ×8.2, ×7.5). η = 120 is 39 % of our robust set (the paper's: 2.4 %), so our {G} "
-            "reaches further down the ranking.")
+            " (the paper: ×9.2, ×8.2, ×7.5).")
         c = st["cycle_time"]["total"]
         lines.append(
             f"- **Cycle time.** {1000 * c['mean']:.0f} ms per cycle on average (max {1000 * c['max']:.0f} ms) on a "
@@ -140,37 +146,71 @@ def _discussion(summary):
 
 def _report_grasps(g):
     p = PAPER["table_4_2"]
-    f = g["funnel"]
-    pct = g["percent"]
-    nominal = g["nominal"]
-    return [
+    params = g["parameters"]
+    chosen = params.get("mu")
+    lines = [
         "## 1. Grasp generation (Section 4.1, Table 4.2, Figure 4.1)", "",
-        f"Parameters of Table 4.1: step {g['parameters'].get('step', 0) * 1000:g} mm, ε "
-        f"{g['parameters'].get('epsilon', 0) * 1000:g} mm, 3 × 3 × 3 stencil, γ = {g['parameters'].get('gamma')}; "
-        f"r_avg {g['parameters'].get('r_avg', 0) * 1000:.2f} mm, n_θ {g['parameters'].get('n_theta')} × n_φ "
-        f"{g['parameters'].get('n_phi')}. Generated in {g['seconds']:.1f} s on {g['threads']} threads.", "",
-        "| Table 4.2 | samples | feasible | % | stable and feasible | % | robust | % | best Q |",
-        "| --- | --- | --- | --- | --- | --- | --- | --- | --- |",
-        f"| paper | {p['samples']} | {p['feasible']} | {p['feasible_pct']} | {p['stable']} | {p['stable_pct']} | "
-        f"{p['robust']} | {p['robust_pct']} | {p['best_Q']} |",
-        f"| bestpick | {f['samples']} | {f['feasible']} | {pct['feasible']:.1f} | {f['stable']} | "
-        f"{pct['stable']:.1f} | {f['robust']} | {pct['robust']:.1f} | {g['best_Q']:.3f} |", "",
-        f"The 12 nominal grasps {{N}}: {nominal['stable']} of {nominal['count']} stable, best Q "
-        f"{nominal['best_Q']:.3f} with {{G_FULL}}'s normalisation, against {{G_FULL}}'s best {g['best_Q']:.3f}. "
-        "(The paper's {N} held unstable grasps, Q = −1, and its best, 0.049, was below {G}'s 0.079.)", "",
-        "![Figure 4.1: the robust grasps as T shapes](fig4_1_grasps.png)", ""]
+        f"Parameters of Table 4.1: step {params.get('step', 0) * 1000:g} mm, ε {params.get('epsilon', 0) * 1000:g} mm, "
+        f"3 × 3 × 3 stencil, γ = {params.get('gamma')}; μ = {chosen:g}, {params.get('cone_edges', 8)}-edge cones; "
+        f"r_avg {params.get('r_avg', 0) * 1000:.2f} mm, n_θ {params.get('n_theta')} × n_φ {params.get('n_phi')}. "
+        f"Generated in {g['seconds']:.1f} s on {g['threads']} threads.", "",
+        "μ: the thesis rated its grasps with GraspIt!, whose friction cones take μ from a table by material pair; "
+        "its static values (GraspIt! 2.x, `material.cpp`) are metal–metal 0.2, wood–metal 0.3 (wood is what a body "
+        "without a material gets) and rubber–metal 1.0. Of the thesis's feasible samples 85 % were stable "
+        "(17,367 of 20,501); the table below gives that share at each μ on our part, and rubber on metal is the "
+        "one that comes near, so the experiments rate at μ = 1.0: padded fingers on a steel con-rod.", "",
+        "| Table 4.2 | μ | samples | feasible | % | stable and feasible | % | stable of feasible | robust | % | "
+        "best Q |",
+        "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |",
+        f"| paper | ? | {p['samples']} | {p['feasible']} | {p['feasible_pct']} | {p['stable']} | {p['stable_pct']} | "
+        f"{100 * p['stable'] / p['feasible']:.1f} % | {p['robust']} | {p['robust_pct']} | {p['best_Q']} |"]
+    for row in g.get("mu_sensitivity", []):
+        f, pct = row["funnel"], row["percent"]
+        label = "**bestpick (chosen)**" if chosen is not None and abs(row["mu"] - chosen) < 1e-9 else "bestpick"
+        best = f"{row['best_Q']:.3f}" if row["best_Q"] is not None else "n/a"
+        lines.append(f"| {label} | {row['mu']:g} | {f['samples']} | {f['feasible']} | {pct['feasible']:.1f} | "
+                     f"{f['stable']} | {pct['stable']:.1f} | {row['stable_of_feasible']:.1f} % | {f['robust']} | "
+                     f"{pct['robust']:.1f} | {best} |")
+    nominal = g["nominal"]
+    lines += ["", "Q is normalised per set (q̂ = q / max q, r̂ = r / max r over that μ's robust set), so best-Q "
+              "values compare within a row, not across rows.", "",
+              f"The 12 nominal grasps {{N}} (Figure 4.2: six pinches drawn in the top view, each approached from +z "
+              f"and from −z along the thickness axis; every one a sample of the grid, its pinch θ = 0 or π and its "
+              f"approach φ = π/2 on the rod-axis segment, at the grid position nearest its station): "
+              f"{nominal['stable']} of {nominal['count']} stable, {nominal['robust']} robust. A nominal grasp that "
+              "is not robust is reported as such and has Q = −1 (the thesis's Q, Eq. 3.2, is normalised over the "
+              "robust set and rates nothing else); its q and r are kept, r over the stencil with failing "
+              "neighbours counted as q = 0.", "",
+              "| nominal grasp | feasible | stable | robust | q | r | Q |", "| --- | --- | --- | --- | --- | --- | --- |"]
+    for row in nominal.get("grasps", []):
+        lines.append(f"| {row['name']} | {'yes' if row['feasible'] else 'no'} | {'yes' if row['stable'] else 'no'} | "
+                     f"{'yes' if row['robust'] else '**no**'} | {row['q']:.4f} | {row['r']:.3g} | {_q(row['Q'])} |")
+    lines += ["", "How each station was chosen (the pinch across the rod, along the part's y; x along the rod axis, "
+                  "the big-end bore's centre at 0): behind the big-end bore's centre at half the ring's mid-radius "
+                  "(−13.75 mm, snapped to −15 mm); through the big-end bore's centre (0, on the grid); at the centre of "
+                  "mass (snapped to the nearest grid position); the shank's middle between the bosses (60.5 mm, "
+                  "snapped to 60 mm); through the small-end bore's centre (105 mm, on the grid); in front of it at half "
+                  "the small ring's mid-radius (111.25 mm, snapped to 111 mm). Radial pinches through a ring, the "
+                  "other arrows a top view can draw, are not on the list: with the gripper's 80 mm opening the "
+                  "finger in the bore lands on the ring's far side, so every one of them is infeasible.", "",
+              "![Figure 4.1: the robust grasps as T shapes](fig4_1_grasps.png)", ""]
+    return lines
 
 
-def _report_sim(s):
+def _report_sim(sim):
     p3, p4 = PAPER["table_4_3"], PAPER["table_4_4"]
-    z = s["sizes"]
-    return [
+    first = sim.get("ground") or sim.get("bin")
+    z = first["sizes"]
+    lines = [
         "## 2. Simulated piles (Section 4.2.1, Tables 4.3–4.4, Figure 4.3)", "",
         "Exact meshes at the simulated poses, no camera: `PileModel.from_parts` holds every part of the pile and "
-        f"the bin (floor and walls); `plan_picks(..., candidates=<the last {z['candidates']} dropped>, "
-        "clearance=[1])` sweeps the candidates; a "
-        "candidate is valid when at least one grasp is collision-free. Clearance level 1 (no buffer) because the "
-        "earlier work this section reproduces had no clearance computation and the poses are exact.", "",
+        f"what it lies on; `plan_picks(..., candidates=<the last {z['candidates']} dropped>, clearance=[1])` sweeps "
+        "the candidates; a candidate is valid when at least one grasp is collision-free. Clearance level 1 (no "
+        "buffer) because the earlier work this section reproduces had no clearance computation and the poses are "
+        "exact. Two variants of the same seeds: **ground**, as the thesis ran it (\"we checked for collisions with "
+        "the ground plane and all other parts in the pile\"): the parts released over 400 × 300 mm onto a "
+        "1.6 × 1.6 m floor whose walls no part comes near (the run checks it), so only the plane and the other "
+        "parts are ever hit; and **bin**, the default 400 × 300 × 120 mm walled bin, the realistic case.", "",
         "| Table 4.3 | piles | parts per pile | candidates per pile | top robust grasps | grasps used {G} / {N} |",
         "| --- | --- | --- | --- | --- | --- |",
         f"| paper | {p3['piles']} | {p3['parts']} | {p3['candidates']} | 10 % | {p3['grasps']} / 12 |",
@@ -178,25 +218,36 @@ def _report_sim(s):
         f"{z['grasps_G']} / {z['grasps_N']} |", "",
         "| Table 4.4 | mean valid candidates {G} | mean valid candidates {N} | paired t-test p |",
         "| --- | --- | --- | --- |",
-        f"| paper | {p4['valid_G']} | {p4['valid_N']} | {p4['p']:.3g} |",
-        f"| bestpick | {s['mean_valid_G']:.2f} (σ {s['std_valid_G']:.2f}) | {s['mean_valid_N']:.2f} "
-        f"(σ {s['std_valid_N']:.2f}) | {format_p(s['p'])} (t = {s['t'] if s['t'] is None else round(s['t'], 2)}, "
-        f"{s['df']} dof) |", "",
-        f"{{G}} found more valid candidates than {{N}} in {s['piles_G_more']} piles, as many in {s['piles_equal']}, "
-        f"fewer in {s['piles_N_more']}. A candidate had {s['mean_clear_grasps_per_candidate_G']:.1f} clear grasps "
-        f"of {{G}} on average and {s['mean_clear_grasps_per_candidate_N']:.1f} of {{N}} (the earlier work's rating). "
-        f"Dropping the piles took {s['simulation_seconds'] / 60:.1f} min of simulation (cached for reruns); "
-        f"planning one pile {1000 * s['planning_seconds_mean']:.0f} ms.", "",
-        "![Figure 4.3: valid candidates of a simulated pile](fig4_3_sim_pile.png)", "",
-        f"Diagnosis beyond the paper — {{G}} with its mirror twins ({{G+M}}: each of the {z['grasps_G']} grasps also "
-        "turned by π about its pinch axis, the same contacts approached from the other side; "
-        f"{s['mirror']['stable']} of {s['mirror']['grasps']} twins are stable): mean valid candidates "
-        f"{s['mirror']['mean_valid_GM']:.2f} (σ {s['mirror']['std_valid_GM']:.2f}) against {{N}}'s "
-        f"{s['mean_valid_N']:.2f}, paired t-test p = {format_p(s['mirror']['p'])}; more than {{N}} in "
-        f"{s['mirror']['piles_GM_more']} piles, fewer in {s['mirror']['piles_GM_fewer']}. With the whole robust set "
-        f"{{G_FULL}} ({s['full_set']['grasps']} grasps) instead of its top {100 * z['top_fraction']:g} %: "
-        f"{s['full_set']['mean_valid_F']:.2f} valid candidates (paired t-test against {{N}}: p = "
-        f"{format_p(s['full_set']['p'])}).", ""]
+        f"| paper (ground plane) | {p4['valid_G']} | {p4['valid_N']} | {p4['p']:.3g} |"]
+    for variant, label in (("ground", "bestpick, ground plane"), ("bin", "bestpick, walled bin")):
+        s = sim.get(variant)
+        if s:
+            lines.append(f"| {label} | {s['mean_valid_G']:.2f} (σ {s['std_valid_G']:.2f}) | {s['mean_valid_N']:.2f} "
+                         f"(σ {s['std_valid_N']:.2f}) | {format_p(s['p'])} (t = "
+                         f"{s['t'] if s['t'] is None else round(s['t'], 2)}, {s['df']} dof) |")
+    lines.append("")
+    for variant in ("ground", "bin"):
+        s = sim.get(variant)
+        if not s:
+            continue
+        lines += [
+            f"*{variant}*: {{G}} found more valid candidates than {{N}} in {s['piles_G_more']} piles, as many in "
+            f"{s['piles_equal']}, fewer in {s['piles_N_more']}. A candidate had "
+            f"{s['mean_clear_grasps_per_candidate_G']:.1f} clear grasps of {{G}} on average and "
+            f"{s['mean_clear_grasps_per_candidate_N']:.1f} of {{N}} (the earlier work's rating); with the whole "
+            f"robust set {{G_FULL}} ({s['full_set']['grasps']} grasps) {s['full_set']['mean_valid_F']:.2f} candidates "
+            f"are valid (paired t-test against {{N}}: p = {format_p(s['full_set']['p'])}). The nearest part kept "
+            f"{1000 * s['min_wall_margin']:.0f} mm from the walls. Dropping the piles took "
+            f"{s['simulation_seconds'] / 60:.1f} min of simulation (cached for reruns); planning one pile "
+            f"{1000 * s['planning_seconds_mean']:.0f} ms.", ""]
+    lines += ["![Figure 4.3: valid candidates of a simulated pile on the ground plane](fig4_3_sim_pile.png)", "",
+              "![The same in the walled bin](fig4_3_sim_pile_bin.png)", ""]
+    tw = sim.get("twins")
+    if tw:
+        lines += [f"{{G}}'s mirror twins (each grasp turned by π about its pinch axis, the same contacts approached "
+                  f"from the other side): {tw['stable']} of {tw['grasps']} stable, {tw['robust']} robust; the grid "
+                  "samples them itself (n_θ = 4K), so {G_FULL} holds every robust twin.", ""]
+    return lines
 
 
 def _report_stereo(s, figures):
