@@ -91,9 +91,9 @@ def cmd_info(args):
 
 
 def cmd_make_conrod(args):
-    files = save_conrod_files(args.output)
-    print(f"wrote {files.part} ({files.mesh.num_faces} triangles), {files.wireframe} and {files.nominal} "
-          "(12 nominal grasps)")
+    files = save_conrod_files(args.output, style=args.style)
+    print(f"wrote {files.part} ({args.style}, {files.mesh.num_faces} triangles), {files.wireframe} and "
+          f"{files.nominal} (12 nominal grasps)")
     return 0
 
 
@@ -509,8 +509,9 @@ def cmd_demo(args):
         print(f"time: {demo.generation_seconds:.2f} s on {bestpick.get_num_threads()} threads; "
               f"best Q {grasps.Q[0]:.4f}")
     nominal = demo.nominal
-    print(f"nominal grasps: {int((nominal.Q >= 0).sum())} of {len(nominal)} stable, best Q {max(nominal.Q):.4f} "
-          f"(generated set: {len(grasps)} robust grasps, best Q {grasps.Q[0]:.4f})")
+    stable = int(((nominal.q > 0) & nominal.feasible).sum())
+    print(f"nominal grasps: {stable} of {len(nominal)} stable, {int(nominal.robust.sum())} robust (Q -1 if not), "
+          f"best Q {max(nominal.Q):.4f} (generated set: {len(grasps)} robust grasps, best Q {grasps.Q[0]:.4f})")
 
     picks, scene = demo.cycle.picks, demo.cycle.scene
     print(f"\nonline: one cycle on the demo pile ({demo.scene_path.parent.name}: 13 con-rods, 3 candidates, "
@@ -862,6 +863,9 @@ def build_parser():
 
     p = sub.add_parser("make-conrod", help="write the parametric demo con-rod and its wire-frame")
     p.add_argument("-o", "--output", required=True, help="output folder")
+    p.add_argument("--style", choices=("filleted", "sharp"), default="filleted",
+                   help="filleted (default: rounded edges, blended bosses, draft; what data/conrod ships) or sharp "
+                        "(the first version's sharp-edged 2.5-D solid)")
     p.set_defaults(run=cmd_make_conrod)
 
     p = sub.add_parser("generate", help="the ranked robust grasp set of a part (offline, DESIGN §4)")

@@ -10,6 +10,7 @@ from typing import List, Optional
 import bestpick
 from bestpick import nominal as _nominal
 from bestpick._outputs import StagedOutputs, output_folder
+from bestpick.experiments.config import MU as _MU  # the friction the demo part is rated with (README, issue 16)
 from bestpick.parts import record_part_file
 
 __all__ = ["ConrodFiles", "DemoResult", "run_demo", "save_conrod_files"]
@@ -25,16 +26,19 @@ class ConrodFiles:
     nominal: Path  # nominal.json, the 12 nominal grasps (format bestpick.grasp_poses)
 
 
-def save_conrod_files(folder):
+def save_conrod_files(folder, style="filleted"):
     """Writes the parametric demo con-rod (conrod.ply), its wire-frame (wireframe.json) and its nominal grasps
-    (nominal.json) into `folder`, made when missing: the three files or none. They are the files data/conrod ships,
-    byte for byte. Returns :class:`ConrodFiles`."""
+    (nominal.json) into `folder`, made when missing: the three files or none. `style` is "filleted" (the default:
+    the files data/conrod ships, byte for byte) or "sharp" (the first version's sharp-edged part). Returns
+    :class:`ConrodFiles`."""
+    params = _nominal.conrod_params(style)
     out = output_folder(folder)
-    files = ConrodFiles(bestpick.make_conrod(), out / "conrod.ply", out / "wireframe.json", out / "nominal.json")
+    files = ConrodFiles(bestpick.make_conrod(params), out / "conrod.ply", out / "wireframe.json", out / "nominal.json")
     with StagedOutputs() as outputs:
         files.mesh.save(str(outputs.path(files.part)))
-        bestpick.conrod_wireframe().save(str(outputs.path(files.wireframe)))
-        _nominal.save_grasp_poses(_nominal.conrod_nominal_poses(), outputs.path(files.nominal))
+        bestpick.conrod_wireframe(params).save(str(outputs.path(files.wireframe)))
+        _nominal.save_grasp_poses(_nominal.conrod_nominal_poses(params, mesh=files.mesh),
+                                  outputs.path(files.nominal))
     return files
 
 
@@ -66,14 +70,16 @@ def _cached_grasps(path, part, gripper):
         cached = bestpick.GraspSet.load(str(path))
     except bestpick.InputError:
         return None
-    if cached.part_hash == bestpick.content_hash(part) and cached.gripper_hash == bestpick.content_hash(gripper):
+    if (cached.part_hash == bestpick.content_hash(part) and cached.gripper_hash == bestpick.content_hash(gripper)
+            and cached.parameters["mu"] == _MU):
         return cached
     return None
 
 
 def run_demo(output="bestpick-demo"):
     """The whole pipeline on the shipped data, into the folder `output` (made when missing): the demo con-rod and
-    its ranked robust grasp set (defaults of generate_grasps, cached in grasps.json after the first run), the
+    its ranked robust grasp set (defaults of generate_grasps but μ = 1.0, GraspIt!'s rubber on metal, as the
+    experiments rate it; cached in grasps.json after the first run), the
     nominal grasps evaluated alike (nominal_evaluated.json), the grasp set's picture (grasps.png), and one
     bin-picking cycle on the demo pile (picks.json) with a picture of its best picks (best.png). The results after
     the cached grasp set are renamed into place together: a failure leaves none of them. Needs matplotlib (the
@@ -91,7 +97,7 @@ def run_demo(output="bestpick-demo"):
     cached, seconds = grasps is not None, None
     if not cached:
         start = time.perf_counter()
-        grasps = bestpick.generate_grasps(part=part, wireframe=wireframe, gripper=gripper)
+        grasps = bestpick.generate_grasps(part=part, wireframe=wireframe, gripper=gripper, mu=_MU)
         seconds = time.perf_counter() - start
         record_part_file(grasps, part_path, "m")
         grasps.save(str(grasps_path))

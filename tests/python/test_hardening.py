@@ -2,6 +2,7 @@
 PLY, a PLY cut inside its header, counts of 10^9, an OBJ vertex written "1,5" give one line and exit 2, at once."""
 
 import random
+import re
 
 import bestpick
 from test_cli import run_cli
@@ -44,7 +45,8 @@ def test_counts_and_numbers_that_used_to_hang_are_refused_at_once(tmp_path):
     ply = _demo_ply()
     cases = {
         "cut-header.ply": ply[:ply.index(b"end_header") - 1],
-        "billion.ply": ply.replace(b"element vertex 948", b"element vertex 1000000000", 1),
+        # The shipped part's own vertex count (whatever it is) replaced by a billion.
+        "billion.ply": re.sub(rb"element vertex \d+", b"element vertex 1000000000", ply, count=1),
         "comma.obj": b"v 0 0 0\nv 1,5 0 0\nv 0 1 0\nf 1 2 3\n",
         "billion.off": b"OFF\n1000000000 1000000000 0\n0 0 0\n",
     }

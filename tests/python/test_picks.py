@@ -133,7 +133,9 @@ def test_one_cycle_and_one_writer_on_every_path(demo, tmp_path):
 
     timings = [doc.pop("timing") for doc in (from_cli, from_run_cycle, from_python)]
     assert from_cli == from_run_cycle == from_python
-    assert len(from_cli["picks"]) > 10
+    # The demo pile regenerated with the filleted part (issue 16): 3 clear picks among this set's top 120 (the
+    # whole set finds many more), against more than 10 on the sharp part's pile.
+    assert len(from_cli["picks"]) >= 3
     # The stages: reading the scene and the grasps, the pile model's, the sweep (and the command's total).
     assert list(timings[1]) == [name for name, _ in cycle.stages]
     assert [name for name, _ in cycle.stages][:2] == ["read scene.json", "read grasps"]
@@ -216,8 +218,10 @@ def test_eta_counts_the_grasps_within_the_approach_cone(demo, tmp_path):
 
     grasps, pile, gripper = demo
     view = [0.0, 0.0, 1.0]
-    unfiltered = bestpick.plan_picks(grasps, pile, gripper, eta=20)
-    coned = bestpick.plan_picks(grasps, pile, gripper, eta=20, approach_axis=view, approach_half_angle=math.radians(30))
+    # eta 60: on the demo pile regenerated with the filleted part (issue 16) no grasp among the first 20 reachable
+    # ones is clear; among the first 60 there are (it was 20 on the sharp part's pile).
+    unfiltered = bestpick.plan_picks(grasps, pile, gripper, eta=60)
+    coned = bestpick.plan_picks(grasps, pile, gripper, eta=60, approach_axis=view, approach_half_angle=math.radians(30))
     n = len(grasps)
     for i in range(pile.num_instances):
         reachable, filtered = coned["reachable_per_candidate"][i], coned["filtered_per_candidate"][i]
@@ -226,10 +230,10 @@ def test_eta_counts_the_grasps_within_the_approach_cone(demo, tmp_path):
     # Every pick approaches within the cone, and the sweep checked eta reachable grasps per candidate.
     approach = np.asarray(coned["camera_from_gripper"])[:, :3, 2]
     assert len(approach) > 0 and np.all(approach @ np.asarray(view) >= math.cos(math.radians(30)) - 1e-12)
-    assert coned["checks"] >= 20 * pile.num_instances
+    assert coned["checks"] >= 60 * pile.num_instances
     grasps.save(str(tmp_path / "grasps.json"))
     result = run_cli("pick", "--grasps", tmp_path / "grasps.json", "--scene", DEMO_SCENE, "-o", tmp_path / "p.json",
-                     "--eta", "20", "--approach-cone", "30deg")
+                     "--eta", "60", "--approach-cone", "30deg")
     assert result.returncode == 0, result.stderr
     assert "reachable grasps per candidate" in result.stdout
     written = json.loads((tmp_path / "p.json").read_text())
