@@ -142,7 +142,9 @@ def test_a_grid_beyond_the_budget_is_refused_with_its_count(capsys, tmp_path):
     out = tmp_path / "grasps.json"
     base = ["generate", "--part", PART, "--wireframe", WIREFRAME, "-o", str(out)]
     line = refusal(capsys, base + ["--angle-step", "1e-6"])
-    assert "the grid would have 1.36e+15 samples, more than the limit of 50000000" in line, line  # 276 × 4.9e12
+    # The shipped wire-frame of the filleted part (issue 16, the whole rod axis: 277 mm of segments); 1.36e+15 on the
+    # sharp part's 203 mm.
+    assert "the grid would have 1.86e+15 samples, more than the limit of 50000000" in line, line
     assert "(Δd = 3 mm now) or angle step (1e-06 rad now) (--step, --angle-step)" in line, line
     line = refusal(capsys, base + ["--step", "0.1mm"])
     assert "more than the limit of 50000000: choose a larger step (Δd = 0.1 mm now)" in line, line

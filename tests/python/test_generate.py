@@ -128,7 +128,7 @@ def test_cli_generate_and_evaluate(tmp_path):
     # The form, without a reference: Q is normalised over the nominal set itself.
     result = run_cli("evaluate", "--part", part, "--grasps", str(bestpick.data_path("conrod/nominal.json")))
     assert result.returncode == 0, result.stderr
-    assert "normalised over these grasps" in result.stdout and "shank across width" in result.stdout
+    assert "normalised over these grasps" in result.stdout and "shank middle across" in result.stdout
     picture = tmp_path / "grasps.png"
     result = run_cli("show-grasps", str(out), "-o", str(picture), "--wireframe",
                      str(bestpick.data_path("conrod/wireframe.json")))

@@ -27,13 +27,15 @@ def _report(summary):
         + f", {run['threads']} threads, {run['started']} UTC, {run['seconds'] / 60:.1f} min"
         + (" — **quick sizes** (the test suite's), not the paper's" if run["quick"] else "") + ".",
         ""]
-    dropped = [p for key in ("sim_piles", "stereo_piles") for p in summary.get(key, {}).get("piles", [])]
+    sim = summary.get("sim_piles", {})
+    dropped = [p for variant in ("ground", "bin") for p in sim.get(variant, {}).get("piles", [])]
+    dropped += summary.get("stereo_piles", {}).get("piles", [])
     if dropped:
         cached = sum(1 for p in dropped if p.get("cached"))
         minutes = sum(p["simulation_seconds"] for p in dropped) / 60
         lines += [f"{len(dropped)} dropped piles, {cached} of them read from the pile cache; dropping them took "
-                  f"{minutes:.0f} min of MuJoCo simulation in all (when each was first made), not counted in the "
-                  "time above.", ""]
+                  f"{minutes:.1f} min of MuJoCo simulation in all (when each was first made, in "
+                  f"{run.get('workers', 1)} parallel processes), not counted in the time above.", ""]
     g = summary.get("grasps", {})
     part = g.get("part")
     part_text = (f"{' × '.join(f'{e:.0f}' for e in part['extents_mm'])} mm, {part['triangles']} triangles"
@@ -43,7 +45,7 @@ def _report(summary):
         f"Inputs: the demo con-rod (`data/conrod/conrod.ply`, filleted: rounded edges, blended bosses, 3° draft; "
         f"{part_text}) and its {segments}-segment wire-frame, the default gripper (`data/grippers/default.json`: "
         "80 mm opening, 10 × 20 × 45 mm fingers, 120 × 40 × 30 mm palm), μ = "
-        f"{run.get('mu', 0.5):g} (GraspIt!'s rubber on metal, section 1), piles dropped in MuJoCo onto a ground plane "
+        f"{run.get('mu', 0.5):.1f} (GraspIt!'s rubber on metal, section 1), piles dropped in MuJoCo onto a ground plane "
         "and into the default bin (400 × 300 × 120 mm), stereo pairs rendered by bestpick's active-stereo ray "
         "caster (640 × 480, fx 811 px, baseline 0.12 m, 1 m above the floor). The paper used a laser-scanned "
         "con-rod, its own gripper, a Bumblebee2 and real piles.",
@@ -151,7 +153,7 @@ def _report_grasps(g):
     lines = [
         "## 1. Grasp generation (Section 4.1, Table 4.2, Figure 4.1)", "",
         f"Parameters of Table 4.1: step {params.get('step', 0) * 1000:g} mm, ε {params.get('epsilon', 0) * 1000:g} mm, "
-        f"3 × 3 × 3 stencil, γ = {params.get('gamma')}; μ = {chosen:g}, {params.get('cone_edges', 8)}-edge cones; "
+        f"3 × 3 × 3 stencil, γ = {params.get('gamma')}; μ = {chosen:.1f}, {params.get('cone_edges', 8)}-edge cones; "
         f"r_avg {params.get('r_avg', 0) * 1000:.2f} mm, n_θ {params.get('n_theta')} × n_φ {params.get('n_phi')}. "
         f"Generated in {g['seconds']:.1f} s on {g['threads']} threads.", "",
         "μ: the thesis rated its grasps with GraspIt!, whose friction cones take μ from a table by material pair; "
@@ -245,8 +247,9 @@ def _report_sim(sim):
     tw = sim.get("twins")
     if tw:
         lines += [f"{{G}}'s mirror twins (each grasp turned by π about its pinch axis, the same contacts approached "
-                  f"from the other side): {tw['stable']} of {tw['grasps']} stable, {tw['robust']} robust; the grid "
-                  "samples them itself (n_θ = 4K), so {G_FULL} holds every robust twin.", ""]
+                  f"from the other side, the palm on the other side), evaluated by pose: {tw['stable']} of "
+                  f"{tw['grasps']} feasible and stable, {tw['robust']} robust. The grid samples every twin itself "
+                  "(n_θ = 4K), so those that are robust are in {G_FULL} already.", ""]
     return lines
 
 

@@ -103,6 +103,6 @@ def run_sim_piles(ctx):
     out = {variant: _run_variant(ctx, variant, sets, candidates) for variant in VARIANTS}
     twins = mirror_twins(ctx, top)
     # Since the grid is closed under the twin, {G}'s twins are generated samples: how many of them are in {G} too.
-    out["twins"] = {"grasps": len(twins), "stable": int((np.asarray(twins.q) > 0).sum()),
+    out["twins"] = {"grasps": len(twins), "stable": int(((np.asarray(twins.q) > 0) & np.asarray(twins.feasible)).sum()),
                     "robust": int(np.asarray(twins.robust).sum())}
     return out
