@@ -266,8 +266,9 @@ def _report_stereo(s, figures):
         "| --- | --- | --- | --- | --- | --- |",
         f"| paper | {p5['piles']} | {p5['parts']} | {p5['candidates']} | {p5['eta']} | {p5['levels']} |",
         f"| bestpick | {z['piles']} | {z['parts']} | {z['candidates']} | {z['eta']} | {len(levels)} |", "",
-        "Table 4.7: clear picks and Q of the best pick per pile (x = the best pick is unstable, Q = −1; n/a = no "
-        "clear pick).", "",
+        "Table 4.7: clear picks and Q of the best pick per pile (x = the best pick has Q = −1: it is not robust, "
+        "i.e. unstable, the paper's x, or stable with an infeasible or unstable stencil neighbour; n/a = no clear "
+        "pick). Observation 4 below counts both kinds as the paper's \"unstable\".", "",
         "| pile | " + " | ".join(f"L{L} {{N}} # | L{L} {{N}} Q | L{L} {{G}} # | L{L} {{G}} Q" for L in levels) + " |",
         "| --- " * (1 + 4 * len(levels)) + "|"]
     for i, p in enumerate(s["piles"]):

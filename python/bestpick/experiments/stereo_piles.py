@@ -289,7 +289,8 @@ def check_observations(piles, levels, summary):
                               "was unstable.",
         "holds": not exceptions,
         "detail": (f"{n_more} (pile, level) cases where {{N}} found more picks"
-                   + (f", {n_more - len(exceptions)} of them with an unstable best {{N}} pick" if n_more else "")
+                   + (f", {n_more - len(exceptions)} of them with a best {{N}} pick of Q = −1 (not robust)" if n_more
+                      else "")
                    + (": exceptions " + ", ".join(exceptions[:8]) + (" ..." if len(exceptions) > 8 else "")
                       if exceptions else "")),
         "vacuous": n_more == 0})
