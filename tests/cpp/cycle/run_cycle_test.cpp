@@ -47,7 +47,9 @@ TEST_F(DemoCycle, GivesThePicksOfTheStepsTakenOneByOne) {
   const pile::PileModel pile = io::PileModelFromScene(scene);
   const picks::PickResult expected = picks::PlanPicks(*grasps_, pile, gripper);
   ASSERT_EQ(result.picks.picks.size(), expected.picks.size());
-  ASSERT_GT(expected.picks.size(), 10u);
+  // The demo pile regenerated with the filleted part (issue 16) has 3 clear picks among this set's top 120 (more
+  // than 10 on the sharp part's pile); the comparison below is pick by pick all the same.
+  ASSERT_GE(expected.picks.size(), 3u);
   for (size_t i = 0; i < expected.picks.size(); ++i) {
     EXPECT_EQ(result.picks.picks[i].candidate, expected.picks[i].candidate);
     EXPECT_EQ(result.picks.picks[i].grasp, expected.picks[i].grasp);
@@ -80,8 +82,11 @@ TEST_F(DemoCycle, ASceneInMemoryGivesTheSamePicks) {
 TEST_F(DemoCycle, ThePicksFileRecordsTheCycle) {
   const mesh::PartModel model(*part_);
   CycleOptions options;
-  options.picks.eta = 60;
+  // eta 300: on the demo pile regenerated with the filleted part (issue 16) the top 60 grasps (the sharp part's
+  // pile had picks there) give no clear pick, the top 300 give 8.
+  options.picks.eta = 300;
   const CycleResult result = RunCycle(scene_path, *grasps_, gripper, options, &model);
+  ASSERT_FALSE(result.picks.picks.empty());
   const std::string path = dir.file("picks.json");
   SaveCycle(result, options, *grasps_, "grasps.json", path, {{"total", 0.25}});
   const nlohmann::json doc = nlohmann::json::parse(ReadFile(path));
@@ -89,7 +94,7 @@ TEST_F(DemoCycle, ThePicksFileRecordsTheCycle) {
   EXPECT_EQ(doc["version"], 1);
   EXPECT_EQ(doc["scene"], scene_path);
   EXPECT_EQ(doc["grasps"], "grasps.json");
-  EXPECT_EQ(doc["options"]["eta"], 60);
+  EXPECT_EQ(doc["options"]["eta"], 300);
   EXPECT_EQ(doc["picks"].size(), result.picks.picks.size());
   EXPECT_EQ(doc["candidates"].size(), result.scene.candidates.size());
   for (size_t c = 0; c < result.scene.candidates.size(); ++c) {
@@ -133,7 +138,7 @@ TEST_F(DemoCycle, AnAllInvalidDepthMapGivesZeroPicksAndSaysWhy) {
 TEST_F(DemoCycle, ContentHashesAreComputedOnceAndStable) {
   const mesh::PartModel model(*part_);
   EXPECT_EQ(model.content_hash(), quality::ContentHash(*part_));
-  EXPECT_EQ(model.content_hash(), "fnv1a64:ebb07212eb65189a");
+  EXPECT_EQ(model.content_hash(), "fnv1a64:ef4f4e4e5e05a8e6");  // the filleted demo part (issue 16)
   EXPECT_EQ(quality::ContentHash(gripper), "fnv1a64:5da8548251f4324f");
   EXPECT_EQ(grasps_->part_hash, model.content_hash());
 }

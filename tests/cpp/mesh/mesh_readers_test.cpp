@@ -2,6 +2,7 @@
 // a reason, never a crash or a hang; every valid form loads as before.
 #include "mesh/mesh_readers_internal.hpp"
 
+#include <algorithm>
 #include <cstring>
 #include <random>
 #include <string>
@@ -32,7 +33,7 @@ std::string DemoPly() { return ReadFile(testing::ProjectData("conrod/conrod.ply"
 
 TEST(MeshReaders, TheDemoPartLoadsAsBefore) {
   // The shipped con-rod is written by SaveMesh (binary PLY, float64 of float32 values): it reads back exactly.
-  const TriangleMesh conrod = MakeConrod();
+  const TriangleMesh conrod = MakeConrod(ConrodParams::Demo());  // the filleted part (issue 16)
   const RawMesh raw = ReadMeshBytes(DemoPly(), ".ply", "conrod.ply");
   ASSERT_EQ(raw.vertices.size(), 3u * conrod.num_vertices());
   ASSERT_EQ(raw.triangles.size(), 3u * conrod.num_faces());
@@ -40,12 +41,14 @@ TEST(MeshReaders, TheDemoPartLoadsAsBefore) {
   EXPECT_EQ(std::memcmp(raw.triangles.data(), conrod.faces().data(), raw.triangles.size() * 4), 0);
 }
 
-// Truncated anywhere (every byte of the header, every 37th of the body): refused, never a crash or a hang.
+// Truncated anywhere (every byte of the header, about 1300 cuts spread over the body: every 37th byte of the sharp
+// part's 47 kB, every ~950th of the filleted part's 1.2 MB, issue 16): refused, never a crash or a hang.
 TEST(MeshReaders, TruncatedPlyIsRefusedEverywhere) {
   const std::string ply = DemoPly();
   const std::size_t header = ply.find("end_header") + 11;
+  const std::size_t stride = std::max<std::size_t>(37, (ply.size() - header) / 1300) | 1;
   int refused = 0;
-  for (std::size_t cut = 0; cut < ply.size(); cut += cut < header + 16 ? 1 : 37) {
+  for (std::size_t cut = 0; cut < ply.size(); cut += cut < header + 16 ? 1 : stride) {
     EXPECT_FALSE(Reads(ply.substr(0, cut), ".ply")) << cut;
     ++refused;
   }
@@ -54,7 +57,7 @@ TEST(MeshReaders, TruncatedPlyIsRefusedEverywhere) {
   BESTPICK_EXPECT_THROWS_MESSAGE(ReadMeshBytes(ply.substr(0, 100), ".ply", "cut.ply"), InputError,
                                  "^cut.ply: not a readable mesh \\(the PLY header has no end_header line");
   BESTPICK_EXPECT_THROWS_MESSAGE(ReadMeshBytes(ply.substr(0, ply.size() - 5), ".ply", "cut.ply"), InputError,
-                                 "cut.ply: not a readable mesh \\(the file ends in element 'face' entry 1899 of 1900");
+                                 "cut.ply: not a readable mesh \\(the file ends in element 'face' entry 49731 of 49732");
 }
 
 // Bit flips in the header and the faces (a fixed seed): every outcome is a mesh or an InputError.
