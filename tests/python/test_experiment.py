@@ -273,3 +273,18 @@ def test_parallel_piles_are_the_sequential_ones_and_a_rerun_resumes(tmp_path):
     assert [row[0] for row in yielded] == seeds and all(row[3] for row in yielded)
     with pytest.raises(bestpick.InputError, match="workers"):
         piles.simulate_piles(part, bin, [99], parts, cache_dir=parallel, workers=0)
+
+
+def test_parallel_piles_from_a_script_read_on_stdin(tmp_path):
+    # A spawned worker re-imports the main module, which a script piped to `python -` does not have: the piles are
+    # then dropped in the parent, one after the other, instead of the pool breaking.
+    pytest.importorskip("mujoco")
+    pytest.importorskip("coacd")
+    script = (
+        "import bestpick\n"
+        "from bestpick.experiments import piles\n"
+        "part = bestpick.Mesh.load(str(bestpick.data_path('conrod/conrod.ply')))\n"
+        f"print(piles.simulate_piles(part, bestpick.Bin(), [1, 2], 1, cache_dir={str(tmp_path)!r}, workers=2))\n")
+    result = subprocess.run([sys.executable, "-"], input=script, capture_output=True, text=True)
+    assert result.returncode == 0, result.stderr
+    assert result.stdout.strip() == "[1, 2]"

@@ -5,6 +5,7 @@ import hashlib
 import json
 import multiprocessing
 import os
+import sys
 import time
 from pathlib import Path
 
@@ -131,6 +132,11 @@ def simulate_piles(mesh, bin, seeds, parts, cache_dir=None, workers=None, drop_a
                                                                             drop_area)) is None]
     if not missing:
         return []
+    # A spawned worker imports the parent's main module again; one read from stdin (`python - < script`) has no
+    # file to import, so its piles are dropped here, one after the other (the same piles).
+    main_file = getattr(sys.modules.get("__main__"), "__file__", None)
+    if main_file is not None and not os.path.isfile(main_file):
+        workers = 1
     if workers == 1 or len(missing) == 1:
         for seed in missing:
             try:
