@@ -1159,6 +1159,14 @@ def main(argv=None):
             return 1
         print(f"bestpick: error: {e.filename}: {_one_line(e.strerror or e)}", file=sys.stderr)
         return 2
+    except ImportError as e:
+        # An optional extra that is not installed (the bare wheel has no matplotlib or MuJoCo): not a bug, and its
+        # message says what to install. Any other import failure is one.
+        if "pip install" in str(e):
+            print(f"bestpick: error: {_command_of(argv)}: {_one_line(e)}", file=sys.stderr)
+        else:
+            print(f"bestpick: internal error: {type(e).__name__}: {_one_line(e)}", file=sys.stderr)
+        return 1
     except Exception as e:  # a bug: say so in one line, exit 1
         print(f"bestpick: internal error: {type(e).__name__}: {_one_line(e)}", file=sys.stderr)
         return 1

@@ -88,3 +88,15 @@ def test_the_command_line_loads_without_the_optional_packages():
     assert "demo" in run.stdout and "experiment" in run.stdout
     run = bare("experiment", "--help")
     assert run.returncode == 0, run.stderr
+
+
+def test_a_picture_command_without_matplotlib_says_what_to_install(tmp_path, box_stl):
+    """show-grasps draws with matplotlib: without it, one line naming the extra to install, not an internal error."""
+    made = bare("generate", "--part", str(box_stl), "--unit", "mm", "-o", str(tmp_path / "g.json"))
+    assert made.returncode == 0, made.stderr
+    result = bare("show-grasps", str(tmp_path / "g.json"), "-o", str(tmp_path / "g.png"))
+    assert result.returncode == 1, result.stderr
+    lines = result.stderr.strip().splitlines()
+    assert len(lines) == 1 and lines[0].startswith("bestpick: error: show-grasps:"), result.stderr
+    assert "bestpick[plot]" in lines[0] and "internal error" not in lines[0]
+    assert not (tmp_path / "g.png").exists()
