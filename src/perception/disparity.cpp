@@ -61,12 +61,7 @@ void SgbmParameters::Validate(const std::string& what) const {
 
 ImageF ComputeDisparity(const ImageU8& left, const ImageU8& right, const SgbmParameters& parameters) {
   parameters.Validate();
-  if (left.size() == 0 || right.size() == 0) throw InputError("stereo pair: the images are empty");
-  if (left.rows() != right.rows() || left.cols() != right.cols()) {
-    throw InputError("stereo pair: the left image is " + std::to_string(left.cols()) + " x " +
-                     std::to_string(left.rows()) + ", the right one " + std::to_string(right.cols()) + " x " +
-                     std::to_string(right.rows()) + ": expected the same size");
-  }
+  internal::CheckStereoPair(left, right);
   const int block = parameters.block_size;
   const int p1 = parameters.p1 > 0 ? parameters.p1 : 8 * block * block;
   const int p2 = parameters.p2 > 0 ? parameters.p2 : 32 * block * block;
@@ -83,6 +78,15 @@ ImageF ComputeDisparity(const ImageU8& left, const ImageU8& right, const SgbmPar
 }
 
 namespace internal {
+
+void CheckStereoPair(const ImageU8& left, const ImageU8& right) {
+  if (left.size() == 0 || right.size() == 0) throw InputError("stereo pair: the images are empty");
+  if (left.rows() != right.rows() || left.cols() != right.cols()) {
+    throw InputError("stereo pair: the left image is " + std::to_string(left.cols()) + " x " +
+                     std::to_string(left.rows()) + ", the right one " + std::to_string(right.cols()) + " x " +
+                     std::to_string(right.rows()) + ": expected the same size");
+  }
+}
 
 ImageF DisparityFromFixedPoint(const cv::Mat& fixed, int min_disparity) {
   ImageF disparity(fixed.rows, fixed.cols);

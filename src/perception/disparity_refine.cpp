@@ -254,12 +254,7 @@ void MatchStrip(const MatchInput& in, int y0, int y1, cv::Mat& fixed) {
 ImageF RefineDisparity(const ImageU8& left, const ImageU8& right, const ImageF& coarse, int level,
                        const SgbmParameters& full) {
   full.Validate();
-  if (left.size() == 0 || right.size() == 0) throw InputError("stereo pair: the images are empty");
-  if (left.rows() != right.rows() || left.cols() != right.cols()) {
-    throw InputError("stereo pair: the left image is " + std::to_string(left.cols()) + " x " +
-                     std::to_string(left.rows()) + ", the right one " + std::to_string(right.cols()) + " x " +
-                     std::to_string(right.rows()) + ": expected the same size");
-  }
+  internal::CheckStereoPair(left, right);
   if (level < 1 || level > kMaxStereoLevel) {
     throw InputError("disparity refinement: level: expected 1 .. " + std::to_string(kMaxStereoLevel) + ", got " +
                      std::to_string(level));

@@ -80,15 +80,20 @@ def _across_y(x):
     return pose
 
 
-def test_a_stable_grasp_with_an_unstable_neighbour_is_flagged_not_rated():
+def _middle_and_overhanging():
+    """Two grasps across the box: in its middle (robust), and 8 mm past its end, where the fingers still hold a 2 mm
+    strip (stable) but the neighbour one step further out grips nothing (not robust); and the generated set."""
     part = _box()
     gripper = bestpick.Gripper.default()
     wireframe = bestpick.Wireframe(a=[[-0.03, 0, 0]], b=[[0.03, 0, 0]])
     reference = bestpick.generate_grasps(part=part, wireframe=wireframe, gripper=gripper)
-    # The middle of the box is robust; 8 mm past its end the fingers still hold a 2 mm strip (stable), but the
-    # neighbour one step further out grips nothing: not robust.
     evaluated = bestpick.evaluate_grasps(part=part, gripper=gripper, poses=[_across_y(0.0), _across_y(0.038)],
                                          names=["middle", "overhanging"], reference=reference)
+    return evaluated, reference
+
+
+def test_a_stable_grasp_with_an_unstable_neighbour_is_flagged_not_rated():
+    evaluated, _ = _middle_and_overhanging()
     robust, q, r, Q = (np.asarray(v) for v in (evaluated.robust, evaluated.q, evaluated.r, evaluated.Q))
     assert robust[0] and Q[0] > 0
     assert not robust[1]
@@ -98,12 +103,7 @@ def test_a_stable_grasp_with_an_unstable_neighbour_is_flagged_not_rated():
 
 
 def test_the_flag_survives_the_grasp_file(tmp_path):
-    part = _box()
-    gripper = bestpick.Gripper.default()
-    wireframe = bestpick.Wireframe(a=[[-0.03, 0, 0]], b=[[0.03, 0, 0]])
-    reference = bestpick.generate_grasps(part=part, wireframe=wireframe, gripper=gripper)
-    evaluated = bestpick.evaluate_grasps(part=part, gripper=gripper, poses=[_across_y(0.0), _across_y(0.038)],
-                                         names=["middle", "overhanging"], reference=reference)
+    evaluated, reference = _middle_and_overhanging()
     evaluated.save(str(tmp_path / "n.json"))
     again = bestpick.GraspSet.load(str(tmp_path / "n.json"))
     assert list(again.robust) == [True, False]
