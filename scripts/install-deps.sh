@@ -3,7 +3,7 @@
 set -euo pipefail
 
 packages=(
-  build-essential cmake ninja-build pkg-config git
+  build-essential cmake ninja-build pkg-config git ccache
   libeigen3-dev libfcl-dev libccd-dev libassimp-dev libopencv-dev libcgal-dev libgmp-dev libmpfr-dev libboost-dev
   libqhull-dev nlohmann-json3-dev libgtest-dev pybind11-dev libpng-dev
   python3 python3-dev python3-venv python3-pip

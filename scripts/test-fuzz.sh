@@ -8,6 +8,7 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/install-deps.sh
+source scripts/ccache.sh
 
 seconds=${FUZZ_SECONDS:-30}
 parallel=${FUZZ_PARALLEL:-2}

@@ -18,7 +18,10 @@ set_target_properties(bestpick PROPERTIES
   VERSION ${PROJECT_VERSION}
   SOVERSION ${PROJECT_VERSION_MAJOR}.${PROJECT_VERSION_MINOR}
   # Installed next to its private dependencies' system paths; $ORIGIN keeps the package relocatable.
-  INSTALL_RPATH "$ORIGIN")
+  INSTALL_RPATH "$ORIGIN"
+  # No bestpick_EXPORTS define (nothing reads it): the shared and the static build then compile every source with
+  # the same command, so the release build reuses the Python build's objects from ccache (scripts/ccache.sh).
+  DEFINE_SYMBOL "")
 target_compile_options(bestpick PRIVATE -Wall -Wextra)
 target_include_directories(bestpick
   PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
