@@ -1,6 +1,7 @@
 #include "bestpick/io/pile_from_scene.hpp"
 
 #include <cmath>
+#include <future>
 #include <optional>
 
 #include "bestpick/core/error.hpp"
@@ -89,8 +90,12 @@ pile::PileModel PileModelFromScene(const SceneDescription& scene, const pile::Pi
       camera.intrinsics = calibrated.intrinsics;
       camera.baseline = calibrated.baseline;
     }
+    // The two decodes are independent: the right one runs beside the left one. The left image's error, if any,
+    // is the one reported, as when they ran in turn (the future's destructor waits for the right one).
+    std::future<ImageU8> right_read =
+        std::async(std::launch::async, [&] { return ReadGrayImage(scene.Resolve(scene.right_path)); });
     const ImageU8 left = ReadGrayImage(scene.Resolve(scene.left_path));
-    const ImageU8 right = ReadGrayImage(scene.Resolve(scene.right_path));
+    const ImageU8 right = right_read.get();
     // The images, the scene's camera and the calibration must agree on the size (the scene's camera is checked
     // too when a calibration overrides its intrinsics: a wrong size there is an error in the file).
     CheckImageSize(scene.Resolve(scene.left_path), "the image", left.cols(), left.rows(), camera.intrinsics,

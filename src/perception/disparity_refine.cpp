@@ -83,7 +83,7 @@ struct MatchInput {
   const cv::Mat* right;  // pre-filtered, padded by r, and by right_left more on the left (see RefineDisparity)
   int right_left;         // the right image's extra left padding: max(d_max, 0)
   const Bands* bands;
-  int rows, cols, scale, r, d_min, d_max, uniqueness_ratio, disp12_max_diff;
+  int rows, cols, level, scale, r, d_min, d_max, uniqueness_ratio, disp12_max_diff;  // scale = 2^level
 };
 
 // The refined disparities (× 16, SGBM's fixed point) of rows y0 .. y1 − 1 into `fixed`. Each strip owns its rows:
@@ -105,7 +105,7 @@ void MatchStrip(const MatchInput& in, int y0, int y1, cv::Mat& fixed) {
   const std::vector<std::int16_t>& band_lo = in.bands->lo;
   const std::vector<std::int16_t>& band_hi = in.bands->hi;
   const auto coarse_at = [&](int y, int x) {
-    return static_cast<std::size_t>(y / in.scale) * in.bands->width + x / in.scale;
+    return static_cast<std::size_t>(y >> in.level) * in.bands->width + (x >> in.level);  // x, y >= 0
   };
   for (int x0 = 0; x0 < cols; x0 += kTileCols) {
     const int x1 = std::min(cols, x0 + kTileCols), tw = x1 - x0;
@@ -274,6 +274,7 @@ ImageF RefineDisparity(const ImageU8& left, const ImageU8& right, const ImageF& 
   MatchInput in;
   in.rows = rows;
   in.cols = cols;
+  in.level = level;
   in.scale = 1 << level;
   in.r = full.block_size / 2;
   in.d_min = full.min_disparity;

@@ -54,6 +54,22 @@ int CullSpeckles(const ImageF& map, Mask& invalid, const OutlierOptions& options
   return removed;
 }
 
+// Whether the median of `window` (its element of rank size / 2, as below) lies within `reach` of `centre`, told by
+// counting alone: then |centre − median| <= k · mad_floor <= k · max(MAD, mad_floor), and the centre stays, whatever
+// the MAD. Most pixels of a smooth surface pass here and skip both selections. The reach is shrunk by a millionth so
+// that the float subtraction of the full test cannot round a median at the edge the other way.
+bool MedianWithinFloor(const std::vector<float>& window, float centre, double reach) {
+  const double low = centre - reach * (1 - 1e-6), high = centre + reach * (1 - 1e-6);
+  int below = 0, above = 0;
+  for (const float w : window) {
+    below += w < low;
+    above += w > high;
+  }
+  const int n = static_cast<int>(window.size()), mid = n / 2;
+  // rank mid is >= low when at most mid values are below it, and <= high when at most n − 1 − mid are above it.
+  return below <= mid && above <= n - 1 - mid;
+}
+
 int CullByLocalMedian(const ImageF& map, Mask& invalid, const OutlierOptions& options) {
   const int rows = static_cast<int>(map.rows()), cols = static_cast<int>(map.cols());
   const int r = options.median_radius;
@@ -75,6 +91,7 @@ int CullByLocalMedian(const ImageF& map, Mask& invalid, const OutlierOptions& op
         }
       }
       bool outlier = static_cast<int>(window.size()) < options.min_support;
+      if (!outlier && MedianWithinFloor(window, map(v, u), options.mad_k * options.mad_floor)) continue;
       if (!outlier) {
         const size_t mid = window.size() / 2;
         std::nth_element(window.begin(), window.begin() + mid, window.end());

@@ -1,6 +1,9 @@
 // CullOutliers (DESIGN §5, step 2) on small maps whose outliers are known by construction.
+#include <algorithm>
 #include <cmath>
 #include <limits>
+#include <random>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -34,6 +37,34 @@ OutlierOptions SpecklesOnly() {
 
 int CountInvalid(const Mask& m) { return static_cast<int>((m.array() != 0).count()); }
 
+// The local-median rule as DESIGN §5 states it, with both selections for every pixel: what CullOutliers's
+// shortcut (a median within k · mad_floor is told by counting) must reproduce exactly.
+Mask ReferenceMedianCull(const ImageF& map, const Mask& invalid, const OutlierOptions& o) {
+  Mask out = invalid;
+  const int rows = static_cast<int>(map.rows()), cols = static_cast<int>(map.cols()), r = o.median_radius;
+  for (int v = 0; v < rows; ++v) {
+    for (int u = 0; u < cols; ++u) {
+      if (invalid(v, u)) continue;
+      std::vector<float> window;
+      for (int y = std::max(0, v - r); y <= std::min(rows - 1, v + r); ++y)
+        for (int x = std::max(0, u - r); x <= std::min(cols - 1, u + r); ++x)
+          if (!invalid(y, x)) window.push_back(map(y, x));
+      bool outlier = static_cast<int>(window.size()) < o.min_support;
+      if (!outlier) {
+        std::sort(window.begin(), window.end());
+        const float median = window[window.size() / 2];
+        std::vector<float> deviations;
+        for (const float w : window) deviations.push_back(std::abs(w - median));
+        std::sort(deviations.begin(), deviations.end());
+        const double mad = std::max<double>(deviations[deviations.size() / 2], o.mad_floor);
+        outlier = std::abs(map(v, u) - median) > o.mad_k * mad;
+      }
+      if (outlier) out(v, u) = 1;
+    }
+  }
+  return out;
+}
+
 TEST(CullOutliers, AConsistentMapLosesNothing) {
   const ImageF map = Slope();
   Mask invalid = Mask::Zero(map.rows(), map.cols());
@@ -57,6 +88,35 @@ TEST(CullOutliers, TheLocalMedianRemovesExactlyTheSpikes) {
   EXPECT_TRUE(invalid(10, 10) && invalid(30, 45));
   EXPECT_FALSE(invalid(20, 20));
   EXPECT_TRUE(map == before);  // the map itself is not changed
+}
+
+TEST(CullOutliers, TheLocalMedianMatchesTheRuleWithBothSelectionsOnEveryPixel) {
+  // Rough maps with holes, spikes and steps, on integer and on fine values (medians land exactly k · mad_floor
+  // away, at the shortcut's edge), with and without a floor.
+  std::mt19937 rng(7);
+  for (int trial = 0; trial < 24; ++trial) {
+    const int rows = 30 + trial % 5, cols = 41 + trial % 7;
+    ImageF map(rows, cols);
+    Mask invalid(rows, cols);
+    std::uniform_real_distribution<float> noise(-1.5f, 1.5f), unit(0.0f, 1.0f);
+    for (int v = 0; v < rows; ++v) {
+      for (int u = 0; u < cols; ++u) {
+        float value = 40.0f + (u > cols / 2 ? 6.0f : 0.0f) + noise(rng) * static_cast<float>(trial % 3);
+        if (unit(rng) < 0.05f) value += 10.0f * noise(rng);
+        if (trial % 2) value = std::round(value * 2.0f) / 2.0f;  // half-pixel steps: ties at exactly 2 px
+        map(v, u) = value;
+        invalid(v, u) = unit(rng) < 0.15f * static_cast<float>(trial % 4) ? 1 : 0;
+      }
+    }
+    OutlierOptions o = MedianOnly();
+    o.mad_floor = trial % 4 == 3 ? 0.0 : 0.5;
+    o.median_radius = 1 + trial % 3;
+    Mask culled = invalid;
+    CullOutliers(map, culled, o);
+    const Mask expected = ReferenceMedianCull(map, invalid, o);
+    EXPECT_TRUE(culled == expected) << "trial " << trial << ": " << CountInvalid(culled) << " invalid, the rule gives "
+                                    << CountInvalid(expected);
+  }
 }
 
 TEST(CullOutliers, ASmallIsolatedBlobIsASpeckle) {
