@@ -220,7 +220,9 @@ void BindGraspSet(py::module_& m) {
       "Evaluates given grasp poses (4x4, part frame) with the generator's code. With a reference set (same part and "
       "gripper) its parameters and normalisation are used, so Q compares with it; without one the parameters are "
       "those of generate_grasps (options= and/or keywords; angle_step 0 = automatic, as generation chooses it) and "
-      "Q is normalised over the given grasps. An unstable grasp has Q = −1.");
+      "Q is normalised over the given grasps. A grasp that is not robust has Q = −1. A pose that is one of the "
+      "reference's grasps up to rounding (1e-9 in every matrix entry) is that grasp: its pose, contacts, q, r and Q "
+      "as generated.");
 
   m.def("content_hash", py::overload_cast<const mesh::TriangleMesh&>(&quality::ContentHash), py::arg("mesh"),
         "The content hash a grasp set records for its part.");

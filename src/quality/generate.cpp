@@ -402,6 +402,16 @@ GenerateOptions OptionsOf(const GraspParameters& p) {
 }
 
 // Contacts, q and the standard deviation of q over the pose-only stencil of every pose (Q is left to the caller).
+// The funnel's feasible, stable and robust counts of the set's grasps (its samples are the poses given).
+void CountFunnel(GraspSet& set) {
+  set.funnel.feasible = set.funnel.stable = set.funnel.robust = 0;
+  for (const Grasp& g : set.grasps) {
+    set.funnel.feasible += g.feasible;
+    set.funnel.stable += g.feasible && g.q > 0;
+    set.funnel.robust += g.robust;
+  }
+}
+
 GraspSet EvaluatePoses(const mesh::PartModel& model, const gripper::Gripper& gripper,
                        const std::vector<GraspPose>& poses, const GraspParameters& p, std::vector<double>& spread) {
   const GenerateOptions options = OptionsOf(p);
@@ -444,11 +454,7 @@ GraspSet EvaluatePoses(const mesh::PartModel& model, const gripper::Gripper& gri
                       spread[i] = SampleStandardDeviation(stencil, 27);
                       g.robust = robust;
                     });
-  for (const Grasp& g : set.grasps) {
-    set.funnel.feasible += g.feasible;
-    set.funnel.stable += g.feasible && g.q > 0;
-    set.funnel.robust += g.robust;
-  }
+  CountFunnel(set);
   return set;
 }
 
@@ -490,6 +496,19 @@ GraspSet EvaluateGrasps(const mesh::PartModel& part, const gripper::Gripper& gri
   GraspSet set = EvaluatePoses(part, gripper, poses, reference.parameters, spread);
   set.part_name = reference.part_name;
   AssignQualities(set, spread);
+  // A pose that is a reference grasp's up to rounding is that grasp (the header says why): its pose, contacts and
+  // ratings are the generator's, whose r comes from the grid's own neighbours.
+  for (size_t i = 0; i < poses.size(); ++i) {
+    for (const Grasp& g : reference.grasps) {
+      if ((g.X_PG.matrix() - poses[i].X_PG.matrix()).cwiseAbs().maxCoeff() > kSameGraspTolerance) continue;
+      Grasp same = g;
+      same.id = set.grasps[i].id;
+      same.name = set.grasps[i].name;
+      set.grasps[i] = std::move(same);
+      break;
+    }
+  }
+  CountFunnel(set);
   return set;
 }
 

@@ -98,6 +98,18 @@ def test_bad_arguments_are_one_line_errors_and_write_nothing(tmp_path):
     assert result.returncode == 2 and "not a folder" in result.stderr
     assert result.stderr.strip().count("\n") == 0
     assert not (tmp_path / "out").exists()
+    # --previous: a missing file, a file that is not JSON, JSON that is not a run's summary.
+    not_json = tmp_path / "not.json"
+    not_json.write_text("{ broken")
+    not_summary = tmp_path / "other.json"
+    not_summary.write_text('{"a": 1}')
+    for path, words in ((tmp_path / "missing.json", "no such file"), (not_json, "summary.json"),
+                        (not_summary, "with 'run'")):
+        result = run_cli("experiment", "grasps", "-o", str(tmp_path / "out"), "--previous", str(path))
+        assert result.returncode == 2 and f"--previous {path}" in result.stderr and words in result.stderr, \
+            result.stderr
+        assert result.stderr.strip().count("\n") == 0
+        assert not (tmp_path / "out").exists()
     with pytest.raises(bestpick.InputError, match="seed"):
         experiment.run("grasps", tmp_path / "out2", seed=-1)
     with pytest.raises(bestpick.InputError, match="expected one of"):
@@ -113,7 +125,10 @@ def quick_run(tmp_path_factory):
     pytest.importorskip("matplotlib")
     root = tmp_path_factory.mktemp("experiment")
     out = root / "results"
-    result = run_cli("experiment", "all", "-o", str(out), "--quick", "--cache", str(root / "cache"))
+    # The committed report's summary as the previous run: the report gets its section on what changed.
+    previous = Path(__file__).resolve().parents[2] / "docs" / "results" / "summary.json"
+    result = run_cli("experiment", "all", "-o", str(out), "--quick", "--cache", str(root / "cache"),
+                     "--previous", str(previous))
     assert result.returncode == 0, result.stderr
     return out, json.loads((out / "summary.json").read_text()), result.stdout
 
@@ -132,6 +147,11 @@ def test_quick_run_writes_the_report_and_nothing_else(quick_run):
                     "Pose-estimation noise"):
         assert heading in report
     assert "quick sizes" in report
+    # --previous: the figures of the committed run beside this one's, and the causes.
+    changes = report[report.index("## 6. What changed since the previous report"):]
+    for row in ("| μ |", "| samples |", "| robust |", "Table 4.4 ground plane", "Table 4.4 walled bin",
+                "stereo piles, level 1", "The filleted con-rod", "on a ground plane"):
+        assert row in changes, row
     assert "wrote" in stdout
     assert summary["run"]["quick"] is True
 

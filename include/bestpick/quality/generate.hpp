@@ -54,6 +54,10 @@ GraspSet GenerateGrasps(const mesh::TriangleMesh& part, const gripper::Gripper& 
 GraspSet GenerateGrasps(const mesh::PartModel& part, const gripper::Gripper& gripper,
                         const GenerateOptions& options = {});
 
+/// How far (metres, and unitless in the rotation) a pose given to EvaluateGrasps() may lie from a reference grasp's
+/// and still be that grasp: far below any grid step, far above a JSON round trip's rounding.
+inline constexpr double kSameGraspTolerance = 1e-9;
+
 /// A grasp given by its pose and name.
 struct GraspPose {
   std::string name;
@@ -65,6 +69,10 @@ struct GraspPose {
 /// q_max and r_max (the robust set of the same part and gripper) so that Q compares with it. A grasp that is not
 /// robust (unstable, or a stencil neighbour infeasible or unstable) has Q = −1 and Grasp::robust false; its q and r
 /// are kept (issue 16: it is reported as what it is, not rated as if it were robust). The steps Δd, Δθ, Δφ and s_min come from `reference`.
+/// A pose that agrees with one of `reference`'s grasps to within kSameGraspTolerance in every entry of its matrix
+/// is that grasp: it gets the grasp's pose, contacts, q, r and Q as generated (its name stays the given one).
+/// Rated again it would differ: a pose read back from JSON is a rounding away, at a pinch square on to flat sides
+/// the contacts within ε turn on the last bits, and the pose-only stencil is not the grid's neighbourhood.
 /// \throws InputError on an open mesh or a reference of another part or gripper
 GraspSet EvaluateGrasps(const mesh::TriangleMesh& part, const gripper::Gripper& gripper,
                         const std::vector<GraspPose>& poses, const GraspSet& reference);

@@ -79,11 +79,32 @@ def _versions():
     return versions
 
 
-def run(which, output, quick=False, seed=1, sizes=None, cache_dir=None, log=None, command=None, workers=None):
+def load_previous(path):
+    """An earlier run's summary.json, for the report's section on what changed since it; InputError naming the
+    file when it cannot be read or is not such a summary."""
+    try:
+        previous = json.loads(Path(path).read_text(encoding="utf-8"))
+    except FileNotFoundError:
+        raise bestpick.InputError(f"--previous {path}: no such file") from None
+    except (OSError, UnicodeDecodeError, ValueError) as e:
+        raise bestpick.InputError(f"--previous {path}: expected an earlier run's summary.json ({e})") from None
+    if not isinstance(previous, dict) or not isinstance(previous.get("run"), dict) or not any(
+            isinstance(previous.get(k), dict) for k in ("grasps", "sim_piles", "stereo_piles")):
+        raise bestpick.InputError(f"--previous {path}: expected an earlier run's summary.json (with 'run' and at "
+                                  "least one of 'grasps', 'sim_piles', 'stereo_piles')")
+    return previous
+
+
+def run(which, output, quick=False, seed=1, sizes=None, cache_dir=None, log=None, command=None, workers=None,
+        cluster=False, address=None, engine=None, previous=None):
     """Runs `which` ("all", "grasps", "sim-piles" or "stereo-piles") and writes REPORT.md, summary.json and the
     PNG figures into the folder `output`, all at the end (a failed run writes nothing). `sizes` overrides the
     sizes (:data:`FULL`, or :data:`QUICK` with `quick`); `workers` is the number of processes the piles are dropped
-    in (default one per core). Returns the summary (what summary.json holds)."""
+    in (default one per core). With `cluster` the piles are Ray tasks instead, one per pile, on a local Ray instance
+    or on the cluster at `address` (``ray://HEAD:10001``, ``HEAD:6379`` or ``auto``), or on `engine` (a
+    :class:`bestpick.catalog.RayEngine`, left running); the piles and every number are the same. `previous`, the
+    path of an earlier run's summary.json, adds a section on what changed since it to the report. Returns the
+    summary (what summary.json holds)."""
     if which not in ("all",) + PARTS:
         raise bestpick.InputError(f"experiment: expected one of all, {', '.join(PARTS)}; got {which!r}")
     if isinstance(seed, bool) or not isinstance(seed, (int, np.integer)) or seed < 0:
@@ -100,7 +121,16 @@ def run(which, output, quick=False, seed=1, sizes=None, cache_dir=None, log=None
         raise bestpick.InputError(f"experiment sizes: top_fraction must be in (0, 1], got {sizes.top_fraction}")
     if not 1 <= sizes.stereo_candidates <= sizes.stereo_parts:
         raise bestpick.InputError(f"experiment sizes: expected 1..{sizes.stereo_parts} stereo candidates")
+    previous = load_previous(previous) if previous is not None else None
     out = output_folder(output, create=False)  # made once the dependencies are there
+    own_engine = engine is None and (cluster or address is not None) and which != "grasps"
+    if own_engine:
+        from bestpick.catalog.engine import RayEngine, check_address, import_ray
+
+        import_ray()  # ImportError naming the extra
+        if address is not None:
+            check_address(address)  # an unreachable cluster fails in seconds, not after the grasp sets
+        engine = RayEngine(address=address)
     log = log or (lambda message: None)
     # Fail fast on a missing optional dependency, not after an hour of piles: matplotlib for every part's figures,
     # MuJoCo and CoACD for the piles (ImportError naming the extra to install).
@@ -114,16 +144,26 @@ def run(which, output, quick=False, seed=1, sizes=None, cache_dir=None, log=None
         sim._import_mujoco()
         sim._import_coacd()
     output_folder(out)
+    try:
+        return _run(which, out, quick, seed, sizes, cache_dir, log, command, workers, engine,
+                    "ray" + (f" at {address}" if address else "") if engine is not None else None, previous)
+    finally:
+        if own_engine:
+            engine.close()
+
+
+def _run(which, out, quick, seed, sizes, cache_dir, log, command, workers, engine, cluster, previous=None):
     started = time.gmtime()
     start = time.perf_counter()
     with StagedOutputs() as outputs:
         ctx = Context(sizes=sizes, seed=int(seed), output=out, outputs=outputs, cache_dir=cache_dir, log=log,
-                      workers=int(workers))
+                      workers=int(workers), engine=engine)
         _prepare(ctx)
         summary = {"run": {"command": command or f"bestpick experiment {which}", "which": which,
                            "quick": bool(quick), "seed": int(seed), "sizes": asdict(sizes),
                            "versions": _versions(), "commit": _git_commit(),
-                           "threads": bestpick.get_num_threads(), "workers": int(workers), "mu": ctx.mu,
+                           "threads": bestpick.get_num_threads(), "workers": int(workers), "cluster": cluster,
+                           "mu": ctx.mu,
                            "started": time.strftime("%Y-%m-%d %H:%M", started)}}
         parts = PARTS if which == "all" else (which,)
         if "grasps" in parts:
@@ -137,7 +177,7 @@ def run(which, output, quick=False, seed=1, sizes=None, cache_dir=None, log=None
         summary["figures"] = list(ctx.figures)
         outputs.path(out / "summary.json").write_text(json.dumps(summary, indent=1, default=_json_default) + "\n",
                                                       encoding="utf-8")
-        outputs.path(out / "REPORT.md").write_text(_report(summary), encoding="utf-8")
+        outputs.path(out / "REPORT.md").write_text(_report(summary, previous), encoding="utf-8")
     log(f"wrote {out / 'REPORT.md'}, {out / 'summary.json'} and {len(ctx.figures)} figures "
         f"in {summary['run']['seconds'] / 60:.1f} min")
     return summary
@@ -164,7 +204,7 @@ def cmd_experiment(args):
         sizes = replace(sizes, **overrides)
     run(args.which, args.output, quick=args.quick, seed=args.seed, sizes=sizes, cache_dir=args.cache,
         log=print, command="bestpick " + " ".join(getattr(args, "argv", []) or ["experiment", args.which]),
-        workers=args.workers)
+        workers=args.workers, cluster=args.cluster, address=args.address, previous=args.previous)
     return 0
 
 
@@ -186,5 +226,12 @@ def register(subparsers):
     p.add_argument("--workers", type=_integer(1, 1024), default=None,
                    help="processes the piles are dropped in, 1..1024 (default: one per core); the piles do not "
                         "depend on it")
+    p.add_argument("--previous", default=None, metavar="SUMMARY",
+                   help="an earlier run's summary.json: the report gets a section on what changed since it")
+    p.add_argument("--cluster", action="store_true",
+                   help="drop the piles as Ray tasks, one per pile, on a local Ray instance (bestpick[cluster]), "
+                        "instead of --workers processes; the piles do not depend on it")
+    p.add_argument("--address", metavar="ADDR",
+                   help="with --cluster (implied): the Ray cluster at ray://HEAD:10001, HEAD:6379 or auto")
     p.set_defaults(run=cmd_experiment)
     return p

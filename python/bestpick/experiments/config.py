@@ -79,6 +79,7 @@ class Context:
     cache_dir: object
     log: object
     workers: int = 1               # processes the piles are dropped in
+    engine: object = None          # or the Ray engine they are dropped on (--cluster)
     part_path: Path = None
     part: object = None
     part_model: object = None

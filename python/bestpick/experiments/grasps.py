@@ -13,13 +13,25 @@ def _funnel(g):
     return funnel, {k: 100.0 * funnel[k] / samples for k in ("feasible", "stable", "robust")}
 
 
-def nominal_rows(nominal):
-    """Per nominal grasp: name, feasible, stable, robust, q, r, Q (−1 when not robust)."""
+def nominal_rows(nominal, generated=None):
+    """Per nominal grasp: name, feasible, stable, robust, q, r, Q (−1 when not robust); with `generated` (the
+    grasp set), also the generated grasp nearest its pose: how far (metres, degrees) and its q, r and Q, the same
+    grasp rated by the generator where the pose is a grid sample of the set."""
+    poses = np.asarray(generated.poses) if generated is not None and len(generated) else None
     rows = []
-    for name, feasible, robust, q, r, Q in zip(nominal.names, nominal.feasible, nominal.robust, nominal.q, nominal.r,
-                                               nominal.Q):
-        rows.append({"name": str(name), "feasible": bool(feasible), "stable": bool(feasible and q > 0),
-                     "robust": bool(robust), "q": float(q), "r": float(r), "Q": float(Q)})
+    for i, (name, feasible, robust, q, r, Q) in enumerate(zip(nominal.names, nominal.feasible, nominal.robust,
+                                                              nominal.q, nominal.r, nominal.Q)):
+        row = {"name": str(name), "feasible": bool(feasible), "stable": bool(feasible and q > 0),
+               "robust": bool(robust), "q": float(q), "r": float(r), "Q": float(Q)}
+        if poses is not None:
+            pose = np.asarray(nominal.poses)[i]
+            offsets = np.linalg.norm(poses[:, :3, 3] - pose[:3, 3], axis=1)
+            cosines = (np.einsum("nij,ij->n", poses[:, :3, :3], pose[:3, :3]) - 1) / 2
+            angles = np.degrees(np.arccos(np.clip(cosines, -1.0, 1.0)))
+            j = int(np.argmin(offsets + 1e-3 * angles))  # a millimetre weighs as much as a degree
+            row["generated"] = {"offset_m": float(offsets[j]), "angle_deg": float(angles[j]),
+                                "q": float(generated.q[j]), "r": float(generated.r[j]), "Q": float(generated.Q[j])}
+        rows.append(row)
     return rows
 
 
@@ -39,7 +51,7 @@ def run_grasps(ctx):
                             "stable_of_feasible": 100.0 * f["stable"] / max(f["feasible"], 1),
                             "best_Q": float(other.Q[0]) if len(other) else None,
                             "best_q": float(np.max(other.q)) if len(other) else None})
-    nominal = nominal_rows(ctx.nominal)
+    nominal = nominal_rows(ctx.nominal, ctx.grasps)
     rated = [row["Q"] for row in nominal if row["robust"]]
     out = {
         "funnel": funnel,

@@ -113,16 +113,74 @@ def _drop_in_worker(vertices, faces, n, seed, bin_fields, cache_dir, drop_area):
     return seed
 
 
+def _drop_task(vertices, faces, n, seed, bin_fields, drop_area):
+    """One pile as an engine's task (:mod:`bestpick.catalog.engine`; on Ray, a worker that shares no file system
+    with this process): dropped there and returned with the code that decided it, for the caller to cache."""
+    from bestpick import sim
+    from bestpick.catalog.tasks import code_version
+
+    mesh = bestpick.Mesh(vertices=vertices, faces=faces)
+    start = time.perf_counter()
+    outcome = {"code": code_version("pile")}
+    try:
+        pile = sim.drop_pile(mesh, n, seed, bin=bestpick.Bin(*bin_fields), drop_area=drop_area)
+    except bestpick.InputError as e:
+        outcome["input_error"] = str(e)
+    except bestpick.Error as e:
+        outcome.update(error=str(e), seconds=time.perf_counter() - start)
+    else:
+        outcome.update(world_from_parts=np.asarray(pile.world_from_parts, dtype=np.float64),
+                       seconds=float(pile.simulation_seconds))
+    return outcome
+
+
+def _simulate_on(engine, mesh, bin, missing, parts, cache_dir, drop_area):
+    """The piles of the seeds `missing` as tasks of `engine`, each written to the cache as it comes back (an
+    interrupted run keeps the piles that came back)."""
+    from bestpick.catalog.engine import EngineError
+    from bestpick.catalog.tasks import code_version
+
+    vertices, faces = np.array(mesh.vertices), np.array(mesh.faces)
+    mesh_handles = (engine.put(vertices), engine.put(faces))
+    handles = {engine.submit(_drop_task, *mesh_handles, parts, seed, _bin_fields(bin), drop_area): seed
+               for seed in missing}
+    try:
+        while handles:
+            for handle in engine.wait(list(handles), timeout=1.0):
+                seed = handles.pop(handle)
+                try:
+                    outcome = engine.result(handle)
+                except EngineError as e:
+                    raise bestpick.Error(f"pile of seed {seed}: the engine lost the task: {e}") from None
+                if outcome["code"] != code_version("pile"):
+                    raise bestpick.InputError(
+                        f"pile of seed {seed}: the worker's simulation ({outcome['code']}) is not this process's "
+                        f"({code_version('pile')}): install the same bestpick and bestpick[sim] on every node")
+                if "input_error" in outcome:
+                    raise bestpick.InputError(outcome["input_error"])
+                path = _cache_path(mesh, parts, seed, bin, cache_dir, drop_area)
+                if "error" in outcome:
+                    _save_npz_atomic(path, error=np.array(outcome["error"]), seconds=np.array(outcome["seconds"]))
+                else:
+                    _save_npz_atomic(path, world_from_parts=outcome["world_from_parts"],
+                                     seconds=np.array(outcome["seconds"]))
+    except BaseException:
+        engine.cancel(list(handles))
+        raise
+
+
 def default_workers():
     """The number of processes the piles are dropped in by default: one per core."""
     return max(1, os.cpu_count() or 1)
 
 
-def simulate_piles(mesh, bin, seeds, parts, cache_dir=None, workers=None, drop_area=None):
+def simulate_piles(mesh, bin, seeds, parts, cache_dir=None, workers=None, drop_area=None, engine=None):
     """Drops into the cache every pile of `seeds` (`parts` copies of `mesh` each) that is not there yet, in
-    parallel over `workers` processes (default :func:`default_workers`; 1: here, one after the other). A pile is
-    decided by its seed alone, never by the worker or the order, so the cache holds the same piles for any number
-    of workers. Returns the seeds it dropped now (the others were cached)."""
+    parallel over `workers` processes (default :func:`default_workers`; 1: here, one after the other), or as tasks
+    of `engine` (a :class:`bestpick.catalog.RayEngine`: one task per pile on a local Ray instance or a cluster,
+    each pile written to the cache here as it comes back). A pile is decided by its seed alone, never by the worker,
+    the engine or the order, so the cache holds the same piles either way. Returns the seeds it dropped now (the
+    others were cached)."""
     from bestpick import sim
 
     workers = default_workers() if workers is None else workers
@@ -132,6 +190,10 @@ def simulate_piles(mesh, bin, seeds, parts, cache_dir=None, workers=None, drop_a
                                                                             drop_area)) is None]
     if not missing:
         return []
+    if engine is not None:
+        sim.convex_decomposition(mesh)  # into this machine's cache once, before its workers read it
+        _simulate_on(engine.start(), mesh, bin, missing, parts, cache_dir, drop_area)
+        return missing
     # A spawned worker imports the parent's main module again; one read from stdin (`python - < script`) has no
     # file to import, so its piles are dropped here, one after the other (the same piles).
     main_file = getattr(sys.modules.get("__main__"), "__file__", None)
@@ -166,17 +228,17 @@ def _read_cached_or_failure(path):
 
 
 def dropped_piles(mesh, bin, count, parts, base_seed, what, cache_dir=None, failures=None, workers=1,
-                  drop_area=None):
+                  drop_area=None, engine=None):
     """`count` piles of `parts` copies of `mesh` that dropped without error (seeds base_seed, base_seed + 1, ...; a
     failed drop takes the next seed and is appended to `failures`): [(seed, world_from_parts, seconds, cached)].
-    The seeds still needed are dropped first, in parallel over `workers` processes (:func:`simulate_piles`), then
-    the piles are yielded one at a time in seed order (the caller works on one while the progress bar moves); the
-    piles are the same for any number of workers."""
+    The seeds still needed are dropped first, in parallel over `workers` processes or as tasks of `engine`
+    (:func:`simulate_piles`), then the piles are yielded one at a time in seed order (the caller works on one while
+    the progress bar moves); the piles are the same for any number of workers and on any engine."""
     k = 0
     made = 0
     while made < count:
         batch = [base_seed + k + i for i in range(count - made)]
-        dropped_now = set(simulate_piles(mesh, bin, batch, parts, cache_dir, workers, drop_area))
+        dropped_now = set(simulate_piles(mesh, bin, batch, parts, cache_dir, workers, drop_area, engine))
         for seed in batch:
             if k >= 2 * count + 10:
                 raise bestpick.Error(f"{what}: only {made} of {count} piles dropped without error in {k} tries")
@@ -195,6 +257,6 @@ def dropped_piles(mesh, bin, count, parts, base_seed, what, cache_dir=None, fail
 
 def _piles(ctx, count, parts, base_seed, what, bin=None, drop_area=None):
     """:func:`dropped_piles` of the context's part and bin (or `bin` over `drop_area`), failures listed in
-    ctx.failures, dropped over ctx.workers processes."""
+    ctx.failures, dropped over ctx.workers processes or as tasks of ctx.engine (``--cluster``)."""
     return dropped_piles(ctx.part, ctx.bin if bin is None else bin, count, parts, base_seed, what, ctx.cache_dir,
-                         ctx.failures, ctx.workers, drop_area)
+                         ctx.failures, ctx.workers, drop_area, ctx.engine)

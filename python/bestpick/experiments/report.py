@@ -18,7 +18,8 @@ def _q(value):
     return "x" if value < 0 else f"{value:.3f}"
 
 
-def _report(summary):
+def _report(summary, previous=None):
+    """REPORT.md's text; with `previous` (an earlier run's summary.json), a section on what changed since it."""
     lines = ["# bestpick: the paper's experiments, reproduced", ""]
     run = summary["run"]
     lines += [
@@ -35,7 +36,8 @@ def _report(summary):
         minutes = sum(p["simulation_seconds"] for p in dropped) / 60
         lines += [f"{len(dropped)} dropped piles, {cached} of them read from the pile cache; dropping them took "
                   f"{minutes:.1f} min of MuJoCo simulation in all (when each was first made, in "
-                  f"{run.get('workers', 1)} parallel processes), not counted in the time above.", ""]
+                  + (f"Ray tasks, {run['cluster']}" if run.get("cluster") else
+                     f"{run.get('workers', 1)} parallel processes") + "), not counted in the time above.", ""]
     g = summary.get("grasps", {})
     part = g.get("part")
     part_text = (f"{' × '.join(f'{e:.0f}' for e in part['extents_mm'])} mm, {part['triangles']} triangles"
@@ -57,6 +59,8 @@ def _report(summary):
     if "stereo_piles" in summary:
         lines += _report_stereo(summary["stereo_piles"], summary.get("figures", []))
     lines += _discussion(summary)
+    if previous is not None:
+        lines += _changes(summary, previous)
     if summary.get("failures"):
         lines += ["## Drops that failed", "",
                   "These seeds did not come to rest inside the bin (`bestpick.sim.drop_pile` refused them); the next "
@@ -108,6 +112,16 @@ def _discussion(summary):
             "where the previous report rated it with its failing neighbours counted as q = 0. Its best pick "
             "through the big-end bore's centre is now a sample of {G_FULL}'s grid too, so observations 3 and 4 "
             "compare the method's grasps with nominal grasps of the same grid.")
+        same = [row for row in nominal.get("grasps", []) if row.get("robust") and row.get("generated")
+                and row["generated"]["offset_m"] < 1e-9 and row["generated"]["angle_deg"] < 1e-6]
+        if same:
+            lines.append(
+                f"- **The same grasp, the same rating.** {len(same)} of {{N}}'s robust grasps are samples of "
+                "{G_FULL} (their poses agree to rounding: under 1e-9 m and 1e-6°), and `evaluate_grasps` gives such a "
+                "grasp the generator's pose, contacts, q, r and Q. Rated again from the poses read back from "
+                "`nominal.json`, they came out up to 8 % apart in Q: at these pinches, square on to flat sides, the "
+                "contacts within ε turn on the last bits of the pose, and the pose-only stencil is not the grid's "
+                "neighbourhood." + _ties(summary.get("stereo_piles")))
     sim = summary.get("sim_piles")
     if sim:
         for variant in ("ground", "bin"):
@@ -367,3 +381,130 @@ def _report_stereo(s, figures):
                       "fewer hits at larger σ do not mean better picks."]
     lines += ["", "![Clear picks and true collisions against pose noise](noise_clear_picks.png)", ""]
     return lines
+
+
+def _sim_variants(sim):
+    """{variant: its Table 4.4 summary} of a summary's sim_piles: the variants' own, or (a run from before the
+    ground plane, whose piles were all in the walled bin) the one flat summary as "bin"."""
+    if not sim:
+        return {}
+    if "ground" in sim or "bin" in sim:
+        return {v: sim[v] for v in ("ground", "bin") if v in sim}
+    return {"bin": sim}
+
+
+def _changes(summary, previous):
+    """What changed since `previous` (an earlier run's summary.json) and why: the figures side by side, then the
+    changes to the method and the setup that made them (issue 16)."""
+    run = previous.get("run", {})
+    where = f"commit {run['commit']}" if run.get("commit") else "an earlier run"
+    lines = ["## 6. What changed since the previous report, and why", "",
+             f"The previous report is the run of {where} ({run.get('started', 'date unknown')} UTC). The "
+             "figures side by side:", "",
+             "| | previous report | this report | the paper |", "| --- | --- | --- | --- |"]
+    g, pg = summary.get("grasps"), previous.get("grasps")
+    if g and pg:
+        pf, f, P2 = pg["funnel"], g["funnel"], PAPER["table_4_2"]
+        lines += [
+            f"| μ | {pg['parameters'].get('mu', 0):g} | {g['parameters'].get('mu', 0):g} | not stated |",
+            f"| grid (n_θ × n_φ) | {pg['parameters'].get('n_theta')} × {pg['parameters'].get('n_phi')} | "
+            f"{g['parameters'].get('n_theta')} × {g['parameters'].get('n_phi')} | 25 × 13 |",
+            f"| samples | {pf['samples']} | {f['samples']} | {P2['samples']} |",
+            f"| feasible | {pf['feasible']} ({pg['percent']['feasible']:.1f} %) | {f['feasible']} "
+            f"({g['percent']['feasible']:.1f} %) | {P2['feasible']} ({P2['feasible_pct']} %) |",
+            f"| robust | {pf['robust']} ({pg['percent']['robust']:.1f} %) | {f['robust']} "
+            f"({g['percent']['robust']:.1f} %) | {P2['robust']} ({P2['robust_pct']} %) |",
+            f"| best Q of {{G_FULL}} | {_q(pg.get('best_Q'))} | {_q(g.get('best_Q'))} | {P2['best_Q']} |"]
+        pn, n = pg.get("nominal", {}), g.get("nominal", {})
+        if pn and n:
+            prev_robust = pn.get("robust", "not rated")
+            lines.append(f"| {{N}}: stable / robust of 12 | {pn.get('stable')} / {prev_robust} | {n.get('stable')} / "
+                         f"{n.get('robust')} | |")
+    paper4 = PAPER["table_4_4"]
+    now, before = _sim_variants(summary.get("sim_piles")), _sim_variants(previous.get("sim_piles"))
+    for variant, label in (("ground", "ground plane"), ("bin", "walled bin")):
+        a, b = before.get(variant), now.get(variant)
+        if a is None and b is None:
+            continue
+        cell = (lambda v: f"{v['mean_valid_G']:.2f} vs {v['mean_valid_N']:.2f}, p = {format_p(v['p'])}"
+                if v else "not run")
+        lines.append(f"| Table 4.4 {label}: valid candidates {{G}} vs {{N}} | {cell(a)} | {cell(b)} | "
+                     + (f"{paper4['valid_G']} vs {paper4['valid_N']} (ground plane)" if variant == "ground" else "")
+                     + " |")
+    st, pst = summary.get("stereo_piles"), previous.get("stereo_piles")
+    if st and pst:
+        for L in st["sizes"]["levels"]:
+            a, b = pst["summary"].get(str(L)), st["summary"].get(str(L))
+            if a and b:
+                paper_n, paper_g = PAPER["table_4_8"].get(L, (None, None))[:2]
+                lines.append(f"| stereo piles, level {L}: mean clear picks {{G}} / {{N}} | {a['mean_G']:.1f} / "
+                             f"{a['mean_N']:.1f} | {b['mean_G']:.1f} / {b['mean_N']:.1f} | "
+                             + (f"{paper_g} / {paper_n}" if paper_g is not None else "") + " |")
+        a, b = pst.get("cycle_time", {}).get("total"), st.get("cycle_time", {}).get("total")
+        if a and b:
+            lines.append(f"| stereo cycle, mean (see below) | {1000 * a['mean']:.0f} ms | {1000 * b['mean']:.0f} ms | "
+                         "minutes |")
+    lines += ["",
+              "What made the difference (issue 16):", "",
+              "- **μ from 0.5 to 1.0.** No source gave 0.5. GraspIt!, which rated the thesis's grasps, takes friction "
+              "from its material table by pair; rubber on metal (1.0) is the only entry that comes near the thesis's "
+              "share of stable grasps among the feasible ones (section 1 has the funnel at 0.2, 0.3, 0.5 and 1.0). "
+              "Friction decides stability only, so the feasible counts do not move with it; the robust share does, "
+              "most of all.",
+              "- **The filleted con-rod.** The previous run used a sharp-edged, coarse 2.5-D solid. Its tilted flat "
+              "faces put most contacts outside the friction cones. The new default has the fillets, blended bosses "
+              "and draft of a forged part, meshed finely enough for the contact rule, and its wire-frame runs "
+              "through both bore centres; the sharp one stays available (`make-conrod --style sharp`).",
+              "- **The grid closed under the mirror twin** (n_θ a multiple of 4): every pinch is sampled from both "
+              "sides, and so the robustness neighbourhoods of a grasp and of its twin are both on the grid. The "
+              "previous run's odd n_θ, like the thesis's, sampled one side only.",
+              "- **Table 4.4 on a ground plane**, as the thesis ran it. The previous report dropped the piles into "
+              "the walled bin and counted its walls; the bin stays as a variant, the realistic case." + _reversal(now, before, previous),
+              "- **{N} as Figure 4.2 draws it**: six pinches of the top view, each from +z and −z, all on the grid. "
+              "The previous {N} had three pinches along the part's thickness (no top-view arrow shows those) and its "
+              "best grasp went through the bore centre off the grid. A nominal grasp that is not robust is now "
+              "flagged with Q = −1 instead of rated with its failing neighbours counted as q = 0.",
+              "- **The cycle times** are not the method's: they depend on what else the shared 2-core machine ran "
+              "(`bestpick-bench` measures speed, beside a baseline). The stage 'read' also parses each stereo pile's "
+              "own calibration file, in a child process that isolates OpenCV's YAML reader (new since the previous "
+              "run); a cell that reuses one calibration file parses it once.",
+              ""]
+    return lines
+
+
+def _reversal(now, before, previous):
+    """A sentence on Table 4.4's reversal of the previous run ({N} ahead of {G} in the bin), when it had one: whether
+    it is gone in the bin too, and what {G} was then and is now."""
+    a, b = before.get("bin"), now.get("bin")
+    if not (a and b) or a["mean_valid_G"] >= a["mean_valid_N"]:
+        return ""
+    gone = b["mean_valid_G"] > b["mean_valid_N"]
+    text = (f" The previous run's reversal ({{N}} ahead of {{G}} in the bin, {a['mean_valid_G']:.2f} against "
+            f"{a['mean_valid_N']:.2f}) is " + ("gone in the bin as well" if gone else "still there in the bin") +
+            f" ({b['mean_valid_G']:.2f} against {b['mean_valid_N']:.2f})")
+    if gone:
+        text += (f", so it came from the grasp set, not from the walls: its top 10 % was {a['sizes']['grasps_G']} "
+                 f"grasps, {a['approach_plus_z']} of them approaching within 25° of the part's +z and "
+                 f"{a['approach_minus_z']} of its −z (now {b['sizes']['grasps_G']}, {b['approach_plus_z']} and "
+                 f"{b['approach_minus_z']}): a part lying on its other face had almost no grasp of {{G}} to be "
+                 "picked by")
+    return text + "."
+
+
+def _ties(st):
+    """Observation 3's exceptions on the stereo piles that are ties (the same best Q for {G} and {N}): a sentence,
+    or nothing when there is none."""
+    if not st:
+        return ""
+    lower = ties = 0
+    for pile in st.get("piles", []):
+        for level in pile.get("levels", {}).values():
+            (n, qn), (g, qg) = level["N"], level["G"]
+            if n > 0 and g > 0 and not qg > qn:
+                ties += abs(qg - qn) <= 1e-9
+                lower += abs(qg - qn) > 1e-9
+    if not ties:
+        return ""
+    return (f" Of observation 3's exceptions below, {ties} are ties: {{N}}'s best pick is a grasp of {{G}} as well, "
+            f"at the same Q, which is not \"higher\" (the paper's own Table 4.7 fails the same way, on ties); "
+            f"{lower} are lower.")

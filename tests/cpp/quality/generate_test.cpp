@@ -168,6 +168,25 @@ TEST(Generate, EvaluateGivenPosesAgainstReference) {
   EXPECT_GT(evaluated.grasps[0].Q, 0);
   EXPECT_EQ(evaluated.grasps[1].Q, -1);  // nothing between the fingers
   EXPECT_NEAR(evaluated.grasps[2].q, reference.grasps[0].q, 1e-12);  // same code, same q
+  // A reference grasp's pose a rounding away (as a JSON round trip leaves it) is that grasp: exactly its pose and
+  // its ratings (the grid's r, which the pose-only stencil does not always reproduce); a pose a micrometre away is a
+  // pose of its own.
+  for (const size_t k : {size_t{0}, reference.grasps.size() / 2, reference.grasps.size() - 1}) {
+    const Grasp& g = reference.grasps[k];
+    Eigen::Isometry3d rounded = g.X_PG, moved = g.X_PG;
+    rounded.matrix()(0, 1) = std::nextafter(rounded.matrix()(0, 1), 1.0);
+    rounded.translation().y() += 1e-17;
+    moved.translation().y() += 1e-6;
+    const GraspSet again = EvaluateGrasps(box, gripper, {{"rounded", rounded}, {"moved", moved}}, reference);
+    EXPECT_TRUE(again.grasps[0].X_PG.matrix() == g.X_PG.matrix()) << "grasp " << k;
+    EXPECT_EQ(again.grasps[0].q, g.q) << "grasp " << k;
+    EXPECT_EQ(again.grasps[0].r, g.r) << "grasp " << k;
+    EXPECT_EQ(again.grasps[0].Q, g.Q) << "grasp " << k;
+    EXPECT_EQ(again.grasps[0].robust, g.robust) << "grasp " << k;
+    EXPECT_EQ(again.grasps[0].name, "rounded");
+    EXPECT_TRUE(again.grasps[1].X_PG.matrix() == moved.matrix()) << "grasp " << k;
+    EXPECT_EQ(again.funnel.robust, 1 + static_cast<int>(again.grasps[1].robust));
+  }
   // Without a reference: normalised over the given grasps themselves.
   GenerateOptions own;
   own.angle_step = 0.25;
