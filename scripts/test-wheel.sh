@@ -144,7 +144,7 @@ venv=/opt/bestpick
 python3 -m venv "$venv"
 "$venv/bin/python" -m pip install -q --no-index --find-links "$share/wheels" "$share/wheels/$1"
 "$venv/bin/python" -m pip list --format=freeze > "$share/out/pip-list.txt"
-for module in matplotlib mujoco coacd; do
+for module in matplotlib mujoco coacd ray; do
   if "$venv/bin/python" -c "import $module" 2> /dev/null; then
     echo "the clean root's venv has $module: the test needs the bare wheel" >&2
     exit 1

@@ -857,6 +857,58 @@ def cmd_compare(args):
     return 0
 
 
+def _catalog_row(part, result):
+    """A line of the catalogue's summary: one part and gripper."""
+    if result["status"] != "ok":
+        error = result["error"]
+        return f"{part['name']:<20} {result['gripper']:<12} failed ({error['kind']}): {error['message']}"
+    coverage = (result["coverage"] or {}).get("covered_fraction")
+    piles = result["piles"]
+    pile_text = f"{piles['valid']}/{piles['candidates']}" if piles else "-"
+    return (f"{part['name']:<20} {result['gripper']:<12} {'ok':<8}{result['robust_grasps']:>7}"
+            f"{'-' if coverage is None else f'{100 * coverage:.0f} %':>9}{100 * result['resting_pickable']:>7.0f} %"
+            f"{pile_text:>8}{result['pickability']:>13.2f}")
+
+
+def cmd_catalog(args):
+    """Grasp sets and pickability of a catalogue of parts and grippers (bestpick.catalog), on Ray or in this
+    process; the exit status says whether some failed (bestpick.catalog.report.EXIT_*)."""
+    from bestpick import catalog
+
+    engine = catalog.make_engine(address=args.address, num_cpus=args.cpus, sequential=args.sequential)
+    if engine.kind == "sequential" and not args.sequential:
+        print(f"Ray is not installed: the tasks run one after the other in this process ({catalog.INSTALL_HINT} "
+              "to run them in parallel)")
+    piles = catalog.PileSettings(count=args.evaluate_piles, parts=args.pile_parts, candidates=args.pile_candidates,
+                                 seed=args.pile_seed)
+    bestpick.set_progress_handler(None)  # one bar over all the tasks, not one per step of each
+    try:
+        result = catalog.run_catalog(args.parts, args.output, grippers=args.gripper, unit=args.unit,
+                                     options={p["name"]: getattr(args, p["keyword"])
+                                              for p in bestpick.GenerateOptions.parameters()},
+                                     piles=piles, engine=engine, log=print)
+    finally:
+        engine.close()
+    document = result.document
+    print(f"{'part':<20} {'gripper':<12} {'status':<8}{'grasps':>7}{'covered':>9}{'rests':>9}{'piles':>8}"
+          f"{'pickability':>13}")
+    for part in document["parts"]:
+        for row in part["results"]:
+            print(_catalog_row(part, row))
+    summary = document["summary"]
+    out = result.output
+    grasp_files = sum(r["grasps_file"] is not None for p in document["parts"] for r in p["results"])
+    print(f"tasks: {len(result.ran)} run now, {result.kept} done before; {result.seconds:.1f} s")
+    print(f"wrote {out / 'catalog.json'}, {out / 'CATALOG.md'}, {grasp_files} grasp sets in {out / 'grasps'} and "
+          f"{len(result.thumbnails)} thumbnails")
+    for note in result.notes:
+        print(note)
+    failures = ", ".join(f"{n} {kind}" for kind, n in summary["failures"].items())
+    print(f"{summary['ok']} of {summary['results']} results ok" + (f"; failed: {failures}" if failures else "")
+          + f"; exit status {result.status}")
+    return result.status
+
+
 def build_parser():
     parser = _OneLineParser(prog="bestpick", description="Grasp planning for randomized bin-picking.")
     parser.add_argument("--version", action="version", version=f"bestpick {bestpick.__version__}")
@@ -1020,6 +1072,37 @@ def build_parser():
     p.add_argument("-o", "--output", help="the row as JSON (optional)")
     p.set_defaults(run=cmd_compare)
 
+    p = sub.add_parser("catalog", help="grasp sets and pickability of many parts and grippers, as tasks on Ray or "
+                                       "one after the other")
+    p.add_argument("parts", help="a folder of part meshes (.stl, .obj, .ply, ...), or a CSV of path,unit,name rows")
+    p.add_argument("-o", "--output", required=True,
+                   help="catalogue folder: catalog.json, CATALOG.md, grasps/, thumbnails/, timings.json and tasks/ "
+                        "(the kept results: a rerun does only what changed)")
+    p.add_argument("--gripper", action="append", metavar="G",
+                   help="gripper JSON; repeat it for several (default: the built-in default gripper)")
+    _add_unit(p, of="the meshes (a CSV row may give its own)")
+    _add_generation_options(p, defaults={"contact_model": "pad"}, title="generation parameters (as generate)")
+    piles = p.add_argument_group("simulated piles (needs bestpick[sim])")
+    piles.add_argument("--evaluate-piles", type=_integer(0, 1000), default=0, metavar="N",
+                       help="simulated piles per part, 0..1000 (default 0: none); a pile's candidates are valid "
+                            "with a grasp clear of the bin and the other parts")
+    piles.add_argument("--pile-parts", type=_integer(1, 200), default=25,
+                       help="parts dropped per pile, 1..200 (default 25)")
+    piles.add_argument("--pile-candidates", type=_integer(1, 200), default=15,
+                       help="the last parts dropped that are candidates, 1..200 and at most --pile-parts "
+                            "(default 15)")
+    piles.add_argument("--pile-seed", type=_SEED, default=1, help="seed of the first pile (default 1)")
+    engine = p.add_argument_group("where the tasks run (Ray: bestpick[cluster])")
+    engine.add_argument("--address", metavar="ADDR",
+                        help="join the Ray cluster at ray://HEAD:10001 (Ray Client), HEAD:6379 (from a node of the "
+                             "cluster) or auto (the one this machine is a node of); default: a local Ray instance")
+    engine.add_argument("--cpus", type=_integer(1, MAX_THREADS), default=None,
+                        help="CPUs of the local Ray instance, one task each (default: all cores)")
+    engine.add_argument("--sequential", action="store_true",
+                        help="run the tasks one after the other in this process, as without Ray (the same results)")
+    _add_threads(p)
+    p.set_defaults(run=cmd_catalog)
+
     p = sub.add_parser("demo", help="run the demo on the data bestpick ships")
     p.add_argument("-o", "--output", default="bestpick-demo", help="folder for the results (default ./bestpick-demo)")
     p.set_defaults(run=cmd_demo)
@@ -1030,7 +1113,7 @@ def build_parser():
 
 
 # Commands whose -o names a folder; every other -o (and pick's --png) names a file.
-_FOLDER_OUTPUTS = {"make-conrod", "synth", "demo", "experiment"}
+_FOLDER_OUTPUTS = {"make-conrod", "synth", "demo", "experiment", "catalog"}
 # Commands whose -o is a mesh, saved in the format its extension names.
 _MESH_OUTPUTS = {"pile", "example-part"}
 # The options that name files a command reads: an output may not overwrite one of them.
