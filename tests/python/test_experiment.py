@@ -308,3 +308,45 @@ def test_parallel_piles_from_a_script_read_on_stdin(tmp_path):
     result = subprocess.run([sys.executable, "-"], input=script, capture_output=True, text=True)
     assert result.returncode == 0, result.stderr
     assert result.stdout.strip() == "[1, 2]"
+
+
+# --- the sweeps as Ray tasks (issue 18, item 6) --------------------------------------------------------------------
+
+#: What may differ between two runs of the same experiment: the timings, whether a pile came from the cache, and
+#: the run's own record (its command, engine, start time).
+_RUN_DEPENDENT = {"run", "cached", "stages", "cycle_time"}
+
+
+def _without_timings(value):
+    if isinstance(value, dict):
+        return {k: _without_timings(v) for k, v in value.items()
+                if k not in _RUN_DEPENDENT and "seconds" not in k and not k.endswith("_ms")}
+    if isinstance(value, list):
+        return [_without_timings(v) for v in value]
+    return value
+
+
+def test_the_sweeps_on_ray_give_the_sequential_numbers(quick_run, tmp_path):
+    """The quick run again with its piles from the same cache and every sweep (the μ funnel's grasp sets, the
+    planning on each simulated and stereo pile) as a task of a local Ray instance of 2 CPUs, each worker on a
+    context of its own at one thread: every number of summary.json but the timings is the sequential run's."""
+    pytest.importorskip("ray")
+    from bestpick.catalog import RayEngine
+    from bestpick.experiments import sweeps
+
+    out, sequential, _ = quick_run
+    engine = RayEngine(num_cpus=2)
+    try:
+        on_ray = experiment.run("all", tmp_path / "ray", quick=True, cache_dir=out.parent / "cache",
+                                engine=engine.start())
+    finally:
+        engine.close()
+    assert on_ray["run"]["cluster"] == "ray"
+    assert sweeps._WORKER == {}  # this process never served a task: the workers did
+    assert all(p["cached"] for variant in ("ground", "bin") for p in on_ray["sim_piles"][variant]["piles"])
+    assert _without_timings(json.loads(json.dumps(on_ray, default=experiment._json_default))) == \
+        _without_timings(sequential)
+    # The figures the workers drew for the driver to write are there, under the same names.
+    assert on_ray["figures"] == sequential["figures"]
+    for name in on_ray["figures"]:
+        assert (tmp_path / "ray" / name).stat().st_size > 1000

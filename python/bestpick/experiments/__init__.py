@@ -100,9 +100,10 @@ def run(which, output, quick=False, seed=1, sizes=None, cache_dir=None, log=None
     """Runs `which` ("all", "grasps", "sim-piles" or "stereo-piles") and writes REPORT.md, summary.json and the
     PNG figures into the folder `output`, all at the end (a failed run writes nothing). `sizes` overrides the
     sizes (:data:`FULL`, or :data:`QUICK` with `quick`); `workers` is the number of processes the piles are dropped
-    in (default one per core). With `cluster` the piles are Ray tasks instead, one per pile, on a local Ray instance
-    or on the cluster at `address` (``ray://HEAD:10001``, ``HEAD:6379`` or ``auto``), or on `engine` (a
-    :class:`bestpick.catalog.RayEngine`, left running); the piles and every number are the same. `previous`, the
+    in (default one per core). With `cluster` the piles are Ray tasks instead, one per pile, and so are the sweeps
+    (the μ funnel's grasp sets, the planning on every simulated and stereo pile: :mod:`.sweeps`), on a local Ray
+    instance or on the cluster at `address` (``ray://HEAD:10001``, ``HEAD:6379`` or ``auto``), or on `engine` (a
+    :class:`bestpick.catalog.RayEngine`, left running); the piles and every number but the timings are the same. `previous`, the
     path of an earlier run's summary.json, adds a section on what changed since it to the report. Returns the
     summary (what summary.json holds)."""
     if which not in ("all",) + PARTS:
@@ -123,7 +124,7 @@ def run(which, output, quick=False, seed=1, sizes=None, cache_dir=None, log=None
         raise bestpick.InputError(f"experiment sizes: expected 1..{sizes.stereo_parts} stereo candidates")
     previous = load_previous(previous) if previous is not None else None
     out = output_folder(output, create=False)  # made once the dependencies are there
-    own_engine = engine is None and (cluster or address is not None) and which != "grasps"
+    own_engine = engine is None and (cluster or address is not None)
     if own_engine:
         from bestpick.catalog.engine import RayEngine, check_address, import_ray
 
@@ -229,8 +230,9 @@ def register(subparsers):
     p.add_argument("--previous", default=None, metavar="SUMMARY",
                    help="an earlier run's summary.json: the report gets a section on what changed since it")
     p.add_argument("--cluster", action="store_true",
-                   help="drop the piles as Ray tasks, one per pile, on a local Ray instance (bestpick[cluster]), "
-                        "instead of --workers processes; the piles do not depend on it")
+                   help="run the piles' simulations and the sweeps (the mu funnel's grasp sets, the planning on "
+                        "every pile) as Ray tasks on a local Ray instance (bestpick[cluster]), instead of --workers "
+                        "processes and this process; the results do not depend on it")
     p.add_argument("--address", metavar="ADDR",
                    help="with --cluster (implied): the Ray cluster at ray://HEAD:10001, HEAD:6379 or auto")
     p.set_defaults(run=cmd_experiment)

@@ -89,7 +89,7 @@ class Context:
     grasps: object = None          # {G_FULL}
     nominal: object = None         # {N}, evaluated with {G_FULL}'s normalisation (not robust: Q = -1)
     mu: float = MU
-    sensitivity: dict = field(default_factory=dict)  # mu -> {G_FULL} at that mu (MU_SENSITIVITY), for the funnel
+    memo: dict = field(default_factory=dict)  # what the sweeps derive from the context once (sweeps.py)
     generation_seconds: float = 0.0
     failures: list = field(default_factory=list)
     figures: list = field(default_factory=list)
@@ -105,15 +105,22 @@ class Context:
         return lambda done, total: bar(stage, done, total)
 
 
-def _prepare(ctx):
-    """The demo con-rod, its wire-frame, the default gripper, {G_FULL} at the paper's parameters (Table 4.1) and
-    μ = :data:`MU`, and the evaluated {N} (a nominal grasp that is not robust has Q = −1 and robust = False)."""
+def _prepare(ctx, sets=True):
+    """The demo con-rod, its wire-frame, the default gripper, and with `sets` {G_FULL} at the paper's parameters
+    (Table 4.1) and μ = :data:`MU`, and the evaluated {N} (a nominal grasp that is not robust has Q = −1 and
+    robust = False)."""
     ctx.part_path = bestpick.data_path("conrod/conrod.ply")
     ctx.part = bestpick.Mesh.load(str(ctx.part_path))
     ctx.part_model = bestpick.PartModel(ctx.part)
     ctx.wireframe = bestpick.Wireframe.load(str(bestpick.data_path("conrod/wireframe.json")))
     ctx.gripper = bestpick.Gripper.load(str(bestpick.data_path("grippers/default.json")))
     ctx.bin = bestpick.Bin()
+    if sets:
+        prepare_sets(ctx)
+
+
+def prepare_sets(ctx):
+    """{G_FULL} at ctx.mu and the evaluated {N} (the part of :func:`_prepare` that takes seconds)."""
     start = time.perf_counter()
     ctx.grasps = generate_at(ctx, ctx.mu)
     ctx.generation_seconds = time.perf_counter() - start

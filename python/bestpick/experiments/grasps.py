@@ -5,12 +5,28 @@ import numpy as np
 import bestpick
 
 from .config import MU_SENSITIVITY, generate_at
+from .sweeps import run_tasks
 
 
 def _funnel(g):
     funnel = {k: int(v) for k, v in g.funnel.items()}
     samples = max(funnel["samples"], 1)
     return funnel, {k: 100.0 * funnel[k] / samples for k in ("feasible", "stable", "robust")}
+
+
+def _row(mu, grasp_set):
+    f, pct = _funnel(grasp_set)
+    return {"mu": mu, "funnel": f, "percent": pct, "stable_of_feasible": 100.0 * f["stable"] / max(f["feasible"], 1),
+            "best_Q": float(grasp_set.Q[0]) if len(grasp_set) else None,
+            "best_q": float(np.max(grasp_set.q)) if len(grasp_set) else None}
+
+
+def _sensitivity_row(ctx, mu):
+    """The funnel of {G_FULL} at friction coefficient `mu` (a sweep's task: the grasp set stays in the worker)."""
+    return _row(mu, generate_at(ctx, mu))
+
+
+_sensitivity_row.needs_sets = False
 
 
 def nominal_rows(nominal, generated=None):
@@ -41,16 +57,9 @@ def run_grasps(ctx):
     g = ctx.grasps
     funnel, percent = _funnel(g)
     params = g.parameters
-    sensitivity = []
-    for mu in MU_SENSITIVITY:
-        other = g if abs(mu - ctx.mu) < 1e-12 else ctx.sensitivity.get(mu)
-        if other is None:
-            other = ctx.sensitivity[mu] = generate_at(ctx, mu)
-        f, pct = _funnel(other)
-        sensitivity.append({"mu": mu, "funnel": f, "percent": pct,
-                            "stable_of_feasible": 100.0 * f["stable"] / max(f["feasible"], 1),
-                            "best_Q": float(other.Q[0]) if len(other) else None,
-                            "best_q": float(np.max(other.q)) if len(other) else None})
+    others = [mu for mu in MU_SENSITIVITY if abs(mu - ctx.mu) >= 1e-12]
+    rows = dict(zip(others, run_tasks(ctx, _sensitivity_row, [(mu,) for mu in others])))
+    sensitivity = [rows[mu] if mu in rows else _row(mu, g) for mu in MU_SENSITIVITY]
     nominal = nominal_rows(ctx.nominal, ctx.grasps)
     rated = [row["Q"] for row in nominal if row["robust"]]
     out = {

@@ -12,6 +12,7 @@ from .config import GROUND, GROUND_DROP_AREA, GROUND_MARGIN, mirror_twins
 from .figures import _plot_sim_pile
 from .piles import _piles
 from .stats import format_p, paired_t_test
+from .sweeps import run_tasks
 
 #: The variants of the simulated piles: name -> what they are dropped onto.
 VARIANTS = ("ground", "bin")
@@ -28,35 +29,62 @@ def _wall_margin(ctx, poses, bin):
     return float(margin)
 
 
-def _run_variant(ctx, variant, sets, candidates):
+def _variant_surface(ctx, variant):
+    """(bin, drop area) of a variant: the ground plane's wide bin and release area, or the run's walled bin."""
+    return (GROUND, GROUND_DROP_AREA) if variant == "ground" else (ctx.bin, None)
+
+
+def _sets(ctx):
+    """The grasp sets planned on every simulated pile: {G} (the top fraction), {N}, and {G_FULL} as F."""
+    if "sim_sets" not in ctx.memo:
+        ctx.memo["sim_sets"] = {"G": ctx.grasps.top_fraction(ctx.sizes.top_fraction), "N": ctx.nominal,
+                                "F": ctx.grasps}
+    return ctx.memo["sim_sets"]
+
+
+def _plan_pile(ctx, variant, poses, candidates):
+    """A sweep's task: each grasp set's clear grasps per candidate on one pile, and how many candidates have one."""
+    start = time.perf_counter()
+    pile = bestpick.PileModel.from_parts(ctx.part_model, poses, _variant_surface(ctx, variant)[0])
+    row = {}
+    for name, grasp_set in _sets(ctx).items():
+        # Clearance level 1 (no buffer): the earlier work had no clearance computation, the poses are exact.
+        picks = bestpick.plan_picks(grasp_set, pile, ctx.gripper, eta=None, clearance=[1], candidates=candidates)
+        clear = [int(picks["clear_per_candidate"][c]) for c in candidates]
+        row[f"clear_{name}"] = clear
+        row[f"valid_{name}"] = int(sum(c > 0 for c in clear))
+    row["planning_seconds"] = time.perf_counter() - start
+    return row
+
+
+def _run_variant(ctx, variant, candidates):
     s = ctx.sizes
-    bin, area = (GROUND, GROUND_DROP_AREA) if variant == "ground" else (ctx.bin, None)
-    piles = []
+    bin, area = _variant_surface(ctx, variant)
+    sets = _sets(ctx)
     progress = ctx.progress(f"simulated piles ({variant})")
     progress(0, s.sim_piles)
-    example = None
     what = "sim-piles" if variant == "bin" else "sim-piles-ground"
-    for i, (seed, poses, seconds, cached) in enumerate(_piles(ctx, s.sim_piles, s.sim_parts, ctx.seed, what, bin=bin,
-                                                              drop_area=area)):
-        start = time.perf_counter()
-        margin = _wall_margin(ctx, poses, bin)
-        if variant == "ground" and margin < GROUND_MARGIN:
-            raise bestpick.Error(f"sim piles on the ground plane: pile of seed {seed} came within {margin:.3f} m of "
-                                 f"the walls (at least {GROUND_MARGIN} m expected): the walls would count")
-        pile = bestpick.PileModel.from_parts(ctx.part_model, poses, bin)
-        row = {"seed": seed, "simulation_seconds": seconds, "cached": cached, "wall_margin": margin}
-        for name, grasp_set in sets.items():
-            # Clearance level 1 (no buffer): the earlier work had no clearance computation, the poses are exact.
-            picks = bestpick.plan_picks(grasp_set, pile, ctx.gripper, eta=None, clearance=[1],
-                                        candidates=candidates)
-            clear = [int(picks["clear_per_candidate"][c]) for c in candidates]
-            row[f"clear_{name}"] = clear
-            row[f"valid_{name}"] = int(sum(c > 0 for c in clear))
-        row["planning_seconds"] = time.perf_counter() - start
+    dropped = []
+
+    def checked_piles():
+        """The piles as they are dropped (or read from the cache), each checked against the walls here."""
+        for seed, poses, seconds, cached in _piles(ctx, s.sim_piles, s.sim_parts, ctx.seed, what, bin=bin,
+                                                   drop_area=area):
+            margin = _wall_margin(ctx, poses, bin)
+            if variant == "ground" and margin < GROUND_MARGIN:
+                raise bestpick.Error(f"sim piles on the ground plane: pile of seed {seed} came within {margin:.3f} m "
+                                     f"of the walls (at least {GROUND_MARGIN} m expected): the walls would count")
+            dropped.append((poses, {"seed": seed, "simulation_seconds": seconds, "cached": cached,
+                                    "wall_margin": margin}))
+            yield variant, poses, candidates
+
+    piles = []
+    for i, planned in enumerate(run_tasks(ctx, _plan_pile, checked_piles())):
+        poses, row = dropped[i]
+        row.update(planned)
         piles.append(row)
-        if example is None:
-            example = (poses, row)
         progress(i + 1, s.sim_piles)
+    example = (dropped[0][0], piles[0])
     valid_G = np.array([p["valid_G"] for p in piles])
     valid_N = np.array([p["valid_N"] for p in piles])
     t, p, df = paired_t_test(valid_G, valid_N)
@@ -97,11 +125,9 @@ def run_sim_piles(ctx):
     s = ctx.sizes
     if not 1 <= s.sim_candidates <= s.sim_parts:
         raise bestpick.InputError(f"sim piles: expected 1..{s.sim_parts} candidates, got {s.sim_candidates}")
-    top = ctx.grasps.top_fraction(s.top_fraction)
-    sets = {"G": top, "N": ctx.nominal, "F": ctx.grasps}  # F: all of {G_FULL}, a diagnosis
     candidates = list(range(s.sim_parts - s.sim_candidates, s.sim_parts))  # the last ones dropped
-    out = {variant: _run_variant(ctx, variant, sets, candidates) for variant in VARIANTS}
-    twins = mirror_twins(ctx, top)
+    out = {variant: _run_variant(ctx, variant, candidates) for variant in VARIANTS}
+    twins = mirror_twins(ctx, _sets(ctx)["G"])
     # Since the grid is closed under the twin, {G}'s twins are generated samples: how many of them are in {G} too.
     out["twins"] = {"grasps": len(twins), "stable": int(((np.asarray(twins.q) > 0) & np.asarray(twins.feasible)).sum()),
                     "robust": int(np.asarray(twins.robust).sum())}

@@ -16,6 +16,7 @@ from .paper import paper_table_4_7
 from ..picking import clear_by_level
 from .piles import _piles
 from .stats import format_p, gamma_sigma, paired_t_test
+from .sweeps import run_tasks
 
 
 def _render_scene(ctx, poses, seed, folder):
@@ -112,68 +113,92 @@ def _true_collisions(ctx, picks, truth):
     return hit
 
 
-def run_stereo_piles(ctx):
+def _mirror_set(ctx):
+    """{M}: the mirror twins of {G} (the top eta), evaluated once per context."""
+    if "mirror_set" not in ctx.memo:
+        ctx.memo["mirror_set"] = mirror_twins(ctx, ctx.grasps.top(ctx.sizes.eta))
+    return ctx.memo["mirror_set"]
+
+
+def _stereo_pile(ctx, index, seed, poses, seconds, cached, figure_names):
+    """A sweep's task: one stereo pile rendered, its cycle run, {N} and {M} swept on its pile model, the resolution
+    and noise studies. Returns its row, its noise rows, and the figures `figure_names` asks for ({"N": name, "G":
+    name}: the best pick of each set drawn) as PNG bytes, for the caller to write."""
     from bestpick.plots import show_picks
 
     s = ctx.sizes
     levels = list(s.clearance)
+    scratch = Path(tempfile.mkdtemp(prefix="bestpick-experiment-"))
+    try:
+        folder = scratch / f"pile_{index:03d}"
+        folder.mkdir()
+        start = time.perf_counter()
+        scene_path, fractions, camera_from_parts, render_scene = _render_scene(ctx, poses, seed, folder)
+        render_seconds = time.perf_counter() - start
+
+        # The online cycle as production runs it (run_cycle, as `bestpick pick`): the part model built once, the
+        # pile model from the stereo pair, the sweep of {G} (top eta); {N} swept on the same pile model.
+        start = time.perf_counter()
+        cycle = bestpick.run_cycle(str(scene_path), ctx.grasps, ctx.gripper, eta=s.eta, clearance=levels,
+                                   pile_options=bestpick.PileOptions(), part=ctx.part_model)
+        cycle_seconds = time.perf_counter() - start
+        pile, picks_G = cycle.pile, cycle.picks
+        sweep_G = dict(cycle.stages)["sweep"]
+        pile_seconds = cycle_seconds - sweep_G
+        start = time.perf_counter()
+        picks_N = bestpick.plan_picks(ctx.nominal, pile, ctx.gripper, eta=None, clearance=levels)
+        sweep_N = time.perf_counter() - start
+        picks_M = bestpick.plan_picks(_mirror_set(ctx), pile, ctx.gripper, eta=None, clearance=levels)
+        counts_G, counts_N = _level_counts(picks_G, levels), _level_counts(picks_N, levels)
+        counts_M = _level_counts(picks_M, levels)
+        row = {
+            "seed": seed, "simulation_seconds": seconds, "cached": cached, "render_seconds": render_seconds,
+            "candidates": [int(c.part_index) for c in bestpick.Scene.load(str(scene_path)).candidates],
+            "filled_fraction": float(pile.filled_fraction),
+            "stages": [[name, float(sec)] for name, sec in pile.stage_times],
+            "pile_model_seconds": pile_seconds, "sweep_G_seconds": sweep_G, "sweep_N_seconds": sweep_N,
+            "cycle_seconds": cycle_seconds,
+            "checks_G": int(picks_G["checks"]), "checks_N": int(picks_N["checks"]),
+            "levels": {str(L): {"N": list(counts_N[L]), "G": list(counts_G[L])} for L in levels},
+            "mirror": {str(L): list(counts_M[L]) for L in levels},
+            "resolution": _resolution_study(ctx, scene_path, render_scene, cycle, levels),
+        }
+        figures = {}
+        if figure_names:
+            scene = bestpick.Scene.load(str(scene_path))
+            top = max(levels)
+            for name, picks in (("N", picks_N), ("G", picks_G)):
+                mask = np.asarray(picks["clearance_level"]) >= top
+                chosen = {k: (np.asarray(v)[mask] if isinstance(v, np.ndarray) else v) for k, v in picks.items()}
+                drawn = scratch / figure_names[name]
+                show_picks(scene, chosen, ctx.gripper, output=str(drawn), top=1, dpi=55)
+                figures[figure_names[name]] = drawn.read_bytes()
+        noise = _noise_study(ctx, scene_path, fractions, camera_from_parts, seed, levels)
+    finally:
+        shutil.rmtree(scratch, ignore_errors=True)
+    return {"row": row, "noise": noise, "figures": figures}
+
+
+def run_stereo_piles(ctx):
+    s = ctx.sizes
+    levels = list(s.clearance)
     G = ctx.grasps
     N = ctx.nominal
-    M = mirror_twins(ctx, G.top(s.eta))
-    options = bestpick.PileOptions()
-    piles, noise_rows = [], []
+    M = _mirror_set(ctx)
     example_index = min(9, s.stereo_piles - 1)  # the paper's Figure 4.5 shows pile 10
     progress = ctx.progress("stereo piles")
     progress(0, s.stereo_piles)
-    scratch = Path(tempfile.mkdtemp(prefix="bestpick-experiment-"))
-    try:
-        generator = _piles(ctx, s.stereo_piles, s.stereo_parts, ctx.seed + STEREO_SEED_OFFSET, "stereo-piles")
-        for i, (seed, poses, seconds, cached) in enumerate(generator):
-            folder = scratch / f"pile_{i:03d}"
-            folder.mkdir()
-            start = time.perf_counter()
-            scene_path, fractions, camera_from_parts, render_scene = _render_scene(ctx, poses, seed, folder)
-            render_seconds = time.perf_counter() - start
-
-            # The online cycle as production runs it (run_cycle, as `bestpick pick`): the part model built once,
-            # the pile model from the stereo pair, the sweep of {G} (top eta); {N} swept on the same pile model.
-            start = time.perf_counter()
-            cycle = bestpick.run_cycle(str(scene_path), G, ctx.gripper, eta=s.eta, clearance=levels,
-                                       pile_options=options, part=ctx.part_model)
-            cycle_seconds = time.perf_counter() - start
-            pile, picks_G = cycle.pile, cycle.picks
-            sweep_G = dict(cycle.stages)["sweep"]
-            pile_seconds = cycle_seconds - sweep_G
-            start = time.perf_counter()
-            picks_N = bestpick.plan_picks(N, pile, ctx.gripper, eta=None, clearance=levels)
-            sweep_N = time.perf_counter() - start
-            picks_M = bestpick.plan_picks(M, pile, ctx.gripper, eta=None, clearance=levels)
-            counts_G, counts_N = _level_counts(picks_G, levels), _level_counts(picks_N, levels)
-            counts_M = _level_counts(picks_M, levels)
-            piles.append({
-                "seed": seed, "simulation_seconds": seconds, "cached": cached, "render_seconds": render_seconds,
-                "candidates": [int(c.part_index) for c in bestpick.Scene.load(str(scene_path)).candidates],
-                "filled_fraction": float(pile.filled_fraction),
-                "stages": [[name, float(sec)] for name, sec in pile.stage_times],
-                "pile_model_seconds": pile_seconds, "sweep_G_seconds": sweep_G, "sweep_N_seconds": sweep_N,
-                "cycle_seconds": cycle_seconds,
-                "checks_G": int(picks_G["checks"]), "checks_N": int(picks_N["checks"]),
-                "levels": {str(L): {"N": list(counts_N[L]), "G": list(counts_G[L])} for L in levels},
-                "mirror": {str(L): list(counts_M[L]) for L in levels},
-                "resolution": _resolution_study(ctx, scene_path, render_scene, cycle, levels),
-            })
-            if i == example_index:
-                scene = bestpick.Scene.load(str(scene_path))
-                top = max(levels)
-                for name, picks in (("N", picks_N), ("G", picks_G)):
-                    mask = np.asarray(picks["clearance_level"]) >= top
-                    chosen = {k: (np.asarray(v)[mask] if isinstance(v, np.ndarray) else v) for k, v in picks.items()}
-                    show_picks(scene, chosen, ctx.gripper, output=str(ctx.figure(f"fig4_5_pile{i + 1}_{name}.png")),
-                               top=1, dpi=55)
-            noise_rows.append(_noise_study(ctx, scene_path, fractions, camera_from_parts, seed, levels))
-            progress(i + 1, s.stereo_piles)
-    finally:
-        shutil.rmtree(scratch, ignore_errors=True)
+    generator = _piles(ctx, s.stereo_piles, s.stereo_parts, ctx.seed + STEREO_SEED_OFFSET, "stereo-piles")
+    items = ((i, seed, poses, seconds, cached,
+              {name: f"fig4_5_pile{i + 1}_{name}.png" for name in ("N", "G")} if i == example_index else None)
+             for i, (seed, poses, seconds, cached) in enumerate(generator))
+    piles, noise_rows = [], []
+    for i, result in enumerate(run_tasks(ctx, _stereo_pile, items)):
+        piles.append(result["row"])
+        noise_rows.append(result["noise"])
+        for name, png in result["figures"].items():
+            ctx.figure(name).write_bytes(png)
+        progress(i + 1, s.stereo_piles)
 
     out = {"sizes": {"piles": s.stereo_piles, "parts": s.stereo_parts, "candidates": s.stereo_candidates,
                      "eta": s.eta, "levels": levels, "grasps_G": min(s.eta, len(G)), "grasps_N": len(N)},
