@@ -14,11 +14,6 @@ die() {
   exit 1
 }
 
-AUDITWHEEL=auditwheel==6.8.2
-PATCHELF=patchelf==0.17.2.4
-BUILD=build==1.6.1
-SCIKIT_BUILD_CORE=scikit-build-core==1.2.1
-PYBIND11=pybind11==3.1.0
 MAX_MB=40
 
 [ "$(uname -m)" = x86_64 ] || die "the wheel is built for x86_64; this machine is $(uname -m)"
@@ -29,22 +24,13 @@ plat_minor=${BASH_REMATCH[2]}
 plat="manylinux_${plat_major}_${plat_minor}_x86_64"
 
 bash scripts/install-deps.sh
-PYTHON=${PYTHON:-python3}
+# scikit-build-core configures build/python/<tag> afresh when the build environment moved (from setup.sh's isolated
+# pip build to this venv): through ccache, with the same compile commands as setup.sh (the same pybind11), every
+# object then comes from the cache.
+source scripts/ccache.sh
 work=build/wheel
-tools=$work/tools
-pins="$AUDITWHEEL $PATCHELF $BUILD $SCIKIT_BUILD_CORE $PYBIND11"
-stamp="$pins; $("$PYTHON" -VV | tr '\n' ' ')"  # the interpreter decides the wheel's tag (cp311 on Debian 12)
-# The tools venv, made once and kept while its pins and interpreter are the same: the stamp file, written last,
-# names them (a venv cut short has none and is made anew).
-if [ ! -x "$tools/bin/python" ] || [ "$(cat "$tools/pins" 2>/dev/null)" != "$stamp" ]; then
-  echo "build-wheel: making the tools venv $tools ($pins)"
-  rm -rf "$tools"
-  mkdir -p "$work"
-  "$PYTHON" -m venv "$tools"
-  # shellcheck disable=SC2086
-  "$tools/bin/python" -m pip install -q $pins || die "could not install $pins from PyPI into $tools"
-  echo "$stamp" > "$tools/pins"
-fi
+tools=$(bash scripts/build-tools.sh) || die "could not make the build tools' venv"
+pybind11_dir=$("$tools/bin/python" -m pybind11 --cmakedir)
 
 raw=$work/raw
 out=$work/out
@@ -52,12 +38,12 @@ rm -rf "$raw" "$out" "$work/probe" "$work/no-glx"
 mkdir -p "$raw" "$out"
 
 # The sdist and the wheel, both from the source tree (so the wheel reuses build/python/<tag>). No build isolation:
-# the backend and pybind11 come pinned from the tools venv, at a path that stays the same from run to run, so a
-# second run rebuilds nothing. After a `pip install .` (scripts/setup.sh), whose isolated build had pybind11 at a
-# new temporary path, the binding files are compiled again; the library's objects are reused.
+# the backend and pybind11 come pinned from the tools venv, and scripts/setup.sh compiles against the same pybind11,
+# so after it (or a first run) nothing is compiled again.
 echo "build-wheel: python -m build --sdist --wheel (reusing build/python/)"
 start=$SECONDS
-"$tools/bin/python" -m build --no-isolation --sdist --wheel --outdir "$raw" . > "$work/build.log" 2>&1 \
+"$tools/bin/python" -m build --no-isolation --sdist --wheel --outdir "$raw" \
+  -C cmake.define.pybind11_DIR="$pybind11_dir" . > "$work/build.log" 2>&1 \
   || { tail -40 "$work/build.log" >&2; die "python -m build failed (whole log: $work/build.log)"; }
 echo "build-wheel: built in $((SECONDS - start)) s"
 shopt -s nullglob

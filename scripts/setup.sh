@@ -11,5 +11,9 @@ if [ ! -x .venv/bin/python ]; then
   "$PYTHON" -m venv .venv
 fi
 .venv/bin/python -m pip install -q --upgrade pip
-.venv/bin/python -m pip install -q ".[test,plot,sim,cluster]"
+# The bindings compile against the build tools' pybind11 (scripts/build-tools.sh), as the wheel's build does: the
+# wheel then reuses this build whole.
+tools=$(bash scripts/build-tools.sh)
+.venv/bin/python -m pip install -q -C cmake.define.pybind11_DIR="$("$tools/bin/python" -m pybind11 --cmakedir)" \
+  ".[test,plot,sim,cluster]"
 echo "setup: bestpick $(.venv/bin/python -c 'import bestpick; print(bestpick.__version__)') installed in .venv"
