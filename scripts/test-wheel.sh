@@ -29,27 +29,10 @@ if [ ! -x .venv/bin/bestpick ]; then
   echo "test-wheel: no developer build in .venv; making it (scripts/setup.sh)"
   bash scripts/setup.sh
 fi
-command -v debootstrap > /dev/null || bash scripts/install-deps.sh
+# The clean root, made once and cached (scripts/clean-root.sh).
+bash scripts/clean-root.sh
+root=${BESTPICK_CACHE_DIR:-$HOME/.cache/bestpick}/debian12-root
 start=$SECONDS
-
-# The clean root, cached. The stamp, written last, records how it was made: a root cut short has none.
-cache=${BESTPICK_CACHE_DIR:-$HOME/.cache/bestpick}
-root=$cache/debian12-root
-recipe="debootstrap --variant=minbase --include=python3,python3-venv bookworm"
-if [ "$(cat "$root/.bestpick-root" 2>/dev/null)" != "$recipe" ]; then
-  echo "test-wheel: making the clean root $root ($recipe)"
-  rm -rf --one-file-system "$root" "$root.tmp"
-  mkdir -p "$cache"
-  # shellcheck disable=SC2086
-  $recipe "$root.tmp" > "$cache/debootstrap.log" 2>&1 \
-    || { tail -20 "$cache/debootstrap.log" >&2; rm -rf --one-file-system "$root.tmp"; die "debootstrap failed (log: $cache/debootstrap.log)"; }
-  rm -f "$root.tmp"/var/cache/apt/archives/*.deb
-  echo "$recipe" > "$root.tmp/.bestpick-root"
-  mv "$root.tmp" "$root"
-  echo "test-wheel: root made in $((SECONDS - start)) s"
-else
-  echo "test-wheel: clean root $root (cached)"
-fi
 
 tmp=$(mktemp -d "${TMPDIR:-/tmp}/bestpick-test-wheel.XXXXXX")
 cleanup() {

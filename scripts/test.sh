@@ -11,4 +11,6 @@ cmake -S . -B build/release -G Ninja -DCMAKE_BUILD_TYPE=Release -DBESTPICK_BUILD
 cmake --build build/release -j "$jobs"
 ctest --test-dir build/release --output-on-failure -j "$jobs"
 
-.venv/bin/python -m pytest -q --durations=15 tests/python
+# One process per core, each taking whole test files (--dist loadfile: a file's module fixtures are made once).
+# Much of the suite waits on subprocesses and Python, so two processes on two cores finish well before one.
+.venv/bin/python -m pytest -q --durations=15 -n "$jobs" --dist loadfile tests/python

@@ -12,6 +12,14 @@ target_compile_definitions(bestpick_tests PRIVATE
   BESTPICK_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   BESTPICK_SHARED_DATA_DIR="${PROJECT_SOURCE_DIR}/../shared/data")
 gtest_discover_tests(bestpick_tests DISCOVERY_TIMEOUT 60)
+# Under UBSan (scripts/test-sanitizers.sh) the library is instrumented and, unless BESTPICK_SANITIZE_TESTS is ON,
+# the tests' own code is not: it compiles 1.7 times as fast that way (the sanitized build is CI's longest step),
+# and it is the library the tests drive that UBSan is there to check. AddressSanitizer stays on everywhere: it
+# changes what headers compile to (Eigen's aligned allocation), which must be the same on both sides.
+option(BESTPICK_SANITIZE_TESTS "With BESTPICK_SANITIZE, instrument the test code with UBSan too" OFF)
+if("undefined" IN_LIST BESTPICK_SANITIZE AND NOT BESTPICK_SANITIZE_TESTS)
+  target_compile_options(bestpick_tests PRIVATE -fno-sanitize=undefined)
+endif()
 
 # The consumer project of tests/packaging built against an install of this tree.
 if(BUILD_SHARED_LIBS AND NOT BESTPICK_SANITIZE)
