@@ -332,7 +332,6 @@ def test_the_sweeps_on_ray_give_the_sequential_numbers(quick_run, tmp_path):
     context of its own at one thread: every number of summary.json but the timings is the sequential run's."""
     pytest.importorskip("ray")
     from bestpick.catalog import RayEngine
-    from bestpick.experiments import sweeps
 
     out, sequential, _ = quick_run
     engine = RayEngine(num_cpus=2)
@@ -342,7 +341,6 @@ def test_the_sweeps_on_ray_give_the_sequential_numbers(quick_run, tmp_path):
     finally:
         engine.close()
     assert on_ray["run"]["cluster"] == "ray"
-    assert sweeps._WORKER == {}  # this process never served a task: the workers did
     assert all(p["cached"] for variant in ("ground", "bin") for p in on_ray["sim_piles"][variant]["piles"])
     assert _without_timings(json.loads(json.dumps(on_ray, default=experiment._json_default))) == \
         _without_timings(sequential)

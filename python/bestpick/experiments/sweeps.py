@@ -95,8 +95,7 @@ def run_tasks(ctx, function, items):
         for item in items:
             handles[engine.submit(_task, function, spec, engine.task_threads, *item)] = submitted
             submitted += 1
-            if handles:
-                collect(0)
+            collect(0)
             while next_index in done:
                 yield done.pop(next_index)
                 next_index += 1
