@@ -29,6 +29,10 @@ struct Registration {
 
 /// Median wall time [s] of `repeats` runs of `run`.
 double MedianSeconds(const std::function<void()>& run, int repeats);
+/// The median wall time [s] of each of `runs`, timed in turn within every one of `repeats` rounds (run 0, run 1,
+/// …, run 0, run 1, …): a baseline and what is measured against it see the same load on a shared machine, so
+/// their ratio holds where times taken one after the other drift apart.
+std::vector<double> AlternatingMedianSeconds(const std::vector<std::function<void()>>& runs, int repeats);
 
 /// One row of the table: what, its median time, and a note (a ratio to the baseline, a rate, a count).
 void PrintRow(const std::string& what, double seconds, const std::string& note = "");

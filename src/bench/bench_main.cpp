@@ -16,14 +16,24 @@ std::vector<Benchmark>& Registry() {
 }
 
 double MedianSeconds(const std::function<void()>& run, int repeats) {
-  std::vector<double> times;
+  return AlternatingMedianSeconds({run}, repeats)[0];
+}
+
+std::vector<double> AlternatingMedianSeconds(const std::vector<std::function<void()>>& runs, int repeats) {
+  std::vector<std::vector<double>> times(runs.size());
   for (int i = 0; i < std::max(repeats, 1); ++i) {
-    const auto start = std::chrono::steady_clock::now();
-    run();
-    times.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
+    for (size_t r = 0; r < runs.size(); ++r) {
+      const auto start = std::chrono::steady_clock::now();
+      runs[r]();
+      times[r].push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
+    }
   }
-  std::nth_element(times.begin(), times.begin() + times.size() / 2, times.end());
-  return times[times.size() / 2];
+  std::vector<double> medians;
+  for (std::vector<double>& t : times) {
+    std::nth_element(t.begin(), t.begin() + t.size() / 2, t.end());
+    medians.push_back(t[t.size() / 2]);
+  }
+  return medians;
 }
 
 void PrintRow(const std::string& what, double seconds, const std::string& note) {

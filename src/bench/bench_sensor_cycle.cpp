@@ -5,8 +5,11 @@
 //   fx = 2600 px), against OpenCV decoding that PNG (cv::imread), and the cycle on the demo's 640 × 480 map.
 #include <chrono>
 #include <filesystem>
+#include <functional>
 #include <optional>
 #include <string>
+#include <system_error>
+#include <vector>
 
 #include <opencv2/calib3d.hpp>
 #include <opencv2/imgcodecs.hpp>
@@ -21,42 +24,47 @@
 namespace bestpick::bench {
 namespace {
 
-struct CycleTiming {
-  double seconds = 0;
-  size_t picks = 0;
-  pile::StageTimes stages;
-  int grid_width = 0, grid_height = 0;
+// One cycle as `bestpick pick` runs it (RunCycle, then the picks file), to be timed beside its baseline; what
+// the last run found, for the table.
+class CycleRun {
+ public:
+  CycleRun(std::string scene_path, const DemoPicksData& demo, const mesh::PartModel& model,
+           cycle::CycleOptions options)
+      : scene_path_(std::move(scene_path)), demo_(demo), model_(model), options_(std::move(options)) {}
+  ~CycleRun() {
+    std::error_code ignored;
+    std::filesystem::remove(out_, ignored);
+  }
+
+  void operator()() {
+    const cycle::CycleResult result = cycle::RunCycle(scene_path_, demo_.grasps, demo_.gripper, options_, &model_);
+    const auto written = std::chrono::steady_clock::now();
+    cycle::SaveCycle(result, options_, demo_.grasps, "(generated)", out_);
+    stages_ = result.stages;
+    stages_.emplace_back("write picks.json",
+                         std::chrono::duration<double>(std::chrono::steady_clock::now() - written).count());
+    picks_ = result.picks.picks.size();
+    grid_width_ = static_cast<int>(result.pile.surface().depth().cols());
+    grid_height_ = static_cast<int>(result.pile.surface().depth().rows());
+  }
+
+  void Print(const std::string& what, double seconds, double baseline, const char* target) const {
+    PrintRow(what, seconds,
+             Format("%.0f clear picks, %.0f x %.0f grid; ", static_cast<double>(picks_), grid_width_, grid_height_) +
+                 Format("%.2fx the baseline; ", seconds / baseline) + target);
+    for (const auto& [stage, time] : stages_) PrintRow("  " + stage, time);
+  }
+
+ private:
+  std::string scene_path_;
+  const DemoPicksData& demo_;
+  const mesh::PartModel& model_;
+  cycle::CycleOptions options_;
+  std::string out_ = (std::filesystem::temp_directory_path() / "bestpick-bench-sensor-picks.json").string();
+  pile::StageTimes stages_;
+  size_t picks_ = 0;
+  int grid_width_ = 0, grid_height_ = 0;
 };
-
-// What `bestpick pick` runs, `repeats` times: RunCycle, then the picks file.
-CycleTiming TimeCycle(const std::string& scene_path, const DemoPicksData& demo, const mesh::PartModel& model,
-                      const cycle::CycleOptions& options, int repeats) {
-  const std::string out = (std::filesystem::temp_directory_path() / "bestpick-bench-sensor-picks.json").string();
-  CycleTiming timing;
-  timing.seconds = MedianSeconds(
-      [&] {
-        const cycle::CycleResult result = cycle::RunCycle(scene_path, demo.grasps, demo.gripper, options, &model);
-        const auto written = std::chrono::steady_clock::now();
-        cycle::SaveCycle(result, options, demo.grasps, "(generated)", out);
-        timing.stages = result.stages;
-        timing.stages.emplace_back("write picks.json",
-                                   std::chrono::duration<double>(std::chrono::steady_clock::now() - written).count());
-        timing.picks = result.picks.picks.size();
-        timing.grid_width = static_cast<int>(result.pile.surface().depth().cols());
-        timing.grid_height = static_cast<int>(result.pile.surface().depth().rows());
-      },
-      repeats);
-  std::filesystem::remove(out);
-  return timing;
-}
-
-void PrintCycle(const std::string& what, const CycleTiming& timing, double baseline, const char* target) {
-  PrintRow(what, timing.seconds,
-           Format("%.0f clear picks, %.0f x %.0f grid; ", static_cast<double>(timing.picks), timing.grid_width,
-                  timing.grid_height) +
-               Format("%.2fx the baseline; ", timing.seconds / baseline) + target);
-  for (const auto& [stage, time] : timing.stages) PrintRow("  " + stage, time);
-}
 
 cv::Mat ReadGrey(const std::string& path) { return cv::imread(path, cv::IMREAD_GRAYSCALE); }
 
@@ -64,25 +72,24 @@ void BenchStereoAtModelResolution(const DemoPicksData& demo, const mesh::PartMod
   const io::SceneDescription scene = io::LoadScene(demo.scene_path);
   const cv::Mat left = ReadGrey(scene.Resolve(scene.left_path)), right = ReadGrey(scene.Resolve(scene.right_path));
   const perception::SgbmParameters& p = scene.stereo;
-  const double sgbm = MedianSeconds(
-      [&] {
-        const cv::Ptr<cv::StereoSGBM> matcher = cv::StereoSGBM::create(
-            p.min_disparity, p.num_disparities, p.block_size, 8 * p.block_size * p.block_size,
-            32 * p.block_size * p.block_size, p.disp12_max_diff, p.pre_filter_cap, p.uniqueness_ratio,
-            p.speckle_window_size, p.speckle_range, cv::StereoSGBM::MODE_SGBM);
-        cv::Mat disparity;
-        matcher->compute(left, right, disparity);
-      },
-      repeats);
-  PrintRow("stereo: OpenCV SGBM alone on the full 640 x 480 pair (the baseline)", sgbm);
+  const auto sgbm = [&] {
+    const cv::Ptr<cv::StereoSGBM> matcher = cv::StereoSGBM::create(
+        p.min_disparity, p.num_disparities, p.block_size, 8 * p.block_size * p.block_size,
+        32 * p.block_size * p.block_size, p.disp12_max_diff, p.pre_filter_cap, p.uniqueness_ratio,
+        p.speckle_window_size, p.speckle_range, cv::StereoSGBM::MODE_SGBM);
+    cv::Mat disparity;
+    matcher->compute(left, right, disparity);
+  };
   cycle::CycleOptions model_level;
   model_level.pile.stereo_level = -1;  // the level of the grid
-  PrintCycle("stereo cycle, SGBM at the model's resolution", TimeCycle(demo.scene_path, demo, model, model_level, repeats),
-             sgbm, "target <= 0.8x");
   cycle::CycleOptions full;
   full.pile.stereo_level = 0;
-  PrintCycle("stereo cycle, SGBM at full resolution", TimeCycle(demo.scene_path, demo, model, full, repeats), sgbm,
-             "(the default)");
+  CycleRun model_cycle(demo.scene_path, demo, model, model_level), full_cycle(demo.scene_path, demo, model, full);
+  const std::vector<double> seconds = AlternatingMedianSeconds({sgbm, std::ref(model_cycle), std::ref(full_cycle)},
+                                                               repeats);
+  PrintRow("stereo: OpenCV SGBM alone on the full 640 x 480 pair (the baseline)", seconds[0]);
+  model_cycle.Print("stereo cycle, SGBM at the model's resolution", seconds[1], seconds[0], "target <= 0.8x");
+  full_cycle.Print("stereo cycle, SGBM at full resolution", seconds[2], seconds[0], "(the default)");
 }
 
 // The demo pile seen by a 2064 × 1544 depth sensor at the stereo head's pose: its PNG and a depth-only scene.
@@ -121,15 +128,15 @@ void BenchDepthAtSensorResolution(const DemoPicksData& demo, const mesh::PartMod
   const std::filesystem::path folder = std::filesystem::temp_directory_path() / "bestpick-bench-sensor";
   const std::string sensor_scene = WriteSensorScene(demo, folder);
   const std::string png = (folder / "depth.png").string();
-  const double decode = MedianSeconds([&] { (void)cv::imread(png, cv::IMREAD_UNCHANGED); }, repeats);
-  PrintRow("depth: OpenCV decoding the 2064 x 1544 PNG (the baseline)", decode,
-           Format("%.1f MB", static_cast<double>(std::filesystem::file_size(png)) / 1e6));
-  const cycle::CycleOptions defaults;
-  PrintCycle("depth cycle, 2064 x 1544 sensor map", TimeCycle(sensor_scene, demo, model, defaults, repeats), decode,
-             "target <= 3x");
   const std::string demo_depth = WriteDemoDepthScene(demo, folder);
-  PrintCycle("depth cycle, the demo's 640 x 480 map", TimeCycle(demo_depth, demo, model, defaults, repeats), decode,
-             "(for the table)");
+  const cycle::CycleOptions defaults;
+  CycleRun sensor_cycle(sensor_scene, demo, model, defaults), demo_cycle(demo_depth, demo, model, defaults);
+  const std::vector<double> seconds = AlternatingMedianSeconds(
+      {[&] { (void)cv::imread(png, cv::IMREAD_UNCHANGED); }, std::ref(sensor_cycle), std::ref(demo_cycle)}, repeats);
+  PrintRow("depth: OpenCV decoding the 2064 x 1544 PNG (the baseline)", seconds[0],
+           Format("%.1f MB", static_cast<double>(std::filesystem::file_size(png)) / 1e6));
+  sensor_cycle.Print("depth cycle, 2064 x 1544 sensor map", seconds[1], seconds[0], "target <= 3x");
+  demo_cycle.Print("depth cycle, the demo's 640 x 480 map", seconds[2], seconds[0], "(for the table)");
   std::filesystem::remove_all(folder);
 }
 

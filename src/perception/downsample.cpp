@@ -21,6 +21,33 @@ void CheckGrid(Eigen::Index rows, Eigen::Index cols, int factor) {
 
 bool ValidDepth(float z) { return std::isfinite(z) && z > 0; }
 
+// Batcher's odd–even merge sort of 16 values: 63 compare–exchanges at fixed places, no data-dependent branch. On
+// the blocks of a 4 × 4 step it is ~10 × as fast as std::nth_element, whose partitioning mispredicts on noisy
+// disparities (bestpick-bench --filter sensor-cycle, "down-sample").
+constexpr size_t kNetworkSize = 16;
+struct CompareExchange {
+  unsigned char low, high;
+};
+constexpr CompareExchange kSixteenSorter[] = {
+    {0, 1}, {2, 3}, {4, 5}, {6, 7}, {8, 9}, {10, 11}, {12, 13}, {14, 15}, {0, 2}, {1, 3},
+    {4, 6}, {5, 7}, {8, 10}, {9, 11}, {12, 14}, {13, 15}, {1, 2}, {5, 6}, {9, 10}, {13, 14},
+    {0, 4}, {1, 5}, {2, 6}, {3, 7}, {8, 12}, {9, 13}, {10, 14}, {11, 15}, {2, 4}, {3, 5},
+    {10, 12}, {11, 13}, {1, 2}, {3, 4}, {5, 6}, {9, 10}, {11, 12}, {13, 14}, {0, 8}, {1, 9},
+    {2, 10}, {3, 11}, {4, 12}, {5, 13}, {6, 14}, {7, 15}, {4, 8}, {5, 9}, {6, 10}, {7, 11},
+    {2, 4}, {3, 5}, {6, 8}, {7, 9}, {10, 12}, {11, 13}, {1, 2}, {3, 4}, {5, 6}, {7, 8},
+    {9, 10}, {11, 12}, {13, 14},
+};
+
+template <typename T>
+void SortSixteen(T* values) {
+#pragma GCC unroll 64
+  for (const CompareExchange& c : kSixteenSorter) {
+    const T low = std::min(values[c.low], values[c.high]), high = std::max(values[c.low], values[c.high]);
+    values[c.low] = low;
+    values[c.high] = high;
+  }
+}
+
 // For every factor × factor block of `map`: the median of its pixels that `is_valid(y, x)` accepts (the lower
 // one of an even count, or the upper), handed to `store(v, u, &median)`, or `store(v, u, nullptr)` when fewer than
 // half the block is valid. One pass over the map, rows of blocks in parallel (each cell is its own: the result
@@ -30,9 +57,10 @@ void ForEachBlockMedian(const Image<T>& map, int factor, bool lower_median, IsVa
   CheckGrid(map.rows(), map.cols(), factor);
   const int rows = static_cast<int>(map.rows()) / factor, cols = static_cast<int>(map.cols()) / factor;
   const int needed = (factor * factor + 1) / 2;
+  const bool small_blocks = static_cast<size_t>(factor) * factor <= kNetworkSize;
 #pragma omp parallel for schedule(static)
   for (int v = 0; v < rows; ++v) {
-    std::vector<T> block(static_cast<size_t>(factor) * factor);
+    std::vector<T> block(std::max(static_cast<size_t>(factor) * factor, kNetworkSize));
     for (int u = 0; u < cols; ++u) {
       size_t n = 0;
       for (int y = v * factor; y < (v + 1) * factor; ++y) {
@@ -46,8 +74,14 @@ void ForEachBlockMedian(const Image<T>& map, int factor, bool lower_median, IsVa
         continue;
       }
       const size_t mid = lower_median ? (n - 1) / 2 : n / 2;
-      std::nth_element(block.begin(), block.begin() + static_cast<std::ptrdiff_t>(mid),
-                       block.begin() + static_cast<std::ptrdiff_t>(n));
+      if (small_blocks) {
+        // Padded with the type's largest value, which sorts after every pixel: block[mid] is the same order statistic.
+        std::fill(block.begin() + static_cast<std::ptrdiff_t>(n), block.end(), std::numeric_limits<T>::max());
+        SortSixteen(block.data());
+      } else {
+        std::nth_element(block.begin(), block.begin() + static_cast<std::ptrdiff_t>(mid),
+                         block.begin() + static_cast<std::ptrdiff_t>(n));
+      }
       store(v, u, &block[mid]);
     }
   }

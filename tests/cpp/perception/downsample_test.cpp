@@ -1,8 +1,11 @@
 // The down-sampling to the pile model's grid: the block median, its depth forms, the automatic step and the
 // grid's camera.
+#include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <limits>
 #include <random>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -42,6 +45,55 @@ TEST(Downsample, TheBlockMedianOfTheValidPixels) {
   EXPECT_EQ(out_invalid(1, 0), 1);
   EXPECT_EQ(out(1, 1), 6.0f);
   EXPECT_EQ(out_invalid.sum(), 1);
+}
+
+// Every step's block median equals the order statistic of the block's sorted valid pixels: steps up to 4 sort
+// the block with a fixed network (padded with the type's largest value), larger ones select with nth_element.
+// Coarse values make ties common; counts at 65535 (the padding's own value) must still count as pixels.
+TEST(Downsample, EveryStepsMedianIsTheSortedBlocksOrderStatistic) {
+  std::mt19937 rng(7);
+  std::uniform_int_distribution<int> level(0, 6), coin(0, 9);
+  for (const int factor : {1, 2, 3, 4, 5, 6}) {
+    const int rows = 6 * factor + 1, cols = 5 * factor + 2;
+    ImageF map(rows, cols);
+    Mask invalid(rows, cols);
+    ImageU16 counts(rows, cols);
+    for (Eigen::Index i = 0; i < map.size(); ++i) {
+      const int l = level(rng);
+      map.data()[i] = 80.0f + 0.25f * static_cast<float>(l);
+      invalid.data()[i] = coin(rng) < 3 ? 1 : 0;
+      counts.data()[i] = invalid.data()[i] != 0 ? 0 : l == 6 ? 65535 : static_cast<std::uint16_t>(1000 + l);
+    }
+    ImageF out;
+    Mask out_invalid;
+    DownsampleMap(map, invalid, factor, out, out_invalid);
+    const ImageF depth = DownsampleDepth(counts, 1e-4, factor);
+    for (int v = 0; v < rows / factor; ++v) {
+      for (int u = 0; u < cols / factor; ++u) {
+        std::vector<float> values;
+        std::vector<std::uint16_t> valid_counts;
+        for (int y = v * factor; y < (v + 1) * factor; ++y) {
+          for (int x = u * factor; x < (u + 1) * factor; ++x) {
+            if (invalid(y, x) != 0) continue;
+            values.push_back(map(y, x));
+            valid_counts.push_back(counts(y, x));
+          }
+        }
+        std::sort(values.begin(), values.end());
+        std::sort(valid_counts.begin(), valid_counts.end());
+        const size_t n = values.size();
+        if (2 * n < static_cast<size_t>(factor * factor)) {
+          EXPECT_EQ(out_invalid(v, u), 1) << factor << ": " << v << ", " << u;
+          EXPECT_EQ(depth(v, u), 0.0f);
+          continue;
+        }
+        EXPECT_EQ(out_invalid(v, u), 0) << factor << ": " << v << ", " << u;
+        EXPECT_EQ(out(v, u), values[n / 2]) << factor << ": " << v << ", " << u;  // the upper median
+        EXPECT_EQ(depth(v, u), static_cast<float>(valid_counts[(n - 1) / 2] * 1e-4))  // the lower one
+            << factor << ": " << v << ", " << u;
+      }
+    }
+  }
 }
 
 // Down-sampling depth equals down-sampling its inverse (what the pile model builds on), on a ragged map whose
