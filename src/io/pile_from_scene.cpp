@@ -1,7 +1,7 @@
 #include "bestpick/io/pile_from_scene.hpp"
 
 #include <cmath>
-#include <future>
+#include <exception>
 #include <optional>
 
 #include "bestpick/core/error.hpp"
@@ -90,12 +90,25 @@ pile::PileModel PileModelFromScene(const SceneDescription& scene, const pile::Pi
       camera.intrinsics = calibrated.intrinsics;
       camera.baseline = calibrated.baseline;
     }
-    // The two decodes are independent: the right one runs beside the left one. The left image's error, if any,
-    // is the one reported, as when they ran in turn (the future's destructor waits for the right one).
-    std::future<ImageU8> right_read =
-        std::async(std::launch::async, [&] { return ReadGrayImage(scene.Resolve(scene.right_path)); });
-    const ImageU8 left = ReadGrayImage(scene.Resolve(scene.left_path));
-    const ImageU8 right = right_read.get();
+    // The two decodes are independent and run side by side, on OpenMP's threads: a thread of its own would compete
+    // for the core with the OpenMP worker that still spins after the last cycle's parallel loops. The left
+    // image's error, if any, is the one reported, as when they ran in turn.
+    ImageU8 images[2];
+    std::exception_ptr failures[2];
+    const std::string paths[2] = {scene.Resolve(scene.left_path), scene.Resolve(scene.right_path)};
+#pragma omp parallel for schedule(static, 1)
+    for (int i = 0; i < 2; ++i) {
+      try {
+        images[i] = ReadGrayImage(paths[i]);
+      } catch (...) {
+        failures[i] = std::current_exception();
+      }
+    }
+    for (const std::exception_ptr& failure : failures) {
+      if (failure) std::rethrow_exception(failure);
+    }
+    const ImageU8& left = images[0];
+    const ImageU8& right = images[1];
     // The images, the scene's camera and the calibration must agree on the size (the scene's camera is checked
     // too when a calibration overrides its intrinsics: a wrong size there is an error in the file).
     CheckImageSize(scene.Resolve(scene.left_path), "the image", left.cols(), left.rows(), camera.intrinsics,

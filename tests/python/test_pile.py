@@ -101,6 +101,14 @@ def test_bad_input_is_an_input_error(tmp_path):
     bestpick.write_png(np.ascontiguousarray(right[:, :600]), str(broken / "right.png"))
     with pytest.raises(bestpick.InputError, match="right.png: the image is 600 x 480, the camera.s 640 x 480"):
         bestpick.PileModel.from_scene(str(broken / "scene.json"))
+    # Truncated images, decoded side by side: the left one's error is reported when both are broken.
+    for name in ("left.png", "right.png"):
+        (broken / name).write_bytes((DEMO_SCENE.parent / name).read_bytes()[:5000])
+    with pytest.raises(bestpick.InputError, match="left.png"):
+        bestpick.PileModel.from_scene(str(broken / "scene.json"))
+    shutil.copy(DEMO_SCENE.parent / "left.png", broken / "left.png")
+    with pytest.raises(bestpick.InputError, match="right.png"):
+        bestpick.PileModel.from_scene(str(broken / "scene.json"))
     shutil.copy(DEMO_SCENE.parent / "right.png", broken / "right.png")
     (broken / "calib.yml").write_text("%YAML:1.0\n---\nK1: 3\n")
     with pytest.raises(bestpick.InputError, match="calib.yml"):
