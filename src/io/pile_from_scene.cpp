@@ -3,6 +3,7 @@
 #include <cmath>
 #include <exception>
 #include <optional>
+#include <vector>
 
 #include "bestpick/core/error.hpp"
 #include "bestpick/core/file_io.hpp"
@@ -13,6 +14,7 @@
 #include "bestpick/perception/downsample.hpp"
 #include "bestpick/perception/disparity_refine.hpp"
 #include "bestpick/perception/stereo_pyramid.hpp"
+#include "bestpick/pile/part_render.hpp"
 #include "io/png_codec_internal.hpp"
 
 namespace bestpick::io {
@@ -94,17 +96,17 @@ pile::PileModel PileModelFromScene(const SceneDescription& scene, const pile::Pi
     // for the core with the OpenMP worker that still spins after the last cycle's parallel loops. The left
     // image's error, if any, is the one reported, as when they ran in turn.
     ImageU8 images[2];
-    std::exception_ptr failures[2];
+    std::exception_ptr read_failures[2];
     const std::string paths[2] = {scene.Resolve(scene.left_path), scene.Resolve(scene.right_path)};
 #pragma omp parallel for schedule(static, 1)
     for (int i = 0; i < 2; ++i) {
       try {
         images[i] = ReadGrayImage(paths[i]);
       } catch (...) {
-        failures[i] = std::current_exception();
+        read_failures[i] = std::current_exception();
       }
     }
-    for (const std::exception_ptr& failure : failures) {
+    for (const std::exception_ptr& failure : read_failures) {
       if (failure) std::rethrow_exception(failure);
     }
     const ImageU8& left = images[0];
@@ -135,9 +137,37 @@ pile::PileModel PileModelFromScene(const SceneDescription& scene, const pile::Pi
     options_level.outliers.speckle_range = options.outliers.speckle_range / scale;
     options_level.outliers.mad_floor = options.outliers.mad_floor / scale;
     if (resolution.level > 0) timer.Lap("pyramid");
-    const perception::ImageF disparity = perception::ComputeDisparity(left_level, right_level, stereo);
+    const bool refine = resolution.level > 0 && options.stereo_refine;
+    // The grid the model will have: the candidates' renders for the burial need nothing else, so they are cast on
+    // the second core while SGBM (single-threaded in OpenCV) runs on the first. SGBM's error, if any, comes first.
+    const perception::PinholeCamera grid =
+        refine ? perception::DownsampledCamera(camera.intrinsics, resolution.step)
+               : perception::DownsampledCamera(camera_level.intrinsics, options_level.downsample);
+    const bool render = part != nullptr && !poses.empty();
+    perception::ImageF disparity;
+    std::vector<pile::PartRender> renders(render ? poses.size() : 0);
+    std::exception_ptr task_failures[2];
+#pragma omp parallel for schedule(static, 1)
+    for (int task = 0; task < 2; ++task) {
+      try {
+        if (task == 0) {
+          disparity = perception::ComputeDisparity(left_level, right_level, stereo);
+        } else {
+          for (size_t i = 0; i < renders.size(); ++i) renders[i] = pile::RenderPart(*part, poses[i], grid);
+        }
+      } catch (...) {
+        task_failures[task] = std::current_exception();
+      }
+    }
+    for (const std::exception_ptr& failure : task_failures) {
+      if (failure) std::rethrow_exception(failure);
+    }
     timer.Lap("disparity (SGBM)");
-    if (resolution.level > 0 && options.stereo_refine) {
+    const auto attach = [&](pile::PileModel& model) {
+      if (render) model.AttachInstanceRenders(std::move(renders));
+      model.PrependStageTimes(read_times);
+    };
+    if (refine) {
       // Back to full resolution: the grid, the camera and the thresholds are the full resolution's again.
       const perception::ImageF refined =
           perception::RefineDisparity(left, right, disparity, resolution.level, scene.stereo);
@@ -146,12 +176,12 @@ pile::PileModel PileModelFromScene(const SceneDescription& scene, const pile::Pi
       options_full.downsample = resolution.step;
       pile::PileModel model = pile::PileModel::FromDisparity(refined, camera, scene.stereo.min_disparity, poses, part,
                                                              scene.bin, options_full);
-      model.PrependStageTimes(read_times);
+      attach(model);
       return model;
     }
     pile::PileModel model = pile::PileModel::FromDisparity(disparity, camera_level, stereo.min_disparity, poses, part,
                                                            scene.bin, options_level);
-    model.PrependStageTimes(read_times);
+    attach(model);
     return model;
   }
   if (!scene.depth_path.empty()) {

@@ -98,10 +98,14 @@ PickResult PlanPicks(const quality::GraspSet& grasps, const pile::PileModel& pil
   result.burial_per_candidate.assign(num_instances, pile::Burial{});
   result.skipped_per_candidate.assign(num_instances, "");
   std::vector<int> swept;
+  const std::vector<pile::PartRender>* renders = pile.instance_renders();  // cast beside SGBM, when they were
   for (const int c : candidates) {
-    if (can_judge_burial)
+    if (can_judge_burial) {
       result.burial_per_candidate[c] =
-          pile::MeasureBurial(pile, *pile.part(), pile.camera_from_parts()[c], options.burial);
+          renders != nullptr
+              ? pile::MeasureBurial((*renders)[c], pile.measured_depth(), options.burial)
+              : pile::MeasureBurial(pile, *pile.part(), pile.camera_from_parts()[c], options.burial);
+    }
     const double burial = result.burial_per_candidate[c].burial();
     if (burial > options.max_burial) {  // NaN (nothing measured) is swept
       result.skipped_per_candidate[c] = "burial " + Share(burial) + " above max_burial " + Share(options.max_burial);

@@ -97,6 +97,7 @@ struct PileModel::Impl {
   StageTimes times;
   double filled_fraction = 0;
   ImageF measured_depth;  // grid, metres, 0 = no measurement
+  std::optional<std::vector<PartRender>> instance_renders;
   bool has_measurement = true;
 
   // The pipeline from a disparity-like map (fx · baseline / z) down-sampled by `factor` from the camera's size.
@@ -292,6 +293,28 @@ bool PileModel::has_bin() const { return impl_->bin.has_value(); }
 const StageTimes& PileModel::stage_times() const { return impl_->times; }
 double PileModel::filled_fraction() const { return impl_->filled_fraction; }
 bool PileModel::has_measurement() const { return impl_->has_measurement; }
+const std::vector<PartRender>* PileModel::instance_renders() const {
+  return impl_->instance_renders ? &*impl_->instance_renders : nullptr;
+}
+
+void PileModel::AttachInstanceRenders(std::vector<PartRender> renders) {
+  if (!impl_->surface) throw Error("pile model: instance renders need a surface (its grid)");
+  if (renders.size() != impl_->camera_from_parts.size()) {
+    throw Error("pile model: " + std::to_string(renders.size()) + " instance renders for " +
+                std::to_string(impl_->camera_from_parts.size()) + " instances");
+  }
+  const perception::PinholeCamera& grid = impl_->surface->camera();
+  for (size_t i = 0; i < renders.size(); ++i) {
+    const perception::PinholeCamera& c = renders[i].camera;
+    const bool same_grid = c.width == grid.width && c.height == grid.height && c.fx == grid.fx && c.fy == grid.fy &&
+                           c.cx == grid.cx && c.cy == grid.cy;
+    if (!same_grid || !renders[i].camera_from_part.isApprox(impl_->camera_from_parts[i], 0.0)) {
+      throw Error("pile model: instance render " + std::to_string(i) + " is not the instance on the surface's grid");
+    }
+  }
+  impl_->instance_renders = std::move(renders);
+}
+
 const ImageF& PileModel::measured_depth() const {
   if (!impl_->surface) throw Error("pile model: a model of known parts has no measured depth");
   return impl_->measured_depth;

@@ -5,7 +5,7 @@
 /// behind the surface counts as occupied, the candidate's own instance included.
 ///
 /// The part is ray-cast at its pose through every pixel of the pile model's grid (camera `surface().camera()`), the
-/// pixels of the instance's projected bounding box only. The pixels whose centre ray meets it are its silhouette;
+/// pixels of the instance's projected bounding box only (RenderPart(), part_render.hpp). The pixels whose centre ray meets it are its silhouette;
 /// z_part is the nearest of the part's depths at the pixel's centre and its four corners (a grid pixel's measurement
 /// is the median over a block of sensor pixels, so at a step of the part itself, such as its edge seen past a side
 /// wall or a pocket beside its rim, the part's own nearer face in the pixel must not count as covering it). A
@@ -21,6 +21,7 @@
 
 #include <Eigen/Geometry>
 
+#include "bestpick/pile/part_render.hpp"
 #include "bestpick/pile/pile_model.hpp"
 
 namespace bestpick::pile {
@@ -51,8 +52,13 @@ struct Burial {
   double unmeasured() const;
 };
 
+/// The burial of a part cast by RenderPart() on the grid of `measured_depth` (the pile model's measured_depth(),
+/// camera `surface().camera()`). \throws InputError for bad options or a render of another grid's size
+Burial MeasureBurial(const PartRender& render, const ImageF& measured_depth, const BurialOptions& options = {});
+
 /// The burial of `part` at `camera_from_part` (any pose: an instance's, a ground-truth one), against the pile
-/// model's measured depth. OpenMP over grid rows; the counts are the same for any number of threads.
+/// model's measured depth: RenderPart() on the model's grid, then the comparison. The counts are the same for any
+/// number of threads.
 /// \throws InputError for bad options or a non-finite pose; Error for a model without a surface (FromParts())
 Burial MeasureBurial(const PileModel& pile, const mesh::PartModel& part, const Eigen::Isometry3d& camera_from_part,
                      const BurialOptions& options = {});

@@ -26,6 +26,7 @@
 #include "bestpick/perception/outliers.hpp"
 #include "bestpick/perception/surface.hpp"
 #include "bestpick/pile/bin.hpp"
+#include "bestpick/pile/part_render.hpp"
 
 namespace bestpick::pile {
 
@@ -138,6 +139,12 @@ class PileModel {
   /// the outlier cull and before the fill: 0 where the grid had no valid measurement (the holes the fill made up).
   /// \throws Error for a model without a surface (FromParts())
   const ImageF& measured_depth() const;
+  /// The instances cast on the surface's grid (RenderPart(), in the order of camera_from_parts()), when they were
+  /// given to AttachInstanceRenders(): the burial then compares them without casting again. Null otherwise.
+  const std::vector<PartRender>* instance_renders() const;
+  /// Keeps `renders` as instance_renders(): io::PileModelFromScene casts them while SGBM runs.
+  /// \throws Error unless there is one per instance, each at the instance's pose, on the surface's camera
+  void AttachInstanceRenders(std::vector<PartRender> renders);
 
   /// Whether a box of full sizes `size` at `camera_from_box` collides with the pile (semantics above).
   /// Thread-safe. \throws InputError for a non-finite pose or non-positive size

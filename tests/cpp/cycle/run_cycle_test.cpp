@@ -1,6 +1,8 @@
 // cycle::RunCycle: the online cycle that `bestpick pick`, the demo and `bestpick-bench --filter cycle` run, on the
 // demo pile, against the same steps taken one by one.
 #include <filesystem>
+#include <utility>
+#include <vector>
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
@@ -15,6 +17,7 @@
 #include "bestpick/mesh/mesh_io.hpp"
 #include "bestpick/mesh/part_model.hpp"
 #include "bestpick/mesh/wireframe.hpp"
+#include "bestpick/pile/burial.hpp"
 #include "bestpick/quality/generate.hpp"
 #include "test_util.hpp"
 
@@ -67,6 +70,29 @@ TEST_F(DemoCycle, GivesThePicksOfTheStepsTakenOneByOne) {
   EXPECT_EQ(result.stages.back().first, "sweep");
   for (size_t i = 0; i < pile.stage_times().size(); ++i)
     EXPECT_EQ(result.stages[i + 1].first, pile.stage_times()[i].first);
+}
+
+// A stereo scene's model keeps its candidates' renders, cast beside SGBM: the sweep's burials from them equal those
+// cast again on the model's grid, at full resolution and on the pyramid level, refined or not.
+TEST_F(DemoCycle, TheRendersCastBesideSgbmGiveTheBurialsCastAfterwards) {
+  const io::SceneDescription scene = io::LoadScene(scene_path);
+  for (const auto& [level, refine] : {std::pair{0, true}, std::pair{-1, true}, std::pair{-1, false}}) {
+    pile::PileOptions options;
+    options.stereo_level = level;
+    options.stereo_refine = refine;
+    const pile::PileModel pile = io::PileModelFromScene(scene, options);
+    ASSERT_NE(pile.instance_renders(), nullptr);
+    ASSERT_EQ(pile.instance_renders()->size(), scene.candidates.size());
+    const std::vector<pile::Burial> cast = pile::MeasureBurials(pile);
+    const picks::PickResult result = picks::PlanPicks(*grasps_, pile, gripper);
+    ASSERT_EQ(result.burial_per_candidate.size(), cast.size());
+    for (size_t c = 0; c < cast.size(); ++c) {
+      EXPECT_GT(cast[c].silhouette, 100) << level << " " << c;
+      EXPECT_EQ(result.burial_per_candidate[c].silhouette, cast[c].silhouette) << level << " " << c;
+      EXPECT_EQ(result.burial_per_candidate[c].measured, cast[c].measured) << level << " " << c;
+      EXPECT_EQ(result.burial_per_candidate[c].covered, cast[c].covered) << level << " " << c;
+    }
+  }
 }
 
 TEST_F(DemoCycle, ASceneInMemoryGivesTheSamePicks) {

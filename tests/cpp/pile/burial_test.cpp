@@ -223,5 +223,45 @@ TEST(Burial, SameCountsForAnyThreadCount) {
   EXPECT_EQ(counts[0], counts[2]);
 }
 
+// The renders the pile model keeps (io::PileModelFromScene casts them beside SGBM) are what MeasureBurial casts:
+// comparing one with the measured depth gives the same counts. The model refuses renders of another pose or grid.
+TEST(Burial, AKeptRenderGivesTheSameCountsAndTheModelRefusesAWrongOne) {
+  const RenderedPile pile;
+  const ImageF sensor = synth::RenderDepthSensor(pile.scene, pile.camera.intrinsics, pile.camera.world_from_left);
+  PileModel model =
+      PileModel::FromDepth(sensor, pile.camera, pile.CameraFromParts(), &pile.part, pile.bin, PileOptions{});
+  EXPECT_EQ(model.instance_renders(), nullptr);
+  std::vector<PartRender> renders;
+  for (const Eigen::Isometry3d& pose : model.camera_from_parts())
+    renders.push_back(RenderPart(pile.part, pose, model.surface().camera()));
+  const std::vector<Burial> cast = MeasureBurials(model);
+  for (size_t i = 0; i < renders.size(); ++i) {
+    const Burial kept = MeasureBurial(renders[i], model.measured_depth());
+    EXPECT_EQ(kept.silhouette, cast[i].silhouette) << i;
+    EXPECT_EQ(kept.measured, cast[i].measured) << i;
+    EXPECT_EQ(kept.covered, cast[i].covered) << i;
+    EXPECT_GT(kept.silhouette, 100) << i;
+  }
+
+  BESTPICK_EXPECT_THROWS_MESSAGE(model.AttachInstanceRenders({renders[0], renders[1]}), Error,
+                                 "2 instance renders for 3 instances");
+  std::vector<PartRender> moved = renders;
+  moved[1].camera_from_part.translation().x() += 1e-6;
+  BESTPICK_EXPECT_THROWS_MESSAGE(model.AttachInstanceRenders(moved), Error,
+                                 "instance render 1 is not the instance on the surface's grid");
+  std::vector<PartRender> other_grid = renders;
+  other_grid[2].camera.fx *= 2;
+  BESTPICK_EXPECT_THROWS_MESSAGE(model.AttachInstanceRenders(other_grid), Error, "instance render 2");
+  EXPECT_EQ(model.instance_renders(), nullptr);
+  model.AttachInstanceRenders(renders);
+  ASSERT_NE(model.instance_renders(), nullptr);
+  EXPECT_EQ(model.instance_renders()->size(), 3u);
+
+  PartRender small = renders[0];
+  small.camera.width = 80;
+  BESTPICK_EXPECT_THROWS_MESSAGE(MeasureBurial(small, model.measured_depth()), InputError,
+                                 "the render's grid 80 x");
+}
+
 }  // namespace
 }  // namespace bestpick::pile
