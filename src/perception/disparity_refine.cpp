@@ -17,8 +17,11 @@
 namespace bestpick::perception {
 namespace {
 
-// The tiles that share one cost volume: small, so that the union of their pixels' bands stays narrow.
-constexpr int kTileRows = 8, kTileCols = 16;
+// The tiles that share one cost volume: small, so that the union of their pixels' bands stays narrow, and wide
+// enough for the vector passes along their rows. On the demo pair 8 × 32 took 0.94 × the time of 8 × 16 and
+// 0.75 × that of 8 × 8. The result does not depend on them: each pixel searches its own band, and a right pixel's
+// best match keeps the lowest disparity of a tie whatever the tile (d = x − x_right grows with x).
+constexpr int kTileRows = 8, kTileCols = 32;
 
 // SGBM's pre-filter: the x-Sobel of the image, clipped to ±cap.
 cv::Mat Prefilter(const ImageU8& image, int cap) {
