@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <exception>
+#include <vector>
 
 #include "bestpick/core/error.hpp"
 #include "bestpick/quality/generate.hpp"
@@ -98,13 +100,29 @@ PickResult PlanPicks(const quality::GraspSet& grasps, const pile::PileModel& pil
   result.burial_per_candidate.assign(num_instances, pile::Burial{});
   result.skipped_per_candidate.assign(num_instances, "");
   std::vector<int> swept;
-  const std::vector<pile::PartRender>* renders = pile.instance_renders();  // cast beside SGBM, when they were
+  // The instances cast on the grid: kept in the model when they were cast beside SGBM, else cast here, one candidate
+  // per thread (a candidate's box is too small to share out its rows).
+  const std::vector<pile::PartRender>* renders = pile.instance_renders();
+  std::vector<pile::PartRender> cast;
+  if (can_judge_burial && renders == nullptr) {
+    cast.resize(num_instances);
+    std::exception_ptr failure;
+#pragma omp parallel for schedule(dynamic, 1)
+    for (size_t i = 0; i < candidates.size(); ++i) {
+      const int c = candidates[i];
+      try {
+        cast[c] = pile::RenderPart(*pile.part(), pile.camera_from_parts()[c], pile.surface().camera());
+      } catch (...) {
+#pragma omp critical(bestpick_burial_failure)
+        if (!failure) failure = std::current_exception();
+      }
+    }
+    if (failure) std::rethrow_exception(failure);
+    renders = &cast;
+  }
   for (const int c : candidates) {
     if (can_judge_burial) {
-      result.burial_per_candidate[c] =
-          renders != nullptr
-              ? pile::MeasureBurial((*renders)[c], pile.measured_depth(), options.burial)
-              : pile::MeasureBurial(pile, *pile.part(), pile.camera_from_parts()[c], options.burial);
+      result.burial_per_candidate[c] = pile::MeasureBurial((*renders)[c], pile.measured_depth(), options.burial);
     }
     const double burial = result.burial_per_candidate[c].burial();
     if (burial > options.max_burial) {  // NaN (nothing measured) is swept
