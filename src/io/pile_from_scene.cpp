@@ -1,5 +1,6 @@
 #include "bestpick/io/pile_from_scene.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <exception>
 #include <optional>
@@ -143,17 +144,22 @@ pile::PileModel PileModelFromScene(const SceneDescription& scene, const pile::Pi
     const perception::PinholeCamera grid =
         refine ? perception::DownsampledCamera(camera.intrinsics, resolution.step)
                : perception::DownsampledCamera(camera_level.intrinsics, options_level.downsample);
-    const bool render = part != nullptr && !poses.empty();
+    // (A pose that is not finite is left to the model, which names the candidate.)
+    const bool render = part != nullptr && !poses.empty() &&
+                        std::all_of(poses.begin(), poses.end(), [](const auto& p) { return p.matrix().allFinite(); });
     perception::ImageF disparity;
     std::vector<pile::PartRender> renders(render ? poses.size() : 0);
-    std::exception_ptr task_failures[2];
-#pragma omp parallel for schedule(static, 1)
-    for (int task = 0; task < 2; ++task) {
+    // Task 0 is SGBM, task i + 1 casts candidate i: handed out in order, so SGBM starts first, and the thread that
+    // finishes it casts the candidates that are left.
+    const int tasks = 1 + static_cast<int>(renders.size());
+    std::vector<std::exception_ptr> task_failures(tasks);
+#pragma omp parallel for schedule(dynamic, 1)
+    for (int task = 0; task < tasks; ++task) {
       try {
         if (task == 0) {
           disparity = perception::ComputeDisparity(left_level, right_level, stereo);
         } else {
-          for (size_t i = 0; i < renders.size(); ++i) renders[i] = pile::RenderPart(*part, poses[i], grid);
+          renders[task - 1] = pile::RenderPart(*part, poses[task - 1], grid);
         }
       } catch (...) {
         task_failures[task] = std::current_exception();
