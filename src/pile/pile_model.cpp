@@ -308,7 +308,7 @@ void PileModel::AttachInstanceRenders(std::vector<PartRender> renders) {
     const perception::PinholeCamera& c = renders[i].camera;
     const bool same_grid = c.width == grid.width && c.height == grid.height && c.fx == grid.fx && c.fy == grid.fy &&
                            c.cx == grid.cx && c.cy == grid.cy;
-    if (!same_grid || !renders[i].camera_from_part.isApprox(impl_->camera_from_parts[i], 0.0)) {
+    if (!same_grid || renders[i].camera_from_part.matrix() != impl_->camera_from_parts[i].matrix()) {
       throw Error("pile model: instance render " + std::to_string(i) + " is not the instance on the surface's grid");
     }
   }

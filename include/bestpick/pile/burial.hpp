@@ -5,11 +5,11 @@
 /// behind the surface counts as occupied, the candidate's own instance included.
 ///
 /// The part is ray-cast at its pose through every pixel of the pile model's grid (camera `surface().camera()`), the
-/// pixels of the instance's projected bounding box only (RenderPart(), part_render.hpp). The pixels whose centre ray meets it are its silhouette;
-/// z_part is the nearest of the part's depths at the pixel's centre and its four corners (a grid pixel's measurement
-/// is the median over a block of sensor pixels, so at a step of the part itself, such as its edge seen past a side
-/// wall or a pocket beside its rim, the part's own nearer face in the pixel must not count as covering it). A
-/// silhouette pixel is
+/// pixels of the instance's projected bounding box only (RenderPart(), part_render.hpp). The pixels whose centre
+/// ray meets it are its silhouette; z_part is the nearest of the part's depths at the pixel's centre and its four
+/// corners (a grid pixel's measurement is the median over a block of sensor pixels, so at a step of the part itself,
+/// such as its edge seen past a side wall or a pocket beside its rim, the part's own nearer face in the pixel must
+/// not count as covering it). A silhouette pixel is
 ///   - unmeasured when the grid had no measurement there (`measured_depth() == 0`, a hole the fill made up): the
 ///     fill's made-up depth says nothing about what lies in front, so these pixels are left out of the share and
 ///     counted apart (Burial::unmeasured());
