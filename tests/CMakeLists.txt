@@ -7,10 +7,8 @@ target_link_libraries(bestpick_tests PRIVATE bestpick GTest::gtest GTest::gtest_
 target_link_libraries(bestpick_tests PRIVATE ${OpenCV_LIBS} nlohmann_json::nlohmann_json)
 # src/ too: white-box tests of private pieces (their headers hold Eigen and bestpick types only).
 target_include_directories(bestpick_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/cpp ${PROJECT_SOURCE_DIR}/src)
-# Tests read real meshes from ../shared/data and the project's data/ (DESIGN §2).
-target_compile_definitions(bestpick_tests PRIVATE
-  BESTPICK_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-  BESTPICK_SHARED_DATA_DIR="${PROJECT_SOURCE_DIR}/../shared/data")
+# Tests read the project's data/ and the third-party meshes of tests/data/ (see its PROVENANCE.md).
+target_compile_definitions(bestpick_tests PRIVATE BESTPICK_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(bestpick_tests DISCOVERY_TIMEOUT 60)
 # Under UBSan (scripts/test-sanitizers.sh) the library is instrumented and, unless BESTPICK_SANITIZE_TESTS is ON,
 # the tests' own code is not: it compiles 1.7 times as fast that way (the sanitized build is CI's longest step),

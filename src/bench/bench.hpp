@@ -9,9 +9,9 @@
 namespace bestpick::bench {
 
 struct BenchOptions {
-  std::string data_dir = "data";              ///< the project's data/
-  std::string shared_dir = "../shared/data";  ///< third-party meshes
-  bool quick = false;                         ///< fewer repetitions (for a smoke run)
+  std::string data_dir = "data";             ///< the project's data/ (the bench runs from the repository's root)
+  std::string test_data_dir = "tests/data";  ///< the third-party meshes of the tests (tests/data/PROVENANCE.md)
+  bool quick = false;                        ///< fewer repetitions (for a smoke run)
 };
 
 using BenchFunction = std::function<void(const BenchOptions&)>;

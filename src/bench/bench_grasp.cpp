@@ -63,8 +63,8 @@ void BenchWireframes(const BenchOptions& options) {
   mesh::ConrodParams fine;
   fine.circle_segments = 1024;
   parts.emplace_back("con-rod, 1024-segment circles", mesh::MakeConrod(fine));
-  parts.emplace_back("CAD con-rod (3 shells)", mesh::LoadMesh(options.shared_dir + "/parts/conrod_cad_inch.stl", "inch"));
-  parts.emplace_back("hex nut", mesh::LoadMesh(options.shared_dir + "/parts/hexnut_tn06_mm.obj", "mm"));
+  parts.emplace_back("CAD con-rod (3 shells)", mesh::LoadMesh(options.test_data_dir + "/conrod_cad_inch.stl", "inch"));
+  parts.emplace_back("hex nut", mesh::LoadMesh(options.test_data_dir + "/hexnut_tn06_mm.obj", "mm"));
   for (const auto& [name, part] : parts) {
     mesh::AutoWireframe w;
     const double seconds = MedianSeconds([&] { w = mesh::ComputeWireframe(part); }, options.quick ? 1 : 3);
@@ -83,7 +83,7 @@ void BenchGrasp(const BenchOptions& options) {
 
   // Cross-sections of 2000 grid poses: BVH query (+ cut and clip) against cutting every triangle, on the demo
   // con-rod and on the finer hex nut; the pieces must agree exactly.
-  const mesh::TriangleMesh nut = mesh::LoadMesh(options.shared_dir + "/parts/hexnut_tn06_mm.obj", "mm");
+  const mesh::TriangleMesh nut = mesh::LoadMesh(options.test_data_dir + "/hexnut_tn06_mm.obj", "mm");
   const mesh::Wireframe nut_axis({{Eigen::Vector3d(-0.01, 0, 0), Eigen::Vector3d(0.01, 0, 0)}});
   for (const auto& [label, mesh, wire] : {std::tuple<std::string, const mesh::TriangleMesh&, const mesh::Wireframe&>{
                                               "demo con-rod, " + std::to_string(part.num_faces()) + " triangles",

@@ -62,8 +62,8 @@ int main(int argc, char** argv) {
     const std::string arg = argv[i];
     if (arg == "--data" && i + 1 < argc) {
       options.data_dir = argv[++i];
-    } else if (arg == "--shared" && i + 1 < argc) {
-      options.shared_dir = argv[++i];
+    } else if ((arg == "--test-data" || arg == "--shared") && i + 1 < argc) {  // --shared: its older name
+      options.test_data_dir = argv[++i];
     } else if (arg == "--filter" && i + 1 < argc) {
       filter = argv[++i];
     } else if (arg == "--quick") {
@@ -73,7 +73,7 @@ int main(int argc, char** argv) {
       return 0;
     } else {
       std::fprintf(stderr, "bestpick-bench: error: unknown argument '%s' (usage: bestpick-bench [--data DIR] "
-                   "[--shared DIR] [--filter NAME] [--quick] [--list])\n", arg.c_str());
+                   "[--test-data DIR] [--filter NAME] [--quick] [--list])\n", arg.c_str());
       return 2;
     }
   }

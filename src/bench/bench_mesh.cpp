@@ -8,7 +8,7 @@ namespace bestpick::bench {
 namespace {
 
 void BenchMesh(const BenchOptions& options) {
-  const std::string path = options.shared_dir + "/parts/hexnut_tn06_mm.obj";
+  const std::string path = options.test_data_dir + "/hexnut_tn06_mm.obj";
   const int repeats = options.quick ? 3 : 20;
   mesh::TriangleMesh part;
   PrintRow("load + weld (hex nut OBJ, 4400 triangles)", MedianSeconds([&] { part = mesh::LoadMesh(path, "mm"); }, 5));

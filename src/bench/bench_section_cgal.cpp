@@ -83,7 +83,7 @@ void Compare(const std::string& label, const mesh::TriangleMesh& part, const mes
 void BenchSectionTrees(const BenchOptions& options) {
   Compare("con-rod", mesh::LoadMesh(options.data_dir + "/conrod/conrod.ply", "m"),
           io::LoadWireframe(options.data_dir + "/conrod/wireframe.json"), options.quick);
-  Compare("hex nut", mesh::LoadMesh(options.shared_dir + "/parts/hexnut_tn06_mm.obj", "mm"),
+  Compare("hex nut", mesh::LoadMesh(options.test_data_dir + "/hexnut_tn06_mm.obj", "mm"),
           mesh::Wireframe({{Eigen::Vector3d(-0.01, 0, 0), Eigen::Vector3d(0.01, 0, 0)}}), options.quick);
 }
 

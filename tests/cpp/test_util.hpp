@@ -69,7 +69,8 @@ class ScratchDir {
   std::filesystem::path path_;
 };
 
-inline std::string SharedData(const std::string& name) { return std::string(BESTPICK_SHARED_DATA_DIR) + "/" + name; }
+/// A third-party mesh of tests/data/ (see its PROVENANCE.md).
+inline std::string TestData(const std::string& name) { return std::string(BESTPICK_SOURCE_DIR) + "/tests/data/" + name; }
 inline std::string ProjectData(const std::string& name) { return std::string(BESTPICK_SOURCE_DIR) + "/data/" + name; }
 
 }  // namespace bestpick::testing

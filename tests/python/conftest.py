@@ -4,13 +4,13 @@ from pathlib import Path
 import pytest
 
 ROOT = Path(__file__).resolve().parents[2]
-SHARED = ROOT.parent / "shared" / "data"
+TEST_DATA = ROOT / "tests" / "data"
 
 
 @pytest.fixture
-def shared_data():
-    """The real third-party meshes of ../shared/data (see its PROVENANCE.md)."""
-    return SHARED
+def third_party_data():
+    """The folder of the third-party meshes the tests use (tests/data/, see its PROVENANCE.md)."""
+    return TEST_DATA
 
 
 @pytest.fixture

@@ -1,4 +1,4 @@
-"""The part catalogue on Ray (issue 18): `bestpick catalog` gives the same files on a local Ray instance as in one
+"""The part catalogue on Ray: `bestpick catalog` gives the same files on a local Ray instance as in one
 process, records a bad part and goes on, reruns nothing that is done and only what changed, refuses bad input in
 one line; and the experiments' piles as Ray tasks are the piles of the process pool.
 
@@ -164,13 +164,13 @@ def test_an_interrupted_catalogue_keeps_what_was_done(tmp_path):
     assert by_name(result.document)[("ring", "default")]["status"] == "ok"
 
 
-def test_a_csv_of_parts_with_their_units_and_names(tmp_path, shared_data):
+def test_a_csv_of_parts_with_their_units_and_names(tmp_path, third_party_data):
     csv = tmp_path / "parts.csv"
     bestpick.example_part("ring").save(str(tmp_path / "ring.ply"))
     csv.write_text("path,unit,name\n"
                    "# a comment, then a blank row\n\n"
-                   f"{shared_data / 'parts/hexnut_tn06_mm.obj'},mm,hexnut\n"
-                   f"{shared_data / 'parts/conrod_cad_inch.stl'},inch,\n"
+                   f"{third_party_data / 'hexnut_tn06_mm.obj'},mm,hexnut\n"
+                   f"{third_party_data / 'conrod_cad_inch.stl'},inch,\n"
                    "ring.ply,,small-ring\n")
     parts = catalog.read_parts(csv, unit="m")
     assert [(p.name, p.unit) for p in parts] == [("conrod_cad_inch", "inch"), ("hexnut", "mm"), ("small-ring", "m")]

@@ -20,8 +20,8 @@ def run_cli(*args):
     return subprocess.run(command + list(args), capture_output=True, text=True)
 
 
-def test_info_on_the_cad_conrod(shared_data):
-    result = run_cli("info", str(shared_data / "parts/conrod_cad_inch.stl"), "--unit", "inch")
+def test_info_on_the_cad_conrod(third_party_data):
+    result = run_cli("info", str(third_party_data / "conrod_cad_inch.stl"), "--unit", "inch")
     assert result.returncode == 0, result.stderr
     assert "triangles:      1044" in result.stdout
     assert "closed:         yes" in result.stdout
@@ -30,8 +30,8 @@ def test_info_on_the_cad_conrod(shared_data):
     assert re.search(r"extents: +142\.\d\d x 20\.00 x 50\.00 mm", result.stdout)
 
 
-def test_info_json(shared_data, capsys):
-    assert main(["info", str(shared_data / "parts/hexnut_tn06_mm.obj"), "--unit", "mm", "--json"]) == 0
+def test_info_json(third_party_data, capsys):
+    assert main(["info", str(third_party_data / "hexnut_tn06_mm.obj"), "--unit", "mm", "--json"]) == 0
     info = json.loads(capsys.readouterr().out)
     assert info["triangles"] == 4400
     assert len(info["extents"]) == 3
@@ -46,8 +46,8 @@ def test_info_json(shared_data, capsys):
         (["frobnicate"], "invalid choice"),
     ],
 )
-def test_bad_input_prints_one_line_and_exits_2(args, pattern, shared_data):
-    args = [a.replace("{part}", str(shared_data / "parts/hexnut_tn06_mm.obj")) for a in args]
+def test_bad_input_prints_one_line_and_exits_2(args, pattern, third_party_data):
+    args = [a.replace("{part}", str(third_party_data / "hexnut_tn06_mm.obj")) for a in args]
     result = run_cli(*args)
     assert result.returncode == 2
     lines = result.stderr.strip().splitlines()
@@ -114,11 +114,11 @@ def test_progress_bar_draws_only_slow_steps():
     assert quiet.text.startswith("slow: done in ") and quiet.text.count("\n") == 1
 
 
-def test_progress_handler_receives_core_reports(shared_data):
+def test_progress_handler_receives_core_reports(third_party_data):
     seen = []
     bestpick.set_progress_handler(handler=lambda stage, done, total: seen.append((stage, done, total)))
     try:
-        bestpick.Mesh.load(str(shared_data / "parts/hexnut_tn06_mm.obj"), unit="mm")
+        bestpick.Mesh.load(str(third_party_data / "hexnut_tn06_mm.obj"), unit="mm")
     finally:
         bestpick.set_progress_handler(None)
     assert seen and seen[0][1] == 0 and seen[-1][1] == seen[-1][2]

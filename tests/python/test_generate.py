@@ -123,9 +123,9 @@ def test_cli_generate_and_evaluate(tmp_path):
     result = run_cli("evaluate", "--part", part, "--grasps", str(bestpick.data_path("conrod/nominal.json")),
                      "--reference", str(out), "-o", str(tmp_path / "nominal.json"))
     assert result.returncode == 0, result.stderr
-    assert "big end across, through the bore centre" in result.stdout  # {N} of the filleted part (issue 16)
+    assert "big end across, through the bore centre" in result.stdout  # {N} of the filleted part
     assert len(bestpick.GraspSet.load(str(tmp_path / "nominal.json"))) == 12
-    # The issue's form, without a reference: Q is normalised over the nominal set itself.
+    # Without a reference: Q is normalised over the nominal set itself.
     result = run_cli("evaluate", "--part", part, "--grasps", str(bestpick.data_path("conrod/nominal.json")))
     assert result.returncode == 0, result.stderr
     assert "normalised over these grasps" in result.stdout and "shank middle across" in result.stdout
@@ -158,9 +158,9 @@ def test_cli_generate_bad_input_exits_2(tmp_path):
         assert not (tmp_path / "g.json").exists()
 
 
-def test_cad_conrod_with_skeleton_wireframe(shared_data, tmp_path):
+def test_cad_conrod_with_skeleton_wireframe(third_party_data, tmp_path):
     """The same commands on the real CAD con-rod, with a wire-frame from `bestpick skeleton`."""
-    part = str(shared_data / "parts/conrod_cad_inch.stl")
+    part = str(third_party_data / "conrod_cad_inch.stl")
     wire = tmp_path / "wire.json"
     result = run_cli("skeleton", part, "--unit", "inch", "--segments", "5", "-o", str(wire))
     assert result.returncode == 0, result.stderr

@@ -6,16 +6,16 @@ import pytest
 import bestpick
 
 
-def test_conrod_cad_inch_is_closed_with_known_volume(shared_data):
-    mesh = bestpick.Mesh.load(path=str(shared_data / "parts/conrod_cad_inch.stl"), unit="inch")
+def test_conrod_cad_inch_is_closed_with_known_volume(third_party_data):
+    mesh = bestpick.Mesh.load(path=str(third_party_data / "conrod_cad_inch.stl"), unit="inch")
     assert mesh.is_closed
     assert mesh.volume * 1e6 == pytest.approx(38.5, rel=0.01)
     assert mesh.extents * 1000 == pytest.approx([142.5, 20.0, 50.0], abs=0.5)
     assert len(mesh) == mesh.num_faces == 1044
 
 
-def test_hex_nut_obj_in_millimetres(shared_data):
-    mesh = bestpick.Mesh.load(str(shared_data / "parts/hexnut_tn06_mm.obj"), unit="mm")
+def test_hex_nut_obj_in_millimetres(third_party_data):
+    mesh = bestpick.Mesh.load(str(third_party_data / "hexnut_tn06_mm.obj"), unit="mm")
     assert mesh.num_faces == 4400
     assert mesh.extents * 1000 == pytest.approx([24.0, 20.8, 7.8], abs=0.5)
 

@@ -17,7 +17,7 @@ namespace {
 
 using testing::MakeBox;
 using testing::ScratchDir;
-using testing::SharedData;
+using testing::TestData;
 
 // Every triangle with its own three vertices, as STL stores them.
 TriangleMesh Unwelded(const TriangleMesh& mesh) {
@@ -211,11 +211,11 @@ TEST(MeshIo, UnitsScaleTheMesh) {
 }
 
 TEST(MeshIo, ConrodCadInchIsClosedWithKnownVolume) {
-  const TriangleMesh conrod = LoadMesh(SharedData("parts/conrod_cad_inch.stl"), "inch");
+  const TriangleMesh conrod = LoadMesh(TestData("conrod_cad_inch.stl"), "inch");
   EXPECT_EQ(conrod.num_faces(), 1044);
   EXPECT_TRUE(AnalyzeTopology(conrod).is_closed());
   const double volume_cm3 = ComputeMassProperties(conrod).volume * 1e6;
-  EXPECT_NEAR(volume_cm3, 38.5, 0.385);  // PROVENANCE.md / issue: 38.5 cm³ ± 1 %
+  EXPECT_NEAR(volume_cm3, 38.5, 0.385);  // tests/data/PROVENANCE.md: 38.5 cm³ ± 1 %
   const Eigen::Vector3d extents_mm = conrod.bounds().sizes() * 1e3;
   EXPECT_NEAR(extents_mm.x(), 142.5, 0.5);
   EXPECT_NEAR(extents_mm.y(), 20.0, 0.5);
@@ -223,7 +223,7 @@ TEST(MeshIo, ConrodCadInchIsClosedWithKnownVolume) {
 }
 
 TEST(MeshIo, HexNutObjInMillimetres) {
-  const TriangleMesh nut = LoadMesh(SharedData("parts/hexnut_tn06_mm.obj"), "mm");
+  const TriangleMesh nut = LoadMesh(TestData("hexnut_tn06_mm.obj"), "mm");
   EXPECT_EQ(nut.num_faces(), 4400);
   const Eigen::Vector3d extents_mm = nut.bounds().sizes() * 1e3;
   EXPECT_NEAR(extents_mm.x(), 24.0, 0.5);

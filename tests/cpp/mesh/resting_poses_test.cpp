@@ -19,7 +19,7 @@ namespace bestpick::mesh {
 namespace {
 
 using testing::MakeBox;
-using testing::SharedData;
+using testing::TestData;
 
 constexpr double kPi = 3.14159265358979323846;
 
@@ -331,11 +331,11 @@ TEST(RestingPoses, DeterministicAndIndependentOfVertexOrder) {
   for (unsigned seed : {4u, 5u}) ExpectSamePoses(reference, ComputeRestingPoses(Shuffled(chamfered, seed), c), 1e-12);
 
   // Real meshes: single-precision coordinates, many nearly coplanar hull triangles.
-  const TriangleMesh nut = LoadMesh(SharedData("parts/hexnut_tn06_mm.obj"), "mm");
+  const TriangleMesh nut = LoadMesh(TestData("hexnut_tn06_mm.obj"), "mm");
   const Eigen::Vector3d nut_com = nut.bounds().center();
   const auto nut_poses = ComputeRestingPoses(nut, nut_com);
   for (unsigned seed : {6u, 7u}) ExpectSamePoses(nut_poses, ComputeRestingPoses(Shuffled(nut, seed), nut_com), 1e-12);
-  const TriangleMesh conrod = LoadMesh(SharedData("parts/conrod_cad_inch.stl"), "inch");
+  const TriangleMesh conrod = LoadMesh(TestData("conrod_cad_inch.stl"), "inch");
   const Eigen::Vector3d rod_com = conrod.bounds().center();
   ExpectSamePoses(ComputeRestingPoses(conrod, rod_com), ComputeRestingPoses(Shuffled(conrod, 8), rod_com), 1e-12);
 }
@@ -361,7 +361,7 @@ TEST(RestingPoses, MergesNearlyCoplanarTrianglesWithinTheAngle) {
 
 TEST(RestingPoses, HexNutRestsOnItsBigFaces) {
   // Its normals point inwards: the hull uses only the vertices, so that does not matter.
-  const TriangleMesh nut = LoadMesh(SharedData("parts/hexnut_tn06_mm.obj"), "mm");
+  const TriangleMesh nut = LoadMesh(TestData("hexnut_tn06_mm.obj"), "mm");
   const Eigen::Vector3d com = CenterOfMass(nut);
   const auto poses = ComputeRestingPoses(nut, com);
   ASSERT_GE(poses.size(), 2u);
@@ -373,7 +373,7 @@ TEST(RestingPoses, HexNutRestsOnItsBigFaces) {
 }
 
 TEST(RestingPoses, ConrodRestsOnItsBigFaces) {
-  const TriangleMesh conrod = LoadMesh(SharedData("parts/conrod_cad_inch.stl"), "inch");
+  const TriangleMesh conrod = LoadMesh(TestData("conrod_cad_inch.stl"), "inch");
   const Eigen::Vector3d com = CenterOfMass(conrod);
   const auto poses = ComputeRestingPoses(conrod, com);
   ASSERT_GE(poses.size(), 2u);

@@ -17,7 +17,7 @@ namespace {
 using testing::Inverted;
 using testing::MakeBox;
 using testing::Moved;
-using testing::SharedData;
+using testing::TestData;
 
 // The same triangles (corner by corner) in the same order.
 void ExpectSameTriangles(const TriangleMesh& a, const TriangleMesh& b) {
@@ -67,7 +67,7 @@ TEST(SplitShells, ComponentsInOrderOfTheirFirstFace) {
 }
 
 TEST(GroupTouchingShells, CadConrodIsOneSolid) {
-  const TriangleMesh conrod = LoadMesh(SharedData("parts/conrod_cad_inch.stl"), "inch");
+  const TriangleMesh conrod = LoadMesh(TestData("conrod_cad_inch.stl"), "inch");
   const std::vector<TriangleMesh> shells = SplitShells(conrod);
   ASSERT_EQ(shells.size(), 3u);
   for (const TriangleMesh& shell : shells) EXPECT_TRUE(AnalyzeTopology(shell).is_solid());

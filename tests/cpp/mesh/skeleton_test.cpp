@@ -17,7 +17,7 @@ namespace bestpick::mesh {
 namespace {
 
 using testing::ProjectData;
-using testing::SharedData;
+using testing::TestData;
 
 // The box [0, sx] × [0, sy] × [0, sz] with each face cut into a grid of squares of side about `cell` (two right
 // triangles each), welded and outward oriented: fine enough for the flow, which needs more than 12 triangles.
@@ -136,7 +136,7 @@ TEST(Skeleton, DemoConrodGivesFiveSegmentsInsideItsBounds) {
 }
 
 TEST(Skeleton, CadConrodInInches) {
-  const TriangleMesh conrod = LoadMesh(SharedData("parts/conrod_cad_inch.stl"), "inch");
+  const TriangleMesh conrod = LoadMesh(TestData("conrod_cad_inch.stl"), "inch");
   for (const int k : {1, 4}) {
     SkeletonOptions options;
     options.segments = k;

@@ -30,7 +30,7 @@ using testing::Inverted;
 using testing::MakeBox;
 using testing::MakeFanBox;
 using testing::Moved;
-using testing::SharedData;
+using testing::TestData;
 
 // Collects the warnings logged while it lives.
 class WarningLog {
@@ -347,7 +347,7 @@ TEST(PrepareSolid, HoleWhoseFillWouldCrossTheMeshIsWrappedShut) {
 // ---- real meshes ---------------------------------------------------------------------------------------------------
 
 TEST(PrepareSolid, CadConrodShellsAreUnited) {
-  const TriangleMesh conrod = LoadMesh(SharedData("parts/conrod_cad_inch.stl"), "inch");
+  const TriangleMesh conrod = LoadMesh(TestData("conrod_cad_inch.stl"), "inch");
   const SolidDiagnosis d = DiagnoseSolid(conrod);
   EXPECT_EQ(d.shells, 3);
   EXPECT_EQ(d.holes, 0);
@@ -377,7 +377,7 @@ TEST(PrepareSolid, CadConrodShellsAreUnited) {
 }
 
 TEST(PrepareSolid, HexNutIsFlippedOutward) {
-  const TriangleMesh nut = LoadMesh(SharedData("parts/hexnut_tn06_mm.obj"), "mm");
+  const TriangleMesh nut = LoadMesh(TestData("hexnut_tn06_mm.obj"), "mm");
   EXPECT_TRUE(DiagnoseSolid(nut).inward);
   WarningLog log;
   PreparedSolid p;
@@ -422,7 +422,7 @@ TEST(PrepareSolid, TimingOfA20kTrianglePart) {
 
 // The wrap's cost, for the record (tens of seconds: run with --gtest_also_run_disabled_tests).
 TEST(PrepareSolid, DISABLED_TimingOfTheWrap) {
-  const TriangleMesh cad = LoadMesh(SharedData("parts/conrod_cad_inch.stl"), "inch");
+  const TriangleMesh cad = LoadMesh(TestData("conrod_cad_inch.stl"), "inch");
   const TriangleMesh fine = MakeConrod20k();
   const TriangleMesh coarse = MakeConrod();
   for (const auto& [name, part, volume] : {std::make_tuple("CAD con-rod", &cad, Volume(PrepareSolid(cad).solid)),

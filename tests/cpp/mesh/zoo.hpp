@@ -69,8 +69,8 @@ inline std::vector<ZooPart> Zoo() {
                              Eigen::Vector3d(-30, 50, -0.9) * mm},
                             1.5 * mm),
                  false});
-  zoo.push_back({"conrod-cad", mesh::LoadMesh(SharedData("parts/conrod_cad_inch.stl"), "inch"), true});
-  zoo.push_back({"hexnut-tn06", mesh::LoadMesh(SharedData("parts/hexnut_tn06_mm.obj"), "mm"), false});
+  zoo.push_back({"conrod-cad", mesh::LoadMesh(TestData("conrod_cad_inch.stl"), "inch"), true});
+  zoo.push_back({"hexnut-tn06", mesh::LoadMesh(TestData("hexnut_tn06_mm.obj"), "mm"), false});
   return zoo;
 }
 

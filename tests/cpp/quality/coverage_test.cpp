@@ -19,7 +19,7 @@ namespace bestpick::quality {
 namespace {
 
 using testing::MakeBox;
-using testing::SharedData;
+using testing::TestData;
 
 constexpr double kPi = 3.14159265358979323846;
 
@@ -212,7 +212,7 @@ double BruteForceCoverage(const mesh::TriangleMesh& part, const std::vector<Gras
 }
 
 TEST(Coverage, MatchesBruteForceOnTheConrod) {
-  const mesh::TriangleMesh conrod = mesh::LoadMesh(SharedData("parts/conrod_cad_inch.stl"), "inch");
+  const mesh::TriangleMesh conrod = mesh::LoadMesh(TestData("conrod_cad_inch.stl"), "inch");
   const std::vector<Grasp> grasps = RandomGrasps(conrod.bounds(), 12, 0.01, 3);
   const Coverage coverage = ComputeCoverage(conrod, grasps);
   const double brute = BruteForceCoverage(conrod, grasps, coverage.distance, 40000);
@@ -225,7 +225,7 @@ TEST(Coverage, MatchesBruteForceOnTheConrod) {
 }
 
 TEST(Coverage, FastAndDeterministic) {
-  const mesh::TriangleMesh conrod = mesh::LoadMesh(SharedData("parts/conrod_cad_inch.stl"), "inch");
+  const mesh::TriangleMesh conrod = mesh::LoadMesh(TestData("conrod_cad_inch.stl"), "inch");
   // The worst case: 20,000 grasps crowded into one end, so that samples stay uncovered and every grip does its
   // full walk (a set that covers everything stops early).
   Eigen::AlignedBox3d end = conrod.bounds();
