@@ -10,7 +10,7 @@ from typing import List, Optional
 import bestpick
 from bestpick import nominal as _nominal
 from bestpick._outputs import StagedOutputs, output_folder
-from bestpick.experiments.config import MU as _MU  # the friction the demo part is rated with (README, issue 16)
+from bestpick.experiments.config import MU as _MU  # the friction the demo part is rated with (README)
 from bestpick.parts import record_part_file
 
 __all__ = ["ConrodFiles", "DemoResult", "PICTURES_HINT", "have_matplotlib", "run_demo", "save_conrod_files"]

@@ -3,7 +3,7 @@ the grasp pose file (format ``bestpick.grasp_poses``, version 1) they are shippe
 The reader of that file is the core's :func:`bestpick.load_grasp_poses`; :func:`bestpick.evaluate_grasps` evaluates
 such grasps like generated ones.
 
-{N} of the filleted demo con-rod (issue 16) is Figure 4.2's shape: six pinches drawn in the top view (pinch
+{N} of the filleted demo con-rod is Figure 4.2's shape: six pinches drawn in the top view (pinch
 directions in the part's xy-plane), each with the two opposed approaches along the part's thickness axis (from +z,
 down onto the top face, and from −z), twelve grasps in all. Every one of them is a sample of the sampling grid at
 the paper's Δd = 3 mm: its pinch is θ = 0 or π and its approach φ = π/2 on the wire-frame's rod-axis segment, angles

@@ -1,4 +1,4 @@
-"""One bin-picking cycle from files (issue 6): the pile model of a scene, the clear picks of a grasp set on its
+"""One bin-picking cycle from files: the pile model of a scene, the clear picks of a grasp set on its
 candidates, written as ``picks.json`` (format ``bestpick.picks``, version 1)."""
 
 import json

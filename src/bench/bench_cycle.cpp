@@ -1,4 +1,4 @@
-// One whole online cycle as a cell runs it (issue 6: under 200 ms on 2 cores), through cycle::RunCycle as
+// One whole online cycle as a cell runs it (target: under 200 ms on 2 cores), through cycle::RunCycle as
 // `bestpick pick` does: read the scene file and its stereo pair, SGBM, the pile model, the clear-pick sweep
 // (3 candidates × 120 grasps × 3 levels), picks.json written. The part model and the grasp set are loaded once,
 // before the cycles. Beside it, the same cycle on FCL's tree of the

@@ -1,4 +1,4 @@
-// The hole fill (issue 5, item 4): the paper's literal Iterative Averaging sweep (THRES_stop 1e-3, Δx 0.5, as the
+// The hole fill: the paper's literal Iterative Averaging sweep (THRES_stop 1e-3, Δx 0.5, as the
 // paper stops it) beside the fast multigrid-CG solver in the same run, on 640 × 480 synthetic pile disparities with
 // blob holes, and each one's distance from the fixed point (a reference solve at a 1e-9 error bound).
 #include <algorithm>
@@ -156,7 +156,7 @@ void BenchFill(const BenchOptions& options) {
   SetNumThreads(0);
   PrintRow("fill 45 % blobs: fast, 1 thread", t1, "one thread below 500,000 unknowns, whatever the setting");
 
-  // A full-resolution industrial map (2064 × 1544, the BOP-style depth of issue 5), 40 % blob holes.
+  // A full-resolution industrial map (2064 × 1544, a BOP-style depth map), 40 % blob holes.
   const ImageF big = PileSurface(1544, 2064, 9);
   const Mask big_holes = BlobHoles(1544, 2064, 0.40, 4);
   const double rss_before = PeakRssMb();

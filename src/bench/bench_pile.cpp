@@ -1,5 +1,5 @@
 // The online pile model (Procedure 2): the whole model from a disparity map and from the demo pile's stereo pair,
-// stage by stage (issue 5: under 30 ms from a disparity map, under 150 ms from the pair, on 2 cores).
+// stage by stage (targets: under 30 ms from a disparity map, under 150 ms from the pair, on 2 cores).
 #include <cmath>
 #include <cstdio>
 #include <filesystem>

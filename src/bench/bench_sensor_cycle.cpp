@@ -1,4 +1,4 @@
-// The cycle on real sensors' data (issue 15), each beside its baseline in the same run:
+// The cycle on real sensors' data, each beside its baseline in the same run:
 // - stereo: the demo pile's cycle (`bestpick pick` total: RunCycle and picks.json) with SGBM on the pyramid level
 //   of the model's grid, and at full resolution, against OpenCV's SGBM alone on the full-resolution pair;
 // - depth: the cycle on a rendered 2064 × 1544 depth-sensor map of the demo pile (a Photoneo-like camera,

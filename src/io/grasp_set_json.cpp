@@ -265,7 +265,7 @@ quality::GraspSet GraspSetFromValue(const Json& json, const std::string& where) 
     grasp.q = g.field("q").number();
     grasp.r = g.field("r").number();
     grasp.Q = g.field("Q").number();
-    // Optional: files written before issue 16 say nothing, and a grasp with a Q was robust or rated as if it were.
+    // Optional: files of an older version have no `robust` field; there a grasp with Q >= 0 counts as robust.
     grasp.robust = g.has("robust") ? g.field("robust").boolean() : grasp.Q >= 0;
     const internal::JsonView contacts = g.field("contacts");
     grasp.points = ParseRows(contacts.field("points"), /*normals=*/false);

@@ -464,7 +464,7 @@ void AssignQualities(GraspSet& set, const std::vector<double>& spread) {
     Grasp& g = set.grasps[i];
     g.r = 1.0 / std::max(spread[i], std::max(p.s_min, 1e-12));
     // Q ranks robust grasps only (Eq. 3.2 normalises over the robust set): a stable grasp with an unstable or
-    // infeasible neighbour is flagged (robust = false) and has Q = −1, like an unstable one (issue 16).
+    // infeasible neighbour is flagged (robust = false) and has Q = −1, like an unstable one.
     g.Q = g.robust && p.q_max > 0 ? OverallQuality(g.q, g.r, p.q_max, p.r_max, p.gamma) : -1.0;
   }
 }

@@ -1,4 +1,4 @@
-"""The bare wheel (issue 17): `pip install bestpick` brings numpy only, no matplotlib and no MuJoCo. The command
+"""The bare wheel: `pip install bestpick` brings numpy only, no matplotlib and no MuJoCo. The command
 line and the demo must work there; the demo's pictures are skipped with a one-line note. These tests hide the
 optional packages from the interpreter (``sys.modules[name] = None`` makes ``import name`` fail as if it were not
 installed); scripts/test-wheel.sh runs the real wheel in a clean Debian root."""

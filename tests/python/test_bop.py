@@ -1,7 +1,7 @@
-"""BOP input (issue 15, item 3): a pile rendered here and saved in BOP's layout (scene_camera.json, scene_gt.json,
+"""BOP input: a pile rendered here and saved in BOP's layout (scene_camera.json, scene_gt.json,
 scene_gt_info.json with the renderer's visible fractions, depth/000000.png at depth_scale 0.1, gray/000000.png,
 the model in mm), then `bestpick scene from-bop` from the ground truth and from a results CSV, `bestpick pick
---bop`, and every bad input of the issue's list that concerns BOP files: one line naming the file and field, exit 2."""
+--bop`, and every bad input that concerns BOP files: one line naming the file and field, exit 2."""
 
 import json
 import math

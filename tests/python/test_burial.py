@@ -1,6 +1,6 @@
-"""Burial from Python and the command line (issue 15, item 6): measure_burial on a rendered pile with a con-rod
+"""Burial from Python and the command line: measure_burial on a rendered pile with a con-rod
 buried on purpose, the per-candidate fields of plan_picks and picks.json, `pick --max-burial`, and the validation
-against the renderer's ground truth; `pile --png` (issue 15, item 4)."""
+against the renderer's ground truth; `pile --png`."""
 
 import json
 import math

@@ -1,4 +1,4 @@
-"""Command-line values out of range (issue 13): every number an option takes is checked against its documented
+"""Command-line values out of range: every number an option takes is checked against its documented
 range before any work, and a grid beyond the sample budget is refused naming its count. Each refusal is one line
 `bestpick: error: ...` naming the option and what was expected, exit 2, and no output file."""
 
@@ -122,7 +122,7 @@ def test_dash_leading_values_reach_their_option(capsys):
     assert "-o/--output: expected one argument" in line
 
 
-def test_the_crashing_and_hanging_values_of_the_issue_exit_2_at_once(tmp_path):
+def test_the_values_that_crashed_or_hung_exit_2_at_once(tmp_path):
     """In a process of their own, as the campaign ran them: they used to crash (-11), hang or print an internal
     error."""
     out = tmp_path / "grasps.json"
@@ -142,7 +142,7 @@ def test_a_grid_beyond_the_budget_is_refused_with_its_count(capsys, tmp_path):
     out = tmp_path / "grasps.json"
     base = ["generate", "--part", PART, "--wireframe", WIREFRAME, "-o", str(out)]
     line = refusal(capsys, base + ["--angle-step", "1e-6"])
-    # The shipped wire-frame of the filleted part (issue 16, the whole rod axis: 277 mm of segments); 1.36e+15 on the
+    # The shipped wire-frame of the filleted part (the whole rod axis: 277 mm of segments); 1.36e+15 on the
     # sharp part's 203 mm.
     assert "the grid would have 1.86e+15 samples, more than the limit of 50000000" in line, line
     assert "(Δd = 3 mm now) or angle step (1e-06 rad now) (--step, --angle-step)" in line, line

@@ -43,7 +43,7 @@ def test_conrod_nominal_poses_are_still_in_the_cli():
 def test_mesh_info_and_record_part_file(tmp_path):
     path = bestpick.data_path("conrod/conrod.ply")
     info = parts.mesh_info(bestpick.Mesh.load(str(path)), path, "m")
-    # The filleted demo part (issue 16): 51.76 cm³, the sharp one's 53.75 cm³ less its rounded edges and draft.
+    # The filleted demo part: 51.76 cm³, the sharp one's 53.75 cm³ less its rounded edges and draft.
     assert info["closed"] and info["volume"] == pytest.approx(51.756e-6, rel=1e-3)
     json.dumps(info)  # JSON-ready
 

@@ -1,4 +1,4 @@
-"""bestpick experiment (issue 7): the statistics against known values, and the quick mode end to end (shapes of the
+"""bestpick experiment: the statistics against known values, and the quick mode end to end (shapes of the
 results, not particular values)."""
 
 import json
@@ -163,7 +163,7 @@ def test_quick_run_grasps(quick_run):
     assert g["nominal"]["count"] == 12 and 0 <= g["nominal"]["stable"] <= 12
     assert 0 < g["best_Q"] <= 1
     assert g["parameters"]["mu"] == experiment.MU == quick_run[1]["run"]["mu"]
-    # Issue 16: the funnel at mu 0.3, 0.5 and 1.0 (and GraspIt's metal-metal 0.2). The cones decide stability
+    # The funnel at mu 0.3, 0.5 and 1.0 (and GraspIt's metal-metal 0.2). The cones decide stability
     # only: every mu has the same samples and feasible ones, and a wider cone never loses a stable sample.
     rows = {row["mu"]: row for row in g["mu_sensitivity"]}
     assert {0.3, 0.5, 1.0} <= set(rows)
@@ -263,7 +263,7 @@ def test_quick_run_stereo_piles(quick_run):
             assert exact[name][str(L)]["mean_clear"] == pytest.approx(mean)
 
 
-# --- the piles in parallel, resumable (issue 16, item 5) -----------------------------------------------------------
+# --- the piles in parallel, resumable ------------------------------------------------------------------------------
 
 
 def test_parallel_piles_are_the_sequential_ones_and_a_rerun_resumes(tmp_path):
@@ -310,7 +310,7 @@ def test_parallel_piles_from_a_script_read_on_stdin(tmp_path):
     assert result.stdout.strip() == "[1, 2]"
 
 
-# --- the sweeps as Ray tasks (issue 18, item 6) --------------------------------------------------------------------
+# --- the sweeps as Ray tasks ---------------------------------------------------------------------------------------
 
 #: What may differ between two runs of the same experiment: the timings, whether a pile came from the cache, and
 #: the run's own record (its command, engine, start time).

@@ -1,4 +1,4 @@
-"""The fuzz corpora through the Python loaders (issue 13, item 7): every seed of tests/fuzz/corpus/<target>/ and
+"""The fuzz corpora through the Python loaders: every seed of tests/fuzz/corpus/<target>/ and
 every saved regression of tests/fuzz/regressions/<target>/, and variants of each seed (truncations and bit flips,
 with fixed seeds), is loaded the way a user would. Each load must succeed or raise bestpick.InputError
 whose message is one line and names the file.

@@ -1,4 +1,4 @@
-"""The one description of the generation parameters (issue 14): every parameter can be set from Python and the CLI,
+"""The one description of the generation parameters: every parameter can be set from Python and the CLI,
 with the same range, and the recorded ones round-trip through the grasp file."""
 
 import math

@@ -1,4 +1,4 @@
-"""Hostile mesh files from the command line (issue 13, its first point): a truncated, bit-flipped or mis-counted
+"""Hostile mesh files from the command line: a truncated, bit-flipped or mis-counted
 PLY, a PLY cut inside its header, counts of 10^9, an OBJ vertex written "1,5" give one line and exit 2, at once."""
 
 import random

@@ -1,4 +1,4 @@
-"""Hostile JSON through the bindings and the command line (issue 13, its second point): a number beyond a double or
+"""Hostile JSON through the bindings and the command line: a number beyond a double or
 invalid UTF-8 is an InputError of one line naming the file and the field (or line and column), and the CLI exits 2
 with one line ``bestpick: error: ...``, not an internal error."""
 

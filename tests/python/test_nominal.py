@@ -1,4 +1,4 @@
-"""The nominal set {N} of the demo con-rod (issue 16, item 4): Figure 4.2's shape, every grasp a sample of the
+"""The nominal set {N} of the demo con-rod: Figure 4.2's shape, every grasp a sample of the
 sampling grid, and a nominal grasp that is not robust flagged (robust False, Q = -1) instead of rated."""
 
 import numpy as np

@@ -1,4 +1,4 @@
-"""The Python package mirrors the library (issue 14): one submodule per C++ module, the top-level names as aliases,
+"""The Python package mirrors the library: one submodule per C++ module, the top-level names as aliases,
 result classes with a repr that keep the dict-style access of the dicts they replaced."""
 
 import importlib

@@ -1,4 +1,4 @@
-"""The clear-pick sweep from Python (issue 6, first part): plan_picks on the demo pile."""
+"""The clear-pick sweep from Python: plan_picks on the demo pile."""
 
 import json
 import math
@@ -133,7 +133,7 @@ def test_one_cycle_and_one_writer_on_every_path(demo, tmp_path):
 
     timings = [doc.pop("timing") for doc in (from_cli, from_run_cycle, from_python)]
     assert from_cli == from_run_cycle == from_python
-    # The demo pile regenerated with the filleted part (issue 16): 3 clear picks among this set's top 120 (the
+    # The demo pile regenerated with the filleted part: 3 clear picks among this set's top 120 (the
     # whole set finds many more), against more than 10 on the sharp part's pile.
     assert len(from_cli["picks"]) >= 3
     # The stages: reading the scene and the grasps, the pile model's, the sweep (and the command's total).
@@ -213,12 +213,12 @@ def test_clear_by_level_marks_unstable_and_empty_cells():
 
 
 def test_eta_counts_the_grasps_within_the_approach_cone(demo, tmp_path):
-    """Reachability before eta (issue 15): with a cone, every candidate gets up to eta grasps that pass it."""
+    """Reachability before eta: with a cone, every candidate gets up to eta grasps that pass it."""
     import json
 
     grasps, pile, gripper = demo
     view = [0.0, 0.0, 1.0]
-    # eta 60: on the demo pile regenerated with the filleted part (issue 16) no grasp among the first 20 reachable
+    # eta 60: on the demo pile regenerated with the filleted part no grasp among the first 20 reachable
     # ones is clear; among the first 60 there are (it was 20 on the sharp part's pile).
     unfiltered = bestpick.plan_picks(grasps, pile, gripper, eta=60)
     coned = bestpick.plan_picks(grasps, pile, gripper, eta=60, approach_axis=view, approach_half_angle=math.radians(30))

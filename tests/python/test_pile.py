@@ -1,4 +1,4 @@
-"""The pile model (issue 5): from the demo pile's scene, from a depth map; the occupancy semantics; bad input."""
+"""The pile model: from the demo pile's scene, from a depth map; the occupancy semantics; bad input."""
 
 import json
 import shutil

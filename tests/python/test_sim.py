@@ -1,4 +1,4 @@
-"""bestpick.sim: piles of parts dropped into a bin with MuJoCo (issue 4, item 1)."""
+"""bestpick.sim: piles of parts dropped into a bin with MuJoCo."""
 
 import subprocess
 import sys

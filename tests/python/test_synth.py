@@ -1,4 +1,4 @@
-"""Synthetic bins end to end (issue 4): bestpick synth's files, their reproducibility, the shipped demo pile."""
+"""Synthetic bins end to end: bestpick synth's files, their reproducibility, the shipped demo pile."""
 
 import json
 import shutil

@@ -1,4 +1,4 @@
-"""Grasp sets for any real part with no hand-made input (issue 12): the automatic wire-frame, repairs, coverage
+"""Grasp sets for any real part with no hand-made input: the automatic wire-frame, repairs, coverage
 and resting poses, from the command line and from Python, on the zoo of example parts and the shared meshes."""
 
 import json

@@ -2,7 +2,7 @@
 /// \file
 /// The demo part: a parametric connecting rod (big end, small end, I-beam shank) and its wire-frame (like Figure 3.2
 /// of the paper), in two styles: the sharp-edged 2.5-D solid of the first version, and a forged-looking one with
-/// rounded edges, blended bosses and draft (issue 16). The shipped `data/conrod/` holds MakeConrod() of
+/// rounded edges, blended bosses and draft. The shipped `data/conrod/` holds MakeConrod() of
 /// ConrodParams::Demo() (the filleted style); ConrodParams{} is the sharp one.
 
 #include "bestpick/mesh/triangle_mesh.hpp"

@@ -1,6 +1,6 @@
 #pragma once
 /// \file
-/// The full-resolution refinement of a pyramid level's disparity (issue 15). SGBM on level L is 8 × cheaper per
+/// The full-resolution refinement of a pyramid level's disparity. SGBM on level L is 8 × cheaper per
 /// level, but its pixels are 2^L × wider: rims bleed and the grid's median has a quarter of the samples. The
 /// refinement searches each full-resolution pixel again, but only in the narrow band that the coarse disparity
 /// around it allows, and applies SGBM's own checks there:

@@ -31,7 +31,7 @@ struct FillOptions {
   int max_sweeps = 1000000;  ///< kPaper: a safety cap on the sweeps, > 0
   /// kFast: the bound on max |D − D*| (D* the fixed point) as a fraction of the range of the Dirichlet data
   /// (max − min of the valid pixels and `b_init`), > 0. The bound is guaranteed by the discrete maximum principle
-  /// (FillResult::error_bound); the issue asks 1e-3, the default keeps a margin of 2.
+  /// (FillResult::error_bound); the fill's accuracy target is 1e-3, the default keeps a margin of 2.
   double tolerance = 5e-4;
   int max_iterations = 1000;  ///< kFast: a safety cap on the conjugate-gradient iterations, > 0
 };

@@ -1,6 +1,6 @@
 #pragma once
 /// \file
-/// Stereo at the pile model's resolution (issue 15): the disparity computed on the level of the image pyramid that
+/// Stereo at the pile model's resolution: the disparity computed on the level of the image pyramid that
 /// the model's grid needs, not at full resolution and then down-sampled. Each level halves the images (cv::pyrDown,
 /// a 5 × 5 Gaussian, then every second pixel), so SGBM does 4^L × less work per disparity and searches 2^L × fewer.
 

@@ -1,6 +1,6 @@
 #pragma once
 /// \file
-/// Burial (issue 15, item 6; the paper's future work): how much of a part instance's silhouette something nearer the
+/// Burial (the paper's future work): how much of a part instance's silhouette something nearer the
 /// camera covers. A clear pick on a part pinned under others still fails, and the pile model cannot tell: everything
 /// behind the surface counts as occupied, the candidate's own instance included.
 ///

@@ -1,6 +1,6 @@
 #pragma once
 /// \file
-/// The grasp-generation parameters, described once (issue 14). GenerateOptions holds them; GraspParameters (what a
+/// The grasp-generation parameters, described once. GenerateOptions holds them; GraspParameters (what a
 /// grasp file records) shares the recorded ones by inheriting GenerationParameters. GenerateParameters() is the one
 /// description of every parameter (name, range, meaning of 0, choices, help) from which the checks, the grasp
 /// file's "parameters" object, the Python class GenerateOptions and the CLI's options are made.

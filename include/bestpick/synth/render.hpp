@@ -1,6 +1,6 @@
 #pragma once
 /// \file
-/// Ray-cast rendering of synthetic bins (issue 4): a scene of mesh instances (parts and the bin), and from it a depth
+/// Ray-cast rendering of synthetic bins: a scene of mesh instances (parts and the bin), and from it a depth
 /// map, an instance map, an active-stereo pair with a projected speckle pattern, and a depth-sensor model.
 /// Every image is a pure function of its inputs: identical for any thread count (the noise is counter-based).
 
@@ -154,7 +154,7 @@ ImageF RenderDepthSensor(const RenderScene& scene, const PinholeCamera& camera,
                          const Eigen::Isometry3d& world_from_camera, const DepthSensorOptions& options = {});
 
 /// For each of `ids`: the pixels of that id in the full render over the pixels its instances cover when rendered
-/// alone, in [0, 1] (0 when it covers none, e.g. outside the view). Ranks candidates by visibility (issue 4, item 3).
+/// alone, in [0, 1] (0 when it covers none, e.g. outside the view). Ranks candidates by visibility.
 /// \throws InputError on a bad camera or pose, or when the camera sees nothing
 std::vector<double> VisibleFractions(const RenderScene& scene, const PinholeCamera& camera,
                                      const Eigen::Isometry3d& world_from_camera, const std::vector<int>& ids);

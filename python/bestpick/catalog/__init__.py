@@ -1,4 +1,4 @@
-"""A part catalogue (issue 18): the grasp sets and the pickability of many parts with several grippers, as
+"""A part catalogue: the grasp sets and the pickability of many parts with several grippers, as
 independent tasks on Ray (a local instance or a cluster) or one after the other in this process, with the same
 results either way::
 

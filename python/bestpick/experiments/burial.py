@@ -1,4 +1,4 @@
-"""Burial against ground truth (issue 15, item 6): on rendered piles, the burial the pile model measures for every part
+"""Burial against ground truth: on rendered piles, the burial the pile model measures for every part
 at its true pose (:func:`bestpick.measure_burial`, from the depth sensor's map and from the stereo pair through
 SGBM) beside the share of the part that is really covered (1 − the renderer's visible fraction: the pixels of the
 part in the full render over those of the part rendered alone).

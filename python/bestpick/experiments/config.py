@@ -14,7 +14,7 @@ from bestpick._progress import ProgressBar
 
 PARTS = ("grasps", "sim-piles", "stereo-piles")
 
-#: The Coulomb friction coefficient of the experiments' grasp ratings (issue 16). The thesis rated its grasps in
+#: The Coulomb friction coefficient of the experiments' grasp ratings. The thesis rated its grasps in
 #: GraspIt!, whose friction cones take μ from a table by the materials of the two bodies in contact. Its table
 #: (GraspIt! 2.x, ``material.cpp``, "from CRC handbook of chemistry and physics"; static values) gives metal-metal
 #: 0.2, wood-metal 0.3, plastic-metal 0.2 and rubber-metal 1.0 (rubber on any solid 1.0); a body without a material
@@ -93,6 +93,7 @@ class Context:
     generation_seconds: float = 0.0
     failures: list = field(default_factory=list)
     figures: list = field(default_factory=list)
+    progress_handler: object = None  # the CLI's bar (a bestpick.set_progress_handler handler), else one of its own
 
     def figure(self, name):
         """The path to draw the figure `name` at: a temporary name in the output folder, renamed to `name` with the
@@ -101,7 +102,11 @@ class Context:
         return self.outputs.path(self.output / name)
 
     def progress(self, stage):
-        bar = ProgressBar()
+        """A reporter of `stage`, called with (done, total), through the run's one bar (under the CLI its bar, which
+        the core's steps report to as well), so that a stage and the steps inside it share one style."""
+        if self.progress_handler is None:
+            self.progress_handler = ProgressBar()
+        bar = self.progress_handler
         return lambda done, total: bar(stage, done, total)
 
 
@@ -141,8 +146,8 @@ def mirror_twins(ctx, grasp_set):
     (gripper x): the same cross-section plane and contacts, approached from the other side, palm on the other side.
     The thesis says that such "two grasps with diametrically opposed approach directions ... share the same Q"; its
     own grid did not hold both, though: its 26,650 samples are 82 x 25 x 13, the loops of Figure 3.4 at
-    Δθ = Δφ = 0.25 rad, n_θ = 25, an odd number, so θ + π was never sampled. Ours is closed under the twin since
-    issue 12 (n_θ = 4K), so a twin of a generated grasp is another generated sample; this set evaluates them by pose
+    Δθ = Δφ = 0.25 rad, n_θ = 25, an odd number, so θ + π was never sampled. Ours is closed under the twin
+    (n_θ = 4K), so a twin of a generated grasp is another generated sample; this set evaluates them by pose
     like {N} (feasibility, q, the pose stencil's robustness, {G_FULL}'s normalisation)."""
     flip = np.diag([1.0, -1.0, -1.0, 1.0])
     poses = [np.asarray(pose) @ flip for pose in np.asarray(grasp_set.poses)]

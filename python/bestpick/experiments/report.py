@@ -98,7 +98,7 @@ def _discussion(summary):
             "the edges but keeps its broad flat faces (the flanges' tops, the sides' drafted walls), so the effect "
             "is smaller than on the sharp part but remains; the thesis's laser scan was curved almost everywhere.")
         lines.append(
-            "- **The grid and the twins.** Our grid is closed under the mirror twin (n_θ = 4K, issue 12), so every "
+            "- **The grid and the twins.** Our grid is closed under the mirror twin (n_θ = 4K), so every "
             "pinch is sampled from both sides. The thesis's was not: its 26,650 samples are 82 × 25 × 13, the loops "
             "of Figure 3.4 at Δθ = Δφ = 0.25 rad, n_θ = 25, an odd number, so θ + π never came round; the pairs of "
             "\"diametrically opposed approach directions\" it mentions are those of its {N}. Its rounded scan was "
@@ -395,7 +395,7 @@ def _sim_variants(sim):
 
 def _changes(summary, previous):
     """What changed since `previous` (an earlier run's summary.json) and why: the figures side by side, then the
-    changes to the method and the setup that made them (issue 16)."""
+    changes to the method and the setup that made them."""
     run = previous.get("run", {})
     where = f"commit {run['commit']}" if run.get("commit") else "an earlier run"
     lines = ["## 6. What changed since the previous report, and why", "",
@@ -445,7 +445,7 @@ def _changes(summary, previous):
             lines.append(f"| stereo cycle, mean (see below) | {1000 * a['mean']:.0f} ms | {1000 * b['mean']:.0f} ms | "
                          "minutes |")
     lines += ["",
-              "What made the difference (issue 16):", "",
+              "What made the difference:", "",
               "- **μ from 0.5 to 1.0.** No source gave 0.5. GraspIt!, which rated the thesis's grasps, takes friction "
               "from its material table by pair; rubber on metal (1.0) is the only entry that comes near the thesis's "
               "share of stable grasps among the feasible ones (section 1 has the funnel at 0.2, 0.3, 0.5 and 1.0). "

@@ -49,7 +49,7 @@ def _surface_error(pile, render_scene, camera):
 
 
 def _resolution_study(ctx, scene_path, render_scene, cycle, levels):
-    """Issue 15: the same cycle with SGBM on the pyramid level of the model's grid (stereo_level -1), refined at
+    """The same cycle with SGBM on the pyramid level of the model's grid (stereo_level -1), refined at
     full resolution ("model") and not ("model_raw"), beside the default, full resolution: {G}'s clear picks per
     level, the surface error, SGBM's time."""
     s = ctx.sizes

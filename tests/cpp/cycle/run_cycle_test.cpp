@@ -50,7 +50,7 @@ TEST_F(DemoCycle, GivesThePicksOfTheStepsTakenOneByOne) {
   const pile::PileModel pile = io::PileModelFromScene(scene);
   const picks::PickResult expected = picks::PlanPicks(*grasps_, pile, gripper);
   ASSERT_EQ(result.picks.picks.size(), expected.picks.size());
-  // The demo pile regenerated with the filleted part (issue 16) has 3 clear picks among this set's top 120 (more
+  // The demo pile regenerated with the filleted part has 3 clear picks among this set's top 120 (more
   // than 10 on the sharp part's pile); the comparison below is pick by pick all the same.
   ASSERT_GE(expected.picks.size(), 3u);
   for (size_t i = 0; i < expected.picks.size(); ++i) {
@@ -108,7 +108,7 @@ TEST_F(DemoCycle, ASceneInMemoryGivesTheSamePicks) {
 TEST_F(DemoCycle, ThePicksFileRecordsTheCycle) {
   const mesh::PartModel model(*part_);
   CycleOptions options;
-  // eta 300: on the demo pile regenerated with the filleted part (issue 16) the top 60 grasps (the sharp part's
+  // eta 300: on the demo pile regenerated with the filleted part the top 60 grasps (the sharp part's
   // pile had picks there) give no clear pick, the top 300 give 8.
   options.picks.eta = 300;
   const CycleResult result = RunCycle(scene_path, *grasps_, gripper, options, &model);
@@ -164,7 +164,7 @@ TEST_F(DemoCycle, AnAllInvalidDepthMapGivesZeroPicksAndSaysWhy) {
 TEST_F(DemoCycle, ContentHashesAreComputedOnceAndStable) {
   const mesh::PartModel model(*part_);
   EXPECT_EQ(model.content_hash(), quality::ContentHash(*part_));
-  EXPECT_EQ(model.content_hash(), "fnv1a64:ef4f4e4e5e05a8e6");  // the filleted demo part (issue 16)
+  EXPECT_EQ(model.content_hash(), "fnv1a64:ef4f4e4e5e05a8e6");  // the filleted demo part
   EXPECT_EQ(quality::ContentHash(gripper), "fnv1a64:5da8548251f4324f");
   EXPECT_EQ(grasps_->part_hash, model.content_hash());
 }

@@ -1,5 +1,5 @@
 // SceneFromBop on a small BOP-layout folder written here: the candidates from the ground truth and from a results
-// CSV, the multi-sensor names, every refusal of issue 15's "bad input" that concerns a BOP folder, and the cycle
+// CSV, the multi-sensor names, every bad-input refusal that concerns a BOP folder, and the cycle
 // on a depth map without one valid pixel (no pick, and the reason).
 #include <cmath>
 #include <filesystem>

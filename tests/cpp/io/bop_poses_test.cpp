@@ -1,5 +1,5 @@
 // The BOP pose files: scene_gt.json, scene_gt_info.json and the results CSV of pose estimators, read back in
-// metres, and every bad input of issue 15 refused with the file, the field and what was expected.
+// metres, and every bad input refused with the file, the field and what was expected.
 #include <cmath>
 
 #include <gtest/gtest.h>

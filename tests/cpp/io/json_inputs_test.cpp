@@ -1,4 +1,4 @@
-// Hostile JSON in every loader (issue 13, its second point): numbers beyond a double, invalid UTF-8, deep nesting,
+// Hostile JSON in every loader: numbers beyond a double, invalid UTF-8, deep nesting,
 // huge arrays, wrong types, integers out of range and implausible values all give one InputError of one line
 // that starts with the file's name and names the field (or the line and column).
 #include <filesystem>

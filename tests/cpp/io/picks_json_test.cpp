@@ -122,7 +122,7 @@ Eigen::Isometry3d PoseOf(const nlohmann::json& j) {
   return pose;
 }
 
-// The robot's frames (issue 15): with the camera's pose in the world and the gripper's flange-to-TCP offset, every
+// The robot's frames: with the camera's pose in the world and the gripper's flange-to-TCP offset, every
 // pick is also given as wHg = wHc · cHg and the flange as wHf = wHg · (fHg)⁻¹, so that wHf · fHg = wHg exactly.
 TEST(PicksFile, GivesTheWorldAndFlangePosesThatCompose) {
   Fixture f;

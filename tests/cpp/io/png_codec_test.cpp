@@ -1,4 +1,4 @@
-// The PNG codec on bad files (issue 13): truncated, bit-flipped and oversized PNGs give one InputError line naming
+// The PNG codec on bad files: truncated, bit-flipped and oversized PNGs give one InputError line naming
 // the file, and libpng prints nothing of its own.
 #include <cstdint>
 #include <regex>

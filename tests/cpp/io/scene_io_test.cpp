@@ -215,7 +215,7 @@ TEST(SceneJson, RoundTripsEveryStereoParameter) {
   EXPECT_EQ(back.stereo.mode, "hh");
 }
 
-// images.color (issue 15): an optional picture of the camera's view, kept as written; the camera's pose is written
+// images.color: an optional picture of the camera's view, kept as written; the camera's pose is written
 // back only when the scene has one.
 TEST(SceneJson, KeepsTheColourImageAndTheCameraPoseGiven) {
   SceneDescription scene = ExampleScene();

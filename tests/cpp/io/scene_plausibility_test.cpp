@@ -1,4 +1,4 @@
-// Cameras, calibrations and scenes that the hostile-input campaign saw accepted (issue 13): implausible intrinsics,
+// Cameras, calibrations and scenes that the hostile-input campaign saw accepted: implausible intrinsics,
 // a Q that is NaN or zero beside K1, a camera size that does not match the images, a broken depth map beside a
 // stereo pair. Each is refused with one line naming the file or field.
 #include <cmath>

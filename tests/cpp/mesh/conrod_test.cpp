@@ -280,7 +280,7 @@ TEST(ConrodTest, BadParametersThrow) {
                  "no room for the pocket");
 }
 
-// --- the filleted style (issue 16) -------------------------------------------------------------------------------
+// --- the filleted style ------------------------------------------------------------------------------------------
 
 TEST(ConrodFilletedTest, IsAFineClosedSolidOfTheSameOutline) {
   const ConrodParams p = ConrodParams::Demo();

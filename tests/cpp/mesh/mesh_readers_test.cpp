@@ -1,4 +1,4 @@
-// The strict mesh readers (issue 13's first point): a truncated, bit-flipped or mis-counted file is refused with
+// The strict mesh readers: a truncated, bit-flipped or mis-counted file is refused with
 // a reason, never a crash or a hang; every valid form loads as before.
 #include "mesh/mesh_readers_internal.hpp"
 
@@ -33,7 +33,7 @@ std::string DemoPly() { return ReadFile(testing::ProjectData("conrod/conrod.ply"
 
 TEST(MeshReaders, TheDemoPartLoadsAsBefore) {
   // The shipped con-rod is written by SaveMesh (binary PLY, float64 of float32 values): it reads back exactly.
-  const TriangleMesh conrod = MakeConrod(ConrodParams::Demo());  // the filleted part (issue 16)
+  const TriangleMesh conrod = MakeConrod(ConrodParams::Demo());  // the filleted part
   const RawMesh raw = ReadMeshBytes(DemoPly(), ".ply", "conrod.ply");
   ASSERT_EQ(raw.vertices.size(), 3u * conrod.num_vertices());
   ASSERT_EQ(raw.triangles.size(), 3u * conrod.num_faces());
@@ -42,7 +42,7 @@ TEST(MeshReaders, TheDemoPartLoadsAsBefore) {
 }
 
 // Truncated anywhere (every byte of the header, about 1300 cuts spread over the body: every 37th byte of the sharp
-// part's 47 kB, every ~950th of the filleted part's 1.2 MB, issue 16): refused, never a crash or a hang.
+// part's 47 kB, every ~950th of the filleted part's 1.2 MB): refused, never a crash or a hang.
 TEST(MeshReaders, TruncatedPlyIsRefusedEverywhere) {
   const std::string ply = DemoPly();
   const std::size_t header = ply.find("end_header") + 11;

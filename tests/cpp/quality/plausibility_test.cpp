@@ -1,4 +1,4 @@
-// The plausibility limits of grasp generation (issue 13): inputs that are typing, unit or frame errors are refused
+// The plausibility limits of grasp generation: inputs that are typing, unit or frame errors are refused
 // before any work, with a message that names the value, the limit and what to change. Each case is one the
 // hostile-input campaign found hanging or ending in an internal error.
 #include <chrono>
