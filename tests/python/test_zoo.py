@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 
 import bestpick
-from conftest import SHARED
+from conftest import TEST_DATA
 from test_cli import run_cli
 
 EXAMPLES = ["t-bracket", "l-bracket", "gear", "ring", "pulley", "shaft", "two-shells"]
@@ -35,9 +35,8 @@ def zoo(tmp_path_factory):
         assert result.returncode == 0, result.stderr
         parts.append((name, path, "m"))
     parts.append(("punched-t-bracket", _punched_bracket(folder / "punched.ply"), "m"))
-    shared = SHARED / "parts"
-    parts.append(("conrod-cad", shared / "conrod_cad_inch.stl", "inch"))
-    parts.append(("hexnut-tn06", shared / "hexnut_tn06_mm.obj", "mm"))
+    parts.append(("conrod-cad", TEST_DATA / "conrod_cad_inch.stl", "inch"))
+    parts.append(("hexnut-tn06", TEST_DATA / "hexnut_tn06_mm.obj", "mm"))
     return parts
 
 
