@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Builds the self-contained wheel and the sdist into dist/ (issue 17): python -m build makes both from the source
+# Builds the self-contained wheel and the sdist into dist/: python -m build makes both from the source
 # tree (the wheel reuses the CMake build that `pip install .` made, build/python/<tag>), then auditwheel (from PyPI,
 # pinned, in a venv of its own under build/wheel/) copies the shared libraries the extension needs into the wheel
 # and tags it manylinux_<glibc>_x86_64 after this machine's glibc (Debian 12: manylinux_2_36). Checks the result:
@@ -23,14 +23,16 @@ plat_major=${BASH_REMATCH[1]}
 plat_minor=${BASH_REMATCH[2]}
 plat="manylinux_${plat_major}_${plat_minor}_x86_64"
 
-bash scripts/install-deps.sh
+bash scripts/install-deps.sh build
 # scikit-build-core configures build/python/<tag> afresh when the build environment moved (from setup.sh's isolated
 # pip build to this venv): through ccache, with the same compile commands as setup.sh (the same pybind11), every
 # object then comes from the cache.
 source scripts/ccache.sh
 work=build/wheel
-tools=$(bash scripts/build-tools.sh) || die "could not make the build tools' venv"
-pybind11_dir=$("$tools/bin/python" -m pybind11 --cmakedir)
+tools=$(bash scripts/build-tools.sh wheel) || die "could not make the build tools' venv"
+# The pybind11 that scripts/setup.sh compiled against: the same compile commands, every object from ccache.
+pybind11=$(bash scripts/build-tools.sh pybind11) || die "could not make the pybind11 venv"
+pybind11_dir=$("$pybind11/bin/python" -m pybind11 --cmakedir)
 
 raw=$work/raw
 out=$work/out

@@ -12,7 +12,7 @@ die() {
 }
 
 [ "$(id -u)" -eq 0 ] || die "needs root (debootstrap); run it as root or with sudo"
-command -v debootstrap > /dev/null || bash scripts/install-deps.sh
+bash scripts/install-deps.sh root
 start=$SECONDS
 cache=${BESTPICK_CACHE_DIR:-$HOME/.cache/bestpick}
 root=$cache/debian12-root

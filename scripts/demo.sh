@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
-# Set up (scripts/setup.sh) and run the demo on the data bestpick ships.
+# Builds bestpick with what running it needs (scripts/setup.sh: the build's Debian packages, .venv, the package
+# and its plot extra), then runs the demo on the data bestpick ships; its results go to ./bestpick-demo/.
 set -euo pipefail
 cd "$(dirname "$0")/.."
-bash scripts/setup.sh
+bash scripts/setup.sh plot
 .venv/bin/bestpick demo

@@ -1,19 +1,24 @@
 #!/usr/bin/env bash
-# Everything bestpick needs on a fresh Debian 12 machine: the Debian packages, a virtual environment in .venv and
-# the package itself (pip builds the C++ core). Idempotent.
+# Builds and installs bestpick on a Debian 12 machine: the Debian packages of the build, a virtual environment in
+# .venv and the package itself with the given extras (pip builds the C++ core). Idempotent.
+#   bash scripts/setup.sh                          the package and the plot extra (what scripts/demo.sh needs)
+#   bash scripts/setup.sh test,plot,sim,cluster    with the extras the tests need (scripts/test.sh)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
-bash scripts/install-deps.sh
+extras=${1:-plot}
+[[ "$extras" =~ ^[a-z,]+$ ]] || { echo "setup: error: extras must be a comma-separated list, got '$extras'" >&2; exit 2; }
+bash scripts/install-deps.sh build
 source scripts/ccache.sh
 PYTHON=${PYTHON:-python3}
 if [ ! -x .venv/bin/python ]; then
   "$PYTHON" -m venv .venv
 fi
 .venv/bin/python -m pip install -q --upgrade pip
-# The bindings compile against the build tools' pybind11 (scripts/build-tools.sh), as the wheel's build does: the
-# wheel then reuses this build whole.
-tools=$(bash scripts/build-tools.sh)
-.venv/bin/python -m pip install -q -C cmake.define.pybind11_DIR="$("$tools/bin/python" -m pybind11 --cmakedir)" \
-  ".[test,plot,sim,cluster]"
-echo "setup: bestpick $(.venv/bin/python -c 'import bestpick; print(bestpick.__version__)') installed in .venv"
+# The bindings compile against the pinned pybind11 of scripts/build-tools.sh, as the wheel's build does: the two
+# builds then share their objects through ccache.
+pybind11=$(bash scripts/build-tools.sh pybind11)
+.venv/bin/python -m pip install -q -C cmake.define.pybind11_DIR="$("$pybind11/bin/python" -m pybind11 --cmakedir)" \
+  ".[$extras]"
+echo "setup: bestpick $(.venv/bin/python -c 'import bestpick; print(bestpick.__version__)') installed in .venv" \
+  "(extras: $extras)"

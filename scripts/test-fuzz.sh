@@ -7,7 +7,7 @@
 #   FUZZ_SECONDS=600 FUZZ_TARGETS="mesh_ply mesh_stl" bash scripts/test-fuzz.sh
 set -euo pipefail
 cd "$(dirname "$0")/.."
-bash scripts/install-deps.sh
+bash scripts/install-deps.sh build fuzz
 source scripts/ccache.sh
 
 seconds=${FUZZ_SECONDS:-30}

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# The wheel's clean-room test (issue 17): in a minimal Debian 12 root made with debootstrap (the base system and
+# The wheel's clean-room test: in a minimal Debian 12 root made with debootstrap (the base system and
 # python3, python3-venv: none of the build's packages), a venv gets dist/'s wheel, then `bestpick demo` and
 # `python -c "import bestpick; ..."` run on the data the wheel ships. Their results must be those of the developer
 # build in .venv, compared field by field (the ranked picks, the grasp set, the nominal grasps; not the timings or

@@ -1,9 +1,10 @@
 #!/usr/bin/env bash
-# Set up (scripts/setup.sh), then build and run every test: the C++ suite and the consumer-project test (CTest),
-# and the Python suite (pytest).
+# Sets up what the tests need (scripts/setup.sh with the test, plot, sim and cluster extras; GoogleTest), then
+# builds and runs every test: the C++ suite and the consumer-project test (CTest), and the Python suite (pytest).
 set -euo pipefail
 cd "$(dirname "$0")/.."
-bash scripts/setup.sh
+bash scripts/install-deps.sh build test
+bash scripts/setup.sh test,plot,sim,cluster
 source scripts/ccache.sh
 
 jobs=$(nproc)
