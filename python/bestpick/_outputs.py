@@ -1,15 +1,34 @@
 """Output files written atomically (DESIGN §6: bad input never leaves a partial output file): each is made under a
 temporary name beside its target and renamed into place once it is whole. One file: :func:`atomic_path` or
-:func:`write_text_atomic`; several files all together or not at all: :class:`StagedOutputs`."""
+:func:`write_text_atomic`; several files all together or not at all: :class:`StagedOutputs`. An error that names
+a temporary file is raised again naming its target, the file the user asked for."""
 
+import errno
 import itertools
 import os
 from contextlib import contextmanager
 from pathlib import Path
 
-from ._core.core import InputError
+from ._core.core import Error, InputError
 
 _serial = itertools.count()
+
+#: The errors of a write that fails for want of room or of a working disk (a full disk, a file size limit, a quota,
+#: a read-only or failing device): a writer's file object reports them without a file name.
+_WRITE_ERRORS = {getattr(errno, name) for name in ("ENOSPC", "EFBIG", "EDQUOT", "EROFS", "EIO") if hasattr(errno, name)}
+
+
+def _naming_target(error, temporary, target, writing=True):
+    """`error` told again with the file the user asked for, `target`, where it names `temporary` (what was written
+    under that name is no concern of theirs), or where it is a write error without a file name and `temporary` is
+    the file being written; None otherwise."""
+    if isinstance(error, OSError) and error.filename is None and writing and error.errno in _WRITE_ERRORS:
+        return OSError(error.errno, error.strerror, os.fspath(target))
+    if isinstance(error, OSError) and error.filename is not None and os.fspath(error.filename) == os.fspath(temporary):
+        return OSError(error.errno, error.strerror, os.fspath(target))  # the subclass of its errno
+    if isinstance(error, Error) and str(temporary) in str(error):
+        return type(error)(str(error).replace(str(temporary), str(target)))
+    return None
 
 
 def temporary_path(target):
@@ -33,6 +52,11 @@ def atomic_path(target):
     try:
         yield temporary
         os.replace(temporary, target)
+    except BaseException as error:
+        renamed = _naming_target(error, temporary, target)
+        if renamed is None:
+            raise
+        raise renamed.with_traceback(error.__traceback__) from None
     finally:
         temporary.unlink(missing_ok=True)
 
@@ -82,8 +106,20 @@ class StagedOutputs:
         try:
             if kind is None:
                 for temporary, target in self._pending:
-                    os.replace(temporary, target)
+                    try:
+                        os.replace(temporary, target)
+                    except OSError as error:
+                        value, traceback = error, error.__traceback__
+                        break
         finally:
             for temporary, _ in self._pending:
                 temporary.unlink(missing_ok=True)
+        if value is not None:
+            for i, (temporary, target) in enumerate(self._pending):
+                # A write error without a file name is the file handed out last's, the one being written.
+                renamed = _naming_target(value, temporary, target, writing=i == len(self._pending) - 1)
+                if renamed is not None:
+                    raise renamed.with_traceback(traceback) from None
+            if kind is None:
+                raise value
         return False

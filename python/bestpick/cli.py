@@ -21,14 +21,49 @@ from bestpick.parts import load_recorded_part, mesh_info, record_part_file
 
 class _OneLineParser(argparse.ArgumentParser):
     """argparse that reports a usage error in one line, like every other bad input, and that hands a value
-    starting with '-' to its option (--step -1mm), whose own check then says what was expected."""
+    starting with '-' to its option (--step -1mm), whose own check then says what was expected. An option is
+    never abbreviated: a typo such as --grasp is refused by name, not taken for --grasps."""
+
+    def __init__(self, *args, **kwargs):
+        kwargs.setdefault("allow_abbrev", False)  # sub-parsers too: add_parser passes its keywords here
+        super().__init__(*args, **kwargs)
+        self._words = []
 
     def error(self, message):
+        if message.startswith("the following arguments are required") and not self._subparsers:
+            unknown = self._unknown_options()
+            if unknown:  # the typo is why the option is missing: name it, not the option it left out
+                message = f"unrecognized arguments: {' '.join(unknown)}{self._did_you_mean(unknown)}"
         raise bestpick.InputError(f"{self.prog}: {message} (see --help)")
 
     def parse_known_args(self, args=None, namespace=None):
         args = sys.argv[1:] if args is None else list(args)
-        return super().parse_known_args(self._join_dash_values(args), namespace)
+        self._words = self._join_dash_values(args)
+        return super().parse_known_args(self._words, namespace)
+
+    def _unknown_options(self):
+        """The words of the last command line that look like options of this parser and are none of them."""
+        options = {o for a in self._actions for o in a.option_strings}
+        unknown = []
+        for word in self._words:
+            if word == "--":
+                break
+            name = word.split("=", 1)[0] if word.startswith("--") else word[:2]
+            if word.startswith("-") and len(word) > 1 and name not in options and \
+                    not self._negative_number_matcher.match(word):
+                unknown.append(name)
+        return unknown
+
+    def _did_you_mean(self, unknown):
+        """'; did you mean --grasps?' for the first unknown option that is close to one of this parser's."""
+        import difflib
+
+        options = [o for a in self._actions for o in a.option_strings if o.startswith("--")]
+        for name in unknown:
+            close = difflib.get_close_matches(name, options, n=1)
+            if close:
+                return f"; did you mean {close[0]}?"
+        return ""
 
     def _join_dash_values(self, args):
         """`--opt -x` as `--opt=-x` (`-o-x` for a short option) when --opt takes one value and -x is none of this
@@ -80,13 +115,57 @@ def _print_info(info, out=sys.stdout):
         print("repair:         none needed (a closed, outward, manifold solid)", file=out)
 
 
+#: The plausible largest extent of a part [m], as generate checks it (kMinPartSize, kMaxPartSize of
+#: include/bestpick/quality/generate.hpp): outside it the unit is most likely wrong.
+PART_SIZE_RANGE = (1e-4, 10.0)
+
+
+def _core_length(metres):
+    """A length as the core's messages write it (FormatLength, src/core/units.cpp): '0.1 mm', '12 mm', '77.94 m'."""
+    mm = 1e3 * metres
+    if not abs(metres) < 10:
+        return f"{metres:.4g} m"
+    return f"{mm:.0f} mm" if abs(mm) >= 10 else f"{mm:.1f} mm" if abs(mm) >= 1 else f"{mm:.2g} mm"
+
+
+def unit_warning(extents, path):
+    """generate's refusal of an implausibly sized part, in its words, as a warning naming `path`; None when the
+    part's largest extent is plausible."""
+    size = max(extents, default=math.nan)
+    low, high = PART_SIZE_RANGE
+    if math.isfinite(size) and low <= size <= high:
+        return None
+    return (f"{path}: the part is {_core_length(size)} across, outside the plausible {_core_length(low)} to "
+            f"{_core_length(high)} (is its unit right? a mesh in millimetres needs unit mm); generate refuses it")
+
+
 def cmd_info(args):
     mesh = bestpick.Mesh.load(args.part, unit=args.unit)
     info = mesh_info(mesh, args.part, args.unit)
+    warning = unit_warning(info["extents"], args.part)
+    if warning:
+        logging.getLogger("bestpick").warning(warning)  # printed after the report, as the core's warnings are
     if args.json:
-        print(json.dumps(info, indent=2))
+        print(json.dumps({**info, "unit_warning": warning}, indent=2))
     else:
         _print_info(info)
+    return 0
+
+
+def cmd_data(args):
+    """The data bestpick ships (bestpick.data_dir()): the folder, a file of it, or the list of its files."""
+    folder = bestpick.data_dir()
+    path = folder
+    if args.name is not None:
+        path = bestpick.data_path(args.name)  # one line naming NAME when it is missing
+        if not path.resolve().is_relative_to(folder.resolve()):
+            raise bestpick.InputError(f"data: {args.name}: is not in the bestpick data folder {folder}")
+    if not args.list:
+        print(path.resolve())
+        return 0
+    files = [p for p in path.rglob("*") if p.is_file()] if path.is_dir() else [path]
+    for name in sorted(file.relative_to(folder).as_posix() for file in files):  # names `bestpick data` takes
+        print(name)
     return 0
 
 
@@ -488,7 +567,8 @@ def cmd_show_grasps(args):
     grasps = bestpick.GraspSet.load(args.grasps)
     part = load_recorded_part(grasps, args.part, args.unit, source=args.grasps)
     wireframe = bestpick.Wireframe.load(args.wireframe) if args.wireframe else None
-    out = show_grasps(grasps, part, wireframe=wireframe, output=args.output, max_grasps=args.max)
+    out = show_grasps(grasps, part, wireframe=wireframe, output=args.output, max_grasps=args.max,
+                      progress=getattr(args, "progress", None))
     print(f"wrote {out} ({len(grasps) if args.max is None else min(args.max, len(grasps))} grasps)")
     return 0
 
@@ -555,7 +635,8 @@ def cmd_synth(args):
     result = synthesize(args.part, out, parts=args.parts, candidates=args.candidates, seed=args.seed,
                         unit=args.unit, bin=bin_, height=args.height,
                         sigma_translation=args.pose_noise_translation,
-                        sigma_rotation=math.radians(args.pose_noise_rotation), command=command, log=print)
+                        sigma_rotation=math.radians(args.pose_noise_rotation), command=command, log=print,
+                        progress=getattr(args, "progress", None))
     total = time.perf_counter() - start
     for candidate in result.scene.candidates:
         print(f"candidate {candidate.id}: part {candidate.part_index}, "
@@ -964,8 +1045,11 @@ def build_parser():
     p.add_argument("-o", "--output", required=True, help="wire-frame JSON to write")
     p.set_defaults(run=cmd_skeleton)
 
-    p = sub.add_parser("example-part", help="write a typical bin-picking part generated in code (brackets, gear, ...)")
-    p.add_argument("name", nargs="?", help="part name (see --list)")
+    parts = "\n".join(f"  {name:12} {bestpick.example_part_description(name).removeprefix(name + ': ')}"
+                      for name in bestpick.example_part_names())  # the name once, as its column says it
+    p = sub.add_parser("example-part", help="write a typical bin-picking part generated in code (brackets, gear, ...)",
+                       formatter_class=argparse.RawDescriptionHelpFormatter, epilog="parts:\n" + parts)
+    p.add_argument("name", nargs="?", help="part name (listed below, or by --list)")
     p.add_argument("--list", action="store_true", help="list the parts")
     p.add_argument("-o", "--output", help="mesh to write (.ply, .stl, .obj), in metres")
     p.set_defaults(run=cmd_example_part)
@@ -1103,11 +1187,18 @@ def build_parser():
     _add_threads(p)
     p.set_defaults(run=cmd_catalog)
 
+    p = sub.add_parser("data", help="the path of the data folder bestpick ships, or of a file in it (e.g. "
+                                    "--scene \"$(bestpick data demo_pile/scene.json)\")")
+    p.add_argument("name", nargs="?", metavar="NAME", help="a file of the folder, e.g. demo_pile/scene.json "
+                                                           "(default: the folder itself)")
+    p.add_argument("--list", action="store_true", help="list the folder's files (under NAME when given)")
+    p.set_defaults(run=cmd_data)
+
     p = sub.add_parser("demo", help="run the demo on the data bestpick ships")
     p.add_argument("-o", "--output", default="bestpick-demo", help="folder for the results (default ./bestpick-demo)")
     p.set_defaults(run=cmd_demo)
 
-    from bestpick import experiments  # bestpick experiment {all,grasps,sim-piles,stereo-piles} (issue 7)
+    from bestpick import experiments  # bestpick experiment {all,grasps,sim-piles,stereo-piles}: the paper's Chapter 4
     experiments.register(sub)
     return parser
 
@@ -1215,7 +1306,10 @@ def main(argv=None):
         _check_outputs(args)
         if getattr(args, "threads", 0):
             bestpick.set_num_threads(args.threads)
-        status = args.run(args)
+        try:
+            status = args.run(args)
+        finally:
+            progress.close()  # a bar cut short by an error: its message starts on a line of its own
         for message in dict.fromkeys(warnings.messages):  # once each, in order
             print(f"bestpick: warning: {_one_line(message)}", file=sys.stderr)
         return status

@@ -150,7 +150,7 @@ def _layout(widths, heights, with_title):
 
 
 def show_grasps(grasps, part, wireframe=None, output="grasps.png", views=("top", "side", "front"), max_grasps=None,
-                title=None, dpi=DPI):
+                title=None, dpi=DPI, progress=None):
     """Draws a grasp set like Figure 4.1 of the thesis and saves it as a PNG; returns the output path.
 
     grasps: a :class:`bestpick.GraspSet` (its poses in the part frame); part: the :class:`bestpick.Mesh` they
@@ -161,7 +161,8 @@ def show_grasps(grasps, part, wireframe=None, output="grasps.png", views=("top",
     worst) and its colour shows Q. views: some of "top" (xy, looking down −z), "side" (xz), "front" (yz), one
     panel each, equal aspect, in millimetres. max_grasps: draw only the best so many. title: None for one saying
     what is shown, False for none. dpi: the picture is FIGURE_WIDTH · dpi pixels wide. The PNG is written
-    atomically (the Agg renderer; no display needed, pyplot and its backend are left alone).
+    atomically (the Agg renderer; no display needed, pyplot and its backend are left alone). progress: a handler
+    like that of :func:`bestpick.set_progress_handler` (the CLI's progress bar), told of each panel and the PNG.
     """
     views = _views(views)
     output = _output(output)
@@ -183,6 +184,9 @@ def show_grasps(grasps, part, wireframe=None, output="grasps.png", views=("top",
             raise InputError(f"wireframe: expected a bestpick.Wireframe or None, got {type(wireframe).__name__}") \
                 from None
 
+    report = progress or (lambda stage, done, total: None)
+    steps = len(views) + 1  # the panels, then the PNG (rendering it takes most of the time)
+    report("draw grasps", 0, steps)
     try:
         from matplotlib import cm, colormaps, colors, patheffects
         from matplotlib.collections import LineCollection, PolyCollection
@@ -266,6 +270,7 @@ def show_grasps(grasps, part, wireframe=None, output="grasps.png", views=("top",
         ax.set_title(name, fontsize=10, loc="left")
         ax.grid(True, color="0.92", linewidth=0.5, zorder=0)
         ax.set_axisbelow(True)
+        report("draw grasps", row + 1, steps)
 
     bar_ax = fig.add_axes(layout["colorbar"])
     mappable = cm.ScalarMappable(norm=norm, cmap=cmap)
@@ -279,7 +284,9 @@ def show_grasps(grasps, part, wireframe=None, output="grasps.png", views=("top",
     if title:
         fig.suptitle(str(title), fontsize=11)
 
-    return _save_atomic(fig, output, dpi)
+    saved = _save_atomic(fig, output, dpi)
+    report("draw grasps", steps, steps)
+    return saved
 
 
 def _save_atomic(fig, output, dpi):

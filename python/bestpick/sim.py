@@ -1,4 +1,5 @@
-"""Physically simulated piles: parts dropped one at a time into a bin (issue 4, item 1).
+"""Physically simulated piles: parts dropped one at a time into a bin, the piles of the synthetic scenes
+(:mod:`bestpick.synth`), which test the online stage without a real cell.
 
 MuJoCo simulates the parts as rigid bodies, each a union of convex pieces that CoACD cuts the part mesh into; the
 bin is its five boxes (:meth:`bestpick.Bin.box`). Both come from the optional extra: ``pip install "bestpick[sim]"``.
@@ -305,6 +306,7 @@ def drop_pile(
     retries: int = 3,
     tolerance: float = 1e-3,
     drop_area: Optional[Tuple[float, float]] = None,
+    progress=None,
 ) -> Pile:
     """Drops ``n`` instances of ``part`` one at a time into ``bin`` and returns the pile at rest (module doc).
 
@@ -315,7 +317,8 @@ def drop_pile(
     rectangle about the bin's centre instead of over its whole inner floor; with a bin much larger than the area it
     drops a pile onto what is in effect a ground plane (the paper's Section 4.2.1). Raises
     :class:`bestpick.InputError` on bad arguments and :class:`bestpick.Error` when a part does not come to rest inside
-    the bin.
+    the bin. ``progress``: a handler like that of :func:`bestpick.set_progress_handler` (the CLI's progress bar),
+    told of the convex decomposition and of each part dropped.
     """
     n = _check_int(n, "n (number of parts; no parts to drop)", 1)
     seed = _check_int(seed, "seed", 0)
@@ -359,7 +362,10 @@ def drop_pile(
         )
 
     mujoco = _import_mujoco()
+    report = progress or (lambda stage, done, total: None)
+    report("convex decomposition", 0, 1)  # seconds when not cached
     decomposition = convex_decomposition(mesh, cache_dir=cache_dir)
+    report("convex decomposition", 1, 1)
 
     start = time.perf_counter()
     world_from_bin = np.asarray(bin_.world_from_bin, dtype=np.float64)
@@ -385,6 +391,7 @@ def drop_pile(
     final_speeds = np.zeros(n)
     attempts = np.zeros(n, dtype=int)
     state = np.zeros(mujoco.mj_stateSize(model, mujoco.mjtState.mjSTATE_INTEGRATION))
+    report("simulate pile", 0, n)
     for k in range(n):
         mujoco.mj_getState(model, data, state, mujoco.mjtState.mjSTATE_INTEGRATION)
         reasons = []
@@ -404,6 +411,7 @@ def drop_pile(
                 + "; ".join(reasons)
             )
         settle_times[k], final_speeds[k], attempts[k] = seconds, speed, attempt + 1
+        report("simulate pile", k + 1, n)
 
     poses = np.array([world_from_bin @ sim.bin_from_part(k) for k in range(n)])
     return Pile(

@@ -1,5 +1,6 @@
-"""Synthetic bins (issue 4): a simulated pile, its rendered stereo pair and depth map, and the candidates a vision
-system would report, written as the online stage's input (``scene.json`` and the files it names).
+"""Synthetic bins, to run and check the online stage without a real cell: a simulated pile, its rendered stereo
+pair and depth map, and the candidates a vision system would report, written as the online stage's input
+(``scene.json`` and the files it names).
 
 The pile comes from :func:`bestpick.sim.drop_pile` (MuJoCo, the ``bestpick[sim]`` extra); rendering, calibration
 and the scene file are the C++ core's.
@@ -109,10 +110,12 @@ def _relative(path, start):
 
 
 def synthesize(part, out_dir, parts=13, candidates=3, seed=7, unit="m", bin=None, height=1.0,
-               sigma_translation=0.0, sigma_rotation=0.0, cache_dir=None, command=None, log=None):
+               sigma_translation=0.0, sigma_rotation=0.0, cache_dir=None, command=None, log=None, progress=None):
     """Drops `parts` copies of the part into the bin, renders the default stereo head's view and a depth sensor's,
     picks the `candidates` most visible parts, and writes left.png, right.png, depth.png, calib.yml and scene.json
-    into `out_dir`. The same arguments give the same files. Returns a :class:`Synthesis`."""
+    into `out_dir`. The same arguments give the same files. `progress`, a handler like that of
+    :func:`bestpick.set_progress_handler`, is told of the simulation part by part and of the rendering. Returns a
+    :class:`Synthesis`."""
     from bestpick import sim
 
     if isinstance(parts, bool) or not isinstance(parts, (int, np.integer)) or parts < 1:
@@ -130,7 +133,7 @@ def synthesize(part, out_dir, parts=13, candidates=3, seed=7, unit="m", bin=None
     say = log or (lambda message: None)
 
     start = time.perf_counter()
-    pile = sim.drop_pile(mesh, parts, seed, bin=bin, cache_dir=cache_dir)
+    pile = sim.drop_pile(mesh, parts, seed, bin=bin, cache_dir=cache_dir, progress=progress)
     timings["simulate"] = time.perf_counter() - start
     say(f"simulate: {parts} parts dropped and at rest in {timings['simulate']:.1f} s")
 
@@ -145,19 +148,22 @@ def synthesize(part, out_dir, parts=13, candidates=3, seed=7, unit="m", bin=None
                                 "pose_noise": {"sigma_translation": float(sigma_translation),
                                                "sigma_rotation": float(sigma_rotation)},
                                 "versions": _versions(),
-                            }, log=say)
+                            }, log=say, progress=progress)
     synthesis.timings = {**timings, **synthesis.timings}
     return synthesis
 
 
 def render_pile(mesh, world_from_parts, out, part_path, candidates, seed, unit="m", bin=None, height=1.0,
-                sigma_translation=0.0, sigma_rotation=0.0, depth_sensor=True, generator=None, log=None):
+                sigma_translation=0.0, sigma_rotation=0.0, depth_sensor=True, generator=None, log=None,
+                progress=None):
     """The scene of a pile already dropped, as :func:`synthesize` writes it: the default stereo head `height` above
     the bin's floor, the rendered active-stereo pair (and a depth sensor's map with `depth_sensor`), the
     `candidates` most visible parts (their poses noisy by the sigmas), and left.png, right.png (depth.png),
     calib.yml and scene.json written into the folder `out`, all or none. `part_path` is the scene's part path as
-    written. Returns a :class:`Synthesis`."""
+    written. `progress`: a handler like that of :func:`bestpick.set_progress_handler`, told of the rendering.
+    Returns a :class:`Synthesis`."""
     say = log or (lambda message: None)
+    report = progress or (lambda stage, done, total: None)
     out = Path(out)
     timings = {}
     parts = len(world_from_parts)
@@ -167,9 +173,13 @@ def render_pile(mesh, world_from_parts, out, part_path, candidates, seed, unit="
     render_scene = bestpick.RenderScene.from_parts(mesh, world_from_parts, bin)
     table = render_scene.add_mesh(table_mesh(bin))
     render_scene.add_instance(table, bin.world_from_bin, bestpick.BIN_ID)  # the cell's fixed structure
+    report("render", 0, 3)
     stereo = bestpick.render(render_scene, camera, mode="stereo")
+    report("render", 1, 3)
     sensor = bestpick.render(render_scene, camera, mode="depth_sensor")["depth"] if depth_sensor else None
+    report("render", 2, 3)
     fractions = np.asarray(bestpick.visible_fractions(render_scene, camera, list(range(parts))))
+    report("render", 3, 3)
     timings["render"] = time.perf_counter() - start
     say(f"render:   stereo pair, {'depth sensor ' if depth_sensor else ''}and visibility in {timings['render']:.2f} s")
 

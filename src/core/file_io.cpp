@@ -8,6 +8,7 @@
 #include <fstream>
 #include <sstream>
 
+#include <fcntl.h>
 #include <unistd.h>
 
 #include "bestpick/core/error.hpp"
@@ -48,17 +49,27 @@ void CommitTemporaryFile(const std::string& temporary, const std::string& path) 
 
 void WriteFileAtomic(const std::string& path, const std::string& bytes) {
   const std::string temporary = TemporaryPathBeside(path);
-  {
-    std::ofstream out(temporary, std::ios::binary | std::ios::trunc);
-    if (!out) throw InputError(path + ": cannot open for writing: " + std::strerror(errno));
-    out.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
-    out.flush();
-    if (!out) {
-      out.close();
-      std::error_code ec;
-      fs::remove(temporary, ec);
-      throw InputError(path + ": write failed");
+  // POSIX calls rather than a stream, so that a failure keeps its errno: the message names `path`, the file asked
+  // for, and the system's reason ("No space left on device"), never the temporary name.
+  const int fd = ::open(temporary.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0666);
+  if (fd < 0) throw InputError(path + ": cannot open for writing: " + std::strerror(errno));
+  int error = 0;
+  for (std::size_t written = 0; written < bytes.size() && error == 0;) {
+    const ssize_t n = ::write(fd, bytes.data() + written, bytes.size() - written);
+    if (n > 0) {
+      written += static_cast<std::size_t>(n);
+    } else if (n == 0) {
+      error = EIO;
+    } else if (errno != EINTR) {
+      error = errno;
     }
+  }
+  // close() reports what a file system defers to it (NFS, a quota).
+  if (::close(fd) != 0 && error == 0 && errno != EINTR) error = errno;
+  if (error != 0) {
+    std::error_code ec;
+    fs::remove(temporary, ec);
+    throw InputError(path + ": write failed: " + std::strerror(error));
   }
   CommitTemporaryFile(temporary, path);
 }

@@ -10,7 +10,8 @@ namespace bestpick {
 std::string ReadFile(const std::string& path);
 
 /// Writes `bytes` to a temporary file beside `path` and renames it into place.
-/// \throws InputError naming the path when it cannot be written (the temporary file is removed)
+/// \throws InputError naming `path` (never the temporary name) and the system's reason, e.g. "picks.json: write
+///   failed: No space left on device", when it cannot be written; the temporary file is removed
 void WriteFileAtomic(const std::string& path, const std::string& bytes);
 
 /// A fresh temporary path beside `path` (same folder, same extension), for writers that need a file name.

@@ -1,5 +1,6 @@
-"""The paper's experiments (Chapter 4 of the thesis, issue 7), rerun with bestpick on the demo con-rod and the
-default gripper: ``bestpick experiment {all,grasps,sim-piles,stereo-piles} -o DIR [--quick] [--seed N]``.
+"""The paper's experiments (Chapter 4 of the thesis), rerun with bestpick on the demo con-rod and the default
+gripper to set its results beside ours: ``bestpick experiment {all,grasps,sim-piles,stereo-piles} -o DIR [--quick]
+[--seed N]``.
 
 1. **Grasp generation** (Section 4.1): the funnel of Table 4.2 at the chosen μ (:data:`MU`, GraspIt!'s
    rubber on metal) and at μ = 0.2, 0.3, 0.5 and 1.0 beside the paper's, the T shapes of Figure 4.1, and {N}
@@ -96,7 +97,7 @@ def load_previous(path):
 
 
 def run(which, output, quick=False, seed=1, sizes=None, cache_dir=None, log=None, command=None, workers=None,
-        cluster=False, address=None, engine=None, previous=None):
+        cluster=False, address=None, engine=None, previous=None, progress=None):
     """Runs `which` ("all", "grasps", "sim-piles" or "stereo-piles") and writes REPORT.md, summary.json and the
     PNG figures into the folder `output`, all at the end (a failed run writes nothing). `sizes` overrides the
     sizes (:data:`FULL`, or :data:`QUICK` with `quick`); `workers` is the number of processes the piles are dropped
@@ -104,8 +105,9 @@ def run(which, output, quick=False, seed=1, sizes=None, cache_dir=None, log=None
     (the μ funnel's grasp sets, the planning on every simulated and stereo pile: :mod:`.sweeps`), on a local Ray
     instance or on the cluster at `address` (``ray://HEAD:10001``, ``HEAD:6379`` or ``auto``), or on `engine` (a
     :class:`bestpick.catalog.RayEngine`, left running); the piles and every number but the timings are the same. `previous`, the
-    path of an earlier run's summary.json, adds a section on what changed since it to the report. Returns the
-    summary (what summary.json holds)."""
+    path of an earlier run's summary.json, adds a section on what changed since it to the report. `progress`, a
+    handler like that of :func:`bestpick.set_progress_handler` (the CLI's bar), is told of the run's parts and of
+    each part's piles (default: a bar of the run's own on stderr). Returns the summary (what summary.json holds)."""
     if which not in ("all",) + PARTS:
         raise bestpick.InputError(f"experiment: expected one of all, {', '.join(PARTS)}; got {which!r}")
     if isinstance(seed, bool) or not isinstance(seed, (int, np.integer)) or seed < 0:
@@ -147,32 +149,35 @@ def run(which, output, quick=False, seed=1, sizes=None, cache_dir=None, log=None
     output_folder(out)
     try:
         return _run(which, out, quick, seed, sizes, cache_dir, log, command, workers, engine,
-                    "ray" + (f" at {address}" if address else "") if engine is not None else None, previous)
+                    "ray" + (f" at {address}" if address else "") if engine is not None else None, previous,
+                    progress)
     finally:
         if own_engine:
             engine.close()
 
 
-def _run(which, out, quick, seed, sizes, cache_dir, log, command, workers, engine, cluster, previous=None):
+def _run(which, out, quick, seed, sizes, cache_dir, log, command, workers, engine, cluster, previous=None,
+         progress=None):
     started = time.gmtime()
     start = time.perf_counter()
     with StagedOutputs() as outputs:
         ctx = Context(sizes=sizes, seed=int(seed), output=out, outputs=outputs, cache_dir=cache_dir, log=log,
-                      workers=int(workers), engine=engine)
+                      workers=int(workers), engine=engine, progress_handler=progress)
+        parts = PARTS if which == "all" else (which,)
+        stages = ctx.progress(f"experiment {which}")  # the grasp sets, then each part
+        stages(0, len(parts) + 1)
         _prepare(ctx)
+        stages(1, len(parts) + 1)
         summary = {"run": {"command": command or f"bestpick experiment {which}", "which": which,
                            "quick": bool(quick), "seed": int(seed), "sizes": asdict(sizes),
                            "versions": _versions(), "commit": _git_commit(),
                            "threads": bestpick.get_num_threads(), "workers": int(workers), "cluster": cluster,
                            "mu": ctx.mu,
                            "started": time.strftime("%Y-%m-%d %H:%M", started)}}
-        parts = PARTS if which == "all" else (which,)
-        if "grasps" in parts:
-            summary["grasps"] = run_grasps(ctx)
-        if "sim-piles" in parts:
-            summary["sim_piles"] = run_sim_piles(ctx)
-        if "stereo-piles" in parts:
-            summary["stereo_piles"] = run_stereo_piles(ctx)
+        runners = {"grasps": run_grasps, "sim-piles": run_sim_piles, "stereo-piles": run_stereo_piles}
+        for i, part in enumerate(parts):
+            summary[part.replace("-", "_")] = runners[part](ctx)
+            stages(i + 2, len(parts) + 1)
         summary["failures"] = ctx.failures
         summary["run"]["seconds"] = time.perf_counter() - start
         summary["figures"] = list(ctx.figures)
@@ -205,7 +210,8 @@ def cmd_experiment(args):
         sizes = replace(sizes, **overrides)
     run(args.which, args.output, quick=args.quick, seed=args.seed, sizes=sizes, cache_dir=args.cache,
         log=print, command="bestpick " + " ".join(getattr(args, "argv", []) or ["experiment", args.which]),
-        workers=args.workers, cluster=args.cluster, address=args.address, previous=args.previous)
+        workers=args.workers, cluster=args.cluster, address=args.address, previous=args.previous,
+        progress=getattr(args, "progress", None))
     return 0
 
 

@@ -58,7 +58,13 @@ def run_grasps(ctx):
     funnel, percent = _funnel(g)
     params = g.parameters
     others = [mu for mu in MU_SENSITIVITY if abs(mu - ctx.mu) >= 1e-12]
-    rows = dict(zip(others, run_tasks(ctx, _sensitivity_row, [(mu,) for mu in others])))
+    sweep = ctx.progress("mu sensitivity")  # a grasp set per mu: this part's longest step
+    if others:
+        sweep(0, len(others))
+    rows = {}
+    for i, row in enumerate(run_tasks(ctx, _sensitivity_row, [(mu,) for mu in others])):
+        rows[others[i]] = row
+        sweep(i + 1, len(others))
     sensitivity = [rows[mu] if mu in rows else _row(mu, g) for mu in MU_SENSITIVITY]
     nominal = nominal_rows(ctx.nominal, ctx.grasps)
     rated = [row["Q"] for row in nominal if row["robust"]]
@@ -86,7 +92,8 @@ def run_grasps(ctx):
             "best_Q": float(max(rated)) if rated else -1.0,
         },
     }
-    show_grasps(g, ctx.part, wireframe=ctx.wireframe, output=str(ctx.figure("fig4_1_grasps.png")), dpi=80)
+    show_grasps(g, ctx.part, wireframe=ctx.wireframe, output=str(ctx.figure("fig4_1_grasps.png")), dpi=80,
+                progress=ctx.progress_handler)
     ctx.log(f"grasps: {funnel['samples']} samples, {funnel['feasible']} feasible, {funnel['stable']} stable, "
             f"{funnel['robust']} robust ({percent['robust']:.1f} %) at mu {ctx.mu:g} in {ctx.generation_seconds:.1f} s; "
             f"best Q {out['best_Q']:.4f}; mu sensitivity: " + ", ".join(

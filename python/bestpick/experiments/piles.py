@@ -134,9 +134,10 @@ def _drop_task(vertices, faces, n, seed, bin_fields, drop_area):
     return outcome
 
 
-def _simulate_on(engine, mesh, bin, missing, parts, cache_dir, drop_area):
+def _simulate_on(engine, mesh, bin, missing, parts, cache_dir, drop_area, report=None):
     """The piles of the seeds `missing` as tasks of `engine`, each written to the cache as it comes back (an
-    interrupted run keeps the piles that came back)."""
+    interrupted run keeps the piles that came back) and counted to `report`(done, total)."""
+    report = report or (lambda done, total: None)
     from bestpick.catalog.engine import EngineError
     from bestpick.catalog.tasks import code_version
 
@@ -164,6 +165,7 @@ def _simulate_on(engine, mesh, bin, missing, parts, cache_dir, drop_area):
                 else:
                     _save_npz_atomic(path, world_from_parts=outcome["world_from_parts"],
                                      seconds=np.array(outcome["seconds"]))
+                report(len(missing) - len(handles), len(missing))
     except BaseException:
         engine.cancel(list(handles))
         raise
@@ -174,13 +176,14 @@ def default_workers():
     return max(1, os.cpu_count() or 1)
 
 
-def simulate_piles(mesh, bin, seeds, parts, cache_dir=None, workers=None, drop_area=None, engine=None):
+def simulate_piles(mesh, bin, seeds, parts, cache_dir=None, workers=None, drop_area=None, engine=None,
+                   progress=None):
     """Drops into the cache every pile of `seeds` (`parts` copies of `mesh` each) that is not there yet, in
     parallel over `workers` processes (default :func:`default_workers`; 1: here, one after the other), or as tasks
     of `engine` (a :class:`bestpick.catalog.RayEngine`: one task per pile on a local Ray instance or a cluster,
     each pile written to the cache here as it comes back). A pile is decided by its seed alone, never by the worker,
-    the engine or the order, so the cache holds the same piles either way. Returns the seeds it dropped now (the
-    others were cached)."""
+    the engine or the order, so the cache holds the same piles either way. ``progress(done, total)``, when given, is
+    told of each pile dropped. Returns the seeds it dropped now (the others were cached)."""
     from bestpick import sim
 
     workers = default_workers() if workers is None else workers
@@ -190,9 +193,11 @@ def simulate_piles(mesh, bin, seeds, parts, cache_dir=None, workers=None, drop_a
                                                                             drop_area)) is None]
     if not missing:
         return []
+    report = progress or (lambda done, total: None)
+    report(0, len(missing))
     if engine is not None:
         sim.convex_decomposition(mesh)  # into this machine's cache once, before its workers read it
-        _simulate_on(engine.start(), mesh, bin, missing, parts, cache_dir, drop_area)
+        _simulate_on(engine.start(), mesh, bin, missing, parts, cache_dir, drop_area, report)
         return missing
     # A spawned worker imports the parent's main module again; one read from stdin (`python - < script`) has no
     # file to import, so its piles are dropped here, one after the other (the same piles).
@@ -200,13 +205,14 @@ def simulate_piles(mesh, bin, seeds, parts, cache_dir=None, workers=None, drop_a
     if main_file is not None and not os.path.isfile(main_file):
         workers = 1
     if workers == 1 or len(missing) == 1:
-        for seed in missing:
+        for i, seed in enumerate(missing):
             try:
                 simulated_pile(mesh, parts, seed, bin, cache_dir, drop_area)
             except bestpick.InputError:
                 raise
             except bestpick.Error:
                 pass
+            report(i + 1, len(missing))
         return missing
     sim.convex_decomposition(mesh)  # once, into its cache, before the workers read it
     vertices, faces = np.array(mesh.vertices), np.array(mesh.faces)
@@ -215,8 +221,9 @@ def simulate_piles(mesh, bin, seeds, parts, cache_dir=None, workers=None, drop_a
                                                 mp_context=context) as pool:
         futures = [pool.submit(_drop_in_worker, vertices, faces, parts, seed, _bin_fields(bin),
                                None if cache_dir is None else str(cache_dir), drop_area) for seed in missing]
-        for future in concurrent.futures.as_completed(futures):
+        for i, future in enumerate(concurrent.futures.as_completed(futures)):
             future.result()  # an InputError or a crash in a worker ends the run here
+            report(i + 1, len(missing))
     return missing
 
 
@@ -228,17 +235,18 @@ def _read_cached_or_failure(path):
 
 
 def dropped_piles(mesh, bin, count, parts, base_seed, what, cache_dir=None, failures=None, workers=1,
-                  drop_area=None, engine=None):
+                  drop_area=None, engine=None, progress=None):
     """`count` piles of `parts` copies of `mesh` that dropped without error (seeds base_seed, base_seed + 1, ...; a
     failed drop takes the next seed and is appended to `failures`): [(seed, world_from_parts, seconds, cached)].
     The seeds still needed are dropped first, in parallel over `workers` processes or as tasks of `engine`
     (:func:`simulate_piles`), then the piles are yielded one at a time in seed order (the caller works on one while
-    the progress bar moves); the piles are the same for any number of workers and on any engine."""
+    the progress bar moves; ``progress(done, total)`` is told of the drops); the piles are the same for any number
+    of workers and on any engine."""
     k = 0
     made = 0
     while made < count:
         batch = [base_seed + k + i for i in range(count - made)]
-        dropped_now = set(simulate_piles(mesh, bin, batch, parts, cache_dir, workers, drop_area, engine))
+        dropped_now = set(simulate_piles(mesh, bin, batch, parts, cache_dir, workers, drop_area, engine, progress))
         for seed in batch:
             if k >= 2 * count + 10:
                 raise bestpick.Error(f"{what}: only {made} of {count} piles dropped without error in {k} tries")
@@ -257,6 +265,7 @@ def dropped_piles(mesh, bin, count, parts, base_seed, what, cache_dir=None, fail
 
 def _piles(ctx, count, parts, base_seed, what, bin=None, drop_area=None):
     """:func:`dropped_piles` of the context's part and bin (or `bin` over `drop_area`), failures listed in
-    ctx.failures, dropped over ctx.workers processes or as tasks of ctx.engine (``--cluster``)."""
+    ctx.failures, dropped over ctx.workers processes or as tasks of ctx.engine (``--cluster``), each drop counted
+    on the run's bar."""
     return dropped_piles(ctx.part, ctx.bin if bin is None else bin, count, parts, base_seed, what, ctx.cache_dir,
-                         ctx.failures, ctx.workers, drop_area, ctx.engine)
+                         ctx.failures, ctx.workers, drop_area, ctx.engine, ctx.progress(f"drop piles ({what})"))

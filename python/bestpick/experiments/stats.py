@@ -48,7 +48,7 @@ def betainc(a, b, x):
 
 
 def student_t_two_sided(t, df):
-    """P(|T| >= |t|) for Student's t with df degrees of freedom: I_{df / (df + t^2)}(df / 2, 1 / 2)."""
+    """``P(|T| >= |t|)`` for Student's t with df degrees of freedom: ``I_{df / (df + t^2)}(df / 2, 1 / 2)``."""
     if not df > 0:
         raise bestpick.InputError(f"student_t_two_sided: expected df > 0, got {df}")
     if math.isinf(t):
