@@ -19,9 +19,17 @@ if("undefined" IN_LIST BESTPICK_SANITIZE AND NOT BESTPICK_SANITIZE_TESTS)
   target_compile_options(bestpick_tests PRIVATE -fno-sanitize=undefined)
 endif()
 
-# The consumer project of tests/packaging built against an install of this tree.
+# The consumer project of tests/packaging, and the README's C++ start, each built against an install of this tree.
 if(BUILD_SHARED_LIBS AND NOT BESTPICK_SANITIZE)
   add_test(NAME packaging.consumer_project
     COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${PROJECT_BINARY_DIR} -DSOURCE_DIR=${CMAKE_CURRENT_SOURCE_DIR}/packaging
             -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/packaging -P ${CMAKE_CURRENT_SOURCE_DIR}/packaging/run_test.cmake)
+  find_package(Python3 COMPONENTS Interpreter)
+  if(Python3_Interpreter_FOUND)
+    add_test(NAME packaging.readme_cpp_start
+      COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${PROJECT_BINARY_DIR} -DREADME=${PROJECT_SOURCE_DIR}/README.md
+              -DPYTHON=${Python3_EXECUTABLE} -DEXTRACT=${CMAKE_CURRENT_SOURCE_DIR}/docs_blocks.py
+              -DDATA_DIR=${PROJECT_SOURCE_DIR}/data -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/readme-start
+              -P ${CMAKE_CURRENT_SOURCE_DIR}/packaging/run_test.cmake)
+  endif()
 endif()
