@@ -48,8 +48,9 @@ def blocks(path):
         language = info.split()[0] if info else ""
         runnable = i > 0 and lines[i - 1].strip() == MARKER
         body, j = [], i + 1
-        while j < len(lines) and not (lines[j].strip().startswith(fence[0] * len(fence)) and
-                                      lines[j].strip().strip(fence[0]) == ""):
+        while j < len(lines) and not (
+            lines[j].strip().startswith(fence[0] * len(fence)) and lines[j].strip().strip(fence[0]) == ""
+        ):
             body.append(lines[j])
             j += 1
         found.append(Block(path, i + 1, language, "\n".join(body) + "\n", runnable, heading))

@@ -1,8 +1,8 @@
 """bestpick: grasp planning for vision-guided randomized bin-picking with a two-fingered gripper.
 
 The C++ core is ``bestpick._core``, one submodule per C++ module; this package re-exports them as
-``bestpick.mesh``, ``bestpick.quality``, ``bestpick.pile``, ... and their names at its top level. Units are SI (metres, radians); poses are 4x4
-float64 arrays. Bad input raises :class:`InputError` (a :class:`ValueError`).
+``bestpick.mesh``, ``bestpick.quality``, ``bestpick.pile``, ... and their names at its top level. Units are SI
+(metres, radians); poses are 4x4 float64 arrays. Bad input raises :class:`InputError` (a :class:`ValueError`).
 """
 
 import atexit as _atexit

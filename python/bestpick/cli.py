@@ -49,8 +49,12 @@ class _OneLineParser(argparse.ArgumentParser):
             if word == "--":
                 break
             name = word.split("=", 1)[0] if word.startswith("--") else word[:2]
-            if word.startswith("-") and len(word) > 1 and name not in options and \
-                    not self._negative_number_matcher.match(word):
+            if (
+                word.startswith("-")
+                and len(word) > 1
+                and name not in options
+                and not self._negative_number_matcher.match(word)
+            ):
                 unknown.append(name)
         return unknown
 
@@ -105,9 +109,16 @@ def _print_info(info, out=sys.stdout):
     print(f"extents:        {vec(info['extents'])} mm", file=out)
     repair = info["repair"]
     if repair["planned"]:
-        found = [f"{repair[key]} {what}{'' if repair[key] == 1 else 's'}" for key, what in (
-            ("holes", "hole"), ("boundary_edges", "open edge"), ("non_manifold_edges", "non-manifold edge"),
-            ("self_intersections", "self-intersecting face pair")) if repair[key]]
+        found = [
+            f"{repair[key]} {what}{'' if repair[key] == 1 else 's'}"
+            for key, what in (
+                ("holes", "hole"),
+                ("boundary_edges", "open edge"),
+                ("non_manifold_edges", "non-manifold edge"),
+                ("self_intersections", "self-intersecting face pair"),
+            )
+            if repair[key]
+        ]
         found += [f"{repair['shells']} shells"] if repair["shells"] > 1 else []
         found += ["normals point inwards"] if repair["inward"] else []
         print(f"repair:         the offline stage would {'; '.join(repair['planned'])} ({', '.join(found)})", file=out)
@@ -135,8 +146,10 @@ def unit_warning(extents, path):
     low, high = PART_SIZE_RANGE
     if math.isfinite(size) and low <= size <= high:
         return None
-    return (f"{path}: the part is {_core_length(size)} across, outside the plausible {_core_length(low)} to "
-            f"{_core_length(high)} (is its unit right? a mesh in millimetres needs unit mm); generate refuses it")
+    return (
+        f"{path}: the part is {_core_length(size)} across, outside the plausible {_core_length(low)} to "
+        f"{_core_length(high)} (is its unit right? a mesh in millimetres needs unit mm); generate refuses it"
+    )
 
 
 def cmd_info(args):
@@ -171,8 +184,10 @@ def cmd_data(args):
 
 def cmd_make_conrod(args):
     files = save_conrod_files(args.output, style=args.style)
-    print(f"wrote {files.part} ({args.style}, {files.mesh.num_faces} triangles), {files.wireframe} and "
-          f"{files.nominal} (12 nominal grasps)")
+    print(
+        f"wrote {files.part} ({args.style}, {files.mesh.num_faces} triangles), {files.wireframe} and "
+        f"{files.nominal} (12 nominal grasps)"
+    )
     return 0
 
 
@@ -204,8 +219,9 @@ def _approach_cone(text):
     if match and match.group(2) in ("deg", "°"):
         value = math.radians(value)
     if not 0 < value <= math.pi:
-        raise argparse.ArgumentTypeError(f"expected a half-angle in (0deg, 180deg] such as 60deg (or radians), "
-                                         f"got '{text}'")
+        raise argparse.ArgumentTypeError(
+            f"expected a half-angle in (0deg, 180deg] such as 60deg (or radians), got '{text}'"
+        )
     return value
 
 
@@ -240,6 +256,7 @@ def _approach_in_camera(scene, axis):
 # so that a bad one is named as its option with what was expected (argparse prefixes "argument --flag: "), before
 # any work and before the core sees a value it cannot hold (an int beyond 32 bits, a thread count that crashes).
 
+
 def _allowed(low, high, zero):
     """'in 1..8', or '0 (automatic) or 1..8' when 0 has a meaning of its own."""
     return f"0 ({zero}) or {low}..{high}" if zero else f"in {low}..{high}"
@@ -247,6 +264,7 @@ def _allowed(low, high, zero):
 
 def _integer(low, high, zero=None):
     """An argparse type: an integer in low..high; `zero` says what 0 means when it is allowed below `low`."""
+
     def parse(text):
         try:
             value = int(text)
@@ -255,20 +273,24 @@ def _integer(low, high, zero=None):
         if value is None or not (low <= value <= high or (zero and value == 0)):
             raise argparse.ArgumentTypeError(f"expected an integer {_allowed(low, high, zero)}, got '{text}'")
         return value
+
     return parse
 
 
 def _real(low, high, zero=None):
     """An argparse type: a finite number in low..high; `zero` says what 0 means when it is allowed below `low`."""
+
     def parse(text):
         try:
             value = float(text)
         except ValueError:
             value = math.nan
         if not (low <= value <= high or (zero and value == 0)):
-            raise argparse.ArgumentTypeError(f"expected a number {_allowed(f'{low:g}', f'{high:g}', zero)}, "
-                                             f"got '{text}'")
+            raise argparse.ArgumentTypeError(
+                f"expected a number {_allowed(f'{low:g}', f'{high:g}', zero)}, got '{text}'"
+            )
         return value
+
     return parse
 
 
@@ -284,6 +306,7 @@ def _length(low, high, zero=None):
         if not (lo <= value <= hi or (zero and value == 0)):
             raise argparse.ArgumentTypeError(f"expected a length {_allowed(low, high, zero)}, got '{text}'")
         return value
+
     return parse
 
 
@@ -296,6 +319,7 @@ def _lengths(count, low, high):
         if len(words) != count:
             raise argparse.ArgumentTypeError(f"expected {count} comma-separated lengths, got '{text}'")
         return tuple(one(word) for word in words)
+
     return parse
 
 
@@ -341,6 +365,7 @@ _SEED = _integer(0, MAX_SEED)
 
 # The options several commands share, each declared once.
 
+
 def _add_unit(parser, of="the part file"):
     parser.add_argument("--unit", type=_unit, default="m", help=f"unit of {of}: m, cm, mm or inch (default m)")
 
@@ -361,17 +386,23 @@ def _add_threads(parser):
 
 def _add_sweep(parser, grasps="top grasps"):
     """The clear-pick sweep's --eta (0 for all, which the commands pass on as None) and --clearance."""
-    parser.add_argument("--eta", type=_ETA, default=120,
-                        help=f"{grasps} per candidate, 1..{MAX_COUNT:,} (default 120; 0 = all)")
-    parser.add_argument("--clearance", type=_levels, default="1,2,3",
-                        help="clearance levels of 1, 2 and 3, ascending (default 1,2,3)")
+    parser.add_argument(
+        "--eta", type=_ETA, default=120, help=f"{grasps} per candidate, 1..{MAX_COUNT:,} (default 120; 0 = all)"
+    )
+    parser.add_argument(
+        "--clearance", type=_levels, default="1,2,3", help="clearance levels of 1, 2 and 3, ascending (default 1,2,3)"
+    )
 
 
 def _print_funnel(funnel, out=sys.stdout):
     """The funnel of Table 4.2 of the paper."""
     total = max(funnel["samples"], 1)
-    rows = [("grasp samples", funnel["samples"]), ("feasible", funnel["feasible"]),
-            ("stable and feasible", funnel["stable"]), ("robust", funnel["robust"])]
+    rows = [
+        ("grasp samples", funnel["samples"]),
+        ("feasible", funnel["feasible"]),
+        ("stable and feasible", funnel["stable"]),
+        ("robust", funnel["robust"]),
+    ]
     print(f"{'':22}{'count':>10}{'%':>9}", file=out)
     for name, count in rows:
         print(f"{name:22}{count:>10}{100.0 * count / total:>8.1f}%", file=out)
@@ -386,22 +417,31 @@ def _print_coverage(coverage, out=sys.stdout):
     """How much of the part the robust set reaches, and the regions it does not."""
     if coverage is None:
         return
-    print(f"coverage: {100 * coverage['covered_fraction']:.0f}% of the surface lies within "
-          f"{1000 * coverage['distance']:.1f} mm of a robust grasp's grip ({coverage['grasps']} grasps)", file=out)
+    print(
+        f"coverage: {100 * coverage['covered_fraction']:.0f}% of the surface lies within "
+        f"{1000 * coverage['distance']:.1f} mm of a robust grasp's grip ({coverage['grasps']} grasps)",
+        file=out,
+    )
     for region in coverage["uncovered"][:5]:
         lo, hi = region["bounds"]
         box = " x ".join(f"[{1000 * a:.0f}, {1000 * b:.0f}]" for a, b in zip(lo, hi))
         centre = ", ".join(f"{1000 * c:.0f}" for c in region["center"])
-        print(f"  no grasp: {100 * region['area_fraction']:.0f}% of the surface around [{centre}] mm "
-              f"(x, y, z within {box} mm)", file=out)
+        print(
+            f"  no grasp: {100 * region['area_fraction']:.0f}% of the surface around [{centre}] mm "
+            f"(x, y, z within {box} mm)",
+            file=out,
+        )
 
 
 def _print_resting_poses(poses, out=sys.stdout, limit=8):
     """The resting poses on a plane and what a gripper from above can pick in each."""
     if not poses:
         return
-    print("resting poses on a plane (quasi-static), and the robust grasps usable from above (approach within 45° "
-          "of vertical, clear of the plane):", file=out)
+    print(
+        "resting poses on a plane (quasi-static), and the robust grasps usable from above (approach within 45° "
+        "of vertical, clear of the plane):",
+        file=out,
+    )
     print(f"  {'pose':>4} {'probability':>12}  {'lies on (part frame)':<24}{'pickable':>9}{'best Q':>9}", file=out)
     shown = poses[:limit]
     for i, pose in enumerate(shown):
@@ -420,8 +460,10 @@ def _explain_no_robust_grasps(grasps, out=sys.stdout):
     if f["stable"] == 0:
         reason = "no feasible grasp is stable (force-closed): try a larger --epsilon or --mu, or --contact-model pad"
     else:
-        reason = ("no stable grasp has all 26 grid neighbours feasible and stable: try a finer --step or "
-                  "--angle-step, or --contact-model pad")
+        reason = (
+            "no stable grasp has all 26 grid neighbours feasible and stable: try a finer --step or "
+            "--angle-step, or --contact-model pad"
+        )
     print(f"0 robust grasps: {reason}", file=out)
 
 
@@ -454,8 +496,12 @@ def _add_generation_options(parser, defaults=None, title=None, notes=None):
         flag = "--" + parameter["keyword"].replace("_", "-")
         note = f"; {notes[name]}" if notes and name in notes else ""
         if parameter["kind"] == "choice":
-            group.add_argument(flag, default=default, choices=parameter["choices"],
-                               help=f"{parameter['help']} (default {default}){note}")
+            group.add_argument(
+                flag,
+                default=default,
+                choices=parameter["choices"],
+                help=f"{parameter['help']} (default {default}){note}",
+            )
             continue
         if parameter["kind"] == "length":
             low, high, shown = (_format_length(x) for x in (parameter["low"], parameter["high"], default))
@@ -463,14 +509,19 @@ def _add_generation_options(parser, defaults=None, title=None, notes=None):
             low, high, shown = (f"{x:g}" for x in (parameter["low"], parameter["high"], default))
         if default == 0 and parameter["zero_means"]:
             shown += f": {parameter['zero_means']}"
-        group.add_argument(flag, type=_parameter_type(parameter), default=default,
-                           help=f"{parameter['help']}, {low}..{high} (default {shown}){note}")
+        group.add_argument(
+            flag,
+            type=_parameter_type(parameter),
+            default=default,
+            help=f"{parameter['help']}, {low}..{high} (default {shown}){note}",
+        )
 
 
 def _generation_options(args):
     """The GenerateOptions of the command line (each parameter range-checked as argparse read it)."""
-    return bestpick.GenerateOptions(**{p["name"]: getattr(args, p["keyword"])
-                                       for p in bestpick.GenerateOptions.parameters()})
+    return bestpick.GenerateOptions(
+        **{p["name"]: getattr(args, p["keyword"]) for p in bestpick.GenerateOptions.parameters()}
+    )
 
 
 def cmd_generate(args):
@@ -492,13 +543,14 @@ def cmd_generate(args):
         print(f"repaired: {action}")
     _print_wireframe_report(analysis["wireframe"])
     p = grasps.parameters
-    print(f"part {args.part}: r_avg {1000 * p['r_avg']:.2f} mm, grid n_theta {p['n_theta']} x n_phi {p['n_phi']}, "
-          f"step {1000 * p['step']:g} mm, {p['contact_model']} contacts")
+    print(
+        f"part {args.part}: r_avg {1000 * p['r_avg']:.2f} mm, grid n_theta {p['n_theta']} x n_phi {p['n_phi']}, "
+        f"step {1000 * p['step']:g} mm, {p['contact_model']} contacts"
+    )
     _print_funnel(grasps.funnel)
     _explain_no_robust_grasps(grasps)
     samples = max(grasps.funnel["samples"], 1)
-    print(f"time: {seconds:.2f} s ({1e6 * seconds / samples:.0f} us per sample, "
-          f"{bestpick.get_num_threads()} threads)")
+    print(f"time: {seconds:.2f} s ({1e6 * seconds / samples:.0f} us per sample, {bestpick.get_num_threads()} threads)")
     _print_coverage(analysis["coverage"])
     _print_resting_poses(analysis["resting_poses"])
     print(f"wrote {args.output} ({len(grasps)} robust grasps)")
@@ -513,8 +565,9 @@ def cmd_evaluate(args):
         reference = bestpick.GraspSet.load(args.reference)
         result = bestpick.evaluate_grasps(part=part, gripper=gripper, poses=poses, names=names, reference=reference)
     else:
-        result = bestpick.evaluate_grasps(part=part, gripper=gripper, poses=poses, names=names,
-                                          options=_generation_options(args))
+        result = bestpick.evaluate_grasps(
+            part=part, gripper=gripper, poses=poses, names=names, options=_generation_options(args)
+        )
         print("(no --reference: Q is normalised over these grasps only)")
     record_part_file(result, args.part, args.unit)
     print(f"{'grasp':42}{'feasible':>9}{'q':>11}{'r':>11}{'Q':>9}")
@@ -533,7 +586,8 @@ def cmd_skeleton(args):
     part = bestpick.Mesh.load(args.part, unit=args.unit)
     try:
         wireframe, _, description = bestpick.auto_wireframe(
-            mesh=part, method=args.method, step=step, segments=args.segments)
+            mesh=part, method=args.method, step=step, segments=args.segments
+        )
     except bestpick.InputError as e:
         raise bestpick.InputError(f"{args.part}: {e}") from None
     wireframe.save(args.output)
@@ -567,8 +621,14 @@ def cmd_show_grasps(args):
     grasps = bestpick.GraspSet.load(args.grasps)
     part = load_recorded_part(grasps, args.part, args.unit, source=args.grasps)
     wireframe = bestpick.Wireframe.load(args.wireframe) if args.wireframe else None
-    out = show_grasps(grasps, part, wireframe=wireframe, output=args.output, max_grasps=args.max,
-                      progress=getattr(args, "progress", None))
+    out = show_grasps(
+        grasps,
+        part,
+        wireframe=wireframe,
+        output=args.output,
+        max_grasps=args.max,
+        progress=getattr(args, "progress", None),
+    )
     print(f"wrote {out} ({len(grasps) if args.max is None else min(args.max, len(grasps))} grasps)")
     return 0
 
@@ -586,28 +646,39 @@ def cmd_demo(args):
         print(f"cached:         {demo.grasps_path} ({len(grasps)} robust grasps, same part and gripper)")
     else:
         _print_funnel(grasps.funnel)
-        print(f"time: {demo.generation_seconds:.2f} s on {bestpick.get_num_threads()} threads; "
-              f"best Q {grasps.Q[0]:.4f}")
+        print(
+            f"time: {demo.generation_seconds:.2f} s on {bestpick.get_num_threads()} threads; best Q {grasps.Q[0]:.4f}"
+        )
     nominal = demo.nominal
     stable = int(((nominal.q > 0) & nominal.feasible).sum())
-    print(f"nominal grasps: {stable} of {len(nominal)} stable, {int(nominal.robust.sum())} robust (Q -1 if not), "
-          f"best Q {max(nominal.Q):.4f} (generated set: {len(grasps)} robust grasps, best Q {grasps.Q[0]:.4f})")
+    print(
+        f"nominal grasps: {stable} of {len(nominal)} stable, {int(nominal.robust.sum())} robust (Q -1 if not), "
+        f"best Q {max(nominal.Q):.4f} (generated set: {len(grasps)} robust grasps, best Q {grasps.Q[0]:.4f})"
+    )
 
     picks, scene = demo.cycle.picks, demo.cycle.scene
-    print(f"\nonline: one cycle on the demo pile ({demo.scene_path.parent.name}: 13 con-rods, 3 candidates, "
-          "eta 120, clearance levels 1-3)")
-    print(f"{len(picks['Q'])} clear picks ({picks['checks']} pick checks); per candidate: "
-          + ", ".join(f"{c.id}: {picks['clear_per_candidate'][i]}" for i, c in enumerate(scene.candidates)))
+    print(
+        f"\nonline: one cycle on the demo pile ({demo.scene_path.parent.name}: 13 con-rods, 3 candidates, "
+        "eta 120, clearance levels 1-3)"
+    )
+    print(
+        f"{len(picks['Q'])} clear picks ({picks['checks']} pick checks); per candidate: "
+        + ", ".join(f"{c.id}: {picks['clear_per_candidate'][i]}" for i, c in enumerate(scene.candidates))
+    )
     for rank in range(min(3, len(picks["Q"]))):
-        print(f"  #{rank + 1}: candidate {scene.candidates[picks['candidate'][rank]].id}, grasp "
-              f"{picks['grasp'][rank]}, Q {picks['Q'][rank]:.4f}, clear up to level "
-              f"{picks['clearance_level'][rank]}")
+        print(
+            f"  #{rank + 1}: candidate {scene.candidates[picks['candidate'][rank]].id}, grasp "
+            f"{picks['grasp'][rank]}, Q {picks['Q'][rank]:.4f}, clear up to level "
+            f"{picks['clearance_level'][rank]}"
+        )
     _print_stages(demo.cycle.stages, demo.cycle_seconds)
     *written, last = [demo.grasps_path] + demo.results
     print(f"\nwrote {', '.join(map(str, written))} and {last}")
     if demo.skipped:
-        print(f"pictures skipped ({' and '.join(p.name for p in demo.skipped)}): no matplotlib; "
-              f"{PICTURES_HINT} to draw them")
+        print(
+            f"pictures skipped ({' and '.join(p.name for p in demo.skipped)}): no matplotlib; "
+            f"{PICTURES_HINT} to draw them"
+        )
     return 0
 
 
@@ -632,27 +703,41 @@ def cmd_synth(args):
         words.append(word)
     command = "bestpick " + " ".join(shlex.quote(w) for w in words)
     start = time.perf_counter()
-    result = synthesize(args.part, out, parts=args.parts, candidates=args.candidates, seed=args.seed,
-                        unit=args.unit, bin=bin_, height=args.height,
-                        sigma_translation=args.pose_noise_translation,
-                        sigma_rotation=math.radians(args.pose_noise_rotation), command=command, log=print,
-                        progress=getattr(args, "progress", None))
+    result = synthesize(
+        args.part,
+        out,
+        parts=args.parts,
+        candidates=args.candidates,
+        seed=args.seed,
+        unit=args.unit,
+        bin=bin_,
+        height=args.height,
+        sigma_translation=args.pose_noise_translation,
+        sigma_rotation=math.radians(args.pose_noise_rotation),
+        command=command,
+        log=print,
+        progress=getattr(args, "progress", None),
+    )
     total = time.perf_counter() - start
     for candidate in result.scene.candidates:
-        print(f"candidate {candidate.id}: part {candidate.part_index}, "
-              f"{100 * candidate.visible_fraction:.0f}% visible")
+        print(f"candidate {candidate.id}: part {candidate.part_index}, {100 * candidate.visible_fraction:.0f}% visible")
     print(f"total: {total:.1f} s; wrote {out / 'scene.json'} and the files it names")
     return 0
 
 
 def _pile_options(args):
-    return bestpick.PileOptions(downsample=args.downsample, fill_method=args.fill,
-                                b_init_depth=args.b_init_depth, stereo_level=args.stereo_level,
-                                stereo_refine=args.stereo_refine == "on")
+    return bestpick.PileOptions(
+        downsample=args.downsample,
+        fill_method=args.fill,
+        b_init_depth=args.b_init_depth,
+        stereo_level=args.stereo_level,
+        stereo_refine=args.stereo_refine == "on",
+    )
 
 
 def _choice_or_integer(words, low, high, what):
     """An argparse type: one of `words` (a dict word -> value) or an integer in low..high."""
+
     def parse(text):
         if str(text) in words:
             return words[str(text)]
@@ -664,25 +749,41 @@ def _choice_or_integer(words, low, high, what):
             names = ", ".join(words)
             raise argparse.ArgumentTypeError(f"expected {names} or {what} {low}..{high}, got '{text}'")
         return value
+
     return parse
 
 
 def _add_grid_options(p, fill=True):
     """The pile model's grid: its step and the stereo pyramid level (and the fill's options)."""
-    p.add_argument("--downsample", type=_choice_or_integer({"auto": 0}, 1, 64, "a grid step"), default="auto",
-                   help="grid step in pixels, auto or 1..64 (default auto: cells of about 5 mm at the map's typical "
-                        "depth, 4 on a 640 x 480 map 1 m away)")
-    p.add_argument("--stereo-level", type=_choice_or_integer({"full": 0, "auto": -1}, 0, 4, "a pyramid level"),
-                   default="full",
-                   help="image pyramid level SGBM runs on: full (default), auto (the grid's: 320 x 240 for a 640 x "
-                        "480 pair at step 4; 5x faster SGBM) or 0..4")
-    p.add_argument("--stereo-refine", choices=["on", "off"], default="on",
-                   help="on a pyramid level, refine its disparity at full resolution (default on; off: the level's "
-                        "own disparity, whose rims bleed)")
+    p.add_argument(
+        "--downsample",
+        type=_choice_or_integer({"auto": 0}, 1, 64, "a grid step"),
+        default="auto",
+        help="grid step in pixels, auto or 1..64 (default auto: cells of about 5 mm at the map's typical "
+        "depth, 4 on a 640 x 480 map 1 m away)",
+    )
+    p.add_argument(
+        "--stereo-level",
+        type=_choice_or_integer({"full": 0, "auto": -1}, 0, 4, "a pyramid level"),
+        default="full",
+        help="image pyramid level SGBM runs on: full (default), auto (the grid's: 320 x 240 for a 640 x "
+        "480 pair at step 4; 5x faster SGBM) or 0..4",
+    )
+    p.add_argument(
+        "--stereo-refine",
+        choices=["on", "off"],
+        default="on",
+        help="on a pyramid level, refine its disparity at full resolution (default on; off: the level's "
+        "own disparity, whose rims bleed)",
+    )
     if fill:
         p.add_argument("--fill", default="fast", choices=["fast", "paper"], help="hole fill solver (default fast)")
-        p.add_argument("--b-init-depth", type=_length("1cm", "100m", zero="the nearest valid depth"), default="0",
-                       help="depth the fill assumes at the border, 1cm..100m (default 0: the nearest valid depth)")
+        p.add_argument(
+            "--b-init-depth",
+            type=_length("1cm", "100m", zero="the nearest valid depth"),
+            default="0",
+            help="depth the fill assumes at the border, 1cm..100m (default 0: the nearest valid depth)",
+        )
 
 
 def _print_stages(stages, total, out=sys.stdout):
@@ -707,14 +808,17 @@ def cmd_pile(args):
         if not args.camera:
             raise bestpick.InputError("pile: --depth needs --camera (a BOP camera file)")
         K, metres_per_count = bestpick.load_bop_camera(args.camera, args.image_id or "")
-        pile = bestpick.PileModel.from_depth_counts(bestpick.read_depth_png(args.depth), metres_per_count, K,
-                                                    options=options)
+        pile = bestpick.PileModel.from_depth_counts(
+            bestpick.read_depth_png(args.depth), metres_per_count, K, options=options
+        )
         source = args.depth
     total = time.perf_counter() - start
     depth = pile.surface_depth
-    print(f"pile model of {source}: {depth.shape[1]} x {depth.shape[0]} grid, "
-          f"{100 * pile.filled_fraction:.0f}% filled, {pile.num_instances} part instances, "
-          f"bin: {'yes' if pile.has_bin else 'no'}")
+    print(
+        f"pile model of {source}: {depth.shape[1]} x {depth.shape[0]} grid, "
+        f"{100 * pile.filled_fraction:.0f}% filled, {pile.num_instances} part instances, "
+        f"bin: {'yes' if pile.has_bin else 'no'}"
+    )
     _print_stages(pile.stage_times, total)
     wrote = []
     # Every file asked for or none.
@@ -742,37 +846,66 @@ def _add_bop_view(parser, top_flag):
     """The options of one view of a BOP dataset and of its candidates (scene from-bop, pick --bop); --scene and the
     dataset's own option are the command's."""
     parser.add_argument("--view", type=_BOP_ID, metavar="V", help="the image id V of the view, 0..999999")
-    parser.add_argument("--obj-id", type=_integer(0, 2**31 - 1), metavar="K",
-                        help="the BOP object id K, 0..2147483647, whose instances are the candidates")
+    parser.add_argument(
+        "--obj-id",
+        type=_integer(0, 2**31 - 1),
+        metavar="K",
+        help="the BOP object id K, 0..2147483647, whose instances are the candidates",
+    )
     parser.add_argument("--part", metavar="MESH", help="the object's mesh (BOP: models/obj_<K, 6 digits>.ply)")
-    parser.add_argument("--unit", type=_unit, default="mm",
-                        help="unit of --part: m, cm, mm or inch (default mm, as BOP's models)")
-    parser.add_argument("--sensor", metavar="NAME",
-                        help="the sensor of a multi-sensor dataset: scene_camera_NAME.json, depth_NAME/, ... (e.g. "
-                             "photoneo; default: the single-sensor names)")
+    parser.add_argument(
+        "--unit", type=_unit, default="mm", help="unit of --part: m, cm, mm or inch (default mm, as BOP's models)"
+    )
+    parser.add_argument(
+        "--sensor",
+        metavar="NAME",
+        help="the sensor of a multi-sensor dataset: scene_camera_NAME.json, depth_NAME/, ... (e.g. "
+        "photoneo; default: the single-sensor names)",
+    )
     source = parser.add_mutually_exclusive_group()
-    source.add_argument("--estimates", metavar="CSV",
-                        help="a BOP results CSV (scene_id,im_id,obj_id,score,R,t,time): its estimates of K in this "
-                             "view are the candidates, best score first")
-    source.add_argument("--ground-truth", action="store_true",
-                        help="the candidates are the ground truth's instances of K (scene_gt.json), most visible "
-                             "first (the default)")
-    parser.add_argument("--min-score", type=_real(-1e300, 1e300), metavar="S",
-                        help="with --estimates: keep the estimates of at least this score (default: all)")
-    parser.add_argument("--min-visible", type=_real(0, 1), metavar="F",
-                        help=f"with the ground truth: keep the instances with visib_fract (scene_gt_info.json) at "
-                             f"least this, 0..1 (default {bestpick.io.BOP_MIN_VISIBLE:g})")
-    parser.add_argument(top_flag, dest="top_candidates", type=_integer(1, MAX_CANDIDATES, zero="all"), default=0,
-                        metavar="C",
-                        help=f"keep the best C candidates, 1..{MAX_CANDIDATES} (default 0: all that pass)")
+    source.add_argument(
+        "--estimates",
+        metavar="CSV",
+        help="a BOP results CSV (scene_id,im_id,obj_id,score,R,t,time): its estimates of K in this "
+        "view are the candidates, best score first",
+    )
+    source.add_argument(
+        "--ground-truth",
+        action="store_true",
+        help="the candidates are the ground truth's instances of K (scene_gt.json), most visible first (the default)",
+    )
+    parser.add_argument(
+        "--min-score",
+        type=_real(-1e300, 1e300),
+        metavar="S",
+        help="with --estimates: keep the estimates of at least this score (default: all)",
+    )
+    parser.add_argument(
+        "--min-visible",
+        type=_real(0, 1),
+        metavar="F",
+        help=f"with the ground truth: keep the instances with visib_fract (scene_gt_info.json) at "
+        f"least this, 0..1 (default {bestpick.io.BOP_MIN_VISIBLE:g})",
+    )
+    parser.add_argument(
+        top_flag,
+        dest="top_candidates",
+        type=_integer(1, MAX_CANDIDATES, zero="all"),
+        default=0,
+        metavar="C",
+        help=f"keep the best C candidates, 1..{MAX_CANDIDATES} (default 0: all that pass)",
+    )
 
 
 def _bop_scene(args, dataset):
     """The Scene of the BOP view the arguments name (scene from-bop, pick --bop), and a line that says what was
     taken."""
     command = "pick --bop" if args.command == "pick" else "scene from-bop"
-    missing = [flag for flag, value in (("--view", args.view), ("--obj-id", args.obj_id), ("--part", args.part))
-               if value is None]
+    missing = [
+        flag
+        for flag, value in (("--view", args.view), ("--obj-id", args.obj_id), ("--part", args.part))
+        if value is None
+    ]
     if missing:
         raise bestpick.InputError(f"{command}: give {', '.join(missing)} (the view, the object and its mesh)")
     scene_id = args.scene
@@ -785,9 +918,19 @@ def _bop_scene(args, dataset):
     if args.estimates is not None and args.min_visible is not None:
         raise bestpick.InputError(f"{command}: --min-visible is for the ground truth, not --estimates")
     min_visible = bestpick.io.BOP_MIN_VISIBLE if args.min_visible is None else args.min_visible
-    scene = bestpick.scene_from_bop(dataset, scene_id, args.view, args.obj_id, args.part, sensor=args.sensor or "",
-                                    unit=args.unit, estimates=args.estimates, min_score=args.min_score,
-                                    min_visible=min_visible, top=args.top_candidates)
+    scene = bestpick.scene_from_bop(
+        dataset,
+        scene_id,
+        args.view,
+        args.obj_id,
+        args.part,
+        sensor=args.sensor or "",
+        unit=args.unit,
+        estimates=args.estimates,
+        min_score=args.min_score,
+        min_visible=min_visible,
+        top=args.top_candidates,
+    )
     record = json.loads(scene.generator_json)["bop"]
     if record["source"] == "estimates":
         source = f"estimates of {args.estimates}"
@@ -795,14 +938,17 @@ def _bop_scene(args, dataset):
     else:
         source = "the ground truth"
         passed = f"{record['passed']} with visib_fract >= {min_visible:g}" if min_visible > 0 else None
-    counts = ", ".join(text for text in (f"{record['instances']} of obj_id {args.obj_id}", passed,
-                                         f"{record['kept']} kept") if text)
+    counts = ", ".join(
+        text for text in (f"{record['instances']} of obj_id {args.obj_id}", passed, f"{record['kept']} kept") if text
+    )
     sensor = f" ({args.sensor})" if args.sensor else ""
     camera = scene.camera.intrinsics
     colour = f"colour image {Path(scene.color_path).parent.name}/" if scene.color_path else "no colour image"
-    summary = (f"BOP scene {scene_id}, view {args.view}{sensor} of {record['dataset']}: {source}, {counts}; "
-               f"{camera.width} x {camera.height} depth map, {1000 * scene.depth_metres_per_count:g} mm per count, "
-               f"{colour}")
+    summary = (
+        f"BOP scene {scene_id}, view {args.view}{sensor} of {record['dataset']}: {source}, {counts}; "
+        f"{camera.width} x {camera.height} depth map, {1000 * scene.depth_metres_per_count:g} mm per count, "
+        f"{colour}"
+    )
     return scene, summary
 
 
@@ -855,35 +1001,57 @@ def cmd_pick(args):
             raise bestpick.InputError(f"pick: {flag} is an option of a BOP dataset: give --bop DIR too")
     cone = {}
     if args.approach_cone is not None:
-        cone = {"approach_axis": _approach_in_camera(scene_source, args.approach_axis),
-                "approach_half_angle": args.approach_cone}
-    cycle = bestpick.run_cycle(scene_source, args.grasps, gripper, eta=args.eta or None, clearance=args.clearance,
-                               check_hashes=not args.no_hash_check, pregrasp=args.pregrasp, scene_path=recorded,
-                               pile_options=_pile_options(args), max_burial=args.max_burial,
-                               burial_tolerance=args.burial_tolerance, **cone)
+        cone = {
+            "approach_axis": _approach_in_camera(scene_source, args.approach_axis),
+            "approach_half_angle": args.approach_cone,
+        }
+    cycle = bestpick.run_cycle(
+        scene_source,
+        args.grasps,
+        gripper,
+        eta=args.eta or None,
+        clearance=args.clearance,
+        check_hashes=not args.no_hash_check,
+        pregrasp=args.pregrasp,
+        scene_path=recorded,
+        pile_options=_pile_options(args),
+        max_burial=args.max_burial,
+        burial_tolerance=args.burial_tolerance,
+        **cone,
+    )
     total = time.perf_counter() - start
     picks, scene = cycle.picks, cycle.scene
     candidates = [{"id": c.id, "clear": int(picks["clear_per_candidate"][i])} for i, c in enumerate(scene.candidates)]
     if cone:
-        reachable = ", ".join(f"{c.id}: {picks['reachable_per_candidate'][i]}" for i, c in enumerate(scene.candidates[:20]))
-        print(f"approach within {math.degrees(args.approach_cone):g}deg of {args.approach_axis}: reachable grasps per "
-              f"candidate {reachable} (eta counts the best reachable ones)")
+        reachable = ", ".join(
+            f"{c.id}: {picks['reachable_per_candidate'][i]}" for i, c in enumerate(scene.candidates[:20])
+        )
+        print(
+            f"approach within {math.degrees(args.approach_cone):g}deg of {args.approach_axis}: reachable grasps per "
+            f"candidate {reachable} (eta counts the best reachable ones)"
+        )
     for note in cycle.notes:
         print(f"note: {note}")
     n = len(picks["Q"])
-    print(f"{n} clear picks on {len(scene.candidates)} candidates ({picks['checks']} pick checks); per candidate: "
-          + _per_candidate(candidates))
+    print(
+        f"{n} clear picks on {len(scene.candidates)} candidates ({picks['checks']} pick checks); per candidate: "
+        + _per_candidate(candidates)
+    )
     burial = picks["burial_per_candidate"]
-    print("burial per candidate (covered share of the measured silhouette): " + _per_candidate(
-        [{"id": c.id, "clear": _share(burial[i])} for i, c in enumerate(scene.candidates)]))
+    print(
+        "burial per candidate (covered share of the measured silhouette): "
+        + _per_candidate([{"id": c.id, "clear": _share(burial[i])} for i, c in enumerate(scene.candidates)])
+    )
     for i, c in enumerate(scene.candidates):
         if picks["skipped_per_candidate"][i]:
             print(f"candidate {c.id} skipped: {picks['skipped_per_candidate'][i]}")
     print(" rank  candidate  grasp        Q        q        r  level  burial")
     for rank in range(min(args.top, n)):
-        print(f" {rank:4d}  {scene.candidates[picks['candidate'][rank]].id:9d}  {picks['grasp'][rank]:5d}  "
-              f"{picks['Q'][rank]:7.4f}  {picks['q'][rank]:7.4f}  {picks['r'][rank]:7.1f}"
-              f"  {picks['clearance_level'][rank]:5d}  {_share(burial[picks['candidate'][rank]]):>6}")
+        print(
+            f" {rank:4d}  {scene.candidates[picks['candidate'][rank]].id:9d}  {picks['grasp'][rank]:5d}  "
+            f"{picks['Q'][rank]:7.4f}  {picks['q'][rank]:7.4f}  {picks['r'][rank]:7.1f}"
+            f"  {picks['clearance_level'][rank]:5d}  {_share(burial[picks['candidate'][rank]]):>6}"
+        )
     _print_stages(cycle.stages, total)
     # Both files or neither: picks.json is renamed into place only once the picture is drawn.
     with StagedOutputs() as outputs:
@@ -920,15 +1088,26 @@ def cmd_compare(args):
     from bestpick.picking import compare_grasp_sets, write_json_atomic
 
     start = time.perf_counter()
-    row = compare_grasp_sets(args.scene, args.grasps, args.nominal, _load_gripper(args), eta=args.eta or None,
-                             clearance=args.clearance, max_candidates=MAX_CANDIDATES)
+    row = compare_grasp_sets(
+        args.scene,
+        args.grasps,
+        args.nominal,
+        _load_gripper(args),
+        eta=args.eta or None,
+        clearance=args.clearance,
+        max_candidates=MAX_CANDIDATES,
+    )
     total = time.perf_counter() - start
-    print(f"{args.scene}: {row['candidates']} candidates; {{N}} all nominal grasps, {{G}} top "
-          f"{args.eta if args.eta else 'all'} ({row['checks']['N']} + {row['checks']['G']} pick checks)")
+    print(
+        f"{args.scene}: {row['candidates']} candidates; {{N}} all nominal grasps, {{G}} top "
+        f"{args.eta if args.eta else 'all'} ({row['checks']['N']} + {row['checks']['G']} pick checks)"
+    )
     print("clearance level    {N} clear picks  {N} best Q    {G} clear picks  {G} best Q")
     for n, g in zip(row["N"], row["G"]):
-        print(f"{n['level']:15d}  {n['clear']:16d}  {_q_cell(n['best_Q']):>10}  {g['clear']:16d}  "
-              f"{_q_cell(g['best_Q']):>10}")
+        print(
+            f"{n['level']:15d}  {n['clear']:16d}  {_q_cell(n['best_Q']):>10}  {g['clear']:16d}  "
+            f"{_q_cell(g['best_Q']):>10}"
+        )
     cells = [f"{c['clear']} {_q_cell(c['best_Q'])}" for n, g in zip(row["N"], row["G"]) for c in (n, g)]
     print("Table 4.7 row (per level: {N} picks, Q; {G} picks, Q): " + " | ".join(cells))
     _print_stages(row["timing"], total)
@@ -946,9 +1125,11 @@ def _catalog_row(part, result):
     coverage = (result["coverage"] or {}).get("covered_fraction")
     piles = result["piles"]
     pile_text = f"{piles['valid']}/{piles['candidates']}" if piles else "-"
-    return (f"{part['name']:<20} {result['gripper']:<12} {'ok':<8}{result['robust_grasps']:>7}"
-            f"{'-' if coverage is None else f'{100 * coverage:.0f} %':>9}{100 * result['resting_pickable']:>7.0f} %"
-            f"{pile_text:>8}{result['pickability']:>13.2f}")
+    return (
+        f"{part['name']:<20} {result['gripper']:<12} {'ok':<8}{result['robust_grasps']:>7}"
+        f"{'-' if coverage is None else f'{100 * coverage:.0f} %':>9}{100 * result['resting_pickable']:>7.0f} %"
+        f"{pile_text:>8}{result['pickability']:>13.2f}"
+    )
 
 
 def cmd_catalog(args):
@@ -958,21 +1139,32 @@ def cmd_catalog(args):
 
     engine = catalog.make_engine(address=args.address, num_cpus=args.cpus, sequential=args.sequential)
     if engine.kind == "sequential" and not args.sequential:
-        print(f"Ray is not installed: the tasks run one after the other in this process ({catalog.INSTALL_HINT} "
-              "to run them in parallel)")
-    piles = catalog.PileSettings(count=args.evaluate_piles, parts=args.pile_parts, candidates=args.pile_candidates,
-                                 seed=args.pile_seed)
+        print(
+            f"Ray is not installed: the tasks run one after the other in this process ({catalog.INSTALL_HINT} "
+            "to run them in parallel)"
+        )
+    piles = catalog.PileSettings(
+        count=args.evaluate_piles, parts=args.pile_parts, candidates=args.pile_candidates, seed=args.pile_seed
+    )
     bestpick.set_progress_handler(None)  # one bar over all the tasks, not one per step of each
     try:
-        result = catalog.run_catalog(args.parts, args.output, grippers=args.gripper, unit=args.unit,
-                                     options={p["name"]: getattr(args, p["keyword"])
-                                              for p in bestpick.GenerateOptions.parameters()},
-                                     piles=piles, engine=engine, log=print)
+        result = catalog.run_catalog(
+            args.parts,
+            args.output,
+            grippers=args.gripper,
+            unit=args.unit,
+            options={p["name"]: getattr(args, p["keyword"]) for p in bestpick.GenerateOptions.parameters()},
+            piles=piles,
+            engine=engine,
+            log=print,
+        )
     finally:
         engine.close()
     document = result.document
-    print(f"{'part':<20} {'gripper':<12} {'status':<8}{'grasps':>7}{'covered':>9}{'rests':>9}{'piles':>8}"
-          f"{'pickability':>13}")
+    print(
+        f"{'part':<20} {'gripper':<12} {'status':<8}{'grasps':>7}{'covered':>9}{'rests':>9}{'piles':>8}"
+        f"{'pickability':>13}"
+    )
     for part in document["parts"]:
         for row in part["results"]:
             print(_catalog_row(part, row))
@@ -980,13 +1172,18 @@ def cmd_catalog(args):
     out = result.output
     grasp_files = sum(r["grasps_file"] is not None for p in document["parts"] for r in p["results"])
     print(f"tasks: {len(result.ran)} run now, {result.kept} done before; {result.seconds:.1f} s")
-    print(f"wrote {out / 'catalog.json'}, {out / 'CATALOG.md'}, {grasp_files} grasp sets in {out / 'grasps'} and "
-          f"{len(result.thumbnails)} thumbnails")
+    print(
+        f"wrote {out / 'catalog.json'}, {out / 'CATALOG.md'}, {grasp_files} grasp sets in {out / 'grasps'} and "
+        f"{len(result.thumbnails)} thumbnails"
+    )
     for note in result.notes:
         print(note)
     failures = ", ".join(f"{n} {kind}" for kind, n in summary["failures"].items())
-    print(f"{summary['ok']} of {summary['results']} results ok" + (f"; failed: {failures}" if failures else "")
-          + f"; exit status {result.status}")
+    print(
+        f"{summary['ok']} of {summary['results']} results ok"
+        + (f"; failed: {failures}" if failures else "")
+        + f"; exit status {result.status}"
+    )
     return result.status
 
 
@@ -1003,9 +1200,13 @@ def build_parser():
 
     p = sub.add_parser("make-conrod", help="write the parametric demo con-rod and its wire-frame")
     p.add_argument("-o", "--output", required=True, help="output folder")
-    p.add_argument("--style", choices=("filleted", "sharp"), default="filleted",
-                   help="filleted (default: rounded edges, blended bosses, draft; what data/conrod ships) or sharp "
-                        "(the first version's sharp-edged 2.5-D solid)")
+    p.add_argument(
+        "--style",
+        choices=("filleted", "sharp"),
+        default="filleted",
+        help="filleted (default: rounded edges, blended bosses, draft; what data/conrod ships) or sharp "
+        "(the first version's sharp-edged 2.5-D solid)",
+    )
     p.set_defaults(run=cmd_make_conrod)
 
     p = sub.add_parser("generate", help="the ranked robust grasp set of a part (offline, DESIGN §4)")
@@ -1014,8 +1215,12 @@ def build_parser():
     p.add_argument("--wireframe", help="wire-frame JSON (default: chosen from the part's shape, as bestpick skeleton)")
     _add_gripper(p)
     # The CLI's one default of its own: pad contacts, as a real gripper touches (the library's is the paper's plane).
-    _add_generation_options(p, defaults={"contact_model": "pad"}, title="generation parameters",
-                            notes={"angle_step": f"with --step, the grid may hold at most {SAMPLE_BUDGET:,} samples"})
+    _add_generation_options(
+        p,
+        defaults={"contact_model": "pad"},
+        title="generation parameters",
+        notes={"angle_step": f"with --step, the grid may hold at most {SAMPLE_BUDGET:,} samples"},
+    )
     _add_threads(p)
     p.add_argument("-o", "--output", required=True, help="grasp set JSON to write")
     p.set_defaults(run=cmd_generate)
@@ -1025,9 +1230,11 @@ def build_parser():
     _add_unit(p)
     _add_gripper(p)
     p.add_argument("--grasps", required=True, help="grasp pose file (format bestpick.grasp_poses)")
-    p.add_argument("--reference",
-                   help="generated grasp set of the same part and gripper: its parameters and normalisation are "
-                        "used, so Q compares with it (default: normalise over the given grasps)")
+    p.add_argument(
+        "--reference",
+        help="generated grasp set of the same part and gripper: its parameters and normalisation are "
+        "used, so Q compares with it (default: normalise over the given grasps)",
+    )
     _add_generation_options(p, title="generation parameters (without --reference; with one, its own are used)")
     p.add_argument("-o", "--output", help="grasp set JSON to write")
     p.set_defaults(run=cmd_evaluate)
@@ -1035,20 +1242,35 @@ def build_parser():
     p = sub.add_parser("skeleton", help="a wire-frame chosen from the part's shape (curve skeleton, plate, rings)")
     p.add_argument("part", help="part mesh (repaired first when it is not a closed solid)")
     _add_unit(p)
-    p.add_argument("--method", default="auto", choices=["auto", "curve", "plate", "ring"],
-                   help="auto (default: per solid from its shape), curve (mean curvature flow skeleton), plate (medial "
-                        "axis of a sheet's outline) or ring (chords around a rotational part)")
-    p.add_argument("--segments", type=_integer(1, 200, zero="as the shape needs"), default=0,
-                   help="curve method: about this many segments per solid, 1..200 (default 0: as the shape needs)")
-    p.add_argument("--step", type=_STEP, default="3mm",
-                   help="the grid step Δd: no segment is shorter, 0.1mm..1m (default 3mm)")
+    p.add_argument(
+        "--method",
+        default="auto",
+        choices=["auto", "curve", "plate", "ring"],
+        help="auto (default: per solid from its shape), curve (mean curvature flow skeleton), plate (medial "
+        "axis of a sheet's outline) or ring (chords around a rotational part)",
+    )
+    p.add_argument(
+        "--segments",
+        type=_integer(1, 200, zero="as the shape needs"),
+        default=0,
+        help="curve method: about this many segments per solid, 1..200 (default 0: as the shape needs)",
+    )
+    p.add_argument(
+        "--step", type=_STEP, default="3mm", help="the grid step Δd: no segment is shorter, 0.1mm..1m (default 3mm)"
+    )
     p.add_argument("-o", "--output", required=True, help="wire-frame JSON to write")
     p.set_defaults(run=cmd_skeleton)
 
-    parts = "\n".join(f"  {name:12} {bestpick.example_part_description(name).removeprefix(name + ': ')}"
-                      for name in bestpick.example_part_names())  # the name once, as its column says it
-    p = sub.add_parser("example-part", help="write a typical bin-picking part generated in code (brackets, gear, ...)",
-                       formatter_class=argparse.RawDescriptionHelpFormatter, epilog="parts:\n" + parts)
+    parts = "\n".join(
+        f"  {name:12} {bestpick.example_part_description(name).removeprefix(name + ': ')}"
+        for name in bestpick.example_part_names()
+    )  # the name once, as its column says it
+    p = sub.add_parser(
+        "example-part",
+        help="write a typical bin-picking part generated in code (brackets, gear, ...)",
+        formatter_class=argparse.RawDescriptionHelpFormatter,
+        epilog="parts:\n" + parts,
+    )
     p.add_argument("name", nargs="?", help="part name (listed below, or by --list)")
     p.add_argument("--list", action="store_true", help="list the parts")
     p.add_argument("-o", "--output", help="mesh to write (.ply, .stl, .obj), in metres")
@@ -1058,8 +1280,9 @@ def build_parser():
     p.add_argument("grasps", help="grasp set JSON")
     p.add_argument("-o", "--output", required=True, help="PNG to write")
     p.add_argument("--part", help="the part mesh (default: the file the grasp set records)")
-    p.add_argument("--unit", type=_unit, help="unit of --part: m, cm, mm or inch (default m, or the unit the grasp "
-                   "set records)")
+    p.add_argument(
+        "--unit", type=_unit, help="unit of --part: m, cm, mm or inch (default m, or the unit the grasp set records)"
+    )
     p.add_argument("--wireframe", help="wire-frame JSON to draw too")
     p.add_argument("--max", type=_integer(1, MAX_COUNT), help=f"draw only the best MAX grasps, 1..{MAX_COUNT:,}")
     p.set_defaults(run=cmd_show_grasps)
@@ -1067,20 +1290,42 @@ def build_parser():
     p = sub.add_parser("synth", help="a simulated pile of parts, its stereo pair, depth and candidates")
     p.add_argument("--part", required=True, help="closed part mesh")
     _add_unit(p)
-    p.add_argument("--parts", type=_integer(1, 100), default=13,
-                   help="parts dropped into the bin, 1..100 (default 13)")
-    p.add_argument("--candidates", type=_integer(0, 100), default=3,
-                   help="most visible parts reported, 0..100 and at most --parts (default 3)")
-    p.add_argument("--seed", type=_SEED, default=7,
-                   help=f"random seed, 0..{MAX_SEED}: the same seed gives the same files (default 7)")
-    p.add_argument("--bin", type=_lengths(3, "1cm", "10m"),
-                   help="inner length, width and wall height, each 1cm..10m, e.g. 400mm,300mm,120mm (default)")
-    p.add_argument("--height", type=_length("10cm", "10m"), default="1m",
-                   help="camera height above the bin floor, 10cm..10m (default 1m)")
-    p.add_argument("--pose-noise-translation", type=_length("0", "100mm"), default="0",
-                   help="σ of the candidates' position noise per axis, 0..100mm (default 0)")
-    p.add_argument("--pose-noise-rotation", type=_real(0, 180), default=0.0,
-                   help="σ of the candidates' rotation noise in degrees, 0..180 (default 0)")
+    p.add_argument("--parts", type=_integer(1, 100), default=13, help="parts dropped into the bin, 1..100 (default 13)")
+    p.add_argument(
+        "--candidates",
+        type=_integer(0, 100),
+        default=3,
+        help="most visible parts reported, 0..100 and at most --parts (default 3)",
+    )
+    p.add_argument(
+        "--seed",
+        type=_SEED,
+        default=7,
+        help=f"random seed, 0..{MAX_SEED}: the same seed gives the same files (default 7)",
+    )
+    p.add_argument(
+        "--bin",
+        type=_lengths(3, "1cm", "10m"),
+        help="inner length, width and wall height, each 1cm..10m, e.g. 400mm,300mm,120mm (default)",
+    )
+    p.add_argument(
+        "--height",
+        type=_length("10cm", "10m"),
+        default="1m",
+        help="camera height above the bin floor, 10cm..10m (default 1m)",
+    )
+    p.add_argument(
+        "--pose-noise-translation",
+        type=_length("0", "100mm"),
+        default="0",
+        help="σ of the candidates' position noise per axis, 0..100mm (default 0)",
+    )
+    p.add_argument(
+        "--pose-noise-rotation",
+        type=_real(0, 180),
+        default=0.0,
+        help="σ of the candidates' rotation noise in degrees, 0..180 (default 0)",
+    )
     _add_threads(p)
     p.add_argument("-o", "--output", required=True, help="output folder")
     p.set_defaults(run=cmd_synth)
@@ -1098,48 +1343,81 @@ def build_parser():
 
     p = sub.add_parser("scene", help="make a scene file from other formats")
     scene_sub = p.add_subparsers(dest="scene_command", metavar="from-bop", required=True, parser_class=_OneLineParser)
-    p = scene_sub.add_parser("from-bop", help="the scene of one view of a BOP dataset, its candidates from the "
-                                              "ground truth or a pose estimator's results CSV")
-    p.add_argument("--dataset", required=True, metavar="DIR",
-                   help="the BOP split folder holding the scene folders (e.g. ipd/test)")
-    p.add_argument("--scene", required=True, type=_BOP_ID, metavar="N",
-                   help="the scene id N, 0..999999 (folder DIR/<N, 6 digits>)")
+    p = scene_sub.add_parser(
+        "from-bop",
+        help="the scene of one view of a BOP dataset, its candidates from the "
+        "ground truth or a pose estimator's results CSV",
+    )
+    p.add_argument(
+        "--dataset", required=True, metavar="DIR", help="the BOP split folder holding the scene folders (e.g. ipd/test)"
+    )
+    p.add_argument(
+        "--scene", required=True, type=_BOP_ID, metavar="N", help="the scene id N, 0..999999 (folder DIR/<N, 6 digits>)"
+    )
     _add_bop_view(p, "--top")
     p.add_argument("-o", "--output", required=True, help="scene.json to write")
     p.set_defaults(run=cmd_scene_from_bop)
 
     p = sub.add_parser("pick", help="the clear picks of a grasp set on a scene's candidates, ranked")
     p.add_argument("--grasps", required=True, help="grasp set JSON of the scene's part (bestpick generate)")
-    p.add_argument("--scene", required=True,
-                   help=f"scene file (bestpick synth writes one), at most {MAX_CANDIDATES} candidates; with --bop, "
-                        "the BOP scene id N")
+    p.add_argument(
+        "--scene",
+        required=True,
+        help=f"scene file (bestpick synth writes one), at most {MAX_CANDIDATES} candidates; with --bop, "
+        "the BOP scene id N",
+    )
     bop = p.add_argument_group("a view of a BOP dataset instead of a scene file (as scene from-bop)")
     bop.add_argument("--bop", metavar="DIR", help="the BOP split folder holding the scene folders (e.g. ipd/test)")
     _add_bop_view(bop, "--top-candidates")
     _add_gripper(p)
     _add_sweep(p)
-    p.add_argument("--top", type=_integer(0, MAX_COUNT), default=10,
-                   help=f"picks printed, 0..{MAX_COUNT:,} (default 10)")
-    p.add_argument("--no-hash-check", action="store_true",
-                   help="use a grasp set made for another part or gripper (their content hashes differ): only when "
-                        "you know they have the same geometry")
-    p.add_argument("--approach-cone", type=_approach_cone, default=None,
-                   help="keep only grasps approaching within this half-angle of --approach-axis, e.g. 60deg; eta "
-                        "then counts the best of those per candidate (default: no filter, the paper's top eta)")
-    p.add_argument("--pregrasp", type=_length("0", "1m"), default="0",
-                   help="check a pre-grasp this far back along each grasp's approach like the grasp itself, and "
-                        "write it (camera_from_pregrasp), 0..1m (default 0: none)")
-    p.add_argument("--approach-axis", type=_approach_axis, default="view",
-                   help="the cone's axis: view (default: the camera's optical axis, into the bin) or x,y,z in the "
-                        "scene's world frame")
-    p.add_argument("--max-burial", type=_real(0, 1), default=1.0,
-                   help="skip candidates whose burial (the share of their measured silhouette that something nearer "
-                        "the camera covers) exceeds this, 0..1 (default 1: none)")
-    p.add_argument("--burial-tolerance", type=_length("0", "100mm"), default="5mm",
-                   help="how much nearer than the candidate a measurement must be to cover it, 0..100mm "
-                        "(default 5mm)")
-    p.add_argument("--png", help="picture of the best picks over the left image (else images.color, else the "
-                                "depth map, colour-mapped)")
+    p.add_argument(
+        "--top", type=_integer(0, MAX_COUNT), default=10, help=f"picks printed, 0..{MAX_COUNT:,} (default 10)"
+    )
+    p.add_argument(
+        "--no-hash-check",
+        action="store_true",
+        help="use a grasp set made for another part or gripper (their content hashes differ): only when "
+        "you know they have the same geometry",
+    )
+    p.add_argument(
+        "--approach-cone",
+        type=_approach_cone,
+        default=None,
+        help="keep only grasps approaching within this half-angle of --approach-axis, e.g. 60deg; eta "
+        "then counts the best of those per candidate (default: no filter, the paper's top eta)",
+    )
+    p.add_argument(
+        "--pregrasp",
+        type=_length("0", "1m"),
+        default="0",
+        help="check a pre-grasp this far back along each grasp's approach like the grasp itself, and "
+        "write it (camera_from_pregrasp), 0..1m (default 0: none)",
+    )
+    p.add_argument(
+        "--approach-axis",
+        type=_approach_axis,
+        default="view",
+        help="the cone's axis: view (default: the camera's optical axis, into the bin) or x,y,z in the "
+        "scene's world frame",
+    )
+    p.add_argument(
+        "--max-burial",
+        type=_real(0, 1),
+        default=1.0,
+        help="skip candidates whose burial (the share of their measured silhouette that something nearer "
+        "the camera covers) exceeds this, 0..1 (default 1: none)",
+    )
+    p.add_argument(
+        "--burial-tolerance",
+        type=_length("0", "100mm"),
+        default="5mm",
+        help="how much nearer than the candidate a measurement must be to cover it, 0..100mm (default 5mm)",
+    )
+    p.add_argument(
+        "--png",
+        help="picture of the best picks over the left image (else images.color, else the depth map, colour-mapped)",
+    )
     _add_grid_options(p)
     _add_threads(p)
     p.add_argument("-o", "--output", required=True, help="picks.json to write")
@@ -1148,49 +1426,87 @@ def build_parser():
     p = sub.add_parser("compare", help="nominal {N} against generated {G} grasps on one pile (a Table 4.7 row)")
     p.add_argument("--scene", required=True, help=f"scene file, at most {MAX_CANDIDATES} candidates")
     p.add_argument("--grasps", required=True, help="the generated grasp set {G} (bestpick generate)")
-    p.add_argument("--nominal", required=True,
-                   help="the nominal set {N}: a grasp set (bestpick evaluate) or a grasp pose file, evaluated here")
+    p.add_argument(
+        "--nominal",
+        required=True,
+        help="the nominal set {N}: a grasp set (bestpick evaluate) or a grasp pose file, evaluated here",
+    )
     _add_gripper(p)
     _add_sweep(p, grasps="top grasps of {G}")
     _add_threads(p)
     p.add_argument("-o", "--output", help="the row as JSON (optional)")
     p.set_defaults(run=cmd_compare)
 
-    p = sub.add_parser("catalog", help="grasp sets and pickability of many parts and grippers, as tasks on Ray or "
-                                       "one after the other")
+    p = sub.add_parser(
+        "catalog", help="grasp sets and pickability of many parts and grippers, as tasks on Ray or one after the other"
+    )
     p.add_argument("parts", help="a folder of part meshes (.stl, .obj, .ply, ...), or a CSV of path,unit,name rows")
-    p.add_argument("-o", "--output", required=True,
-                   help="catalogue folder: catalog.json, CATALOG.md, grasps/, thumbnails/, timings.json and tasks/ "
-                        "(the kept results: a rerun does only what changed)")
-    p.add_argument("--gripper", action="append", metavar="G",
-                   help="gripper JSON; repeat it for several (default: the built-in default gripper)")
+    p.add_argument(
+        "-o",
+        "--output",
+        required=True,
+        help="catalogue folder: catalog.json, CATALOG.md, grasps/, thumbnails/, timings.json and tasks/ "
+        "(the kept results: a rerun does only what changed)",
+    )
+    p.add_argument(
+        "--gripper",
+        action="append",
+        metavar="G",
+        help="gripper JSON; repeat it for several (default: the built-in default gripper)",
+    )
     _add_unit(p, of="the meshes (a CSV row may give its own)")
     _add_generation_options(p, defaults={"contact_model": "pad"}, title="generation parameters (as generate)")
     piles = p.add_argument_group("simulated piles (needs bestpick[sim])")
-    piles.add_argument("--evaluate-piles", type=_integer(0, 1000), default=0, metavar="N",
-                       help="simulated piles per part, 0..1000 (default 0: none); a pile's candidates are valid "
-                            "with a grasp clear of the bin and the other parts")
-    piles.add_argument("--pile-parts", type=_integer(1, 200), default=25,
-                       help="parts dropped per pile, 1..200 (default 25)")
-    piles.add_argument("--pile-candidates", type=_integer(1, 200), default=15,
-                       help="the last parts dropped that are candidates, 1..200 and at most --pile-parts "
-                            "(default 15)")
+    piles.add_argument(
+        "--evaluate-piles",
+        type=_integer(0, 1000),
+        default=0,
+        metavar="N",
+        help="simulated piles per part, 0..1000 (default 0: none); a pile's candidates are valid "
+        "with a grasp clear of the bin and the other parts",
+    )
+    piles.add_argument(
+        "--pile-parts", type=_integer(1, 200), default=25, help="parts dropped per pile, 1..200 (default 25)"
+    )
+    piles.add_argument(
+        "--pile-candidates",
+        type=_integer(1, 200),
+        default=15,
+        help="the last parts dropped that are candidates, 1..200 and at most --pile-parts (default 15)",
+    )
     piles.add_argument("--pile-seed", type=_SEED, default=1, help="seed of the first pile (default 1)")
     engine = p.add_argument_group("where the tasks run (Ray: bestpick[cluster])")
-    engine.add_argument("--address", metavar="ADDR",
-                        help="join the Ray cluster at ray://HEAD:10001 (Ray Client), HEAD:6379 (from a node of the "
-                             "cluster) or auto (the one this machine is a node of); default: a local Ray instance")
-    engine.add_argument("--cpus", type=_integer(1, MAX_THREADS), default=None,
-                        help="CPUs of the local Ray instance, one task each (default: all cores)")
-    engine.add_argument("--sequential", action="store_true",
-                        help="run the tasks one after the other in this process, as without Ray (the same results)")
+    engine.add_argument(
+        "--address",
+        metavar="ADDR",
+        help="join the Ray cluster at ray://HEAD:10001 (Ray Client), HEAD:6379 (from a node of the "
+        "cluster) or auto (the one this machine is a node of); default: a local Ray instance",
+    )
+    engine.add_argument(
+        "--cpus",
+        type=_integer(1, MAX_THREADS),
+        default=None,
+        help="CPUs of the local Ray instance, one task each (default: all cores)",
+    )
+    engine.add_argument(
+        "--sequential",
+        action="store_true",
+        help="run the tasks one after the other in this process, as without Ray (the same results)",
+    )
     _add_threads(p)
     p.set_defaults(run=cmd_catalog)
 
-    p = sub.add_parser("data", help="the path of the data folder bestpick ships, or of a file in it (e.g. "
-                                    "--scene \"$(bestpick data demo_pile/scene.json)\")")
-    p.add_argument("name", nargs="?", metavar="NAME", help="a file of the folder, e.g. demo_pile/scene.json "
-                                                           "(default: the folder itself)")
+    p = sub.add_parser(
+        "data",
+        help="the path of the data folder bestpick ships, or of a file in it (e.g. "
+        '--scene "$(bestpick data demo_pile/scene.json)")',
+    )
+    p.add_argument(
+        "name",
+        nargs="?",
+        metavar="NAME",
+        help="a file of the folder, e.g. demo_pile/scene.json (default: the folder itself)",
+    )
     p.add_argument("--list", action="store_true", help="list the folder's files (under NAME when given)")
     p.set_defaults(run=cmd_data)
 
@@ -1199,6 +1515,7 @@ def build_parser():
     p.set_defaults(run=cmd_demo)
 
     from bestpick import experiments  # bestpick experiment {all,grasps,sim-piles,stereo-piles}: the paper's Chapter 4
+
     experiments.register(sub)
     return parser
 
@@ -1225,8 +1542,10 @@ def _check_outputs(args):
         if not folder.is_dir():
             raise bestpick.InputError(f"{option(flag)} {text}: {folder} is not a folder")
         if not os.access(folder, os.W_OK | os.X_OK):
-            raise bestpick.InputError(f"{option(flag)} {text}: cannot write into the folder {folder} "
-                                      "(permission denied or a read-only file system)")
+            raise bestpick.InputError(
+                f"{option(flag)} {text}: cannot write into the folder {folder} "
+                "(permission denied or a read-only file system)"
+            )
 
     seen = {}
     for flag in ("output", "png"):
@@ -1250,8 +1569,7 @@ def _check_outputs(args):
         if path.is_dir() or text.endswith(("/", os.sep)):
             raise bestpick.InputError(f"{option(flag)} {text}: is a folder, expected a file path")
         if flag == "output" and args.command in _MESH_OUTPUTS and path.suffix.lower() not in (".ply", ".stl", ".obj"):
-            raise bestpick.InputError(f"{option(flag)} {text}: expected a mesh file name ending in .ply, .stl or "
-                                      ".obj")
+            raise bestpick.InputError(f"{option(flag)} {text}: expected a mesh file name ending in .ply, .stl or .obj")
         parent = path.parent
         if not parent.exists():
             raise bestpick.InputError(f"{option(flag)} {text}: the folder {parent} does not exist")
@@ -1265,8 +1583,9 @@ def _check_outputs(args):
             if name == "scene" and getattr(args, "bop", None) is not None:
                 continue  # a BOP scene id, not a file
             if isinstance(source, str) and source and os.path.realpath(source) == target:
-                raise bestpick.InputError(f"{option(flag)} {text}: is the input file of --{name}; "
-                                          "choose another output")
+                raise bestpick.InputError(
+                    f"{option(flag)} {text}: is the input file of --{name}; choose another output"
+                )
 
 
 class _WarningBuffer(logging.Handler):
@@ -1320,15 +1639,19 @@ def main(argv=None):
         print("bestpick: interrupted", file=sys.stderr)
         return 130
     except MemoryError:  # the core's std::bad_alloc: the input asks for more than the machine has
-        print(f"bestpick: error: {_command_of(argv)}: the input needs more memory than this machine has (see the "
-              "limits in --help)", file=sys.stderr)
+        print(
+            f"bestpick: error: {_command_of(argv)}: the input needs more memory than this machine has (see the "
+            "limits in --help)",
+            file=sys.stderr,
+        )
         return 2
     except OverflowError as e:  # a number too large for the core
         print(f"bestpick: error: {_command_of(argv)}: a number is too large ({_one_line(e)})", file=sys.stderr)
         return 2
     except UnicodeDecodeError as e:  # text of an input file that is not UTF-8 (quoted by the core in a message)
-        print(f"bestpick: error: {_command_of(argv)}: a file holds text that is not UTF-8 ({e.reason})",
-              file=sys.stderr)
+        print(
+            f"bestpick: error: {_command_of(argv)}: a file holds text that is not UTF-8 ({e.reason})", file=sys.stderr
+        )
         return 2
     except OSError as e:  # a file the system refuses (permissions, a full disk, a read-only folder)
         if e.filename is None:

@@ -49,8 +49,7 @@ def save_conrod_files(folder, style="filleted"):
     with StagedOutputs() as outputs:
         files.mesh.save(str(outputs.path(files.part)))
         bestpick.conrod_wireframe(params).save(str(outputs.path(files.wireframe)))
-        _nominal.save_grasp_poses(_nominal.conrod_nominal_poses(params, mesh=files.mesh),
-                                  outputs.path(files.nominal))
+        _nominal.save_grasp_poses(_nominal.conrod_nominal_poses(params, mesh=files.mesh), outputs.path(files.nominal))
     return files
 
 
@@ -83,8 +82,11 @@ def _cached_grasps(path, part, gripper):
         cached = bestpick.GraspSet.load(str(path))
     except bestpick.InputError:
         return None
-    if (cached.part_hash == bestpick.content_hash(part) and cached.gripper_hash == bestpick.content_hash(gripper)
-            and cached.parameters["mu"] == _MU):
+    if (
+        cached.part_hash == bestpick.content_hash(part)
+        and cached.gripper_hash == bestpick.content_hash(gripper)
+        and cached.parameters["mu"] == _MU
+    ):
         return cached
     return None
 
@@ -122,7 +124,8 @@ def run_demo(output="bestpick-demo"):
     nominal = bestpick.evaluate_grasps(part=part, gripper=gripper, poses=poses, names=names, reference=grasps)
     scene_path = Path(bestpick.data_path("demo_pile")) / "scene.json"
     nominal_path, grasps_png, picks_path, best_png = (
-        out / name for name in ("nominal_evaluated.json", "grasps.png", "picks.json", "best.png"))
+        out / name for name in ("nominal_evaluated.json", "grasps.png", "picks.json", "best.png")
+    )
     with StagedOutputs() as staged:
         nominal.save(str(staged.path(nominal_path)))
         if pictures:
@@ -130,13 +133,26 @@ def run_demo(output="bestpick-demo"):
         start = time.perf_counter()
         cycle = bestpick.run_cycle(str(scene_path), grasps, gripper)
         cycle_seconds = time.perf_counter() - start
-        cycle.save(str(staged.path(picks_path)), extra_stages=[("total", cycle_seconds)],
-                   grasps_path=str(grasps_path))
+        cycle.save(str(staged.path(picks_path)), extra_stages=[("total", cycle_seconds)], grasps_path=str(grasps_path))
         if pictures:
             show_picks(cycle.scene, cycle.picks, gripper, output=str(staged.path(best_png)))
     if pictures:
         results, skipped = [nominal_path, grasps_png, picks_path, best_png], []
     else:
         results, skipped = [nominal_path, picks_path], [grasps_png, best_png]
-    return DemoResult(part_path, part, wireframe, gripper, grasps, grasps_path, cached, seconds, nominal,
-                      scene_path, cycle, cycle_seconds, results, skipped)
+    return DemoResult(
+        part_path,
+        part,
+        wireframe,
+        gripper,
+        grasps,
+        grasps_path,
+        cached,
+        seconds,
+        nominal,
+        scene_path,
+        cycle,
+        cycle_seconds,
+        results,
+        skipped,
+    )

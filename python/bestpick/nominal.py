@@ -48,15 +48,21 @@ def conrod_nominal_stations(params, mesh):
     com_x = float(np.asarray(mesh.center_of_mass)[0])
     lc = params.center_distance
     return [
-        ("big end across, behind the bore centre", -0.5 * r_big,
-         "across the back of the big-end ring, halfway between the bore centre and the ring's mid-line, where the "
-         "rim's normals lean about 30° from the pinch"),
+        (
+            "big end across, behind the bore centre",
+            -0.5 * r_big,
+            "across the back of the big-end ring, halfway between the bore centre and the ring's mid-line, where the "
+            "rim's normals lean about 30° from the pinch",
+        ),
         ("big end across, through the bore centre", 0.0, "across the whole big end (its 62 mm width)"),
         ("centre of mass across", com_x, "across the rod at its centre of mass, where disturbance torques are least"),
         ("shank middle across", shank_middle, "across the I-beam shank halfway between the bosses"),
         ("small end across, through the bore centre", lc, "across the whole small end (its 30 mm width)"),
-        ("small end across, in front of the bore centre", lc + 0.5 * r_small,
-         "across the front of the small-end ring, where the rim's normals lean about 25° from the pinch"),
+        (
+            "small end across, in front of the bore centre",
+            lc + 0.5 * r_small,
+            "across the front of the small-end ring, where the rim's normals lean about 25° from the pinch",
+        ),
     ]
 
 
@@ -97,8 +103,14 @@ def conrod_nominal_poses(params=None, mesh=None, details=False):
         for pinch_sign, side in ((1, "from +z"), (-1, "from -z")):
             pose = _axis_grid_pose(p, m, pinch_sign)
             name = f"{station}, {side}"
-            info = {"station": station, "intended_x": float(x), "x": float(pose[0, 3]), "m": m,
-                    "snapped_mm": 1000.0 * abs(float(pose[0, 3]) - x), "why": why}
+            info = {
+                "station": station,
+                "intended_x": float(x),
+                "x": float(pose[0, 3]),
+                "m": m,
+                "snapped_mm": 1000.0 * abs(float(pose[0, 3]) - x),
+                "why": why,
+            }
             out.append((name, pose, info) if details else (name, pose))
     return out
 
@@ -132,7 +144,9 @@ def save_grasp_poses(poses, path):
     """Writes `poses`, [(name, 4x4 pHg)] (part frame, metres), as a grasp pose file (format bestpick.grasp_poses,
     version 1), atomically: a failure leaves no file and an older one as it was. Raises InputError, before writing
     anything, on a pose that is not a rigid transform. :func:`bestpick.load_grasp_poses` reads the file back."""
-    entries = [{"name": str(name), "pose": json.loads(bestpick.pose_to_json(matrix=np.asarray(pose, dtype=float)))}
-               for name, pose in poses]
+    entries = [
+        {"name": str(name), "pose": json.loads(bestpick.pose_to_json(matrix=np.asarray(pose, dtype=float)))}
+        for name, pose in poses
+    ]
     text = json.dumps({"format": "bestpick.grasp_poses", "version": 1, "poses": entries}, indent=2) + "\n"
     write_text_atomic(path, text)

@@ -19,11 +19,21 @@ def _check_candidates(scene, scene_path, max_candidates):
         raise bestpick.InputError(
             f"{os.fspath(scene_path)}: {len(scene.candidates)} candidates, more than the {max_candidates} a cycle "
             "plans (the sweep checks every pick against every other instance, so its time grows with the square "
-            "of the count)")
+            "of the count)"
+        )
 
 
-def plan_cycle(scene_path, grasps, gripper=None, eta=120, clearance=(1, 2, 3), margin=None, pile_options=None,
-               max_candidates=None, check_hashes=True):
+def plan_cycle(
+    scene_path,
+    grasps,
+    gripper=None,
+    eta=120,
+    clearance=(1, 2, 3),
+    margin=None,
+    pile_options=None,
+    max_candidates=None,
+    check_hashes=True,
+):
     """One cycle (the C++ run_cycle): the pile model of `scene_path` and the sweep of `grasps` (a GraspSet or a
     path) over its candidates. A scene with more than `max_candidates` candidates (None: the scene file's own limit,
     bestpick.MAX_CANDIDATES) is refused before the pile model.
@@ -31,21 +41,46 @@ def plan_cycle(scene_path, grasps, gripper=None, eta=120, clearance=(1, 2, 3), m
     gives the CycleResult, whose save() writes picks.json."""
     if max_candidates is not None:
         _check_candidates(bestpick.Scene.load(os.fspath(scene_path)), scene_path, max_candidates)
-    result = bestpick.run_cycle(os.fspath(scene_path), grasps if isinstance(grasps, bestpick.GraspSet)
-                                else os.fspath(grasps), gripper, eta=eta, clearance=list(clearance), margin=margin,
-                                pile_options=pile_options or bestpick.PileOptions(), check_hashes=check_hashes)
+    result = bestpick.run_cycle(
+        os.fspath(scene_path),
+        grasps if isinstance(grasps, bestpick.GraspSet) else os.fspath(grasps),
+        gripper,
+        eta=eta,
+        clearance=list(clearance),
+        margin=margin,
+        pile_options=pile_options or bestpick.PileOptions(),
+        check_hashes=check_hashes,
+    )
     return result.picks, result.scene, result.grasps, result.stages
 
 
-def picks_document(picks, scene, grasps, stages, scene_path="", grasps_path="", eta=120, clearance=(1, 2, 3),
-                   margin=None, progress=None):
+def picks_document(
+    picks,
+    scene,
+    grasps,
+    stages,
+    scene_path="",
+    grasps_path="",
+    eta=120,
+    clearance=(1, 2, 3),
+    margin=None,
+    progress=None,
+):
     """The picks.json content as a dict (see the README): every clear pick (ranked) with its candidate and grasp
     ids, Q, q, r, cHg, the contacts in the camera frame and the highest clearance level it passed; per-candidate
     counts; stage times. Written by the C++ writer that CycleResult.save() uses, so both give the same file.
     `progress(stage, done, total)`, when given, is told when the document is done."""
-    text = bestpick.picks_to_json(picks, scene, grasps, [(name, float(seconds)) for name, seconds in stages],
-                                  str(scene_path), str(grasps_path), 0 if eta is None else int(eta), list(clearance),
-                                  margin)
+    text = bestpick.picks_to_json(
+        picks,
+        scene,
+        grasps,
+        [(name, float(seconds)) for name, seconds in stages],
+        str(scene_path),
+        str(grasps_path),
+        0 if eta is None else int(eta),
+        list(clearance),
+        margin,
+    )
     total = len(picks["Q"])
     if progress is not None:
         progress("picks.json", total, total)
@@ -65,8 +100,13 @@ def clear_by_level(picks, levels=(1, 2, 3)):
     for level in levels:
         clear = np.flatnonzero(np.asarray(picks["clearance_level"]) >= level)
         # Picks are ranked by Q: the first clear one is the best.
-        rows.append({"level": int(level), "clear": int(clear.size),
-                     "best_Q": float(picks["Q"][clear[0]]) if clear.size else None})
+        rows.append(
+            {
+                "level": int(level),
+                "clear": int(clear.size),
+                "best_Q": float(picks["Q"][clear[0]]) if clear.size else None,
+            }
+        )
     return rows
 
 
@@ -87,8 +127,9 @@ def _nominal_set(nominal, part, gripper, reference):
     return bestpick.GraspSet.load(path)
 
 
-def compare_grasp_sets(scene_path, grasps, nominal, gripper=None, eta=120, clearance=(1, 2, 3), pile_options=None,
-                       max_candidates=None):
+def compare_grasp_sets(
+    scene_path, grasps, nominal, gripper=None, eta=120, clearance=(1, 2, 3), pile_options=None, max_candidates=None
+):
     """The paper's comparison on one pile (a row of Table 4.7): one pile model, the generated set {G} (top `eta`,
     None = all) and the nominal set {N} (all of it) swept over its candidates. `nominal` is a GraspSet, a grasp set
     file or a grasp pose file. Returns {"N": cells, "G": cells, "checks": {...}, "timing": [...]}, the cells as

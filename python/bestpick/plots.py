@@ -124,8 +124,9 @@ def _layout(widths, heights, with_title):
     top = _SUPTITLE if with_title else 0.1
     n = len(widths)
     column_scale = min(plot_width / max(widths), (_MAX_HEIGHT - top - n * (_ABOVE + _BELOW)) / sum(heights))
-    row_scale = min((plot_width - (n - 1) * (_GAP + _LEFT)) / sum(widths),
-                    (_MAX_HEIGHT - top - _ABOVE - _BELOW) / max(heights))
+    row_scale = min(
+        (plot_width - (n - 1) * (_GAP + _LEFT)) / sum(widths), (_MAX_HEIGHT - top - _ABOVE - _BELOW) / max(heights)
+    )
     rects = []  # (x, y from the top, w, h) in inches
     if column_scale >= row_scale:
         scale, y = column_scale, top
@@ -149,8 +150,17 @@ def _layout(widths, heights, with_title):
     return {"height": height, "panels": panels, "colorbar": colorbar}
 
 
-def show_grasps(grasps, part, wireframe=None, output="grasps.png", views=("top", "side", "front"), max_grasps=None,
-                title=None, dpi=DPI, progress=None):
+def show_grasps(
+    grasps,
+    part,
+    wireframe=None,
+    output="grasps.png",
+    views=("top", "side", "front"),
+    max_grasps=None,
+    title=None,
+    dpi=DPI,
+    progress=None,
+):
     """Draws a grasp set like Figure 4.1 of the thesis and saves it as a PNG; returns the output path.
 
     grasps: a :class:`bestpick.GraspSet` (its poses in the part frame); part: the :class:`bestpick.Mesh` they
@@ -181,8 +191,9 @@ def show_grasps(grasps, part, wireframe=None, output="grasps.png", views=("top",
             seg_a = np.asarray(wireframe.a, dtype=np.float64).reshape(-1, 3)
             seg_b = np.asarray(wireframe.b, dtype=np.float64).reshape(-1, 3)
         except AttributeError:
-            raise InputError(f"wireframe: expected a bestpick.Wireframe or None, got {type(wireframe).__name__}") \
-                from None
+            raise InputError(
+                f"wireframe: expected a bestpick.Wireframe or None, got {type(wireframe).__name__}"
+            ) from None
 
     report = progress or (lambda stage, done, total: None)
     steps = len(views) + 1  # the panels, then the PNG (rendering it takes most of the time)
@@ -239,17 +250,29 @@ def show_grasps(grasps, part, wireframe=None, output="grasps.png", views=("top",
         h, v, name = VIEWS[view]
         ax = fig.add_axes(layout["panels"][row])
         if len(tris):
-            silhouette = PolyCollection(tris[:, :, [h, v]] * mm, closed=True, facecolors="0.80", edgecolors="0.80",
-                                        linewidths=0.3, alpha=1.0, zorder=1, antialiaseds=False)
+            silhouette = PolyCollection(
+                tris[:, :, [h, v]] * mm,
+                closed=True,
+                facecolors="0.80",
+                edgecolors="0.80",
+                linewidths=0.3,
+                alpha=1.0,
+                zorder=1,
+                antialiaseds=False,
+            )
             ax.add_collection(silhouette)
             # A little shading: faces seen edge-on darker, so the part's relief shows through.
-            ax.add_collection(PolyCollection(tris[:, :, [h, v]] * mm, closed=True, facecolors="0.55",
-                                             edgecolors="none", alpha=0.04, zorder=1.5))
+            ax.add_collection(
+                PolyCollection(
+                    tris[:, :, [h, v]] * mm, closed=True, facecolors="0.55", edgecolors="none", alpha=0.04, zorder=1.5
+                )
+            )
         if len(tris):
             outline = _contour_edges(vertices, faces, 3 - h - v)
             if len(outline):
-                ax.add_collection(LineCollection(vertices[outline][:, :, [h, v]] * mm, colors="0.45",
-                                                 linewidths=0.6, zorder=1.8))
+                ax.add_collection(
+                    LineCollection(vertices[outline][:, :, [h, v]] * mm, colors="0.45", linewidths=0.6, zorder=1.8)
+                )
         if wireframe is not None and len(seg_a):
             wires = np.stack([seg_a[:, [h, v]], seg_b[:, [h, v]]], axis=1) * mm
             ax.add_collection(LineCollection(wires, colors="0.1", linewidths=1.1, alpha=0.85, zorder=4))
@@ -258,10 +281,16 @@ def show_grasps(grasps, part, wireframe=None, output="grasps.png", views=("top",
         # Each T as one stem-and-bar pair, worst first, with a thin white halo so overlapping Ts stay apart.
         t_lines = np.concatenate([stem[draw], bar[draw]], axis=1)[:, :, [h, v]].reshape(-1, 2, 2) * mm
         t_widths = np.tile([linewidth, 1.5 * linewidth], len(draw))
-        ax.add_collection(LineCollection(t_lines, colors=np.repeat(t_colors[draw], 2, axis=0), linewidths=t_widths,
-                                         zorder=3, capstyle="butt",
-                                         path_effects=[patheffects.withStroke(linewidth=linewidth + 0.8,
-                                                                              foreground="white")]))
+        ax.add_collection(
+            LineCollection(
+                t_lines,
+                colors=np.repeat(t_colors[draw], 2, axis=0),
+                linewidths=t_widths,
+                zorder=3,
+                capstyle="butt",
+                path_effects=[patheffects.withStroke(linewidth=linewidth + 0.8, foreground="white")],
+            )
+        )
         ax.set_xlim(box_lo[h] * mm, box_hi[h] * mm)
         ax.set_ylim(box_lo[v] * mm, box_hi[v] * mm)
         ax.set_aspect("equal", adjustable="datalim")  # the panel already has the data's shape
@@ -317,8 +346,15 @@ def show_scene(scene, output="scene.png", dpi=110):
     for c in scene.candidates:
         u, v = scene.camera.intrinsics.project(c.camera_from_part[:3, 3])
         ax_left.plot(u, v, "o", markersize=7, markerfacecolor="none", markeredgecolor="#ff7f0e", markeredgewidth=2)
-        ax_left.annotate(f"candidate {c.id}", (u, v), xytext=(8, -8), textcoords="offset points", color="#ff7f0e",
-                         fontsize=9, fontweight="bold")
+        ax_left.annotate(
+            f"candidate {c.id}",
+            (u, v),
+            xytext=(8, -8),
+            textcoords="offset points",
+            color="#ff7f0e",
+            fontsize=9,
+            fontweight="bold",
+        )
     shown = np.where(depth > 0, depth, np.nan)
     image = ax_depth.imshow(shown, cmap="viridis_r")
     ax_depth.set_title("depth sensor (white: dropouts)", fontsize=10, loc="left")
@@ -365,8 +401,10 @@ def _read_color_image(path, camera):
     except Exception as e:  # noqa: BLE001 (any decoder's refusal is bad input)
         raise InputError(f"{path}: not a readable image ({e})") from None
     if image.shape[:2] != (camera.height, camera.width):
-        raise InputError(f"{path}: the colour image is {image.shape[1]} x {image.shape[0]}, the camera's "
-                         f"{camera.width} x {camera.height}")
+        raise InputError(
+            f"{path}: the colour image is {image.shape[1]} x {image.shape[0]}, the camera's "
+            f"{camera.width} x {camera.height}"
+        )
     return image
 
 
@@ -409,17 +447,22 @@ def show_picks(scene, picks, gripper, output="best.png", top=5, dpi=110):
                 continue
             uv = np.array([camera.project(c) for c in corners])
             hull = _hull(uv)
-            ax.fill(hull[:, 0], hull[:, 1], facecolor=colours[rank], alpha=0.25, edgecolor=colours[rank],
-                    linewidth=1.5)
+            ax.fill(hull[:, 0], hull[:, 1], facecolor=colours[rank], alpha=0.25, edgecolor=colours[rank], linewidth=1.5)
         u, v = camera.project(pose[:3, 3])
-        ax.annotate(f"#{rank + 1}  Q {picks['Q'][rank]:.3f}", (u, v), xytext=(14, 10 - 13 * rank),
-                    textcoords="offset points", color=colours[rank], fontsize=9, fontweight="bold")
+        ax.annotate(
+            f"#{rank + 1}  Q {picks['Q'][rank]:.3f}",
+            (u, v),
+            xytext=(14, 10 - 13 * rank),
+            textcoords="offset points",
+            color=colours[rank],
+            fontsize=9,
+            fontweight="bold",
+        )
     ax.set_xlim(0, camera.width)
     ax.set_ylim(camera.height, 0)
     ax.set_xticks([])
     ax.set_yticks([])
-    ax.set_title(f"the best {n} of {len(picks['Q'])} clear picks (gripper outlines, {over})", fontsize=10,
-                 loc="left")
+    ax.set_title(f"the best {n} of {len(picks['Q'])} clear picks (gripper outlines, {over})", fontsize=10, loc="left")
     fig.tight_layout()
     try:
         return _save_atomic(fig, output, dpi)
@@ -475,8 +518,12 @@ def show_pile(pile, output="pile.png", dpi=110):
     ax.set_xticks([])
     ax.set_yticks([])
     rows, cols = image.shape[:2]
-    ax.set_title(f"pile model: {cols} x {rows} grid, {100 * pile.filled_fraction:.0f}% filled (magenta tint: the "
-                 "holes the fill made up)", fontsize=10, loc="left")
+    ax.set_title(
+        f"pile model: {cols} x {rows} grid, {100 * pile.filled_fraction:.0f}% filled (magenta tint: the "
+        "holes the fill made up)",
+        fontsize=10,
+        loc="left",
+    )
     fig.colorbar(ScalarMappable(Normalize(near, far), "viridis_r"), ax=ax, label="depth (m)", fraction=0.035)
     fig.tight_layout()
     try:

@@ -122,9 +122,7 @@ def _coacd_version() -> str:
 
 def decomposition_key(part: Mesh) -> str:
     """The cache key: a hash of the mesh (vertices and faces), CoACD's parameters and CoACD's version."""
-    text = json.dumps(
-        {"mesh": content_hash(part), "coacd": _coacd_version(), "params": COACD_PARAMS}, sort_keys=True
-    )
+    text = json.dumps({"mesh": content_hash(part), "coacd": _coacd_version(), "params": COACD_PARAMS}, sort_keys=True)
     return hashlib.sha256(text.encode()).hexdigest()[:32]
 
 
@@ -345,10 +343,16 @@ def drop_pile(
             area = tuple(float(v) for v in drop_area)
         except (TypeError, ValueError):
             raise InputError(f"drop_area: expected (x, y) in metres, got {drop_area!r}") from None
-        if len(area) != 2 or not all(np.isfinite(v) and 0 < v for v in area) or area[0] > bin_.inner_x or \
-                area[1] > bin_.inner_y:
-            raise InputError(f"drop_area: expected (x, y) > 0 within the bin's inner {bin_.inner_x:g} x "
-                             f"{bin_.inner_y:g} m, got {drop_area!r}")
+        if (
+            len(area) != 2
+            or not all(np.isfinite(v) and 0 < v for v in area)
+            or area[0] > bin_.inner_x
+            or area[1] > bin_.inner_y
+        ):
+            raise InputError(
+                f"drop_area: expected (x, y) > 0 within the bin's inner {bin_.inner_x:g} x "
+                f"{bin_.inner_y:g} m, got {drop_area!r}"
+            )
     mesh = _as_mesh(part)
     volume = mesh.volume  # raises InputError for an open mesh
     if not volume > 0:

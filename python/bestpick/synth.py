@@ -16,6 +16,7 @@ from pathlib import Path
 import numpy as np
 
 import bestpick
+
 # The core's rendering and sensor models (bestpick._core.synth: render, RenderScene, ...), part of this module too.
 from bestpick._core.synth import *  # noqa: F401,F403
 from bestpick._outputs import StagedOutputs, output_folder
@@ -62,8 +63,7 @@ def choose_candidates(fractions, k, camera_from_parts, seed, sigma_translation=0
     order = sorted(range(len(fractions)), key=lambda i: (-fractions[i], i))
     chosen = [i for i in order if fractions[i] > 0][:k]
     if len(chosen) < k:
-        raise bestpick.InputError(
-            f"candidates: asked for {k}, but only {len(chosen)} parts are visible to the camera")
+        raise bestpick.InputError(f"candidates: asked for {k}, but only {len(chosen)} parts are visible to the camera")
     rng = np.random.default_rng([seed, 1])  # its own stream: the noise does not change the pile
     candidates = []
     for rank, part in enumerate(chosen):
@@ -71,8 +71,7 @@ def choose_candidates(fractions, k, camera_from_parts, seed, sigma_translation=0
         noise[:3, :3] = _random_rotation(rng, sigma_rotation)
         noise[:3, 3] = rng.normal(0.0, sigma_translation, 3) if sigma_translation > 0 else 0.0
         pose = camera_from_parts[part] @ noise
-        candidates.append(bestpick.SceneCandidate(rank, pose, part_index=part,
-                                                  visible_fraction=float(fractions[part])))
+        candidates.append(bestpick.SceneCandidate(rank, pose, part_index=part, visible_fraction=float(fractions[part])))
     return candidates
 
 
@@ -84,8 +83,23 @@ def table_mesh(bin, margin=0.3):
     top, bottom = -bin.floor_thickness, -bin.floor_thickness - 0.02
     corners = np.array([[x, y, z] for z in (bottom, top) for y in (-hy, hy) for x in (-hx, hx)], dtype=float)
     # Corner index bits: x, y, z; outward triangles.
-    faces = np.array([[0, 2, 3], [0, 3, 1], [4, 5, 7], [4, 7, 6], [0, 1, 5], [0, 5, 4],
-                      [2, 6, 7], [2, 7, 3], [0, 4, 6], [0, 6, 2], [1, 3, 7], [1, 7, 5]], dtype=np.int32)
+    faces = np.array(
+        [
+            [0, 2, 3],
+            [0, 3, 1],
+            [4, 5, 7],
+            [4, 7, 6],
+            [0, 1, 5],
+            [0, 5, 4],
+            [2, 6, 7],
+            [2, 7, 3],
+            [0, 4, 6],
+            [0, 6, 2],
+            [1, 3, 7],
+            [1, 7, 5],
+        ],
+        dtype=np.int32,
+    )
     return bestpick.Mesh(corners, faces)
 
 
@@ -109,8 +123,22 @@ def _relative(path, start):
         return str(path)
 
 
-def synthesize(part, out_dir, parts=13, candidates=3, seed=7, unit="m", bin=None, height=1.0,
-               sigma_translation=0.0, sigma_rotation=0.0, cache_dir=None, command=None, log=None, progress=None):
+def synthesize(
+    part,
+    out_dir,
+    parts=13,
+    candidates=3,
+    seed=7,
+    unit="m",
+    bin=None,
+    height=1.0,
+    sigma_translation=0.0,
+    sigma_rotation=0.0,
+    cache_dir=None,
+    command=None,
+    log=None,
+    progress=None,
+):
     """Drops `parts` copies of the part into the bin, renders the default stereo head's view and a depth sensor's,
     picks the `candidates` most visible parts, and writes left.png, right.png, depth.png, calib.yml and scene.json
     into `out_dir`. The same arguments give the same files. `progress`, a handler like that of
@@ -137,25 +165,51 @@ def synthesize(part, out_dir, parts=13, candidates=3, seed=7, unit="m", bin=None
     timings["simulate"] = time.perf_counter() - start
     say(f"simulate: {parts} parts dropped and at rest in {timings['simulate']:.1f} s")
 
-    synthesis = render_pile(mesh, pile.world_from_parts, out, _relative(part_path.resolve(), out.resolve()),
-                            candidates=candidates, seed=seed, unit=unit, bin=bin, height=height,
-                            sigma_translation=sigma_translation, sigma_rotation=sigma_rotation, generator={
-                                "command": command or "bestpick.synth.synthesize",
-                                "seed": int(seed),
-                                "parts": int(parts),
-                                "candidates": int(candidates),
-                                "camera_height": float(height),
-                                "pose_noise": {"sigma_translation": float(sigma_translation),
-                                               "sigma_rotation": float(sigma_rotation)},
-                                "versions": _versions(),
-                            }, log=say, progress=progress)
+    synthesis = render_pile(
+        mesh,
+        pile.world_from_parts,
+        out,
+        _relative(part_path.resolve(), out.resolve()),
+        candidates=candidates,
+        seed=seed,
+        unit=unit,
+        bin=bin,
+        height=height,
+        sigma_translation=sigma_translation,
+        sigma_rotation=sigma_rotation,
+        generator={
+            "command": command or "bestpick.synth.synthesize",
+            "seed": int(seed),
+            "parts": int(parts),
+            "candidates": int(candidates),
+            "camera_height": float(height),
+            "pose_noise": {"sigma_translation": float(sigma_translation), "sigma_rotation": float(sigma_rotation)},
+            "versions": _versions(),
+        },
+        log=say,
+        progress=progress,
+    )
     synthesis.timings = {**timings, **synthesis.timings}
     return synthesis
 
 
-def render_pile(mesh, world_from_parts, out, part_path, candidates, seed, unit="m", bin=None, height=1.0,
-                sigma_translation=0.0, sigma_rotation=0.0, depth_sensor=True, generator=None, log=None,
-                progress=None):
+def render_pile(
+    mesh,
+    world_from_parts,
+    out,
+    part_path,
+    candidates,
+    seed,
+    unit="m",
+    bin=None,
+    height=1.0,
+    sigma_translation=0.0,
+    sigma_rotation=0.0,
+    depth_sensor=True,
+    generator=None,
+    log=None,
+    progress=None,
+):
     """The scene of a pile already dropped, as :func:`synthesize` writes it: the default stereo head `height` above
     the bin's floor, the rendered active-stereo pair (and a depth sensor's map with `depth_sensor`), the
     `candidates` most visible parts (their poses noisy by the sigmas), and left.png, right.png (depth.png),
@@ -206,12 +260,22 @@ def render_pile(mesh, world_from_parts, out, part_path, candidates, seed, unit="
         bestpick.write_png(stereo["left"], str(outputs.path(out / "left.png")))
         bestpick.write_png(stereo["right"], str(outputs.path(out / "right.png")))
         if depth_sensor:
-            bestpick.write_png(bestpick.depth_to_counts(sensor, DEPTH_METRES_PER_COUNT),
-                               str(outputs.path(out / "depth.png")))
+            bestpick.write_png(
+                bestpick.depth_to_counts(sensor, DEPTH_METRES_PER_COUNT), str(outputs.path(out / "depth.png"))
+            )
         bestpick.save_stereo_calibration(camera, str(outputs.path(out / "calib.yml")))
         scene.save(str(outputs.path(out / "scene.json")))
     scene.directory = str(out)
     timings["write"] = time.perf_counter() - start
     say(f"write:    {len(chosen)} candidates, {5 if depth_sensor else 4} files in {timings['write']:.2f} s")
-    return Synthesis(scene, stereo["left"], stereo["right"], sensor, stereo["depth"], stereo["instance"],
-                     fractions, timings, render_scene)
+    return Synthesis(
+        scene,
+        stereo["left"],
+        stereo["right"],
+        sensor,
+        stereo["depth"],
+        stereo["instance"],
+        fractions,
+        timings,
+        render_scene,
+    )

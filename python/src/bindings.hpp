@@ -5,8 +5,8 @@
 #include <string>
 #include <vector>
 
-#include <Eigen/Geometry>
 #include <pybind11/pybind11.h>
+#include <Eigen/Geometry>
 
 #include "bestpick/mesh/part_model.hpp"
 #include "bestpick/picks/clear_picks.hpp"
@@ -25,8 +25,7 @@ int IntArgument(const pybind11::handle& value, const std::string& name, int lo, 
 Eigen::Isometry3d PoseArg(const Eigen::Matrix4d& matrix, const std::string& what);
 Eigen::Matrix4d MatrixOf(const Eigen::Isometry3d& pose);
 std::vector<Eigen::Matrix4d> Matrices(const std::vector<Eigen::Isometry3d>& poses);
-std::vector<Eigen::Isometry3d> PosesArg(const pybind11::object& poses, const std::string& what,
-                                        bool one_pose = true);
+std::vector<Eigen::Isometry3d> PosesArg(const pybind11::object& poses, const std::string& what, bool one_pose = true);
 
 /// A bestpick.Mesh or a bestpick.PartModel as a part model; nullopt for None.
 /// \throws InputError "part: expected a bestpick.Mesh or a bestpick.PartModel"
@@ -69,13 +68,13 @@ void DefineIo(pybind11::module_& m);
 void DefineCycle(pybind11::module_& m);
 void DefineSynth(pybind11::module_& m);
 
-void BindMeshShapes(pybind11::module_& m);    // extrusions, revolutions, example parts, solid preparation, resting poses
+void BindMeshShapes(pybind11::module_& m);  // extrusions, revolutions, example parts, solid preparation, resting poses
 void BindMeshSkeleton(pybind11::module_& m);  // the curve skeleton and the automatic wire-frame
 void BindPartModel(pybind11::module_& m);
-void BindGraspSet(pybind11::module_& m);          // grasp sets, their generation and evaluation
-void BindGenerateOptions(pybind11::module_& m);   // the grasp-generation parameters
-void BindFill(pybind11::module_& m);              // hole fill of disparity maps
-void BindBop(pybind11::module_& m);               // BOP datasets: ground truth, results CSV, the scene of a view
-void BindBurial(pybind11::module_& m);            // the burial of part instances in a pile model
+void BindGraspSet(pybind11::module_& m);         // grasp sets, their generation and evaluation
+void BindGenerateOptions(pybind11::module_& m);  // the grasp-generation parameters
+void BindFill(pybind11::module_& m);             // hole fill of disparity maps
+void BindBop(pybind11::module_& m);              // BOP datasets: ground truth, results CSV, the scene of a view
+void BindBurial(pybind11::module_& m);           // the burial of part instances in a pile model
 
 }  // namespace bestpick::python

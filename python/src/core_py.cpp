@@ -1,9 +1,9 @@
 #include <cstring>
 #include <limits>
 
-#include <pybind11/numpy.h>
 #include <pybind11/eigen.h>
 #include <pybind11/functional.h>
+#include <pybind11/numpy.h>
 #include <pybind11/stl.h>
 
 #include "bestpick/core/error.hpp"
@@ -155,8 +155,9 @@ void DefineCore(py::module_& m) {
       "None turns reports off.");
 
   m.def(
-      "set_num_threads", [](const py::object& n) { SetNumThreads(IntArgument(n, "n", std::numeric_limits<int>::min(), kMaxThreads)); }, py::arg("n"),
-        "Threads of the parallel loops (n <= 0: the default). Results do not depend on it.");
+      "set_num_threads",
+      [](const py::object& n) { SetNumThreads(IntArgument(n, "n", std::numeric_limits<int>::min(), kMaxThreads)); },
+      py::arg("n"), "Threads of the parallel loops (n <= 0: the default). Results do not depend on it.");
   m.def("get_num_threads", &GetNumThreads, "Threads the parallel loops use now.");
 
   m.def("unit_scale", &UnitScale, py::arg("unit"), "Metres per unit: 'm', 'cm', 'mm' or 'inch'.");
@@ -168,8 +169,7 @@ void DefineCore(py::module_& m) {
       "pose_from_json", [](const std::string& text) { return PoseFromJson(text, "pose").matrix(); }, py::arg("text"),
       "Parses '{\"position\": [x, y, z], \"quaternion\": [x, y, z, w]}' into a 4x4 float64 array.");
   m.def(
-      "pose_to_json",
-      [](const Eigen::Matrix4d& matrix) { return PoseToJson(PoseFromMatrix(matrix, "matrix")); },
+      "pose_to_json", [](const Eigen::Matrix4d& matrix) { return PoseToJson(PoseFromMatrix(matrix, "matrix")); },
       py::arg("matrix"), "The JSON text of a 4x4 pose (position and quaternion x, y, z, w).");
 }
 

@@ -37,11 +37,13 @@ void DefineCycle(py::module_& m) {
       .def_property_readonly(
           "pile", [](const BoundCycle& c) -> const pile::PileModel& { return c.result.pile; },
           py::return_value_policy::reference_internal)
-      .def_property_readonly("picks", [](const BoundCycle& c) { return Record<PicksTag>{PicksDict(c.result.picks)}; },
-                             "The dict plan_picks returns (candidate indices are the scene's candidate order).")
+      .def_property_readonly(
+          "picks", [](const BoundCycle& c) { return Record<PicksTag>{PicksDict(c.result.picks)}; },
+          "The dict plan_picks returns (candidate indices are the scene's candidate order).")
       .def_property_readonly("stages", [](const BoundCycle& c) { return StageList(c.result.stages); })
-      .def_property_readonly("notes", [](const BoundCycle& c) { return c.result.notes; },
-                             "Why the cycle found less than it could (e.g. a depth map without a valid pixel).")
+      .def_property_readonly(
+          "notes", [](const BoundCycle& c) { return c.result.notes; },
+          "Why the cycle found less than it could (e.g. a depth map without a valid pixel).")
       .def_property_readonly("grasps", [](const BoundCycle& c) { return c.grasps; })
       .def(
           "to_json",
@@ -51,8 +53,7 @@ void DefineCycle(py::module_& m) {
             return cycle::CycleToJson(c.result, c.options, grasps, grasps_path.value_or(c.grasps_path),
                                       StagesArg(extra_stages));
           },
-          py::arg("extra_stages") = std::vector<std::pair<std::string, double>>{},
-          py::arg("grasps_path") = py::none(),
+          py::arg("extra_stages") = std::vector<std::pair<std::string, double>>{}, py::arg("grasps_path") = py::none(),
           "The picks file's text (format bestpick.picks, version 1); extra_stages [(name, seconds)] are added to "
           "its timing; grasps_path is recorded (default: the grasp file run_cycle read, else empty).")
       .def(
@@ -123,12 +124,12 @@ void DefineCycle(py::module_& m) {
       py::arg("scene"), py::arg("grasps"), py::arg("gripper") = py::none(), py::arg("eta") = picks::PickOptions().eta,
       py::arg("clearance") = picks::PickOptions().clearance_levels, py::arg("margin") = py::none(),
       py::arg("approach_axis") = py::none(), py::arg("approach_half_angle") = picks::PickOptions().approach_half_angle,
-      py::arg("workspace") = py::none(), py::arg("pile_options") = pile::PileOptions(),
-      py::arg("part") = py::none(), py::arg("check_hashes") = true,
-      py::arg("pregrasp") = picks::PickOptions().pregrasp_distance, py::arg("scene_path") = py::none(),
-      py::arg("max_burial") = picks::PickOptions().max_burial,
+      py::arg("workspace") = py::none(), py::arg("pile_options") = pile::PileOptions(), py::arg("part") = py::none(),
+      py::arg("check_hashes") = true, py::arg("pregrasp") = picks::PickOptions().pregrasp_distance,
+      py::arg("scene_path") = py::none(), py::arg("max_burial") = picks::PickOptions().max_burial,
       py::arg("burial_tolerance") = picks::PickOptions().burial.tolerance,
-      "One online cycle (C++ RunCycle): reads the scene file (or takes a Scene), builds its pile model (SGBM on the stereo pair, else "
+      "One online cycle (C++ RunCycle): reads the scene file (or takes a Scene), builds its pile model (SGBM on the "
+      "stereo pair, else "
       "the depth map), sweeps grasps (a GraspSet or a grasp file's path) over its candidates with the options of "
       "plan_picks. gripper None: the default gripper; part: a Mesh or PartModel built once (default the scene's "
       "part file); scene_path: what picks.json records as the scene (default the file's path, '' for a Scene). "

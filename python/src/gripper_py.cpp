@@ -51,17 +51,20 @@ void DefineGripper(py::module_& m) {
              if (flange_from_tcp) p.flange_from_tcp = PoseArg(*flange_from_tcp, "flange_from_tcp");
              return Gripper::Parallel(p);
            }),
-           py::kw_only(), py::arg("name") = gripper::ParallelGripperParams().name, py::arg("opening") = gripper::ParallelGripperParams().opening,
+           py::kw_only(), py::arg("name") = gripper::ParallelGripperParams().name,
+           py::arg("opening") = gripper::ParallelGripperParams().opening,
            py::arg("finger_thickness") = gripper::ParallelGripperParams().finger_thickness,
-           py::arg("finger_width") = gripper::ParallelGripperParams().finger_width, py::arg("finger_length") = gripper::ParallelGripperParams().finger_length,
+           py::arg("finger_width") = gripper::ParallelGripperParams().finger_width,
+           py::arg("finger_length") = gripper::ParallelGripperParams().finger_length,
            py::arg("tip") = gripper::ParallelGripperParams().tip,
            py::arg("palm_size") = gripper::ParallelGripperParams().palm_size, py::arg("flange_from_tcp") = py::none(),
            "A parametric gripper; dimensions in metres; flange_from_tcp (4x4, optional) is the pose of the TCP "
            "(frame g) in the robot's flange frame. Raises InputError on a dimension that is not > 0.")
       .def_static("default", &Gripper::Default, "The default gripper (80 mm opening), sized for the demo con-rod.")
       .def_static("load", &io::LoadGripper, py::arg("path"), "Reads a gripper JSON file (format bestpick.gripper).")
-      .def("save", [](const Gripper& g, const std::string& path) { io::SaveGripper(g, path); }, py::arg("path"),
-           "Writes the gripper JSON file atomically.")
+      .def(
+          "save", [](const Gripper& g, const std::string& path) { io::SaveGripper(g, path); }, py::arg("path"),
+          "Writes the gripper JSON file atomically.")
       .def("to_json", &io::GripperToJson, "The gripper file's JSON text.")
       .def_property_readonly("name", &Gripper::name)
       .def_property_readonly("opening", &Gripper::opening, "Full opening w [m].")

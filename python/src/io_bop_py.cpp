@@ -67,9 +67,9 @@ void BindBop(py::module_& m) {
         request.top = top;
         return io::SceneFromBop(request);
       },
-      py::arg("dataset"), py::arg("scene"), py::arg("view"), py::arg("obj_id"), py::arg("part"),
-      py::arg("sensor") = "", py::arg("unit") = "mm", py::arg("estimates") = py::none(),
-      py::arg("min_score") = py::none(), py::arg("min_visible") = io::kDefaultMinVisible, py::arg("top") = 0,
+      py::arg("dataset"), py::arg("scene"), py::arg("view"), py::arg("obj_id"), py::arg("part"), py::arg("sensor") = "",
+      py::arg("unit") = "mm", py::arg("estimates") = py::none(), py::arg("min_score") = py::none(),
+      py::arg("min_visible") = io::kDefaultMinVisible, py::arg("top") = 0,
       "The Scene of one view of a BOP dataset (the split folder `dataset`, e.g. ipd/test): camera, depth map and "
       "colour image by BOP's layout (sensor: the suffix of a multi-sensor dataset, 'photoneo' for "
       "scene_camera_photoneo.json, depth_photoneo/), and as candidates the estimates of obj_id in a results CSV "

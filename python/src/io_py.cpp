@@ -144,9 +144,8 @@ void DefineIo(py::module_& m) {
       },
       py::arg("picks"), py::arg("scene"), py::arg("grasps"), py::arg("stages"), py::arg("scene_path") = "",
       py::arg("grasps_path") = "", py::arg("eta") = picks::PickOptions().eta,
-      py::arg("clearance") = picks::PickOptions().clearance_levels,
-      py::arg("margin") = py::none(), py::arg("gripper") = py::none(),
-      py::arg("max_burial") = picks::PickOptions().max_burial,
+      py::arg("clearance") = picks::PickOptions().clearance_levels, py::arg("margin") = py::none(),
+      py::arg("gripper") = py::none(), py::arg("max_burial") = picks::PickOptions().max_burial,
       py::arg("burial_tolerance") = picks::PickOptions().burial.tolerance,
       "The picks file's text for plan_picks' dict on a scene's candidates (the C++ writer CycleResult.save uses); "
       "the options given are recorded as the sweep's.");

@@ -37,14 +37,16 @@ void BindPartModel(py::module_& m) {
       .def_property_readonly("solid", &PartModel::solid,
                              "The solid for feasibility, containment and the centre of mass.")
       .def_property_readonly("is_closed", &PartModel::is_closed, "Whether the mesh was a solid as given.")
-      .def_property_readonly("preparation", [](const PartModel& p) { return p.prepared().actions; },
-                             "What was done to make the solid (empty when nothing).")
+      .def_property_readonly(
+          "preparation", [](const PartModel& p) { return p.prepared().actions; },
+          "What was done to make the solid (empty when nothing).")
       .def_property_readonly("center_of_mass", &PartModel::center_of_mass)
       .def_property_readonly("rho", &PartModel::rho, "The largest distance of the surface from the centre of mass.")
-      .def("__repr__", [](const PartModel& p) {
-        return "PartModel(" + std::to_string(p.mesh().num_faces()) + " triangles, " +
-               (p.is_closed() ? std::string("closed") : p.prepared().Summary()) + ", " + p.content_hash() + ")";
-      })
+      .def("__repr__",
+           [](const PartModel& p) {
+             return "PartModel(" + std::to_string(p.mesh().num_faces()) + " triangles, " +
+                    (p.is_closed() ? std::string("closed") : p.prepared().Summary()) + ", " + p.content_hash() + ")";
+           })
       .def(
           "collides",
           [](const PartModel& part, const Eigen::Vector3d& size, const Eigen::Matrix4d& part_from_box) {

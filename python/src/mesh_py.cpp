@@ -60,9 +60,8 @@ void DefineMesh(py::module_& m) {
                           "A mesh's topology: closed, oriented, solid, edge and face counts, signed volume, summary.");
   py::class_<TriangleMesh>(m, "Mesh",
                            "A triangle mesh: float64 vertices (N x 3, metres) and int32 faces (M x 3), immutable.")
-      .def(py::init([](const mesh::Vertices& vertices, const mesh::Faces& faces) {
-             return TriangleMesh(vertices, faces);
-           }),
+      .def(py::init(
+               [](const mesh::Vertices& vertices, const mesh::Faces& faces) { return TriangleMesh(vertices, faces); }),
            py::arg("vertices"), py::arg("faces"),
            "A mesh from arrays (copied). Raises InputError on a non-finite vertex or an index out of range.")
       .def_static(
@@ -141,7 +140,8 @@ void DefineMesh(py::module_& m) {
           "(repaired mesh, summary of what was done): weld, remove degenerate and duplicate faces, orient, stitch, "
           "fill holes of at most max_hole_edges edges (CGAL).")
       .def(
-          "transformed", [](const TriangleMesh& mesh, const Eigen::Matrix4d& pose) {
+          "transformed",
+          [](const TriangleMesh& mesh, const Eigen::Matrix4d& pose) {
             return mesh.Transformed(PoseFromMatrix(pose, "pose"));
           },
           py::arg("pose"), "The mesh with every vertex mapped by the 4x4 pose.")
@@ -157,13 +157,15 @@ void DefineMesh(py::module_& m) {
                throw InputError("Wireframe: a and b must have the same number of rows, got " +
                                 std::to_string(a.rows()) + " and " + std::to_string(b.rows()));
              std::vector<mesh::Segment> segments;
-             for (Eigen::Index i = 0; i < a.rows(); ++i) segments.push_back({a.row(i).transpose(), b.row(i).transpose()});
+             for (Eigen::Index i = 0; i < a.rows(); ++i)
+               segments.push_back({a.row(i).transpose(), b.row(i).transpose()});
              return mesh::Wireframe(std::move(segments));
            }),
            py::arg("a"), py::arg("b"), "Segments from the N x 3 arrays of start points a and end points b.")
       .def_static("load", &io::LoadWireframe, py::arg("path"), "Reads a wire-frame JSON file.")
-      .def("save", [](const mesh::Wireframe& w, const std::string& path) { io::SaveWireframe(w, path); },
-           py::arg("path"), "Writes the wire-frame JSON file atomically.")
+      .def(
+          "save", [](const mesh::Wireframe& w, const std::string& path) { io::SaveWireframe(w, path); },
+          py::arg("path"), "Writes the wire-frame JSON file atomically.")
       .def_property_readonly(
           "a",
           [](const mesh::Wireframe& w) {

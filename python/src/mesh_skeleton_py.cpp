@@ -19,8 +19,7 @@ void BindMeshSkeleton(py::module_& m) {
         return mesh::ComputeSkeleton(mesh, options);
       },
       py::arg("mesh"), py::arg("segments") = mesh::SkeletonOptions().segments,
-      py::arg("spur_ratio") = mesh::SkeletonOptions().spur_ratio,
-      py::call_guard<py::gil_scoped_release>(),
+      py::arg("spur_ratio") = mesh::SkeletonOptions().spur_ratio, py::call_guard<py::gil_scoped_release>(),
       "A Wireframe of about `segments` straight segments [m] along the mean curvature flow skeleton of a closed "
       "mesh (CGAL), deterministic. Dead-end branches shorter than spur_ratio x the local radius are dropped as noise. "
       "Raises InputError for segments < 1 or a mesh that is open, not consistently oriented, non-manifold or has "

@@ -69,7 +69,8 @@ void BindFill(py::module_& m) {
       "border is set to b_init, valid pixels are kept, invalid_mask (bool or uint8, nonzero = invalid, same shape) "
       "marks the holes, which become the harmonic interpolation of their rim. method 'fast' (default) solves the "
       "fixed point to 1e-4 of the data's range (multigrid-preconditioned CG); 'paper' runs the literal damped Jacobi "
-      "sweep ``D' = D + dx (avg4 - D)`` until ``max |avg4 - D| <= thres_stop``, which on large holes stops far from the "
+      "sweep ``D' = D + dx (avg4 - D)`` until ``max |avg4 - D| <= thres_stop``, which on large holes stops far from "
+      "the "
       "fixed point. Returns a float32 h x w array. Raises InputError on an empty map, mismatched shapes, a "
       "non-finite b_init or valid pixel, dx outside (0, 1), thres_stop <= 0.");
 }

@@ -11,8 +11,8 @@
 #include "bestpick/perception/disparity.hpp"
 #include "bestpick/perception/disparity_refine.hpp"
 #include "bestpick/perception/downsample.hpp"
-#include "bestpick/perception/stereo_pyramid.hpp"
 #include "bestpick/perception/image.hpp"
+#include "bestpick/perception/stereo_pyramid.hpp"
 #include "bindings.hpp"
 
 namespace py = pybind11;
@@ -32,8 +32,9 @@ void DefinePerception(py::module_& m) {
              c.Validate();
              return c;
            }),
-           py::arg("width") = PinholeCamera().width, py::arg("height") = PinholeCamera().height, py::arg("fx") = PinholeCamera().fx,
-           py::arg("fy") = PinholeCamera().fy, py::arg("cx") = PinholeCamera().cx, py::arg("cy") = PinholeCamera().cy)
+           py::arg("width") = PinholeCamera().width, py::arg("height") = PinholeCamera().height,
+           py::arg("fx") = PinholeCamera().fx, py::arg("fy") = PinholeCamera().fy, py::arg("cx") = PinholeCamera().cx,
+           py::arg("cy") = PinholeCamera().cy)
       .def_static("from_K", &PinholeCamera::FromK, py::arg("K"), py::arg("width"), py::arg("height"),
                   py::arg("what") = "camera")
       .def_readwrite("width", &PinholeCamera::width)
@@ -79,8 +80,8 @@ void DefinePerception(py::module_& m) {
       .def_property_readonly("Q", &StereoCamera::ReprojectionQ, "OpenCV's 4x4 reprojection matrix.");
 
   py::class_<SgbmParameters> sgbm(m, "SgbmParameters",
-                                   "OpenCV StereoSGBM parameters (p1 = p2 = 0: OpenCV's suggested 8 and 32 x "
-                                   "block_size^2); SgbmParameters(block_size=7) overrides the defaults.");
+                                  "OpenCV StereoSGBM parameters (p1 = p2 = 0: OpenCV's suggested 8 and 32 x "
+                                  "block_size^2); SgbmParameters(block_size=7) overrides the defaults.");
   sgbm.def(py::init([](const py::kwargs& keywords) {
     SgbmParameters p;  // the C++ defaults
     for (const auto& [key, value] : keywords) {
@@ -117,7 +118,8 @@ void DefinePerception(py::module_& m) {
         "min_disparity - 1.");
 
   m.def("pyramid_level", &perception::PyramidLevel, py::arg("image"), py::arg("level"),
-        py::call_guard<py::gil_scoped_release>(), "The grey image `level` levels down the Gaussian pyramid (cv::pyrDown).");
+        py::call_guard<py::gil_scoped_release>(),
+        "The grey image `level` levels down the Gaussian pyramid (cv::pyrDown).");
   m.def("pyramid_camera", &perception::PyramidCamera, py::arg("camera"), py::arg("level"),
         "The pinhole camera of that pyramid level (pixel i is pixel 2i of the level above).");
   m.def("sgbm_at_level", &perception::SgbmAtLevel, py::arg("parameters"), py::arg("level"),
@@ -127,17 +129,19 @@ void DefinePerception(py::module_& m) {
         "The full-resolution disparity of the pair from `coarse`, its disparity on pyramid level `level` "
         "(pyramid_level's images, sgbm_at_level's parameters): each pixel searched again within the band its "
         "coarse neighbourhood allows, with SGBM's cost and checks (parameters: the full resolution's).");
-  m.def("downsample_depth",
-        [](const perception::ImageF& depth, int factor) { return perception::DownsampleDepth(depth, factor); },
-        py::arg("depth"), py::arg("factor"), py::call_guard<py::gil_scoped_release>(),
-        "Block median of the valid depths (> 0) of each factor x factor block, 0 where under half are valid.");
-  m.def("downsample_for_cell",
-        [](double fx, double typical_depth, int width, int height, double cell_size) {
-          return perception::DownsampleForCell(fx, typical_depth, cell_size, width, height);
-        },
-        py::arg("fx"), py::arg("typical_depth"), py::arg("width"), py::arg("height"),
-        py::arg("cell_size") = perception::kDefaultCellSize,
-        "The grid step whose cell covers about cell_size metres at typical_depth.");
+  m.def(
+      "downsample_depth",
+      [](const perception::ImageF& depth, int factor) { return perception::DownsampleDepth(depth, factor); },
+      py::arg("depth"), py::arg("factor"), py::call_guard<py::gil_scoped_release>(),
+      "Block median of the valid depths (> 0) of each factor x factor block, 0 where under half are valid.");
+  m.def(
+      "downsample_for_cell",
+      [](double fx, double typical_depth, int width, int height, double cell_size) {
+        return perception::DownsampleForCell(fx, typical_depth, cell_size, width, height);
+      },
+      py::arg("fx"), py::arg("typical_depth"), py::arg("width"), py::arg("height"),
+      py::arg("cell_size") = perception::kDefaultCellSize,
+      "The grid step whose cell covers about cell_size metres at typical_depth.");
 
   BindFill(m);
 }

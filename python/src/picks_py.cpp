@@ -95,8 +95,8 @@ pile::StageTimes StagesArg(const std::vector<std::pair<std::string, double>>& st
 
 // The dict of plan_picks back as the C++ result, for the one picks.json writer.
 picks::PickResult PickResultArg(const py::object& picks) {
-  const py::dict d = py::isinstance<Record<PicksTag>>(picks) ? picks.cast<const Record<PicksTag>&>().fields
-                                                             : picks.cast<py::dict>();
+  const py::dict d =
+      py::isinstance<Record<PicksTag>>(picks) ? picks.cast<const Record<PicksTag>&>().fields : picks.cast<py::dict>();
   const auto column = [&](const char* key) { return d[key].cast<std::vector<double>>(); };
   const std::vector<double> Q = column("Q"), q = column("q"), r = column("r");
   const auto candidate = d["candidate"].cast<std::vector<int>>(), grasp = d["grasp"].cast<std::vector<int>>(),

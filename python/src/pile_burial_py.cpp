@@ -25,8 +25,7 @@ void BindBurial(py::module_& m) {
                         "they cannot be judged), silhouette, measured, covered (grid pixels).");
   m.def(
       "measure_burial",
-      [](const pile::PileModel& pile, const py::object& camera_from_parts, const py::object& part,
-         double tolerance) {
+      [](const pile::PileModel& pile, const py::object& camera_from_parts, const py::object& part, double tolerance) {
         pile::BurialOptions options;
         options.tolerance = tolerance;
         options.Validate();
@@ -63,7 +62,8 @@ void BindBurial(py::module_& m) {
       py::arg("tolerance") = pile::BurialOptions().tolerance,
       "The burial of part (a Mesh or PartModel; None: the pile model's) at each pose of camera_from_parts (a 4x4 "
       "pose or N x 4 x 4; None: the model's instances): the part is ray-cast through every pixel of the model's "
-      "grid, and a pixel of its silhouette is covered when the measured depth there lies more than tolerance [m] nearer the camera than the "
+      "grid, and a pixel of its silhouette is covered when the measured depth there lies more than tolerance [m] "
+      "nearer the camera than the "
       "part. burial = covered / measured pixels (pixels without a measurement are left out; unmeasured = their "
       "share of the silhouette). Raises bestpick.Error for a model without a surface (from_parts).");
 }

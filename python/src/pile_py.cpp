@@ -19,13 +19,13 @@ namespace py = pybind11;
 
 namespace bestpick::python {
 
-using pile::Bin;
+using io::SceneDescription;
 using mesh::PartModel;
+using perception::PinholeCamera;
+using perception::StereoCamera;
+using pile::Bin;
 using pile::PileModel;
 using pile::PileOptions;
-using perception::PinholeCamera;
-using io::SceneDescription;
-using perception::StereoCamera;
 
 py::list StageList(const pile::StageTimes& times) {
   py::list out;
@@ -38,14 +38,14 @@ void DefinePile(py::module_& m) {
                   "A bin: floor slab and four walls. Bin frame: origin at the centre of the inner floor, z up.")
       .def(py::init([](double inner_x, double inner_y, double wall_height, double wall_thickness,
                        double floor_thickness, const Eigen::Matrix4d& world_from_bin) {
-             Bin b{inner_x, inner_y, wall_height, wall_thickness, floor_thickness,
-                   PoseArg(world_from_bin, "world_from_bin")};
+             Bin b{inner_x,        inner_y,         wall_height,
+                   wall_thickness, floor_thickness, PoseArg(world_from_bin, "world_from_bin")};
              b.Validate();
              return b;
            }),
-           py::arg("inner_x") = Bin().inner_x, py::arg("inner_y") = Bin().inner_y, py::arg("wall_height") = Bin().wall_height,
-           py::arg("wall_thickness") = Bin().wall_thickness, py::arg("floor_thickness") = Bin().floor_thickness,
-           py::arg("world_from_bin") = Eigen::Matrix4d::Identity())
+           py::arg("inner_x") = Bin().inner_x, py::arg("inner_y") = Bin().inner_y,
+           py::arg("wall_height") = Bin().wall_height, py::arg("wall_thickness") = Bin().wall_thickness,
+           py::arg("floor_thickness") = Bin().floor_thickness, py::arg("world_from_bin") = Eigen::Matrix4d::Identity())
       .def_readwrite("inner_x", &Bin::inner_x)
       .def_readwrite("inner_y", &Bin::inner_y)
       .def_readwrite("wall_height", &Bin::wall_height)
@@ -74,9 +74,8 @@ void DefinePile(py::module_& m) {
   py::class_<PileOptions>(m, "PileOptions",
                           "Parameters of the pile model's stages (Procedure 2); the README lists the defaults.")
       .def(py::init([](int downsample, double b_init_depth, const std::string& fill_method, int smoothing_iterations,
-                       double smoothing_jump, int speckle_size, double speckle_range, int median_radius,
-                       double mad_k, double mad_floor, bool use_bin, double cell_size, int stereo_level,
-                       bool stereo_refine) {
+                       double smoothing_jump, int speckle_size, double speckle_range, int median_radius, double mad_k,
+                       double mad_floor, bool use_bin, double cell_size, int stereo_level, bool stereo_refine) {
              PileOptions o;
              o.downsample = downsample;
              o.cell_size = cell_size;
@@ -109,8 +108,7 @@ void DefinePile(py::module_& m) {
            py::arg("median_radius") = PileOptions().outliers.median_radius,
            py::arg("mad_k") = PileOptions().outliers.mad_k, py::arg("mad_floor") = PileOptions().outliers.mad_floor,
            py::arg("use_bin") = true, py::arg("cell_size") = PileOptions().cell_size,
-           py::arg("stereo_level") = PileOptions().stereo_level,
-           py::arg("stereo_refine") = PileOptions().stereo_refine)
+           py::arg("stereo_level") = PileOptions().stereo_level, py::arg("stereo_refine") = PileOptions().stereo_refine)
       .def_readwrite("downsample", &PileOptions::downsample, "grid step in pixels; 0 = automatic (cell_size)")
       .def_readwrite("cell_size", &PileOptions::cell_size, "metres: the cell the automatic step aims at")
       .def_readwrite("stereo_level", &PileOptions::stereo_level,
@@ -142,8 +140,8 @@ void DefinePile(py::module_& m) {
              const PileOptions& options) {
             if (depth.size() == 0) throw InputError("PileModel.from_depth: the depth map is empty");
             StereoCamera camera;
-            camera.intrinsics = PinholeCamera::FromK(K, static_cast<int>(depth.cols()),
-                                                     static_cast<int>(depth.rows()), "K");
+            camera.intrinsics =
+                PinholeCamera::FromK(K, static_cast<int>(depth.cols()), static_cast<int>(depth.rows()), "K");
             camera.world_from_left = PoseArg(world_from_camera, "world_from_camera");
             const auto poses = PosesArg(candidates, "candidates");
             const std::optional<PartModel> model = PartArg(part);
@@ -162,14 +160,14 @@ void DefinePile(py::module_& m) {
              const Eigen::Matrix4d& world_from_camera, const PileOptions& options) {
             if (counts.size() == 0) throw InputError("PileModel.from_depth_counts: the depth map is empty");
             StereoCamera camera;
-            camera.intrinsics = PinholeCamera::FromK(K, static_cast<int>(counts.cols()),
-                                                     static_cast<int>(counts.rows()), "K");
+            camera.intrinsics =
+                PinholeCamera::FromK(K, static_cast<int>(counts.cols()), static_cast<int>(counts.rows()), "K");
             camera.world_from_left = PoseArg(world_from_camera, "world_from_camera");
             const auto poses = PosesArg(candidates, "candidates");
             const std::optional<PartModel> model = PartArg(part);
             py::gil_scoped_release release;
-            return PileModel::FromDepthCounts(counts, metres_per_count, camera, poses, model ? &*model : nullptr,
-                                              bin, options);
+            return PileModel::FromDepthCounts(counts, metres_per_count, camera, poses, model ? &*model : nullptr, bin,
+                                              options);
           },
           py::arg("counts"), py::arg("metres_per_count"), py::arg("K"), py::arg("candidates") = py::none(),
           py::arg("part") = py::none(), py::arg("bin") = py::none(),
@@ -208,8 +206,9 @@ void DefinePile(py::module_& m) {
           "with plan_picks(..., candidates=[...]).")
       .def("mesh", &PileModel::Mesh, "Surface, part instances and bin as one mesh, camera frame (for a viewer).")
       .def("surface_mesh", [](const PileModel& p) { return p.surface().Mesh(); })
-      .def_property_readonly("surface_depth", [](const PileModel& p) { return p.surface().depth(); },
-                             "The surface's depth grid [m] (down-sampled).")
+      .def_property_readonly(
+          "surface_depth", [](const PileModel& p) { return p.surface().depth(); },
+          "The surface's depth grid [m] (down-sampled).")
       .def_property_readonly("has_measurement", &PileModel::has_measurement,
                              "False when the map had no valid pixel: the whole view then counts as occupied.")
       .def_property_readonly("measured_depth", &PileModel::measured_depth,
@@ -218,23 +217,23 @@ void DefinePile(py::module_& m) {
       .def_property_readonly("num_instances", &PileModel::num_instances)
       .def_property_readonly("has_surface", &PileModel::has_surface,
                              "False for a model made by from_parts (surface_* then raise bestpick.Error).")
-      .def_property_readonly("camera_from_parts",
-                             [](const PileModel& p) {
-                               const auto& poses = p.camera_from_parts();
-                               py::array_t<double> out({static_cast<py::ssize_t>(poses.size()), py::ssize_t{4},
-                                                        py::ssize_t{4}});
-                               for (size_t i = 0; i < poses.size(); ++i) {
-                                 for (int a = 0; a < 4; ++a) {
-                                   for (int b = 0; b < 4; ++b) out.mutable_at(i, a, b) = poses[i].matrix()(a, b);
-                                 }
-                               }
-                               return out;
-                             },
-                             "The instances' poses (N x 4 x 4) in the model's frame.")
+      .def_property_readonly(
+          "camera_from_parts",
+          [](const PileModel& p) {
+            const auto& poses = p.camera_from_parts();
+            py::array_t<double> out({static_cast<py::ssize_t>(poses.size()), py::ssize_t{4}, py::ssize_t{4}});
+            for (size_t i = 0; i < poses.size(); ++i) {
+              for (int a = 0; a < 4; ++a) {
+                for (int b = 0; b < 4; ++b) out.mutable_at(i, a, b) = poses[i].matrix()(a, b);
+              }
+            }
+            return out;
+          },
+          "The instances' poses (N x 4 x 4) in the model's frame.")
       .def_property_readonly("has_bin", &PileModel::has_bin)
       .def_property_readonly("filled_fraction", &PileModel::filled_fraction)
-      .def_property_readonly("stage_times", [](const PileModel& p) { return StageList(p.stage_times()); },
-                             "[(stage, seconds)] in order.")
+      .def_property_readonly(
+          "stage_times", [](const PileModel& p) { return StageList(p.stage_times()); }, "[(stage, seconds)] in order.")
       .def(
           "collides",
           [](const PileModel& pile, const Eigen::Vector3d& box_size, const py::object& poses) -> py::object {

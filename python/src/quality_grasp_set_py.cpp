@@ -88,8 +88,8 @@ py::dict AnalysisDict(const quality::GraspSetAnalysis& a) {
 
 void BindGraspSet(py::module_& m) {
   BindRecord<FunnelTag>(m, "Funnel", "The grasp funnel of Table 4.2: samples, feasible, stable, robust.");
-  BindRecord<GraspParametersTag>(m, "GraspParameters",
-                                 "What decided a grasp set: the recorded generation parameters and the derived values.");
+  BindRecord<GraspParametersTag>(
+      m, "GraspParameters", "What decided a grasp set: the recorded generation parameters and the derived values.");
   py::class_<GraspSet>(m, "GraspSet",
                        "A ranked set of evaluated grasps of one part with one gripper (best first), with numpy views "
                        "of its poses and qualities.")
@@ -111,12 +111,14 @@ void BindGraspSet(py::module_& m) {
             return out;
           },
           "n x 4 x 4 gripper poses in the part frame (pHg).")
-      .def_property_readonly("q", [](const GraspSet& s) { return Column(s, [](const auto& g) { return g.q; }); },
-                             "Epsilon qualities (−1: not force-closed).")
-      .def_property_readonly("r", [](const GraspSet& s) { return Column(s, [](const auto& g) { return g.r; }); },
-                             "Robustness values.")
-      .def_property_readonly("Q", [](const GraspSet& s) { return Column(s, [](const auto& g) { return g.Q; }); },
-                             "Overall qualities (−1: not robust).")
+      .def_property_readonly(
+          "q", [](const GraspSet& s) { return Column(s, [](const auto& g) { return g.q; }); },
+          "Epsilon qualities (−1: not force-closed).")
+      .def_property_readonly(
+          "r", [](const GraspSet& s) { return Column(s, [](const auto& g) { return g.r; }); }, "Robustness values.")
+      .def_property_readonly(
+          "Q", [](const GraspSet& s) { return Column(s, [](const auto& g) { return g.Q; }); },
+          "Overall qualities (−1: not robust).")
       .def_property_readonly(
           "robust",
           [](const GraspSet& s) {
@@ -125,7 +127,10 @@ void BindGraspSet(py::module_& m) {
           "Whether each grasp is robust (feasible, stable, all 26 stencil neighbours feasible and stable); a given "
           "grasp that is not has Q = −1 and keeps its q and r.")
       .def_property_readonly(
-          "feasible", [](const GraspSet& s) { return Column(s, [](const auto& g) { return g.feasible ? 1.0 : 0.0; }).attr("astype")("bool"); })
+          "feasible",
+          [](const GraspSet& s) {
+            return Column(s, [](const auto& g) { return g.feasible ? 1.0 : 0.0; }).attr("astype")("bool");
+          })
       .def_property_readonly(
           "grid",
           [](const GraspSet& s) {

@@ -125,8 +125,7 @@ void BindGenerateOptions(py::module_& m) {
       .def("__repr__", [](const GenerateOptions& o) {
         std::string text = "GenerateOptions(";
         for (const GenerateParameter& p : quality::GenerateParameters())
-          text += (text.back() == '(' ? "" : ", ") + p.name + "=" +
-                  py::repr(ToPython(p, p.Get(o))).cast<std::string>();
+          text += (text.back() == '(' ? "" : ", ") + p.name + "=" + py::repr(ToPython(p, p.Get(o))).cast<std::string>();
         return text + ")";
       });
 }

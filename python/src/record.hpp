@@ -21,7 +21,8 @@ inline std::string ShortRepr(const pybind11::handle& value) {
   namespace py = pybind11;
   if (py::hasattr(value, "shape") && py::hasattr(value, "dtype")) {
     std::string shape;
-    for (const py::handle& n : py::tuple(value.attr("shape"))) shape += (shape.empty() ? "" : " x ") + py::str(n).cast<std::string>();
+    for (const py::handle& n : py::tuple(value.attr("shape")))
+      shape += (shape.empty() ? "" : " x ") + py::str(n).cast<std::string>();
     return "array(" + (shape.empty() ? std::string("scalar") : shape) + ")";
   }
   if (py::isinstance<py::list>(value) || py::isinstance<py::dict>(value))
@@ -54,11 +55,13 @@ void BindRecord(pybind11::module_& m, const char* name, const char* doc) {
       .def("values", [](const R& r) { return r.fields.attr("values")(); })
       .def("items", [](const R& r) { return r.fields.attr("items")(); })
       .def(
-          "get", [](const R& r, const std::string& key, const py::object& fallback) {
+          "get",
+          [](const R& r, const std::string& key, const py::object& fallback) {
             return r.fields.contains(key) ? py::object(r.fields[key.c_str()]) : fallback;
           },
           py::arg("key"), py::arg("default") = py::none())
-      .def("to_dict", [](const R& r) { return py::dict(r.fields); }, "The fields as a dict (a copy).")
+      .def(
+          "to_dict", [](const R& r) { return py::dict(r.fields); }, "The fields as a dict (a copy).")
       .def("__dir__",
            [](const R& r) {
              py::list names;
@@ -69,8 +72,8 @@ void BindRecord(pybind11::module_& m, const char* name, const char* doc) {
         std::string text = type_name + "(";
         bool first = true;
         for (const auto& item : r.fields) {
-          text += (first ? "" : ", ") + py::str(item.first).cast<std::string>() + "=" +
-                  internal::ShortRepr(item.second);
+          text +=
+              (first ? "" : ", ") + py::str(item.first).cast<std::string>() + "=" + internal::ShortRepr(item.second);
           first = false;
         }
         return text + ")";

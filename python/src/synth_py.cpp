@@ -18,9 +18,9 @@ namespace py = pybind11;
 
 namespace bestpick::python {
 
+using perception::StereoCamera;
 using synth::DepthSensorOptions;
 using synth::RenderScene;
-using perception::StereoCamera;
 using synth::StereoRenderOptions;
 
 namespace {
@@ -51,8 +51,8 @@ Options OptionsArg(const py::kwargs& kwargs, const std::vector<std::string>& fie
   return py::type::of<Options>()(**kwargs).template cast<Options>();
 }
 
-const std::vector<std::string> kStereoFields = {"supersampling", "speckle_size", "pattern_seed", "noise_seed",
-                                                "albedo",        "projector_power", "ambient", "noise_sigma"};
+const std::vector<std::string> kStereoFields = {"supersampling", "speckle_size",    "pattern_seed", "noise_seed",
+                                                "albedo",        "projector_power", "ambient",      "noise_sigma"};
 const std::vector<std::string> kSensorFields = {"max_incidence",      "edge_jump", "edge_dilation",
                                                 "projector_baseline", "sigma_1m",  "noise_seed"};
 
@@ -79,7 +79,8 @@ void DefineSynth(py::module_& m) {
       .def_static(
           "from_parts",
           [](const mesh::TriangleMesh& part, const py::object& world_from_parts, const pile::Bin* bin) {
-            const std::vector<Eigen::Isometry3d> poses = PosesArg(world_from_parts, "world_from_parts", /*one_pose=*/false);
+            const std::vector<Eigen::Isometry3d> poses =
+                PosesArg(world_from_parts, "world_from_parts", /*one_pose=*/false);
             py::gil_scoped_release release;
             return RenderScene::FromParts(part, poses, bin);
           },
@@ -118,15 +119,18 @@ void DefineSynth(py::module_& m) {
                                   "between the cameras, Lambertian shading, projector shadows, sensor noise).")
       .def(py::init([](int supersampling, double speckle_size, std::uint64_t pattern_seed, std::uint64_t noise_seed,
                        double albedo, double projector_power, double ambient, double noise_sigma) {
-             StereoRenderOptions o{supersampling, speckle_size, pattern_seed, noise_seed,
-                                   albedo,        projector_power, ambient, noise_sigma};
+             StereoRenderOptions o{supersampling, speckle_size,    pattern_seed, noise_seed,
+                                   albedo,        projector_power, ambient,      noise_sigma};
              o.Validate();
              return o;
            }),
-           py::arg("supersampling") = StereoRenderOptions().supersampling, py::arg("speckle_size") = StereoRenderOptions().speckle_size,
-           py::arg("pattern_seed") = StereoRenderOptions().pattern_seed, py::arg("noise_seed") = StereoRenderOptions().noise_seed,
-           py::arg("albedo") = StereoRenderOptions().albedo, py::arg("projector_power") = StereoRenderOptions().projector_power,
-           py::arg("ambient") = StereoRenderOptions().ambient, py::arg("noise_sigma") = StereoRenderOptions().noise_sigma)
+           py::arg("supersampling") = StereoRenderOptions().supersampling,
+           py::arg("speckle_size") = StereoRenderOptions().speckle_size,
+           py::arg("pattern_seed") = StereoRenderOptions().pattern_seed,
+           py::arg("noise_seed") = StereoRenderOptions().noise_seed, py::arg("albedo") = StereoRenderOptions().albedo,
+           py::arg("projector_power") = StereoRenderOptions().projector_power,
+           py::arg("ambient") = StereoRenderOptions().ambient,
+           py::arg("noise_sigma") = StereoRenderOptions().noise_sigma)
       .def_readwrite("supersampling", &StereoRenderOptions::supersampling)
       .def_readwrite("speckle_size", &StereoRenderOptions::speckle_size)
       .def_readwrite("pattern_seed", &StereoRenderOptions::pattern_seed)
@@ -140,8 +144,8 @@ void DefineSynth(py::module_& m) {
         s.precision(17);
         s << "StereoRenderOptions(supersampling=" << o.supersampling << ", speckle_size=" << o.speckle_size
           << ", pattern_seed=" << o.pattern_seed << ", noise_seed=" << o.noise_seed << ", albedo=" << o.albedo
-          << ", projector_power=" << o.projector_power << ", ambient=" << o.ambient
-          << ", noise_sigma=" << o.noise_sigma << ")";
+          << ", projector_power=" << o.projector_power << ", ambient=" << o.ambient << ", noise_sigma=" << o.noise_sigma
+          << ")";
         return s.str();
       });
 
@@ -155,8 +159,10 @@ void DefineSynth(py::module_& m) {
              o.Validate();
              return o;
            }),
-           py::arg("max_incidence") = DepthSensorOptions().max_incidence, py::arg("edge_jump") = DepthSensorOptions().edge_jump,
-           py::arg("edge_dilation") = DepthSensorOptions().edge_dilation, py::arg("projector_baseline") = DepthSensorOptions().projector_baseline,
+           py::arg("max_incidence") = DepthSensorOptions().max_incidence,
+           py::arg("edge_jump") = DepthSensorOptions().edge_jump,
+           py::arg("edge_dilation") = DepthSensorOptions().edge_dilation,
+           py::arg("projector_baseline") = DepthSensorOptions().projector_baseline,
            py::arg("sigma_1m") = DepthSensorOptions().sigma_1m, py::arg("noise_seed") = DepthSensorOptions().noise_seed)
       .def_readwrite("max_incidence", &DepthSensorOptions::max_incidence)
       .def_readwrite("edge_jump", &DepthSensorOptions::edge_jump)

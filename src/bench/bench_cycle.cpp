@@ -10,8 +10,8 @@
 #include <string>
 
 #include "bench.hpp"
-#include "demo_picks_data.hpp"
 #include "bestpick/cycle/run_cycle.hpp"
+#include "demo_picks_data.hpp"
 
 namespace bestpick::bench {
 namespace {
@@ -27,7 +27,8 @@ void BenchCycle(const BenchOptions& options) {
   const std::string out = (std::filesystem::temp_directory_path() / "bestpick-bench-picks.json").string();
 
   double baseline = 0;
-  for (const auto surface : {pile::PileOptions::SurfaceCollision::kFcl, pile::PileOptions::SurfaceCollision::kHeightField}) {
+  for (const auto surface :
+       {pile::PileOptions::SurfaceCollision::kFcl, pile::PileOptions::SurfaceCollision::kHeightField}) {
     cycle::CycleOptions cycle_options;
     cycle_options.pile.surface_collision = surface;
     pile::StageTimes stages;
@@ -46,10 +47,12 @@ void BenchCycle(const BenchOptions& options) {
         options.quick ? 2 : 9);
     if (surface == pile::PileOptions::SurfaceCollision::kFcl) {
       baseline = seconds;
-      PrintRow("cycle with FCL's tree of the surface (the baseline)", seconds, Format("%.0f clear picks", static_cast<double>(num_picks)));
+      PrintRow("cycle with FCL's tree of the surface (the baseline)", seconds,
+               Format("%.0f clear picks", static_cast<double>(num_picks)));
     } else {
       PrintRow("cycle: demo pile's stereo pair -> picks.json (height field)", seconds,
-               Format("%.0f clear picks; %.2fx the FCL cycle; target < 200 ms", static_cast<double>(num_picks), baseline / seconds));
+               Format("%.0f clear picks; %.2fx the FCL cycle; target < 200 ms", static_cast<double>(num_picks),
+                      baseline / seconds));
     }
     for (const auto& [stage, time] : stages) PrintRow("  " + stage, time);
   }

@@ -161,8 +161,8 @@ void BenchFill(const BenchOptions& options) {
   const Mask big_holes = BlobHoles(1544, 2064, 0.40, 4);
   const double rss_before = PeakRssMb();
   FillResult big_result;
-  const double t_big = MedianSeconds([&] { big_result = FillInvalid(big, big_holes, kBInit, fast); },
-                                     options.quick ? 1 : 3);
+  const double t_big =
+      MedianSeconds([&] { big_result = FillInvalid(big, big_holes, kBInit, fast); }, options.quick ? 1 : 3);
   PrintRow("fill 2064 x 1544, 40 % blobs: fast", t_big,
            Format("%.0f iterations, error bound %.2g px, peak RSS +%.0f MB", big_result.iterations,
                   big_result.error_bound, PeakRssMb() - rss_before));

@@ -85,10 +85,10 @@ void BenchGrasp(const BenchOptions& options) {
   // con-rod and on the finer hex nut; the pieces must agree exactly.
   const mesh::TriangleMesh nut = mesh::LoadMesh(options.test_data_dir + "/hexnut_tn06_mm.obj", "mm");
   const mesh::Wireframe nut_axis({{Eigen::Vector3d(-0.01, 0, 0), Eigen::Vector3d(0.01, 0, 0)}});
-  for (const auto& [label, mesh, wire] : {std::tuple<std::string, const mesh::TriangleMesh&, const mesh::Wireframe&>{
-                                              "demo con-rod, " + std::to_string(part.num_faces()) + " triangles",
-                                              part, wireframe},
-                                          {"hex nut, 4400 triangles", nut, nut_axis}}) {
+  for (const auto& [label, mesh, wire] :
+       {std::tuple<std::string, const mesh::TriangleMesh&, const mesh::Wireframe&>{
+            "demo con-rod, " + std::to_string(part.num_faces()) + " triangles", part, wireframe},
+        {"hex nut, 4400 triangles", nut, nut_axis}}) {
     const grasp::SamplingGrid grid(wire, 0.003, 0.003 / grasp::MeanSurfaceDistance(mesh, wire));
     const mesh::TriangleBvh bvh(mesh);
     std::vector<int> all(mesh.num_faces());
@@ -173,7 +173,8 @@ void BenchGrasp(const BenchOptions& options) {
     quality::GenerateGrasps(part, wireframe, gripper, generate);
     const double one = std::chrono::duration<double>(std::chrono::steady_clock::now() - start1).count();
     SetNumThreads(0);
-    PrintRow("generate demo con-rod on 1 thread", one, Format("speed-up %.2fx on %.0f threads", one / seconds, threads));
+    PrintRow("generate demo con-rod on 1 thread", one,
+             Format("speed-up %.2fx on %.0f threads", one / seconds, threads));
   }
 }
 

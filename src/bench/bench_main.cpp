@@ -72,8 +72,10 @@ int main(int argc, char** argv) {
       for (const auto& b : Registry()) std::printf("%s\n", b.name.c_str());
       return 0;
     } else {
-      std::fprintf(stderr, "bestpick-bench: error: unknown argument '%s' (usage: bestpick-bench [--data DIR] "
-                   "[--test-data DIR] [--filter NAME] [--quick] [--list])\n", arg.c_str());
+      std::fprintf(stderr,
+                   "bestpick-bench: error: unknown argument '%s' (usage: bestpick-bench [--data DIR] "
+                   "[--test-data DIR] [--filter NAME] [--quick] [--list])\n",
+                   arg.c_str());
       return 2;
     }
   }

@@ -11,7 +11,6 @@
 #include <vector>
 
 #include "bench.hpp"
-#include "demo_picks_data.hpp"
 #include "bestpick/core/parallel.hpp"
 #include "bestpick/io/pile_from_scene.hpp"
 #include "bestpick/io/scene_description.hpp"
@@ -19,6 +18,7 @@
 #include "bestpick/perception/surface.hpp"
 #include "bestpick/picks/clear_picks.hpp"
 #include "bestpick/pile/pile_model.hpp"
+#include "demo_picks_data.hpp"
 
 namespace bestpick::bench {
 namespace {
@@ -59,8 +59,8 @@ void BenchPicks(const BenchOptions& options) {
   double seconds[2] = {0, 0};
   for (const int n : {1, 2}) {
     SetNumThreads(n);
-    seconds[n - 1] = MedianSeconds([&] { result = picks::PlanPicks(grasps, big, gripper, all); },
-                                   options.quick ? 1 : 5);
+    seconds[n - 1] =
+        MedianSeconds([&] { result = picks::PlanPicks(grasps, big, gripper, all); }, options.quick ? 1 : 5);
     PrintRow(Format("sweep at scale: 15 candidates x %.0f grasps, %.0f thread(s)",
                     static_cast<double>(grasps.grasps.size()), n),
              seconds[n - 1],
@@ -70,8 +70,8 @@ void BenchPicks(const BenchOptions& options) {
   SetNumThreads(threads);
   PrintLine(Format("speed-up from 1 to 2 threads: %.2fx", seconds[0] / seconds[1]));
   picks::PickResult reference;
-  const double fcl = MedianSeconds([&] { reference = picks::PlanPicks(grasps, big_fcl, gripper, all); },
-                                   options.quick ? 1 : 5);
+  const double fcl =
+      MedianSeconds([&] { reference = picks::PlanPicks(grasps, big_fcl, gripper, all); }, options.quick ? 1 : 5);
   PrintRow("the same sweep with FCL's tree of the surface (the baseline)", fcl,
            Format("%.0f checks/s; the height field is %.1fx faster", static_cast<double>(reference.checks) / fcl,
                   fcl / seconds[1]));
@@ -127,8 +127,7 @@ void BenchManyCandidates(const BenchOptions& options) {
   for (int s = 0; s < 2; ++s) {
     const int n = sizes[s], side = static_cast<int>(std::ceil(std::sqrt(n)));
     poses.clear();
-    for (int i = 0; i < n; ++i)
-      poses.emplace_back(Eigen::Translation3d(0.17 * (i % side), 0.08 * (i / side), 1.0));
+    for (int i = 0; i < n; ++i) poses.emplace_back(Eigen::Translation3d(0.17 * (i % side), 0.08 * (i / side), 1.0));
     const pile::PileModel pile = pile::PileModel::FromParts(model, poses, std::nullopt);
     seconds[s] = MedianSeconds([&] { result = picks::PlanPicks(demo->grasps, pile, demo->gripper, pick_options); },
                                options.quick ? 1 : 3);

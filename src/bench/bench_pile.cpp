@@ -56,17 +56,16 @@ void BenchPile(const BenchOptions& options) {
   const int repeats = options.quick ? 3 : 15;
   const perception::StereoCamera camera = perception::StereoCamera::LookingDown(Eigen::Vector3d::Zero());
   const mesh::PartModel part(mesh::MakeConrod());  // once per part, not per cycle
-  const std::vector<Eigen::Isometry3d> candidates = {
-      Eigen::Isometry3d(Eigen::Translation3d(0.05, 0.02, 0.95)), Eigen::Isometry3d(Eigen::Translation3d(-0.1, 0, 0.96)),
-      Eigen::Isometry3d(Eigen::Translation3d(0.0, -0.08, 0.97))};
+  const std::vector<Eigen::Isometry3d> candidates = {Eigen::Isometry3d(Eigen::Translation3d(0.05, 0.02, 0.95)),
+                                                     Eigen::Isometry3d(Eigen::Translation3d(-0.1, 0, 0.96)),
+                                                     Eigen::Isometry3d(Eigen::Translation3d(0.0, -0.08, 0.97))};
   const pile::Bin bin;
   for (const double holes : {0.25, 0.45}) {
     const perception::ImageF disparity = SyntheticDisparity(camera, holes);
     pile::StageTimes stages;
     const double seconds = MedianSeconds(
         [&] {
-          const pile::PileModel pile =
-              pile::PileModel::FromDisparity(disparity, camera, 80, candidates, &part, bin);
+          const pile::PileModel pile = pile::PileModel::FromDisparity(disparity, camera, 80, candidates, &part, bin);
           stages = pile.stage_times();
         },
         repeats);

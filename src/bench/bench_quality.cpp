@@ -40,8 +40,7 @@ ContactSet BoxPinch(int n, double tilt, std::mt19937& rng) {
 ContactSet CylinderPinch(int n, std::mt19937& rng) {
   const double radius = 0.015, length = 0.08;
   std::uniform_real_distribution<double> along(-0.012, 0.012), angle(-0.05, 0.05);
-  ContactSet s{ContactMatrix(n, 3), ContactMatrix(n, 3), Eigen::Vector3d(0, 0, 0.003),
-               std::hypot(radius, length / 2)};
+  ContactSet s{ContactMatrix(n, 3), ContactMatrix(n, 3), Eigen::Vector3d(0, 0, 0.003), std::hypot(radius, length / 2)};
   for (int i = 0; i < n; ++i) {
     const double theta = (i < n / 2 ? 0.0 : M_PI) + angle(rng);
     const Eigen::Vector3d radial(std::cos(theta), std::sin(theta), 0);
@@ -93,21 +92,32 @@ void BenchQuality(const BenchOptions& options) {
     sets.push_back(OneSided(n, rng));
 
     std::vector<double> q_fast(sets.size()), q_qhull(sets.size());
-    const double t_qhull = MedianSeconds([&] {
-      for (size_t i = 0; i < sets.size(); ++i)
-        q_qhull[i] = evaluator.Evaluate(sets[i].points, sets[i].normals, sets[i].center, sets[i].rho, qhull);
-    }, qhull_repeats) / sets.size();
+    const double t_qhull =
+        MedianSeconds(
+            [&] {
+              for (size_t i = 0; i < sets.size(); ++i)
+                q_qhull[i] = evaluator.Evaluate(sets[i].points, sets[i].normals, sets[i].center, sets[i].rho, qhull);
+            },
+            qhull_repeats) /
+        sets.size();
     evaluator.ResetStats();
-    const double t_fast = MedianSeconds([&] {
-      for (size_t i = 0; i < sets.size(); ++i)
-        q_fast[i] = evaluator.Evaluate(sets[i].points, sets[i].normals, sets[i].center, sets[i].rho, fast);
-    }, fast_repeats) / sets.size();
+    const double t_fast =
+        MedianSeconds(
+            [&] {
+              for (size_t i = 0; i < sets.size(); ++i)
+                q_fast[i] = evaluator.Evaluate(sets[i].points, sets[i].normals, sets[i].center, sets[i].rho, fast);
+            },
+            fast_repeats) /
+        sets.size();
     const quality::EpsilonStats stats = evaluator.stats();
 
     int closed = 0, not_closed = 0, disagree = 0;
     double difference = 0;
     for (size_t i = 0; i < sets.size(); ++i) {
-      if (q_qhull[i] > 0) ++closed; else ++not_closed;
+      if (q_qhull[i] > 0)
+        ++closed;
+      else
+        ++not_closed;
       if ((q_qhull[i] > 0) != (q_fast[i] > 0)) {
         ++disagree;
       } else if (q_qhull[i] > 0) {
@@ -123,7 +133,8 @@ void BenchQuality(const BenchOptions& options) {
     std::snprintf(note, sizeof(note), "%d closed, %d not", closed, not_closed);
     const std::string size = std::to_string(n) + " contacts (" + std::to_string(8 * n) + " wrenches)";
     PrintRow("qhull full hull, " + size, t_qhull, note);
-    std::snprintf(note, sizeof(note), "x%.1f faster, max rel diff %.1e, %d sign disagreements, %ld/%d non-closed "
+    std::snprintf(note, sizeof(note),
+                  "x%.1f faster, max rel diff %.1e, %d sign disagreements, %ld/%d non-closed "
                   "settled before any hull, %.1f points/polytope, %ld fallbacks",
                   t_qhull / t_fast, difference, disagree, settled, not_closed,
                   stats.polytopes ? double(stats.polytope_points) / stats.polytopes : 0.0,
@@ -131,8 +142,10 @@ void BenchQuality(const BenchOptions& options) {
     PrintRow("fast expanding polytope, " + size, t_fast, note);
   }
   char line[200];
-  std::snprintf(line, sizeof(line), "epsilon: max relative difference fast vs qhull %.2e; %ld of %ld non-closed sets "
-                "settled before any hull", worst_difference, total_settled, total_not_closed);
+  std::snprintf(line, sizeof(line),
+                "epsilon: max relative difference fast vs qhull %.2e; %ld of %ld non-closed sets "
+                "settled before any hull",
+                worst_difference, total_settled, total_not_closed);
   PrintLine(line);
 }
 

@@ -108,11 +108,11 @@ void BenchRender(const BenchOptions& options) {
   }
   const double n = static_cast<double>(dirs.size());
   char note[200];
-  std::snprintf(note, sizeof note, "%.2f Mrays/s (%zu triangles, %d of %zu rays hit)", n / cgal / 1e6,
-                triangles.size(), hits, dirs.size());
+  std::snprintf(note, sizeof note, "%.2f Mrays/s (%zu triangles, %d of %zu rays hit)", n / cgal / 1e6, triangles.size(),
+                hits, dirs.size());
   PrintRow("ray cast via CGAL AABB tree first_intersection (1 thread)", cgal, note);
-  std::snprintf(note, sizeof note, "%.2f Mrays/s, %.2fx CGAL's speed; %d of %zu hits differ", n / own / 1e6,
-                cgal / own, mismatches, dirs.size());
+  std::snprintf(note, sizeof note, "%.2f Mrays/s, %.2fx CGAL's speed; %d of %zu hits differ", n / own / 1e6, cgal / own,
+                mismatches, dirs.size());
   PrintRow("ray cast via own instance BVHs (1 thread)", own, note);
 
   std::snprintf(note, sizeof note, "640x480, %d threads", GetNumThreads());

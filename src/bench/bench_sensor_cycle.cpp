@@ -15,11 +15,11 @@
 #include <opencv2/imgcodecs.hpp>
 
 #include "bench.hpp"
-#include "demo_picks_data.hpp"
 #include "bestpick/cycle/run_cycle.hpp"
 #include "bestpick/io/image_io.hpp"
 #include "bestpick/io/scene_json.hpp"
 #include "bestpick/synth/render.hpp"
+#include "demo_picks_data.hpp"
 
 namespace bestpick::bench {
 namespace {
@@ -28,8 +28,7 @@ namespace {
 // the last run found, for the table.
 class CycleRun {
  public:
-  CycleRun(std::string scene_path, const DemoPicksData& demo, const mesh::PartModel& model,
-           cycle::CycleOptions options)
+  CycleRun(std::string scene_path, const DemoPicksData& demo, const mesh::PartModel& model, cycle::CycleOptions options)
       : scene_path_(std::move(scene_path)), demo_(demo), model_(model), options_(std::move(options)) {}
   ~CycleRun() {
     std::error_code ignored;
@@ -73,10 +72,10 @@ void BenchStereoAtModelResolution(const DemoPicksData& demo, const mesh::PartMod
   const cv::Mat left = ReadGrey(scene.Resolve(scene.left_path)), right = ReadGrey(scene.Resolve(scene.right_path));
   const perception::SgbmParameters& p = scene.stereo;
   const auto sgbm = [&] {
-    const cv::Ptr<cv::StereoSGBM> matcher = cv::StereoSGBM::create(
-        p.min_disparity, p.num_disparities, p.block_size, 8 * p.block_size * p.block_size,
-        32 * p.block_size * p.block_size, p.disp12_max_diff, p.pre_filter_cap, p.uniqueness_ratio,
-        p.speckle_window_size, p.speckle_range, cv::StereoSGBM::MODE_SGBM);
+    const cv::Ptr<cv::StereoSGBM> matcher =
+        cv::StereoSGBM::create(p.min_disparity, p.num_disparities, p.block_size, 8 * p.block_size * p.block_size,
+                               32 * p.block_size * p.block_size, p.disp12_max_diff, p.pre_filter_cap,
+                               p.uniqueness_ratio, p.speckle_window_size, p.speckle_range, cv::StereoSGBM::MODE_SGBM);
     cv::Mat disparity;
     matcher->compute(left, right, disparity);
   };
@@ -85,8 +84,8 @@ void BenchStereoAtModelResolution(const DemoPicksData& demo, const mesh::PartMod
   cycle::CycleOptions full;
   full.pile.stereo_level = 0;
   CycleRun model_cycle(demo.scene_path, demo, model, model_level), full_cycle(demo.scene_path, demo, model, full);
-  const std::vector<double> seconds = AlternatingMedianSeconds({sgbm, std::ref(model_cycle), std::ref(full_cycle)},
-                                                               repeats);
+  const std::vector<double> seconds =
+      AlternatingMedianSeconds({sgbm, std::ref(model_cycle), std::ref(full_cycle)}, repeats);
   PrintRow("stereo: OpenCV SGBM alone on the full 640 x 480 pair (the baseline)", seconds[0]);
   model_cycle.Print("stereo cycle, SGBM at the model's resolution", seconds[1], seconds[0], "target <= 0.8x");
   full_cycle.Print("stereo cycle, SGBM at full resolution", seconds[2], seconds[0], "(the default)");

@@ -15,8 +15,8 @@ std::optional<DemoPicksData> LoadDemoPicksData(const BenchOptions& options) {
     return std::nullopt;
   }
   data.part = mesh::LoadMesh(options.data_dir + "/conrod/conrod.ply", "m");
-  data.grasps = quality::GenerateGrasps(data.part, io::LoadWireframe(options.data_dir + "/conrod/wireframe.json"),
-                                        data.gripper);
+  data.grasps =
+      quality::GenerateGrasps(data.part, io::LoadWireframe(options.data_dir + "/conrod/wireframe.json"), data.gripper);
   return data;
 }
 

@@ -26,7 +26,7 @@ struct ChildLimits {
 
 /// The outcome seen from the parent: the child's answer, or why there is none.
 struct ChildOutcome {
-  bool answered = false;  ///< the child ran `work` to the end and sent all of its answer
+  bool answered = false;   ///< the child ran `work` to the end and sent all of its answer
   bool too_large = false;  ///< the answer went past max_answer_bytes (the child was killed)
   std::string answer;
   std::string failure;  ///< when not answered: "it crashed (Segmentation fault)", "it did not finish within 60 s", ...

@@ -54,9 +54,9 @@ std::string ShortReason(const std::string& what) {
   // The "expected" part names one of nlohmann's token kinds; it is matched from the end, past any echoed token.
   std::string expected;
   const std::size_t e = rest.rfind("; expected ");
-  const std::string kinds[] = {"true literal", "false literal", "null literal", "string literal", "number literal",
-                               "'['", "'{'", "']'", "'}'", "':'", "','", "end of input",
-                               "'[', '{', or a literal"};
+  const std::string kinds[] = {
+      "true literal", "false literal", "null literal", "string literal", "number literal",        "'['", "'{'", "']'",
+      "'}'",          "':'",           "','",          "end of input",   "'[', '{', or a literal"};
   for (const std::string& kind : kinds) {
     if (e != std::string::npos && rest.compare(e + 11, std::string::npos, kind) == 0) {
       expected = kind;
@@ -196,8 +196,8 @@ class Builder {
 
   const std::string& text_;
   const std::string& where_;
-  std::vector<Json*> open_;         // the open arrays and objects, innermost last
-  std::vector<std::string> keys_;   // per open object, the key of the member being read
+  std::vector<Json*> open_;        // the open arrays and objects, innermost last
+  std::vector<std::string> keys_;  // per open object, the key of the member being read
 };
 
 std::string Plural(std::size_t n, const char* one, const char* many) {
@@ -253,7 +253,8 @@ Json VectorToJson(const Eigen::Vector3d& v) { return Json::array({v.x(), v.y(), 
 
 Json PoseToJsonValue(const Eigen::Isometry3d& pose) {
   const Eigen::Quaterniond q(pose.rotation());
-  return Json{{"position", VectorToJson(pose.translation())}, {"quaternion", Json::array({q.x(), q.y(), q.z(), q.w()})}};
+  return Json{{"position", VectorToJson(pose.translation())},
+              {"quaternion", Json::array({q.x(), q.y(), q.z(), q.w()})}};
 }
 
 std::string DescribeJson(const Json& value) {
@@ -301,9 +302,7 @@ JsonView JsonView::field(const std::string& key) const {
   return JsonView(it == value_->end() ? nullptr : &*it, file_, KeyPath(path_, key));
 }
 
-bool JsonView::has(const std::string& key) const {
-  return !missing() && value_->is_object() && value_->contains(key);
-}
+bool JsonView::has(const std::string& key) const { return !missing() && value_->is_object() && value_->contains(key); }
 
 JsonView JsonView::at(std::size_t i) const {
   BESTPICK_DEMAND(!missing() && value_->is_array() && i < value_->size(), "JsonView::at out of range");
@@ -345,8 +344,8 @@ double JsonView::in_range(double lo, double hi) const {
 
 double JsonView::length(double scale) const {
   // The bound in the file's unit, so that the message speaks the file's language.
-  const std::string expected = "a length > 0 and at most " + Short(kMaxCoordinate / scale) +
-                               (scale == 1.0 ? " m" : " (1 km)");
+  const std::string expected =
+      "a length > 0 and at most " + Short(kMaxCoordinate / scale) + (scale == 1.0 ? " m" : " (1 km)");
   if (missing() || !value_->is_number()) Fail(expected);
   const double x = number() * scale;
   if (!(x > 0 && x <= kMaxCoordinate)) Fail(expected);
@@ -354,8 +353,8 @@ double JsonView::length(double scale) const {
 }
 
 double JsonView::coordinate(double scale) const {
-  const std::string expected = "a coordinate within +-" + Short(kMaxCoordinate / scale) +
-                               (scale == 1.0 ? " m" : " (1 km)");
+  const std::string expected =
+      "a coordinate within +-" + Short(kMaxCoordinate / scale) + (scale == 1.0 ? " m" : " (1 km)");
   if (missing() || !value_->is_number()) Fail(expected);
   const double x = number() * scale;
   if (!(std::abs(x) <= kMaxCoordinate)) Fail(expected);
@@ -418,7 +417,8 @@ Eigen::Isometry3d JsonView::pose() const {
   const Eigen::Vector3d position = field("position").point();
   const JsonView q = field("quaternion");
   const Eigen::Vector4d quaternion = q.vector(4);
-  if (quaternion.norm() < 1e-6) q.Fail("a quaternion [x, y, z, w] of non-zero norm", "norm " + Short(quaternion.norm()));
+  if (quaternion.norm() < 1e-6)
+    q.Fail("a quaternion [x, y, z, w] of non-zero norm", "norm " + Short(quaternion.norm()));
   return PoseFromPositionQuaternion(position, quaternion, where());
 }
 

@@ -57,15 +57,15 @@ class JsonView {
   /// Checks that this is an array of min_size..max_size elements and returns its size.
   std::size_t array(std::size_t max_size, std::size_t min_size = 0) const;
 
-  double number() const;                         ///< a finite number
-  double positive() const;                       ///< a finite number > 0
-  double in_range(double lo, double hi) const;   ///< a number in [lo, hi]
+  double number() const;                        ///< a finite number
+  double positive() const;                      ///< a finite number > 0
+  double in_range(double lo, double hi) const;  ///< a number in [lo, hi]
   /// A length > 0 of at most kMaxCoordinate metres, the file's value times `scale` (metres per file unit).
   double length(double scale = 1.0) const;
   /// A coordinate of magnitude at most kMaxCoordinate metres, the file's value times `scale`.
   double coordinate(double scale = 1.0) const;
-  int integer(int lo, int hi) const;             ///< an integer in lo..hi
-  std::int64_t count() const;                    ///< an integer >= 0
+  int integer(int lo, int hi) const;  ///< an integer in lo..hi
+  std::int64_t count() const;         ///< an integer >= 0
   bool boolean() const;
   std::string string() const;
   /// An array of exactly n finite numbers.

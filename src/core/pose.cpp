@@ -17,7 +17,8 @@ std::string Describe(const Eigen::MatrixXd& m) {
 
 Eigen::Isometry3d PoseFromPositionQuaternion(const Eigen::Vector3d& position, const Eigen::Vector4d& quaternion_xyzw,
                                              const std::string& what) {
-  if (!position.allFinite()) throw InputError(what + ": position must be finite, got " + Describe(position.transpose()));
+  if (!position.allFinite())
+    throw InputError(what + ": position must be finite, got " + Describe(position.transpose()));
   if (!quaternion_xyzw.allFinite())
     throw InputError(what + ": quaternion must be finite, got " + Describe(quaternion_xyzw.transpose()));
   const double norm = quaternion_xyzw.norm();

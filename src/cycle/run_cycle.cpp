@@ -37,14 +37,19 @@ CycleResult RunCycle(io::SceneDescription scene, const quality::GraspSet& grasps
                     " has no valid pixel after the outlier cull: everything in the camera's view counts as "
                     "occupied, so no pick is clear");
   }
-  return CycleResult{"", std::move(scene), std::move(pile), std::move(result), std::move(stages),
-                     gripper.params().flange_from_tcp, std::move(notes)};
+  return CycleResult{"",
+                     std::move(scene),
+                     std::move(pile),
+                     std::move(result),
+                     std::move(stages),
+                     gripper.params().flange_from_tcp,
+                     std::move(notes)};
 }
 
 std::string CycleToJson(const CycleResult& result, const CycleOptions& options, const quality::GraspSet& grasps,
                         const std::string& grasps_path, const pile::StageTimes& extra_stages) {
-  io::PicksContext context{result.scene_path, grasps_path, {}, result.stages, std::nullopt, result.flange_from_tcp,
-                           result.notes};
+  io::PicksContext context{result.scene_path,      grasps_path, {}, result.stages, std::nullopt,
+                           result.flange_from_tcp, result.notes};
   if (result.scene.HasCameraPose()) context.world_from_camera = result.scene.camera.world_from_left;
   context.timing.insert(context.timing.end(), extra_stages.begin(), extra_stages.end());
   for (const io::SceneCandidate& c : result.scene.candidates) context.candidate_ids.push_back(c.id);

@@ -36,7 +36,8 @@ bool GridIndex::operator<(const GridIndex& o) const {
 
 SamplingGrid::SamplingGrid(const mesh::Wireframe& wireframe, double step, double angle_step) {
   BESTPICK_CHECK_ARG(wireframe.num_segments() > 0, "the wire-frame has no segments");
-  BESTPICK_CHECK_ARG(std::isfinite(step) && step > 0, "step (Δd) must be finite and > 0 [m], got " + std::to_string(step));
+  BESTPICK_CHECK_ARG(std::isfinite(step) && step > 0,
+                     "step (Δd) must be finite and > 0 [m], got " + std::to_string(step));
   BESTPICK_CHECK_ARG(std::isfinite(angle_step) && angle_step > 0 && angle_step <= kPi,
                      "angle step must be finite and in (0, π] [rad], got " + std::to_string(angle_step));
   step_ = step;
@@ -44,9 +45,10 @@ SamplingGrid::SamplingGrid(const mesh::Wireframe& wireframe, double step, double
   const double count = CountSamples(wireframe, step, angle_step);
   if (!(count <= static_cast<double>(kMaxGridSamples))) {
     char text[200];
-    std::snprintf(text, sizeof text, "the grid would have %.3g samples, more than the limit of %lld: choose a larger step "
-                  "(Δd = %.4g mm now) or angle step (%.4g rad now)", count, static_cast<long long>(kMaxGridSamples),
-                  1000 * step, angle_step);
+    std::snprintf(text, sizeof text,
+                  "the grid would have %.3g samples, more than the limit of %lld: choose a larger step "
+                  "(Δd = %.4g mm now) or angle step (%.4g rad now)",
+                  count, static_cast<long long>(kMaxGridSamples), 1000 * step, angle_step);
     throw InputError(text);
   }
   // K quarter-turn steps: n_θ = 4K is even (the twin's θ + π is on the grid) and n_φ − 1 = 2K (φ = π/2 is too).

@@ -24,8 +24,8 @@ constexpr double kMaxDepthScale = 1e3;
 
 // fx, fy in [kMinFocalPixels, kMaxFocalPixels]; cx, cy within two image sides (2 kMaxImageSide) of the origin.
 void CheckIntrinsics(const internal::JsonView& cam_K) {
-  cam_K.at(0).in_range(kMinFocalPixels, kMaxFocalPixels);  // fx
-  cam_K.at(4).in_range(kMinFocalPixels, kMaxFocalPixels);  // fy
+  cam_K.at(0).in_range(kMinFocalPixels, kMaxFocalPixels);           // fx
+  cam_K.at(4).in_range(kMinFocalPixels, kMaxFocalPixels);           // fy
   cam_K.at(2).in_range(-2.0 * kMaxImageSide, 2.0 * kMaxImageSide);  // cx
   cam_K.at(5).in_range(-2.0 * kMaxImageSide, 2.0 * kMaxImageSide);  // cy
 }
@@ -50,7 +50,8 @@ BopCamera FromEntry(const internal::JsonView& entry) {
   const bool sized = entry.has("width") || entry.has("height");
   const int width = sized ? entry.field("width").integer(1, kMaxImageSide) : 1;
   const int height = sized ? entry.field("height").integer(1, kMaxImageSide) : 1;
-  camera.intrinsics = perception::PinholeCamera::FromK(K, width, height, entry.where() + (entry.has("cam_K") ? ".cam_K" : ""));
+  camera.intrinsics =
+      perception::PinholeCamera::FromK(K, width, height, entry.where() + (entry.has("cam_K") ? ".cam_K" : ""));
   if (!sized) camera.intrinsics.width = camera.intrinsics.height = 0;
   if (entry.has("depth_scale")) {
     const internal::JsonView scale = entry.field("depth_scale");

@@ -126,7 +126,8 @@ struct Ranked {
 std::vector<Ranked> FromGroundTruth(const BopSceneRequest& r, const BopViewFiles& files, Json& record) {
   // BOP's test splits keep their ground truth to the evaluation server.
   if (!IsFile(files.ground_truth))
-    throw InputError(files.ground_truth + ": no such file (a split without public ground truth: take a pose "
+    throw InputError(files.ground_truth +
+                     ": no such file (a split without public ground truth: take a pose "
                      "estimator's results CSV instead)");
   const BopGroundTruth truth = LoadBopGroundTruth(files.ground_truth);
   const std::string key = std::to_string(r.view);
@@ -168,9 +169,9 @@ std::vector<Ranked> FromGroundTruth(const BopSceneRequest& r, const BopViewFiles
   }
   if (out.empty())
     throw InputError(files.ground_truth_info + ": [\"" + key + "\"]: no instance of obj_id " +
-                     std::to_string(r.obj_id) +
-                     " with visib_fract >= " + Short(r.min_visible) + " (the most visible of its " +
-                     std::to_string(instances.size()) + " is " + Short(most_visible) + ")");
+                     std::to_string(r.obj_id) + " with visib_fract >= " + Short(r.min_visible) +
+                     " (the most visible of its " + std::to_string(instances.size()) + " is " + Short(most_visible) +
+                     ")");
   record["source"] = "ground truth";
   record["ground_truth"] = files.ground_truth;
   record["min_visible"] = r.min_visible;
@@ -287,8 +288,11 @@ SceneDescription SceneFromBop(const BopSceneRequest& r) {
   scene.part_path = Absolute(r.part_path);
   scene.part_unit = r.part_unit;
 
-  Json record = {{"dataset", Absolute(r.dataset)}, {"scene", r.scene},     {"view", r.view},
-                 {"obj_id", r.obj_id},             {"sensor", r.sensor}};
+  Json record = {{"dataset", Absolute(r.dataset)},
+                 {"scene", r.scene},
+                 {"view", r.view},
+                 {"obj_id", r.obj_id},
+                 {"sensor", r.sensor}};
   std::vector<Ranked> ranked = r.estimates_path.empty() ? FromGroundTruth(r, files, record) : FromEstimates(r, record);
   // Best first: the most visible instance or the highest score; ties keep the file's order.
   std::stable_sort(ranked.begin(), ranked.end(),

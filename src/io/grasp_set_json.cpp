@@ -284,7 +284,9 @@ quality::GraspSet GraspSetFromJson(const std::string& json_text, const std::stri
   return GraspSetFromValue(internal::ParseJson(json_text, where), where);
 }
 
-quality::GraspSet LoadGraspSet(const std::string& path) { return GraspSetFromValue(internal::ReadJsonFile(path), path); }
+quality::GraspSet LoadGraspSet(const std::string& path) {
+  return GraspSetFromValue(internal::ReadJsonFile(path), path);
+}
 
 std::string GraspSetToJson(const quality::GraspSet& set) {
   Json grasps = Json::array();
@@ -302,19 +304,19 @@ std::string GraspSetToJson(const quality::GraspSet& set) {
                       {"robust", g.robust},
                       {"contacts", {{"points", MatrixRows(g.points)}, {"normals", MatrixRows(g.normals)}}}});
   }
-  const Json j = {{"format", kFormat},
-                  {"version", kVersion},
-                  {"part",
-                   {{"name", set.part_name}, {"hash", set.part_hash}, {"path", set.part_path}, {"unit", set.part_unit}}},
-                  {"gripper", {{"name", set.gripper_name}, {"hash", set.gripper_hash}}},
-                  {"parameters", ParametersToJson(set.parameters)},
-                  {"funnel",
-                   {{"samples", set.funnel.samples},
-                    {"feasible", set.funnel.feasible},
-                    {"stable", set.funnel.stable},
-                    {"robust", set.funnel.robust}}},
-                  {"analysis", AnalysisToJson(set.analysis)},
-                  {"grasps", grasps}};
+  const Json j = {
+      {"format", kFormat},
+      {"version", kVersion},
+      {"part", {{"name", set.part_name}, {"hash", set.part_hash}, {"path", set.part_path}, {"unit", set.part_unit}}},
+      {"gripper", {{"name", set.gripper_name}, {"hash", set.gripper_hash}}},
+      {"parameters", ParametersToJson(set.parameters)},
+      {"funnel",
+       {{"samples", set.funnel.samples},
+        {"feasible", set.funnel.feasible},
+        {"stable", set.funnel.stable},
+        {"robust", set.funnel.robust}}},
+      {"analysis", AnalysisToJson(set.analysis)},
+      {"grasps", grasps}};
   return j.dump(1) + "\n";
 }
 

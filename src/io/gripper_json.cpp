@@ -25,8 +25,7 @@ gripper::Gripper GripperFromValue(const Json& json, const std::string& where) {
   const std::string range = FormatLength(gripper::kMinDimension) + " to " + FormatLength(gripper::kMaxDimension);
   const auto dimension = [&range](const internal::JsonView& field) {
     const double x = field.length();
-    if (x < gripper::kMinDimension || x > gripper::kMaxDimension)
-      field.Fail("a length of " + range, FormatLength(x));
+    if (x < gripper::kMinDimension || x > gripper::kMaxDimension) field.Fail("a length of " + range, FormatLength(x));
     return x;
   };
   p.opening = dimension(j.field("opening"));

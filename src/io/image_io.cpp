@@ -28,7 +28,9 @@ ImageU8 ReadGrayImage(const std::string& path) { return internal::DecodeGrayPng(
 
 ImageU16 ReadDepthPng(const std::string& path) { return internal::DecodeDepthPng(ReadImageBytes(path), path); }
 
-void WritePng(const ImageU8& image, const std::string& path) { WriteFileAtomic(path, internal::EncodePng(image, path)); }
+void WritePng(const ImageU8& image, const std::string& path) {
+  WriteFileAtomic(path, internal::EncodePng(image, path));
+}
 
 void WritePng(const ImageU16& image, const std::string& path) {
   WriteFileAtomic(path, internal::EncodePng(image, path));

@@ -32,7 +32,9 @@ std::string PicksToJson(const picks::PickResult& result, const picks::PickOption
   const auto id_of = [&](int c) { return context.candidate_ids.empty() ? c : context.candidate_ids[c]; };
   Json candidates = Json::array();
   for (int c = 0; c < num_candidates; ++c) {
-    const auto count = [c](const std::vector<int>& counts) { return c < static_cast<int>(counts.size()) ? counts[c] : 0; };
+    const auto count = [c](const std::vector<int>& counts) {
+      return c < static_cast<int>(counts.size()) ? counts[c] : 0;
+    };
     candidates.push_back({{"id", id_of(c)},
                           {"clear", count(result.clear_per_candidate)},
                           {"filtered", count(result.filtered_per_candidate)},
@@ -45,8 +47,8 @@ std::string PicksToJson(const picks::PickResult& result, const picks::PickOption
     written["burial"] = share(burial.burial());
     written["unmeasured"] = share(burial.unmeasured());
     written["silhouette"] = burial.silhouette;
-    const bool skipped = c < static_cast<int>(result.skipped_per_candidate.size()) &&
-                         !result.skipped_per_candidate[c].empty();
+    const bool skipped =
+        c < static_cast<int>(result.skipped_per_candidate.size()) && !result.skipped_per_candidate[c].empty();
     written["skipped"] = skipped ? Json(result.skipped_per_candidate[c]) : Json();
   }
   Json timing = Json::object();
@@ -75,13 +77,15 @@ std::string PicksToJson(const picks::PickResult& result, const picks::PickOption
                      {"camera_from_gripper", internal::PoseToJsonValue(pick.camera_from_gripper)},
                      {"contacts", {{"points", RowsToJson(points)}, {"normals", RowsToJson(normals)}}}});
     Json& written = picks.back();
-    if (options.pregrasp_distance > 0) written["camera_from_pregrasp"] = internal::PoseToJsonValue(pick.camera_from_pregrasp);
+    if (options.pregrasp_distance > 0)
+      written["camera_from_pregrasp"] = internal::PoseToJsonValue(pick.camera_from_pregrasp);
     if (context.world_from_camera) {
       // wHg = wHc · cHg; the flange wHf = wHg · (fHg)⁻¹ (fHg: flange_from_tcp, the TCP being Ψ_g).
       const Eigen::Isometry3d world_from_gripper = *context.world_from_camera * pick.camera_from_gripper;
       written["world_from_gripper"] = internal::PoseToJsonValue(world_from_gripper);
       if (context.flange_from_tcp)
-        written["world_from_flange"] = internal::PoseToJsonValue(world_from_gripper * context.flange_from_tcp->inverse());
+        written["world_from_flange"] =
+            internal::PoseToJsonValue(world_from_gripper * context.flange_from_tcp->inverse());
       if (options.pregrasp_distance > 0) {
         const Eigen::Isometry3d world_from_pregrasp = *context.world_from_camera * pick.camera_from_pregrasp;
         written["world_from_pregrasp"] = internal::PoseToJsonValue(world_from_pregrasp);

@@ -12,8 +12,8 @@
 #include "bestpick/io/stereo_calibration.hpp"
 #include "bestpick/mesh/mesh_io.hpp"
 #include "bestpick/perception/disparity.hpp"
-#include "bestpick/perception/downsample.hpp"
 #include "bestpick/perception/disparity_refine.hpp"
+#include "bestpick/perception/downsample.hpp"
 #include "bestpick/perception/stereo_pyramid.hpp"
 #include "bestpick/pile/part_render.hpp"
 #include "io/png_codec_internal.hpp"
@@ -30,8 +30,7 @@ void CheckImageSize(const std::string& path, const std::string& what, Eigen::Ind
 
 void CheckDepthHeader(const std::string& path, const perception::PinholeCamera& camera) {
   const internal::PngHeader header = internal::DecodePngHeader(ReadFile(path), path);
-  if (header.bit_depth != 16 || !header.grey)
-    throw InputError(path + ": expected a 16-bit single-channel depth image");
+  if (header.bit_depth != 16 || !header.grey) throw InputError(path + ": expected a 16-bit single-channel depth image");
   CheckImageSize(path, "the depth map", header.width, header.height, camera, "the camera's");
 }
 
@@ -196,8 +195,8 @@ pile::PileModel PileModelFromScene(const SceneDescription& scene, const pile::Pi
     CheckImageSize(scene.Resolve(scene.depth_path), "the depth map", counts.cols(), counts.rows(), camera.intrinsics,
                    "the scene's camera (camera.width, camera.height)");
     timer.Lap("read");
-    pile::PileModel model = pile::PileModel::FromDepthCounts(counts, scene.depth_metres_per_count, camera, poses,
-                                                             part, scene.bin, options);
+    pile::PileModel model =
+        pile::PileModel::FromDepthCounts(counts, scene.depth_metres_per_count, camera, poses, part, scene.bin, options);
     model.PrependStageTimes(read_times);
     return model;
   }

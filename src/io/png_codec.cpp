@@ -53,8 +53,8 @@ void LimitDecoder(png_structp png) {
   png_set_user_limits(png, kMaxPngSide, kMaxPngSide);
   png_set_chunk_malloc_max(png, 1 << 20);
   png_set_chunk_cache_max(png, 128);
-  static const png_byte kIgnored[] = {'i', 'C', 'C', 'P', 0, 'z', 'T', 'X', 't', 0, 'i', 'T', 'X', 't', 0,
-                                      't', 'E', 'X', 't', 0, 's', 'P', 'L', 'T', 0};
+  static const png_byte kIgnored[] = {'i', 'C', 'C', 'P', 0,   'z', 'T', 'X', 't', 0,   'i', 'T', 'X',
+                                      't', 0,   't', 'E', 'X', 't', 0,   's', 'P', 'L', 'T', 0};
   png_set_keep_unknown_chunks(png, PNG_HANDLE_CHUNK_NEVER, kIgnored, 5);
 }
 

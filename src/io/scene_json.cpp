@@ -37,7 +37,8 @@ Json CameraToJson(const perception::StereoCamera& camera, bool with_pose) {
   const perception::PinholeCamera& c = camera.intrinsics;
   Json j = {{"width", c.width},
             {"height", c.height},
-            {"K", Json::array({Json::array({c.fx, 0.0, c.cx}), Json::array({0.0, c.fy, c.cy}), Json::array({0.0, 0.0, 1.0})})},
+            {"K", Json::array(
+                      {Json::array({c.fx, 0.0, c.cx}), Json::array({0.0, c.fy, c.cy}), Json::array({0.0, 0.0, 1.0})})},
             {"baseline", camera.baseline}};
   if (with_pose) j["world_from_camera"] = internal::PoseToJsonValue(camera.world_from_left);
   return j;
@@ -55,7 +56,7 @@ perception::StereoCamera CameraFromJson(const internal::JsonView& j) {
   rows.at(0).at(2).in_range(-2.0 * kMaxImageSide, 2.0 * kMaxImageSide);
   rows.at(1).at(2).in_range(-2.0 * kMaxImageSide, 2.0 * kMaxImageSide);
   camera.intrinsics = perception::PinholeCamera::FromK(K, j.field("width").integer(1, kMaxImageSide),
-                                                  j.field("height").integer(1, kMaxImageSide), rows.where());
+                                                       j.field("height").integer(1, kMaxImageSide), rows.where());
   if (j.has("baseline")) camera.baseline = j.field("baseline").length();
   if (j.has("world_from_camera")) camera.world_from_left = j.field("world_from_camera").pose();
   return camera;

@@ -44,7 +44,7 @@ std::string OneLine(std::string text) {
 struct ParsedEntry {
   enum State : char { kAbsent = 'a', kNotAMatrix = 'n', kTooLarge = 'l', kMatrix = 'm', kInteger = 'i' };
   State state = kAbsent;
-  int rows = 0, cols = 0;  // the matrix's, or the declared size when too large
+  int rows = 0, cols = 0;      // the matrix's, or the declared size when too large
   std::vector<double> values;  // row-major; an integer's value alone
 };
 
@@ -188,16 +188,13 @@ Eigen::MatrixXd Entry(const ParsedFile& file, const char* name, int rows, int co
   const ParsedEntry& entry = Find(file, name);
   const std::string where = path + ": entry '" + name + "'";
   switch (entry.state) {
-    case ParsedEntry::kAbsent:
-      throw InputError(where + " is missing");
+    case ParsedEntry::kAbsent: throw InputError(where + " is missing");
     case ParsedEntry::kTooLarge:
       throw InputError(where + ": expected a matrix of at most " + std::to_string(kMaxMatrixSide) + " x " +
                        std::to_string(kMaxMatrixSide) + ", got " + std::to_string(entry.rows) + " x " +
                        std::to_string(entry.cols));
-    case ParsedEntry::kMatrix:
-      break;
-    default:
-      throw InputError(where + " is not an OpenCV matrix");
+    case ParsedEntry::kMatrix: break;
+    default: throw InputError(where + " is not an OpenCV matrix");
   }
   int got_rows = entry.rows, got_cols = entry.cols;
   if (cols == 0) {
@@ -272,11 +269,12 @@ StereoCamera CameraOf(const ParsedFile& fs, const std::string& path) {
       throw InputError(path + ": entries 'K1'/'K2': expected a rectified pair (equal intrinsics)");
     }
     if (!(T(0) < 0) || std::abs(T(1)) > 1e-9 * std::abs(T(0)) || std::abs(T(2)) > 1e-9 * std::abs(T(0))) {
-      throw InputError(path + ": entry 'T': expected (−baseline, 0, 0) with the right camera to the left "
-                              "camera's +x");
+      throw InputError(path +
+                       ": entry 'T': expected (−baseline, 0, 0) with the right camera to the left "
+                       "camera's +x");
     }
-    camera.intrinsics = PinholeCamera::FromK(K1, camera.intrinsics.width, camera.intrinsics.height,
-                                             path + ": entry 'K1'");
+    camera.intrinsics =
+        PinholeCamera::FromK(K1, camera.intrinsics.width, camera.intrinsics.height, path + ": entry 'K1'");
     camera.baseline = -T(0);
     // Q is redundant beside K1 and T, and rectification tools write both: one that disagrees is a broken file.
     if (Has(fs, "Q")) {
@@ -285,8 +283,9 @@ StereoCamera CameraOf(const ParsedFile& fs, const std::string& path) {
       const auto close = [](double a, double b) { return std::abs(a - b) <= 1e-6 * std::max(std::abs(a), 1.0); };
       if (!close(from_q.intrinsics.fx, camera.intrinsics.fx) || !close(from_q.intrinsics.cx, camera.intrinsics.cx) ||
           !close(from_q.intrinsics.cy, camera.intrinsics.cy) || !close(from_q.baseline, camera.baseline))
-        throw InputError(path + ": entry 'Q' disagrees with 'K1' and 'T' (its focal length, principal point or "
-                                "baseline differ)");
+        throw InputError(path +
+                         ": entry 'Q' disagrees with 'K1' and 'T' (its focal length, principal point or "
+                         "baseline differ)");
     }
   }
   camera.intrinsics.width = SizeEntry(fs, "image_width", camera.intrinsics.width);

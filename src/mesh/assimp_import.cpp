@@ -4,9 +4,9 @@
 #include <cstring>
 #include <string>
 
-#include <assimp/Importer.hpp>
 #include <assimp/postprocess.h>
 #include <assimp/scene.h>
+#include <assimp/Importer.hpp>
 
 #include "bestpick/core/error.hpp"
 #include "core/child_process_internal.hpp"
@@ -78,7 +78,7 @@ RawMesh ImportWithAssimp(const std::string& path) {
   const std::string too_many = path + ": not a readable mesh: more than the limit of 50 million triangles";
   // 24 bytes a vertex and 12 a triangle, at most kMaxMeshTriangles of each.
   const bestpick::internal::ChildLimits limits{kAssimpSeconds, kAssimpMemoryBytes,
-                                     17 + 36 * static_cast<size_t>(kMaxMeshTriangles)};
+                                               17 + 36 * static_cast<size_t>(kMaxMeshTriangles)};
   const bestpick::internal::ChildOutcome outcome =
       bestpick::internal::RunInChild([&] { return ImportToBytes(path); }, limits, path);
   if (outcome.too_large) throw InputError(too_many);

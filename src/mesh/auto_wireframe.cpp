@@ -99,8 +99,8 @@ std::vector<Segment> Apply(WireframeMethod method, const TriangleMesh& solid, co
               std::to_string(static_cast<int>(100 * options.rotation_tolerance)) + " %)";
         return {};
       }
-      report.shape = "rotational, " + Millimetres(2 * frame->radius) + " mm across, " +
-                     Millimetres(frame->height) + " mm along the axis";
+      report.shape = "rotational, " + Millimetres(2 * frame->radius) + " mm across, " + Millimetres(frame->height) +
+                     " mm along the axis";
       return internal::RingWireframe(solid, *frame, options.step, &report.notes);
     }
     case WireframeMethod::kPlate: {
@@ -120,8 +120,7 @@ std::vector<Segment> Apply(WireframeMethod method, const TriangleMesh& solid, co
       report.shape = "solid, " + Millimetres(box.extents(0)) + " x " + Millimetres(box.extents(1)) + " x " +
                      Millimetres(box.extents(2)) + " mm";
       // The flow wants one closed shell: a solid of several (nested, touching) stands in by its wrap.
-      const TriangleMesh shell =
-          SplitShells(solid).size() == 1 ? solid : AlphaWrap(solid, DefaultWrapAlpha(solid), 0);
+      const TriangleMesh shell = SplitShells(solid).size() == 1 ? solid : AlphaWrap(solid, DefaultWrapAlpha(solid), 0);
       std::vector<Segment> segments = internal::SimplifyMedialGraph(
           internal::CurveSkeletonGraph(shell, kFlowIterations, kRemeshTriangles), simplify);
       if (TotalLength(segments) < box.extents(0) / 3) {
@@ -132,8 +131,7 @@ std::vector<Segment> Apply(WireframeMethod method, const TriangleMesh& solid, co
       }
       return segments;
     }
-    case WireframeMethod::kAuto:
-      break;
+    case WireframeMethod::kAuto: break;
   }
   BESTPICK_DEMAND(false, "Apply() takes a concrete method");
   return {};
@@ -210,8 +208,8 @@ AutoWireframe ComputeWireframe(const TriangleMesh& mesh, const AutoWireframeOpti
         break;
       }
       if (options.method != WireframeMethod::kAuto)
-        throw InputError(std::string("the ") + WireframeMethodName(method) + " wire-frame method does not fit this part: " +
-                         why + "; try the automatic method");
+        throw InputError(std::string("the ") + WireframeMethodName(method) +
+                         " wire-frame method does not fit this part: " + why + "; try the automatic method");
       report.notes.push_back("not " + std::string(WireframeMethodName(method)) + ": " + why);
       segments.clear();
     }

@@ -78,14 +78,14 @@ Layout CheckConrodParams(const ConrodParams& p) {
 
   const double lc = p.center_distance, r1 = p.big_outer_radius, r2 = p.small_outer_radius;
   const double hw1 = p.shank_half_width_big, hw2 = p.shank_half_width_small, fw = p.flange_width;
-  BESTPICK_CHECK_ARG(p.big_bore_radius < r1, "con-rod: " + Named("big_bore_radius", p.big_bore_radius) +
-                                                 " must be < " + Named("big_outer_radius", r1));
+  BESTPICK_CHECK_ARG(p.big_bore_radius < r1, "con-rod: " + Named("big_bore_radius", p.big_bore_radius) + " must be < " +
+                                                 Named("big_outer_radius", r1));
   BESTPICK_CHECK_ARG(p.small_bore_radius < r2, "con-rod: " + Named("small_bore_radius", p.small_bore_radius) +
                                                    " must be < " + Named("small_outer_radius", r2));
-  BESTPICK_CHECK_ARG(hw1 < r1, "con-rod: " + Named("shank_half_width_big", hw1) + " must be < " +
-                                   Named("big_outer_radius", r1));
-  BESTPICK_CHECK_ARG(hw2 < r2, "con-rod: " + Named("shank_half_width_small", hw2) + " must be < " +
-                                   Named("small_outer_radius", r2));
+  BESTPICK_CHECK_ARG(hw1 < r1,
+                     "con-rod: " + Named("shank_half_width_big", hw1) + " must be < " + Named("big_outer_radius", r1));
+  BESTPICK_CHECK_ARG(
+      hw2 < r2, "con-rod: " + Named("shank_half_width_small", hw2) + " must be < " + Named("small_outer_radius", r2));
   BESTPICK_CHECK_ARG(hw1 > fw, "con-rod: " + Named("shank_half_width_big", hw1) + " must be > " +
                                    Named("flange_width", fw) + " to leave room for the pocket");
   BESTPICK_CHECK_ARG(hw2 > fw, "con-rod: " + Named("shank_half_width_small", hw2) + " must be > " +
@@ -93,10 +93,10 @@ Layout CheckConrodParams(const ConrodParams& p) {
   BESTPICK_CHECK_ARG(p.web_thickness < p.thickness, "con-rod: " + Named("web_thickness", p.web_thickness) +
                                                         " must be < " + Named("thickness", p.thickness));
   // The bosses must stay apart by more than the pocket's rim on both ends, or the pocket degenerates to a slot.
-  BESTPICK_CHECK_ARG(lc > r1 + r2 + 2 * fw,
-                     "con-rod: " + Named("center_distance", lc) + " must exceed big_outer_radius + " +
-                         "small_outer_radius + 2·flange_width = " + Num(r1 + r2 + 2 * fw) +
-                         " so that the pocket fits between the bosses");
+  BESTPICK_CHECK_ARG(lc > r1 + r2 + 2 * fw, "con-rod: " + Named("center_distance", lc) +
+                                                " must exceed big_outer_radius + " +
+                                                "small_outer_radius + 2·flange_width = " + Num(r1 + r2 + 2 * fw) +
+                                                " so that the pocket fits between the bosses");
 
   Layout layout;
   layout.junction_big = {std::sqrt(r1 * r1 - hw1 * hw1), hw1};
@@ -109,9 +109,9 @@ Layout CheckConrodParams(const ConrodParams& p) {
                          " is too close to " + Named("big_outer_radius", r1) + " for " +
                          Named("shank_half_width_small", hw2));
   BESTPICK_CHECK_ARG(d.dot(layout.junction_small - Point2(lc, 0)) < 0,
-                     "con-rod: the shank edge cuts into the small-end boss: " +
-                         Named("shank_half_width_small", hw2) + " is too close to " +
-                         Named("small_outer_radius", r2) + " for " + Named("shank_half_width_big", hw1));
+                     "con-rod: the shank edge cuts into the small-end boss: " + Named("shank_half_width_small", hw2) +
+                         " is too close to " + Named("small_outer_radius", r2) + " for " +
+                         Named("shank_half_width_big", hw1));
 
   layout.pocket_x0 = r1;
   layout.pocket_x1 = lc - r2;
@@ -220,8 +220,7 @@ void AppendLine(const Point2& a, const Point2& b, const Point2& n, double step, 
 // about the region it bounds, both end points included) and its mirror image in y = 0.
 Curve MirrorClosed(const Curve& upper) {
   Curve loop = upper;
-  for (size_t i = upper.size() - 2; i >= 1; --i)
-    loop.push_back({MirrorY(upper[i].p), MirrorY(upper[i].n)});
+  for (size_t i = upper.size() - 2; i >= 1; --i) loop.push_back({MirrorY(upper[i].p), MirrorY(upper[i].n)});
   return loop;
 }
 
@@ -393,8 +392,7 @@ TriangleMesh MakeFilletedConrod(const ConrodParams& p, const Layout& layout) {
   CheckFilleted(p);
   const double h = 0.5 * p.thickness, w = 0.5 * p.web_thickness, step = p.mesh_step;
   const int segments = p.fillet_segments;
-  BESTPICK_CHECK_ARG(p.edge_radius * (1 + std::sin(p.draft_angle)) < h - step &&
-                         p.bore_edge_radius < h - step,
+  BESTPICK_CHECK_ARG(p.edge_radius * (1 + std::sin(p.draft_angle)) < h - step && p.bore_edge_radius < h - step,
                      "con-rod: " + Named("edge_radius", p.edge_radius) + " and " +
                          Named("bore_edge_radius", p.bore_edge_radius) + " must leave a straight side below " +
                          Named("thickness", p.thickness) + " / 2");
@@ -423,10 +421,10 @@ TriangleMesh MakeFilletedConrod(const ConrodParams& p, const Layout& layout) {
                                              Num(width) + " m wide; edge_radius = " + Num(p.edge_radius) +
                                              ", pocket_rim_radius = " + Num(p.pocket_rim_radius) +
                                              ", bore_edge_radius = " + Num(p.bore_edge_radius) + ")");
-  BESTPICK_CHECK_ARG(u_floor < p.pocket_corner_radius && u_floor < std::min(layout.pocket_h0, layout.pocket_h1) -
-                                                                       min_flat,
-                     "con-rod: the pockets' floors vanish: the drafted, filleted walls move them in by " +
-                         Num(u_floor) + " m (" + Named("pocket_corner_radius", p.pocket_corner_radius) + ")");
+  BESTPICK_CHECK_ARG(
+      u_floor < p.pocket_corner_radius && u_floor < std::min(layout.pocket_h0, layout.pocket_h1) - min_flat,
+      "con-rod: the pockets' floors vanish: the drafted, filleted walls move them in by " + Num(u_floor) + " m (" +
+          Named("pocket_corner_radius", p.pocket_corner_radius) + ")");
 
   const Curve outline = FilletedOutline(p, layout);
   const Curve big_bore = FilletedBore(Point2(0, 0), p.big_bore_radius, step);
@@ -519,9 +517,9 @@ TriangleMesh MakeConrod(const ConrodParams& params) {
   const int n = params.circle_segments;
   const double lc = params.center_distance, r1 = params.big_outer_radius, r2 = params.small_outer_radius;
   const Point2 big_center(0, 0), small_center(lc, 0);
-  const std::array<double, kNumLevels> z = {
-      RoundToFloat(-params.thickness / 2), RoundToFloat(-params.web_thickness / 2),
-      RoundToFloat(params.web_thickness / 2), RoundToFloat(params.thickness / 2)};
+  const std::array<double, kNumLevels> z = {RoundToFloat(-params.thickness / 2),
+                                            RoundToFloat(-params.web_thickness / 2),
+                                            RoundToFloat(params.web_thickness / 2), RoundToFloat(params.thickness / 2)};
   BESTPICK_CHECK_ARG(z[kBottomFull] < z[kBottomWeb] && z[kBottomWeb] < 0 && z[kTopWeb] < z[kTopFull],
                      "con-rod: " + Named("web_thickness", params.web_thickness) + " and " +
                          Named("thickness", params.thickness) + " do not give four distinct float32 levels");
@@ -536,8 +534,8 @@ TriangleMesh MakeConrod(const ConrodParams& params) {
   AppendSegmentInterior(jb, js, max_edge, &upper_edge);
   Polygon outline;
   outline.push_back(jb);
-  const double beta_big = std::atan2(jb.y(), jb.x());               // in (0, π/2)
-  const double beta_small = std::atan2(js.y(), js.x() - lc);        // in (π/2, π)
+  const double beta_big = std::atan2(jb.y(), jb.x());         // in (0, π/2)
+  const double beta_small = std::atan2(js.y(), js.x() - lc);  // in (π/2, π)
   AppendArcInterior(big_center, r1, beta_big, 2 * kPi - beta_big, n, &outline);
   outline.push_back(MirrorY(jb));
   for (const Point2& q : upper_edge) outline.push_back(MirrorY(q));
@@ -601,8 +599,8 @@ Wireframe ConrodWireframe(const ConrodParams& params) {
   };
   std::vector<Segment> segments;
   if (params.style == ConrodStyle::kFilleted)  // the whole rod axis, through both bore centres
-    segments.push_back({Eigen::Vector3d(-params.big_bore_radius, 0, 0),
-                        Eigen::Vector3d(lc + params.small_bore_radius, 0, 0)});
+    segments.push_back(
+        {Eigen::Vector3d(-params.big_bore_radius, 0, 0), Eigen::Vector3d(lc + params.small_bore_radius, 0, 0)});
   else
     segments.push_back({Eigen::Vector3d(r_big, 0, 0), Eigen::Vector3d(lc - r_small, 0, 0)});  // shank axis
   for (double from : {45.0, 135.0, 225.0})  // big-end ring, around the back

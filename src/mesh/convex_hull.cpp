@@ -27,8 +27,8 @@ std::vector<HullTriangle> ConvexHullTriangles(const std::vector<Eigen::Vector3d>
   qh_zero(qh, sink);
   char command[] = "qhull Qt";
   // outfile = NULL: nothing is printed; qh_new_qhull traps qhull's errors (setjmp) and returns the code.
-  const int code = qh_new_qhull(qh, 3, static_cast<int>(points.size()), coordinates.data(), False, command, nullptr,
-                                sink);
+  const int code =
+      qh_new_qhull(qh, 3, static_cast<int>(points.size()), coordinates.data(), False, command, nullptr, sink);
   std::vector<HullTriangle> triangles;
   if (code == qh_ERRnone) {
     facetT* facet;

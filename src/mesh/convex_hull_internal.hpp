@@ -14,7 +14,7 @@ struct HullTriangle {
   std::array<int, 3> corners;
   /// Outward unit normal of the qhull facet it belongs to (shared by the triangles of a facet qhull merged).
   Eigen::Vector3d normal;
-  double offset = 0;       ///< normal · x = offset on its plane
+  double offset = 0;  ///< normal · x = offset on its plane
 };
 
 /// The triangulated convex hull (qhull options "Qt"; own context; qhull's messages go to /dev/null).

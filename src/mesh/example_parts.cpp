@@ -31,7 +31,7 @@ Polygon2 Subdivided(const Polygon2& polygon, double max_edge) {
 
 TriangleMesh TBracket() {
   Region2 region;
-  region.outer = {Mm(-19, -63.5), Mm(19, -63.5), Mm(19, 25.5),   Mm(63.5, 25.5),
+  region.outer = {Mm(-19, -63.5), Mm(19, -63.5),   Mm(19, 25.5),    Mm(63.5, 25.5),
                   Mm(63.5, 63.5), Mm(-63.5, 63.5), Mm(-63.5, 25.5), Mm(-19, 25.5)};
   for (double x : {-44.5, 0.0, 44.5}) region.holes.push_back(CirclePolygon(Mm(x, 44.5), 4 * mm, 32));
   return ExtrudeRegion(region, -0.9 * mm, 0.9 * mm, 3 * mm);
@@ -69,14 +69,14 @@ TriangleMesh Ring() {
 
 TriangleMesh Pulley() {
   // Half-section, counter-clockwise from the bore's lower edge: hub, web, rim, and back along the top.
-  const Polygon2 profile = {Mm(10, -21.5), Mm(22.5, -21.5), Mm(22.5, -5), Mm(62, -5),  Mm(62, -21.5), Mm(70, -21.5),
+  const Polygon2 profile = {Mm(10, -21.5), Mm(22.5, -21.5), Mm(22.5, -5), Mm(62, -5),  Mm(62, -21.5),  Mm(70, -21.5),
                             Mm(70, 21.5),  Mm(62, 21.5),    Mm(62, 5),    Mm(22.5, 5), Mm(22.5, 21.5), Mm(10, 21.5)};
   return RevolveProfile(Subdivided(profile, 4 * mm), 96);
 }
 
 TriangleMesh Shaft() {
-  const Polygon2 profile = {Mm(0, -75), Mm(10, -75), Mm(10, -25), Mm(15, -25), Mm(15, 25),
-                            Mm(10, 25), Mm(10, 75),  Mm(0, 75)};
+  const Polygon2 profile = {Mm(0, -75), Mm(10, -75), Mm(10, -25), Mm(15, -25),
+                            Mm(15, 25), Mm(10, 25),  Mm(10, 75),  Mm(0, 75)};
   const TriangleMesh along_z = RevolveProfile(Subdivided(profile, 4 * mm), 64);
   // (x, y, z) → (z, x, y): a cyclic permutation, so a proper rotation that keeps the faces outward, and exact (a
   // rotation matrix would leave 1e-17 crumbs where the coordinates should be zero).

@@ -70,8 +70,8 @@ class BranchGraph {
         current = after;
       }
       for (size_t i = 0; i < ring.size(); ++i) visited.insert(std::minmax(ring[i], ring[(i + 1) % ring.size()]));
-      const auto start = std::min_element(ring.begin(), ring.end(),
-                                          [&](int a, int b) { return LexLess(g.points[a], g.points[b]); });
+      const auto start =
+          std::min_element(ring.begin(), ring.end(), [&](int a, int b) { return LexLess(g.points[a], g.points[b]); });
       std::rotate(ring.begin(), start, ring.end());
       ring.push_back(ring.front());
       Add(std::move(ring));
@@ -180,7 +180,6 @@ struct Piece {
   bool cycle = false;
   std::vector<Span> spans;
 };
-
 
 // The span that strays farthest from its chord among those `splittable` accepts, as (piece, span), or (-1, -1).
 template <typename Accept>

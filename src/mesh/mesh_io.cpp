@@ -9,7 +9,6 @@
 #include <filesystem>
 #include <vector>
 
-
 #include "bestpick/core/error.hpp"
 #include "bestpick/core/file_io.hpp"
 #include "bestpick/core/progress.hpp"

@@ -149,11 +149,11 @@ enum class PlyType { kInt8, kUint8, kInt16, kUint16, kInt32, kUint32, kFloat32, 
 
 bool ParsePlyType(std::string_view name, PlyType* type) {
   static const std::pair<const char*, PlyType> kTypes[] = {
-      {"char", PlyType::kInt8},     {"int8", PlyType::kInt8},       {"uchar", PlyType::kUint8},
-      {"uint8", PlyType::kUint8},   {"short", PlyType::kInt16},     {"int16", PlyType::kInt16},
-      {"ushort", PlyType::kUint16}, {"uint16", PlyType::kUint16},   {"int", PlyType::kInt32},
-      {"int32", PlyType::kInt32},   {"uint", PlyType::kUint32},     {"uint32", PlyType::kUint32},
-      {"float", PlyType::kFloat32}, {"float32", PlyType::kFloat32}, {"double", PlyType::kFloat64},
+      {"char", PlyType::kInt8},      {"int8", PlyType::kInt8},       {"uchar", PlyType::kUint8},
+      {"uint8", PlyType::kUint8},    {"short", PlyType::kInt16},     {"int16", PlyType::kInt16},
+      {"ushort", PlyType::kUint16},  {"uint16", PlyType::kUint16},   {"int", PlyType::kInt32},
+      {"int32", PlyType::kInt32},    {"uint", PlyType::kUint32},     {"uint32", PlyType::kUint32},
+      {"float", PlyType::kFloat32},  {"float32", PlyType::kFloat32}, {"double", PlyType::kFloat64},
       {"float64", PlyType::kFloat64}};
   for (const auto& [text, t] : kTypes)
     if (name == text) {
@@ -165,9 +165,13 @@ bool ParsePlyType(std::string_view name, PlyType* type) {
 
 std::size_t PlySize(PlyType t) {
   switch (t) {
-    case PlyType::kInt8: case PlyType::kUint8: return 1;
-    case PlyType::kInt16: case PlyType::kUint16: return 2;
-    case PlyType::kInt32: case PlyType::kUint32: case PlyType::kFloat32: return 4;
+    case PlyType::kInt8:
+    case PlyType::kUint8: return 1;
+    case PlyType::kInt16:
+    case PlyType::kUint16: return 2;
+    case PlyType::kInt32:
+    case PlyType::kUint32:
+    case PlyType::kFloat32: return 4;
     case PlyType::kFloat64: return 8;
   }
   return 1;
@@ -201,14 +205,54 @@ class BinaryReader {
     pos_ += n;
     if (big_) std::reverse(b, b + n);
     switch (type) {
-      case PlyType::kInt8: { std::int8_t v; std::memcpy(&v, b, 1); *value = v; break; }
-      case PlyType::kUint8: { std::uint8_t v; std::memcpy(&v, b, 1); *value = v; break; }
-      case PlyType::kInt16: { std::int16_t v; std::memcpy(&v, b, 2); *value = v; break; }
-      case PlyType::kUint16: { std::uint16_t v; std::memcpy(&v, b, 2); *value = v; break; }
-      case PlyType::kInt32: { std::int32_t v; std::memcpy(&v, b, 4); *value = v; break; }
-      case PlyType::kUint32: { std::uint32_t v; std::memcpy(&v, b, 4); *value = v; break; }
-      case PlyType::kFloat32: { float v; std::memcpy(&v, b, 4); *value = v; break; }
-      case PlyType::kFloat64: { double v; std::memcpy(&v, b, 8); *value = v; break; }
+      case PlyType::kInt8: {
+        std::int8_t v;
+        std::memcpy(&v, b, 1);
+        *value = v;
+        break;
+      }
+      case PlyType::kUint8: {
+        std::uint8_t v;
+        std::memcpy(&v, b, 1);
+        *value = v;
+        break;
+      }
+      case PlyType::kInt16: {
+        std::int16_t v;
+        std::memcpy(&v, b, 2);
+        *value = v;
+        break;
+      }
+      case PlyType::kUint16: {
+        std::uint16_t v;
+        std::memcpy(&v, b, 2);
+        *value = v;
+        break;
+      }
+      case PlyType::kInt32: {
+        std::int32_t v;
+        std::memcpy(&v, b, 4);
+        *value = v;
+        break;
+      }
+      case PlyType::kUint32: {
+        std::uint32_t v;
+        std::memcpy(&v, b, 4);
+        *value = v;
+        break;
+      }
+      case PlyType::kFloat32: {
+        float v;
+        std::memcpy(&v, b, 4);
+        *value = v;
+        break;
+      }
+      case PlyType::kFloat64: {
+        double v;
+        std::memcpy(&v, b, 8);
+        *value = v;
+        break;
+      }
     }
     return true;
   }
@@ -246,10 +290,14 @@ void ReadPly(std::string_view bytes, const std::string& what, RawMesh& out) {
     const std::string at = "header line " + std::to_string(header.line());
     if (keyword == "format") {
       const std::string_view kind = header.Token();
-      if (kind == "ascii") format = PlyFormat::kAscii;
-      else if (kind == "binary_little_endian") format = PlyFormat::kLittle;
-      else if (kind == "binary_big_endian") format = PlyFormat::kBig;
-      else Fail(what, at + ": unknown PLY format '" + std::string(kind.substr(0, 32)) + "'");
+      if (kind == "ascii")
+        format = PlyFormat::kAscii;
+      else if (kind == "binary_little_endian")
+        format = PlyFormat::kLittle;
+      else if (kind == "binary_big_endian")
+        format = PlyFormat::kBig;
+      else
+        Fail(what, at + ": unknown PLY format '" + std::string(kind.substr(0, 32)) + "'");
       have_format = true;
     } else if (keyword == "element") {
       PlyElement e;
@@ -323,7 +371,8 @@ void ReadPly(std::string_view bytes, const std::string& what, RawMesh& out) {
           double v = 0;
           if (ascii) {
             const std::string_view token = text.Token(true);
-            if (!ParseDouble(token, &v)) Fail(what, entry + ": expected a number, got '" + std::string(token.substr(0, 32)) + "'");
+            if (!ParseDouble(token, &v))
+              Fail(what, entry + ": expected a number, got '" + std::string(token.substr(0, 32)) + "'");
           } else if (!binary.Read(type, &v)) {
             Fail(what, "the file ends in " + entry);
           }
@@ -336,7 +385,8 @@ void ReadPly(std::string_view bytes, const std::string& what, RawMesh& out) {
         values.push_back(0);  // a list holds no scalar: keeps values[k] the k-th property's for xyz[]
         const double n = read(p.count_type);
         if (!(n >= 0 && n <= kMaxPolygonVertices) || n != std::floor(n))
-          Fail(what, entry + ": a list of " + std::to_string(n) + " values, expected 0 to " + Count(kMaxPolygonVertices));
+          Fail(what,
+               entry + ": a list of " + std::to_string(n) + " values, expected 0 to " + Count(kMaxPolygonVertices));
         const bool indices = is_face && !have_polygon && (p.name == "vertex_indices" || p.name == "vertex_index");
         have_polygon = have_polygon || indices;
         for (std::int64_t k = 0; k < static_cast<std::int64_t>(n); ++k) {
@@ -520,11 +570,16 @@ bool ReadsExtension(const std::string& extension) {
 RawMesh ReadMeshBytes(const std::string& bytes, const std::string& extension, const std::string& what) {
   RawMesh out;
   const std::string_view view(bytes);
-  if (extension == ".ply") ReadPly(view, what, out);
-  else if (extension == ".stl") ReadStl(view, what, out);
-  else if (extension == ".obj") ReadObj(view, what, out);
-  else if (extension == ".off") ReadOff(view, what, out);
-  else Fail(what, "no reader of our own for '" + extension + "'");
+  if (extension == ".ply")
+    ReadPly(view, what, out);
+  else if (extension == ".stl")
+    ReadStl(view, what, out);
+  else if (extension == ".obj")
+    ReadObj(view, what, out);
+  else if (extension == ".off")
+    ReadOff(view, what, out);
+  else
+    Fail(what, "no reader of our own for '" + extension + "'");
   return out;
 }
 

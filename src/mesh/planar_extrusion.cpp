@@ -105,12 +105,12 @@ PlanarTriangulation TriangulateLoops(const std::vector<std::vector<Eigen::Vector
   try {
     for (const std::vector<Eigen::Vector2d>& loop : loops) {
       const std::vector<Cdt::Vertex_handle> handles = insert_points(loop);
-      for (size_t i = 0; i < handles.size(); ++i)
-        cdt.insert_constraint(handles[i], handles[(i + 1) % handles.size()]);
+      for (size_t i = 0; i < handles.size(); ++i) cdt.insert_constraint(handles[i], handles[(i + 1) % handles.size()]);
     }
     insert_points(free_points);
   } catch (const Cdt::Intersection_of_constraints_exception&) {
-    throw InputError(std::string(what) + ": boundary edges cross after subdivision: two loops (or two parts of "
+    throw InputError(std::string(what) +
+                     ": boundary edges cross after subdivision: two loops (or two parts of "
                      "one) cross, or are closer than the coordinates' resolution");
   }
   BESTPICK_DEMAND(static_cast<int>(result.points.size()) == num_points, std::string(what) + ": vertex count");

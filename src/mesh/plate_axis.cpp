@@ -41,7 +41,7 @@ using Point2 = Eigen::Vector2d;
 using Ring = std::vector<Point2>;  // a closed polygon, the last vertex joined to the first
 
 struct PolygonWithHoles {
-  Ring outer;  // counter-clockwise
+  Ring outer;               // counter-clockwise
   std::vector<Ring> holes;  // clockwise
 };
 
@@ -189,8 +189,8 @@ std::vector<int> ShellOfFace(const TriangleMesh& mesh) {
 // Section of the mesh by the mid-plane, welded into a graph of points.
 
 struct Section {
-  std::vector<Point2> nodes;                   // in lexicographic order
-  std::vector<std::array<int, 3>> pieces;      // node a < node b, shell; sorted, no repeats
+  std::vector<Point2> nodes;               // in lexicographic order
+  std::vector<std::array<int, 3>> pieces;  // node a < node b, shell; sorted, no repeats
 };
 
 Section CutMesh(const TriangleMesh& mesh, const PlateFrame& frame, double weld_tolerance) {
@@ -461,9 +461,9 @@ bool AnyEdgesMeet(const std::vector<Loop>& loops) {
   };
   std::vector<Edge> active;
   for (const Edge& e : edges) {
-    active.erase(std::remove_if(active.begin(), active.end(),
-                                [&](const Edge& a) { return a.box.max.x() < e.box.min.x(); }),
-                 active.end());
+    active.erase(
+        std::remove_if(active.begin(), active.end(), [&](const Edge& a) { return a.box.max.x() < e.box.min.x(); }),
+        active.end());
     for (const Edge& a : active) {
       if (!a.box.Overlaps(e.box)) continue;
       if (a.loop == e.loop) {
@@ -717,8 +717,8 @@ void CheckFrame(const PlateFrame& f) {
   BESTPICK_CHECK_ARG(finite, "the plate frame must have finite origin and axes, got origin " + Format(f.origin) +
                                  ", u " + Format(f.u) + ", v " + Format(f.v) + ", normal " + Format(f.normal));
   constexpr double kTol = 1e-6;
-  const bool unit = std::abs(f.u.norm() - 1) < kTol && std::abs(f.v.norm() - 1) < kTol &&
-                    std::abs(f.normal.norm() - 1) < kTol;
+  const bool unit =
+      std::abs(f.u.norm() - 1) < kTol && std::abs(f.v.norm() - 1) < kTol && std::abs(f.normal.norm() - 1) < kTol;
   const bool orthonormal = unit && std::abs(f.u.dot(f.v)) < kTol && (f.u.cross(f.v) - f.normal).norm() < kTol;
   BESTPICK_CHECK_ARG(orthonormal, "the plate frame must have unit, orthogonal u and v and normal = u x v, got u " +
                                       Format(f.u) + ", v " + Format(f.v) + ", normal " + Format(f.normal));
@@ -797,7 +797,8 @@ MedialGraph PlateMedialAxis(const TriangleMesh& mesh, const PlateFrame& frame) {
   const Section section = CutMesh(mesh, frame, kPlateWeldTolerance * size);
   const std::string where = "the mid-plane through " + Format(frame.origin) + " with normal " + Format(frame.normal);
   if (section.pieces.empty())
-    throw InputError("plate wire-frame: " + where + " cuts no face of the mesh; expected a plate whose mid-plane "
+    throw InputError("plate wire-frame: " + where +
+                     " cuts no face of the mesh; expected a plate whose mid-plane "
                      "passes through its side walls");
   std::vector<Loop> loops;
   std::vector<Chain> open;

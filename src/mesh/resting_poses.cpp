@@ -249,8 +249,7 @@ std::vector<RestingPose> ComputeRestingPoses(const TriangleMesh& mesh, const Eig
                                              const RestingPoseOptions& options) {
   const double angle = options.coplanar_angle;
   if (!(std::isfinite(angle) && angle >= 1e-6 && angle <= 0.01))
-    throw InputError(std::string(kWhat) + ": the coplanar angle must be in [1e-6, 0.01] rad, got " +
-                     Format(angle));
+    throw InputError(std::string(kWhat) + ": the coplanar angle must be in [1e-6, 0.01] rad, got " + Format(angle));
   if (mesh.empty()) throw InputError(std::string(kWhat) + ": the mesh has no triangles");
   if (!center_of_mass.allFinite())
     throw InputError(std::string(kWhat) + ": the centre of mass must be finite, got " + Format(center_of_mass));
@@ -297,8 +296,8 @@ std::vector<RestingPose> ComputeRestingPoses(const TriangleMesh& mesh, const Eig
   for (int f = 0; f < num_faces; ++f) {
     Face& face = faces[f];
     for (int t : face.triangles) face.normal += areas[t] * triangles[t].normal;
-    face.normal = face.normal.norm() > 0 ? Eigen::Vector3d(face.normal.normalized())
-                                         : triangles[face.triangles.front()].normal;
+    face.normal =
+        face.normal.norm() > 0 ? Eigen::Vector3d(face.normal.normalized()) : triangles[face.triangles.front()].normal;
     // The supporting plane along the averaged normal: the whole hull lies on its inner side.
     face.offset = -std::numeric_limits<double>::infinity();
     for (int v : hull_vertices) face.offset = std::max(face.offset, face.normal.dot(points[v]));

@@ -16,9 +16,9 @@ namespace bestpick::mesh::internal {
 namespace {
 
 constexpr double kPi = 3.14159265358979323846;
-constexpr int kSectors = 36;      // azimuth sectors of the rotation test
-constexpr int kMeridians = 12;    // half-planes of the radial profile
-constexpr int kRadii = 240;       // radii sampled across the profile
+constexpr int kSectors = 36;    // azimuth sectors of the rotation test
+constexpr int kMeridians = 12;  // half-planes of the radial profile
+constexpr int kRadii = 240;     // radii sampled across the profile
 
 std::string Millimetres(double metres) {
   char text[32];
@@ -49,7 +49,7 @@ std::vector<Eigen::Vector3d> SurfacePoints(const TriangleMesh& mesh, double spac
 // axis in each meridian half-plane (even-odd crossings of the line r = const with the section).
 struct Profile {
   double dr = 0;
-  std::vector<double> radius;                          // kRadii samples, (i + 1/2)·dr
+  std::vector<double> radius;                             // kRadii samples, (i + 1/2)·dr
   std::vector<std::array<double, kMeridians>> thickness;  // material length along the axis
   std::vector<std::array<double, kMeridians>> middle;     // middle of the thickest material interval
 };
@@ -137,9 +137,7 @@ std::vector<Annulus> Annuli(const Profile& profile, double height) {
       continue;
     }
     const int start = i;
-    while (i + 1 < kRadii && t[i + 1] > solid &&
-           std::abs(t[i + 1] - t[i]) <= 0.25 * std::max(t[i + 1], t[i]))
-      ++i;
+    while (i + 1 < kRadii && t[i + 1] > solid && std::abs(t[i + 1] - t[i]) <= 0.25 * std::max(t[i + 1], t[i])) ++i;
     const double r0 = start == 0 ? 0.0 : profile.radius[start] - 0.5 * profile.dr;
     const double r1 = profile.radius[i] + 0.5 * profile.dr;
     annuli.push_back({r0, r1, h[(start + i) / 2]});

@@ -86,8 +86,8 @@ std::string FindLoopProblem(const std::vector<NamedLoop>& loops) {
     for (size_t i = 0; i < p.size(); ++i) {
       const Point2& a = p[i];
       const Point2& b = p[(i + 1) % p.size()];
-      edges.push_back({std::min(a.x(), b.x()), std::max(a.x(), b.x()), std::min(a.y(), b.y()),
-                       std::max(a.y(), b.y()), static_cast<int>(l), static_cast<int>(i)});
+      edges.push_back({std::min(a.x(), b.x()), std::max(a.x(), b.x()), std::min(a.y(), b.y()), std::max(a.y(), b.y()),
+                       static_cast<int>(l), static_cast<int>(i)});
     }
   }
   std::sort(edges.begin(), edges.end(), [](const Edge& e, const Edge& f) {
@@ -150,8 +150,7 @@ std::string FindNestingProblem(const std::vector<NamedLoop>& loops) {
   for (size_t l = 0; l < loops.size(); ++l)
     for (const Point2& p : *loops[l].points) cgal[l].push_back(ToCgal(p));
   const auto inside = [&](size_t hole, size_t loop) {
-    return CGAL::bounded_side_2(cgal[loop].begin(), cgal[loop].end(), cgal[hole].front(), K()) ==
-           CGAL::ON_BOUNDED_SIDE;
+    return CGAL::bounded_side_2(cgal[loop].begin(), cgal[loop].end(), cgal[hole].front(), K()) == CGAL::ON_BOUNDED_SIDE;
   };
   for (size_t h = 1; h < loops.size(); ++h) {
     if (!inside(h, 0))
@@ -300,9 +299,9 @@ TriangleMesh ExtrudeRegion(const Region2& region, double z0, double z1, double m
 }
 
 TriangleMesh RevolveProfile(const Polygon2& input, int segments) {
-  BESTPICK_CHECK_ARG(segments >= 3 && segments <= kMaxSegments, "segments = " + std::to_string(segments) +
-                                                                    " must be in [3, " + std::to_string(kMaxSegments) +
-                                                                    "]");
+  BESTPICK_CHECK_ARG(
+      segments >= 3 && segments <= kMaxSegments,
+      "segments = " + std::to_string(segments) + " must be in [3, " + std::to_string(kMaxSegments) + "]");
   const std::string problem = FindLoopProblem({{&input, "the profile"}});
   BESTPICK_CHECK_ARG(problem.empty(), problem);
   for (size_t i = 0; i < input.size(); ++i)
@@ -384,9 +383,9 @@ TriangleMesh CombineShells(const std::vector<TriangleMesh>& shells) {
 Polygon2 CirclePolygon(const Eigen::Vector2d& center, double radius, int segments) {
   BESTPICK_CHECK_ARG(center.allFinite(), "center " + Str(center) + " must be finite");
   BESTPICK_CHECK_ARG(std::isfinite(radius) && radius > 0, "radius must be finite and > 0 [m], got " + Num(radius));
-  BESTPICK_CHECK_ARG(segments >= 3 && segments <= kMaxSegments, "segments = " + std::to_string(segments) +
-                                                                    " must be in [3, " + std::to_string(kMaxSegments) +
-                                                                    "]");
+  BESTPICK_CHECK_ARG(
+      segments >= 3 && segments <= kMaxSegments,
+      "segments = " + std::to_string(segments) + " must be in [3, " + std::to_string(kMaxSegments) + "]");
   Polygon2 polygon(segments);
   for (int k = 0; k < segments; ++k) polygon[k] = center + radius * internal::UnitCirclePoint(k, segments);
   return polygon;

@@ -102,8 +102,7 @@ Kernel::Triangle_3 CgalTriangle(const TriangleBvh& bvh, int t) {
 
 // One shell with what the pair tests need, built once.
 struct ShellModel {
-  explicit ShellModel(TriangleMesh m)
-      : mesh(std::move(m)), bvh(mesh), closed(AnalyzeTopology(mesh).is_closed()) {}
+  explicit ShellModel(TriangleMesh m) : mesh(std::move(m)), bvh(mesh), closed(AnalyzeTopology(mesh).is_closed()) {}
   TriangleMesh mesh;
   TriangleBvh bvh;
   bool closed;

@@ -18,9 +18,9 @@
 #endif
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 #include <CGAL/Mean_curvature_flow_skeletonization.h>
-#include <CGAL/Surface_mesh.h>
 #include <CGAL/Polygon_mesh_processing/measure.h>
 #include <CGAL/Polygon_mesh_processing/remesh.h>
+#include <CGAL/Surface_mesh.h>
 #include <CGAL/exceptions.h>
 
 #include "bestpick/core/error.hpp"
@@ -74,7 +74,8 @@ void CheckMesh(const TriangleMesh& mesh, const TopologyReport& topology) {
                      Plural(topology.non_manifold_edges, "non-manifold edge"));
   if (topology.boundary_edges)
     throw InputError("skeleton needs a closed mesh; this one is open (" +
-                     Plural(topology.boundary_edges, "boundary edge") + "; repair it first: its small holes can be filled)");
+                     Plural(topology.boundary_edges, "boundary edge") +
+                     "; repair it first: its small holes can be filled)");
   if (topology.inconsistent_edges)
     throw InputError("skeleton needs a consistently oriented mesh; this one has " +
                      Plural(topology.inconsistent_edges, "edge") +
@@ -198,8 +199,9 @@ Wireframe ComputeSkeleton(const TriangleMesh& mesh, const SkeletonOptions& optio
   simplify.spur_ratio = options.spur_ratio;
   std::vector<Segment> segments = internal::SimplifyMedialGraph(graph, simplify);
   if (segments.empty())
-    throw InputError("skeleton: the mean curvature flow skeleton of this mesh is a single point (a compact part); "
-                     "give a wire-frame instead");
+    throw InputError(
+        "skeleton: the mean curvature flow skeleton of this mesh is a single point (a compact part); "
+        "give a wire-frame instead");
   return Wireframe(std::move(segments));
 }
 

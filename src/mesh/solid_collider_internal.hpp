@@ -5,9 +5,9 @@
 
 #include <memory>
 
-#include <Eigen/Geometry>
 #include <fcl/geometry/bvh/BVH_model.h>
 #include <fcl/geometry/shape/box.h>
+#include <Eigen/Geometry>
 
 #include "bestpick/mesh/triangle_bvh.hpp"
 #include "bestpick/mesh/triangle_mesh.hpp"

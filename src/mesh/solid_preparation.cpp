@@ -51,20 +51,19 @@ namespace {
 // alpha² output triangles, at 0.04 ms each on a box, 0.1 on the hex nut, 0.4 on the CAD con-rod and 3–5 on a
 // 20,000-triangle con-rod (the cost grows with the input triangles an alpha-ball meets); the budget keeps a typical
 // part at a few seconds.
-constexpr double kDefaultAlpha = 1e-3;           // [m] well below the contact tolerance ε = 3 mm
-constexpr double kAlphaPerDiagonal = 1.0 / 40;   // small parts: alpha relative to the bounding-box diagonal
-constexpr double kTrianglesPerArea = 2.0;        // wrap triangles ≈ kTrianglesPerArea · area / alpha²
-constexpr double kTriangleBudget = 20000;        // automatic alpha
-constexpr double kTriangleLimit = 2e6;           // explicit alpha: refuse beyond this (memory, minutes)
-constexpr double kOffsetPerAlpha = 1.0 / 30;     // CGAL's own default
-constexpr double kHoleAlphaMargin = 1.2;         // alpha over a hole's half-width so that the ball cannot pass
-constexpr std::size_t kMaxPairs = 100000;        // self-intersecting pairs PrepareSolid lists before it stops
+constexpr double kDefaultAlpha = 1e-3;          // [m] well below the contact tolerance ε = 3 mm
+constexpr double kAlphaPerDiagonal = 1.0 / 40;  // small parts: alpha relative to the bounding-box diagonal
+constexpr double kTrianglesPerArea = 2.0;       // wrap triangles ≈ kTrianglesPerArea · area / alpha²
+constexpr double kTriangleBudget = 20000;       // automatic alpha
+constexpr double kTriangleLimit = 2e6;          // explicit alpha: refuse beyond this (memory, minutes)
+constexpr double kOffsetPerAlpha = 1.0 / 30;    // CGAL's own default
+constexpr double kHoleAlphaMargin = 1.2;        // alpha over a hole's half-width so that the ball cannot pass
+constexpr std::size_t kMaxPairs = 100000;       // self-intersecting pairs PrepareSolid lists before it stops
 
 std::string Plural(long n, const std::string& one, const std::string& many) {
   return std::to_string(n) + " " + (n == 1 ? one : many);
 }
 std::string Plural(long n, const std::string& one) { return Plural(n, one, one + "s"); }
-
 
 // ---- conversions ----------------------------------------------------------------------------------------------
 
@@ -88,8 +87,7 @@ SurfaceMesh MakeSurfaceMesh(const std::vector<Point>& points, const std::vector<
   for (const Polygon& f : polygons)
     if (sm.add_face(SurfaceMesh::Vertex_index(static_cast<SurfaceMesh::size_type>(f[0])),
                     SurfaceMesh::Vertex_index(static_cast<SurfaceMesh::size_type>(f[1])),
-                    SurfaceMesh::Vertex_index(static_cast<SurfaceMesh::size_type>(f[2]))) ==
-        SurfaceMesh::null_face()) {
+                    SurfaceMesh::Vertex_index(static_cast<SurfaceMesh::size_type>(f[2]))) == SurfaceMesh::null_face()) {
       direct = false;
       break;
     }
@@ -316,7 +314,8 @@ bool CloseHoles(const TriangleMesh& mesh, TriangleMesh& closed, std::vector<int>
   Eigen::Index row = mesh.num_faces();
   for (const auto fd : added) {
     int c = 0;
-    for (const auto vd : CGAL::vertices_around_face(sm.halfedge(fd), sm)) faces(row, c++) = static_cast<std::int32_t>(vd.idx());
+    for (const auto vd : CGAL::vertices_around_face(sm.halfedge(fd), sm))
+      faces(row, c++) = static_cast<std::int32_t>(vd.idx());
     ++row;
   }
   closed = TriangleMesh(mesh.vertices(), std::move(faces));
@@ -376,7 +375,8 @@ ShellPlan PlanShells(const TriangleMesh& mesh, const std::vector<int>& labels, i
   std::vector<int> some_vertex(count, -1);
   for (int f = 0; f < mesh.num_faces(); ++f) {
     const int s = labels[f];
-    const Eigen::Vector3d a = mesh.corner(f, 0) - origin, b = mesh.corner(f, 1) - origin, c = mesh.corner(f, 2) - origin;
+    const Eigen::Vector3d a = mesh.corner(f, 0) - origin, b = mesh.corner(f, 1) - origin,
+                          c = mesh.corner(f, 2) - origin;
     volume[s] += a.dot(b.cross(c)) / 6;
     for (int k = 0; k < 3; ++k) box[s].extend(mesh.corner(f, k));
     if (some_vertex[s] < 0) some_vertex[s] = mesh.faces()(f, 0);
@@ -499,19 +499,21 @@ int OrientAgainst(TriangleMesh& surface, const TriangleMesh& wrap) {
 // ---- repair report in the user's terms ---------------------------------------------------------------------------
 
 void DescribeRepair(const RepairReport& r, std::vector<std::string>& actions) {
-  if (r.welded_vertices) actions.push_back("merged " + Plural(r.welded_vertices, "duplicate or unused vertex",
-                                                                "duplicate or unused vertices"));
+  if (r.welded_vertices)
+    actions.push_back("merged " +
+                      Plural(r.welded_vertices, "duplicate or unused vertex", "duplicate or unused vertices"));
   if (r.removed_faces) actions.push_back("removed " + Plural(r.removed_faces, "degenerate or duplicate face"));
   if (r.reoriented_faces)
     actions.push_back("turned " + Plural(r.reoriented_faces, "face") + " to agree with " +
                       (r.reoriented_faces == 1 ? "its" : "their") + " neighbours");
-  if (r.stitched_edges) actions.push_back("stitched " + Plural(r.stitched_edges, "pair") + " of coincident border edges");
+  if (r.stitched_edges)
+    actions.push_back("stitched " + Plural(r.stitched_edges, "pair") + " of coincident border edges");
   if (r.filled_holes) {
     // A hole of n edges is closed by n − 2 triangles (no new vertices).
     const int edges = r.added_faces + 2 * r.filled_holes;
-    actions.push_back(r.filled_holes == 1 ? "filled 1 hole of " + Plural(edges, "edge")
-                                          : "filled " + Plural(r.filled_holes, "hole") + " (" +
-                                                Plural(edges, "edge") + " in all)");
+    actions.push_back(r.filled_holes == 1
+                          ? "filled 1 hole of " + Plural(edges, "edge")
+                          : "filled " + Plural(r.filled_holes, "hole") + " (" + Plural(edges, "edge") + " in all)");
   }
   if (r.flipped_to_outward) actions.push_back("flipped every face outward");
 }
@@ -573,8 +575,9 @@ int CountSelfIntersections(const TriangleMesh& mesh, int max_pairs) {
     return static_cast<int>(SelfIntersectingPairs(mesh, static_cast<std::size_t>(max_pairs)).size());
   } catch (const CGAL::Failure_exception& e) {
     Log(LogLevel::kDebug, std::string("self-intersection test: ") + e.what());
-    throw InputError("self-intersection test: the mesh cannot be read as a surface (a geometric step failed inside "
-                     "CGAL)");
+    throw InputError(
+        "self-intersection test: the mesh cannot be read as a surface (a geometric step failed inside "
+        "CGAL)");
   }
 }
 
@@ -586,7 +589,8 @@ double DefaultWrapAlpha(const TriangleMesh& mesh) {
 }
 
 TriangleMesh AlphaWrap(const TriangleMesh& mesh, double alpha, double offset) {
-  BESTPICK_CHECK_ARG(std::isfinite(alpha) && alpha > 0, "alpha must be finite and > 0 [m], got " + std::to_string(alpha));
+  BESTPICK_CHECK_ARG(std::isfinite(alpha) && alpha > 0,
+                     "alpha must be finite and > 0 [m], got " + std::to_string(alpha));
   BESTPICK_CHECK_ARG(std::isfinite(offset) && offset > 0,
                      "offset must be finite and > 0 [m], got " + std::to_string(offset));
   BESTPICK_CHECK_ARG(!mesh.empty(), "the mesh has no triangles to wrap");
@@ -610,7 +614,8 @@ TriangleMesh AlphaWrap(const TriangleMesh& mesh, double alpha, double offset) {
     CGAL::alpha_wrap_3(Points(mesh), polygons, alpha, offset, wrap);
   } catch (const CGAL::Failure_exception& e) {
     Log(LogLevel::kDebug, std::string("alpha wrap failed: ") + e.what());
-    throw InputError("the alpha wrap at " + FormatLength(alpha) + " failed inside CGAL; try another wrap alpha, or "
+    throw InputError("the alpha wrap at " + FormatLength(alpha) +
+                     " failed inside CGAL; try another wrap alpha, or "
                      "repair the mesh in a mesh editor");
   }
   if (wrap.is_empty() || wrap.number_of_faces() < 4)
@@ -662,7 +667,8 @@ SolidDiagnosis DiagnoseSolid(const TriangleMesh& input, const SolidPreparationOp
     for (int s = 0; s < count; ++s) d.inward = d.inward || (sound[s] && volume[s] < 0);
   }
 
-  if (merged) d.planned.push_back("merge " + Plural(merged, "duplicate or unused vertex", "duplicate or unused vertices"));
+  if (merged)
+    d.planned.push_back("merge " + Plural(merged, "duplicate or unused vertex", "duplicate or unused vertices"));
   if (t.degenerate_faces + t.duplicate_faces)
     d.planned.push_back("remove " + Plural(t.degenerate_faces + t.duplicate_faces, "degenerate or duplicate face"));
   if (t.inconsistent_edges) d.planned.push_back("turn the faces that disagree with their neighbours");
@@ -694,8 +700,9 @@ SolidDiagnosis DiagnoseSolid(const TriangleMesh& input, const SolidPreparationOp
 PreparedSolid PrepareSolid(const TriangleMesh& input, const SolidPreparationOptions& options) {
   CheckOptions(options);
   if (input.empty())
-    throw InputError("the part mesh has no triangles, so there is no solid to make (check that the file holds a "
-                     "surface mesh, not points or lines)");
+    throw InputError(
+        "the part mesh has no triangles, so there is no solid to make (check that the file holds a "
+        "surface mesh, not points or lines)");
   PreparedSolid result;
   try {
     // 1. As given: solid, intersection-free, and (several shells) consistently nested.
@@ -758,12 +765,13 @@ PreparedSolid PrepareSolid(const TriangleMesh& input, const SolidPreparationOpti
         const ShellPlan plan = PlanShells(candidate, labels, count);
         const std::vector<std::string> before = result.actions;
         if (filled)
-          result.actions.push_back("closed " + DescribeHoles(closed_holes) +
-                                   " in the solid only (more than max_hole_edges = " +
-                                   std::to_string(options.max_hole_edges) + "; contacts see " +
-                                   (closed_holes.size() == 1 ? "it" : "them") + " open)");
+          result.actions.push_back(
+              "closed " + DescribeHoles(closed_holes) +
+              " in the solid only (more than max_hole_edges = " + std::to_string(options.max_hole_edges) +
+              "; contacts see " + (closed_holes.size() == 1 ? "it" : "them") + " open)");
         DescribePlan(plan, count, result.actions);
-        result.solid = plan.nothing() ? candidate : Rebuild(candidate, labels, plan.flip, plan.drop, candidate.num_faces());
+        result.solid =
+            plan.nothing() ? candidate : Rebuild(candidate, labels, plan.flip, plan.drop, candidate.num_faces());
         result.surface = !filled ? result.solid : Rebuild(candidate, labels, plan.flip, plan.drop, surface.num_faces());
         result.source = filled ? SolidSource::kFilled : plan.dropped ? SolidSource::kUnited : SolidSource::kRepaired;
         const TopologyReport solid = AnalyzeTopology(result.solid);
@@ -810,8 +818,8 @@ PreparedSolid PrepareSolid(const TriangleMesh& input, const SolidPreparationOpti
             int merged_count = 0;
             const std::vector<int> merged_labels = internal::ShellLabels(merged, &merged_count);
             const ShellPlan plan = PlanShells(merged, merged_labels, merged_count);
-            TriangleMesh solid = plan.nothing() ? merged
-                                                : Rebuild(merged, merged_labels, plan.flip, plan.drop, merged.num_faces());
+            TriangleMesh solid =
+                plan.nothing() ? merged : Rebuild(merged, merged_labels, plan.flip, plan.drop, merged.num_faces());
             if (AnalyzeTopology(solid).is_solid() && SelfIntersectingPairs(solid, 1).empty()) {
               result.actions.push_back("united " + Plural(united_shells, "overlapping shell") + " into " +
                                        Plural(unions, "solid") + " (their surfaces cross in " +
@@ -858,9 +866,11 @@ PreparedSolid PrepareSolid(const TriangleMesh& input, const SolidPreparationOpti
     if (!AnalyzeTopology(solid).is_solid())
       throw InputError("the alpha wrap at " + FormatLength(alpha) + " came out degenerate (" +
                        AnalyzeTopology(solid).Summary() + "); try another wrap alpha");
-    result.actions.push_back("wrapped at " + FormatLength(alpha) + ", offset " + FormatLength(offset) + " (" + why + ")");
+    result.actions.push_back("wrapped at " + FormatLength(alpha) + ", offset " + FormatLength(offset) + " (" + why +
+                             ")");
     const int turned = OrientAgainst(surface, solid);
-    if (turned) result.actions.push_back("turned " + Plural(turned, "shell") + " of the surface to face the wrap's outside");
+    if (turned)
+      result.actions.push_back("turned " + Plural(turned, "shell") + " of the surface to face the wrap's outside");
     result.surface = std::move(surface);
     result.solid = std::move(solid);
     result.source = SolidSource::kWrapped;

@@ -26,7 +26,8 @@ TopologyReport AnalyzeTopology(const TriangleMesh& mesh) {
   std::vector<std::array<std::int32_t, 3>> sorted_faces;
   sorted_faces.reserve(mesh.num_faces());
 
-  const Eigen::Vector3d origin = mesh.empty() ? Eigen::Vector3d(Eigen::Vector3d::Zero()) : Eigen::Vector3d(mesh.bounds().center());
+  const Eigen::Vector3d origin =
+      mesh.empty() ? Eigen::Vector3d(Eigen::Vector3d::Zero()) : Eigen::Vector3d(mesh.bounds().center());
   for (int f = 0; f < mesh.num_faces(); ++f) {
     const std::int32_t a = faces(f, 0), b = faces(f, 1), c = faces(f, 2);
     if (a == b || b == c || a == c || mesh.face_area(f) == 0) ++report.degenerate_faces;

@@ -15,7 +15,8 @@ Wireframe::Wireframe(std::vector<Segment> segments) : segments_(std::move(segmen
     if (!s.a.allFinite() || !s.b.allFinite())
       throw InputError("wire-frame: segment " + std::to_string(i) + " has a non-finite end point");
     if (s.a.cwiseAbs().maxCoeff() > kMaxWireframeCoordinate || s.b.cwiseAbs().maxCoeff() > kMaxWireframeCoordinate)
-      throw InputError("wire-frame: segment " + std::to_string(i) + " has an end point farther than 1 km from the "
+      throw InputError("wire-frame: segment " + std::to_string(i) +
+                       " has an end point farther than 1 km from the "
                        "part frame's origin (is the wire-frame in metres?)");
     if (!(s.length() > 0)) throw InputError("wire-frame: segment " + std::to_string(i) + " has zero length");
   }

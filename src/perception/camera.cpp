@@ -31,11 +31,13 @@ PinholeCamera PinholeCamera::FromK(const Eigen::Matrix3d& K, int width, int heig
 
 void PinholeCamera::Validate(const std::string& what) const {
   if (width <= 0 || height <= 0 || width > kMaxImageSide || height > kMaxImageSide) {
-    throw InputError(what + ": expected an image size of 1 to " + std::to_string(kMaxImageSide) + " pixels a side, got " +
-                     std::to_string(width) + " x " + std::to_string(height));
+    throw InputError(what + ": expected an image size of 1 to " + std::to_string(kMaxImageSide) +
+                     " pixels a side, got " + std::to_string(width) + " x " + std::to_string(height));
   }
   // fx = 1e-300 or 1e300 passed as "positive and finite" and then made every ray or disparity degenerate.
-  const auto plausible_focal = [](double f) { return std::isfinite(f) && f >= kMinFocalPixels && f <= kMaxFocalPixels; };
+  const auto plausible_focal = [](double f) {
+    return std::isfinite(f) && f >= kMinFocalPixels && f <= kMaxFocalPixels;
+  };
   if (!(plausible_focal(fx) && plausible_focal(fy))) {
     char text[160];
     std::snprintf(text, sizeof text, ": expected focal lengths fx, fy of %g to %g pixels, got %g, %g", kMinFocalPixels,
@@ -73,12 +75,11 @@ Eigen::Matrix4d StereoCamera::ReprojectionQ() const {
   return q;
 }
 
-StereoCamera StereoCamera::FromReprojectionQ(const Eigen::Matrix4d& Q, int width, int height,
-                                             const std::string& what) {
+StereoCamera StereoCamera::FromReprojectionQ(const Eigen::Matrix4d& Q, int width, int height, const std::string& what) {
   // [[1, 0, 0, −cx], [0, 1, 0, −cy], [0, 0, 0, f], [0, 0, 1/B, (cx − cx')/B]] with T = (−B, 0, 0).
-  const bool shape = Q.allFinite() && Q(0, 0) == 1 && Q(1, 1) == 1 && Q(0, 1) == 0 && Q(0, 2) == 0 &&
-                     Q(1, 0) == 0 && Q(1, 2) == 0 && Q(2, 0) == 0 && Q(2, 1) == 0 && Q(2, 2) == 0 &&
-                     Q(3, 0) == 0 && Q(3, 1) == 0 && Q(2, 3) > 0 && Q(3, 2) != 0 && std::abs(Q(3, 3)) <= 1e-9;
+  const bool shape = Q.allFinite() && Q(0, 0) == 1 && Q(1, 1) == 1 && Q(0, 1) == 0 && Q(0, 2) == 0 && Q(1, 0) == 0 &&
+                     Q(1, 2) == 0 && Q(2, 0) == 0 && Q(2, 1) == 0 && Q(2, 2) == 0 && Q(3, 0) == 0 && Q(3, 1) == 0 &&
+                     Q(2, 3) > 0 && Q(3, 2) != 0 && std::abs(Q(3, 3)) <= 1e-9;
   if (!shape) {
     throw InputError(what + ": expected the reprojection matrix of a rectified pair with equal principal points");
   }

@@ -53,8 +53,9 @@ void SgbmParameters::Validate(const std::string& what) const {
                      std::to_string(p2));
   }
   if (pre_filter_cap < 1 || uniqueness_ratio < 0 || speckle_window_size < 0 || speckle_range < 0) {
-    throw InputError(what + ": expected pre_filter_cap >= 1 and non-negative uniqueness_ratio, "
-                            "speckle_window_size, speckle_range");
+    throw InputError(what +
+                     ": expected pre_filter_cap >= 1 and non-negative uniqueness_ratio, "
+                     "speckle_window_size, speckle_range");
   }
   SgbmMode(mode, what);
 }
@@ -65,10 +66,10 @@ ImageF ComputeDisparity(const ImageU8& left, const ImageU8& right, const SgbmPar
   const int block = parameters.block_size;
   const int p1 = parameters.p1 > 0 ? parameters.p1 : 8 * block * block;
   const int p2 = parameters.p2 > 0 ? parameters.p2 : 32 * block * block;
-  cv::Ptr<cv::StereoSGBM> sgbm = cv::StereoSGBM::create(
-      parameters.min_disparity, parameters.num_disparities, block, p1, p2, parameters.disp12_max_diff,
-      parameters.pre_filter_cap, parameters.uniqueness_ratio, parameters.speckle_window_size,
-      parameters.speckle_range, SgbmMode(parameters.mode, "stereo"));
+  cv::Ptr<cv::StereoSGBM> sgbm = cv::StereoSGBM::create(parameters.min_disparity, parameters.num_disparities, block, p1,
+                                                        p2, parameters.disp12_max_diff, parameters.pre_filter_cap,
+                                                        parameters.uniqueness_ratio, parameters.speckle_window_size,
+                                                        parameters.speckle_range, SgbmMode(parameters.mode, "stereo"));
   const int rows = static_cast<int>(left.rows()), cols = static_cast<int>(left.cols());
   const cv::Mat l(rows, cols, CV_8UC1, const_cast<std::uint8_t*>(left.data()));
   const cv::Mat r(rows, cols, CV_8UC1, const_cast<std::uint8_t*>(right.data()));

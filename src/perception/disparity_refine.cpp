@@ -84,7 +84,7 @@ Bands SearchBands(const ImageF& coarse, float coarse_min, int scale, int d_min, 
 struct MatchInput {
   const cv::Mat* left;   // pre-filtered, padded by r on every side
   const cv::Mat* right;  // pre-filtered, padded by r, and by right_left more on the left (see RefineDisparity)
-  int right_left;         // the right image's extra left padding: max(d_max, 0)
+  int right_left;        // the right image's extra left padding: max(d_max, 0)
   const Bands* bands;
   int rows, cols, level, scale, r, d_min, d_max, uniqueness_ratio, disp12_max_diff;  // scale = 2^level
 };
@@ -271,8 +271,8 @@ ImageF RefineDisparity(const ImageU8& left, const ImageU8& right, const ImageF& 
   if (coarse.rows() != level_rows || coarse.cols() != level_cols) {
     throw InputError("disparity refinement: the coarse disparity is " + std::to_string(coarse.cols()) + " x " +
                      std::to_string(coarse.rows()) + ", level " + std::to_string(level) + " of the " +
-                     std::to_string(cols) + " x " + std::to_string(rows) + " pair is " +
-                     std::to_string(level_cols) + " x " + std::to_string(level_rows));
+                     std::to_string(cols) + " x " + std::to_string(rows) + " pair is " + std::to_string(level_cols) +
+                     " x " + std::to_string(level_rows));
   }
   MatchInput in;
   in.rows = rows;
@@ -284,8 +284,8 @@ ImageF RefineDisparity(const ImageU8& left, const ImageU8& right, const ImageF& 
   in.d_max = full.min_disparity + full.num_disparities - 1;
   in.uniqueness_ratio = std::clamp(full.uniqueness_ratio, 0, 99);
   in.disp12_max_diff = full.disp12_max_diff;
-  const Bands bands = SearchBands(coarse, static_cast<float>(SgbmAtLevel(full, level).min_disparity), in.scale,
-                                  in.d_min, in.d_max);
+  const Bands bands =
+      SearchBands(coarse, static_cast<float>(SgbmAtLevel(full, level).min_disparity), in.scale, in.d_min, in.d_max);
   in.bands = &bands;
   // The pre-filtered images, padded so that every block of every searched disparity reads inside them: r rows
   // above and below, r columns left and right, and for the right image max(d_max, 0) more on the left and
@@ -300,8 +300,8 @@ ImageF RefineDisparity(const ImageU8& left, const ImageU8& right, const ImageF& 
   const std::int16_t invalid16 = static_cast<std::int16_t>((in.d_min - 1) * 16);
   cv::Mat fixed(rows, cols, CV_16S, cv::Scalar(invalid16));  // disparity × 16, as SGBM's
   // A block sum is at most 2 · pre_filter_cap · block_size².
-  const bool narrow = 2.0 * full.pre_filter_cap * full.block_size * full.block_size <
-                      std::numeric_limits<std::int16_t>::max();
+  const bool narrow =
+      2.0 * full.pre_filter_cap * full.block_size * full.block_size < std::numeric_limits<std::int16_t>::max();
   const int strips = (rows + kTileRows - 1) / kTileRows;
 #pragma omp parallel for schedule(dynamic, 1)
   for (int strip = 0; strip < strips; ++strip) {

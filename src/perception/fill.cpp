@@ -29,9 +29,9 @@ void Validate(const ImageF& disparity, const Mask& invalid, double b_init, const
                                                std::to_string(disparity.cols()) + " x " +
                                                std::to_string(disparity.rows()));
   BESTPICK_CHECK_ARG(invalid.rows() == disparity.rows() && invalid.cols() == disparity.cols(),
-                     "invalid: expected a mask of the disparity's size " + std::to_string(disparity.cols()) +
-                         " x " + std::to_string(disparity.rows()) + ", got " + std::to_string(invalid.cols()) +
-                         " x " + std::to_string(invalid.rows()));
+                     "invalid: expected a mask of the disparity's size " + std::to_string(disparity.cols()) + " x " +
+                         std::to_string(disparity.rows()) + ", got " + std::to_string(invalid.cols()) + " x " +
+                         std::to_string(invalid.rows()));
   BESTPICK_CHECK_ARG(std::isfinite(b_init), "b_init: expected a finite disparity, got " + Num(b_init));
   BESTPICK_CHECK_ARG(options.dx > 0 && options.dx < 1, "dx: expected 0 < dx < 1, got " + Num(options.dx));
   BESTPICK_CHECK_ARG(options.thres_stop > 0, "thres_stop: expected > 0, got " + Num(options.thres_stop));
@@ -56,8 +56,7 @@ void Validate(const ImageF& disparity, const Mask& invalid, double b_init, const
     for (Eigen::Index c = 0; c < disparity.cols(); ++c) {
       BESTPICK_CHECK_ARG(invalid(r, c) != 0 || std::isfinite(disparity(r, c)),
                          "disparity: expected finite values at the valid pixels, got " + Num(disparity(r, c)) +
-                             " at row " + std::to_string(r) + ", column " + std::to_string(c) +
-                             " (mark it invalid)");
+                             " at row " + std::to_string(r) + ", column " + std::to_string(c) + " (mark it invalid)");
     }
   }
 }

@@ -18,7 +18,7 @@ struct HarmonicSolve {
 
 /// The holes: 4-connected components of the unknowns, independent Dirichlet problems.
 struct Holes {
-  std::vector<int> label;   ///< rows × cols, row-major: the pixel's hole, or −1 off the unknowns
+  std::vector<int> label;  ///< rows × cols, row-major: the pixel's hole, or −1 off the unknowns
   /// per hole: ρ² = 2 h², h the half-extent of its bounding box and rim across the box's narrower side
   std::vector<double> rho2;
 };

@@ -50,7 +50,7 @@ constexpr int kDotBlock = 4096;  // the fixed blocks of the deterministic sums
 struct Level {
   int rows = 0, cols = 0;
   bool unit = false;
-  bool parallel = false;  // the solve may fork (see kParallelUnknowns)
+  bool parallel = false;   // the solve may fork (see kParallelUnknowns)
   std::vector<int> index;  // rows × cols → unknown or kNone (the set-up only)
   std::vector<int> cell;   // unknown → r · cols + c
   int num_red = 0;
@@ -121,8 +121,8 @@ void NumberCells(Level& level, const Active& active) {
     const int* up = r > 0 ? row - cols : nullptr;
     const int* down = r + 1 < rows ? row + cols : nullptr;
     auto at = [n](const int* line, int c) { return line == nullptr || line[c] == kNone ? n : line[c]; };
-    for (const auto& range : {std::make_pair(start_red[r], start_red[r + 1]),
-                              std::make_pair(start_black[r], start_black[r + 1])}) {
+    for (const auto& range :
+         {std::make_pair(start_red[r], start_red[r + 1]), std::make_pair(start_black[r], start_black[r + 1])}) {
       for (int i = range.first; i < range.second; ++i) {
         const int c = level.cell[i] - r * cols;
         level.nbr[i] = {at(up, c), at(down, c), c > 0 ? at(row, c - 1) : n, c + 1 < cols ? at(row, c + 1) : n};
@@ -252,12 +252,10 @@ void RestrictResidual(const Level& fine, const B* b, const Real* e, Level& coars
     for (const int i : coarse.red_children[k]) {
       if (i == kNone) continue;
       const Real diag = kUnit ? Real(4) : static_cast<Real>(fine.diag[i]);
-      const Real update = kUnit ? b[i] + ((e[fine.nbr[i][0]] + e[fine.nbr[i][1]]) +
-                                          (e[fine.nbr[i][2]] + e[fine.nbr[i][3]]))
-                                : b[i] + ((fine.weight[i][0] * e[fine.nbr[i][0]] +
-                                                              fine.weight[i][1] * e[fine.nbr[i][1]]) +
-                                                             (fine.weight[i][2] * e[fine.nbr[i][2]] +
-                                                              fine.weight[i][3] * e[fine.nbr[i][3]]));
+      const Real update =
+          kUnit ? b[i] + ((e[fine.nbr[i][0]] + e[fine.nbr[i][1]]) + (e[fine.nbr[i][2]] + e[fine.nbr[i][3]]))
+                : b[i] + ((fine.weight[i][0] * e[fine.nbr[i][0]] + fine.weight[i][1] * e[fine.nbr[i][1]]) +
+                          (fine.weight[i][2] * e[fine.nbr[i][2]] + fine.weight[i][3] * e[fine.nbr[i][3]]));
       s += update - diag * e[i];
     }
     coarse.b[k] = s;
@@ -362,8 +360,8 @@ struct ResidualMax {
 // r = b − A x read off the map itself (its fixed pixels are the Dirichlet data, so b − A x at an unknown is the sum
 // of its four neighbours − 4 · itself), after x is written into it. Max is exact in any order: the same bits for
 // any threads.
-ResidualMax TrueResidual(const Level& level, const double* x, const std::vector<double>& weight, double* map,
-                         double* r, Real* r_real) {
+ResidualMax TrueResidual(const Level& level, const double* x, const std::vector<double>& weight, double* map, double* r,
+                         Real* r_real) {
   const int n = level.size(), cols = level.cols;
 #pragma omp parallel for schedule(static) if (level.parallel && n > kParallelMin)
   for (int i = 0; i < n; ++i) map[level.cell[i]] = x[i];

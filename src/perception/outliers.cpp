@@ -37,8 +37,7 @@ int CullSpeckles(const ImageF& map, Mask& invalid, const OutlierOptions& options
   cv::Mat work(rows, cols, CV_16S);
   for (int v = 0; v < rows; ++v) {
     for (int u = 0; u < cols; ++u) {
-      work.at<std::int16_t>(v, u) =
-          invalid(v, u) ? marker : static_cast<std::int16_t>(std::lround(scale * map(v, u)));
+      work.at<std::int16_t>(v, u) = invalid(v, u) ? marker : static_cast<std::int16_t>(std::lround(scale * map(v, u)));
     }
   }
   cv::filterSpeckles(work, marker, options.speckle_size, scale * options.speckle_range);

@@ -228,9 +228,9 @@ HeightField::CellRange HeightField::Footprint(const Eigen::Vector3d& half,
   // projection breaks down).
   double u_min = cols, u_max = -1, v_min = rows, v_max = -1;
   for (int c = 0; c < 8; ++c) {
-    const Eigen::Vector3d corner = camera_from_box * Eigen::Vector3d((c & 1) ? half.x() : -half.x(),
-                                                                      (c & 2) ? half.y() : -half.y(),
-                                                                      (c & 4) ? half.z() : -half.z());
+    const Eigen::Vector3d corner =
+        camera_from_box *
+        Eigen::Vector3d((c & 1) ? half.x() : -half.x(), (c & 2) ? half.y() : -half.y(), (c & 4) ? half.z() : -half.z());
     if (corner.z() <= 1e-6) return {0, cols - 2, 0, rows - 2};
     const Eigen::Vector2d uv = camera_.Project(corner);
     u_min = std::min(u_min, uv.x());
@@ -274,7 +274,7 @@ bool HeightField::BlockCrossed(int level, int i, int j, const CellRange& f, cons
   const Eigen::Vector3d& c = camera_from_box.translation();
   const Eigen::Matrix3d R = camera_from_box.linear();
   if (SeparatedFromBounds(c, R, half, b.min, b.max)) return false;  // early accept: the block is clear
-  if (BoundsInsideBox(c, R, half, b.min, b.max)) return true;      // early reject: the block is inside the box
+  if (BoundsInsideBox(c, R, half, b.min, b.max)) return true;       // early reject: the block is inside the box
   if (level == 0) {
     for (int v = v0; v <= v1; ++v) {
       for (int u = u0; u <= u1; ++u) {

@@ -83,8 +83,10 @@ PickResult PlanPicks(const quality::GraspSet& grasps, const pile::PileModel& pil
     std::vector<char> seen(num_instances, 0);
     for (const int c : candidates) {
       if (c >= num_instances) {
-        throw InputError("pick options.candidates: instance " + std::to_string(c) + " does not exist (the pile "
-                         "model has " + std::to_string(num_instances) + " instances)");
+        throw InputError("pick options.candidates: instance " + std::to_string(c) +
+                         " does not exist (the pile "
+                         "model has " +
+                         std::to_string(num_instances) + " instances)");
       }
       if (seen[c]++) throw InputError("pick options.candidates: instance " + std::to_string(c) + " given twice");
     }
@@ -94,8 +96,9 @@ PickResult PlanPicks(const quality::GraspSet& grasps, const pile::PileModel& pil
   // max_burial gets no grasp tested. Measured on every candidate, also without a threshold, for the report.
   const bool can_judge_burial = pile.has_surface() && pile.part() != nullptr;
   if (!can_judge_burial && options.max_burial < 1 && !candidates.empty()) {
-    throw InputError("pick options.max_burial: the pile model has no measured surface (a model of known parts) to "
-                     "judge burial by; expected 1 (skip none)");
+    throw InputError(
+        "pick options.max_burial: the pile model has no measured surface (a model of known parts) to "
+        "judge burial by; expected 1 (skip none)");
   }
   result.burial_per_candidate.assign(num_instances, pile::Burial{});
   result.skipped_per_candidate.assign(num_instances, "");

@@ -48,9 +48,9 @@ class InstanceSpheres {
 
  private:
   double radius_ = 0;
-  std::vector<int> ids_;                 // instance indices in x order
+  std::vector<int> ids_;                  // instance indices in x order
   std::vector<Eigen::Vector3d> centres_;  // sphere centres, camera frame, in x order
-  std::vector<double> x_;                // their x, sorted
+  std::vector<double> x_;                 // their x, sorted
 };
 
 }  // namespace bestpick::pile::internal

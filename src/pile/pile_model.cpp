@@ -43,8 +43,8 @@ void CheckInput(const Image<T>& map, const std::string& what, const StereoCamera
   if (map.size() == 0) throw InputError("pile model: the " + what + " is empty");
   if (map.rows() != camera.intrinsics.height || map.cols() != camera.intrinsics.width) {
     throw InputError("pile model: the " + what + " is " + std::to_string(map.cols()) + " x " +
-                     std::to_string(map.rows()) + ", the camera " + std::to_string(camera.intrinsics.width) +
-                     " x " + std::to_string(camera.intrinsics.height) + ": expected the same size");
+                     std::to_string(map.rows()) + ", the camera " + std::to_string(camera.intrinsics.width) + " x " +
+                     std::to_string(camera.intrinsics.height) + ": expected the same size");
   }
 }
 
@@ -211,9 +211,8 @@ PileModel& PileModel::operator=(PileModel&&) noexcept = default;
 PileModel::~PileModel() = default;
 
 PileModel PileModel::FromDisparity(const ImageF& disparity, const StereoCamera& camera, double min_disparity,
-                                   const std::vector<Eigen::Isometry3d>& camera_from_parts,
-                                   const PartModel* part, const std::optional<Bin>& bin,
-                                   const PileOptions& options) {
+                                   const std::vector<Eigen::Isometry3d>& camera_from_parts, const PartModel* part,
+                                   const std::optional<Bin>& bin, const PileOptions& options) {
   CheckInput(disparity, "disparity map", camera, options);
   auto impl = std::make_unique<Impl>();
   StageTimer timer(impl->times);
@@ -232,9 +231,8 @@ PileModel PileModel::FromDisparity(const ImageF& disparity, const StereoCamera& 
 }
 
 PileModel PileModel::FromDepth(const ImageF& depth, const StereoCamera& camera,
-                               const std::vector<Eigen::Isometry3d>& camera_from_parts,
-                               const PartModel* part, const std::optional<Bin>& bin,
-                               const PileOptions& options) {
+                               const std::vector<Eigen::Isometry3d>& camera_from_parts, const PartModel* part,
+                               const std::optional<Bin>& bin, const PileOptions& options) {
   CheckInput(depth, "depth map", camera, options);
   auto impl = std::make_unique<Impl>();
   StageTimer timer(impl->times);
@@ -251,13 +249,13 @@ PileModel PileModel::FromDepthCounts(const ImageU16& counts, double metres_per_c
                                      const std::vector<Eigen::Isometry3d>& camera_from_parts, const PartModel* part,
                                      const std::optional<Bin>& bin, const PileOptions& options) {
   if (!(std::isfinite(metres_per_count) && metres_per_count > 0)) {
-    throw InputError("pile model: expected a depth scale (metres per count) > 0, got " + std::to_string(metres_per_count));
+    throw InputError("pile model: expected a depth scale (metres per count) > 0, got " +
+                     std::to_string(metres_per_count));
   }
   CheckInput(counts, "depth map", camera, options);
   auto impl = std::make_unique<Impl>();
   StageTimer timer(impl->times);
-  const int factor =
-      GridStep(camera, options.downsample > 0 ? 0.0 : TypicalDepth(counts, metres_per_count), options);
+  const int factor = GridStep(camera, options.downsample > 0 ? 0.0 : TypicalDepth(counts, metres_per_count), options);
   ImageF small = DownsampleDepth(counts, metres_per_count, factor);
   timer.Lap("down-sample");
   impl->BuildFromDepthGrid(std::move(small), factor, camera, options, timer);
@@ -343,16 +341,15 @@ bool PileModel::Collides(const Eigen::Vector3d& size, const Eigen::Isometry3d& c
     const fcl::Boxd box(size);
     fcl::CollisionRequestd request;
     fcl::CollisionResultd result;
-    fcl::collide(&box, fcl::Transform3d(camera_from_box.matrix()), impl.surface_fcl.get(),
-                 fcl::Transform3d::Identity(), request, result);
+    fcl::collide(&box, fcl::Transform3d(camera_from_box.matrix()), impl.surface_fcl.get(), fcl::Transform3d::Identity(),
+                 request, result);
     if (result.isCollision()) return true;
   } else if (impl.surface->BoxCollides(size, camera_from_box)) {
     return true;
   }
-  const bool hits_an_instance =
-      impl.instance_spheres.AnyNear(camera_from_box.translation(), 0.5 * size.norm(), [&](int i) {
-        return impl.part->BoxCollides(size, impl.parts_from_camera[i] * camera_from_box);
-      });
+  const bool hits_an_instance = impl.instance_spheres.AnyNear(
+      camera_from_box.translation(), 0.5 * size.norm(),
+      [&](int i) { return impl.part->BoxCollides(size, impl.parts_from_camera[i] * camera_from_box); });
   if (hits_an_instance) return true;
   const fcl::Boxd box(size);
   fcl::CollisionRequestd request;

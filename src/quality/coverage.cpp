@@ -39,9 +39,8 @@ std::vector<Eigen::Vector3d> SampleSurface(const mesh::TriangleMesh& part, int c
   for (int f = 0; f < part.num_faces(); ++f) {
     cumulative += part.face_area(f);
     // The last triangle takes what rounding of the running sum left: exactly `count` in all.
-    const long long upto = f + 1 == part.num_faces()
-                               ? count
-                               : std::min<long long>(count, std::llround(cumulative * per_area));
+    const long long upto =
+        f + 1 == part.num_faces() ? count : std::min<long long>(count, std::llround(cumulative * per_area));
     const int n = static_cast<int>(upto - before);
     before = upto;
     const Eigen::Vector3d a = part.corner(f, 0), b = part.corner(f, 1), c = part.corner(f, 2);
@@ -288,8 +287,7 @@ Coverage ComputeCoverage(const mesh::TriangleMesh& part, const std::vector<Grasp
 
   Coverage result;
   result.num_grasps = static_cast<int>(grasps.size());
-  result.distance =
-      options.distance > 0 ? options.distance : kAutoDistanceFraction * part.bounds().diagonal().norm();
+  result.distance = options.distance > 0 ? options.distance : kAutoDistanceFraction * part.bounds().diagonal().norm();
   const std::vector<Eigen::Vector3d> samples = SampleSurface(part, options.samples, area);
   Eigen::AlignedBox3d box;
   for (const auto& s : samples) box.extend(s);

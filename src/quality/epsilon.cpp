@@ -25,10 +25,9 @@ void CheckContacts(const ContactMatrixRef& points, const ContactMatrixRef& norma
                    double rho, const EpsilonOptions& options) {
   BESTPICK_CHECK_ARG(points.rows() == normals.rows(),
                      "points and normals must have the same number of rows (N x 3 each), got " +
-                         std::to_string(points.rows()) + " points and " + std::to_string(normals.rows()) +
-                         " normals");
-  BESTPICK_CHECK_ARG(std::isfinite(rho) && rho > 0, "rho (the torque radius) must be finite and > 0, got " +
-                                                        std::to_string(rho));
+                         std::to_string(points.rows()) + " points and " + std::to_string(normals.rows()) + " normals");
+  BESTPICK_CHECK_ARG(std::isfinite(rho) && rho > 0,
+                     "rho (the torque radius) must be finite and > 0, got " + std::to_string(rho));
   BESTPICK_CHECK_ARG(std::isfinite(options.mu) && options.mu >= 0,
                      "options.mu (friction coefficient) must be finite and >= 0, got " + std::to_string(options.mu));
   BESTPICK_CHECK_ARG(options.cone_edges >= 3,
@@ -46,8 +45,8 @@ void CheckContacts(const ContactMatrixRef& points, const ContactMatrixRef& norma
 
 // Fills `w` (resized to 6 × N·m) with the wrenches of DESIGN §4; the contacts are valid.
 void BuildWrenches(const ContactMatrixRef& points, const ContactMatrixRef& normals, const Eigen::Vector3d& center,
-                   double rho, const EpsilonOptions& options, std::vector<double>* cosines,
-                   std::vector<double>* sines, WrenchMatrix* w) {
+                   double rho, const EpsilonOptions& options, std::vector<double>* cosines, std::vector<double>* sines,
+                   WrenchMatrix* w) {
   const int m = options.cone_edges;
   if (static_cast<int>(cosines->size()) != m) {
     cosines->resize(m);
@@ -98,7 +97,8 @@ bool RemoveDuplicates(const WrenchesRef& w, double radius, std::vector<int>* ord
   const int count = static_cast<int>(w.cols());
   order->resize(count);
   for (int j = 0; j < count; ++j) (*order)[j] = j;
-  std::sort(order->begin(), order->end(), [&](int a, int b) { return w(0, a) < w(0, b) || (w(0, a) == w(0, b) && a < b); });
+  std::sort(order->begin(), order->end(),
+            [&](int a, int b) { return w(0, a) < w(0, b) || (w(0, a) == w(0, b) && a < b); });
   // Sweep in the order of the first coordinate: a copy lies within `radius` of it, so only a short window is
   // compared. Dropped columns are marked by −1 − index.
   bool any = false;
@@ -192,12 +192,9 @@ struct EpsilonEvaluator::Scratch {
     const internal::PolytopeOutcome outcome = polytope.Run(w, scale, &q);
     stats.polytope_points += polytope.num_points();
     switch (outcome) {
-      case internal::PolytopeOutcome::kClosed:
-        return q > tolerance ? q : -1.0;
-      case internal::PolytopeOutcome::kNotClosed:
-        return -1;
-      case internal::PolytopeOutcome::kInconsistent:
-        break;
+      case internal::PolytopeOutcome::kClosed: return q > tolerance ? q : -1.0;
+      case internal::PolytopeOutcome::kNotClosed: return -1;
+      case internal::PolytopeOutcome::kInconsistent: break;
     }
     ++stats.fallbacks;
     return Qhull(w, tolerance);

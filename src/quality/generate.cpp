@@ -109,7 +109,10 @@ grasp::PadFootprint PadOf(const gripper::Gripper& gripper) {
 class PoseEvaluator {
  public:
   PoseEvaluator(const RatedPart& part, const gripper::Gripper& gripper, const GenerateOptions& options)
-      : part_(part), checker_(part.checker), half_extents_(gripper.psi_half_extents()), pad_(PadOf(gripper)),
+      : part_(part),
+        checker_(part.checker),
+        half_extents_(gripper.psi_half_extents()),
+        pad_(PadOf(gripper)),
         model_(options.contact_model) {
     contact_options_.epsilon = options.epsilon;
     contact_options_.spacing = options.contact_spacing;
@@ -252,8 +255,8 @@ void Analyse(const RatedPart& part, const gripper::Gripper& gripper, GraspSet& s
 
 }  // namespace
 
-GraspSet GenerateGrasps(const mesh::PartModel& model, const mesh::Wireframe& wireframe,
-                        const gripper::Gripper& gripper, const GenerateOptions& options) {
+GraspSet GenerateGrasps(const mesh::PartModel& model, const mesh::Wireframe& wireframe, const gripper::Gripper& gripper,
+                        const GenerateOptions& options) {
   CheckGenerateOptions(options);
   const mesh::TriangleMesh& part_mesh = model.mesh();
   CheckPartPlausible(part_mesh);
@@ -285,26 +288,27 @@ GraspSet GenerateGrasps(const mesh::PartModel& model, const mesh::Wireframe& wir
     ProgressReporter progress("generate grasps", n);
     if (options.contact_model == ContactModel::kPlane) {
       // Twins share Ψ_g and so their contacts: one q per pair, feasibility per pose.
-      touched = ParallelOverPoses(grid.num_canonical(), part, gripper, options, &progress, 2,
-                        [&](std::int64_t c, PoseEvaluator& evaluator) {
-                          const std::int64_t s = grid.CanonicalSample(c);
-                          const grasp::GridIndex index = grid.Index(s);
-                          const grasp::GridIndex twin = grid.Twin(index);
-                          const std::int64_t t = grid.Linear(twin);
-                          const Eigen::Isometry3d X_PG = grid.Pose(index);
-                          const bool feasible = evaluator.Feasible(X_PG), twin_feasible = evaluator.Feasible(grid.Pose(twin));
-                          const double q = feasible || twin_feasible ? evaluator.Quality(X_PG) : -1.0;
-                          qualities.feasible[s] = feasible;
-                          qualities.feasible[t] = twin_feasible;
-                          qualities.q[s] = feasible ? q : -1.0;
-                          qualities.q[t] = twin_feasible ? q : -1.0;
-                        });
+      touched = ParallelOverPoses(
+          grid.num_canonical(), part, gripper, options, &progress, 2, [&](std::int64_t c, PoseEvaluator& evaluator) {
+            const std::int64_t s = grid.CanonicalSample(c);
+            const grasp::GridIndex index = grid.Index(s);
+            const grasp::GridIndex twin = grid.Twin(index);
+            const std::int64_t t = grid.Linear(twin);
+            const Eigen::Isometry3d X_PG = grid.Pose(index);
+            const bool feasible = evaluator.Feasible(X_PG), twin_feasible = evaluator.Feasible(grid.Pose(twin));
+            const double q = feasible || twin_feasible ? evaluator.Quality(X_PG) : -1.0;
+            qualities.feasible[s] = feasible;
+            qualities.feasible[t] = twin_feasible;
+            qualities.q[s] = feasible ? q : -1.0;
+            qualities.q[t] = twin_feasible ? q : -1.0;
+          });
     } else {
-      touched = ParallelOverPoses(n, part, gripper, options, &progress, 1, [&](std::int64_t s, PoseEvaluator& evaluator) {
-        bool feasible = false;
-        qualities.q[s] = evaluator.Evaluate(grid.Pose(grid.Index(s)), &feasible);
-        qualities.feasible[s] = feasible;
-      });
+      touched =
+          ParallelOverPoses(n, part, gripper, options, &progress, 1, [&](std::int64_t s, PoseEvaluator& evaluator) {
+            bool feasible = false;
+            qualities.q[s] = evaluator.Evaluate(grid.Pose(grid.Index(s)), &feasible);
+            qualities.feasible[s] = feasible;
+          });
     }
   }
 
@@ -314,17 +318,18 @@ GraspSet GenerateGrasps(const mesh::PartModel& model, const mesh::Wireframe& wir
   // Nothing to rank is a user's problem with a reason, not an empty file.
   if (set.funnel.feasible == 0) {
     const Eigen::Vector3d extents = model.solid().bounds().sizes();
-    throw InputError("no grasp sample is feasible: the open gripper collides with the part in all " +
-                     std::to_string(n) + " poses" +
-                     (extents.minCoeff() > gripper.opening()
-                          ? " (the part is " + std::to_string(static_cast<int>(std::lround(1000 * extents.minCoeff()))) +
-                                " mm across even along its thinnest axis, wider than the gripper's opening of " +
-                                std::to_string(static_cast<int>(std::lround(1000 * gripper.opening()))) + " mm)"
-                          : std::string("; check that the wire-frame and the part share a frame and unit")));
+    throw InputError(
+        "no grasp sample is feasible: the open gripper collides with the part in all " + std::to_string(n) + " poses" +
+        (extents.minCoeff() > gripper.opening()
+             ? " (the part is " + std::to_string(static_cast<int>(std::lround(1000 * extents.minCoeff()))) +
+                   " mm across even along its thinnest axis, wider than the gripper's opening of " +
+                   std::to_string(static_cast<int>(std::lround(1000 * gripper.opening()))) + " mm)"
+             : std::string("; check that the wire-frame and the part share a frame and unit")));
   }
   if (!touched)
-    throw InputError("every cross-section is empty: the grasp planes along the wire-frame never cut the part (is the "
-                     "wire-frame in the part's frame and unit?)");
+    throw InputError(
+        "every cross-section is empty: the grasp planes along the wire-frame never cut the part (is the "
+        "wire-frame in the part's frame and unit?)");
   set.funnel.stable = robust.stable;
   set.funnel.robust = static_cast<std::int64_t>(robust.samples.size());
   p.s_min = robust.s_min;
@@ -379,8 +384,7 @@ GraspSet GenerateGrasps(const mesh::TriangleMesh& part, const gripper::Gripper& 
   return GenerateGrasps(mesh::PartModel(part), gripper, options);
 }
 
-GraspSet GenerateGrasps(const mesh::PartModel& part, const gripper::Gripper& gripper,
-                        const GenerateOptions& options) {
+GraspSet GenerateGrasps(const mesh::PartModel& part, const gripper::Gripper& gripper, const GenerateOptions& options) {
   CheckGenerateOptions(options);
   CheckPartPlausible(part.mesh());
   mesh::AutoWireframeOptions wire;

@@ -18,8 +18,8 @@ EpsilonMethod ParseEpsilonMethod(const std::string& name) {
 }
 
 // The members, as (read, write) pairs of plain functions for the table.
-#define BESTPICK_NUMBER_MEMBER(member)                                             \
-  [](const GenerateOptions& o) -> ParameterValue { return double(o.member); },    \
+#define BESTPICK_NUMBER_MEMBER(member)                                         \
+  [](const GenerateOptions& o) -> ParameterValue { return double(o.member); }, \
       [](GenerateOptions& o, const ParameterValue& v) { o.member = decltype(o.member)(Number(v)); }
 
 std::vector<GenerateParameter> MakeTable() {
@@ -27,36 +27,95 @@ std::vector<GenerateParameter> MakeTable() {
   std::vector<GenerateParameter> t;
   // Recorded, in the grasp file's order.
   t.push_back({"step", "step", K::kLength, 1e-4, 1.0, "", {}, "grid step Δd", true, BESTPICK_NUMBER_MEMBER(step)});
-  t.push_back({"epsilon", "epsilon", K::kLength, 0.0, 0.1, "", {}, "soft-finger tolerance ε", true,
-               BESTPICK_NUMBER_MEMBER(epsilon)});
-  t.push_back({"contact_spacing", "contact_spacing", K::kLength, 1e-4, 1.0, "the section's ends", {},
-               "sample contacts this far apart", true, BESTPICK_NUMBER_MEMBER(contact_spacing)});
-  t.push_back({"contact_model", "contact_model", K::kChoice, 0, 0, "", {"plane", "pad"},
-               "where the fingers touch: plane (the paper's: the part's section by the plane of the pads' centre "
-               "lines) or pad (anywhere on the finger pads, as a real gripper)",
+  t.push_back({"epsilon",
+               "epsilon",
+               K::kLength,
+               0.0,
+               0.1,
+               "",
+               {},
+               "soft-finger tolerance ε",
                true,
-               [](const GenerateOptions& o) -> ParameterValue { return std::string(ContactModelName(o.contact_model)); },
-               [](GenerateOptions& o, const ParameterValue& v) { o.contact_model = ParseContactModel(Text(v)); }});
-  t.push_back({"gamma", "gamma", K::kNumber, 1.0, 100.0, "", {}, "γ of Q = q^γ·r", true, BESTPICK_NUMBER_MEMBER(gamma)});
+               BESTPICK_NUMBER_MEMBER(epsilon)});
+  t.push_back({"contact_spacing",
+               "contact_spacing",
+               K::kLength,
+               1e-4,
+               1.0,
+               "the section's ends",
+               {},
+               "sample contacts this far apart",
+               true,
+               BESTPICK_NUMBER_MEMBER(contact_spacing)});
+  t.push_back(
+      {"contact_model",
+       "contact_model",
+       K::kChoice,
+       0,
+       0,
+       "",
+       {"plane", "pad"},
+       "where the fingers touch: plane (the paper's: the part's section by the plane of the pads' centre "
+       "lines) or pad (anywhere on the finger pads, as a real gripper)",
+       true,
+       [](const GenerateOptions& o) -> ParameterValue { return std::string(ContactModelName(o.contact_model)); },
+       [](GenerateOptions& o, const ParameterValue& v) { o.contact_model = ParseContactModel(Text(v)); }});
+  t.push_back(
+      {"gamma", "gamma", K::kNumber, 1.0, 100.0, "", {}, "γ of Q = q^γ·r", true, BESTPICK_NUMBER_MEMBER(gamma)});
   t.push_back({"mu", "mu", K::kNumber, 0.0, 10.0, "", {}, "friction coefficient μ", true, BESTPICK_NUMBER_MEMBER(mu)});
-  t.push_back({"cone_edges", "edges", K::kInteger, 3, 32, "", {}, "friction cone edges", true,
+  t.push_back({"cone_edges",
+               "edges",
+               K::kInteger,
+               3,
+               32,
+               "",
+               {},
+               "friction cone edges",
+               true,
                BESTPICK_NUMBER_MEMBER(cone_edges)});
-  t.push_back({"s_min_factor", "s_min_factor", K::kNumber, 1e-9, 1.0, "", {},
-               "s_min = factor × the median q of the stable samples (the floor of r's standard deviation)", true,
+  t.push_back({"s_min_factor",
+               "s_min_factor",
+               K::kNumber,
+               1e-9,
+               1.0,
+               "",
+               {},
+               "s_min = factor × the median q of the stable samples (the floor of r's standard deviation)",
+               true,
                BESTPICK_NUMBER_MEMBER(s_min_factor)});
   // How to compute: not recorded as such (the grid's Δθ, Δφ are).
-  t.push_back({"angle_step", "angle_step", K::kAngle, 0.0, kPi, "automatic", {},
-               "nominal Δθ = Δφ in radians (0: Δd / r_avg, the paper's rule)", false,
+  t.push_back({"angle_step",
+               "angle_step",
+               K::kAngle,
+               0.0,
+               kPi,
+               "automatic",
+               {},
+               "nominal Δθ = Δφ in radians (0: Δd / r_avg, the paper's rule)",
+               false,
                BESTPICK_NUMBER_MEMBER(angle_step)});
-  t.push_back({"wireframe_method", "wireframe_method", K::kChoice, 0, 0, "", {"auto", "curve", "plate", "ring"},
-               "without a wire-frame: how to make it (auto: from the part's shape)", false,
-               [](const GenerateOptions& o) -> ParameterValue {
-                 return std::string(mesh::WireframeMethodName(o.wireframe_method));
-               },
-               [](GenerateOptions& o, const ParameterValue& v) {
-                 o.wireframe_method = mesh::ParseWireframeMethod(Text(v));
-               }});
-  t.push_back({"method", "method", K::kChoice, 0, 0, "", {"fast", "qhull"}, "the epsilon quality's implementation",
+  t.push_back(
+      {"wireframe_method",
+       "wireframe_method",
+       K::kChoice,
+       0,
+       0,
+       "",
+       {"auto", "curve", "plate", "ring"},
+       "without a wire-frame: how to make it (auto: from the part's shape)",
+       false,
+       [](const GenerateOptions& o) -> ParameterValue {
+         return std::string(mesh::WireframeMethodName(o.wireframe_method));
+       },
+       [](GenerateOptions& o, const ParameterValue& v) { o.wireframe_method = mesh::ParseWireframeMethod(Text(v)); }});
+  t.push_back({"method",
+               "method",
+               K::kChoice,
+               0,
+               0,
+               "",
+               {"fast", "qhull"},
+               "the epsilon quality's implementation",
                false,
                [](const GenerateOptions& o) -> ParameterValue {
                  return std::string(o.method == EpsilonMethod::kQhull ? "qhull" : "fast");

@@ -21,11 +21,10 @@ int RenderScene::AddMesh(const mesh::TriangleMesh& mesh) {
 }
 
 void RenderScene::AddInstance(int mesh, const Eigen::Isometry3d& world_from_mesh, int id) {
-  BESTPICK_CHECK_ARG(mesh >= 0 && mesh < num_meshes(), "mesh index " +
-                                                           std::to_string(mesh) + " out of range [0, " +
-                                                           std::to_string(num_meshes()) + ")");
-  BESTPICK_CHECK_ARG(id >= 0 || id == kBinId, "id: expected a part index >= 0 or " +
-                                                  std::to_string(kBinId) + " (the bin), got " + std::to_string(id));
+  BESTPICK_CHECK_ARG(mesh >= 0 && mesh < num_meshes(),
+                     "mesh index " + std::to_string(mesh) + " out of range [0, " + std::to_string(num_meshes()) + ")");
+  BESTPICK_CHECK_ARG(id >= 0 || id == kBinId, "id: expected a part index >= 0 or " + std::to_string(kBinId) +
+                                                  " (the bin), got " + std::to_string(id));
   // Checks finiteness and orthonormality alike.
   const Eigen::Isometry3d pose = PoseFromMatrix(world_from_mesh.matrix(), "world_from_mesh");
   Instance instance{mesh, id, pose, pose.inverse(), {}};
@@ -147,9 +146,8 @@ std::vector<double> VisibleFractions(const RenderScene& scene, const PinholeCame
   std::vector<double> fractions;
   fractions.reserve(ids.size());
   for (int id : ids) {
-    BESTPICK_CHECK_ARG(id >= 0 || id == kBinId,
-                       "ids: expected part indices >= 0 or " + std::to_string(kBinId) +
-                           " (the bin), got " + std::to_string(id));
+    BESTPICK_CHECK_ARG(id >= 0 || id == kBinId, "ids: expected part indices >= 0 or " + std::to_string(kBinId) +
+                                                    " (the bin), got " + std::to_string(id));
     const long seen = (full.instance.array() == id).count();
     const long alone = (CastDepth(scene.OnlyId(id), camera, world_from_camera).instance.array() == id).count();
     // seen <= alone: the same ray meets the same triangles with the other instances removed.

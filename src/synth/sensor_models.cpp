@@ -131,7 +131,8 @@ ImageU8 ShadeImage(const RenderScene& scene, const PinholeCamera& camera, const 
         }
       }
       const std::uint64_t index = static_cast<std::uint64_t>(v) * camera.width + u;
-      const double grey = 255.0 * sum / (n * n) + options.noise_sigma * Gaussian(options.noise_seed, noise_stream, index);
+      const double grey =
+          255.0 * sum / (n * n) + options.noise_sigma * Gaussian(options.noise_seed, noise_stream, index);
       image(v, u) = static_cast<std::uint8_t>(std::clamp(std::round(grey), 0.0, 255.0));
     }
   }
@@ -182,7 +183,8 @@ StereoView RenderStereo(const RenderScene& scene, const StereoCamera& camera, co
   const SpecklePattern pattern(camera, options);
   const Eigen::Isometry3d projector = camera.world_from_middle();
   view.left = ShadeImage(scene, camera.intrinsics, camera.world_from_left, projector, pattern, options, kLeftNoise);
-  view.right = ShadeImage(scene, camera.intrinsics, camera.world_from_right(), projector, pattern, options, kRightNoise);
+  view.right =
+      ShadeImage(scene, camera.intrinsics, camera.world_from_right(), projector, pattern, options, kRightNoise);
   return view;
 }
 
@@ -227,7 +229,7 @@ ImageF RenderDepthSensor(const RenderScene& scene, const PinholeCamera& camera,
       if (near_edge) continue;
       const Eigen::Vector3d dir = R * camera.PixelRay(u, v);
       if (!scene.Raycast(origin, dir, inf, hit)) continue;
-      if (std::abs(hit.normal.dot(dir)) / dir.norm() < cos_max) continue;  // grazing
+      if (std::abs(hit.normal.dot(dir)) / dir.norm() < cos_max) continue;                           // grazing
       if (options.projector_baseline != 0 && SourceCosine(scene, source, dir, hit) <= 0) continue;  // shadow
       const std::uint64_t index = static_cast<std::uint64_t>(v) * W + u;
       const double noisy = z + options.sigma_1m * z * z * Gaussian(options.noise_seed, kDepthNoise, index);

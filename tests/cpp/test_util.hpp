@@ -1,10 +1,10 @@
 #pragma once
 // Shared test helpers: small known meshes, a scratch folder, and drake-style message checks.
 
+#include <unistd.h>
 #include <filesystem>
 #include <fstream>
 #include <regex>
-#include <unistd.h>
 #include <string>
 
 #include <gtest/gtest.h>
@@ -14,15 +14,15 @@
 namespace bestpick::testing {
 
 /// Expects `statement` to throw `exception_type` whose what() matches the regular expression `pattern`.
-#define BESTPICK_EXPECT_THROWS_MESSAGE(statement, exception_type, pattern)                          \
-  do {                                                                                             \
-    try {                                                                                          \
-      statement;                                                                                   \
-      ADD_FAILURE() << "expected " #exception_type " from " #statement;                            \
-    } catch (const exception_type& e) {                                                            \
-      EXPECT_TRUE(std::regex_search(e.what(), std::regex(pattern)))                                \
-          << "message: " << e.what() << "\ndoes not match: " << (pattern);                         \
-    }                                                                                              \
+#define BESTPICK_EXPECT_THROWS_MESSAGE(statement, exception_type, pattern) \
+  do {                                                                     \
+    try {                                                                  \
+      statement;                                                           \
+      ADD_FAILURE() << "expected " #exception_type " from " #statement;    \
+    } catch (const exception_type& e) {                                    \
+      EXPECT_TRUE(std::regex_search(e.what(), std::regex(pattern)))        \
+          << "message: " << e.what() << "\ndoes not match: " << (pattern); \
+    }                                                                      \
   } while (0)
 
 /// An axis-aligned box [0, sx] × [0, sy] × [0, sz], outward oriented, 8 vertices and 12 triangles.
@@ -46,9 +46,8 @@ class ScratchDir {
  public:
   ScratchDir() {
     const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    path_ = std::filesystem::temp_directory_path() /
-            ("bestpick-" + std::string(info->test_suite_name()) + "-" + info->name() + "-" +
-             std::to_string(::getpid()));
+    path_ = std::filesystem::temp_directory_path() / ("bestpick-" + std::string(info->test_suite_name()) + "-" +
+                                                      info->name() + "-" + std::to_string(::getpid()));
     std::filesystem::remove_all(path_);
     std::filesystem::create_directories(path_);
   }
@@ -70,7 +69,9 @@ class ScratchDir {
 };
 
 /// A third-party mesh of tests/data/ (see its PROVENANCE.md).
-inline std::string TestData(const std::string& name) { return std::string(BESTPICK_SOURCE_DIR) + "/tests/data/" + name; }
+inline std::string TestData(const std::string& name) {
+  return std::string(BESTPICK_SOURCE_DIR) + "/tests/data/" + name;
+}
 inline std::string ProjectData(const std::string& name) { return std::string(BESTPICK_SOURCE_DIR) + "/data/" + name; }
 
 }  // namespace bestpick::testing

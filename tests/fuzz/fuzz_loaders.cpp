@@ -123,8 +123,7 @@ void Initialize(const std::string& target) {
   std::atexit(RemoveScratchFolder);
 }
 
-void CheckLoader(const std::string& target, const std::string& extension, const std::uint8_t* data,
-                 std::size_t size) {
+void CheckLoader(const std::string& target, const std::string& extension, const std::uint8_t* data, std::size_t size) {
   const std::string path = (ScratchFolder() / ("input" + extension)).string();
   {
     std::ofstream out(path, std::ios::binary | std::ios::trunc);

@@ -8,7 +8,6 @@ import subprocess
 import sys
 
 import numpy as np
-import pytest
 
 import bestpick
 from bestpick import demo
@@ -26,8 +25,7 @@ BARE_CLI = (
 
 
 def bare(*args, cwd=None):
-    return subprocess.run([sys.executable, "-c", BARE_CLI, *args], capture_output=True, text=True, cwd=cwd,
-                          timeout=600)
+    return subprocess.run([sys.executable, "-c", BARE_CLI, *args], capture_output=True, text=True, cwd=cwd, timeout=600)
 
 
 def hide_optional(monkeypatch):
@@ -62,7 +60,8 @@ def test_run_demo_without_matplotlib_skips_the_pictures_only(tmp_path, monkeypat
     for key in ("candidate", "grasp", "Q", "clearance_level"):
         assert np.array_equal(full.cycle.picks[key], result.cycle.picks[key]), key
     assert ranked(json.loads((tmp_path / "full/picks.json").read_text())) == ranked(
-        json.loads((out / "picks.json").read_text()))
+        json.loads((out / "picks.json").read_text())
+    )
     assert [p.name for p in full.skipped] == ([] if demo.have_matplotlib() else ["grasps.png", "best.png"])
 
 
@@ -71,8 +70,9 @@ def test_bestpick_demo_without_matplotlib_and_mujoco(tmp_path):
     assert run.returncode == 0, run.stderr
     assert "error" not in run.stderr and "warning" not in run.stderr and "Traceback" not in run.stderr, run.stderr
     notes = [line for line in run.stdout.splitlines() if "pictures" in line]
-    assert notes == ['pictures skipped (grasps.png and best.png): no matplotlib; pip install "bestpick[plot]" to '
-                     "draw them"]
+    assert notes == [
+        'pictures skipped (grasps.png and best.png): no matplotlib; pip install "bestpick[plot]" to draw them'
+    ]
     assert run.stdout.splitlines()[-1] == notes[0]
     assert "clear picks" in run.stdout and "#1: candidate" in run.stdout
     written = sorted(p.name for p in (tmp_path / "demo").iterdir())

@@ -49,8 +49,10 @@ def flat_pose(x, y, z, yaw_degrees):
 
 def png_bytes(width, height, bit_depth, colour_type, rows):
     """A PNG of raw scanlines (filter 0), for the kinds of image the project's writer does not write (RGB)."""
+
     def chunk(kind, data):
         return struct.pack(">I", len(data)) + kind + data + struct.pack(">I", zlib.crc32(kind + data))
+
     header = struct.pack(">IIBBBBB", width, height, bit_depth, colour_type, 0, 0, 0)
     data = zlib.compress(b"".join(b"\0" + row for row in rows))
     return b"\x89PNG\r\n\x1a\n" + chunk(b"IHDR", header) + chunk(b"IDAT", data) + chunk(b"IEND", b"")
@@ -66,8 +68,12 @@ def bop(tmp_path_factory):
     model = root / "models" / "obj_000001.ply"
     bestpick.Mesh(np.asarray(conrod.vertices) * 1000.0, np.asarray(conrod.faces)).save(str(model))
     part = bestpick.Mesh.load(str(model), unit="mm")
-    world_from_parts = [flat_pose(-0.10, -0.06, 0.011, 10), flat_pose(0.08, 0.07, 0.011, -30),
-                        flat_pose(-0.02, -0.02, 0.033, 80), flat_pose(0.10, -0.08, 0.011, 45)]
+    world_from_parts = [
+        flat_pose(-0.10, -0.06, 0.011, 10),
+        flat_pose(0.08, 0.07, 0.011, -30),
+        flat_pose(-0.02, -0.02, 0.033, 80),
+        flat_pose(0.10, -0.08, 0.011, 45),
+    ]
     rendered = root / "rendered"
     rendered.mkdir()
     view = render_pile(part, world_from_parts, rendered, str(model), candidates=0, seed=3, bin=bestpick.Bin())
@@ -79,10 +85,13 @@ def bop(tmp_path_factory):
     (folder / "depth").mkdir(parents=True)
     (folder / "gray").mkdir()
     K = view.scene.camera.intrinsics.K
-    (folder / "scene_camera.json").write_text(json.dumps({"0": {"cam_K": K.ravel().tolist(),
-                                                                "depth_scale": DEPTH_SCALE}}))
-    gt = [{"cam_R_m2c": pose[:3, :3].ravel().tolist(), "cam_t_m2c": (1000 * pose[:3, 3]).tolist(), "obj_id": k}
-          for pose, k in zip(truth, obj_ids)]
+    (folder / "scene_camera.json").write_text(
+        json.dumps({"0": {"cam_K": K.ravel().tolist(), "depth_scale": DEPTH_SCALE}})
+    )
+    gt = [
+        {"cam_R_m2c": pose[:3, :3].ravel().tolist(), "cam_t_m2c": (1000 * pose[:3, 3]).tolist(), "obj_id": k}
+        for pose, k in zip(truth, obj_ids)
+    ]
     (folder / "scene_gt.json").write_text(json.dumps({"0": gt}))
     info = [{"visib_fract": float(f)} for f in view.visible_fractions]
     (folder / "scene_gt_info.json").write_text(json.dumps({"0": info}))
@@ -93,14 +102,32 @@ def bop(tmp_path_factory):
     wireframe = bestpick.Wireframe.load(str(bestpick.data_path("conrod/wireframe.json")))
     grasps = bestpick.generate_grasps(part=part, wireframe=wireframe, gripper=bestpick.Gripper.default())
     grasps.save(str(root / "grasps.json"))
-    return {"root": root, "dataset": root / "test", "folder": folder, "model": model, "truth": truth,
-            "obj_ids": obj_ids, "fractions": np.asarray(view.visible_fractions), "grasps": root / "grasps.json",
-            "size": (view.depth.shape[1], view.depth.shape[0])}
+    return {
+        "root": root,
+        "dataset": root / "test",
+        "folder": folder,
+        "model": model,
+        "truth": truth,
+        "obj_ids": obj_ids,
+        "fractions": np.asarray(view.visible_fractions),
+        "grasps": root / "grasps.json",
+        "size": (view.depth.shape[1], view.depth.shape[0]),
+    }
 
 
 def view_args(bop, dataset_flag="--dataset", dataset=None):
-    return [dataset_flag, dataset or bop["dataset"], "--scene", 1, "--view", 0, "--obj-id", OBJ_ID,
-            "--part", bop["model"]]
+    return [
+        dataset_flag,
+        dataset or bop["dataset"],
+        "--scene",
+        1,
+        "--view",
+        0,
+        "--obj-id",
+        OBJ_ID,
+        "--part",
+        bop["model"],
+    ]
 
 
 def copy_dataset(bop, tmp_path):
@@ -160,9 +187,17 @@ def estimates(bop):
     """A results CSV of the true poses with scores that rank them 2, 0, 1, and rows of other objects and images."""
     path = bop["root"] / "results.csv"
     truth = bop["truth"]
-    write_results(path, [(1, 0, OBJ_ID, 0.4, truth[0], 0.25), (1, 0, OBJ_ID, 0.2, truth[1], 0.25),
-                         (1, 0, OBJ_ID, 0.9, truth[2], 0.25), (1, 0, 2, 0.99, truth[3], 0.25),
-                         (1, 1, OBJ_ID, 0.99, truth[0], 0.25), (7, 0, OBJ_ID, 0.99, truth[0], -1)])
+    write_results(
+        path,
+        [
+            (1, 0, OBJ_ID, 0.4, truth[0], 0.25),
+            (1, 0, OBJ_ID, 0.2, truth[1], 0.25),
+            (1, 0, OBJ_ID, 0.9, truth[2], 0.25),
+            (1, 0, 2, 0.99, truth[3], 0.25),
+            (1, 1, OBJ_ID, 0.99, truth[0], 0.25),
+            (7, 0, OBJ_ID, 0.99, truth[0], -1),
+        ],
+    )
     return path
 
 
@@ -183,8 +218,7 @@ def test_from_bop_estimates_gives_the_estimated_poses_best_score_first(bop, esti
 
 def test_pick_bop_plans_clear_picks_in_one_command(bop, estimates, tmp_path):
     out, png = tmp_path / "picks.json", tmp_path / "best.png"
-    result = run_cli("pick", "--grasps", bop["grasps"], *view_args(bop, "--bop"), "--eta", 0, "-o", out,
-                     "--png", png)
+    result = run_cli("pick", "--grasps", bop["grasps"], *view_args(bop, "--bop"), "--eta", 0, "-o", out, "--png", png)
     assert result.returncode == 0, result.stderr
     picks = json.loads(out.read_text())
     assert len(picks["picks"]) > 0 and picks["notes"] == []
@@ -199,8 +233,20 @@ def test_pick_bop_plans_clear_picks_in_one_command(bop, estimates, tmp_path):
     assert [p["grasp"] for p in json.loads(again.read_text())["picks"]] == [p["grasp"] for p in picks["picks"]]
     # From the estimates, the best one only.
     top = tmp_path / "top.json"
-    result = run_cli("pick", "--grasps", bop["grasps"], *view_args(bop, "--bop"), "--estimates", estimates,
-                     "--top-candidates", 1, "--eta", 0, "-o", top)
+    result = run_cli(
+        "pick",
+        "--grasps",
+        bop["grasps"],
+        *view_args(bop, "--bop"),
+        "--estimates",
+        estimates,
+        "--top-candidates",
+        1,
+        "--eta",
+        0,
+        "-o",
+        top,
+    )
     assert result.returncode == 0, result.stderr
     picks = json.loads(top.read_text())
     assert [c["id"] for c in picks["candidates"]] == [4] and len(picks["picks"]) > 0
@@ -233,39 +279,57 @@ def test_multi_sensor_names(bop, tmp_path):
     (folder / "depth").rename(folder / "depth_photoneo")
     (folder / "gray").rename(folder / "rgb_photoneo")
     out = tmp_path / "scene.json"
-    assert run_cli("scene", "from-bop", *view_args(bop, dataset=dataset), "--sensor", "photoneo",
-                   "-o", out).returncode == 0
+    assert (
+        run_cli("scene", "from-bop", *view_args(bop, dataset=dataset), "--sensor", "photoneo", "-o", out).returncode
+        == 0
+    )
     scene = bestpick.Scene.load(str(out))
     assert Path(scene.depth_path).parent.name == "depth_photoneo"
     assert Path(scene.color_path).parent.name == "rgb_photoneo"
-    refused(run_cli("scene", "from-bop", *view_args(bop, dataset=dataset), "-o", out),
-            "scene_camera.json: no such file; the scene's sensors are photoneo")
+    refused(
+        run_cli("scene", "from-bop", *view_args(bop, dataset=dataset), "-o", out),
+        "scene_camera.json: no such file; the scene's sensors are photoneo",
+    )
 
 
 def test_missing_view_object_and_field_exit_2_naming_them(bop, tmp_path):
     out = tmp_path / "scene.json"
     args = view_args(bop)
-    refused(run_cli("scene", "from-bop", *args[:4], "--view", 4, *args[6:], "-o", out),
-            "depth/000004.png: no such depth map (view 4)")
-    refused(run_cli("scene", "from-bop", *args[:6], "--obj-id", 9, *args[8:], "-o", out),
-            "scene_gt.json: [\"0\"]: no instance of obj_id 9 (the image has obj_ids 1, 2)")
+    refused(
+        run_cli("scene", "from-bop", *args[:4], "--view", 4, *args[6:], "-o", out),
+        "depth/000004.png: no such depth map (view 4)",
+    )
+    refused(
+        run_cli("scene", "from-bop", *args[:6], "--obj-id", 9, *args[8:], "-o", out),
+        'scene_gt.json: ["0"]: no instance of obj_id 9 (the image has obj_ids 1, 2)',
+    )
     dataset, folder = copy_dataset(bop, tmp_path)
     shutil.copy(folder / "depth" / "000000.png", folder / "depth" / "000004.png")
-    refused(run_cli("scene", "from-bop", *view_args(bop, dataset=dataset)[:4], "--view", 4, *args[6:], "-o", out),
-            "scene_camera.json: expected an entry for image id '4', got none")
+    refused(
+        run_cli("scene", "from-bop", *view_args(bop, dataset=dataset)[:4], "--view", 4, *args[6:], "-o", out),
+        "scene_camera.json: expected an entry for image id '4', got none",
+    )
     gt = json.loads((folder / "scene_gt.json").read_text())
     del gt["0"][1]["cam_R_m2c"]
     (folder / "scene_gt.json").write_text(json.dumps(gt))
-    refused(run_cli("scene", "from-bop", *view_args(bop, dataset=dataset), "-o", out),
-            "scene_gt.json: [\"0\"][1].cam_R_m2c: expected 9 numbers, got nothing")
+    refused(
+        run_cli("scene", "from-bop", *view_args(bop, dataset=dataset), "-o", out),
+        'scene_gt.json: ["0"][1].cam_R_m2c: expected 9 numbers, got nothing',
+    )
     info = json.loads((folder / "scene_gt_info.json").read_text())
-    (folder / "scene_gt.json").write_text(json.dumps({"0": [{"cam_R_m2c": [1, 0, 0, 0, 1, 0, 0, 0, 1],
-                                                             "cam_t_m2c": [0, 0, 900], "obj_id": 1}]}))
-    refused(run_cli("scene", "from-bop", *view_args(bop, dataset=dataset), "-o", out),
-            "scene_gt_info.json: [\"0\"]: expected 1 entries", f"got {len(info['0'])}")
+    (folder / "scene_gt.json").write_text(
+        json.dumps({"0": [{"cam_R_m2c": [1, 0, 0, 0, 1, 0, 0, 0, 1], "cam_t_m2c": [0, 0, 900], "obj_id": 1}]})
+    )
+    refused(
+        run_cli("scene", "from-bop", *view_args(bop, dataset=dataset), "-o", out),
+        'scene_gt_info.json: ["0"]: expected 1 entries',
+        f"got {len(info['0'])}",
+    )
     (folder / "scene_gt_info.json").write_text(json.dumps({"0": [{"px_count_all": 10}]}))
-    refused(run_cli("scene", "from-bop", *view_args(bop, dataset=dataset), "-o", out),
-            "scene_gt_info.json: [\"0\"][0].visib_fract: expected a number in [0, 1], got nothing")
+    refused(
+        run_cli("scene", "from-bop", *view_args(bop, dataset=dataset), "-o", out),
+        'scene_gt_info.json: ["0"][0].visib_fract: expected a number in [0, 1], got nothing',
+    )
     assert not out.exists()
 
 
@@ -276,21 +340,29 @@ def with_field(row, index, text):
     return ",".join(fields)
 
 
-@pytest.mark.parametrize("change, words", [
-    (lambda row: row.rsplit(",", 1)[0], ["line 2: expected 7 comma-separated fields", "got 6"]),
-    (lambda row: with_field(row, 3, "nan"), ["line 2, score: expected a finite number, got 'nan'"]),
-    (lambda row: with_field(row, 4, "1 0 0 0 1 0 0 0.5 1"),
-     ["line 2, R: expected a rotation (orthonormal within 0.001, determinant +1)"]),
-    (lambda row: with_field(row, 5, " ".join(f"{float(x) / 1000:.6f}" for x in row.split(",")[5].split())),
-     ["line 2, t: t looks like metres (every component below 10 mm); BOP expects millimetres"]),
-])
+@pytest.mark.parametrize(
+    "change, words",
+    [
+        (lambda row: row.rsplit(",", 1)[0], ["line 2: expected 7 comma-separated fields", "got 6"]),
+        (lambda row: with_field(row, 3, "nan"), ["line 2, score: expected a finite number, got 'nan'"]),
+        (
+            lambda row: with_field(row, 4, "1 0 0 0 1 0 0 0.5 1"),
+            ["line 2, R: expected a rotation (orthonormal within 0.001, determinant +1)"],
+        ),
+        (
+            lambda row: with_field(row, 5, " ".join(f"{float(x) / 1000:.6f}" for x in row.split(",")[5].split())),
+            ["line 2, t: t looks like metres (every component below 10 mm); BOP expects millimetres"],
+        ),
+    ],
+)
 def test_bad_results_csv_exits_2_naming_the_line_and_field(bop, estimates, tmp_path, change, words):
     lines = estimates.read_text().split("\n")
     bad = tmp_path / "bad.csv"
     bad.write_text("\n".join([lines[0], change(lines[1])] + lines[2:]))
     assert bad.read_text() != estimates.read_text()
-    refused(run_cli("scene", "from-bop", *view_args(bop), "--estimates", bad, "-o", tmp_path / "s.json"),
-            "bad.csv", *words)
+    refused(
+        run_cli("scene", "from-bop", *view_args(bop), "--estimates", bad, "-o", tmp_path / "s.json"), "bad.csv", *words
+    )
 
 
 def test_a_non_orthonormal_rotation_is_refused(bop, tmp_path):
@@ -298,8 +370,11 @@ def test_a_non_orthonormal_rotation_is_refused(bop, tmp_path):
     pose[:3, :3] *= 1.01  # a scaled rotation
     bad = tmp_path / "scaled.csv"
     write_results(bad, [(1, 0, OBJ_ID, 0.5, pose, -1)])
-    refused(run_cli("scene", "from-bop", *view_args(bop), "--estimates", bad, "-o", tmp_path / "s.json"),
-            "scaled.csv: line 2, R: expected a rotation", "max |R^T R - I| = 0.020")
+    refused(
+        run_cli("scene", "from-bop", *view_args(bop), "--estimates", bad, "-o", tmp_path / "s.json"),
+        "scaled.csv: line 2, R: expected a rotation",
+        "max |R^T R - I| = 0.020",
+    )
 
 
 @pytest.mark.parametrize("kind", ["8-bit", "rgb", "empty", "size"])
@@ -318,33 +393,63 @@ def test_bad_depth_maps_exit_2_naming_the_file(bop, tmp_path, kind):
         words = ["not a PNG file"]
     else:
         bestpick.write_png(np.full((height // 2, width // 2), 9000, np.uint16), str(depth))
-        words = [f"the depth map is {width // 2} x {height // 2}, but cam_K of", "scene_camera.json",
-                 f"which implies about {width} x {height}"]
-    line = refused(run_cli("scene", "from-bop", *view_args(bop, dataset=dataset), "-o", tmp_path / "s.json"),
-                   *words)
+        words = [
+            f"the depth map is {width // 2} x {height // 2}, but cam_K of",
+            "scene_camera.json",
+            f"which implies about {width} x {height}",
+        ]
+    line = refused(run_cli("scene", "from-bop", *view_args(bop, dataset=dataset), "-o", tmp_path / "s.json"), *words)
     assert "depth/000000.png" in line
-    refused(run_cli("pick", "--grasps", bop["grasps"], *view_args(bop, "--bop", dataset), "-o", tmp_path / "p.json"),
-            *words)
+    refused(
+        run_cli("pick", "--grasps", bop["grasps"], *view_args(bop, "--bop", dataset), "-o", tmp_path / "p.json"), *words
+    )
     assert not (tmp_path / "s.json").exists() and not (tmp_path / "p.json").exists()
 
 
 def test_option_mistakes_are_one_line(bop, estimates, tmp_path):
     out = tmp_path / "s.json"
-    refused(run_cli("scene", "from-bop", *view_args(bop), "--min-score", 0.5, "-o", out),
-            "--min-score needs --estimates")
-    refused(run_cli("scene", "from-bop", *view_args(bop), "--estimates", estimates, "--min-visible", 0.5, "-o", out),
-            "--min-visible is for the ground truth")
-    refused(run_cli("scene", "from-bop", *view_args(bop), "--estimates", estimates, "--ground-truth", "-o", out),
-            "not allowed with argument")
-    refused(run_cli("scene", "from-bop", "--dataset", bop["dataset"], "--scene", 1, "-o", out),
-            "give --view, --obj-id, --part")
-    refused(run_cli("scene", "from-bop", *view_args(bop)[:2], "--scene", 1000000, *view_args(bop)[4:], "-o", out),
-            "--scene: expected an integer in 0..999999")
+    refused(
+        run_cli("scene", "from-bop", *view_args(bop), "--min-score", 0.5, "-o", out), "--min-score needs --estimates"
+    )
+    refused(
+        run_cli("scene", "from-bop", *view_args(bop), "--estimates", estimates, "--min-visible", 0.5, "-o", out),
+        "--min-visible is for the ground truth",
+    )
+    refused(
+        run_cli("scene", "from-bop", *view_args(bop), "--estimates", estimates, "--ground-truth", "-o", out),
+        "not allowed with argument",
+    )
+    refused(
+        run_cli("scene", "from-bop", "--dataset", bop["dataset"], "--scene", 1, "-o", out),
+        "give --view, --obj-id, --part",
+    )
+    refused(
+        run_cli("scene", "from-bop", *view_args(bop)[:2], "--scene", 1000000, *view_args(bop)[4:], "-o", out),
+        "--scene: expected an integer in 0..999999",
+    )
     refused(run_cli("scene", "from-bop", *view_args(bop), "--sensor", "a/b", "-o", out), "BOP sensor 'a/b'")
-    refused(run_cli("pick", "--grasps", bop["grasps"], "--scene", tmp_path / "x.json", "--view", 0,
-                    "-o", tmp_path / "p.json"), "pick: --view is an option of a BOP dataset: give --bop DIR too")
-    refused(run_cli("pick", "--grasps", bop["grasps"], *view_args(bop, "--bop")[:2], "--scene", "scene.json",
-                    *view_args(bop)[4:], "-o", tmp_path / "p.json"), "--scene scene.json: expected the BOP scene id")
-    refused(run_cli("scene", "from-bop", *view_args(bop), "--estimates", estimates, "-o", estimates),
-            "is the input file of --estimates")
+    refused(
+        run_cli(
+            "pick", "--grasps", bop["grasps"], "--scene", tmp_path / "x.json", "--view", 0, "-o", tmp_path / "p.json"
+        ),
+        "pick: --view is an option of a BOP dataset: give --bop DIR too",
+    )
+    refused(
+        run_cli(
+            "pick",
+            "--grasps",
+            bop["grasps"],
+            *view_args(bop, "--bop")[:2],
+            "--scene",
+            "scene.json",
+            *view_args(bop)[4:],
+            "-o",
+            tmp_path / "p.json",
+        ),
+        "--scene scene.json: expected the BOP scene id",
+    )
+    refused(
+        run_cli("scene", "from-bop", *view_args(bop), "--estimates", estimates, "-o", estimates),
+        "is the input file of --estimates",
+    )
     assert not out.exists()

@@ -45,9 +45,11 @@ def buried_pile(conrod):
     """Con-rod 0 on the bin's floor with con-rod 1 lying on it (12 mm along its axis), con-rod 2 alone."""
     lo, hi = conrod.bounds
     thickness = hi[2] - lo[2]
-    return [lying(conrod, -0.06, -0.05, 0.0, 0.3),
-            lying(conrod, -0.06 + 0.012 * math.cos(0.3), -0.05 + 0.012 * math.sin(0.3), thickness + 5e-4, 0.3),
-            lying(conrod, 0.09, 0.07, 0.0, -1.0)]
+    return [
+        lying(conrod, -0.06, -0.05, 0.0, 0.3),
+        lying(conrod, -0.06 + 0.012 * math.cos(0.3), -0.05 + 0.012 * math.sin(0.3), thickness + 5e-4, 0.3),
+        lying(conrod, 0.09, 0.07, 0.0, -1.0),
+    ]
 
 
 @pytest.fixture(scope="module")
@@ -56,8 +58,7 @@ def buried_scene(tmp_path_factory, conrod, buried_pile):
     from bestpick import synth
 
     folder = tmp_path_factory.mktemp("buried")
-    rendered = synth.render_pile(conrod, buried_pile, folder, str(PART_PATH), candidates=3, seed=3,
-                                 bin=bestpick.Bin())
+    rendered = synth.render_pile(conrod, buried_pile, folder, str(PART_PATH), candidates=3, seed=3, bin=bestpick.Bin())
     return folder / "scene.json", rendered
 
 
@@ -107,8 +108,9 @@ def test_measure_burial_by_keyword_on_instances_and_given_poses(buried_scene, co
     assert all(on_instances.burial[i] < 0.05 for i in range(3) if i != buried)
     assert on_instances.silhouette.dtype.kind == "i" and on_instances.covered[buried] <= on_instances.measured[buried]
     # One pose gives one entry; a larger tolerance sees less burial; another part mesh is taken when given.
-    one = bestpick.measure_burial(pile_model=pile, camera_from_parts=scene.candidates[buried].camera_from_part,
-                                  tolerance=0.005)
+    one = bestpick.measure_burial(
+        pile_model=pile, camera_from_parts=scene.candidates[buried].camera_from_part, tolerance=0.005
+    )
     assert one.covered[0] == on_instances.covered[buried]
     loose = bestpick.measure_burial(pile_model=pile, tolerance=0.05)
     assert loose.burial[buried] < on_instances.burial[buried]
@@ -165,14 +167,18 @@ def test_pick_cli_prints_the_burial_and_skips_a_buried_candidate(tmp_path, burie
     assert all(p["candidate"] != scene.candidates[buried].id for p in document["picks"])
 
 
-@pytest.mark.parametrize("args, message", [
-    (["--max-burial", "1.5"], "argument --max-burial: expected a number in 0..1, got '1.5'"),
-    (["--max-burial", "-0.1"], "argument --max-burial: expected a number in 0..1, got '-0.1'"),
-    (["--burial-tolerance", "-1mm"], "argument --burial-tolerance: expected a length in 0..100mm, got '-1mm'"),
-])
+@pytest.mark.parametrize(
+    "args, message",
+    [
+        (["--max-burial", "1.5"], "argument --max-burial: expected a number in 0..1, got '1.5'"),
+        (["--max-burial", "-0.1"], "argument --max-burial: expected a number in 0..1, got '-0.1'"),
+        (["--burial-tolerance", "-1mm"], "argument --burial-tolerance: expected a length in 0..100mm, got '-1mm'"),
+    ],
+)
 def test_pick_cli_refuses_bad_burial_options_in_one_line(tmp_path, args, message):
-    result = run_cli("pick", "--grasps", tmp_path / "none.json", "--scene", DEMO_SCENE, *args,
-                     "-o", tmp_path / "picks.json")
+    result = run_cli(
+        "pick", "--grasps", tmp_path / "none.json", "--scene", DEMO_SCENE, *args, "-o", tmp_path / "picks.json"
+    )
     assert result.returncode == 2
     assert result.stderr.strip().count("\n") == 0 and message in result.stderr
     assert not (tmp_path / "picks.json").exists()

@@ -23,9 +23,16 @@ from bestpick.cli import main
 STEP = {"step": 0.008}  # coarse, for speed (the default is 3 mm)
 PILES = PileSettings(count=1, parts=4, candidates=2, seed=2)
 ZOO = ["gear", "ring", "two-shells", "shaft", "l-bracket"]  # l-bracket: no robust grasps at this step
-WIDE = {"format": "bestpick.gripper", "version": 1, "name": "wide-100mm", "type": "parallel", "opening": 0.1,
-        "finger": {"thickness": 0.012, "width": 0.025, "length": 0.06}, "tip": 0.005,
-        "palm": {"size": [0.14, 0.05, 0.03]}}
+WIDE = {
+    "format": "bestpick.gripper",
+    "version": 1,
+    "name": "wide-100mm",
+    "type": "parallel",
+    "opening": 0.1,
+    "finger": {"thickness": 0.012, "width": 0.025, "length": 0.06},
+    "tip": 0.005,
+    "palm": {"size": [0.14, 0.05, 0.03]},
+}
 
 
 @pytest.fixture(scope="module")
@@ -56,8 +63,11 @@ def inputs(tmp_path_factory):
 
 def files(folder):
     """The catalogue's files (but its timings and kept task outcomes) -> bytes."""
-    return {str(p.relative_to(folder)): p.read_bytes() for p in sorted(folder.rglob("*"))
-            if p.is_file() and p.name != "timings.json" and "tasks" not in p.relative_to(folder).parts}
+    return {
+        str(p.relative_to(folder)): p.read_bytes()
+        for p in sorted(folder.rglob("*"))
+        if p.is_file() and p.name != "timings.json" and "tasks" not in p.relative_to(folder).parts
+    }
 
 
 def by_name(document):
@@ -78,8 +88,13 @@ def test_catalogue_on_ray_is_the_sequential_one_and_reruns_only_what_changed(inp
     a, b = files(tmp_path / "sequential"), files(tmp_path / "ray")
     assert sorted(a) == sorted(b)
     assert [name for name in a if a[name] != b[name]] == []
-    assert {"catalog.json", "CATALOG.md", "grasps/gear/narrow.json", "grasps/gear/wide.json",
-            "thumbnails/gear.png"} <= set(a)
+    assert {
+        "catalog.json",
+        "CATALOG.md",
+        "grasps/gear/narrow.json",
+        "grasps/gear/wide.json",
+        "thumbnails/gear.png",
+    } <= set(a)
     assert (tmp_path / "ray" / "timings.json").is_file()
 
     # The broken mesh is a result; the others came out.
@@ -126,8 +141,9 @@ def test_catalogue_on_ray_is_the_sequential_one_and_reruns_only_what_changed(inp
     wide["opening"] = 0.095
     changed = tmp_path / "wide.json"
     changed.write_text(json.dumps(wide))
-    again = run_catalog(parts, tmp_path / "ray", engine=ray_engine, grippers=[grippers[0], str(changed)],
-                        options=STEP, piles=PILES)
+    again = run_catalog(
+        parts, tmp_path / "ray", engine=ray_engine, grippers=[grippers[0], str(changed)], options=STEP, piles=PILES
+    )
     assert {gripper for _, _, gripper, _ in again.ran} == {"wide"}
     assert sorted(p for kind, p, _, _ in again.ran if kind == "grasps") == sorted(ZOO + ["broken"])
     piles_ok = {name for name in ZOO if results[(name, "narrow")]["status"] == "ok"}
@@ -167,11 +183,13 @@ def test_an_interrupted_catalogue_keeps_what_was_done(tmp_path):
 def test_a_csv_of_parts_with_their_units_and_names(tmp_path, third_party_data):
     csv = tmp_path / "parts.csv"
     bestpick.example_part("ring").save(str(tmp_path / "ring.ply"))
-    csv.write_text("path,unit,name\n"
-                   "# a comment, then a blank row\n\n"
-                   f"{third_party_data / 'hexnut_tn06_mm.obj'},mm,hexnut\n"
-                   f"{third_party_data / 'conrod_cad_inch.stl'},inch,\n"
-                   "ring.ply,,small-ring\n")
+    csv.write_text(
+        "path,unit,name\n"
+        "# a comment, then a blank row\n\n"
+        f"{third_party_data / 'hexnut_tn06_mm.obj'},mm,hexnut\n"
+        f"{third_party_data / 'conrod_cad_inch.stl'},inch,\n"
+        "ring.ply,,small-ring\n"
+    )
     parts = catalog.read_parts(csv, unit="m")
     assert [(p.name, p.unit) for p in parts] == [("conrod_cad_inch", "inch"), ("hexnut", "mm"), ("small-ring", "m")]
     assert parts[2].path == tmp_path / "ring.ply" and parts[1].source == f"{csv}:4"
@@ -183,13 +201,16 @@ def test_a_csv_of_parts_with_their_units_and_names(tmp_path, third_party_data):
     assert moved.hash == parts[2].hash and in_mm.hash != moved.hash
 
 
-@pytest.mark.parametrize("rows, pattern", [
-    ("ring.ply,furlong,ring\n", "parts.csv:1: unit 'furlong': expected one of m, cm, mm, inch"),
-    ("ring.ply,mm,ring\nmissing.stl,mm,gone\n", "parts.csv:2: missing.stl: no such file"),
-    ("ring.ply,,a\nring.ply,,a\n", "parts.csv:2: the name 'a' is also on line 1"),
-    ("ring.ply,,../up\n", "parts.csv:1: name '../up': expected letters"),
-    ("ring.ply,m,a,extra\n", "parts.csv:1: 4 fields"),
-])
+@pytest.mark.parametrize(
+    "rows, pattern",
+    [
+        ("ring.ply,furlong,ring\n", "parts.csv:1: unit 'furlong': expected one of m, cm, mm, inch"),
+        ("ring.ply,mm,ring\nmissing.stl,mm,gone\n", "parts.csv:2: missing.stl: no such file"),
+        ("ring.ply,,a\nring.ply,,a\n", "parts.csv:2: the name 'a' is also on line 1"),
+        ("ring.ply,,../up\n", "parts.csv:1: name '../up': expected letters"),
+        ("ring.ply,m,a,extra\n", "parts.csv:1: 4 fields"),
+    ],
+)
 def test_bad_csv_rows_exit_2_naming_the_row(tmp_path, capsys, rows, pattern):
     bestpick.example_part("ring").save(str(tmp_path / "ring.ply"))
     (tmp_path / "parts.csv").write_text(rows)
@@ -208,13 +229,17 @@ def test_bad_input_exits_2_in_one_line_before_any_work(tmp_path, capsys, inputs)
     cases = [
         ([str(tmp_path / "missing"), "-o", str(out)], f"{tmp_path / 'missing'}: no such folder or CSV file"),
         ([str(tmp_path / "empty"), "-o", str(out)], f"{tmp_path / 'empty'}: no mesh files"),
-        ([str(parts), "-o", str(out), "--address", f"ray://127.0.0.1:{free}"],
-         f"--address ray://127.0.0.1:{free}: cannot reach 127.0.0.1:{free}"),
+        (
+            [str(parts), "-o", str(out), "--address", f"ray://127.0.0.1:{free}"],
+            f"--address ray://127.0.0.1:{free}: cannot reach 127.0.0.1:{free}",
+        ),
         ([str(parts), "-o", str(out), "--address", "head"], "--address head: expected ray://HOST:PORT"),
         ([str(parts), "-o", str(out), "--gripper", str(parts / "notes.txt")], "notes.txt"),
         ([str(parts), "-o", str(out), "--gripper", grippers[0], "--gripper", grippers[0]], "also named 'narrow'"),
-        ([str(parts), "-o", str(out), "--evaluate-piles", "1", "--pile-parts", "3", "--pile-candidates", "4"],
-         "4 candidates of 3 parts"),
+        (
+            [str(parts), "-o", str(out), "--evaluate-piles", "1", "--pile-parts", "3", "--pile-candidates", "4"],
+            "4 candidates of 3 parts",
+        ),
         ([str(parts), "-o", str(out), "--step", "-1mm"], "--step"),
     ]
     for args, pattern in cases:
@@ -260,10 +285,7 @@ def _free_port():
 
 
 # Without Ray (the bare wheel, or a user without the extra), in a fresh interpreter where `import ray` fails.
-NO_RAY_CLI = ("import sys\n"
-              "sys.modules['ray'] = None\n"
-              "from bestpick.cli import main\n"
-              "sys.exit(main(sys.argv[1:]))\n")
+NO_RAY_CLI = "import sys\nsys.modules['ray'] = None\nfrom bestpick.cli import main\nsys.exit(main(sys.argv[1:]))\n"
 
 
 def test_without_ray_the_catalogue_runs_in_this_process(tmp_path):
@@ -271,16 +293,24 @@ def test_without_ray_the_catalogue_runs_in_this_process(tmp_path):
     parts.mkdir()
     bestpick.example_part("ring").save(str(parts / "ring.ply"))
     out = tmp_path / "catalogue"
-    result = subprocess.run([sys.executable, "-c", NO_RAY_CLI, "catalog", str(parts), "-o", str(out), "--step",
-                             "8mm"], capture_output=True, text=True, timeout=600)
+    result = subprocess.run(
+        [sys.executable, "-c", NO_RAY_CLI, "catalog", str(parts), "-o", str(out), "--step", "8mm"],
+        capture_output=True,
+        text=True,
+        timeout=600,
+    )
     assert result.returncode == 0, result.stderr
-    assert 'Ray is not installed' in result.stdout and 'pip install "bestpick[cluster]"' in result.stdout
+    assert "Ray is not installed" in result.stdout and 'pip install "bestpick[cluster]"' in result.stdout
     assert "engine: sequential" in result.stdout and "exit status 0" in result.stdout
     document = json.loads((out / "catalog.json").read_text())
     assert document["parts"][0]["status"] == "ok" and (out / "grasps/ring/default.json").is_file()
     # Asking for a cluster without Ray says what to install.
-    result = subprocess.run([sys.executable, "-c", NO_RAY_CLI, "catalog", str(parts), "-o", str(out), "--address",
-                             "auto"], capture_output=True, text=True, timeout=600)
+    result = subprocess.run(
+        [sys.executable, "-c", NO_RAY_CLI, "catalog", str(parts), "-o", str(out), "--address", "auto"],
+        capture_output=True,
+        text=True,
+        timeout=600,
+    )
     assert result.returncode == 1 and 'pip install "bestpick[cluster]"' in result.stderr
 
 
@@ -293,25 +323,36 @@ def test_the_experiments_piles_on_ray_are_those_of_the_process_pool(tmp_path, ra
 
     part = bestpick.Mesh.load(str(bestpick.data_path("conrod/conrod.ply")))
     bin = bestpick.Bin()
-    local = list(piles.dropped_piles(part, bin, QUICK.sim_piles, QUICK.sim_parts, 1, "test", tmp_path / "pool",
-                                     workers=1))
-    on_ray = list(piles.dropped_piles(part, bin, QUICK.sim_piles, QUICK.sim_parts, 1, "test", tmp_path / "ray",
-                                      engine=ray_engine))
+    local = list(
+        piles.dropped_piles(part, bin, QUICK.sim_piles, QUICK.sim_parts, 1, "test", tmp_path / "pool", workers=1)
+    )
+    on_ray = list(
+        piles.dropped_piles(part, bin, QUICK.sim_piles, QUICK.sim_parts, 1, "test", tmp_path / "ray", engine=ray_engine)
+    )
     assert [row[0] for row in on_ray] == [row[0] for row in local] and len(on_ray) == QUICK.sim_piles
     for (_, a, _, cached_a), (_, b, _, cached_b) in zip(local, on_ray):
         np.testing.assert_array_equal(a, b)
         assert not cached_a and not cached_b
     # Both caches hold the same piles: a rerun on either engine drops nothing.
-    assert piles.simulate_piles(part, bin, [1, 2], QUICK.sim_parts, cache_dir=tmp_path / "ray", engine=ray_engine) \
-        == []
+    assert piles.simulate_piles(part, bin, [1, 2], QUICK.sim_parts, cache_dir=tmp_path / "ray", engine=ray_engine) == []
     assert sorted(p.name for p in (tmp_path / "pool").iterdir()) == sorted(p.name for p in (tmp_path / "ray").iterdir())
 
 
 def test_experiment_cluster_refuses_an_unreachable_address_fast(tmp_path, capsys):
     pytest.importorskip("ray")
     start = time.perf_counter()
-    status = main(["experiment", "sim-piles", "--quick", "--cluster", "--address", f"127.0.0.1:{_free_port()}",
-                   "-o", str(tmp_path / "out")])
+    status = main(
+        [
+            "experiment",
+            "sim-piles",
+            "--quick",
+            "--cluster",
+            "--address",
+            f"127.0.0.1:{_free_port()}",
+            "-o",
+            str(tmp_path / "out"),
+        ]
+    )
     error = capsys.readouterr().err.strip().splitlines()
     assert status == 2 and len(error) == 1 and "cannot reach 127.0.0.1" in error[0], error
     assert time.perf_counter() - start < 10 and not (tmp_path / "out").exists()

@@ -58,42 +58,85 @@ def test_generate_options_out_of_range(extra, flag, expected, capsys, tmp_path):
 
 
 OTHERS = [
-    (["evaluate", "--part", PART, "--grasps", "g.json", "--angle-step", "4"], "--angle-step",
-     "expected a number 0 (automatic) or 0..3.14159"),
+    (
+        ["evaluate", "--part", PART, "--grasps", "g.json", "--angle-step", "4"],
+        "--angle-step",
+        "expected a number 0 (automatic) or 0..3.14159",
+    ),
     (["evaluate", "--part", PART, "--grasps", "g.json", "--edges", "-8"], "--edges", "expected an integer in 3..32"),
-    (["generate", "--part", PART, "-o", "g.json", "--unit", "furlong"], "--unit",
-     "expected one of m, cm, mm, inch, got 'furlong'"),
-    (["skeleton", PART, "-o", "w.json", "--segments", "100000"], "--segments",
-     "expected an integer 0 (as the shape needs) or 1..200"),
+    (
+        ["generate", "--part", PART, "-o", "g.json", "--unit", "furlong"],
+        "--unit",
+        "expected one of m, cm, mm, inch, got 'furlong'",
+    ),
+    (
+        ["skeleton", PART, "-o", "w.json", "--segments", "100000"],
+        "--segments",
+        "expected an integer 0 (as the shape needs) or 1..200",
+    ),
     (["skeleton", PART, "-o", "w.json", "--step", "-3mm"], "--step", "expected a length in 0.1mm..1m"),
     (["show-grasps", "g.json", "-o", "g.png", "--max", "0"], "--max", "expected an integer in 1..1000000"),
     (["synth", "--part", PART, "-o", "pile", "--parts", "1000000"], "--parts", "expected an integer in 1..100"),
     (["synth", "--part", PART, "-o", "pile", "--candidates", "-1"], "--candidates", "expected an integer in 0..100"),
-    (["synth", "--part", PART, "-o", "pile", "--seed", "99999999999999999999"], "--seed",
-     "expected an integer in 0..4294967295"),
+    (
+        ["synth", "--part", PART, "-o", "pile", "--seed", "99999999999999999999"],
+        "--seed",
+        "expected an integer in 0..4294967295",
+    ),
     (["synth", "--part", PART, "-o", "pile", "--bin", "400mm,300mm"], "--bin", "expected 3 comma-separated lengths"),
     (["synth", "--part", PART, "-o", "pile", "--bin", "400mm,-300mm,120mm"], "--bin", "got '-300mm'"),
     (["synth", "--part", PART, "-o", "pile", "--height", "0"], "--height", "expected a length in 10cm..10m"),
-    (["synth", "--part", PART, "-o", "pile", "--pose-noise-rotation", "-5"], "--pose-noise-rotation",
-     "expected a number in 0..180"),
+    (
+        ["synth", "--part", PART, "-o", "pile", "--pose-noise-rotation", "-5"],
+        "--pose-noise-rotation",
+        "expected a number in 0..180",
+    ),
     (["synth", "--part", PART, "-o", "pile", "--threads", "100000"], "--threads", "1..1024"),
-    (["pile", "--scene", SCENE, "-o", "p.ply", "--downsample", "0"], "--downsample", "expected auto or a grid step 1..64"),
-    (["pile", "--scene", SCENE, "-o", "p.ply", "--stereo-level", "5"], "--stereo-level",
-     "expected full, auto or a pyramid level 0..4"),
-    (["pick", "--scene", SCENE, "--grasps", "g.json", "-o", "p.json", "--stereo-level", "half"], "--stereo-level",
-     "expected full, auto or a pyramid level 0..4"),
-    (["pile", "--scene", SCENE, "-o", "p.ply", "--b-init-depth", "-1m"], "--b-init-depth",
-     "0 (the nearest valid depth) or 1cm..100m"),
-    (["pick", "--grasps", "g.json", "--scene", SCENE, "-o", "p.json", "--eta", "99999999999999999999"], "--eta",
-     "expected an integer 0 (all) or 1..1000000"),
-    (["pick", "--grasps", "g.json", "--scene", SCENE, "-o", "p.json", "--top", "-1"], "--top",
-     "expected an integer in 0..1000000"),
-    (["pick", "--grasps", "g.json", "--scene", SCENE, "-o", "p.json", "--clearance", "3,1"], "--clearance",
-     "expected ascending levels of 1, 2 and 3"),
-    (["pick", "--grasps", "g.json", "--scene", SCENE, "-o", "p.json", "--clearance", "99999999999999999999"],
-     "--clearance", "expected ascending levels"),
-    (["compare", "--scene", SCENE, "--grasps", "g.json", "--nominal", "n.json", "--eta", "-1"], "--eta",
-     "expected an integer 0 (all) or 1..1000000"),
+    (
+        ["pile", "--scene", SCENE, "-o", "p.ply", "--downsample", "0"],
+        "--downsample",
+        "expected auto or a grid step 1..64",
+    ),
+    (
+        ["pile", "--scene", SCENE, "-o", "p.ply", "--stereo-level", "5"],
+        "--stereo-level",
+        "expected full, auto or a pyramid level 0..4",
+    ),
+    (
+        ["pick", "--scene", SCENE, "--grasps", "g.json", "-o", "p.json", "--stereo-level", "half"],
+        "--stereo-level",
+        "expected full, auto or a pyramid level 0..4",
+    ),
+    (
+        ["pile", "--scene", SCENE, "-o", "p.ply", "--b-init-depth", "-1m"],
+        "--b-init-depth",
+        "0 (the nearest valid depth) or 1cm..100m",
+    ),
+    (
+        ["pick", "--grasps", "g.json", "--scene", SCENE, "-o", "p.json", "--eta", "99999999999999999999"],
+        "--eta",
+        "expected an integer 0 (all) or 1..1000000",
+    ),
+    (
+        ["pick", "--grasps", "g.json", "--scene", SCENE, "-o", "p.json", "--top", "-1"],
+        "--top",
+        "expected an integer in 0..1000000",
+    ),
+    (
+        ["pick", "--grasps", "g.json", "--scene", SCENE, "-o", "p.json", "--clearance", "3,1"],
+        "--clearance",
+        "expected ascending levels of 1, 2 and 3",
+    ),
+    (
+        ["pick", "--grasps", "g.json", "--scene", SCENE, "-o", "p.json", "--clearance", "99999999999999999999"],
+        "--clearance",
+        "expected ascending levels",
+    ),
+    (
+        ["compare", "--scene", SCENE, "--grasps", "g.json", "--nominal", "n.json", "--eta", "-1"],
+        "--eta",
+        "expected an integer 0 (all) or 1..1000000",
+    ),
     (["experiment", "grasps", "-o", "x", "--seed", "-1"], "--seed", "expected an integer in 0..4294967295"),
     (["experiment", "grasps", "-o", "x", "--sim-piles", "0"], "--sim-piles", "expected an integer in 1..10000"),
 ]
@@ -130,11 +173,15 @@ def test_the_values_that_crashed_or_hung_exit_2_at_once(tmp_path):
     for extra in (["--threads", "100000"], ["--edges", "1000000"], ["--angle-step", "1e-6"], ["--step", "1e-9"]):
         result = run_cli(*base, *extra)
         lines = result.stderr.strip().splitlines()
-        assert result.returncode == 2 and len(lines) == 1 and lines[0].startswith("bestpick: error: "), \
-            (extra, result.returncode, result.stderr)
+        assert result.returncode == 2 and len(lines) == 1 and lines[0].startswith("bestpick: error: "), (
+            extra,
+            result.returncode,
+            result.stderr,
+        )
         assert extra[0] in lines[0] and not out.exists()
-    result = run_cli("pick", "--grasps", "g.json", "--scene", SCENE, "-o", str(tmp_path / "p.json"), "--eta",
-                     "99999999999999999999")
+    result = run_cli(
+        "pick", "--grasps", "g.json", "--scene", SCENE, "-o", str(tmp_path / "p.json"), "--eta", "99999999999999999999"
+    )
     assert result.returncode == 2 and "--eta" in result.stderr and "internal" not in result.stderr
 
 
@@ -171,8 +218,10 @@ def test_a_scene_beyond_the_candidate_limit_is_refused_before_the_pile(tmp_path)
     path.write_text(json.dumps(scene))
     out = tmp_path / "picks.json"
     grasps = tmp_path / "g.json"  # never read: the scene is refused first
-    for argv in (["pick", "--grasps", str(grasps), "--scene", str(path), "-o", str(out)],
-                 ["compare", "--scene", str(path), "--grasps", str(grasps), "--nominal", str(grasps)]):
+    for argv in (
+        ["pick", "--grasps", str(grasps), "--scene", str(path), "-o", str(out)],
+        ["compare", "--scene", str(path), "--grasps", str(grasps), "--nominal", str(grasps)],
+    ):
         result = run_cli(*argv)
         lines = result.stderr.strip().splitlines()
         assert result.returncode == 2 and len(lines) == 1, result.stderr

@@ -41,7 +41,9 @@ def test_the_marker_finds_blocks(tmp_path):
     page.write_text(f"# A\n\n{docs_blocks.MARKER}\n```bash\necho 1\n```\n\n```python\nprint(2)\n```\n")
     found = docs_blocks.blocks(page)
     assert [(b.language, b.runnable, b.code, b.line) for b in found] == [
-        ("bash", True, "echo 1\n", 4), ("python", False, "print(2)\n", 8)]
+        ("bash", True, "echo 1\n", 4),
+        ("python", False, "print(2)\n", 8),
+    ]
     out = tmp_path / "out.sh"
     assert docs_blocks.main(["docs_blocks.py", str(page), "bash", str(out)]) == 0
     assert out.read_text() == "echo 1\n"
@@ -54,6 +56,12 @@ def test_runnable_block_runs(block, tmp_path):
     script.write_text(block.code)
     work = tmp_path / "work"
     work.mkdir()
-    result = subprocess.run(RUNNERS[block.language] + [str(script)], cwd=work, env=_environment(),
-                            capture_output=True, text=True, timeout=900)
+    result = subprocess.run(
+        RUNNERS[block.language] + [str(script)],
+        cwd=work,
+        env=_environment(),
+        capture_output=True,
+        text=True,
+        timeout=900,
+    )
     assert result.returncode == 0, f"{block.where()} failed:\n{result.stdout[-3000:]}\n{result.stderr[-3000:]}"

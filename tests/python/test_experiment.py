@@ -103,11 +103,15 @@ def test_bad_arguments_are_one_line_errors_and_write_nothing(tmp_path):
     not_json.write_text("{ broken")
     not_summary = tmp_path / "other.json"
     not_summary.write_text('{"a": 1}')
-    for path, words in ((tmp_path / "missing.json", "no such file"), (not_json, "summary.json"),
-                        (not_summary, "with 'run'")):
+    for path, words in (
+        (tmp_path / "missing.json", "no such file"),
+        (not_json, "summary.json"),
+        (not_summary, "with 'run'"),
+    ):
         result = run_cli("experiment", "grasps", "-o", str(tmp_path / "out"), "--previous", str(path))
-        assert result.returncode == 2 and f"--previous {path}" in result.stderr and words in result.stderr, \
+        assert result.returncode == 2 and f"--previous {path}" in result.stderr and words in result.stderr, (
             result.stderr
+        )
         assert result.stderr.strip().count("\n") == 0
         assert not (tmp_path / "out").exists()
     with pytest.raises(bestpick.InputError, match="seed"):
@@ -127,8 +131,9 @@ def quick_run(tmp_path_factory):
     out = root / "results"
     # The committed report's summary as the previous run: the report gets its section on what changed.
     previous = Path(__file__).resolve().parents[2] / "docs" / "results" / "summary.json"
-    result = run_cli("experiment", "all", "-o", str(out), "--quick", "--cache", str(root / "cache"),
-                     "--previous", str(previous))
+    result = run_cli(
+        "experiment", "all", "-o", str(out), "--quick", "--cache", str(root / "cache"), "--previous", str(previous)
+    )
     assert result.returncode == 0, result.stderr
     return out, json.loads((out / "summary.json").read_text()), result.stdout
 
@@ -139,18 +144,39 @@ def test_quick_run_writes_the_report_and_nothing_else(quick_run):
     assert names == sorted(["REPORT.md", "summary.json"] + summary["figures"])  # no staging folder left
     for name in summary["figures"]:
         assert name.endswith(".png") and (out / name).stat().st_size > 1000
-    for figure in ("fig4_1_grasps.png", "fig4_3_sim_pile.png", "fig4_3_sim_pile_bin.png", "fig4_4_clear_picks.png",
-                   "figB_1_histograms.png", "noise_clear_picks.png"):
+    for figure in (
+        "fig4_1_grasps.png",
+        "fig4_3_sim_pile.png",
+        "fig4_3_sim_pile_bin.png",
+        "fig4_4_clear_picks.png",
+        "figB_1_histograms.png",
+        "noise_clear_picks.png",
+    ):
         assert figure in summary["figures"]
     report = (out / "REPORT.md").read_text()
-    for heading in ("Table 4.2", "Table 4.4", "Table 4.7", "Table 4.8", "observations", "cycle time",
-                    "Pose-estimation noise"):
+    for heading in (
+        "Table 4.2",
+        "Table 4.4",
+        "Table 4.7",
+        "Table 4.8",
+        "observations",
+        "cycle time",
+        "Pose-estimation noise",
+    ):
         assert heading in report
     assert "quick sizes" in report
     # --previous: the figures of the committed run beside this one's, and the causes.
-    changes = report[report.index("## 6. What changed since the previous report"):]
-    for row in ("| μ |", "| samples |", "| robust |", "Table 4.4 ground plane", "Table 4.4 walled bin",
-                "stereo piles, level 1", "The filleted con-rod", "on a ground plane"):
+    changes = report[report.index("## 6. What changed since the previous report") :]
+    for row in (
+        "| μ |",
+        "| samples |",
+        "| robust |",
+        "Table 4.4 ground plane",
+        "Table 4.4 walled bin",
+        "stereo piles, level 1",
+        "The filleted con-rod",
+        "on a ground plane",
+    ):
         assert row in changes, row
     assert "wrote" in stdout
     assert summary["run"]["quick"] is True
@@ -243,8 +269,12 @@ def test_quick_run_stereo_piles(quick_run):
     # Observation 2, recomputed: {G} finds more picks in most piles at every level.
     assert s["observations"][1]["holds"] == all(s["summary"][str(L)]["percent_G_more"] > 50 for L in levels)
     # Observation 3, recomputed: wherever both sets found a pick, {G}'s best is better.
-    both = [(p["levels"][str(L)]["G"][1], p["levels"][str(L)]["N"][1]) for p in s["piles"] for L in levels
-            if p["levels"][str(L)]["G"][0] > 0 and p["levels"][str(L)]["N"][0] > 0]
+    both = [
+        (p["levels"][str(L)]["G"][1], p["levels"][str(L)]["N"][1])
+        for p in s["piles"]
+        for L in levels
+        if p["levels"][str(L)]["G"][0] > 0 and p["levels"][str(L)]["N"][0] > 0
+    ]
     assert s["observations"][2]["holds"] == all(qg > qn for qg, qn in both)
     assert s["observations"][4]["holds"]  # monotone by construction
     assert s["cycle_time"]["total"]["mean"] > 0
@@ -286,8 +316,10 @@ def test_parallel_piles_are_the_sequential_ones_and_a_rerun_resumes(tmp_path):
     missing.unlink()
     assert piles.simulate_piles(part, bin, seeds, parts, cache_dir=parallel, workers=2) == [seeds[1]]
     assert piles.simulate_piles(part, bin, seeds, parts, cache_dir=parallel, workers=2) == []
-    np.testing.assert_array_equal(piles.simulated_pile(part, parts, seeds[1], bin, parallel)[0],
-                                  piles.simulated_pile(part, parts, seeds[1], bin, sequential)[0])
+    np.testing.assert_array_equal(
+        piles.simulated_pile(part, parts, seeds[1], bin, parallel)[0],
+        piles.simulated_pile(part, parts, seeds[1], bin, sequential)[0],
+    )
     # The experiments' loop yields them in seed order, all from the cache.
     yielded = list(piles.dropped_piles(part, bin, 3, parts, seeds[0], "test", parallel, workers=2))
     assert [row[0] for row in yielded] == seeds and all(row[3] for row in yielded)
@@ -304,7 +336,8 @@ def test_parallel_piles_from_a_script_read_on_stdin(tmp_path):
         "import bestpick\n"
         "from bestpick.experiments import piles\n"
         "part = bestpick.Mesh.load(str(bestpick.data_path('conrod/conrod.ply')))\n"
-        f"print(piles.simulate_piles(part, bestpick.Bin(), [1, 2], 1, cache_dir={str(tmp_path)!r}, workers=2))\n")
+        f"print(piles.simulate_piles(part, bestpick.Bin(), [1, 2], 1, cache_dir={str(tmp_path)!r}, workers=2))\n"
+    )
     result = subprocess.run([sys.executable, "-"], input=script, capture_output=True, text=True)
     assert result.returncode == 0, result.stderr
     assert result.stdout.strip() == "[1, 2]"
@@ -319,8 +352,11 @@ _RUN_DEPENDENT = {"run", "cached", "stages", "cycle_time"}
 
 def _without_timings(value):
     if isinstance(value, dict):
-        return {k: _without_timings(v) for k, v in value.items()
-                if k not in _RUN_DEPENDENT and "seconds" not in k and not k.endswith("_ms")}
+        return {
+            k: _without_timings(v)
+            for k, v in value.items()
+            if k not in _RUN_DEPENDENT and "seconds" not in k and not k.endswith("_ms")
+        }
     if isinstance(value, list):
         return [_without_timings(v) for v in value]
     return value
@@ -336,14 +372,16 @@ def test_the_sweeps_on_ray_give_the_sequential_numbers(quick_run, tmp_path):
     out, sequential, _ = quick_run
     engine = RayEngine(num_cpus=2)
     try:
-        on_ray = experiment.run("all", tmp_path / "ray", quick=True, cache_dir=out.parent / "cache",
-                                engine=engine.start())
+        on_ray = experiment.run(
+            "all", tmp_path / "ray", quick=True, cache_dir=out.parent / "cache", engine=engine.start()
+        )
     finally:
         engine.close()
     assert on_ray["run"]["cluster"] == "ray"
     assert all(p["cached"] for variant in ("ground", "bin") for p in on_ray["sim_piles"][variant]["piles"])
-    assert _without_timings(json.loads(json.dumps(on_ray, default=experiment._json_default))) == \
-        _without_timings(sequential)
+    assert _without_timings(json.loads(json.dumps(on_ray, default=experiment._json_default))) == _without_timings(
+        sequential
+    )
     # The figures the workers drew for the driver to write are there, under the same names.
     assert on_ray["figures"] == sequential["figures"]
     for name in on_ray["figures"]:

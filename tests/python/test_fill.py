@@ -5,7 +5,6 @@ import numpy as np
 import pytest
 
 import bestpick
-from bestpick import _core
 
 fill_invalid = bestpick.fill_invalid
 

@@ -33,8 +33,9 @@ def command():
 
 def run_cli(*args, env=None, **kwargs):
     """The installed console script, as a user runs it; `env` adds to the environment."""
-    return subprocess.run(command() + [str(a) for a in args], capture_output=True, text=True,
-                          env={**os.environ, **(env or {})}, **kwargs)
+    return subprocess.run(
+        command() + [str(a) for a in args], capture_output=True, text=True, env={**os.environ, **(env or {})}, **kwargs
+    )
 
 
 def one_error_line(result):
@@ -48,13 +49,15 @@ def one_error_line(result):
 def grasps_file(tmp_path_factory):
     """A coarse grasp set of the demo con-rod that records its part file (for show-grasps and pick)."""
     out = tmp_path_factory.mktemp("grasps") / "grasps.json"
-    made = run_cli("generate", "--part", CONROD, "--wireframe", WIREFRAME, "--step", "9mm", "--angle-step", "0.3",
-                   "-o", out)
+    made = run_cli(
+        "generate", "--part", CONROD, "--wireframe", WIREFRAME, "--step", "9mm", "--angle-step", "0.3", "-o", out
+    )
     assert made.returncode == 0, made.stderr
     return out
 
 
 # 1. No abbreviated options.
+
 
 def test_a_mistyped_option_is_refused_by_name(tmp_path):
     line = one_error_line(run_cli("pick", "--grasp", "x.json", "--scene", DEMO_SCENE, "-o", tmp_path / "p.json"))
@@ -80,6 +83,7 @@ def test_no_parser_takes_abbreviations():
 
 
 # 2. Progress.
+
 
 class Sink:
     def __init__(self):
@@ -162,8 +166,9 @@ def test_show_grasps_reports_its_drawing(tmp_path, grasps_file):
 def run_on_a_terminal(*args, env=None):
     """(stdout, what a terminal on stderr shows) of the CLI."""
     master, slave = pty.openpty()
-    process = subprocess.Popen(command() + [str(a) for a in args], stdout=subprocess.PIPE, stderr=slave,
-                               env={**os.environ, **(env or {})})
+    process = subprocess.Popen(
+        command() + [str(a) for a in args], stdout=subprocess.PIPE, stderr=slave, env={**os.environ, **(env or {})}
+    )
     os.close(slave)
     shown = b""
     while True:
@@ -186,8 +191,9 @@ def run_on_a_terminal(*args, env=None):
 
 def test_show_grasps_draws_a_bar_on_a_terminal(tmp_path, grasps_file):
     pytest.importorskip("matplotlib")
-    _, shown = run_on_a_terminal("show-grasps", grasps_file, "-o", tmp_path / "g.png",
-                                 env={_progress.DELAY_VARIABLE: "0"})
+    _, shown = run_on_a_terminal(
+        "show-grasps", grasps_file, "-o", tmp_path / "g.png", env={_progress.DELAY_VARIABLE: "0"}
+    )
     assert "\rdraw grasps: [" in shown and "100.0%" in shown
     assert " s left" in shown  # drawn before the last panel
 
@@ -195,8 +201,20 @@ def test_show_grasps_draws_a_bar_on_a_terminal(tmp_path, grasps_file):
 def test_synth_reports_the_simulation_part_by_part(tmp_path):
     pytest.importorskip("mujoco")
     pytest.importorskip("coacd")
-    result = run_cli("synth", "--part", CONROD, "--parts", 3, "--candidates", 1, "--seed", 3, "-o", tmp_path / "s",
-                     env={_progress.DELAY_VARIABLE: "0"})
+    result = run_cli(
+        "synth",
+        "--part",
+        CONROD,
+        "--parts",
+        3,
+        "--candidates",
+        1,
+        "--seed",
+        3,
+        "-o",
+        tmp_path / "s",
+        env={_progress.DELAY_VARIABLE: "0"},
+    )
     assert result.returncode == 0, result.stderr
     for stage in ("convex decomposition", "simulate pile", "render"):
         assert f"{stage}: done in " in result.stderr, result.stderr
@@ -204,12 +222,19 @@ def test_synth_reports_the_simulation_part_by_part(tmp_path):
     from bestpick.synth import synthesize
 
     handler = []
-    synthesize(CONROD, tmp_path / "lib", parts=2, candidates=1, seed=3,
-               progress=lambda stage, done, total: handler.append((stage, done, total)))
+    synthesize(
+        CONROD,
+        tmp_path / "lib",
+        parts=2,
+        candidates=1,
+        seed=3,
+        progress=lambda stage, done, total: handler.append((stage, done, total)),
+    )
     assert [r for r in handler if r[0] == "simulate pile"] == [("simulate pile", k, 2) for k in range(3)]
 
 
 # 3. The example parts in --help.
+
 
 def test_example_part_help_lists_the_parts():
     result = run_cli("example-part", "--help")
@@ -221,16 +246,21 @@ def test_example_part_help_lists_the_parts():
 
 # 4. info warns when the extents say the unit is wrong.
 
+
 def test_info_warns_of_an_implausible_size_like_generate(box_stl, tmp_path):
     result = run_cli("info", box_stl, "--unit", "m")  # a 10 x 20 x 30 mm box read as metres
     assert result.returncode == 0
     assert "extents:        10000.00 x 20000.00 x 30000.00 mm" in result.stdout
     warning = result.stderr.strip()
-    assert warning == (f"bestpick: warning: {box_stl}: the part is 30 m across, outside the plausible 0.1 mm to "
-                       "10 m (is its unit right? a mesh in millimetres needs unit mm); generate refuses it")
+    assert warning == (
+        f"bestpick: warning: {box_stl}: the part is 30 m across, outside the plausible 0.1 mm to "
+        "10 m (is its unit right? a mesh in millimetres needs unit mm); generate refuses it"
+    )
     refused = one_error_line(run_cli("generate", "--part", box_stl, "--unit", "m", "-o", tmp_path / "g.json"))
-    assert "the part is 30 m across, outside the plausible 0.1 mm to 10 m (is its unit right? a mesh in " \
-           "millimetres needs unit mm)" in refused  # the same limits and words
+    assert (
+        "the part is 30 m across, outside the plausible 0.1 mm to 10 m (is its unit right? a mesh in "
+        "millimetres needs unit mm)" in refused
+    )  # the same limits and words
     as_json = run_cli("info", box_stl, "--unit", "m", "--json")
     assert json.loads(as_json.stdout)["unit_warning"] == warning.removeprefix("bestpick: warning: ")
     assert as_json.stderr.strip() == warning
@@ -247,8 +277,20 @@ def test_info_is_quiet_on_a_plausible_part(box_stl):
 def test_unit_warning_has_generates_limits(size, plausible):
     """At both ends of the range generate's check and info's agree."""
     corners = [(x, y, z) for z in (0, size) for y in (0, size) for x in (0, size)]
-    faces = [(0, 2, 3), (0, 3, 1), (4, 5, 7), (4, 7, 6), (0, 1, 5), (0, 5, 4), (2, 6, 7), (2, 7, 3), (0, 4, 6),
-             (0, 6, 2), (1, 3, 7), (1, 7, 5)]
+    faces = [
+        (0, 2, 3),
+        (0, 3, 1),
+        (4, 5, 7),
+        (4, 7, 6),
+        (0, 1, 5),
+        (0, 5, 4),
+        (2, 6, 7),
+        (2, 7, 3),
+        (0, 4, 6),
+        (0, 6, 2),
+        (1, 3, 7),
+        (1, 7, 5),
+    ]
     cube = bestpick.Mesh(corners, faces)
     warning = unit_warning(list(cube.extents), "cube.stl")
     assert (warning is None) == plausible
@@ -260,6 +302,7 @@ def test_unit_warning_has_generates_limits(size, plausible):
 
 # 5. A failed write names the file asked for and the reason.
 
+
 def no_bigger_files():
     """In the child: files may not grow (writes fail with EFBIG instead of a signal), as on a full disk."""
     signal.signal(signal.SIGXFSZ, signal.SIG_IGN)
@@ -269,8 +312,17 @@ def no_bigger_files():
 def test_a_failed_write_names_the_target_and_the_reason(tmp_path, grasps_file):
     out = tmp_path / "out"
     out.mkdir()
-    result = run_cli("pick", "--grasps", grasps_file, "--scene", DEMO_SCENE, "-o", out / "picks.json",
-                     preexec_fn=no_bigger_files, env={"PYTHONDONTWRITEBYTECODE": "1"})
+    result = run_cli(
+        "pick",
+        "--grasps",
+        grasps_file,
+        "--scene",
+        DEMO_SCENE,
+        "-o",
+        out / "picks.json",
+        preexec_fn=no_bigger_files,
+        env={"PYTHONDONTWRITEBYTECODE": "1"},
+    )
     line = one_error_line(result)
     assert line == f"bestpick: error: {out / 'picks.json'}: write failed: File too large"
     assert list(out.iterdir()) == []  # no picks.json, no temporary
@@ -283,8 +335,14 @@ def test_a_failed_picture_names_the_target_and_the_reason(tmp_path, grasps_file)
     config = tmp_path / "mpl"
     warm = run_cli("show-grasps", grasps_file, "-o", tmp_path / "warm.png", env={"MPLCONFIGDIR": str(config)})
     assert warm.returncode == 0, warm.stderr  # matplotlib's font cache made before files may not grow
-    result = run_cli("show-grasps", grasps_file, "-o", out / "grasps.png", preexec_fn=no_bigger_files,
-                     env={"PYTHONDONTWRITEBYTECODE": "1", "MPLCONFIGDIR": str(config)})
+    result = run_cli(
+        "show-grasps",
+        grasps_file,
+        "-o",
+        out / "grasps.png",
+        preexec_fn=no_bigger_files,
+        env={"PYTHONDONTWRITEBYTECODE": "1", "MPLCONFIGDIR": str(config)},
+    )
     assert result.returncode == 2, result.stderr
     assert result.stderr.strip().splitlines()[-1] == f"bestpick: error: {out / 'grasps.png'}: File too large"
     assert list(out.iterdir()) == []
@@ -293,8 +351,7 @@ def test_a_failed_picture_names_the_target_and_the_reason(tmp_path, grasps_file)
 def full_disk_available():
     if shutil.which("unshare") is None:
         return False
-    probe = subprocess.run(["unshare", "-rm", "sh", "-c", "mount -t tmpfs -o size=64k tmpfs /mnt"],
-                           capture_output=True)
+    probe = subprocess.run(["unshare", "-rm", "sh", "-c", "mount -t tmpfs -o size=64k tmpfs /mnt"], capture_output=True)
     return probe.returncode == 0
 
 
@@ -303,18 +360,38 @@ def test_a_full_disk_is_named_as_such(tmp_path, grasps_file):
     folder = tmp_path / "full"
     folder.mkdir()
     # In a mount namespace of its own: a 64 kB tmpfs over the folder, filled, then pick writes into it.
-    script = ('mount -t tmpfs -o size=64k tmpfs "$1" && { head -c 1000000 /dev/zero > "$1/fill"; shift; '
-              '"$@"; echo "rc=$?"; ls -A "$0"; }')
-    result = subprocess.run(["unshare", "-rm", "sh", "-c", script, str(folder), str(folder), *command(), "pick",
-                             "--grasps", str(grasps_file), "--scene", str(DEMO_SCENE), "-o",
-                             str(folder / "picks.json")], capture_output=True, text=True)
+    script = (
+        'mount -t tmpfs -o size=64k tmpfs "$1" && { head -c 1000000 /dev/zero > "$1/fill"; shift; '
+        '"$@"; echo "rc=$?"; ls -A "$0"; }'
+    )
+    result = subprocess.run(
+        [
+            "unshare",
+            "-rm",
+            "sh",
+            "-c",
+            script,
+            str(folder),
+            str(folder),
+            *command(),
+            "pick",
+            "--grasps",
+            str(grasps_file),
+            "--scene",
+            str(DEMO_SCENE),
+            "-o",
+            str(folder / "picks.json"),
+        ],
+        capture_output=True,
+        text=True,
+    )
     errors = [line for line in result.stderr.splitlines() if line.startswith("bestpick:")]
-    assert errors == [f"bestpick: error: {folder / 'picks.json'}: write failed: No space left on device"], \
-        result.stderr
+    assert errors == [f"bestpick: error: {folder / 'picks.json'}: write failed: No space left on device"], result.stderr
     assert result.stdout.splitlines()[-2:] == ["rc=2", "fill"]  # nothing left beside the filler
 
 
 # 6. bestpick data.
+
 
 def test_data_prints_the_shipped_folder_and_its_files():
     folder = run_cli("data")

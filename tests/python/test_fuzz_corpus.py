@@ -59,7 +59,8 @@ def _files(folder):
 def _inputs(target):
     """(file, whether to load variants of it too) for the seeds and the regressions of a target."""
     return [(p, True) for p in _files(FUZZ / "corpus" / target)] + [
-        (p, False) for p in _files(FUZZ / "regressions" / target)]
+        (p, False) for p in _files(FUZZ / "regressions" / target)
+    ]
 
 
 def variants(data, key):
@@ -115,8 +116,7 @@ def test_every_target_has_a_python_loader():
 def test_corpus_loads_or_is_refused_in_one_line_naming_the_file(target):
     extension = _targets()[target]
     assert _inputs(target), f"no seeds in tests/fuzz/corpus/{target}"
-    child = subprocess.run([sys.executable, __file__, target, extension], capture_output=True, text=True,
-                           timeout=90)
+    child = subprocess.run([sys.executable, __file__, target, extension], capture_output=True, text=True, timeout=90)
     assert child.returncode == 0, f"{target}: the loader crashed (exit {child.returncode}):\n{child.stderr[-2000:]}"
     loads, refusals, problems = json.loads(child.stdout.splitlines()[-1])
     assert loads > 0 and refusals > 0, (loads, refusals)  # the variants include refusals (the empty file)

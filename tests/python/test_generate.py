@@ -83,11 +83,17 @@ def test_bad_files_raise_input_error(coarse_set, tmp_path):
     data = json.loads(text)
     del data["grasps"][0]["Q"]
     (tmp_path / "noQ.json").write_text(json.dumps(data))
-    with pytest.raises(bestpick.InputError, match=r"grasps\[0\]\.Q: expected a number, got nothing \(the field is missing\)"):
+    with pytest.raises(
+        bestpick.InputError, match=r"grasps\[0\]\.Q: expected a number, got nothing \(the field is missing\)"
+    ):
         bestpick.GraspSet.load(str(tmp_path / "noQ.json"))
     with pytest.raises(bestpick.InputError, match="method"):
-        bestpick.generate_grasps(part=bestpick.make_conrod(), wireframe=bestpick.conrod_wireframe(),
-                                 gripper=bestpick.Gripper.default(), method="guess")
+        bestpick.generate_grasps(
+            part=bestpick.make_conrod(),
+            wireframe=bestpick.conrod_wireframe(),
+            gripper=bestpick.Gripper.default(),
+            method="guess",
+        )
 
 
 def test_nominal_grasps_evaluate_like_generated_ones(demo, coarse_set):
@@ -114,14 +120,34 @@ def test_nominal_grasps_evaluate_like_generated_ones(demo, coarse_set):
 def test_cli_generate_and_evaluate(tmp_path):
     out = tmp_path / "grasps.json"
     part = str(bestpick.data_path("conrod/conrod.ply"))
-    result = run_cli("generate", "--part", part, "--wireframe", str(bestpick.data_path("conrod/wireframe.json")),
-                     "--step", "6mm", "--angle-step", "0.25", "-o", str(out))
+    result = run_cli(
+        "generate",
+        "--part",
+        part,
+        "--wireframe",
+        str(bestpick.data_path("conrod/wireframe.json")),
+        "--step",
+        "6mm",
+        "--angle-step",
+        "0.25",
+        "-o",
+        str(out),
+    )
     assert result.returncode == 0, result.stderr
     for row in ("grasp samples", "feasible", "stable and feasible", "robust", "us per sample"):
         assert row in result.stdout
     assert bestpick.GraspSet.load(str(out)).funnel["robust"] > 0
-    result = run_cli("evaluate", "--part", part, "--grasps", str(bestpick.data_path("conrod/nominal.json")),
-                     "--reference", str(out), "-o", str(tmp_path / "nominal.json"))
+    result = run_cli(
+        "evaluate",
+        "--part",
+        part,
+        "--grasps",
+        str(bestpick.data_path("conrod/nominal.json")),
+        "--reference",
+        str(out),
+        "-o",
+        str(tmp_path / "nominal.json"),
+    )
     assert result.returncode == 0, result.stderr
     assert "big end across, through the bore centre" in result.stdout  # {N} of the filleted part
     assert len(bestpick.GraspSet.load(str(tmp_path / "nominal.json"))) == 12
@@ -130,12 +156,19 @@ def test_cli_generate_and_evaluate(tmp_path):
     assert result.returncode == 0, result.stderr
     assert "normalised over these grasps" in result.stdout and "shank middle across" in result.stdout
     picture = tmp_path / "grasps.png"
-    result = run_cli("show-grasps", str(out), "-o", str(picture), "--wireframe",
-                     str(bestpick.data_path("conrod/wireframe.json")))
+    result = run_cli(
+        "show-grasps", str(out), "-o", str(picture), "--wireframe", str(bestpick.data_path("conrod/wireframe.json"))
+    )
     assert result.returncode == 0, result.stderr
     assert picture.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
-    result = run_cli("show-grasps", str(out), "-o", str(tmp_path / "x.png"), "--part",
-                     str(bestpick.data_path("grippers/default.json")))
+    result = run_cli(
+        "show-grasps",
+        str(out),
+        "-o",
+        str(tmp_path / "x.png"),
+        "--part",
+        str(bestpick.data_path("grippers/default.json")),
+    )
     assert result.returncode == 2 and "bestpick: error: " in result.stderr
 
 
@@ -165,7 +198,18 @@ def test_cad_conrod_with_skeleton_wireframe(third_party_data, tmp_path):
     result = run_cli("skeleton", part, "--unit", "inch", "--segments", "5", "-o", str(wire))
     assert result.returncode == 0, result.stderr
     assert len(bestpick.Wireframe.load(str(wire))) >= 1
-    result = run_cli("generate", "--part", part, "--unit", "inch", "--wireframe", str(wire), "--step", "6mm",
-                     "-o", str(tmp_path / "g.json"))
+    result = run_cli(
+        "generate",
+        "--part",
+        part,
+        "--unit",
+        "inch",
+        "--wireframe",
+        str(wire),
+        "--step",
+        "6mm",
+        "-o",
+        str(tmp_path / "g.json"),
+    )
     assert result.returncode == 0, result.stderr
     assert bestpick.GraspSet.load(str(tmp_path / "g.json")).funnel["samples"] > 0

@@ -24,8 +24,19 @@ def other_value(parameter):
 
 def test_the_description_lists_every_member_with_the_cpp_defaults():
     names = [p["name"] for p in PARAMETERS]
-    assert names == ["step", "epsilon", "contact_spacing", "contact_model", "gamma", "mu", "cone_edges",
-                     "s_min_factor", "angle_step", "wireframe_method", "method"]
+    assert names == [
+        "step",
+        "epsilon",
+        "contact_spacing",
+        "contact_model",
+        "gamma",
+        "mu",
+        "cone_edges",
+        "s_min_factor",
+        "angle_step",
+        "wireframe_method",
+        "method",
+    ]
     defaults = bestpick.GenerateOptions()
     for p in PARAMETERS:
         assert getattr(defaults, p["name"]) == p["default"], p["name"]
@@ -41,8 +52,11 @@ def test_every_parameter_is_set_alike_from_python_and_the_cli(parameter):
     assigned = bestpick.GenerateOptions()
     setattr(assigned, parameter["name"], value)
     for options in (by_name, by_keyword, assigned):
-        assert getattr(options, parameter["name"]) == pytest.approx(value) if not isinstance(value, str) else \
-            getattr(options, parameter["name"]) == value
+        assert (
+            getattr(options, parameter["name"]) == pytest.approx(value)
+            if not isinstance(value, str)
+            else getattr(options, parameter["name"]) == value
+        )
     flag = "--" + parameter["keyword"].replace("_", "-")
     for command in (["generate", "--part", "p.ply", "-o", "g.json"], ["evaluate", "--part", "p.ply", "--grasps", "g"]):
         args = cli.build_parser().parse_args(command + [flag, str(value)])
@@ -50,8 +64,11 @@ def test_every_parameter_is_set_alike_from_python_and_the_cli(parameter):
         assert getattr(from_cli, parameter["name"]) == getattr(by_name, parameter["name"]), command[0]
 
 
-@pytest.mark.parametrize("parameter", [p for p in PARAMETERS if p["kind"] != "choice"],
-                         ids=[p["name"] for p in PARAMETERS if p["kind"] != "choice"])
+@pytest.mark.parametrize(
+    "parameter",
+    [p for p in PARAMETERS if p["kind"] != "choice"],
+    ids=[p["name"] for p in PARAMETERS if p["kind"] != "choice"],
+)
 def test_the_same_range_is_refused_everywhere(parameter, capsys):
     too_big = parameter["high"] * 2 + 1
     with pytest.raises(bestpick.InputError, match=f"{parameter['keyword']}: expected"):
@@ -73,11 +90,20 @@ def test_a_bad_choice_or_name_is_refused():
 def test_the_recorded_parameters_round_trip_through_the_grasp_file(tmp_path):
     part = bestpick.Mesh.load(str(bestpick.data_path("conrod/conrod.ply")))
     wireframe = bestpick.Wireframe.load(str(bestpick.data_path("conrod/wireframe.json")))
-    changed = dict(contact_model="pad", step=0.006, epsilon=0.002, contact_spacing=0.002, gamma=3.0, mu=0.8, cone_edges=6,
-                   s_min_factor=0.01)
+    changed = dict(
+        contact_model="pad",
+        step=0.006,
+        epsilon=0.002,
+        contact_spacing=0.002,
+        gamma=3.0,
+        mu=0.8,
+        cone_edges=6,
+        s_min_factor=0.01,
+    )
     options = bestpick.GenerateOptions(angle_step=0.4, **changed)
-    grasps = bestpick.generate_grasps(part=part, wireframe=wireframe, gripper=bestpick.Gripper.default(),
-                                      options=options)
+    grasps = bestpick.generate_grasps(
+        part=part, wireframe=wireframe, gripper=bestpick.Gripper.default(), options=options
+    )
     assert set(changed) == {p["name"] for p in PARAMETERS if p["recorded"]}
     path = tmp_path / "grasps.json"
     grasps.save(str(path))

@@ -44,7 +44,7 @@ def test_truncated_and_bit_flipped_ply_give_one_line_and_exit_2(tmp_path):
 def test_counts_and_numbers_that_used_to_hang_are_refused_at_once(tmp_path):
     ply = _demo_ply()
     cases = {
-        "cut-header.ply": ply[:ply.index(b"end_header") - 1],
+        "cut-header.ply": ply[: ply.index(b"end_header") - 1],
         # The shipped part's own vertex count (whatever it is) replaced by a billion.
         "billion.ply": re.sub(rb"element vertex \d+", b"element vertex 1000000000", ply, count=1),
         "comma.obj": b"v 0 0 0\nv 1,5 0 0\nv 0 1 0\nf 1 2 3\n",
@@ -64,16 +64,28 @@ def test_outputs_are_checked_before_any_work(tmp_path):
     wire = str(bestpick.data_path("conrod/wireframe.json"))
     afile = tmp_path / "afile"
     afile.write_text("x")
-    for output, pattern in (("", "expected a file path"), (str(afile / "g.json"), "is not a folder"),
-                            (str(tmp_path / "missing" / "g.json"), "does not exist"),
-                            (str(tmp_path), "is a folder, expected a file path")):
+    for output, pattern in (
+        ("", "expected a file path"),
+        (str(afile / "g.json"), "is not a folder"),
+        (str(tmp_path / "missing" / "g.json"), "does not exist"),
+        (str(tmp_path), "is a folder, expected a file path"),
+    ):
         result = run_cli("generate", "--part", part, "--wireframe", wire, "-o", output)
         assert _refused(result) and pattern in result.stderr, (output, result.stderr)
         assert "generate grasps" not in result.stderr  # refused before the sweep's progress bar
     scene = str(bestpick.data_path("demo_pile") / "scene.json")
     picks = tmp_path / "picks.json"
-    result = run_cli("pick", "--grasps", "unused.json", "--scene", scene, "-o", str(picks),
-                     "--png", str(tmp_path / "nowhere" / "best.png"))
+    result = run_cli(
+        "pick",
+        "--grasps",
+        "unused.json",
+        "--scene",
+        scene,
+        "-o",
+        str(picks),
+        "--png",
+        str(tmp_path / "nowhere" / "best.png"),
+    )
     assert _refused(result) and "nowhere" in result.stderr and not picks.exists()
     result = run_cli("synth", "--part", part, "-o", str(afile / "pile"))
     assert _refused(result) and "is not a folder" in result.stderr
@@ -81,8 +93,10 @@ def test_outputs_are_checked_before_any_work(tmp_path):
 
 def _one_error_line(result):
     lines = result.stderr.strip().splitlines()
-    assert result.returncode == 2 and len(lines) == 1 and lines[0].startswith("bestpick: error: "), \
-        (result.returncode, result.stderr)
+    assert result.returncode == 2 and len(lines) == 1 and lines[0].startswith("bestpick: error: "), (
+        result.returncode,
+        result.stderr,
+    )
     return lines[0]
 
 
@@ -96,8 +110,19 @@ def test_outputs_that_are_inputs_or_unsaveable_are_refused_first(tmp_path):
     scene = str(bestpick.data_path("demo_pile") / "scene.json")
     line = _one_error_line(run_cli("pile", "--scene", scene, "-o", str(tmp_path / "pile.xyz")))
     assert "pile.xyz" in line and "expected a mesh file name ending in .ply, .stl or .obj" in line
-    line = _one_error_line(run_cli("pick", "--grasps", "g.json", "--scene", scene, "-o", str(tmp_path / "a.png"),
-                                   "--png", str(tmp_path / "a.png")))
+    line = _one_error_line(
+        run_cli(
+            "pick",
+            "--grasps",
+            "g.json",
+            "--scene",
+            scene,
+            "-o",
+            str(tmp_path / "a.png"),
+            "--png",
+            str(tmp_path / "a.png"),
+        )
+    )
     assert "--png" in line and "is also the file of -o/--output" in line
     assert list(tmp_path.iterdir()) == [wire]
 
@@ -131,8 +156,9 @@ def test_a_folder_the_system_says_is_read_only_is_named(tmp_path, monkeypatch, c
     from bestpick import cli
 
     real_access = os.access
-    monkeypatch.setattr(os, "access", lambda path, mode: False if str(path) == str(tmp_path) else
-                        real_access(path, mode))
+    monkeypatch.setattr(
+        os, "access", lambda path, mode: False if str(path) == str(tmp_path) else real_access(path, mode)
+    )
     part = str(bestpick.data_path("conrod/conrod.ply"))
     assert cli.main(["generate", "--part", part, "-o", str(tmp_path / "g.json")]) == 2
     err = capsys.readouterr().err
@@ -193,8 +219,9 @@ def test_pick_png_on_a_depth_only_scene(tmp_path, capsys):
     scene.pop("stereo", None)
     (tmp_path / "scene.json").write_text(json.dumps(scene))
     picks, png = tmp_path / "picks.json", tmp_path / "best.png"
-    status = cli.main(["pick", "--grasps", str(grasps), "--scene", str(tmp_path / "scene.json"), "-o", str(picks),
-                       "--png", str(png)])
+    status = cli.main(
+        ["pick", "--grasps", str(grasps), "--scene", str(tmp_path / "scene.json"), "-o", str(picks), "--png", str(png)]
+    )
     assert status == 0, capsys.readouterr().err
     assert json.loads(picks.read_text())["picks"] and png.stat().st_size > 0
 
@@ -218,18 +245,31 @@ def test_last_line_of_defence(monkeypatch, capsys, tmp_path):
 
     part = str(bestpick.data_path("conrod/conrod.ply"))
     argv = ["info", part]
-    cases = [(bestpick.InputError("first\n  second\r\nthird"), 2, "bestpick: error: first second third"),
-             (MemoryError("std::bad_alloc"), 2, "bestpick: error: info: the input needs more memory"),
-             (OverflowError("Python int too large to convert to C int"), 2,
-              "bestpick: error: info: a number is too large (Python int too large to convert to C int)"),
-             (PermissionError(13, "Permission denied", str(tmp_path / "x.json")), 2,
-              f"bestpick: error: {tmp_path / 'x.json'}: Permission denied"),
-             (UnicodeDecodeError("utf-8", b"\xff", 0, 1, "invalid start byte"), 2,
-              "bestpick: error: info: a file holds text that is not UTF-8"),
-             (RuntimeError("oops\nmore"), 1, "bestpick: internal error: RuntimeError: oops more")]
+    cases = [
+        (bestpick.InputError("first\n  second\r\nthird"), 2, "bestpick: error: first second third"),
+        (MemoryError("std::bad_alloc"), 2, "bestpick: error: info: the input needs more memory"),
+        (
+            OverflowError("Python int too large to convert to C int"),
+            2,
+            "bestpick: error: info: a number is too large (Python int too large to convert to C int)",
+        ),
+        (
+            PermissionError(13, "Permission denied", str(tmp_path / "x.json")),
+            2,
+            f"bestpick: error: {tmp_path / 'x.json'}: Permission denied",
+        ),
+        (
+            UnicodeDecodeError("utf-8", b"\xff", 0, 1, "invalid start byte"),
+            2,
+            "bestpick: error: info: a file holds text that is not UTF-8",
+        ),
+        (RuntimeError("oops\nmore"), 1, "bestpick: internal error: RuntimeError: oops more"),
+    ]
     for error, status, start in cases:
+
         def raising(args, error=error):
             raise error
+
         monkeypatch.setattr(cli, "cmd_info", raising)
         assert cli.main(argv) == status, error
         err = capsys.readouterr().err

@@ -21,8 +21,10 @@ def _gripper_with_overflow(tmp_path):
 
 def _wireframe_with_bad_utf8(tmp_path):
     path = tmp_path / "w.json"
-    path.write_bytes(b'{"format": "bestpick.wireframe", "version": 1, "unit": "m\xff",\n'
-                     b' "segments": [{"a": [0, 0, 0], "b": [0, 0, 0.1]}]}')
+    path.write_bytes(
+        b'{"format": "bestpick.wireframe", "version": 1, "unit": "m\xff",\n'
+        b' "segments": [{"a": [0, 0, 0], "b": [0, 0, 0.1]}]}'
+    )
     return path
 
 
@@ -54,8 +56,10 @@ def test_the_cli_exits_2_with_one_line(tmp_path):
     part = str(bestpick.data_path("conrod/conrod.ply"))
     wire = str(bestpick.data_path("conrod/wireframe.json"))
     out = tmp_path / "grasps.json"
-    cases = [(["--wireframe", wire, "--gripper", str(_gripper_with_overflow(tmp_path))], "g.json: finger.width"),
-             (["--wireframe", str(_wireframe_with_bad_utf8(tmp_path))], "w.json: line 1, column 58")]
+    cases = [
+        (["--wireframe", wire, "--gripper", str(_gripper_with_overflow(tmp_path))], "g.json: finger.width"),
+        (["--wireframe", str(_wireframe_with_bad_utf8(tmp_path))], "w.json: line 1, column 58"),
+    ]
     for extra, expected in cases:
         result = run_cli("generate", "--part", part, *extra, "-o", str(out))
         lines = result.stderr.strip().splitlines()

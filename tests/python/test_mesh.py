@@ -40,7 +40,9 @@ def test_box_properties_and_units(box_stl):
     scaled = bestpick.Mesh.load(str(box_stl), scale=0.5)
     assert scaled.extents == pytest.approx([5, 10, 15])
     a, b, c = 0.01, 0.02, 0.03
-    assert np.diag(mm.inertia) == pytest.approx(np.array([b * b + c * c, a * a + c * c, a * a + b * b]) * a * b * c / 12)
+    assert np.diag(mm.inertia) == pytest.approx(
+        np.array([b * b + c * c, a * a + c * c, a * a + b * b]) * a * b * c / 12
+    )
     assert mm.max_radius(center=mm.center_of_mass) == pytest.approx(0.5 * math.sqrt(a * a + b * b + c * c))
 
 
@@ -75,7 +77,11 @@ def test_open_mesh_volume_raises_and_repair_closes_it(caplog):
     [
         ("missing.stl", None, "missing.stl: no such file"),
         ("empty.stl", b"", "empty.stl: file is empty"),
-        ("notes.stl", b"Just some words.\nNothing else.\n", "notes.stl: (not a readable mesh|the file holds no triangles)"),
+        (
+            "notes.stl",
+            b"Just some words.\nNothing else.\n",
+            "notes.stl: (not a readable mesh|the file holds no triangles)",
+        ),
         ("nan.obj", b"v 0 0 0\nv nan 0 0\nv 0 1 0\nf 1 2 3\n", "nan.obj: (vertex 1 has a non-finite|not a readable)"),
         ("points.obj", b"v 0 0 0\nv 1 0 0\nv 0 1 0\n", "points.obj: (the file holds no triangles|not a readable)"),
     ],

@@ -34,8 +34,7 @@ def test_every_module_is_known():
 
 
 def test_modules_include_only_modules_below_them():
-    against = [(str(f), m, i) for f, m, i in edges()
-               if m in ORDER and (i in LEAVES or ORDER.index(i) > ORDER.index(m))]
+    against = [(str(f), m, i) for f, m, i in edges() if m in ORDER and (i in LEAVES or ORDER.index(i) > ORDER.index(m))]
     assert against == []
 
 

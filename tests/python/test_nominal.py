@@ -42,7 +42,7 @@ def test_no_nominal_pose_is_off_the_grid(demo, angle_step):
         assert error < 1e-9, f"{name} is {error:.3g} off the grid"
         segment, m, k, j = (int(v) for v in index)
         assert segment == 0 and j == (grid.n_phi - 1) // 2  # the rod axis, approach perpendicular to it
-        assert 1 <= m <= grid.num_positions(0) - 2       # interior: all stencil neighbours exist
+        assert 1 <= m <= grid.num_positions(0) - 2  # interior: all stencil neighbours exist
         seen.add((m, k))
     assert len(seen) == 12  # twelve distinct samples
 
@@ -51,9 +51,9 @@ def test_figure_4_2_six_top_view_pinches_times_two_approaches(demo):
     _, _, names, poses = demo
     assert len(poses) == 12
     for pose in poses:
-        assert abs(pose[2, 0]) < 1e-12               # the pinch lies in the top view (the part's xy-plane)
-        assert abs(abs(pose[2, 2]) - 1) < 1e-12      # the approach is along the thickness axis
-    for a, b in zip(poses[0::2], poses[1::2]):      # each pinch from +z and from -z: mirror twins
+        assert abs(pose[2, 0]) < 1e-12  # the pinch lies in the top view (the part's xy-plane)
+        assert abs(abs(pose[2, 2]) - 1) < 1e-12  # the approach is along the thickness axis
+    for a, b in zip(poses[0::2], poses[1::2]):  # each pinch from +z and from -z: mirror twins
         np.testing.assert_allclose(a[:3, 3], b[:3, 3], atol=1e-12)
         assert a[2, 2] == pytest.approx(-1) and b[2, 2] == pytest.approx(1)
     details = nominal.conrod_nominal_poses(bestpick.ConrodParams.demo(), details=True)
@@ -67,8 +67,23 @@ def test_figure_4_2_six_top_view_pinches_times_two_approaches(demo):
 def _box(length=0.06, width=0.02, height=0.02):
     x, y, z = length / 2, width / 2, height / 2
     vertices = np.array([[sx * x, sy * y, sz * z] for sx in (-1, 1) for sy in (-1, 1) for sz in (-1, 1)])
-    faces = np.array([[0, 1, 3], [0, 3, 2], [4, 6, 7], [4, 7, 5], [0, 4, 5], [0, 5, 1],
-                      [2, 3, 7], [2, 7, 6], [0, 2, 6], [0, 6, 4], [1, 5, 7], [1, 7, 3]], dtype=np.int32)
+    faces = np.array(
+        [
+            [0, 1, 3],
+            [0, 3, 2],
+            [4, 6, 7],
+            [4, 7, 5],
+            [0, 4, 5],
+            [0, 5, 1],
+            [2, 3, 7],
+            [2, 7, 6],
+            [0, 2, 6],
+            [0, 6, 4],
+            [1, 5, 7],
+            [1, 7, 3],
+        ],
+        dtype=np.int32,
+    )
     return bestpick.Mesh(vertices=vertices, faces=faces)
 
 
@@ -87,8 +102,13 @@ def _middle_and_overhanging():
     gripper = bestpick.Gripper.default()
     wireframe = bestpick.Wireframe(a=[[-0.03, 0, 0]], b=[[0.03, 0, 0]])
     reference = bestpick.generate_grasps(part=part, wireframe=wireframe, gripper=gripper)
-    evaluated = bestpick.evaluate_grasps(part=part, gripper=gripper, poses=[_across_y(0.0), _across_y(0.038)],
-                                         names=["middle", "overhanging"], reference=reference)
+    evaluated = bestpick.evaluate_grasps(
+        part=part,
+        gripper=gripper,
+        poses=[_across_y(0.0), _across_y(0.038)],
+        names=["middle", "overhanging"],
+        reference=reference,
+    )
     return evaluated, reference
 
 
@@ -98,7 +118,7 @@ def test_a_stable_grasp_with_an_unstable_neighbour_is_flagged_not_rated():
     assert robust[0] and Q[0] > 0
     assert not robust[1]
     assert q[1] > 0 and np.isfinite(r[1]) and r[1] > 0  # stable, its q and r kept
-    assert Q[1] == -1                                     # but not rated
+    assert Q[1] == -1  # but not rated
     assert evaluated.funnel["robust"] == 1
 
 

@@ -83,7 +83,10 @@ def demo_cycle():
 
 def test_rendering_is_a_result_class():
     camera = bestpick.StereoCamera.looking_down([0, 0, 0], 1.0)
-    scene = bestpick.RenderScene.from_parts(part=bestpick.Mesh.load(str(bestpick.data_path("conrod/conrod.ply"))),
-                                            world_from_parts=np.eye(4)[None], bin=bestpick.Bin())
+    scene = bestpick.RenderScene.from_parts(
+        part=bestpick.Mesh.load(str(bestpick.data_path("conrod/conrod.ply"))),
+        world_from_parts=np.eye(4)[None],
+        bin=bestpick.Bin(),
+    )
     view = bestpick.render(scene=scene, camera=camera, mode="depth")
     assert type(view).__name__ == "Rendering" and view.depth.shape == view["depth"].shape == (480, 640)

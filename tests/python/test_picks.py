@@ -37,8 +37,9 @@ def test_plan_picks_ranks_clear_picks(demo):
     # Each pick's pose is its candidate's pose times its grasp's.
     scene = bestpick.Scene.load(str(DEMO_SCENE))
     c, g = picks["candidate"][0], picks["grasp"][0]
-    np.testing.assert_allclose(picks["camera_from_gripper"][0],
-                               scene.candidates[c].camera_from_part @ grasps.poses[g], atol=1e-12)
+    np.testing.assert_allclose(
+        picks["camera_from_gripper"][0], scene.candidates[c].camera_from_part @ grasps.poses[g], atol=1e-12
+    )
     # A pick clear at level 3 is clear with level 3 alone.
     level3 = bestpick.plan_picks(grasps, pile, gripper, clearance=(3,))
     assert len(level3["Q"]) == int((picks["clearance_level"] == 3).sum())
@@ -78,8 +79,17 @@ def test_pick_cli_writes_picks_json_and_the_picture(demo, tmp_path):
 
     grasps, _, _ = demo
     grasps.save(str(tmp_path / "grasps.json"))
-    result = run_cli("pick", "--grasps", tmp_path / "grasps.json", "--scene", DEMO_SCENE, "-o", tmp_path / "picks.json",
-                     "--png", tmp_path / "best.png")
+    result = run_cli(
+        "pick",
+        "--grasps",
+        tmp_path / "grasps.json",
+        "--scene",
+        DEMO_SCENE,
+        "-o",
+        tmp_path / "picks.json",
+        "--png",
+        tmp_path / "best.png",
+    )
     assert result.returncode == 0, result.stderr
     assert "sweep" in result.stdout and "disparity (SGBM)" in result.stdout and " rank " in result.stdout
     document = json.loads((tmp_path / "picks.json").read_text())
@@ -99,8 +109,9 @@ def test_pick_cli_writes_picks_json_and_the_picture(demo, tmp_path):
     assert bad.returncode == 2 and "not for the pile's part" in bad.stderr
     assert not (tmp_path / "p.json").exists()
     # Only the explicit option uses it; an empty hash is no way around the check (the file is refused).
-    forced = run_cli("pick", "--grasps", tmp_path / "other.json", "--scene", DEMO_SCENE, "-o", tmp_path / "p.json",
-                     "--no-hash-check")
+    forced = run_cli(
+        "pick", "--grasps", tmp_path / "other.json", "--scene", DEMO_SCENE, "-o", tmp_path / "p.json", "--no-hash-check"
+    )
     assert forced.returncode == 0, forced.stderr
     data["part"]["hash"] = ""
     (tmp_path / "empty.json").write_text(json.dumps(data))
@@ -172,8 +183,10 @@ def test_compare_counts_clear_picks_per_level_for_both_sets(demo, tmp_path):
     names, poses = bestpick.load_grasp_poses(str(bestpick.data_path("conrod/nominal.json")))
     nominal = bestpick.evaluate_grasps(part=part, gripper=gripper, poses=poses, names=names, reference=grasps)
     row = compare_grasp_sets(DEMO_SCENE, grasps, bestpick.data_path("conrod/nominal.json"), gripper)
-    by_hand = {"G": bestpick.plan_picks(grasps, pile, gripper, eta=120),
-               "N": bestpick.plan_picks(nominal, pile, gripper, eta=None)}
+    by_hand = {
+        "G": bestpick.plan_picks(grasps, pile, gripper, eta=120),
+        "N": bestpick.plan_picks(nominal, pile, gripper, eta=None),
+    }
     for key in ("N", "G"):
         assert row[key] == clear_by_level(by_hand[key], (1, 2, 3))
         counts = [cell["clear"] for cell in row[key]]
@@ -185,8 +198,17 @@ def test_compare_counts_clear_picks_per_level_for_both_sets(demo, tmp_path):
     # The command line: the same row from a grasp set file of {N}, printed and written.
     grasps.save(str(tmp_path / "grasps.json"))
     nominal.save(str(tmp_path / "nominal.json"))
-    result = run_cli("compare", "--scene", DEMO_SCENE, "--grasps", tmp_path / "grasps.json", "--nominal",
-                     tmp_path / "nominal.json", "-o", tmp_path / "row.json")
+    result = run_cli(
+        "compare",
+        "--scene",
+        DEMO_SCENE,
+        "--grasps",
+        tmp_path / "grasps.json",
+        "--nominal",
+        tmp_path / "nominal.json",
+        "-o",
+        tmp_path / "row.json",
+    )
     assert result.returncode == 0, result.stderr
     assert "Table 4.7 row" in result.stdout and "sweep {G}" in result.stdout
     written = json.loads((tmp_path / "row.json").read_text())
@@ -195,8 +217,17 @@ def test_compare_counts_clear_picks_per_level_for_both_sets(demo, tmp_path):
     # Bad input: a nominal file that is neither a grasp set nor a pose file, a missing one.
     (tmp_path / "bad.json").write_text('{"format": "something else"}')
     for bad_nominal, message in ((tmp_path / "bad.json", "bad.json"), (tmp_path / "none.json", "none.json")):
-        bad = run_cli("compare", "--scene", DEMO_SCENE, "--grasps", tmp_path / "grasps.json", "--nominal",
-                      bad_nominal, "-o", tmp_path / "bad_row.json")
+        bad = run_cli(
+            "compare",
+            "--scene",
+            DEMO_SCENE,
+            "--grasps",
+            tmp_path / "grasps.json",
+            "--nominal",
+            bad_nominal,
+            "-o",
+            tmp_path / "bad_row.json",
+        )
         assert bad.returncode == 2 and message in bad.stderr and len(bad.stderr.strip().splitlines()) == 1
     assert not (tmp_path / "bad_row.json").exists()
 
@@ -205,9 +236,11 @@ def test_clear_by_level_marks_unstable_and_empty_cells():
     from bestpick.picking import clear_by_level
 
     picks = {"Q": np.array([-1.0, -1.0]), "clearance_level": np.array([3, 1])}
-    assert clear_by_level(picks, (1, 2, 3)) == [{"level": 1, "clear": 2, "best_Q": -1.0},
-                                                {"level": 2, "clear": 1, "best_Q": -1.0},
-                                                {"level": 3, "clear": 1, "best_Q": -1.0}]
+    assert clear_by_level(picks, (1, 2, 3)) == [
+        {"level": 1, "clear": 2, "best_Q": -1.0},
+        {"level": 2, "clear": 1, "best_Q": -1.0},
+        {"level": 3, "clear": 1, "best_Q": -1.0},
+    ]
     empty = {"Q": np.zeros(0), "clearance_level": np.zeros(0, dtype=int)}
     assert clear_by_level(empty, (1, 2))[1] == {"level": 2, "clear": 0, "best_Q": None}
 
@@ -232,8 +265,19 @@ def test_eta_counts_the_grasps_within_the_approach_cone(demo, tmp_path):
     assert len(approach) > 0 and np.all(approach @ np.asarray(view) >= math.cos(math.radians(30)) - 1e-12)
     assert coned["checks"] >= 60 * pile.num_instances
     grasps.save(str(tmp_path / "grasps.json"))
-    result = run_cli("pick", "--grasps", tmp_path / "grasps.json", "--scene", DEMO_SCENE, "-o", tmp_path / "p.json",
-                     "--eta", "60", "--approach-cone", "30deg")
+    result = run_cli(
+        "pick",
+        "--grasps",
+        tmp_path / "grasps.json",
+        "--scene",
+        DEMO_SCENE,
+        "-o",
+        tmp_path / "p.json",
+        "--eta",
+        "60",
+        "--approach-cone",
+        "30deg",
+    )
     assert result.returncode == 0, result.stderr
     assert "reachable grasps per candidate" in result.stdout
     written = json.loads((tmp_path / "p.json").read_text())
@@ -242,8 +286,17 @@ def test_eta_counts_the_grasps_within_the_approach_cone(demo, tmp_path):
     assert [c["reachable"] for c in written["candidates"]] == list(coned["reachable_per_candidate"])
     assert len(written["picks"]) == len(coned["Q"])
     for bad in ("0", "200deg", "abc"):
-        refused = run_cli("pick", "--grasps", tmp_path / "grasps.json", "--scene", DEMO_SCENE, "-o",
-                          tmp_path / "q.json", "--approach-cone", bad)
+        refused = run_cli(
+            "pick",
+            "--grasps",
+            tmp_path / "grasps.json",
+            "--scene",
+            DEMO_SCENE,
+            "-o",
+            tmp_path / "q.json",
+            "--approach-cone",
+            bad,
+        )
         assert refused.returncode == 2 and "--approach-cone: expected a half-angle in (0deg, 180deg]" in refused.stderr
     assert not (tmp_path / "q.json").exists()
 
@@ -256,20 +309,38 @@ def test_a_pregrasp_is_checked_and_written(demo, tmp_path):
     back = bestpick.plan_picks(grasps, pile, gripper, pregrasp=0.05)
     assert 0 < len(back["Q"]) <= len(plain["Q"])
     # Every pick with a pre-grasp is a pick without one, at a level no higher.
-    plain_level = {(c, g): l for c, g, l in zip(plain["candidate"], plain["grasp"], plain["clearance_level"])}
-    for c, g, l in zip(back["candidate"], back["grasp"], back["clearance_level"]):
-        assert (c, g) in plain_level and l <= plain_level[(c, g)]
+    plain_level = {(c, g): lv for c, g, lv in zip(plain["candidate"], plain["grasp"], plain["clearance_level"])}
+    for c, g, lv in zip(back["candidate"], back["grasp"], back["clearance_level"]):
+        assert (c, g) in plain_level and lv <= plain_level[(c, g)]
     offset = back["camera_from_pregrasp"][:, :3, 3] - back["camera_from_gripper"][:, :3, 3]
     assert np.allclose(offset, -0.05 * back["camera_from_gripper"][:, :3, 2], atol=1e-12)
     grasps.save(str(tmp_path / "grasps.json"))
-    result = run_cli("pick", "--grasps", tmp_path / "grasps.json", "--scene", DEMO_SCENE, "-o", tmp_path / "p.json",
-                     "--pregrasp", "50mm")
+    result = run_cli(
+        "pick",
+        "--grasps",
+        tmp_path / "grasps.json",
+        "--scene",
+        DEMO_SCENE,
+        "-o",
+        tmp_path / "p.json",
+        "--pregrasp",
+        "50mm",
+    )
     assert result.returncode == 0, result.stderr
     written = json.loads((tmp_path / "p.json").read_text())
     assert written["options"]["pregrasp_distance"] == pytest.approx(0.05)
     assert len(written["picks"]) == len(back["Q"]) and "camera_from_pregrasp" in written["picks"][0]
-    refused = run_cli("pick", "--grasps", tmp_path / "grasps.json", "--scene", DEMO_SCENE, "-o", tmp_path / "q.json",
-                      "--pregrasp", "2m")
+    refused = run_cli(
+        "pick",
+        "--grasps",
+        tmp_path / "grasps.json",
+        "--scene",
+        DEMO_SCENE,
+        "-o",
+        tmp_path / "q.json",
+        "--pregrasp",
+        "2m",
+    )
     assert refused.returncode == 2 and "--pregrasp: expected a length in 0..1m" in refused.stderr
 
 
@@ -295,18 +366,26 @@ def test_picks_in_the_world_and_flange_frames(demo, tmp_path):
     def matrix(pose):
         m = np.eye(4)
         x, y, z, w = pose["quaternion"]
-        m[:3, :3] = [[1 - 2 * (y * y + z * z), 2 * (x * y - z * w), 2 * (x * z + y * w)],
-                     [2 * (x * y + z * w), 1 - 2 * (x * x + z * z), 2 * (y * z - x * w)],
-                     [2 * (x * z - y * w), 2 * (y * z + x * w), 1 - 2 * (x * x + y * y)]]
+        m[:3, :3] = [
+            [1 - 2 * (y * y + z * z), 2 * (x * y - z * w), 2 * (x * z + y * w)],
+            [2 * (x * y + z * w), 1 - 2 * (x * x + z * z), 2 * (y * z - x * w)],
+            [2 * (x * z - y * w), 2 * (y * z + x * w), 1 - 2 * (x * x + y * y)],
+        ]
         m[:3, 3] = pose["position"]
         return m
 
     # The default gripper with the flange offset (same hash: the grasp set still fits it).
     default = bestpick.Gripper.default()
-    mounted_default = bestpick.Gripper(name=default.name, opening=default.opening,
-                                       finger_thickness=default.finger_thickness, finger_width=default.finger_width,
-                                       finger_length=default.finger_length, tip=default.tip,
-                                       palm_size=default.palm_size, flange_from_tcp=flange_from_tcp)
+    mounted_default = bestpick.Gripper(
+        name=default.name,
+        opening=default.opening,
+        finger_thickness=default.finger_thickness,
+        finger_width=default.finger_width,
+        finger_length=default.finger_length,
+        tip=default.tip,
+        palm_size=default.palm_size,
+        flange_from_tcp=flange_from_tcp,
+    )
     cycle = bestpick.run_cycle(str(DEMO_SCENE), grasps, mounted_default, part=part, pregrasp=0.05)
     cycle.save(str(tmp_path / "mounted.json"))
     mounted_picks = json.loads((tmp_path / "mounted.json").read_text())["picks"]
@@ -315,8 +394,9 @@ def test_picks_in_the_world_and_flange_frames(demo, tmp_path):
         world_from_gripper = matrix(pick["world_from_gripper"])
         assert np.allclose(world_from_gripper, world_from_camera @ cycle.picks.camera_from_gripper[rank], atol=1e-9)
         assert np.allclose(matrix(pick["world_from_flange"]) @ flange_from_tcp, world_from_gripper, atol=1e-9)
-        assert np.allclose(matrix(pick["world_from_pregrasp"]),
-                           world_from_camera @ cycle.picks.camera_from_pregrasp[rank], atol=1e-9)
+        assert np.allclose(
+            matrix(pick["world_from_pregrasp"]), world_from_camera @ cycle.picks.camera_from_pregrasp[rank], atol=1e-9
+        )
     # Without the camera's pose: the camera frame only.
     scene.camera_pose_given = False
     scene.camera.world_from_left = np.eye(4)
@@ -351,19 +431,40 @@ def test_png_on_stereo_depth_only_and_colour_scenes(demo, tmp_path):
     (tmp_path / "colour").mkdir()
     colour.save(str(tmp_path / "colour" / "scene.json"))
     assert bestpick.Scene.load(str(tmp_path / "colour" / "scene.json")).color_path == str(tmp_path / "colour.png")
-    for name, scene_path in (("stereo", DEMO_SCENE), ("depth", tmp_path / "depth" / "scene.json"),
-                             ("colour", tmp_path / "colour" / "scene.json")):
+    for name, scene_path in (
+        ("stereo", DEMO_SCENE),
+        ("depth", tmp_path / "depth" / "scene.json"),
+        ("colour", tmp_path / "colour" / "scene.json"),
+    ):
         picture = tmp_path / f"{name}.png"
-        result = run_cli("pick", "--grasps", tmp_path / "grasps.json", "--scene", scene_path, "-o",
-                         tmp_path / f"{name}.json", "--png", picture)
+        result = run_cli(
+            "pick",
+            "--grasps",
+            tmp_path / "grasps.json",
+            "--scene",
+            scene_path,
+            "-o",
+            tmp_path / f"{name}.json",
+            "--png",
+            picture,
+        )
         assert result.returncode == 0, (name, result.stderr)
         assert picture.stat().st_size > 1000 and (tmp_path / f"{name}.json").exists(), name
     # A colour image of the wrong size: one line naming it, and neither output.
     matplotlib.image.imsave(str(tmp_path / "small.png"), np.zeros((10, 10, 3)))
     colour.color_path = str(tmp_path / "small.png")
     colour.save(str(tmp_path / "colour" / "scene.json"))
-    bad = run_cli("pick", "--grasps", tmp_path / "grasps.json", "--scene", tmp_path / "colour" / "scene.json", "-o",
-                  tmp_path / "bad.json", "--png", tmp_path / "bad.png")
+    bad = run_cli(
+        "pick",
+        "--grasps",
+        tmp_path / "grasps.json",
+        "--scene",
+        tmp_path / "colour" / "scene.json",
+        "-o",
+        tmp_path / "bad.json",
+        "--png",
+        tmp_path / "bad.png",
+    )
     assert bad.returncode == 2 and "small.png: the colour image is 10 x 10" in bad.stderr
     assert not (tmp_path / "bad.json").exists() and not (tmp_path / "bad.png").exists()
 
@@ -379,8 +480,17 @@ def test_bad_depth_maps_are_named_and_an_all_invalid_one_gives_zero_picks(demo, 
     width, height = source.camera.intrinsics.width, source.camera.intrinsics.height
 
     def pick(name):
-        return run_cli("pick", "--grasps", tmp_path / "grasps.json", "--scene", tmp_path / "scene.json",
-                       "-o", tmp_path / f"{name}.json", "--png", tmp_path / f"{name}.png")
+        return run_cli(
+            "pick",
+            "--grasps",
+            tmp_path / "grasps.json",
+            "--scene",
+            tmp_path / "scene.json",
+            "-o",
+            tmp_path / f"{name}.json",
+            "--png",
+            tmp_path / f"{name}.png",
+        )
 
     bestpick.write_png(np.zeros((height, width), np.uint16), str(tmp_path / "depth.png"))
     empty = pick("invalid")

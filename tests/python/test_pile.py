@@ -84,8 +84,9 @@ def test_bad_input_is_an_input_error(tmp_path):
     nan_pose = translation(0, 0, 1)
     nan_pose[0, 3] = np.nan
     with pytest.raises(bestpick.InputError, match="candidates"):
-        bestpick.PileModel.from_depth(np.ones((120, 160), np.float32), K, candidates=[nan_pose],
-                                      part=bestpick.make_conrod())
+        bestpick.PileModel.from_depth(
+            np.ones((120, 160), np.float32), K, candidates=[nan_pose], part=bestpick.make_conrod()
+        )
     pile = bestpick.PileModel.from_depth(np.ones((120, 160), np.float32), K)
     with pytest.raises(bestpick.InputError):
         pile.collides([0.01, 0.01, 0.01], nan_pose)
@@ -137,13 +138,29 @@ def test_pile_cli_on_a_bop_depth_png(tmp_path):
     K = camera.intrinsics.K
     entry = {"cam_K": [float(x) for x in K.ravel()], "depth_scale": 0.1}
     (tmp_path / "scene_camera.json").write_text(json.dumps({"0": entry}))
-    result = run_cli("pile", "--depth", tmp_path / "depth.png", "--camera", tmp_path / "scene_camera.json",
-                     "--downsample", 8, "-o", tmp_path / "pile.ply")
+    result = run_cli(
+        "pile",
+        "--depth",
+        tmp_path / "depth.png",
+        "--camera",
+        tmp_path / "scene_camera.json",
+        "--downsample",
+        8,
+        "-o",
+        tmp_path / "pile.ply",
+    )
     assert result.returncode == 0, result.stderr
     assert "258 x 193 grid" in result.stdout
     # The automatic step: cells of about 5 mm at the map's typical depth, 2600 px x 5 mm / ~1 m -> 13.
-    automatic = run_cli("pile", "--depth", tmp_path / "depth.png", "--camera", tmp_path / "scene_camera.json",
-                        "-o", tmp_path / "pile.ply")
+    automatic = run_cli(
+        "pile",
+        "--depth",
+        tmp_path / "depth.png",
+        "--camera",
+        tmp_path / "scene_camera.json",
+        "-o",
+        tmp_path / "pile.ply",
+    )
     assert automatic.returncode == 0, automatic.stderr
     assert "158 x 118 grid" in automatic.stdout
     missing = run_cli("pile", "--depth", tmp_path / "depth.png", "-o", tmp_path / "p.ply")
@@ -189,8 +206,9 @@ def test_the_refined_level_is_closer_to_full_resolution_than_the_level_alone(tmp
     refined_error, raw_error = differences(refined), differences(raw)
     assert np.percentile(refined_error, 90) < np.percentile(raw_error, 90)
     assert np.mean(refined_error > 0.01) < np.mean(raw_error > 0.01)  # fewer cells a part's thickness off
-    off = run_cli("pile", "--scene", DEMO_SCENE, "--stereo-level", "auto", "--stereo-refine", "off",
-                  "-o", tmp_path / "p.ply")
+    off = run_cli(
+        "pile", "--scene", DEMO_SCENE, "--stereo-level", "auto", "--stereo-refine", "off", "-o", tmp_path / "p.ply"
+    )
     assert off.returncode == 0 and "pyramid" in off.stdout and "refine (full" not in off.stdout, off.stderr
     bad = run_cli("pile", "--scene", DEMO_SCENE, "--stereo-refine", "maybe", "-o", tmp_path / "p.ply")
     assert bad.returncode == 2 and "--stereo-refine" in bad.stderr

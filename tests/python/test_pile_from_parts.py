@@ -39,7 +39,7 @@ def test_from_parts_has_no_surface_and_solid_parts(conrod):
     floor = np.eye(4)
     floor[:3, 3] = [0.15, -0.1, 0.0]
     assert not pile.collides(cube, high)  # nothing above the pile: no surface, nothing "behind"
-    assert pile.collides(cube, floor)     # the bin's floor counts
+    assert pile.collides(cube, floor)  # the bin's floor counts
     assert pile.mesh().num_faces == 2 * part.num_faces + 60
     # A Mesh works as the part too; a single pose as 4 x 4.
     assert bestpick.PileModel.from_parts(part, lying(0, 0)).num_instances == 1

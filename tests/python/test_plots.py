@@ -20,8 +20,9 @@ def demo():
     part = bestpick.Mesh.load(str(bestpick.data_path("conrod/conrod.ply")))
     wireframe = bestpick.Wireframe.load(str(bestpick.data_path("conrod/wireframe.json")))
     # step 0.006 with the default angle step leaves no robust grasp; a finer angle step leaves some.
-    grasps = bestpick.generate_grasps(part=part, wireframe=wireframe, gripper=bestpick.Gripper.default(), step=0.006,
-                                      angle_step=0.25)
+    grasps = bestpick.generate_grasps(
+        part=part, wireframe=wireframe, gripper=bestpick.Gripper.default(), step=0.006, angle_step=0.25
+    )
     assert len(grasps) > 0
     return grasps, part, wireframe
 
@@ -52,8 +53,9 @@ def test_writes_a_png_of_the_expected_size(demo, tmp_path):
 def test_one_view_without_wireframe_best_few(demo, tmp_path):
     grasps, part, _ = demo
     output = tmp_path / "top.png"
-    plots.show_grasps(grasps=grasps, part=part, output=str(output), views=("top",), max_grasps=5, title="best 5",
-                      dpi=DPI)
+    plots.show_grasps(
+        grasps=grasps, part=part, output=str(output), views=("top",), max_grasps=5, title="best 5", dpi=DPI
+    )
     image = read_png(output)
     assert image.shape[1] == round(plots.FIGURE_WIDTH * DPI)
     assert distinct_colours(image) > 1

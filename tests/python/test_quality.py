@@ -20,10 +20,12 @@ def test_box_pinch_fast_equals_qhull():
     points, normals = box_pinch()
     center = np.zeros(3)
     radius = float(np.linalg.norm(HALF))
-    fast = bestpick.epsilon_quality(points=points, normals=normals, center=center, radius=radius, mu=0.5, edges=8,
-                                    method="fast")
-    qhull = bestpick.epsilon_quality(points=points, normals=normals, center=center, radius=radius, mu=0.5, edges=8,
-                                     method="qhull")
+    fast = bestpick.epsilon_quality(
+        points=points, normals=normals, center=center, radius=radius, mu=0.5, edges=8, method="fast"
+    )
+    qhull = bestpick.epsilon_quality(
+        points=points, normals=normals, center=center, radius=radius, mu=0.5, edges=8, method="qhull"
+    )
     assert isinstance(fast, float)
     assert 0 < fast < 0.5
     assert fast == pytest.approx(qhull, rel=1e-9)
@@ -32,8 +34,10 @@ def test_box_pinch_fast_equals_qhull():
 def test_two_point_contacts_and_no_friction_are_not_closed():
     points, normals = box_pinch()
     radius = float(np.linalg.norm(HALF))
-    assert bestpick.epsilon_quality(points=points[[0, 3]], normals=normals[[0, 3]], center=np.zeros(3),
-                                    radius=radius) == -1.0
+    assert (
+        bestpick.epsilon_quality(points=points[[0, 3]], normals=normals[[0, 3]], center=np.zeros(3), radius=radius)
+        == -1.0
+    )
     assert bestpick.epsilon_quality(points=points, normals=normals, center=np.zeros(3), radius=radius, mu=0.0) == -1.0
 
 

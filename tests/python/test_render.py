@@ -4,7 +4,6 @@ import numpy as np
 import pytest
 
 import bestpick
-from bestpick import _core
 
 # The scene classes (cameras, bin) come from the scene module's bindings.
 StereoCamera = bestpick.StereoCamera
@@ -21,8 +20,23 @@ def _translation(x, y, z):
 @pytest.fixture(scope="module")
 def box_mesh():
     v = np.array([(0, 0, 0), (1, 0, 0), (1, 1, 0), (0, 1, 0), (0, 0, 1), (1, 0, 1), (1, 1, 1), (0, 1, 1)], float)
-    f = np.array([(0, 2, 1), (0, 3, 2), (4, 5, 6), (4, 6, 7), (0, 1, 5), (0, 5, 4),
-                  (1, 2, 6), (1, 6, 5), (2, 3, 7), (2, 7, 6), (3, 0, 4), (3, 4, 7)], np.int32)
+    f = np.array(
+        [
+            (0, 2, 1),
+            (0, 3, 2),
+            (4, 5, 6),
+            (4, 6, 7),
+            (0, 1, 5),
+            (0, 5, 4),
+            (1, 2, 6),
+            (1, 6, 5),
+            (2, 3, 7),
+            (2, 7, 6),
+            (3, 0, 4),
+            (3, 4, 7),
+        ],
+        np.int32,
+    )
     return bestpick.Mesh(vertices=v * 0.05, faces=f)
 
 

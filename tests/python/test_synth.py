@@ -1,7 +1,6 @@
 """Synthetic bins end to end: bestpick synth's files, their reproducibility, the shipped demo pile."""
 
 import json
-import shutil
 import subprocess
 import sys
 from pathlib import Path
@@ -52,8 +51,9 @@ def test_synth_writes_the_scene_and_the_files_it_names(small_pile):
     assert scene.bin is not None
     left = bestpick.read_gray_image(scene.resolve(scene.left_path))
     assert left.shape == (480, 640)
-    depth = bestpick.counts_to_depth(bestpick.read_depth_png(scene.resolve(scene.depth_path)),
-                                     scene.depth_metres_per_count)
+    depth = bestpick.counts_to_depth(
+        bestpick.read_depth_png(scene.resolve(scene.depth_path)), scene.depth_metres_per_count
+    )
     assert 0.8 < np.median(depth[depth > 0]) < 1.1  # the bin floor is 1 m from the camera
     calibration = bestpick.load_stereo_calibration(str(out / "calib.yml"))
     assert calibration.baseline == pytest.approx(0.12)
@@ -77,8 +77,23 @@ def test_one_seed_gives_identical_files(small_pile):
 
 def test_pose_noise_perturbs_the_candidates_only(tmp_path):
     out = tmp_path / "noisy"
-    result = run_cli("synth", "--part", CONROD, "--parts", 3, "--candidates", 2, "--seed", 3,
-                     "--pose-noise-translation", "2mm", "--pose-noise-rotation", 2, "-o", out)
+    result = run_cli(
+        "synth",
+        "--part",
+        CONROD,
+        "--parts",
+        3,
+        "--candidates",
+        2,
+        "--seed",
+        3,
+        "--pose-noise-translation",
+        "2mm",
+        "--pose-noise-rotation",
+        2,
+        "-o",
+        out,
+    )
     assert result.returncode == 0, result.stderr
     scene = bestpick.Scene.load(str(out / "scene.json"))
     for i, c in enumerate(scene.candidates):
@@ -86,12 +101,15 @@ def test_pose_noise_perturbs_the_candidates_only(tmp_path):
         assert 0 < error < 0.02
 
 
-@pytest.mark.parametrize("args, message", [
-    (["--parts", "0"], "argument --parts: expected an integer in 1..100, got '0'"),
-    (["--parts", "2", "--candidates", "3"], "candidates: expected a number in 0..2"),
-    (["--bin", "50mm,50mm,50mm"], "bin"),
-    (["--height", "-1"], "argument --height: expected a length in 10cm..10m"),
-])
+@pytest.mark.parametrize(
+    "args, message",
+    [
+        (["--parts", "0"], "argument --parts: expected an integer in 1..100, got '0'"),
+        (["--parts", "2", "--candidates", "3"], "candidates: expected a number in 0..2"),
+        (["--bin", "50mm,50mm,50mm"], "bin"),
+        (["--height", "-1"], "argument --height: expected a length in 10cm..10m"),
+    ],
+)
 def test_bad_arguments_exit_2_with_one_line(tmp_path, args, message):
     result = run_cli("synth", "--part", CONROD, "-o", tmp_path / "x", *args)
     assert result.returncode == 2, result.stdout + result.stderr
@@ -107,8 +125,9 @@ def test_missing_part_is_an_input_error(tmp_path):
 def test_demo_pile_regenerates_exactly(tmp_path):
     """data/demo_pile is what its documented command writes, byte for byte (the part path aside)."""
     out = tmp_path / "demo_pile"
-    result = run_cli("synth", "--part", "data/conrod/conrod.ply", "--parts", 13, "--candidates", 3, "--seed", 7,
-                     "-o", out, cwd=ROOT)  # the documented command, from the repository's root
+    result = run_cli(
+        "synth", "--part", "data/conrod/conrod.ply", "--parts", 13, "--candidates", 3, "--seed", 7, "-o", out, cwd=ROOT
+    )  # the documented command, from the repository's root
     assert result.returncode == 0, result.stderr
     for name in FILES[:-1]:
         assert (out / name).read_bytes() == (Path(DEMO_PILE) / name).read_bytes(), name
@@ -127,8 +146,11 @@ def test_demo_pile_is_small_and_sgbm_sees_most_of_the_bin():
     # The bin's inner floor, projected into the left image.
     camera_from_world = np.linalg.inv(scene.camera.world_from_left)
     b = scene.bin
-    corners = [camera_from_world @ b.world_from_bin @ np.array([x, y, 0, 1])
-               for x in (-b.inner_x / 2, b.inner_x / 2) for y in (-b.inner_y / 2, b.inner_y / 2)]
+    corners = [
+        camera_from_world @ b.world_from_bin @ np.array([x, y, 0, 1])
+        for x in (-b.inner_x / 2, b.inner_x / 2)
+        for y in (-b.inner_y / 2, b.inner_y / 2)
+    ]
     uv = np.array([scene.camera.intrinsics.project(c[:3]) for c in corners])
     u0, v0 = np.floor(uv.min(axis=0)).astype(int)
     u1, v1 = np.ceil(uv.max(axis=0)).astype(int)

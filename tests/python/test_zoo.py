@@ -58,8 +58,15 @@ def test_generate_without_a_wireframe_on_every_zoo_part(zoo, tmp_path, index):
     result = run_cli("generate", "--part", str(path), "--unit", unit, "-o", str(out))
     assert result.returncode == 0, result.stderr
     text = result.stdout
-    for row in ("wire-frame: solid 1 of 1:", "grasp samples", "robust", "coverage:", "resting poses on a plane",
-                "pickable", "pad contacts"):
+    for row in (
+        "wire-frame: solid 1 of 1:",
+        "grasp samples",
+        "robust",
+        "coverage:",
+        "resting poses on a plane",
+        "pickable",
+        "pad contacts",
+    ):
         assert row in text, (name, row, text)
     grasps = bestpick.GraspSet.load(str(out))
     assert len(grasps) > 0
@@ -98,8 +105,12 @@ def test_skeleton_says_which_method_and_refuses_one_that_does_not_fit(zoo, tmp_p
 
 def test_info_says_what_would_be_repaired(zoo):
     paths = {name: (path, unit) for name, path, unit in zoo}
-    for name, expected in (("punched-t-bracket", "fill 3 holes"), ("conrod-cad", "unite 3 overlapping shells"),
-                           ("hexnut-tn06", "flip"), ("gear", "none needed")):
+    for name, expected in (
+        ("punched-t-bracket", "fill 3 holes"),
+        ("conrod-cad", "unite 3 overlapping shells"),
+        ("hexnut-tn06", "flip"),
+        ("gear", "none needed"),
+    ):
         path, unit = paths[name]
         result = run_cli("info", str(path), "--unit", unit)
         assert result.returncode == 0, result.stderr
@@ -118,11 +129,13 @@ def _write_obj(path, vertices, faces):
 def test_bad_input_exits_2_with_a_reason_and_no_file(zoo, tmp_path, box_stl):
     paths = {name: (path, unit) for name, path, unit in zoo}
     far = tmp_path / "far.json"
-    far.write_text(json.dumps({"format": "bestpick.wireframe", "version": 1,
-                               "segments": [{"a": [1, 0, 0], "b": [1.05, 0, 0]}]}))
+    far.write_text(
+        json.dumps({"format": "bestpick.wireframe", "version": 1, "segments": [{"a": [1, 0, 0], "b": [1.05, 0, 0]}]})
+    )
     zero = tmp_path / "zero.json"
-    zero.write_text(json.dumps({"format": "bestpick.wireframe", "version": 1,
-                                "segments": [{"a": [0, 0, 0], "b": [0, 0, 0]}]}))
+    zero.write_text(
+        json.dumps({"format": "bestpick.wireframe", "version": 1, "segments": [{"a": [0, 0, 0], "b": [0, 0, 0]}]})
+    )
     nan = tmp_path / "nan.json"
     nan.write_text('{"format": "bestpick.wireframe", "version": 1, "segments": [{"a": [0, 0, NaN], "b": [0, 0, 1]}]}')
     flat = _write_obj(tmp_path / "flat.obj", [(0, 0, 0), (1, 0, 0), (2, 0, 0), (3, 0, 0)], [(0, 1, 2), (1, 2, 3)])
@@ -131,8 +144,10 @@ def test_bad_input_exits_2_with_a_reason_and_no_file(zoo, tmp_path, box_stl):
         (["--part", str(box_stl), "--unit", "mm", "--step", "50mm"], "smaller than the grid step"),
         (["--part", str(box_stl), "--unit", "cm"], "wider than the gripper's opening of 80 mm"),
         (["--part", str(gear), "--wireframe", str(far)], "wire-frame: segment 0 lies 961 mm from the part"),
-        (["--part", str(gear), "--wireframe", str(zero)],
-         "zero.json: segments[0]: expected a segment of length > 0, got a = b"),
+        (
+            ["--part", str(gear), "--wireframe", str(zero)],
+            "zero.json: segments[0]: expected a segment of length > 0, got a = b",
+        ),
         (["--part", str(gear), "--wireframe", str(nan)], "nan.json"),
         (["--part", str(paths["shaft"][0]), "--wireframe-method", "plate"], "not a plate"),
         (["--part", str(gear), "--wireframe-method", "ring", "--contact-model", "line"], "invalid choice"),
@@ -162,8 +177,7 @@ def test_python_api_of_the_automatic_wireframe_and_the_analysis():
     assert actions == [] and solid.num_faces == bracket.num_faces
     poses = bestpick.resting_poses(mesh=bracket)
     assert poses[0]["probability"] > 0.4 and abs(poses[0]["down"][2]) > 0.99
-    grasps = bestpick.generate_grasps(part=bracket, gripper=bestpick.Gripper.default(), step=0.006,
-                                      contact_model="pad")
+    grasps = bestpick.generate_grasps(part=bracket, gripper=bestpick.Gripper.default(), step=0.006, contact_model="pad")
     analysis = grasps.analysis
     assert analysis["wireframe"][0].startswith("solid 1 of 1: plate")
     assert 0 < analysis["coverage"]["covered_fraction"] <= 1
@@ -172,6 +186,5 @@ def test_python_api_of_the_automatic_wireframe_and_the_analysis():
     square = np.array([[0, 0], [0.02, 0], [0.02, 0.02], [0, 0.02]], dtype=float)
     block = bestpick.extrude(outer=square, z1=0.01)
     assert block.volume == pytest.approx(4e-6, rel=1e-12)
-    disc = bestpick.revolve(profile=np.array([[0, 0], [0.01, 0], [0.01, 0.005], [0, 0.005]], dtype=float),
-                            segments=64)
+    disc = bestpick.revolve(profile=np.array([[0, 0], [0.01, 0], [0.01, 0.005], [0, 0.005]], dtype=float), segments=64)
     assert disc.volume == pytest.approx(math.pi * 1e-4 * 0.005, rel=0.01)

@@ -28,13 +28,13 @@ namespace internal {
 }  // namespace bestpick
 
 /// Throws InputError with `detail` (what was expected and what was given) unless `cond` holds.
-#define BESTPICK_CHECK_ARG(cond, detail)                                         \
-  do {                                                                           \
+#define BESTPICK_CHECK_ARG(cond, detail)                                           \
+  do {                                                                             \
     if (!(cond)) ::bestpick::internal::ThrowInputError(#cond, __func__, (detail)); \
   } while (0)
 
 /// Always-on internal invariant: throws Error (a bug, not bad input) unless `cond` holds.
-#define BESTPICK_DEMAND(cond, detail)                                                       \
-  do {                                                                                      \
+#define BESTPICK_DEMAND(cond, detail)                                                           \
+  do {                                                                                          \
     if (!(cond)) ::bestpick::internal::ThrowInternalError(#cond, __FILE__, __LINE__, (detail)); \
   } while (0)

@@ -58,9 +58,9 @@ std::vector<Contact> ComputeContacts(const std::vector<SectionSegment>& section,
                                      const ContactOptions& options = {});
 
 /// The contacts whose wrenches span the grasp wrench space of `contacts`, for either contact model: of the contacts
-/// with one normal (equal within 1e-12) that lie in one plane (within 1e-12 m; the plane model's all lie in Ψ_g), only the
-/// corners of their convex hull in that plane. The wrench of a contact is affine in its point for a fixed normal, so the
-/// others' wrenches are convex combinations of the corners': the hull, and q, are unchanged. Groups that are not
+/// with one normal (equal within 1e-12) that lie in one plane (within 1e-12 m; the plane model's all lie in Ψ_g), only
+/// the corners of their convex hull in that plane. The wrench of a contact is affine in its point for a fixed normal,
+/// so the others' wrenches are convex combinations of the corners': the hull, and q, are unchanged. Groups that are not
 /// coplanar are kept whole. Deterministic; `out` is cleared first and returned.
 const std::vector<Contact>& WrenchSpanningContacts(const std::vector<Contact>& contacts, std::vector<Contact>& out);
 

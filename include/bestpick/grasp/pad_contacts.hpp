@@ -30,10 +30,9 @@ struct PadFootprint {
 /// diagonal directions y ± z of the pad's plane, each with the outward normal of the face it lies on. For a flat
 /// patch that fills a rectangle of the pad's axes (a face pressed flat, a sheet's edge) these are its four corners,
 /// which span its whole grasp wrench space (the wrench is affine in the point for a fixed normal); on a curved
-/// patch the normals between are left out. The bound (5 contacts a cone) keeps q's cost that of a few contacts however fine the
-/// mesh: a curved patch can hold hundreds of facets.
-/// Equal points with equal normals are merged; +x side first. Empty when the footprint holds no surface.
-/// `scratch` is reused between calls.
+/// patch the normals between are left out. The bound (5 contacts a cone) keeps q's cost that of a few contacts however
+/// fine the mesh: a curved patch can hold hundreds of facets. Equal points with equal normals are merged; +x side
+/// first. Empty when the footprint holds no surface. `scratch` is reused between calls.
 std::vector<Contact> ComputePadContacts(const mesh::TriangleBvh& bvh, const Eigen::Isometry3d& X_PG,
                                         const PadFootprint& pad, double epsilon, std::vector<int>& scratch);
 

@@ -20,9 +20,7 @@ struct GridIndex {
   int m = 0;
   int k = 0;
   int j = 0;
-  bool operator==(const GridIndex& o) const {
-    return segment == o.segment && m == o.m && k == o.k && j == o.j;
-  }
+  bool operator==(const GridIndex& o) const { return segment == o.segment && m == o.m && k == o.k && j == o.j; }
   bool operator<(const GridIndex& o) const;
 };
 

@@ -27,11 +27,11 @@ inline constexpr double kMaxDimension = 10.0;
 /// direction, z the approach direction (palm → fingertips).
 struct ParallelGripperParams {
   std::string name = "parallel";
-  double opening = 0.080;           ///< w: distance between the inner finger faces, fully open
-  double finger_thickness = 0.010;  ///< t: along x
-  double finger_width = 0.020;      ///< b: along y (the finger-pad width; Ψ_g is w × b)
-  double finger_length = 0.045;     ///< L: along z
-  double tip = 0.005;               ///< the fingertips end at z = +tip, past Ψ_g
+  double opening = 0.080;                          ///< w: distance between the inner finger faces, fully open
+  double finger_thickness = 0.010;                 ///< t: along x
+  double finger_width = 0.020;                     ///< b: along y (the finger-pad width; Ψ_g is w × b)
+  double finger_length = 0.045;                    ///< L: along z
+  double tip = 0.005;                              ///< the fingertips end at z = +tip, past Ψ_g
   Eigen::Vector3d palm_size{0.120, 0.040, 0.030};  ///< palm box behind the fingers (x, y, z)
   /// The pose of Ψ_g (the tool centre point, frame g) in the robot's flange frame, when known: picks.json then gives
   /// the flange pose a controller commands. It changes no grasp and is not part of the content hash.

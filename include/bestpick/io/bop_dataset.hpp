@@ -41,8 +41,8 @@ struct BopSceneRequest {
   std::string dataset;  ///< the split folder holding the scene folders
   int scene = 0;
   int view = 0;
-  int obj_id = 0;       ///< the object whose instances are the candidates
-  std::string sensor;   ///< "" = a single-sensor dataset
+  int obj_id = 0;                ///< the object whose instances are the candidates
+  std::string sensor;            ///< "" = a single-sensor dataset
   std::string part_path;         ///< the object's mesh (BOP's models/obj_<obj_id, 6 digits>.ply)
   std::string part_unit = "mm";  ///< BOP's models are in millimetres
   /// A results CSV: its estimates of obj_id in this scene and view with score >= min_score are the candidates,

@@ -17,10 +17,10 @@ namespace bestpick::io {
 
 /// What the picks file records besides the sweep's result.
 struct PicksContext {
-  std::string scene_path;   ///< as given (for the reader's reference)
+  std::string scene_path;  ///< as given (for the reader's reference)
   std::string grasps_path;
   std::vector<int> candidate_ids;  ///< the scene's id of each candidate, in the pile's order (empty: 0, 1, …)
-  pile::StageTimes timing;        ///< seconds per stage, in order
+  pile::StageTimes timing;         ///< seconds per stage, in order
   /// The robot's frames, when known: the camera's pose in the world (the hand-eye calibration) gives every pick in
   /// the world frame too, and with the gripper's flange-to-TCP offset the flange pose a controller commands.
   std::optional<Eigen::Isometry3d> world_from_camera;

@@ -32,22 +32,22 @@ WireframeMethod ParseWireframeMethod(const std::string& name);
 /// Options of ComputeWireframe().
 struct AutoWireframeOptions {
   WireframeMethod method = WireframeMethod::kAuto;
-  double step = 0.003;           ///< Δd [m], > 0: no segment is shorter; a part smaller than Δd is refused
-  int segments = 0;              ///< curve method: about this many segments per solid (0: as many as its shape needs)
-  double plate_ratio = 0.2;      ///< a plate's thinnest extent is at most this share of its middle one, in (0, 1)
+  double step = 0.003;       ///< Δd [m], > 0: no segment is shorter; a part smaller than Δd is refused
+  int segments = 0;          ///< curve method: about this many segments per solid (0: as many as its shape needs)
+  double plate_ratio = 0.2;  ///< a plate's thinnest extent is at most this share of its middle one, in (0, 1)
   double rotation_tolerance = 0.2;  ///< a solid is rotational when its outline's radius varies by at most this
                                     ///< share around the axis (a hexagon: 13 %, a square: 29 %), in (0, 1)
-  double touch_tolerance = 1e-4; ///< [m] shells closer than this (or intersecting, or nested) are one solid
+  double touch_tolerance = 1e-4;    ///< [m] shells closer than this (or intersecting, or nested) are one solid
 };
 
 /// What was done for one solid of the part.
 struct SolidWireframe {
   WireframeMethod method = WireframeMethod::kCurve;  ///< the method that made its segments
-  std::string shape;              ///< what the shape analysis found, e.g. "plate, 1.8 mm thick", in words
-  int first_segment = 0;          ///< its segments in the wire-frame: [first, first + count)
+  std::string shape;      ///< what the shape analysis found, e.g. "plate, 1.8 mm thick", in words
+  int first_segment = 0;  ///< its segments in the wire-frame: [first, first + count)
   int num_segments = 0;
-  double length = 0;              ///< their total length [m]
-  std::vector<std::string> notes; ///< fallbacks taken, annuli found, ...
+  double length = 0;               ///< their total length [m]
+  std::vector<std::string> notes;  ///< fallbacks taken, annuli found, ...
 };
 
 /// The wire-frame and how each solid got its part of it.

@@ -27,27 +27,27 @@ struct ConrodParams {
     return p;
   }
 
-  double center_distance = 0.105;     ///< big-end to small-end bore centres
-  double big_bore_radius = 0.024;     ///< crank-pin bore
-  double big_outer_radius = 0.031;    ///< big-end boss
-  double small_bore_radius = 0.010;   ///< piston-pin bore
-  double small_outer_radius = 0.015;  ///< small-end boss
-  double thickness = 0.022;           ///< big end, small end and shank flanges (z extent)
-  double shank_half_width_big = 0.014;    ///< shank half-width where it meets the big end
-  double shank_half_width_small = 0.009;  ///< shank half-width where it meets the small end
-  double flange_width = 0.004;        ///< I-beam flange width (the rim around each pocket)
-  double web_thickness = 0.008;       ///< I-beam web (z extent in the pockets)
-  int circle_segments = 96;           ///< polygon segments of a full circle (sharp style)
-  ConrodStyle style = ConrodStyle::kSharp;  ///< sharp (the default, the first version) or filleted
-  double edge_radius = 0.0015;        ///< fillet of the outer edges (top and bottom faces to the sides)
-  double bore_edge_radius = 0.001;    ///< fillet of the bores' edges
-  double blend_radius = 0.008;        ///< top-view blend of the shank into each boss (a concave arc)
-  double pocket_corner_radius = 0.003;  ///< top-view corner radius of the I-beam pockets
-  double pocket_rim_radius = 0.001;   ///< fillet of the pockets' rims (flange top to pocket wall)
-  double pocket_floor_radius = 0.0015;  ///< fillet where a pocket's wall meets its floor (the web)
+  double center_distance = 0.105;            ///< big-end to small-end bore centres
+  double big_bore_radius = 0.024;            ///< crank-pin bore
+  double big_outer_radius = 0.031;           ///< big-end boss
+  double small_bore_radius = 0.010;          ///< piston-pin bore
+  double small_outer_radius = 0.015;         ///< small-end boss
+  double thickness = 0.022;                  ///< big end, small end and shank flanges (z extent)
+  double shank_half_width_big = 0.014;       ///< shank half-width where it meets the big end
+  double shank_half_width_small = 0.009;     ///< shank half-width where it meets the small end
+  double flange_width = 0.004;               ///< I-beam flange width (the rim around each pocket)
+  double web_thickness = 0.008;              ///< I-beam web (z extent in the pockets)
+  int circle_segments = 96;                  ///< polygon segments of a full circle (sharp style)
+  ConrodStyle style = ConrodStyle::kSharp;   ///< sharp (the default, the first version) or filleted
+  double edge_radius = 0.0015;               ///< fillet of the outer edges (top and bottom faces to the sides)
+  double bore_edge_radius = 0.001;           ///< fillet of the bores' edges
+  double blend_radius = 0.008;               ///< top-view blend of the shank into each boss (a concave arc)
+  double pocket_corner_radius = 0.003;       ///< top-view corner radius of the I-beam pockets
+  double pocket_rim_radius = 0.001;          ///< fillet of the pockets' rims (flange top to pocket wall)
+  double pocket_floor_radius = 0.0015;       ///< fillet where a pocket's wall meets its floor (the web)
   double draft_angle = 0.05235987755982988;  ///< draft of the sides and pocket walls [rad] (3°); bores have none
-  double mesh_step = 0.001;           ///< target edge length along the outlines and up the walls
-  int fillet_segments = 6;            ///< segments of each fillet's arc (at least)
+  double mesh_step = 0.001;                  ///< target edge length along the outlines and up the walls
+  int fillet_segments = 6;                   ///< segments of each fillet's arc (at least)
 };
 
 /// A closed, outward-oriented, manifold mesh of the con-rod: the outline extruded to `thickness`, with an I-beam

@@ -11,10 +11,10 @@ namespace bestpick::mesh {
 
 /// Mass properties of the solid a closed mesh bounds, for a uniform density of 1 kg/m³.
 struct MassProperties {
-  double volume = 0;                ///< [m³]
-  Eigen::Vector3d center_of_mass;   ///< volume centroid, mesh frame [m]
-  Eigen::Matrix3d inertia;          ///< inertia tensor about the centre of mass, mesh axes [kg·m² per kg/m³]
-  double surface_area = 0;          ///< [m²]
+  double volume = 0;               ///< [m³]
+  Eigen::Vector3d center_of_mass;  ///< volume centroid, mesh frame [m]
+  Eigen::Matrix3d inertia;         ///< inertia tensor about the centre of mass, mesh axes [kg·m² per kg/m³]
+  double surface_area = 0;         ///< [m²]
 };
 
 /// Exact for the polyhedron (divergence theorem over signed tetrahedra). A mesh whose normals all point inwards

@@ -10,11 +10,11 @@ namespace bestpick::mesh {
 
 /// Options of ComputeSkeleton().
 struct SkeletonOptions {
-  int segments = 5;         ///< K, the number of straight segments wanted, >= 1 (see ComputeSkeleton() for when
-                            ///< fewer come back)
-  double spur_ratio = 1.5;  ///< a dead-end branch shorter than spur_ratio × the part's local radius where it joins
-                            ///< the rest is noise of the flow and is removed; finite, >= 0 (0 keeps every branch)
-  int max_iterations = 500; ///< cap on the contraction iterations of the flow, >= 1
+  int segments = 5;             ///< K, the number of straight segments wanted, >= 1 (see ComputeSkeleton() for when
+                                ///< fewer come back)
+  double spur_ratio = 1.5;      ///< a dead-end branch shorter than spur_ratio × the part's local radius where it joins
+                                ///< the rest is noise of the flow and is removed; finite, >= 0 (0 keeps every branch)
+  int max_iterations = 500;     ///< cap on the contraction iterations of the flow, >= 1
   int remesh_triangles = 1500;  ///< each shell is remeshed isotropically to about this many triangles before the
                                 ///< flow, which needs well-shaped ones (0: the mesh as it is), >= 0
 };

@@ -76,13 +76,13 @@ struct PreparedSolid {
 /// What a mesh needs, found without changing it (cheap: no repair, no wrap; for `bestpick info`). The counts are
 /// those of the mesh with coincident vertices merged (an STL stores every triangle's corners apart).
 struct SolidDiagnosis {
-  int holes = 0;                ///< boundary loops (boundary edges joined at shared vertices)
-  int boundary_edges = 0;       ///< edges with one face
-  int non_manifold_edges = 0;   ///< edges with three or more faces
-  int self_intersections = 0;   ///< self-intersecting face pairs, counted up to 1000
-  bool inward = false;          ///< a closed, consistently oriented shell inside no other faces inward (when shells
-                                ///< cross, nesting is undefined: any closed shell facing inward)
-  int shells = 0;               ///< connected components (faces sharing a vertex)
+  int holes = 0;               ///< boundary loops (boundary edges joined at shared vertices)
+  int boundary_edges = 0;      ///< edges with one face
+  int non_manifold_edges = 0;  ///< edges with three or more faces
+  int self_intersections = 0;  ///< self-intersecting face pairs, counted up to 1000
+  bool inward = false;         ///< a closed, consistently oriented shell inside no other faces inward (when shells
+                               ///< cross, nesting is undefined: any closed shell facing inward)
+  int shells = 0;              ///< connected components (faces sharing a vertex)
   /// What PrepareSolid() would do, in order, e.g. "fill 1 hole of 6 edges", "unite 3 overlapping shells". The plan
   /// is a forecast: a fill or a union that fails at run time leads to a wrap.
   std::vector<std::string> planned;

@@ -50,8 +50,7 @@ struct StereoCamera {
   Eigen::Matrix4d ReprojectionQ() const;
   /// The rectified pair of OpenCV's reprojection matrix Q (equal principal points; the pose is identity).
   /// \throws InputError naming `what` when Q is not that of such a pair
-  static StereoCamera FromReprojectionQ(const Eigen::Matrix4d& Q, int width, int height,
-                                        const std::string& what = "Q");
+  static StereoCamera FromReprojectionQ(const Eigen::Matrix4d& Q, int width, int height, const std::string& what = "Q");
   /// A stereo head centred `height` metres above `world_point`, looking straight down (camera z = world −z,
   /// camera x = world x).
   static StereoCamera LookingDown(const Eigen::Vector3d& world_point, double height = 1.0);

@@ -31,8 +31,8 @@ struct SgbmParameters {
 /// One integer field of SgbmParameters, described once for the scene file and the bindings.
 struct SgbmField {
   const char* name;  ///< the member, the scene file's key and the Python attribute
-  int SgbmParameters::*member;
-  int low, high;     ///< what a scene file may hold (Validate() checks the combinations)
+  int SgbmParameters::* member;
+  int low, high;  ///< what a scene file may hold (Validate() checks the combinations)
   const char* help;
 };
 

@@ -26,8 +26,8 @@ Eigen::Matrix<double, Eigen::Dynamic, 3, Eigen::RowMajor> ReprojectDisparity(con
                                                                              double min_disparity);
 
 struct SmoothingOptions {
-  int iterations = 1;         ///< 3 × 3 passes; 0 disables
-  double jump = 0.004;        ///< metres: neighbours further away in depth are not averaged (edges stay sharp)
+  int iterations = 1;   ///< 3 × 3 passes; 0 disables
+  double jump = 0.004;  ///< metres: neighbours further away in depth are not averaged (edges stay sharp)
   void Validate(const std::string& what = "smoothing") const;
 };
 /// Edge-preserving smoothing of a depth grid: each pass replaces a depth by the mean of its 3 × 3 neighbours within

@@ -78,8 +78,8 @@ struct Pick {
 };
 
 struct PickResult {
-  std::vector<Pick> picks;             ///< ranked: Q descending, then candidate, then grasp
-  std::int64_t checks = 0;             ///< gripper placements tested (one per pick and clearance level tried)
+  std::vector<Pick> picks;  ///< ranked: Q descending, then candidate, then grasp
+  std::int64_t checks = 0;  ///< gripper placements tested (one per pick and clearance level tried)
   /// Clear picks per instance of the pile model (one entry per instance; 0 for an instance not among
   /// PickOptions::candidates).
   std::vector<int> clear_per_candidate;

@@ -18,8 +18,8 @@ namespace bestpick::pile {
 struct PartRender {
   perception::PinholeCamera camera;  ///< the grid cast on
   Eigen::Isometry3d camera_from_part = Eigen::Isometry3d::Identity();
-  int u0 = 0, v0 = 0;      ///< the first pixel of the projected box
-  int cols = 0, rows = 0;  ///< its size; 0 when the part projects on no pixel (behind the camera, out of view)
+  int u0 = 0, v0 = 0;          ///< the first pixel of the projected box
+  int cols = 0, rows = 0;      ///< its size; 0 when the part projects on no pixel (behind the camera, out of view)
   std::vector<double> centre;  ///< rows × cols, row-major: pixel (u0 + i, v0 + j) at j · cols + i
   std::vector<double> corner;  ///< (rows + 1) × (cols + 1): corner (u0 + i − ½, v0 + j − ½) at j · (cols + 1) + i
 

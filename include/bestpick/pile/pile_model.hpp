@@ -85,9 +85,8 @@ class PileModel {
  public:
   /// From a disparity map (pixels; invalid = below `min_disparity`) of a rectified pair.
   static PileModel FromDisparity(const ImageF& disparity, const StereoCamera& camera, double min_disparity,
-                                 const std::vector<Eigen::Isometry3d>& camera_from_parts,
-                                 const PartModel* part, const std::optional<Bin>& bin,
-                                 const PileOptions& options = {});
+                                 const std::vector<Eigen::Isometry3d>& camera_from_parts, const PartModel* part,
+                                 const std::optional<Bin>& bin, const PileOptions& options = {});
   /// From a depth map (metres along the optical axis, 0 or NaN = no depth) and the camera's intrinsics; the bin's
   /// pose is taken in the world frame of `camera.world_from_left` (identity: the camera frame).
   static PileModel FromDepth(const ImageF& depth, const StereoCamera& camera,

@@ -14,8 +14,8 @@ namespace bestpick::quality {
 
 /// Options of ComputeCoverage().
 struct CoverageOptions {
-  double distance = 0;   ///< D [m], finite and > 0; 0: 10 % of the part's bounding-box diagonal
-  int samples = 5000;    ///< surface samples, in [100, 10'000'000]
+  double distance = 0;  ///< D [m], finite and > 0; 0: 10 % of the part's bounding-box diagonal
+  int samples = 5000;   ///< surface samples, in [100, 10'000'000]
 };
 
 // UncoveredRegion and Coverage, the results, are in grasp_set_analysis.hpp: a grasp set records its coverage.

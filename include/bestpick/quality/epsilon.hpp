@@ -24,22 +24,22 @@ enum class EpsilonMethod {
 
 /// Options of EpsilonQuality().
 struct EpsilonOptions {
-  int cone_edges = 8;                          ///< edges m of the linearised friction cone, >= 3
-  double mu = 0.5;                             ///< Coulomb friction coefficient, finite, >= 0
-  EpsilonMethod method = EpsilonMethod::kFast; ///< the implementation
+  int cone_edges = 8;                           ///< edges m of the linearised friction cone, >= 3
+  double mu = 0.5;                              ///< Coulomb friction coefficient, finite, >= 0
+  EpsilonMethod method = EpsilonMethod::kFast;  ///< the implementation
 };
 
 /// Counts of how an EpsilonEvaluator settled its calls (diagnostics and the benchmark).
 struct EpsilonStats {
-  long evaluations = 0;     ///< calls of Evaluate() / EvaluateWrenches()
-  long too_few = 0;         ///< q = -1 for fewer than 2 contacts (or fewer than 7 wrenches)
-  long rank_deficient = 0;  ///< q = -1 from the rank test (affine rank of the wrenches < 6 within tolerance)
-  long separated = 0;       ///< q = -1 from a separating direction found before any hull (fast path only)
-  long deduplicated = 0;    ///< calls whose wrenches had near-duplicates (within 1e-10 × scale), merged first
-  long polytopes = 0;       ///< expanding-polytope runs (fast path)
-  long polytope_points = 0; ///< wrenches those runs added to their polytopes, in total
-  long qhull_hulls = 0;     ///< full qhull hulls (reference path, or the fast path's fallback)
-  long fallbacks = 0;       ///< fast-path runs that met a numerical inconsistency and fell back to qhull
+  long evaluations = 0;      ///< calls of Evaluate() / EvaluateWrenches()
+  long too_few = 0;          ///< q = -1 for fewer than 2 contacts (or fewer than 7 wrenches)
+  long rank_deficient = 0;   ///< q = -1 from the rank test (affine rank of the wrenches < 6 within tolerance)
+  long separated = 0;        ///< q = -1 from a separating direction found before any hull (fast path only)
+  long deduplicated = 0;     ///< calls whose wrenches had near-duplicates (within 1e-10 × scale), merged first
+  long polytopes = 0;        ///< expanding-polytope runs (fast path)
+  long polytope_points = 0;  ///< wrenches those runs added to their polytopes, in total
+  long qhull_hulls = 0;      ///< full qhull hulls (reference path, or the fast path's fallback)
+  long fallbacks = 0;        ///< fast-path runs that met a numerical inconsistency and fell back to qhull
 };
 
 /// The 6 × (N·m) wrench matrix of DESIGN §4: column i·m + j is w_ij = [f_ij ; (c_i − com) × f_ij / ρ], with
@@ -73,8 +73,7 @@ class EpsilonEvaluator {
   /// q of a given wrench set (6 × M): the distance from the origin to the nearest facet of its convex hull when the
   /// origin is strictly inside it (beyond a tolerance of 1e-9 × the largest wrench norm), else -1.
   /// \throws InputError on a non-finite wrench; Error on an internal (qhull) failure
-  double EvaluateWrenches(const Eigen::Ref<const WrenchMatrix>& wrenches,
-                          EpsilonMethod method = EpsilonMethod::kFast);
+  double EvaluateWrenches(const Eigen::Ref<const WrenchMatrix>& wrenches, EpsilonMethod method = EpsilonMethod::kFast);
 
   /// How the calls so far were settled.
   const EpsilonStats& stats() const;

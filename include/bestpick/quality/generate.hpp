@@ -24,7 +24,6 @@ inline constexpr double kMaxPartOffset = 10.0;
 /// The most edges of the linearised friction cone (GenerateOptions::cone_edges; GenerateParameters() has the range).
 inline constexpr int kMaxConeEdges = 32;
 
-
 /// The ranked robust grasp set {G_FULL} of a part (closed mesh, part frame) along a wire-frame. Parallel over
 /// samples (OpenMP) and deterministic: the same set, bit for bit, for any number of threads. Reports progress as
 /// "generate grasps". With the plane contact model, the twins of the grid (SamplingGrid) share one cross-section,
@@ -44,8 +43,8 @@ inline constexpr int kMaxConeEdges = 32;
 GraspSet GenerateGrasps(const mesh::TriangleMesh& part, const mesh::Wireframe& wireframe,
                         const gripper::Gripper& gripper, const GenerateOptions& options = {});
 /// The same on a part model built once (its solid, trees, centre of mass and hash are reused).
-GraspSet GenerateGrasps(const mesh::PartModel& part, const mesh::Wireframe& wireframe,
-                        const gripper::Gripper& gripper, const GenerateOptions& options = {});
+GraspSet GenerateGrasps(const mesh::PartModel& part, const mesh::Wireframe& wireframe, const gripper::Gripper& gripper,
+                        const GenerateOptions& options = {});
 
 /// The same with the wire-frame computed from the part's shape (ComputeWireframe(), options.wireframe_method, step
 /// Δd); analysis.wireframe says how.

@@ -28,14 +28,14 @@ ContactModel ParseContactModel(const std::string& name);
 
 /// The parameters a grasp set records (its file's "parameters", with the derived values of GraspParameters).
 struct GenerationParameters {
-  double step = 0.003;            ///< Δd [m] (the robot's positional accuracy; 3 mm in the paper)
-  double epsilon = 0.003;         ///< ε, soft-finger tolerance [m]
-  double contact_spacing = 0.0;   ///< 0: contacts at section end points; else sampled this far apart [m]
+  double step = 0.003;           ///< Δd [m] (the robot's positional accuracy; 3 mm in the paper)
+  double epsilon = 0.003;        ///< ε, soft-finger tolerance [m]
+  double contact_spacing = 0.0;  ///< 0: contacts at section end points; else sampled this far apart [m]
   ContactModel contact_model = ContactModel::kPlane;  ///< the paper's plane Ψ_g, or the whole finger pads
-  double gamma = 2.0;             ///< γ of Q = q̂^γ · r̂
-  double mu = 0.5;                ///< friction coefficient
-  int cone_edges = 8;             ///< friction cone edges
-  double s_min_factor = 1e-3;     ///< s_min = factor × median q of the stable samples
+  double gamma = 2.0;                                 ///< γ of Q = q̂^γ · r̂
+  double mu = 0.5;                                    ///< friction coefficient
+  int cone_edges = 8;                                 ///< friction cone edges
+  double s_min_factor = 1e-3;                         ///< s_min = factor × median q of the stable samples
 };
 
 /// Options of GenerateGrasps() and EvaluateGrasps(): the recorded parameters and how to compute.
@@ -61,8 +61,8 @@ struct GenerateParameter {
   std::string name;     ///< the member, the grasp file's key and the Python attribute, e.g. "cone_edges"
   std::string keyword;  ///< the Python keyword and CLI flag (--keyword, '_' as '-'), e.g. "edges"
   ParameterKind kind;
-  double low = 0, high = 0;  ///< the valid values, inclusive (numbers)
-  std::string zero_means;    ///< non-empty: 0 is valid too and means this (e.g. "automatic: Δd / r_avg")
+  double low = 0, high = 0;          ///< the valid values, inclusive (numbers)
+  std::string zero_means;            ///< non-empty: 0 is valid too and means this (e.g. "automatic: Δd / r_avg")
   std::vector<std::string> choices;  ///< kChoice
   std::string help;
   bool recorded = false;  ///< part of GenerationParameters (the grasp file keeps it)

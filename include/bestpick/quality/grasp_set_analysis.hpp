@@ -23,22 +23,22 @@ struct UncoveredRegion {
 
 /// The coverage of a part's surface by a set of grasps.
 struct Coverage {
-  double distance = 0;          ///< the D used [m]
-  double covered_fraction = 0;  ///< share of the surface area within D of a grip, in [0, 1]
-  int num_grasps = 0;           ///< grasps considered
+  double distance = 0;                     ///< the D used [m]
+  double covered_fraction = 0;             ///< share of the surface area within D of a grip, in [0, 1]
+  int num_grasps = 0;                      ///< grasps considered
   std::vector<UncoveredRegion> uncovered;  ///< regions without a grasp of at least 2 % of the area, largest first
 };
 
 /// What a gripper coming from above can pick in one resting pose.
 struct PosePickability {
-  int pickable = 0;      ///< grasps of the set usable in this pose
-  double best_Q = -1;    ///< the best Q among them (−1: none)
-  int best_grasp = -1;   ///< its index in the set's grasps (−1: none; the first of equal Q)
+  int pickable = 0;     ///< grasps of the set usable in this pose
+  double best_Q = -1;   ///< the best Q among them (−1: none)
+  int best_grasp = -1;  ///< its index in the set's grasps (−1: none; the first of equal Q)
 };
 
 /// A resting pose of the part and what is pickable in it.
 struct RestingPoseSummary {
-  mesh::RestingPose pose;     ///< (support_P is not stored in the grasp file)
+  mesh::RestingPose pose;  ///< (support_P is not stored in the grasp file)
   PosePickability pickable;
 };
 

@@ -15,7 +15,7 @@ namespace bestpick::quality {
 struct PickabilityOptions {
   /// [rad], in [0, π]: the approach may deviate this much from straight down (default 45°)
   double max_tilt = 0.7853981633974483;
-  gripper::Clearance clearance = {};     ///< the open gripper's fingers, as in feasibility (level 1)
+  gripper::Clearance clearance = {};  ///< the open gripper's fingers, as in feasibility (level 1)
   /// [m], >= 0: the gripper may stop short, backed off this far along its approach, to clear the plane, as long as
   /// every contact stays on the pads (a contact at z in frame g stays on them while z + lift <= tip). For the pad
   /// contact model, where the pads touch wherever they meet the part, the gripper's tip; 0: the pose as it is.

@@ -85,7 +85,8 @@ struct DepthView {
 
 /// One ray through each pixel centre of `camera` at `world_from_camera` (OpenMP over rows).
 /// \throws InputError on a bad camera or pose, or when no pixel hits anything ("the camera sees nothing")
-DepthView RenderDepth(const RenderScene& scene, const PinholeCamera& camera, const Eigen::Isometry3d& world_from_camera);
+DepthView RenderDepth(const RenderScene& scene, const PinholeCamera& camera,
+                      const Eigen::Isometry3d& world_from_camera);
 
 /// Options of RenderStereo(): the active-stereo model. The projector sits at StereoCamera::world_from_middle() with
 /// the cameras' orientation and throws a fixed random speckle pattern over both cameras' fields of view.

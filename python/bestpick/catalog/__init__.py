@@ -27,18 +27,62 @@ from pathlib import Path
 import bestpick
 from bestpick._outputs import StagedOutputs, output_folder, write_text_atomic
 
-from .engine import (CONNECT_TIMEOUT, INSTALL_HINT, EngineError, RayEngine, SequentialEngine,  # noqa: F401
-                     check_address, have_ray, make_engine)
-from .inputs import (DEFAULT_OPTIONS, MESH_SUFFIXES, GripperSpec, Part, PileSettings, generation_options,  # noqa: F401
-                     read_grippers, read_parts)
-from .report import (EXIT_BAD_INPUT, EXIT_FAILED, EXIT_INTERNAL, EXIT_OK, THUMBNAIL_VERSION, TaskProgress,  # noqa: F401
-                     catalog_document, draw_thumbnail, exit_status, markdown, part_entry, result_entry)
+from .engine import (
+    CONNECT_TIMEOUT,
+    INSTALL_HINT,
+    EngineError,
+    RayEngine,
+    SequentialEngine,  # noqa: F401
+    check_address,
+    have_ray,
+    make_engine,
+)
+from .inputs import (
+    DEFAULT_OPTIONS,
+    MESH_SUFFIXES,
+    GripperSpec,
+    Part,
+    PileSettings,
+    generation_options,  # noqa: F401
+    read_grippers,
+    read_parts,
+)
+from .report import (
+    EXIT_BAD_INPUT,
+    EXIT_FAILED,
+    EXIT_INTERNAL,
+    EXIT_OK,
+    THUMBNAIL_VERSION,
+    TaskProgress,  # noqa: F401
+    catalog_document,
+    draw_thumbnail,
+    exit_status,
+    markdown,
+    part_entry,
+    result_entry,
+)
 from .store import TaskStore, Views, grasp_file_text, task_key
 from .tasks import PILE_CLEARANCE, code_version, run_task
 
-__all__ = ["CatalogResult", "EXIT_BAD_INPUT", "EXIT_FAILED", "EXIT_INTERNAL", "EXIT_OK", "EngineError", "GripperSpec",
-           "Part", "PileSettings", "RayEngine", "SequentialEngine", "check_address", "have_ray", "make_engine",
-           "read_grippers", "read_parts", "run_catalog"]
+__all__ = [
+    "CatalogResult",
+    "EXIT_BAD_INPUT",
+    "EXIT_FAILED",
+    "EXIT_INTERNAL",
+    "EXIT_OK",
+    "EngineError",
+    "GripperSpec",
+    "Part",
+    "PileSettings",
+    "RayEngine",
+    "SequentialEngine",
+    "check_address",
+    "have_ray",
+    "make_engine",
+    "read_grippers",
+    "read_parts",
+    "run_catalog",
+]
 
 
 @dataclass
@@ -48,9 +92,9 @@ class _Task:
     part: Part
     gripper: GripperSpec = None
     seed: int = None
-    needs: tuple = ()          # the keys of the tasks whose results it takes (picks: the grasp set and the pile)
+    needs: tuple = ()  # the keys of the tasks whose results it takes (picks: the grasp set and the pile)
     outcome: dict = None
-    kept: bool = False         # done before this run
+    kept: bool = False  # done before this run
 
     @property
     def label(self):
@@ -88,10 +132,15 @@ def _check_code(outcome, kind):
     """Refuses a worker whose code differs from this process's (its results would not be those the keys say)."""
     mine, theirs = code_version(kind), outcome.get("code") or {}
     if theirs != mine:
-        differ = ", ".join(f"{name} {theirs.get(name)} there, {mine.get(name)} here" for name in sorted(mine)
-                           if theirs.get(name) != mine.get(name))
-        raise bestpick.InputError(f"the worker on {outcome.get('host')} runs other code than this process ({differ}): "
-                                  "install the same bestpick wheel (and Ray) on every node of the cluster")
+        differ = ", ".join(
+            f"{name} {theirs.get(name)} there, {mine.get(name)} here"
+            for name in sorted(mine)
+            if theirs.get(name) != mine.get(name)
+        )
+        raise bestpick.InputError(
+            f"the worker on {outcome.get('host')} runs other code than this process ({differ}): "
+            "install the same bestpick wheel (and Ray) on every node of the cluster"
+        )
 
 
 def _plan(parts, grippers, options, piles):
@@ -100,20 +149,36 @@ def _plan(parts, grippers, options, piles):
     candidates = piles.candidate_indices
     for part in parts:
         for gripper in grippers:
-            key = task_key("grasps", {"code": code_version("grasps"), "part": part.hash,
-                                      "gripper": [gripper.hash, _text_hash(gripper.text)], "options": options})
+            key = task_key(
+                "grasps",
+                {
+                    "code": code_version("grasps"),
+                    "part": part.hash,
+                    "gripper": [gripper.hash, _text_hash(gripper.text)],
+                    "options": options,
+                },
+            )
             keys[("grasps", part.name, gripper.name)] = key
             tasks.setdefault(key, _Task("grasps", key, part, gripper))
         for seed in piles.seeds:
-            key = task_key("pile", {"code": code_version("pile"), "part": part.hash, "parts": piles.parts,
-                                    "seed": seed, "bin": "default"})
+            key = task_key(
+                "pile",
+                {"code": code_version("pile"), "part": part.hash, "parts": piles.parts, "seed": seed, "bin": "default"},
+            )
             keys[("pile", part.name, seed)] = key
             tasks.setdefault(key, _Task("pile", key, part, seed=seed))
         for gripper in grippers:
             for seed in piles.seeds:
                 needs = (keys[("grasps", part.name, gripper.name)], keys[("pile", part.name, seed)])
-                key = task_key("picks", {"code": code_version("picks"), "needs": list(needs),
-                                         "candidates": candidates, "clearance": PILE_CLEARANCE})
+                key = task_key(
+                    "picks",
+                    {
+                        "code": code_version("picks"),
+                        "needs": list(needs),
+                        "candidates": candidates,
+                        "clearance": PILE_CLEARANCE,
+                    },
+                )
                 keys[("picks", part.name, gripper.name, seed)] = key
                 tasks.setdefault(key, _Task("picks", key, part, gripper, seed, needs))
     return tasks, keys
@@ -184,8 +249,11 @@ class _Run:
             spec.update(parts=self.piles.parts, seed=task.seed)
         else:
             grasps, pile = (self.tasks[key] for key in task.needs)
-            spec.update(gripper=task.gripper.text, poses=pile.outcome["result"]["world_from_parts"],
-                        candidates=self.piles.candidate_indices)
+            spec.update(
+                gripper=task.gripper.text,
+                poses=pile.outcome["result"]["world_from_parts"],
+                candidates=self.piles.candidate_indices,
+            )
             blob = self._get(("grasps", grasps.key), lambda: self.store.payload("grasps", grasps.key))
         mesh = self._get(("mesh", task.part.hash), task.part.read_bytes)
         handle = self.engine.submit(run_task, task.kind, spec, mesh, blob, self.engine.task_threads)
@@ -198,10 +266,17 @@ class _Run:
             outcome = self.engine.result(handle)
         except EngineError as e:
             if "No module named 'bestpick" in str(e):
-                raise bestpick.InputError("the Ray workers cannot import bestpick: install the same bestpick wheel "
-                                          "(and Ray) on every node of the cluster") from None
-            outcome = {"status": "failed", "result": None, "payload": None, "warnings": [],
-                       "error": {"kind": "engine", "message": f"the engine lost the task: {e}"}}
+                raise bestpick.InputError(
+                    "the Ray workers cannot import bestpick: install the same bestpick wheel "
+                    "(and Ray) on every node of the cluster"
+                ) from None
+            outcome = {
+                "status": "failed",
+                "result": None,
+                "payload": None,
+                "warnings": [],
+                "error": {"kind": "engine", "message": f"the engine lost the task: {e}"},
+            }
         else:
             _check_code(outcome, task.kind)
         # As it would read back from the store: JSON's lists and numbers.
@@ -254,8 +329,7 @@ class _Run:
         self.progress(len(done), failed, total, running=len(self.inflight), kept=sum(t.kept for t in done))
 
 
-def run_catalog(parts, output, grippers=None, unit="m", options=None, piles=None, engine=None, log=None,
-                progress=None):
+def run_catalog(parts, output, grippers=None, unit="m", options=None, piles=None, engine=None, log=None, progress=None):
     """Makes or brings up to date the catalogue in the folder `output` and returns a :class:`CatalogResult`.
 
     parts: a folder of meshes or a CSV of path,unit,name rows (:func:`read_parts`; `unit` for the folder's files and
@@ -301,10 +375,12 @@ def run_catalog(parts, output, grippers=None, unit="m", options=None, piles=None
     kept = sum(t.kept for t in tasks.values())
     to_run = sum(_state(tasks, t) in ("ready", "waiting") for t in tasks.values())
     ran, description = [], "none (nothing to run)"
-    log(f"catalog: {len(parts)} part{'s' if len(parts) != 1 else ''} x {len(grippers)} gripper"
-        f"{'s' if len(grippers) != 1 else ''}" + (f", {piles.count} pile{'s' if piles.count != 1 else ''} per part"
-                                                  if piles.count else "")
-        + f": {len(tasks)} tasks, {to_run} to run, {kept} done before")
+    log(
+        f"catalog: {len(parts)} part{'s' if len(parts) != 1 else ''} x {len(grippers)} gripper"
+        f"{'s' if len(grippers) != 1 else ''}"
+        + (f", {piles.count} pile{'s' if piles.count != 1 else ''} per part" if piles.count else "")
+        + f": {len(tasks)} tasks, {to_run} to run, {kept} done before"
+    )
     if to_run:
         engine = engine or make_engine()
         try:
@@ -334,13 +410,26 @@ def run_catalog(parts, output, grippers=None, unit="m", options=None, piles=None
             grasps_file = None
             if outcome["status"] == "ok":
                 grasps_file = f"grasps/{part.name}/{gripper.name}.json"
-                views.write(grasps_file, {"task": grasps.key, "name": part.name, "path": str(part.path)},
-                            lambda path, key=grasps.key, part=part: path.write_text(
-                                grasp_file_text(store.payload("grasps", key), part.name, part.path),
-                                encoding="utf-8"))
+                views.write(
+                    grasps_file,
+                    {"task": grasps.key, "name": part.name, "path": str(part.path)},
+                    lambda path, key=grasps.key, part=part: path.write_text(
+                        grasp_file_text(store.payload("grasps", key), part.name, part.path), encoding="utf-8"
+                    ),
+                )
             picks = {seed: tasks[keys[("picks", part.name, gripper.name, seed)]].outcome for seed in piles.seeds}
-            results.append(result_entry(part, gripper, outcome, piles, piles.seeds, pile_outcomes,
-                                        {s: o for s, o in picks.items() if o is not None}, grasps_file))
+            results.append(
+                result_entry(
+                    part,
+                    gripper,
+                    outcome,
+                    piles,
+                    piles.seeds,
+                    pile_outcomes,
+                    {s: o for s, o in picks.items() if o is not None},
+                    grasps_file,
+                )
+            )
         entries.append(part_entry(part, results, mesh))
     code = code_version("pile" if piles.count else "grasps")
     document = catalog_document(parts, grippers, options, piles, code, entries)
@@ -349,15 +438,38 @@ def run_catalog(parts, output, grippers=None, unit="m", options=None, piles=None
         outputs.path(out / "CATALOG.md").write_text(markdown(document, thumbnails), encoding="utf-8")
     views.finish()
     seconds = time.perf_counter() - start
-    timings = {"engine": description, "seconds": seconds, "tasks": len(tasks), "ran": len(ran), "kept": kept,
-               "per_task": [{"kind": t.kind, "part": t.part.name, "gripper": t.gripper.name if t.gripper else None,
-                             "seed": t.seed, "seconds": t.outcome.get("seconds"), "host": t.outcome.get("host"),
-                             "ran_now": not t.kept}
-                            for t in tasks.values() if t.outcome is not None]}
+    timings = {
+        "engine": description,
+        "seconds": seconds,
+        "tasks": len(tasks),
+        "ran": len(ran),
+        "kept": kept,
+        "per_task": [
+            {
+                "kind": t.kind,
+                "part": t.part.name,
+                "gripper": t.gripper.name if t.gripper else None,
+                "seed": t.seed,
+                "seconds": t.outcome.get("seconds"),
+                "host": t.outcome.get("host"),
+                "ran_now": not t.kept,
+            }
+            for t in tasks.values()
+            if t.outcome is not None
+        ],
+    }
     write_text_atomic(out / "timings.json", json.dumps(timings, indent=1) + "\n")
-    return CatalogResult(status=document["summary"]["exit_status"], document=document, output=out,
-                         ran=[t.label for t in ran], kept=kept, engine=description, seconds=seconds,
-                         thumbnails=thumbnails, notes=notes)
+    return CatalogResult(
+        status=document["summary"]["exit_status"],
+        document=document,
+        output=out,
+        ran=[t.label for t in ran],
+        kept=kept,
+        engine=description,
+        seconds=seconds,
+        thumbnails=thumbnails,
+        notes=notes,
+    )
 
 
 def _thumbnails_to_draw(parts, views, thumbnails, notes):

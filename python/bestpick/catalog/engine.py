@@ -65,9 +65,11 @@ def check_address(address, timeout=CONNECT_TIMEOUT):
     match = _ADDRESS.match(str(address))
     port = int(match.group(4)) if match else 0
     if not match or not 1 <= port <= 65535:
-        raise bestpick.InputError(f"--address {address}: expected ray://HOST:PORT (Ray Client, port 10001 on the "
-                                  "head by default), HOST:PORT (the head's GCS port, from a node of the cluster) or "
-                                  "auto")
+        raise bestpick.InputError(
+            f"--address {address}: expected ray://HOST:PORT (Ray Client, port 10001 on the "
+            "head by default), HOST:PORT (the head's GCS port, from a node of the cluster) or "
+            "auto"
+        )
     host = match.group(2).strip("[]")
     if given != address:
         address = f"auto (the cluster at {address})"
@@ -80,12 +82,16 @@ def check_address(address, timeout=CONNECT_TIMEOUT):
     try:
         pool.submit(connect).result(timeout=timeout + 1.0)  # a name lookup has no timeout of its own
     except concurrent.futures.TimeoutError:
-        raise bestpick.InputError(f"--address {address}: no answer from {host}:{port} within {timeout:g} s: is the "
-                                  "Ray head running there and the port open?") from None
+        raise bestpick.InputError(
+            f"--address {address}: no answer from {host}:{port} within {timeout:g} s: is the "
+            "Ray head running there and the port open?"
+        ) from None
     except OSError as e:
         reason = e.strerror or str(e) or type(e).__name__
-        raise bestpick.InputError(f"--address {address}: cannot reach {host}:{port} ({reason}): is the Ray head "
-                                  "running there (ray start --head) and the port open?") from None
+        raise bestpick.InputError(
+            f"--address {address}: cannot reach {host}:{port} ({reason}): is the Ray head "
+            "running there (ray start --head) and the port open?"
+        ) from None
     finally:
         pool.shutdown(wait=False)
     return host, port
@@ -104,8 +110,9 @@ def _auto_address():
     except Exception:  # noqa: BLE001 - Ray's own lookup (private to Ray): when it fails, let ray.init say why
         return None
     if found is None:
-        raise bestpick.InputError("--address auto: no Ray cluster on this machine (start one with ray start --head, "
-                                  "or give ray://HEAD:10001)")
+        raise bestpick.InputError(
+            "--address auto: no Ray cluster on this machine (start one with ray start --head, or give ray://HEAD:10001)"
+        )
     return found
 
 
@@ -175,8 +182,9 @@ class RayEngine:
         if num_cpus is not None and (isinstance(num_cpus, bool) or not isinstance(num_cpus, int) or num_cpus < 1):
             raise bestpick.InputError(f"--cpus: expected an integer >= 1, got {num_cpus!r}")
         if address is not None and num_cpus is not None:
-            raise bestpick.InputError("--cpus is for a local Ray instance; a cluster has the CPUs it has "
-                                      "(give --address or --cpus, not both)")
+            raise bestpick.InputError(
+                "--cpus is for a local Ray instance; a cluster has the CPUs it has (give --address or --cpus, not both)"
+            )
         self.address = address
         self.num_cpus = num_cpus
         self._ray = None
@@ -195,8 +203,13 @@ class RayEngine:
         try:
             if self.address is None:
                 # "local": a new instance even when RAY_ADDRESS names a cluster (--address is the way to join one).
-                ray.init(address="local", num_cpus=self.num_cpus, include_dashboard=False, log_to_driver=False,
-                         logging_level=logging.ERROR)
+                ray.init(
+                    address="local",
+                    num_cpus=self.num_cpus,
+                    include_dashboard=False,
+                    log_to_driver=False,
+                    logging_level=logging.ERROR,
+                )
             elif self.address.startswith("ray://"):
                 ray.init(address=self.address, logging_level=logging.ERROR)
             else:
@@ -210,8 +223,11 @@ class RayEngine:
     def describe(self):
         ray = self.start()._ray
         cpus = self.capacity()
-        nodes = len([n for n in ray.nodes() if n.get("Alive")]) if not self.address or \
-            not self.address.startswith("ray://") else None
+        nodes = (
+            len([n for n in ray.nodes() if n.get("Alive")])
+            if not self.address or not self.address.startswith("ray://")
+            else None
+        )
         where = "a local Ray instance" if self.address is None else f"the Ray cluster at {self.address}"
         if not self._owned:
             where = "the Ray instance of this process"

@@ -115,8 +115,9 @@ def read_parts(parts, unit="m"):
     source = Path(parts)
     _check_unit(unit, "--unit")
     if not source.exists():
-        raise bestpick.InputError(f"{parts}: no such folder or CSV file (PARTS: a folder of meshes or a CSV of "
-                                  "path,unit,name rows)")
+        raise bestpick.InputError(
+            f"{parts}: no such folder or CSV file (PARTS: a folder of meshes or a CSV of path,unit,name rows)"
+        )
     found = _read_folder(source, unit) if source.is_dir() else _read_csv(source, unit)
     if not found:
         what = f"no mesh files ({', '.join(MESH_SUFFIXES)})" if source.is_dir() else "no parts (no rows)"
@@ -131,8 +132,10 @@ def _read_folder(folder, unit):
             continue
         name = _safe_name(path.stem)
         if name in names:
-            raise bestpick.InputError(f"{folder}: {path.name} and {names[name].name} would both be the part "
-                                      f"'{name}': rename one, or list the parts in a CSV with their names")
+            raise bestpick.InputError(
+                f"{folder}: {path.name} and {names[name].name} would both be the part "
+                f"'{name}': rename one, or list the parts in a CSV with their names"
+            )
         names[name] = path
         parts.append(_part(name, path.resolve(), unit, f"{folder}/{path.name}"))
     return parts
@@ -142,13 +145,16 @@ def _read_csv(path, unit):
     try:
         text = path.read_bytes().decode("utf-8-sig")
     except UnicodeDecodeError as e:
-        raise bestpick.InputError(f"{path}: not a UTF-8 text file ({e.reason} at byte {e.start}): expected a CSV of "
-                                  "path,unit,name rows") from None
+        raise bestpick.InputError(
+            f"{path}: not a UTF-8 text file ({e.reason} at byte {e.start}): expected a CSV of path,unit,name rows"
+        ) from None
     except OSError as e:
         raise bestpick.InputError(f"{path}: cannot read it: {e.strerror or e}") from None
     if "\0" in text:
-        raise bestpick.InputError(f"{path}: not a text file (it holds NUL bytes): expected a CSV of path,unit,name "
-                                  "rows (or give a folder of meshes)")
+        raise bestpick.InputError(
+            f"{path}: not a text file (it holds NUL bytes): expected a CSV of path,unit,name "
+            "rows (or give a folder of meshes)"
+        )
     parts, lines = [], {}
     reader = csv.reader(io.StringIO(text))
     try:
@@ -163,8 +169,9 @@ def _read_csv(path, unit):
         if number == 1 and [c.lower() for c in cells] == ["path", "unit", "name"]:
             continue
         if len(cells) > 3:
-            raise bestpick.InputError(f"{where}: {len(cells)} fields: expected path,unit,name (unit and name may be "
-                                      "empty)")
+            raise bestpick.InputError(
+                f"{where}: {len(cells)} fields: expected path,unit,name (unit and name may be empty)"
+            )
         cells += [""] * (3 - len(cells))
         file, row_unit, name = cells
         if not file:
@@ -191,8 +198,15 @@ def read_grippers(grippers=None):
     that is not a gripper, and for two that would have the same name."""
     if not grippers:
         gripper = bestpick.Gripper.default()
-        return [GripperSpec(name="default", text=None, path=None, gripper_name=gripper.name,
-                            hash=bestpick.content_hash(gripper=gripper))]
+        return [
+            GripperSpec(
+                name="default",
+                text=None,
+                path=None,
+                gripper_name=gripper.name,
+                hash=bestpick.content_hash(gripper=gripper),
+            )
+        ]
     specs, names = [], {}
     for given in grippers:
         path = Path(given)
@@ -203,11 +217,20 @@ def read_grippers(grippers=None):
             raise bestpick.InputError(f"--gripper {given}: cannot read it: {e}") from None
         name = _safe_name(path.stem)
         if name in names:
-            raise bestpick.InputError(f"--gripper {given}: {names[name]} is also named '{name}' in the catalogue "
-                                      "(grippers are named by their file's stem): rename one")
+            raise bestpick.InputError(
+                f"--gripper {given}: {names[name]} is also named '{name}' in the catalogue "
+                "(grippers are named by their file's stem): rename one"
+            )
         names[name] = given
-        specs.append(GripperSpec(name=name, text=text, path=path.resolve(), gripper_name=gripper.name,
-                                 hash=bestpick.content_hash(gripper=gripper)))
+        specs.append(
+            GripperSpec(
+                name=name,
+                text=text,
+                path=path.resolve(),
+                gripper_name=gripper.name,
+                hash=bestpick.content_hash(gripper=gripper),
+            )
+        )
     return specs
 
 
@@ -228,8 +251,9 @@ def generation_options(options=None):
     for key, value in (options or {}).items():
         name = keywords.get(key, key)
         if name not in values:
-            raise bestpick.InputError(f"generation option '{key}': unknown (expected one of "
-                                      f"{', '.join(sorted(values))})")
+            raise bestpick.InputError(
+                f"generation option '{key}': unknown (expected one of {', '.join(sorted(values))})"
+            )
         values[name] = value
     bestpick.GenerateOptions(**values)  # the core's range checks
     return {name: (float(v) if isinstance(v, float) else v) for name, v in values.items()}
@@ -252,8 +276,10 @@ class PileSettings:
             if isinstance(value, bool) or not isinstance(value, int) or value < low:
                 raise bestpick.InputError(f"piles: {name} must be an integer >= {low}, got {value!r}")
         if self.count and self.candidates > self.parts:
-            raise bestpick.InputError(f"piles: {self.candidates} candidates of {self.parts} parts: expected at most "
-                                      "as many candidates as parts")
+            raise bestpick.InputError(
+                f"piles: {self.candidates} candidates of {self.parts} parts: expected at most "
+                "as many candidates as parts"
+            )
         return self
 
     @property
@@ -265,6 +291,12 @@ class PileSettings:
         return list(range(self.parts - self.candidates, self.parts))
 
     def to_json(self):
-        return {"count": self.count, "parts": self.parts, "candidates": self.candidates, "seed": self.seed,
-                "bin": "default (0.40 x 0.30 x 0.12 m walled bin)", "clearance_level": 1,
-                "grasps": "every robust grasp"}
+        return {
+            "count": self.count,
+            "parts": self.parts,
+            "candidates": self.candidates,
+            "seed": self.seed,
+            "bin": "default (0.40 x 0.30 x 0.12 m walled bin)",
+            "clearance_level": 1,
+            "grasps": "every robust grasp",
+        }

@@ -13,14 +13,20 @@ FORMAT = "bestpick.catalog"
 VERSION = 1
 
 #: Exit statuses of ``bestpick catalog`` (and CatalogResult.status), the most serious that applies.
-EXIT_OK = 0            # every part and gripper has its grasp set (and piles)
-EXIT_INTERNAL = 1      # an internal error (a bug) or a lost worker in some task (not kept: a rerun tries it again)
-EXIT_BAD_INPUT = 2     # bad input: refused before any work, or a part's mesh that cannot be read or repaired
-EXIT_FAILED = 3        # the catalogue is complete, but some results failed (no robust grasps, a pile that did not drop)
+EXIT_OK = 0  # every part and gripper has its grasp set (and piles)
+EXIT_INTERNAL = 1  # an internal error (a bug) or a lost worker in some task (not kept: a rerun tries it again)
+EXIT_BAD_INPUT = 2  # bad input: refused before any work, or a part's mesh that cannot be read or repaired
+EXIT_FAILED = 3  # the catalogue is complete, but some results failed (no robust grasps, a pile that did not drop)
 
 #: The kind of a failure -> the exit status it gives.
-FAILURE_STATUS = {"internal": EXIT_INTERNAL, "engine": EXIT_INTERNAL, "mesh": EXIT_BAD_INPUT,
-                  "generation": EXIT_FAILED, "no-grasps": EXIT_FAILED, "pile": EXIT_FAILED}
+FAILURE_STATUS = {
+    "internal": EXIT_INTERNAL,
+    "engine": EXIT_INTERNAL,
+    "mesh": EXIT_BAD_INPUT,
+    "generation": EXIT_FAILED,
+    "no-grasps": EXIT_FAILED,
+    "pile": EXIT_FAILED,
+}
 
 
 def exit_status(kinds):
@@ -57,13 +63,20 @@ def pile_summary(piles, seeds, pile_outcomes, picks_outcomes, part):
         if picks["status"] != "ok":
             rows.append({"seed": seed, "status": "failed", "error": _message(picks["error"], part)})
             continue
-        rows.append({"seed": seed, "status": "ok", "valid": picks["result"]["valid"],
-                     "clear": picks["result"]["clear"]})
+        rows.append(
+            {"seed": seed, "status": "ok", "valid": picks["result"]["valid"], "clear": picks["result"]["clear"]}
+        )
         valid += picks["result"]["valid"]
         candidates += piles.candidates
     dropped = sum(row["status"] == "ok" for row in rows)
-    return {"count": len(seeds), "evaluated": dropped, "candidates": candidates, "valid": valid,
-            "valid_share": valid / candidates if candidates else None, "per_pile": rows}
+    return {
+        "count": len(seeds),
+        "evaluated": dropped,
+        "candidates": candidates,
+        "valid": valid,
+        "valid_share": valid / candidates if candidates else None,
+        "per_pile": rows,
+    }
 
 
 def result_entry(part, gripper, grasps, piles, seeds, pile_outcomes, picks_outcomes, grasps_file):
@@ -71,8 +84,18 @@ def result_entry(part, gripper, grasps, piles, seeds, pile_outcomes, picks_outco
     entry = {"gripper": gripper.name, "status": grasps["status"], "error": _message(grasps["error"], part)}
     result = grasps["result"] or {}
     entry["grasps_file"] = grasps_file
-    for key in ("robust_grasps", "best_Q", "best_q", "funnel", "grid", "preparation", "wireframe", "coverage",
-                "resting_pickable", "resting_poses"):
+    for key in (
+        "robust_grasps",
+        "best_Q",
+        "best_q",
+        "funnel",
+        "grid",
+        "preparation",
+        "wireframe",
+        "coverage",
+        "resting_pickable",
+        "resting_poses",
+    ):
         entry[key] = result.get(key)
     entry["piles"] = None
     if seeds and grasps["status"] == "ok":
@@ -94,9 +117,17 @@ def part_entry(part, results, mesh):
     ok = [r for r in results if r["status"] == "ok"]
     best = max(ok, key=lambda r: r["pickability"], default=None)  # the first gripper on a tie
     status = "ok" if len(ok) == len(results) else ("failed" if not ok else "partly failed")
-    return {"name": part.name, "file": str(part.path), "unit": part.unit, "hash": part.hash, "status": status,
-            "pickability": best["pickability"] if best else None, "best_gripper": best["gripper"] if best else None,
-            "mesh": mesh, "results": results}
+    return {
+        "name": part.name,
+        "file": str(part.path),
+        "unit": part.unit,
+        "hash": part.hash,
+        "status": status,
+        "pickability": best["pickability"] if best else None,
+        "best_gripper": best["gripper"] if best else None,
+        "mesh": mesh,
+        "results": results,
+    }
 
 
 def catalog_document(parts, grippers, options, piles, code, entries):
@@ -110,16 +141,25 @@ def catalog_document(parts, grippers, options, piles, code, entries):
                 failures[kind] = failures.get(kind, 0) + 1
     results = sum(len(e["results"]) for e in entries)
     return {
-        "format": FORMAT, "version": VERSION, "code": code,
+        "format": FORMAT,
+        "version": VERSION,
+        "code": code,
         "parameters": {"generation": options, "piles": piles.to_json() if piles.count else None},
-        "grippers": [{"name": g.name, "file": str(g.path) if g.path else None, "gripper": g.gripper_name,
-                      "hash": g.hash} for g in grippers],
+        "grippers": [
+            {"name": g.name, "file": str(g.path) if g.path else None, "gripper": g.gripper_name, "hash": g.hash}
+            for g in grippers
+        ],
         "parts": sorted(entries, key=lambda e: e["name"]),
-        "summary": {"parts": len(entries), "grippers": len(grippers), "results": results,
-                    "ok": results - sum(failures.values()), "failed": sum(failures.values()),
-                    "failures": dict(sorted(failures.items())),
-                    "parts_ok": sum(e["status"] == "ok" for e in entries),
-                    "exit_status": exit_status(failures)},
+        "summary": {
+            "parts": len(entries),
+            "grippers": len(grippers),
+            "results": results,
+            "ok": results - sum(failures.values()),
+            "failed": sum(failures.values()),
+            "failures": dict(sorted(failures.items())),
+            "parts_ok": sum(e["status"] == "ok" for e in entries),
+            "exit_status": exit_status(failures),
+        },
     }
 
 
@@ -141,9 +181,12 @@ def _cell(result):
         message = result["error"]["message"]
         short = message if len(message) <= 90 else message[:87] + "..."
         return f"failed ({result['error']['kind']}): {_escape(short)}"
-    parts = [f"**{result['pickability']:.2f}**", f"{result['robust_grasps']} grasps",
-             f"{_percent((result['coverage'] or {}).get('covered_fraction'))} covered",
-             f"{_percent(result['resting_pickable'])} of rests"]
+    parts = [
+        f"**{result['pickability']:.2f}**",
+        f"{result['robust_grasps']} grasps",
+        f"{_percent((result['coverage'] or {}).get('covered_fraction'))} covered",
+        f"{_percent(result['resting_pickable'])} of rests",
+    ]
     piles = result["piles"]
     if piles:
         parts.append(f"piles {piles['valid']}/{piles['candidates']}" if piles["candidates"] else "piles -")
@@ -162,23 +205,34 @@ def markdown(document, thumbnails):
     options = document["parameters"]["generation"]
     summary = document["summary"]
     lines = ["# Part catalogue", ""]
-    lines.append(f"{summary['parts']} parts × {summary['grippers']} gripper{'s' if summary['grippers'] != 1 else ''} "
-                 f"({', '.join(grippers)}): {summary['ok']} of {summary['results']} results ok"
-                 + (f", {summary['failed']} failed" if summary["failed"] else "") + ". "
-                 f"Grasp sets at step {1000 * options['step']:g} mm, ε {1000 * options['epsilon']:g} mm, "
-                 f"μ {options['mu']:g}, {options['contact_model']} contacts, automatic wire-frame "
-                 f"({options['wireframe_method']}).")
+    lines.append(
+        f"{summary['parts']} parts × {summary['grippers']} gripper{'s' if summary['grippers'] != 1 else ''} "
+        f"({', '.join(grippers)}): {summary['ok']} of {summary['results']} results ok"
+        + (f", {summary['failed']} failed" if summary["failed"] else "")
+        + ". "
+        f"Grasp sets at step {1000 * options['step']:g} mm, ε {1000 * options['epsilon']:g} mm, "
+        f"μ {options['mu']:g}, {options['contact_model']} contacts, automatic wire-frame "
+        f"({options['wireframe_method']})."
+    )
     lines.append("")
     if piles:
-        rule = (f"the share of the candidates (the last {piles['candidates']} of {piles['parts']} parts dropped into "
-                f"the default bin, {piles['count']} simulated pile{'s' if piles['count'] != 1 else ''} per part) "
-                "that have a clear grasp (exact poses, clearance level 1)")
+        rule = (
+            f"the share of the candidates (the last {piles['candidates']} of {piles['parts']} parts dropped into "
+            f"the default bin, {piles['count']} simulated pile{'s' if piles['count'] != 1 else ''} per part) "
+            "that have a clear grasp (exact poses, clearance level 1)"
+        )
     else:
-        rule = ("the probability that the part comes to rest on a flat surface in a pose with a robust grasp from "
-                "above (its resting-pose table)")
-    lines += [f"Sorted by pickability (the best gripper's): {rule}. A cell: pickability, robust grasps, the share of "
-              "the surface within reach of a grasp, the share of resting poses with a grasp from above"
-              + (", valid candidates of the piles" if piles else "") + ".", ""]
+        rule = (
+            "the probability that the part comes to rest on a flat surface in a pose with a robust grasp from "
+            "above (its resting-pose table)"
+        )
+    lines += [
+        f"Sorted by pickability (the best gripper's): {rule}. A cell: pickability, robust grasps, the share of "
+        "the surface within reach of a grasp, the share of resting poses with a grasp from above"
+        + (", valid candidates of the piles" if piles else "")
+        + ".",
+        "",
+    ]
     lines.append("| | part | pickability | best gripper | " + " | ".join(grippers) + " |")
     lines.append("|---|---|---|---|" + "---|" * len(grippers))
     for entry in sorted(document["parts"], key=_ranking):
@@ -186,14 +240,18 @@ def markdown(document, thumbnails):
         image = f'<img src="{picture}" width="96" alt="{entry["name"]}">' if picture else ""
         score = "-" if entry["pickability"] is None else f"{entry['pickability']:.2f}"
         cells = {r["gripper"]: _cell(r) for r in entry["results"]}
-        lines.append(f"| {image} | {_escape(entry['name'])} | {score} | {entry['best_gripper'] or '-'} | "
-                     + " | ".join(cells.get(g, "") for g in grippers) + " |")
+        lines.append(
+            f"| {image} | {_escape(entry['name'])} | {score} | {entry['best_gripper'] or '-'} | "
+            + " | ".join(cells.get(g, "") for g in grippers)
+            + " |"
+        )
     failures = [(entry, r) for entry in document["parts"] for r in entry["results"] if r["status"] != "ok"]
     if failures:
         lines += ["", "## Failures", ""]
         for entry, r in failures:
-            lines.append(f"- **{entry['name']}** with {r['gripper']} ({r['error']['kind']}): "
-                         f"{_escape(r['error']['message'])}")
+            lines.append(
+                f"- **{entry['name']}** with {r['gripper']} ({r['error']['kind']}): {_escape(r['error']['message'])}"
+            )
     lines += ["", f"Exit status {summary['exit_status']}; every number is in catalog.json.", ""]
     return "\n".join(lines)
 
@@ -221,8 +279,16 @@ def draw_thumbnail(mesh, path):
     dpi = 64
     fig = Figure(figsize=(THUMBNAIL_PIXELS / dpi, THUMBNAIL_PIXELS / dpi), dpi=dpi)
     ax = fig.add_axes((0.03, 0.03, 0.94, 0.94))
-    ax.add_collection(PolyCollection(vertices[faces][:, :, [h, v]], closed=True, facecolors="0.72",
-                                     edgecolors="0.72", linewidths=0.2, antialiaseds=False))
+    ax.add_collection(
+        PolyCollection(
+            vertices[faces][:, :, [h, v]],
+            closed=True,
+            facecolors="0.72",
+            edgecolors="0.72",
+            linewidths=0.2,
+            antialiaseds=False,
+        )
+    )
     outline = _contour_edges(vertices, faces, axis)
     if len(outline):
         ax.add_collection(LineCollection(vertices[outline][:, :, [h, v]], colors="0.25", linewidths=0.6))
@@ -251,8 +317,9 @@ class TaskProgress:
 
     def __init__(self, label="catalog", stream=None, interactive=None, width=24, every=15.0):
         self.stream = stream if stream is not None else sys.stderr
-        self.interactive = (hasattr(self.stream, "isatty") and self.stream.isatty()) if interactive is None \
-            else interactive
+        self.interactive = (
+            (hasattr(self.stream, "isatty") and self.stream.isatty()) if interactive is None else interactive
+        )
         self.label, self.width, self.every = label, width, every
         self.start = time.monotonic()
         self._last = -math.inf
@@ -274,8 +341,11 @@ class TaskProgress:
             left = f"~{_duration((now - self.start) / ran * remaining)} left"
         else:
             left = "time left: estimating"
-        self.line = (f"{self.label}: [{bar}] {done}/{total} done, {failed} failed, {remaining} to go"
-                     + (f" ({running} running)" if running else "") + f", {left}")
+        self.line = (
+            f"{self.label}: [{bar}] {done}/{total} done, {failed} failed, {remaining} to go"
+            + (f" ({running} running)" if running else "")
+            + f", {left}"
+        )
         if self.interactive:
             self.stream.write("\r" + self.line + "\033[K")
             self._drawn = True

@@ -58,8 +58,10 @@ class TaskStore:
         record = json.loads(self._record(kind, key).read_text(encoding="utf-8"))
         data = self._payload(kind, key).read_bytes()
         if hashlib.sha256(data).hexdigest() != record["payload"]["sha256"]:
-            raise RuntimeError(f"{self._payload(kind, key)}: changed since it was written (delete it and its .json "
-                               "beside it to redo the task)")
+            raise RuntimeError(
+                f"{self._payload(kind, key)}: changed since it was written (delete it and its .json "
+                "beside it to redo the task)"
+            )
         return data
 
     def put(self, kind, key, outcome):
@@ -74,11 +76,19 @@ class TaskStore:
         if payload:
             with atomic_path(self._payload(kind, key)) as path:
                 path.write_bytes(payload)
-        record = {"format": FORMAT, "version": VERSION, "kind": kind, "key": key, "status": outcome["status"],
-                  "result": outcome["result"], "error": error, "warnings": outcome.get("warnings", []),
-                  "payload": {"sha256": hashlib.sha256(payload).hexdigest(), "size": len(payload)} if payload
-                  else None,
-                  "seconds": outcome.get("seconds"), "host": outcome.get("host")}
+        record = {
+            "format": FORMAT,
+            "version": VERSION,
+            "kind": kind,
+            "key": key,
+            "status": outcome["status"],
+            "result": outcome["result"],
+            "error": error,
+            "warnings": outcome.get("warnings", []),
+            "payload": {"sha256": hashlib.sha256(payload).hexdigest(), "size": len(payload)} if payload else None,
+            "seconds": outcome.get("seconds"),
+            "host": outcome.get("host"),
+        }
         write_text_atomic(self._record(kind, key), json.dumps(record, indent=1) + "\n")
         return True
 
@@ -93,8 +103,8 @@ def grasp_file_text(payload, name, path):
     if at < 0 or end < 0:
         raise RuntimeError("a kept grasp set file does not start as the core writes one")
     head = text[:at] + f' "part": {{\n  "name": {json.dumps(name, ensure_ascii=False)},\n'
-    middle = text[at + len(blank):end]
-    tail = f'  "path": {json.dumps(str(path), ensure_ascii=False)},\n' + text[end + len('  "path": "",\n'):]
+    middle = text[at + len(blank) : end]
+    tail = f'  "path": {json.dumps(str(path), ensure_ascii=False)},\n' + text[end + len('  "path": "",\n') :]
     return head + middle + tail
 
 
@@ -122,8 +132,12 @@ class Views:
             stat = target.stat()
         except OSError:
             return False
-        if entry and entry.get("source") == source and entry.get("size") == stat.st_size \
-                and entry.get("mtime_ns") == stat.st_mtime_ns:
+        if (
+            entry
+            and entry.get("source") == source
+            and entry.get("size") == stat.st_size
+            and entry.get("mtime_ns") == stat.st_mtime_ns
+        ):
             self.now[relative] = entry
             return True
         return False

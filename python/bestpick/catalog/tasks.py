@@ -38,6 +38,7 @@ PILE_CLEARANCE = 1
 
 # --- what decides the results -------------------------------------------------------------------------------------
 
+
 def _file_digest(path):
     digest = hashlib.sha256()
     with open(path, "rb") as f:
@@ -62,8 +63,7 @@ def code_version(kind):
     task's key; a worker reports its own, and the driver refuses a worker whose code differs from its own."""
     from bestpick import _core
 
-    version = {"bestpick": bestpick.__version__, "core": _file_digest(_core.__file__),
-               "tasks": _file_digest(__file__)}
+    version = {"bestpick": bestpick.__version__, "core": _file_digest(_core.__file__), "tasks": _file_digest(__file__)}
     if kind == "pile":
         from bestpick import sim
 
@@ -72,6 +72,7 @@ def code_version(kind):
 
 
 # --- running one task ---------------------------------------------------------------------------------------------
+
 
 class TaskFailure(Exception):
     """A task's failure that is a result (its kind: mesh, generation, no-grasps, pile)."""
@@ -116,13 +117,20 @@ def run_task(kind, spec, mesh, blob=None, threads=0):
         try:
             outcome["result"], outcome["payload"] = _KINDS[kind](spec, mesh, blob, Path(folder))
         except TaskFailure as e:
-            outcome.update(status="failed", result=e.result,
-                           error={"kind": e.kind, "message": _one_line(e).replace(folder, "")})
+            outcome.update(
+                status="failed", result=e.result, error={"kind": e.kind, "message": _one_line(e).replace(folder, "")}
+            )
         except Exception as e:  # noqa: BLE001 - a bug is recorded too, and the catalogue goes on
-            outcome.update(status="failed", error={"kind": "internal",
-                                                   "message": f"{type(e).__name__}: {_one_line(e)}"})
-    outcome.update(warnings=list(dict.fromkeys(warnings)), code=code_version(kind), host=socket.gethostname(),
-                   pid=os.getpid(), seconds=time.perf_counter() - start)
+            outcome.update(
+                status="failed", error={"kind": "internal", "message": f"{type(e).__name__}: {_one_line(e)}"}
+            )
+    outcome.update(
+        warnings=list(dict.fromkeys(warnings)),
+        code=code_version(kind),
+        host=socket.gethostname(),
+        pid=os.getpid(),
+        seconds=time.perf_counter() - start,
+    )
     return outcome
 
 
@@ -196,11 +204,17 @@ def _grasps(spec, mesh, blob, folder):
         "grid": {k: _plain(grasps.parameters[k]) for k in ("r_avg", "n_theta", "n_phi")},
         "preparation": _plain(analysis["preparation"]),
         "wireframe": _plain(analysis["wireframe"]),
-        "coverage": None if coverage is None else {
-            "covered_fraction": float(coverage["covered_fraction"]), "distance": float(coverage["distance"]),
-            "uncovered_regions": len(coverage["uncovered"])},
-        "resting_poses": [{key: _plain(pose[key]) for key in ("probability", "down", "height", "margin", "pickable",
-                                                              "best_Q")} for pose in analysis["resting_poses"]],
+        "coverage": None
+        if coverage is None
+        else {
+            "covered_fraction": float(coverage["covered_fraction"]),
+            "distance": float(coverage["distance"]),
+            "uncovered_regions": len(coverage["uncovered"]),
+        },
+        "resting_poses": [
+            {key: _plain(pose[key]) for key in ("probability", "down", "height", "margin", "pickable", "best_Q")}
+            for pose in analysis["resting_poses"]
+        ],
     }
     result["resting_pickable"] = float(sum(p["probability"] for p in result["resting_poses"] if p["pickable"] > 0))
     if not len(grasps):
@@ -216,15 +230,17 @@ def _grasps(spec, mesh, blob, folder):
 
 # CoACD stops the process on some meshes (a failed assertion is an abort, not an exception): it runs in a child
 # process, which caches the pieces where drop_pile then finds them.
-_DECOMPOSE = ("import sys\n"
-              "import numpy as np\n"
-              "import bestpick\n"
-              "from bestpick import sim\n"
-              "part = bestpick.Mesh(vertices=np.load(sys.argv[1]), faces=np.load(sys.argv[2]))\n"
-              "try:\n"
-              "    sim.convex_decomposition(part)\n"
-              "except bestpick.Error as e:\n"
-              "    sys.exit(' '.join(str(e).split()))\n")
+_DECOMPOSE = (
+    "import sys\n"
+    "import numpy as np\n"
+    "import bestpick\n"
+    "from bestpick import sim\n"
+    "part = bestpick.Mesh(vertices=np.load(sys.argv[1]), faces=np.load(sys.argv[2]))\n"
+    "try:\n"
+    "    sim.convex_decomposition(part)\n"
+    "except bestpick.Error as e:\n"
+    "    sys.exit(' '.join(str(e).split()))\n"
+)
 
 
 def _decompose_apart(solid, folder):
@@ -241,15 +257,19 @@ def _decompose_apart(solid, folder):
     vertices, faces = folder / "vertices.npy", folder / "faces.npy"
     np.save(vertices, np.asarray(solid.vertices))
     np.save(faces, np.asarray(solid.faces))
-    child = subprocess.run([sys.executable, "-c", _DECOMPOSE, str(vertices), str(faces)], capture_output=True,
-                           text=True)
+    child = subprocess.run(
+        [sys.executable, "-c", _DECOMPOSE, str(vertices), str(faces)], capture_output=True, text=True
+    )
     if child.returncode < 0:
         try:
             name = signal.Signals(-child.returncode).name
         except ValueError:
             name = f"signal {-child.returncode}"
-        raise TaskFailure("pile", f"{PART_TOKEN}: the convex decomposition (CoACD) of the part crashed ({name}): "
-                                  "its piles cannot be simulated")
+        raise TaskFailure(
+            "pile",
+            f"{PART_TOKEN}: the convex decomposition (CoACD) of the part crashed ({name}): "
+            "its piles cannot be simulated",
+        )
     if child.returncode != 0:
         lines = [line for line in child.stderr.splitlines() if line.strip()]
         raise TaskFailure("pile", f"{PART_TOKEN}: {lines[-1] if lines else 'the convex decomposition failed'}")
@@ -278,12 +298,14 @@ def _picks(spec, mesh, blob, folder):
     path.write_bytes(gzip.decompress(blob))
     grasps = bestpick.GraspSet.load(str(path))
     gripper = load_gripper_text(spec["gripper"])
-    pile = bestpick.PileModel.from_parts(bestpick.PartModel(solid), np.asarray(spec["poses"], dtype=np.float64),
-                                         bestpick.Bin())
+    pile = bestpick.PileModel.from_parts(
+        bestpick.PartModel(solid), np.asarray(spec["poses"], dtype=np.float64), bestpick.Bin()
+    )
     # The grasp set records the hash of the part as given; the pile's instances are its solid (the same part, or
     # its repair), hence no hash check.
-    picks = bestpick.plan_picks(grasps, pile, gripper, eta=None, clearance=[PILE_CLEARANCE],
-                                candidates=spec["candidates"], check_hashes=False)
+    picks = bestpick.plan_picks(
+        grasps, pile, gripper, eta=None, clearance=[PILE_CLEARANCE], candidates=spec["candidates"], check_hashes=False
+    )
     clear = [int(picks["clear_per_candidate"][c]) for c in spec["candidates"]]
     return {"clear": clear, "valid": int(sum(c > 0 for c in clear))}, None
 

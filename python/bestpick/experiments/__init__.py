@@ -40,8 +40,19 @@ import numpy as np
 import bestpick
 from bestpick._outputs import StagedOutputs, output_folder
 
-from .config import (FULL, GROUND, MU, MU_SENSITIVITY, PARTS, QUICK, STEREO_SEED_OFFSET, Context, Sizes,  # noqa: F401
-                     _prepare, mirror_twins)
+from .config import (
+    FULL,
+    GROUND,
+    MU,
+    MU_SENSITIVITY,
+    PARTS,
+    QUICK,
+    STEREO_SEED_OFFSET,
+    Context,
+    Sizes,  # noqa: F401
+    _prepare,
+    mirror_twins,
+)
 from .figures import _pyplot
 from .grasps import run_grasps
 from .paper import PAPER, paper_table_4_7  # noqa: F401
@@ -51,18 +62,45 @@ from .sim_piles import run_sim_piles
 from .stats import betainc, format_p, gamma_pdf, gamma_sigma, paired_t_test, student_t_two_sided  # noqa: F401
 from .stereo_piles import check_observations, run_stereo_piles, stereo_summary  # noqa: F401
 
-__all__ = ["FULL", "GROUND", "MU", "MU_SENSITIVITY", "PAPER", "PARTS", "QUICK", "STEREO_SEED_OFFSET", "Sizes",
-           "betainc", "check_observations", "default_workers", "dropped_piles", "format_p", "gamma_pdf",
-           "gamma_sigma", "mirror_twins", "paired_t_test", "paper_table_4_7", "pile_cache_dir", "register", "run",
-           "run_grasps", "run_sim_piles", "run_stereo_piles", "simulate_piles", "simulated_pile", "stereo_summary",
-           "student_t_two_sided"]
+__all__ = [
+    "FULL",
+    "GROUND",
+    "MU",
+    "MU_SENSITIVITY",
+    "PAPER",
+    "PARTS",
+    "QUICK",
+    "STEREO_SEED_OFFSET",
+    "Sizes",
+    "betainc",
+    "check_observations",
+    "default_workers",
+    "dropped_piles",
+    "format_p",
+    "gamma_pdf",
+    "gamma_sigma",
+    "mirror_twins",
+    "paired_t_test",
+    "paper_table_4_7",
+    "pile_cache_dir",
+    "register",
+    "run",
+    "run_grasps",
+    "run_sim_piles",
+    "run_stereo_piles",
+    "simulate_piles",
+    "simulated_pile",
+    "stereo_summary",
+    "student_t_two_sided",
+]
 
 
 def _git_commit():
     try:
         root = Path(__file__).resolve().parents[2]
-        out = subprocess.run(["git", "-C", str(root), "rev-parse", "--short", "HEAD"], capture_output=True,
-                             text=True, timeout=5)
+        out = subprocess.run(
+            ["git", "-C", str(root), "rev-parse", "--short", "HEAD"], capture_output=True, text=True, timeout=5
+        )
         return out.stdout.strip() or None if out.returncode == 0 else None
     except (OSError, subprocess.SubprocessError):
         return None
@@ -89,25 +127,45 @@ def load_previous(path):
         raise bestpick.InputError(f"--previous {path}: no such file") from None
     except (OSError, UnicodeDecodeError, ValueError) as e:
         raise bestpick.InputError(f"--previous {path}: expected an earlier run's summary.json ({e})") from None
-    if not isinstance(previous, dict) or not isinstance(previous.get("run"), dict) or not any(
-            isinstance(previous.get(k), dict) for k in ("grasps", "sim_piles", "stereo_piles")):
-        raise bestpick.InputError(f"--previous {path}: expected an earlier run's summary.json (with 'run' and at "
-                                  "least one of 'grasps', 'sim_piles', 'stereo_piles')")
+    if (
+        not isinstance(previous, dict)
+        or not isinstance(previous.get("run"), dict)
+        or not any(isinstance(previous.get(k), dict) for k in ("grasps", "sim_piles", "stereo_piles"))
+    ):
+        raise bestpick.InputError(
+            f"--previous {path}: expected an earlier run's summary.json (with 'run' and at "
+            "least one of 'grasps', 'sim_piles', 'stereo_piles')"
+        )
     return previous
 
 
-def run(which, output, quick=False, seed=1, sizes=None, cache_dir=None, log=None, command=None, workers=None,
-        cluster=False, address=None, engine=None, previous=None, progress=None):
+def run(
+    which,
+    output,
+    quick=False,
+    seed=1,
+    sizes=None,
+    cache_dir=None,
+    log=None,
+    command=None,
+    workers=None,
+    cluster=False,
+    address=None,
+    engine=None,
+    previous=None,
+    progress=None,
+):
     """Runs `which` ("all", "grasps", "sim-piles" or "stereo-piles") and writes REPORT.md, summary.json and the
     PNG figures into the folder `output`, all at the end (a failed run writes nothing). `sizes` overrides the
     sizes (:data:`FULL`, or :data:`QUICK` with `quick`); `workers` is the number of processes the piles are dropped
     in (default one per core). With `cluster` the piles are Ray tasks instead, one per pile, and so are the sweeps
     (the μ funnel's grasp sets, the planning on every simulated and stereo pile: :mod:`.sweeps`), on a local Ray
     instance or on the cluster at `address` (``ray://HEAD:10001``, ``HEAD:6379`` or ``auto``), or on `engine` (a
-    :class:`bestpick.catalog.RayEngine`, left running); the piles and every number but the timings are the same. `previous`, the
-    path of an earlier run's summary.json, adds a section on what changed since it to the report. `progress`, a
-    handler like that of :func:`bestpick.set_progress_handler` (the CLI's bar), is told of the run's parts and of
-    each part's piles (default: a bar of the run's own on stderr). Returns the summary (what summary.json holds)."""
+    :class:`bestpick.catalog.RayEngine`, left running); the piles and every number but the timings are the same.
+    `previous`, the path of an earlier run's summary.json, adds a section on what changed since it to the report.
+    `progress`, a handler like that of :func:`bestpick.set_progress_handler` (the CLI's bar), is told of the run's
+    parts and of each part's piles (default: a bar of the run's own on stderr). Returns the summary (what
+    summary.json holds)."""
     if which not in ("all",) + PARTS:
         raise bestpick.InputError(f"experiment: expected one of all, {', '.join(PARTS)}; got {which!r}")
     if isinstance(seed, bool) or not isinstance(seed, (int, np.integer)) or seed < 0:
@@ -148,32 +206,64 @@ def run(which, output, quick=False, seed=1, sizes=None, cache_dir=None, log=None
         sim._import_coacd()
     output_folder(out)
     try:
-        return _run(which, out, quick, seed, sizes, cache_dir, log, command, workers, engine,
-                    "ray" + (f" at {address}" if address else "") if engine is not None else None, previous,
-                    progress)
+        return _run(
+            which,
+            out,
+            quick,
+            seed,
+            sizes,
+            cache_dir,
+            log,
+            command,
+            workers,
+            engine,
+            "ray" + (f" at {address}" if address else "") if engine is not None else None,
+            previous,
+            progress,
+        )
     finally:
         if own_engine:
             engine.close()
 
 
-def _run(which, out, quick, seed, sizes, cache_dir, log, command, workers, engine, cluster, previous=None,
-         progress=None):
+def _run(
+    which, out, quick, seed, sizes, cache_dir, log, command, workers, engine, cluster, previous=None, progress=None
+):
     started = time.gmtime()
     start = time.perf_counter()
     with StagedOutputs() as outputs:
-        ctx = Context(sizes=sizes, seed=int(seed), output=out, outputs=outputs, cache_dir=cache_dir, log=log,
-                      workers=int(workers), engine=engine, progress_handler=progress)
+        ctx = Context(
+            sizes=sizes,
+            seed=int(seed),
+            output=out,
+            outputs=outputs,
+            cache_dir=cache_dir,
+            log=log,
+            workers=int(workers),
+            engine=engine,
+            progress_handler=progress,
+        )
         parts = PARTS if which == "all" else (which,)
         stages = ctx.progress(f"experiment {which}")  # the grasp sets, then each part
         stages(0, len(parts) + 1)
         _prepare(ctx)
         stages(1, len(parts) + 1)
-        summary = {"run": {"command": command or f"bestpick experiment {which}", "which": which,
-                           "quick": bool(quick), "seed": int(seed), "sizes": asdict(sizes),
-                           "versions": _versions(), "commit": _git_commit(),
-                           "threads": bestpick.get_num_threads(), "workers": int(workers), "cluster": cluster,
-                           "mu": ctx.mu,
-                           "started": time.strftime("%Y-%m-%d %H:%M", started)}}
+        summary = {
+            "run": {
+                "command": command or f"bestpick experiment {which}",
+                "which": which,
+                "quick": bool(quick),
+                "seed": int(seed),
+                "sizes": asdict(sizes),
+                "versions": _versions(),
+                "commit": _git_commit(),
+                "threads": bestpick.get_num_threads(),
+                "workers": int(workers),
+                "cluster": cluster,
+                "mu": ctx.mu,
+                "started": time.strftime("%Y-%m-%d %H:%M", started),
+            }
+        }
         runners = {"grasps": run_grasps, "sim-piles": run_sim_piles, "stereo-piles": run_stereo_piles}
         for i, part in enumerate(parts):
             summary[part.replace("-", "_")] = runners[part](ctx)
@@ -181,11 +271,14 @@ def _run(which, out, quick, seed, sizes, cache_dir, log, command, workers, engin
         summary["failures"] = ctx.failures
         summary["run"]["seconds"] = time.perf_counter() - start
         summary["figures"] = list(ctx.figures)
-        outputs.path(out / "summary.json").write_text(json.dumps(summary, indent=1, default=_json_default) + "\n",
-                                                      encoding="utf-8")
+        outputs.path(out / "summary.json").write_text(
+            json.dumps(summary, indent=1, default=_json_default) + "\n", encoding="utf-8"
+        )
         outputs.path(out / "REPORT.md").write_text(_report(summary, previous), encoding="utf-8")
-    log(f"wrote {out / 'REPORT.md'}, {out / 'summary.json'} and {len(ctx.figures)} figures "
-        f"in {summary['run']['seconds'] / 60:.1f} min")
+    log(
+        f"wrote {out / 'REPORT.md'}, {out / 'summary.json'} and {len(ctx.figures)} figures "
+        f"in {summary['run']['seconds'] / 60:.1f} min"
+    )
     return summary
 
 
@@ -208,10 +301,21 @@ def cmd_experiment(args):
         overrides["stereo_piles"] = args.stereo_piles
     if overrides:
         sizes = replace(sizes, **overrides)
-    run(args.which, args.output, quick=args.quick, seed=args.seed, sizes=sizes, cache_dir=args.cache,
-        log=print, command="bestpick " + " ".join(getattr(args, "argv", []) or ["experiment", args.which]),
-        workers=args.workers, cluster=args.cluster, address=args.address, previous=args.previous,
-        progress=getattr(args, "progress", None))
+    run(
+        args.which,
+        args.output,
+        quick=args.quick,
+        seed=args.seed,
+        sizes=sizes,
+        cache_dir=args.cache,
+        log=print,
+        command="bestpick " + " ".join(getattr(args, "argv", []) or ["experiment", args.which]),
+        workers=args.workers,
+        cluster=args.cluster,
+        address=args.address,
+        previous=args.previous,
+        progress=getattr(args, "progress", None),
+    )
     return 0
 
 
@@ -223,23 +327,39 @@ def register(subparsers):
     p.add_argument("which", choices=("all",) + PARTS, help="all, or one part: grasps, sim-piles, stereo-piles")
     p.add_argument("-o", "--output", required=True, help="folder for REPORT.md, summary.json and the figures")
     p.add_argument("--quick", action="store_true", help="the test suite's small sizes instead of the paper's")
-    p.add_argument("--seed", type=_integer(0, 2**32 - 1), default=1,
-                   help=f"first seed of the piles, 0..{2**32 - 1} (default 1)")
-    p.add_argument("--sim-piles", type=_integer(1, 10000), default=None,
-                   help="number of simulated piles, 1..10000 (default 100)")
-    p.add_argument("--stereo-piles", type=_integer(1, 10000), default=None,
-                   help="number of stereo piles, 1..10000 (default 30)")
+    p.add_argument(
+        "--seed", type=_integer(0, 2**32 - 1), default=1, help=f"first seed of the piles, 0..{2**32 - 1} (default 1)"
+    )
+    p.add_argument(
+        "--sim-piles", type=_integer(1, 10000), default=None, help="number of simulated piles, 1..10000 (default 100)"
+    )
+    p.add_argument(
+        "--stereo-piles", type=_integer(1, 10000), default=None, help="number of stereo piles, 1..10000 (default 30)"
+    )
     p.add_argument("--cache", default=None, help="cache folder of dropped piles (default ~/.cache/bestpick/piles)")
-    p.add_argument("--workers", type=_integer(1, 1024), default=None,
-                   help="processes the piles are dropped in, 1..1024 (default: one per core); the piles do not "
-                        "depend on it")
-    p.add_argument("--previous", default=None, metavar="SUMMARY",
-                   help="an earlier run's summary.json: the report gets a section on what changed since it")
-    p.add_argument("--cluster", action="store_true",
-                   help="run the piles' simulations and the sweeps (the mu funnel's grasp sets, the planning on "
-                        "every pile) as Ray tasks on a local Ray instance (bestpick[cluster]), instead of --workers "
-                        "processes and this process; the results do not depend on it")
-    p.add_argument("--address", metavar="ADDR",
-                   help="with --cluster (implied): the Ray cluster at ray://HEAD:10001, HEAD:6379 or auto")
+    p.add_argument(
+        "--workers",
+        type=_integer(1, 1024),
+        default=None,
+        help="processes the piles are dropped in, 1..1024 (default: one per core); the piles do not depend on it",
+    )
+    p.add_argument(
+        "--previous",
+        default=None,
+        metavar="SUMMARY",
+        help="an earlier run's summary.json: the report gets a section on what changed since it",
+    )
+    p.add_argument(
+        "--cluster",
+        action="store_true",
+        help="run the piles' simulations and the sweeps (the mu funnel's grasp sets, the planning on "
+        "every pile) as Ray tasks on a local Ray instance (bestpick[cluster]), instead of --workers "
+        "processes and this process; the results do not depend on it",
+    )
+    p.add_argument(
+        "--address",
+        metavar="ADDR",
+        help="with --cluster (implied): the Ray cluster at ray://HEAD:10001, HEAD:6379 or auto",
+    )
     p.set_defaults(run=cmd_experiment)
     return p

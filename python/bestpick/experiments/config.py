@@ -26,8 +26,8 @@ PARTS = ("grasps", "sim-piles", "stereo-piles")
 #: (:data:`MU_SENSITIVITY`): μ is the most influential parameter of the offline stage.
 MU = 1.0
 
-#: The μ values of the funnel's sensitivity table (Table 4.2 at each): GraspIt!'s metal-metal 0.2 and wood-metal 0.3, the
-#: DESIGN default 0.5, rubber-metal 1.0.
+#: The μ values of the funnel's sensitivity table (Table 4.2 at each): GraspIt!'s metal-metal 0.2 and wood-metal
+#: 0.3, the DESIGN default 0.5, rubber-metal 1.0.
 MU_SENSITIVITY = (0.2, 0.3, 0.5, 1.0)
 
 #: The ground plane of Section 4.2.1 ("we checked for collisions with the ground plane and all other parts in the
@@ -54,15 +54,27 @@ class Sizes:
     eta: int = 120
     clearance: tuple = (1, 2, 3)
     #: Pose-estimation noise (sigma translation [m] per axis, sigma rotation [rad] per rotation-vector component).
-    noise: tuple = ((0.0, 0.0), (0.001, math.radians(1)), (0.002, math.radians(2)), (0.004, math.radians(4)),
-                    (0.008, math.radians(8)))
+    noise: tuple = (
+        (0.0, 0.0),
+        (0.001, math.radians(1)),
+        (0.002, math.radians(2)),
+        (0.004, math.radians(4)),
+        (0.008, math.radians(8)),
+    )
 
 
 FULL = Sizes()
 
 
-QUICK = Sizes(sim_piles=2, sim_parts=8, sim_candidates=5, stereo_piles=2, stereo_parts=6, stereo_candidates=3,
-              noise=((0.0, 0.0), (0.002, math.radians(2))))
+QUICK = Sizes(
+    sim_piles=2,
+    sim_parts=8,
+    sim_candidates=5,
+    stereo_piles=2,
+    stereo_parts=6,
+    stereo_candidates=3,
+    noise=((0.0, 0.0), (0.002, math.radians(2))),
+)
 
 
 #: Seeds: simulated pile k is dropped with seed + k, stereo pile k with seed + STEREO_SEED_OFFSET + k (the next
@@ -74,20 +86,20 @@ STEREO_SEED_OFFSET = 10000
 class Context:
     sizes: Sizes
     seed: int
-    output: Path                   # the folder of REPORT.md, summary.json and the figures
-    outputs: object                # their StagedOutputs: renamed into the folder together at the end
+    output: Path  # the folder of REPORT.md, summary.json and the figures
+    outputs: object  # their StagedOutputs: renamed into the folder together at the end
     cache_dir: object
     log: object
-    workers: int = 1               # processes the piles are dropped in
-    engine: object = None          # or the Ray engine they are dropped on (--cluster)
+    workers: int = 1  # processes the piles are dropped in
+    engine: object = None  # or the Ray engine they are dropped on (--cluster)
     part_path: Path = None
     part: object = None
     part_model: object = None
     wireframe: object = None
     gripper: object = None
     bin: object = None
-    grasps: object = None          # {G_FULL}
-    nominal: object = None         # {N}, evaluated with {G_FULL}'s normalisation (not robust: Q = -1)
+    grasps: object = None  # {G_FULL}
+    nominal: object = None  # {N}, evaluated with {G_FULL}'s normalisation (not robust: Q = -1)
     mu: float = MU
     memo: dict = field(default_factory=dict)  # what the sweeps derive from the context once (sweeps.py)
     generation_seconds: float = 0.0
@@ -130,15 +142,17 @@ def prepare_sets(ctx):
     ctx.grasps = generate_at(ctx, ctx.mu)
     ctx.generation_seconds = time.perf_counter() - start
     names, poses = bestpick.load_grasp_poses(str(bestpick.data_path("conrod/nominal.json")))
-    ctx.nominal = bestpick.evaluate_grasps(part=ctx.part, gripper=ctx.gripper, poses=poses, names=names,
-                                           reference=ctx.grasps)
+    ctx.nominal = bestpick.evaluate_grasps(
+        part=ctx.part, gripper=ctx.gripper, poses=poses, names=names, reference=ctx.grasps
+    )
 
 
 def generate_at(ctx, mu):
     """{G_FULL} of the context's part, wire-frame and gripper at the paper's parameters (Table 4.1) and friction
     coefficient `mu`."""
-    return bestpick.generate_grasps(part=ctx.part, wireframe=ctx.wireframe, gripper=ctx.gripper, step=0.003,
-                                    epsilon=0.003, gamma=2.0, mu=float(mu))
+    return bestpick.generate_grasps(
+        part=ctx.part, wireframe=ctx.wireframe, gripper=ctx.gripper, step=0.003, epsilon=0.003, gamma=2.0, mu=float(mu)
+    )
 
 
 def mirror_twins(ctx, grasp_set):
@@ -151,5 +165,10 @@ def mirror_twins(ctx, grasp_set):
     like {N} (feasibility, q, the pose stencil's robustness, {G_FULL}'s normalisation)."""
     flip = np.diag([1.0, -1.0, -1.0, 1.0])
     poses = [np.asarray(pose) @ flip for pose in np.asarray(grasp_set.poses)]
-    return bestpick.evaluate_grasps(part=ctx.part, gripper=ctx.gripper, poses=poses,
-                                    names=[f"mirror {i}" for i in range(len(poses))], reference=ctx.grasps)
+    return bestpick.evaluate_grasps(
+        part=ctx.part,
+        gripper=ctx.gripper,
+        poses=poses,
+        names=[f"mirror {i}" for i in range(len(poses))],
+        reference=ctx.grasps,
+    )

@@ -8,7 +8,6 @@ from .paper import PAPER, paper_table_4_7
 from .stats import gamma_pdf
 
 
-
 def _finish(plt, fig, path, dpi):
     """Lays the figure out, writes it atomically and closes it, also when writing fails."""
     from bestpick.plots import _save_atomic
@@ -18,6 +17,7 @@ def _finish(plt, fig, path, dpi):
         _save_atomic(fig, Path(path), dpi)
     finally:
         plt.close(fig)
+
 
 def _pyplot():
     import matplotlib
@@ -63,8 +63,16 @@ def _plot_sim_pile(ctx, poses, row, candidates, path, walls=True):
             if k in clear:
                 centre = w.mean(axis=0)
                 label = str(rank[k]) if k in rank else "-"
-                ax.text(centre[0], centre[1], label, ha="center", va="center", fontsize=8, fontweight="bold",
-                        color="white" if k in rank else "black")
+                ax.text(
+                    centre[0],
+                    centre[1],
+                    label,
+                    ha="center",
+                    va="center",
+                    fontsize=8,
+                    fontweight="bold",
+                    color="white" if k in rank else "black",
+                )
         if walls:
             ax.plot([-hx, hx, hx, -hx, -hx], [-hy, -hy, hy, hy, -hy], color="black", linewidth=1)
         ax.set_xlim(-hx - 0.01, hx + 0.01)
@@ -72,10 +80,16 @@ def _plot_sim_pile(ctx, poses, row, candidates, path, walls=True):
         ax.set_aspect("equal")
         ax.set_xticks([])
         ax.set_yticks([])
-        ax.set_title(f"{{{name}}}: {len(valid)} of {len(candidates)} candidates valid (1 = most clear grasps)",
-                     fontsize=9, loc="left")
-    fig.suptitle(f"simulated pile (seed {row['seed']}) from above: light grey = other parts, grey = candidates "
-                 "without a clear grasp", fontsize=9)
+        ax.set_title(
+            f"{{{name}}}: {len(valid)} of {len(candidates)} candidates valid (1 = most clear grasps)",
+            fontsize=9,
+            loc="left",
+        )
+    fig.suptitle(
+        f"simulated pile (seed {row['seed']}) from above: light grey = other parts, grey = candidates "
+        "without a clear grasp",
+        fontsize=9,
+    )
     _finish(plt, fig, path, 90)
 
 
@@ -85,11 +99,17 @@ def _plot_fig4_4(summary, piles, levels, path):
     plt = _pyplot()
     fig, axes = plt.subplots(1, 2, figsize=(10, 4), sharey=False)
     x = np.arange(len(levels))
-    ours = ([summary[str(L)]["mean_N"] for L in levels], [summary[str(L)]["mean_G"] for L in levels],
-            [summary[str(L)]["sigma_gamma_N"] for L in levels], [summary[str(L)]["sigma_gamma_G"] for L in levels])
+    ours = (
+        [summary[str(L)]["mean_N"] for L in levels],
+        [summary[str(L)]["mean_G"] for L in levels],
+        [summary[str(L)]["sigma_gamma_N"] for L in levels],
+        [summary[str(L)]["sigma_gamma_G"] for L in levels],
+    )
     paper = tuple([PAPER["table_4_8"][L][j] for L in levels] for j in range(4))
-    for ax, (mn, mg, sn, sg), title in ((axes[0], ours, f"bestpick ({len(piles)} simulated stereo piles)"),
-                                        (axes[1], paper, "the paper (30 real piles, Table 4.8)")):
+    for ax, (mn, mg, sn, sg), title in (
+        (axes[0], ours, f"bestpick ({len(piles)} simulated stereo piles)"),
+        (axes[1], paper, "the paper (30 real piles, Table 4.8)"),
+    ):
         ax.bar(x - 0.18, mn, 0.36, yerr=sn, capsize=4, label="{N} nominal", color="#999999")
         ax.bar(x + 0.18, mg, 0.36, yerr=sg, capsize=4, label="{G} generated", color="#1f77b4")
         ax.set_xticks(x)
@@ -107,8 +127,11 @@ def _plot_figB_1(summary, piles, levels, path):
     ours."""
     plt = _pyplot()
     paper = paper_table_4_7()
-    rows = [(name, source, data) for name in ("N", "G")
-            for source, data in (("paper, Table 4.7", paper), ("bestpick", piles))]
+    rows = [
+        (name, source, data)
+        for name in ("N", "G")
+        for source, data in (("paper, Table 4.7", paper), ("bestpick", piles))
+    ]
     fig, axes = plt.subplots(len(rows), len(levels), figsize=(3.4 * len(levels), 2.5 * len(rows)), squeeze=False)
     for row, (name, source, data) in enumerate(rows):
         for col, L in enumerate(levels):
@@ -123,8 +146,13 @@ def _plot_figB_1(summary, piles, levels, path):
             ax.hist(values, bins=edges, color=colour, edgecolor="white")
             mean = values.mean()
             y = np.linspace(0, top, 200)
-            ax.plot(y, gamma_pdf(y, mean) * len(values) * (edges[1] - edges[0]), color="black", linewidth=1,
-                    label=f"gamma α=2, mean {mean:.1f}")
+            ax.plot(
+                y,
+                gamma_pdf(y, mean) * len(values) * (edges[1] - edges[0]),
+                color="black",
+                linewidth=1,
+                label=f"gamma α=2, mean {mean:.1f}",
+            )
             ax.set_title(f"{source}: {{{name}}}, level {L}", fontsize=8)
             ax.set_xlabel("clear picks", fontsize=8)
             ax.set_ylabel("piles", fontsize=8)
@@ -140,7 +168,7 @@ def _plot_noise(noise, levels, path):
         for L in levels:
             clear = [e[name][str(L)]["mean_clear"] for e in noise]
             hit = [e[name][str(L)]["mean_hit"] for e in noise]
-            line, = ax.plot(x, clear, marker="o", label=f"level {L}: planned clear")
+            (line,) = ax.plot(x, clear, marker="o", label=f"level {L}: planned clear")
             ax.plot(x, hit, marker="x", linestyle="--", color=line.get_color(), label=f"level {L}: hit in truth")
         ax.set_xlabel("pose noise σ per axis: translation [mm], rotation [°]")
         ax.set_ylabel("picks per pile (mean)")

@@ -16,9 +16,14 @@ def _funnel(g):
 
 def _row(mu, grasp_set):
     f, pct = _funnel(grasp_set)
-    return {"mu": mu, "funnel": f, "percent": pct, "stable_of_feasible": 100.0 * f["stable"] / max(f["feasible"], 1),
-            "best_Q": float(grasp_set.Q[0]) if len(grasp_set) else None,
-            "best_q": float(np.max(grasp_set.q)) if len(grasp_set) else None}
+    return {
+        "mu": mu,
+        "funnel": f,
+        "percent": pct,
+        "stable_of_feasible": 100.0 * f["stable"] / max(f["feasible"], 1),
+        "best_Q": float(grasp_set.Q[0]) if len(grasp_set) else None,
+        "best_q": float(np.max(grasp_set.q)) if len(grasp_set) else None,
+    }
 
 
 def _sensitivity_row(ctx, mu):
@@ -35,18 +40,31 @@ def nominal_rows(nominal, generated=None):
     grasp rated by the generator where the pose is a grid sample of the set."""
     poses = np.asarray(generated.poses) if generated is not None and len(generated) else None
     rows = []
-    for i, (name, feasible, robust, q, r, Q) in enumerate(zip(nominal.names, nominal.feasible, nominal.robust,
-                                                              nominal.q, nominal.r, nominal.Q)):
-        row = {"name": str(name), "feasible": bool(feasible), "stable": bool(feasible and q > 0),
-               "robust": bool(robust), "q": float(q), "r": float(r), "Q": float(Q)}
+    for i, (name, feasible, robust, q, r, Q) in enumerate(
+        zip(nominal.names, nominal.feasible, nominal.robust, nominal.q, nominal.r, nominal.Q)
+    ):
+        row = {
+            "name": str(name),
+            "feasible": bool(feasible),
+            "stable": bool(feasible and q > 0),
+            "robust": bool(robust),
+            "q": float(q),
+            "r": float(r),
+            "Q": float(Q),
+        }
         if poses is not None:
             pose = np.asarray(nominal.poses)[i]
             offsets = np.linalg.norm(poses[:, :3, 3] - pose[:3, 3], axis=1)
             cosines = (np.einsum("nij,ij->n", poses[:, :3, :3], pose[:3, :3]) - 1) / 2
             angles = np.degrees(np.arccos(np.clip(cosines, -1.0, 1.0)))
             j = int(np.argmin(offsets + 1e-3 * angles))  # a millimetre weighs as much as a degree
-            row["generated"] = {"offset_m": float(offsets[j]), "angle_deg": float(angles[j]),
-                                "q": float(generated.q[j]), "r": float(generated.r[j]), "Q": float(generated.Q[j])}
+            row["generated"] = {
+                "offset_m": float(offsets[j]),
+                "angle_deg": float(angles[j]),
+                "q": float(generated.q[j]),
+                "r": float(generated.r[j]),
+                "Q": float(generated.Q[j]),
+            }
         rows.append(row)
     return rows
 
@@ -76,8 +94,11 @@ def run_grasps(ctx):
         "best_q": float(np.max(g.q)) if len(g) else None,
         "seconds": ctx.generation_seconds,
         "threads": bestpick.get_num_threads(),
-        "parameters": {k: params[k] for k in ("step", "epsilon", "gamma", "mu", "cone_edges", "r_avg", "n_theta",
-                                               "n_phi") if k in params},
+        "parameters": {
+            k: params[k]
+            for k in ("step", "epsilon", "gamma", "mu", "cone_edges", "r_avg", "n_theta", "n_phi")
+            if k in params
+        },
         "wireframe_segments": len(ctx.wireframe),
         "part": {"triangles": ctx.part.num_faces, "extents_mm": [1000.0 * e for e in np.asarray(ctx.part.extents)]},
         "mu_sensitivity": sensitivity,
@@ -92,10 +113,18 @@ def run_grasps(ctx):
             "best_Q": float(max(rated)) if rated else -1.0,
         },
     }
-    show_grasps(g, ctx.part, wireframe=ctx.wireframe, output=str(ctx.figure("fig4_1_grasps.png")), dpi=80,
-                progress=ctx.progress_handler)
-    ctx.log(f"grasps: {funnel['samples']} samples, {funnel['feasible']} feasible, {funnel['stable']} stable, "
-            f"{funnel['robust']} robust ({percent['robust']:.1f} %) at mu {ctx.mu:g} in {ctx.generation_seconds:.1f} s; "
-            f"best Q {out['best_Q']:.4f}; mu sensitivity: " + ", ".join(
-                f"{s['mu']:g}: {s['percent']['robust']:.1f} % robust" for s in sensitivity))
+    show_grasps(
+        g,
+        ctx.part,
+        wireframe=ctx.wireframe,
+        output=str(ctx.figure("fig4_1_grasps.png")),
+        dpi=80,
+        progress=ctx.progress_handler,
+    )
+    ctx.log(
+        f"grasps: {funnel['samples']} samples, {funnel['feasible']} feasible, {funnel['stable']} stable, "
+        f"{funnel['robust']} robust ({percent['robust']:.1f} %) at mu {ctx.mu:g} in {ctx.generation_seconds:.1f} s; "
+        f"best Q {out['best_Q']:.4f}; mu sensitivity: "
+        + ", ".join(f"{s['mu']:g}: {s['percent']['robust']:.1f} % robust" for s in sensitivity)
+    )
     return out

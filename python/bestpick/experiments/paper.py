@@ -1,15 +1,25 @@
 """The paper's figures (Chapter 4), for the side-by-side tables, and its Table 4.7 as data."""
 
-
 #: The paper's figures, for the side-by-side tables.
 PAPER = {
-    "table_4_2": {"samples": 26650, "feasible": 20501, "stable": 17367, "robust": 5011,
-                  "feasible_pct": 76.9, "stable_pct": 65.2, "robust_pct": 18.8, "best_Q": 0.079},
+    "table_4_2": {
+        "samples": 26650,
+        "feasible": 20501,
+        "stable": 17367,
+        "robust": 5011,
+        "feasible_pct": 76.9,
+        "stable_pct": 65.2,
+        "robust_pct": 18.8,
+        "best_Q": 0.079,
+    },
     "table_4_3": {"piles": 100, "parts": 25, "candidates": 15, "top_fraction": 0.10, "grasps": 428},
     "table_4_4": {"valid_G": 8, "valid_N": 5, "p": 7.55e-25},
     "table_4_5": {"piles": 30, "parts": 13, "candidates": 3, "eta": 120, "levels": 3},
     "table_4_8": {  # level: (mean N, mean G, sigma N, sigma G, % of piles where G found more)
-        1: (6.1, 56.1, 4.3, 39.7, 97), 2: (3.4, 28.0, 2.4, 19.8, 90), 3: (1.3, 9.8, 0.9, 7.0, 83)},
+        1: (6.1, 56.1, 4.3, 39.7, 97),
+        2: (3.4, 28.0, 2.4, 19.8, 90),
+        3: (1.3, 9.8, 0.9, 7.0, 83),
+    },
     "cycle_time": "on the order of minutes",
 }
 
@@ -38,6 +48,12 @@ def paper_table_4_7():
     for counts, qs in zip(_T47_COUNTS.replace("\n", "").split("|"), _T47_Q.replace("\n", "").split("|")):
         c = [int(v) for v in counts.split()]
         q = [None if v == "-" else -1.0 if v == "x" else float(v) for v in qs.split()]
-        piles.append({"levels": {str(L): {"N": [c[2 * (L - 1)], q[2 * (L - 1)]], "G": [c[2 * L - 1], q[2 * L - 1]]}
-                                 for L in (1, 2, 3)}})
+        piles.append(
+            {
+                "levels": {
+                    str(L): {"N": [c[2 * (L - 1)], q[2 * (L - 1)]], "G": [c[2 * L - 1], q[2 * L - 1]]}
+                    for L in (1, 2, 3)
+                }
+            }
+        )
     return piles

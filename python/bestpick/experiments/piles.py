@@ -36,10 +36,19 @@ def _pile_key(mesh, n, seed, bin, drop_area=None):
         except metadata.PackageNotFoundError:
             versions[name] = None
     what = {
-        "mesh": bestpick.content_hash(mesh), "n": int(n), "seed": int(seed),
-        "bin": [bin.inner_x, bin.inner_y, bin.wall_height, bin.wall_thickness, bin.floor_thickness,
-                np.asarray(bin.world_from_bin).round(12).tolist()],
-        "sim": hashlib.sha256(Path(sim.__file__).read_bytes()).hexdigest(), "versions": versions,
+        "mesh": bestpick.content_hash(mesh),
+        "n": int(n),
+        "seed": int(seed),
+        "bin": [
+            bin.inner_x,
+            bin.inner_y,
+            bin.wall_height,
+            bin.wall_thickness,
+            bin.floor_thickness,
+            np.asarray(bin.world_from_bin).round(12).tolist(),
+        ],
+        "sim": hashlib.sha256(Path(sim.__file__).read_bytes()).hexdigest(),
+        "versions": versions,
     }
     if drop_area is not None:
         what["drop_area"] = [float(v) for v in drop_area]
@@ -95,8 +104,14 @@ def simulated_pile(mesh, n, seed, bin, cache_dir=None, drop_area=None):
 
 
 def _bin_fields(bin):
-    return (bin.inner_x, bin.inner_y, bin.wall_height, bin.wall_thickness, bin.floor_thickness,
-            np.asarray(bin.world_from_bin, dtype=np.float64))
+    return (
+        bin.inner_x,
+        bin.inner_y,
+        bin.wall_height,
+        bin.wall_thickness,
+        bin.floor_thickness,
+        np.asarray(bin.world_from_bin, dtype=np.float64),
+    )
 
 
 def _drop_in_worker(vertices, faces, n, seed, bin_fields, cache_dir, drop_area):
@@ -129,8 +144,9 @@ def _drop_task(vertices, faces, n, seed, bin_fields, drop_area):
     except bestpick.Error as e:
         outcome.update(error=str(e), seconds=time.perf_counter() - start)
     else:
-        outcome.update(world_from_parts=np.asarray(pile.world_from_parts, dtype=np.float64),
-                       seconds=float(pile.simulation_seconds))
+        outcome.update(
+            world_from_parts=np.asarray(pile.world_from_parts, dtype=np.float64), seconds=float(pile.simulation_seconds)
+        )
     return outcome
 
 
@@ -143,8 +159,9 @@ def _simulate_on(engine, mesh, bin, missing, parts, cache_dir, drop_area, report
 
     vertices, faces = np.array(mesh.vertices), np.array(mesh.faces)
     mesh_handles = (engine.put(vertices), engine.put(faces))
-    handles = {engine.submit(_drop_task, *mesh_handles, parts, seed, _bin_fields(bin), drop_area): seed
-               for seed in missing}
+    handles = {
+        engine.submit(_drop_task, *mesh_handles, parts, seed, _bin_fields(bin), drop_area): seed for seed in missing
+    }
     try:
         while handles:
             for handle in engine.wait(list(handles), timeout=1.0):
@@ -156,15 +173,17 @@ def _simulate_on(engine, mesh, bin, missing, parts, cache_dir, drop_area, report
                 if outcome["code"] != code_version("pile"):
                     raise bestpick.InputError(
                         f"pile of seed {seed}: the worker's simulation ({outcome['code']}) is not this process's "
-                        f"({code_version('pile')}): install the same bestpick and bestpick[sim] on every node")
+                        f"({code_version('pile')}): install the same bestpick and bestpick[sim] on every node"
+                    )
                 if "input_error" in outcome:
                     raise bestpick.InputError(outcome["input_error"])
                 path = _cache_path(mesh, parts, seed, bin, cache_dir, drop_area)
                 if "error" in outcome:
                     _save_npz_atomic(path, error=np.array(outcome["error"]), seconds=np.array(outcome["seconds"]))
                 else:
-                    _save_npz_atomic(path, world_from_parts=outcome["world_from_parts"],
-                                     seconds=np.array(outcome["seconds"]))
+                    _save_npz_atomic(
+                        path, world_from_parts=outcome["world_from_parts"], seconds=np.array(outcome["seconds"])
+                    )
                 report(len(missing) - len(handles), len(missing))
     except BaseException:
         engine.cancel(list(handles))
@@ -176,8 +195,7 @@ def default_workers():
     return max(1, os.cpu_count() or 1)
 
 
-def simulate_piles(mesh, bin, seeds, parts, cache_dir=None, workers=None, drop_area=None, engine=None,
-                   progress=None):
+def simulate_piles(mesh, bin, seeds, parts, cache_dir=None, workers=None, drop_area=None, engine=None, progress=None):
     """Drops into the cache every pile of `seeds` (`parts` copies of `mesh` each) that is not there yet, in
     parallel over `workers` processes (default :func:`default_workers`; 1: here, one after the other), or as tasks
     of `engine` (a :class:`bestpick.catalog.RayEngine`: one task per pile on a local Ray instance or a cluster,
@@ -189,8 +207,9 @@ def simulate_piles(mesh, bin, seeds, parts, cache_dir=None, workers=None, drop_a
     workers = default_workers() if workers is None else workers
     if isinstance(workers, bool) or not isinstance(workers, (int, np.integer)) or workers < 1:
         raise bestpick.InputError(f"workers: expected an integer >= 1, got {workers!r}")
-    missing = [int(s) for s in seeds if _read_cached_or_failure(_cache_path(mesh, parts, s, bin, cache_dir,
-                                                                            drop_area)) is None]
+    missing = [
+        int(s) for s in seeds if _read_cached_or_failure(_cache_path(mesh, parts, s, bin, cache_dir, drop_area)) is None
+    ]
     if not missing:
         return []
     report = progress or (lambda done, total: None)
@@ -217,10 +236,22 @@ def simulate_piles(mesh, bin, seeds, parts, cache_dir=None, workers=None, drop_a
     sim.convex_decomposition(mesh)  # once, into its cache, before the workers read it
     vertices, faces = np.array(mesh.vertices), np.array(mesh.faces)
     context = multiprocessing.get_context("spawn")
-    with concurrent.futures.ProcessPoolExecutor(max_workers=min(int(workers), len(missing)),
-                                                mp_context=context) as pool:
-        futures = [pool.submit(_drop_in_worker, vertices, faces, parts, seed, _bin_fields(bin),
-                               None if cache_dir is None else str(cache_dir), drop_area) for seed in missing]
+    with concurrent.futures.ProcessPoolExecutor(
+        max_workers=min(int(workers), len(missing)), mp_context=context
+    ) as pool:
+        futures = [
+            pool.submit(
+                _drop_in_worker,
+                vertices,
+                faces,
+                parts,
+                seed,
+                _bin_fields(bin),
+                None if cache_dir is None else str(cache_dir),
+                drop_area,
+            )
+            for seed in missing
+        ]
         for i, future in enumerate(concurrent.futures.as_completed(futures)):
             future.result()  # an InputError or a crash in a worker ends the run here
             report(i + 1, len(missing))
@@ -234,8 +265,20 @@ def _read_cached_or_failure(path):
         return True  # a cached failure is a finished pile too
 
 
-def dropped_piles(mesh, bin, count, parts, base_seed, what, cache_dir=None, failures=None, workers=1,
-                  drop_area=None, engine=None, progress=None):
+def dropped_piles(
+    mesh,
+    bin,
+    count,
+    parts,
+    base_seed,
+    what,
+    cache_dir=None,
+    failures=None,
+    workers=1,
+    drop_area=None,
+    engine=None,
+    progress=None,
+):
     """`count` piles of `parts` copies of `mesh` that dropped without error (seeds base_seed, base_seed + 1, ...; a
     failed drop takes the next seed and is appended to `failures`): [(seed, world_from_parts, seconds, cached)].
     The seeds still needed are dropped first, in parallel over `workers` processes or as tasks of `engine`
@@ -267,5 +310,17 @@ def _piles(ctx, count, parts, base_seed, what, bin=None, drop_area=None):
     """:func:`dropped_piles` of the context's part and bin (or `bin` over `drop_area`), failures listed in
     ctx.failures, dropped over ctx.workers processes or as tasks of ctx.engine (``--cluster``), each drop counted
     on the run's bar."""
-    return dropped_piles(ctx.part, ctx.bin if bin is None else bin, count, parts, base_seed, what, ctx.cache_dir,
-                         ctx.failures, ctx.workers, drop_area, ctx.engine, ctx.progress(f"drop piles ({what})"))
+    return dropped_piles(
+        ctx.part,
+        ctx.bin if bin is None else bin,
+        count,
+        parts,
+        base_seed,
+        what,
+        ctx.cache_dir,
+        ctx.failures,
+        ctx.workers,
+        drop_area,
+        ctx.engine,
+        ctx.progress(f"drop piles ({what})"),
+    )

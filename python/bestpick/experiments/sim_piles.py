@@ -37,8 +37,7 @@ def _variant_surface(ctx, variant):
 def _sets(ctx):
     """The grasp sets planned on every simulated pile: {G} (the top fraction), {N}, and {G_FULL} as F."""
     if "sim_sets" not in ctx.memo:
-        ctx.memo["sim_sets"] = {"G": ctx.grasps.top_fraction(ctx.sizes.top_fraction), "N": ctx.nominal,
-                                "F": ctx.grasps}
+        ctx.memo["sim_sets"] = {"G": ctx.grasps.top_fraction(ctx.sizes.top_fraction), "N": ctx.nominal, "F": ctx.grasps}
     return ctx.memo["sim_sets"]
 
 
@@ -68,14 +67,18 @@ def _run_variant(ctx, variant, candidates):
 
     def checked_piles():
         """The piles as they are dropped (or read from the cache), each checked against the walls here."""
-        for seed, poses, seconds, cached in _piles(ctx, s.sim_piles, s.sim_parts, ctx.seed, what, bin=bin,
-                                                   drop_area=area):
+        for seed, poses, seconds, cached in _piles(
+            ctx, s.sim_piles, s.sim_parts, ctx.seed, what, bin=bin, drop_area=area
+        ):
             margin = _wall_margin(ctx, poses, bin)
             if variant == "ground" and margin < GROUND_MARGIN:
-                raise bestpick.Error(f"sim piles on the ground plane: pile of seed {seed} came within {margin:.3f} m "
-                                     f"of the walls (at least {GROUND_MARGIN} m expected): the walls would count")
-            dropped.append((poses, {"seed": seed, "simulation_seconds": seconds, "cached": cached,
-                                    "wall_margin": margin}))
+                raise bestpick.Error(
+                    f"sim piles on the ground plane: pile of seed {seed} came within {margin:.3f} m "
+                    f"of the walls (at least {GROUND_MARGIN} m expected): the walls would count"
+                )
+            dropped.append(
+                (poses, {"seed": seed, "simulation_seconds": seconds, "cached": cached, "wall_margin": margin})
+            )
             yield variant, poses, candidates
 
     piles = []
@@ -91,21 +94,37 @@ def _run_variant(ctx, variant, candidates):
     top = sets["G"]
     out = {
         "variant": variant,
-        "surface": ("a ground plane (a 1.6 x 1.6 m bin whose walls no part comes near), the parts released over "
-                    "0.40 x 0.30 m" if variant == "ground" else "the default 0.40 x 0.30 m walled bin"),
-        "full_set": {"grasps": len(sets["F"]), "mean_valid_F": float(np.mean([p_["valid_F"] for p_ in piles])),
-                     "p": paired_t_test([p_["valid_F"] for p_ in piles], valid_N)[1]},
-        "sizes": {"piles": s.sim_piles, "parts": s.sim_parts, "candidates": s.sim_candidates,
-                  "top_fraction": s.top_fraction, "grasps_G": len(top), "grasps_N": len(sets["N"]),
-                  "clearance_level": 1},
+        "surface": (
+            "a ground plane (a 1.6 x 1.6 m bin whose walls no part comes near), the parts released over 0.40 x 0.30 m"
+            if variant == "ground"
+            else "the default 0.40 x 0.30 m walled bin"
+        ),
+        "full_set": {
+            "grasps": len(sets["F"]),
+            "mean_valid_F": float(np.mean([p_["valid_F"] for p_ in piles])),
+            "p": paired_t_test([p_["valid_F"] for p_ in piles], valid_N)[1],
+        },
+        "sizes": {
+            "piles": s.sim_piles,
+            "parts": s.sim_parts,
+            "candidates": s.sim_candidates,
+            "top_fraction": s.top_fraction,
+            "grasps_G": len(top),
+            "grasps_N": len(sets["N"]),
+            "clearance_level": 1,
+        },
         # How {G} approaches: grasps within 25 degrees of the part's +z or -z (its thickness axis).
         "approach_plus_z": int((np.asarray(top.poses)[:, 2, 2] > 0.9).sum()),
         "approach_minus_z": int((np.asarray(top.poses)[:, 2, 2] < -0.9).sum()),
-        "mean_valid_G": float(valid_G.mean()), "mean_valid_N": float(valid_N.mean()),
+        "mean_valid_G": float(valid_G.mean()),
+        "mean_valid_N": float(valid_N.mean()),
         "std_valid_G": float(valid_G.std(ddof=1)) if len(piles) > 1 else 0.0,
         "std_valid_N": float(valid_N.std(ddof=1)) if len(piles) > 1 else 0.0,
-        "t": t, "p": p, "df": df,
-        "piles_G_more": int((valid_G > valid_N).sum()), "piles_equal": int((valid_G == valid_N).sum()),
+        "t": t,
+        "p": p,
+        "df": df,
+        "piles_G_more": int((valid_G > valid_N).sum()),
+        "piles_equal": int((valid_G == valid_N).sum()),
         "piles_N_more": int((valid_G < valid_N).sum()),
         "mean_clear_grasps_per_candidate_G": float(np.mean([c for p_ in piles for c in p_["clear_G"]])),
         "mean_clear_grasps_per_candidate_N": float(np.mean([c for p_ in piles for c in p_["clear_N"]])),
@@ -116,8 +135,10 @@ def _run_variant(ctx, variant, candidates):
     }
     name = "fig4_3_sim_pile.png" if variant == "ground" else "fig4_3_sim_pile_bin.png"
     _plot_sim_pile(ctx, example[0], example[1], candidates, ctx.figure(name), walls=variant == "bin")
-    ctx.log(f"sim piles ({variant}): {len(piles)} piles of {s.sim_parts}, mean valid candidates {{G}} "
-            f"{out['mean_valid_G']:.2f} vs {{N}} {out['mean_valid_N']:.2f}, paired t-test p = {format_p(p)}")
+    ctx.log(
+        f"sim piles ({variant}): {len(piles)} piles of {s.sim_parts}, mean valid candidates {{G}} "
+        f"{out['mean_valid_G']:.2f} vs {{N}} {out['mean_valid_N']:.2f}, paired t-test p = {format_p(p)}"
+    )
     return out
 
 
@@ -129,6 +150,9 @@ def run_sim_piles(ctx):
     out = {variant: _run_variant(ctx, variant, candidates) for variant in VARIANTS}
     twins = mirror_twins(ctx, _sets(ctx)["G"])
     # Since the grid is closed under the twin, {G}'s twins are generated samples: how many of them are in {G} too.
-    out["twins"] = {"grasps": len(twins), "stable": int(((np.asarray(twins.q) > 0) & np.asarray(twins.feasible)).sum()),
-                    "robust": int(np.asarray(twins.robust).sum())}
+    out["twins"] = {
+        "grasps": len(twins),
+        "stable": int(((np.asarray(twins.q) > 0) & np.asarray(twins.feasible)).sum()),
+        "robust": int(np.asarray(twins.robust).sum()),
+    }
     return out

@@ -87,7 +87,7 @@ def gamma_pdf(y, mean, alpha=2.0):
         return np.zeros_like(y)
     beta = mean / alpha
     out = np.where(y >= 0, np.power(np.maximum(y, 0), alpha - 1) * np.exp(-np.maximum(y, 0) / beta), 0.0)
-    return out / (beta ** alpha * math.gamma(alpha))
+    return out / (beta**alpha * math.gamma(alpha))
 
 
 def format_p(p):

@@ -25,10 +25,22 @@ def _render_scene(ctx, poses, seed, folder):
     Returns (scene path, visible fractions, camera_from_parts of every part, the rendered scene)."""
     from bestpick import synth
 
-    rendered = synth.render_pile(ctx.part, poses, folder, Path(ctx.part_path).resolve(), ctx.sizes.stereo_candidates,
-                                 seed, bin=ctx.bin, depth_sensor=False, generator={
-                                     "command": "bestpick experiment stereo-piles", "seed": int(seed),
-                                     "parts": len(poses), "candidates": ctx.sizes.stereo_candidates})
+    rendered = synth.render_pile(
+        ctx.part,
+        poses,
+        folder,
+        Path(ctx.part_path).resolve(),
+        ctx.sizes.stereo_candidates,
+        seed,
+        bin=ctx.bin,
+        depth_sensor=False,
+        generator={
+            "command": "bestpick experiment stereo-piles",
+            "seed": int(seed),
+            "parts": len(poses),
+            "candidates": ctx.sizes.stereo_candidates,
+        },
+    )
     camera_from_world = np.linalg.inv(rendered.scene.camera.world_from_left)
     camera_from_parts = np.array([camera_from_world @ pose for pose in poses])
     return folder / "scene.json", rendered.visible_fractions, camera_from_parts, rendered.render_scene
@@ -43,9 +55,13 @@ def _surface_error(pile, render_scene, camera):
     measured = (np.asarray(pile.measured_depth) > 0) & (truth > 0)
     everywhere = 1000.0 * np.abs(np.asarray(pile.surface_depth) - truth)
     error = everywhere[measured]
-    return {"mean_mm": float(error.mean()), "median_mm": float(np.median(error)),
-            "p95_mm": float(np.percentile(error, 95)), "measured_fraction": float(measured.mean()),
-            "all_cells_mean_mm": float(everywhere[truth > 0].mean())}
+    return {
+        "mean_mm": float(error.mean()),
+        "median_mm": float(np.median(error)),
+        "p95_mm": float(np.percentile(error, 95)),
+        "measured_fraction": float(measured.mean()),
+        "all_cells_mean_mm": float(everywhere[truth > 0].mean()),
+    }
 
 
 def _resolution_study(ctx, scene_path, render_scene, cycle, levels):
@@ -55,18 +71,26 @@ def _resolution_study(ctx, scene_path, render_scene, cycle, levels):
     s = ctx.sizes
 
     def on_level(refine):
-        return bestpick.run_cycle(str(scene_path), ctx.grasps, ctx.gripper, eta=s.eta, clearance=levels,
-                                  pile_options=bestpick.PileOptions(stereo_level=-1, stereo_refine=refine),
-                                  part=ctx.part_model)
+        return bestpick.run_cycle(
+            str(scene_path),
+            ctx.grasps,
+            ctx.gripper,
+            eta=s.eta,
+            clearance=levels,
+            pile_options=bestpick.PileOptions(stereo_level=-1, stereo_refine=refine),
+            part=ctx.part_model,
+        )
 
     camera = cycle.scene.camera  # the scene as the cycle read it
     out = {}
     for name, run in (("model", on_level(True)), ("model_raw", on_level(False)), ("full", cycle)):
         counts = _level_counts(run.picks, levels)
-        out[name] = {"clear": {str(L): int(counts[L][0]) for L in levels},
-                     "surface": _surface_error(run.pile, render_scene, camera),
-                     "sgbm_seconds": float(dict(run.stages)["disparity (SGBM)"]),
-                     "refine_seconds": float(dict(run.stages).get("refine (full resolution)", 0.0))}
+        out[name] = {
+            "clear": {str(L): int(counts[L][0]) for L in levels},
+            "surface": _surface_error(run.pile, render_scene, camera),
+            "sgbm_seconds": float(dict(run.stages)["disparity (SGBM)"]),
+            "refine_seconds": float(dict(run.stages).get("refine (full resolution)", 0.0)),
+        }
     return out
 
 
@@ -83,13 +107,13 @@ def resolution_summary(piles, levels):
         out["levels"][str(L)] = {"mean_full": float(full.mean())}
         for name in names[1:]:
             other = np.array([r[name]["clear"][str(L)] for r in rows], dtype=float)
-            key = name[len("model"):]  # "" or "_raw"
+            key = name[len("model") :]  # "" or "_raw"
             out["levels"][str(L)]["mean_model" + key] = float(other.mean())
-            out["levels"][str(L)]["change_percent" + key] = 100.0 * float((other.sum() - full.sum()) /
-                                                                          max(full.sum(), 1))
+            out["levels"][str(L)]["change_percent" + key] = 100.0 * float(
+                (other.sum() - full.sum()) / max(full.sum(), 1)
+            )
     for name in names:
-        out[name] = {key: float(np.mean([r[name]["surface"][key] for r in rows]))
-                     for key in rows[0][name]["surface"]}
+        out[name] = {key: float(np.mean([r[name]["surface"][key] for r in rows])) for key in rows[0][name]["surface"]}
         out[name]["sgbm_ms"] = 1000.0 * float(np.mean([r[name]["sgbm_seconds"] for r in rows]))
         out[name]["refine_ms"] = 1000.0 * float(np.mean([r[name].get("refine_seconds", 0.0) for r in rows]))
     return out
@@ -139,8 +163,15 @@ def _stereo_pile(ctx, index, seed, poses, seconds, cached, figure_names):
         # The online cycle as production runs it (run_cycle, as `bestpick pick`): the part model built once, the
         # pile model from the stereo pair, the sweep of {G} (top eta); {N} swept on the same pile model.
         start = time.perf_counter()
-        cycle = bestpick.run_cycle(str(scene_path), ctx.grasps, ctx.gripper, eta=s.eta, clearance=levels,
-                                   pile_options=bestpick.PileOptions(), part=ctx.part_model)
+        cycle = bestpick.run_cycle(
+            str(scene_path),
+            ctx.grasps,
+            ctx.gripper,
+            eta=s.eta,
+            clearance=levels,
+            pile_options=bestpick.PileOptions(),
+            part=ctx.part_model,
+        )
         cycle_seconds = time.perf_counter() - start
         pile, picks_G = cycle.pile, cycle.picks
         sweep_G = dict(cycle.stages)["sweep"]
@@ -152,13 +183,19 @@ def _stereo_pile(ctx, index, seed, poses, seconds, cached, figure_names):
         counts_G, counts_N = _level_counts(picks_G, levels), _level_counts(picks_N, levels)
         counts_M = _level_counts(picks_M, levels)
         row = {
-            "seed": seed, "simulation_seconds": seconds, "cached": cached, "render_seconds": render_seconds,
+            "seed": seed,
+            "simulation_seconds": seconds,
+            "cached": cached,
+            "render_seconds": render_seconds,
             "candidates": [int(c.part_index) for c in bestpick.Scene.load(str(scene_path)).candidates],
             "filled_fraction": float(pile.filled_fraction),
             "stages": [[name, float(sec)] for name, sec in pile.stage_times],
-            "pile_model_seconds": pile_seconds, "sweep_G_seconds": sweep_G, "sweep_N_seconds": sweep_N,
+            "pile_model_seconds": pile_seconds,
+            "sweep_G_seconds": sweep_G,
+            "sweep_N_seconds": sweep_N,
             "cycle_seconds": cycle_seconds,
-            "checks_G": int(picks_G["checks"]), "checks_N": int(picks_N["checks"]),
+            "checks_G": int(picks_G["checks"]),
+            "checks_N": int(picks_N["checks"]),
             "levels": {str(L): {"N": list(counts_N[L]), "G": list(counts_G[L])} for L in levels},
             "mirror": {str(L): list(counts_M[L]) for L in levels},
             "resolution": _resolution_study(ctx, scene_path, render_scene, cycle, levels),
@@ -189,9 +226,17 @@ def run_stereo_piles(ctx):
     progress = ctx.progress("stereo piles")
     progress(0, s.stereo_piles)
     generator = _piles(ctx, s.stereo_piles, s.stereo_parts, ctx.seed + STEREO_SEED_OFFSET, "stereo-piles")
-    items = ((i, seed, poses, seconds, cached,
-              {name: f"fig4_5_pile{i + 1}_{name}.png" for name in ("N", "G")} if i == example_index else None)
-             for i, (seed, poses, seconds, cached) in enumerate(generator))
+    items = (
+        (
+            i,
+            seed,
+            poses,
+            seconds,
+            cached,
+            {name: f"fig4_5_pile{i + 1}_{name}.png" for name in ("N", "G")} if i == example_index else None,
+        )
+        for i, (seed, poses, seconds, cached) in enumerate(generator)
+    )
     piles, noise_rows = [], []
     for i, result in enumerate(run_tasks(ctx, _stereo_pile, items)):
         piles.append(result["row"])
@@ -200,9 +245,18 @@ def run_stereo_piles(ctx):
             ctx.figure(name).write_bytes(png)
         progress(i + 1, s.stereo_piles)
 
-    out = {"sizes": {"piles": s.stereo_piles, "parts": s.stereo_parts, "candidates": s.stereo_candidates,
-                     "eta": s.eta, "levels": levels, "grasps_G": min(s.eta, len(G)), "grasps_N": len(N)},
-           "piles": piles}
+    out = {
+        "sizes": {
+            "piles": s.stereo_piles,
+            "parts": s.stereo_parts,
+            "candidates": s.stereo_candidates,
+            "eta": s.eta,
+            "levels": levels,
+            "grasps_G": min(s.eta, len(G)),
+            "grasps_N": len(N),
+        },
+        "piles": piles,
+    }
     out["summary"] = stereo_summary(piles, levels)
     out["observations"] = check_observations(piles, levels, out["summary"])
     paper_levels = [L for L in levels if L in (1, 2, 3)]
@@ -215,16 +269,24 @@ def run_stereo_piles(ctx):
         g = np.array([p["levels"][str(L)]["G"][0] for p in piles], dtype=float)
         m = np.array([p["mirror"][str(L)][0] for p in piles], dtype=float)
         n = np.array([p["levels"][str(L)]["N"][0] for p in piles], dtype=float)
-        out["mirror"][str(L)] = {"mean_M": float(m.mean()), "mean_GM": float((g + m).mean()),
-                                 "percent_GM_more": 100.0 * float((g + m > n).mean())}
+        out["mirror"][str(L)] = {
+            "mean_M": float(m.mean()),
+            "mean_GM": float((g + m).mean()),
+            "percent_GM_more": 100.0 * float((g + m > n).mean()),
+        }
     out["noise"] = _noise_summary(noise_rows, s.noise, levels)
     for name, plot in (("fig4_4_clear_picks.png", _plot_fig4_4), ("figB_1_histograms.png", _plot_figB_1)):
         plot(out["summary"], piles, levels, ctx.figure(name))
     _plot_noise(out["noise"], levels, ctx.figure("noise_clear_picks.png"))
     summary = out["summary"]
-    ctx.log("stereo piles: " + "; ".join(
-        f"level {L}: {{N}} {summary[str(L)]['mean_N']:.1f} vs {{G}} {summary[str(L)]['mean_G']:.1f} clear picks"
-        for L in levels) + f"; cycle {out['cycle_time']['total']['mean'] * 1000:.0f} ms on average")
+    ctx.log(
+        "stereo piles: "
+        + "; ".join(
+            f"level {L}: {{N}} {summary[str(L)]['mean_N']:.1f} vs {{G}} {summary[str(L)]['mean_G']:.1f} clear picks"
+            for L in levels
+        )
+        + f"; cycle {out['cycle_time']['total']['mean'] * 1000:.0f} ms on average"
+    )
     return out
 
 
@@ -240,25 +302,37 @@ def _noise_study(ctx, scene_path, fractions, camera_from_parts, seed, levels):
     right = bestpick.read_gray_image(scene.resolve(scene.right_path))
     disparity = bestpick.compute_disparity(left, right, scene.stereo)
     camera_from_world = np.linalg.inv(scene.camera.world_from_left)
-    true_bin = bestpick.Bin(ctx.bin.inner_x, ctx.bin.inner_y, ctx.bin.wall_height, ctx.bin.wall_thickness,
-                            ctx.bin.floor_thickness, camera_from_world @ np.asarray(ctx.bin.world_from_bin))
+    true_bin = bestpick.Bin(
+        ctx.bin.inner_x,
+        ctx.bin.inner_y,
+        ctx.bin.wall_height,
+        ctx.bin.wall_thickness,
+        ctx.bin.floor_thickness,
+        camera_from_world @ np.asarray(ctx.bin.world_from_bin),
+    )
     truth = bestpick.PileModel.from_parts(ctx.part_model, camera_from_parts, true_bin)
     rows = []
     for sigma_t, sigma_r in s.noise:
-        chosen = synth.choose_candidates(fractions, s.stereo_candidates, list(camera_from_parts), seed,
-                                         sigma_t, sigma_r)
+        chosen = synth.choose_candidates(
+            fractions, s.stereo_candidates, list(camera_from_parts), seed, sigma_t, sigma_r
+        )
         poses = np.array([c.camera_from_part for c in chosen])
-        pile = bestpick.PileModel.from_disparity(disparity, scene.camera, scene.stereo.min_disparity,
-                                                 candidates=poses, part=ctx.part_model, bin=scene.bin)
+        pile = bestpick.PileModel.from_disparity(
+            disparity, scene.camera, scene.stereo.min_disparity, candidates=poses, part=ctx.part_model, bin=scene.bin
+        )
         row = {"sigma_translation": sigma_t, "sigma_rotation": sigma_r}
         for name, grasp_set, eta in (("G", ctx.grasps, s.eta), ("N", ctx.nominal, None)):
             picks = bestpick.plan_picks(grasp_set, pile, ctx.gripper, eta=eta, clearance=levels)
             hit = _true_collisions(ctx, picks, truth)
             level = np.asarray(picks["clearance_level"])
-            row[name] = {str(L): {"clear": int((level >= L).sum()), "hit": int(((level >= L) & hit).sum()),
-                                  "best_hits": bool(hit[np.flatnonzero(level >= L)[0]]) if (level >= L).any()
-                                  else None}
-                         for L in levels}
+            row[name] = {
+                str(L): {
+                    "clear": int((level >= L).sum()),
+                    "hit": int(((level >= L) & hit).sum()),
+                    "best_hits": bool(hit[np.flatnonzero(level >= L)[0]]) if (level >= L).any() else None,
+                }
+                for L in levels
+            }
         rows.append(row)
     return rows
 
@@ -270,16 +344,21 @@ def stereo_summary(piles, levels):
         g = np.array([p["levels"][str(L)]["G"][0] for p in piles], dtype=float)
         t, p, df = paired_t_test(g, n)
         out[str(L)] = {
-            "mean_N": float(n.mean()), "mean_G": float(g.mean()),
-            "sigma_gamma_N": gamma_sigma(n.mean()), "sigma_gamma_G": gamma_sigma(g.mean()),
+            "mean_N": float(n.mean()),
+            "mean_G": float(g.mean()),
+            "sigma_gamma_N": gamma_sigma(n.mean()),
+            "sigma_gamma_G": gamma_sigma(g.mean()),
             "std_N": float(n.std(ddof=1)) if len(piles) > 1 else 0.0,
             "std_G": float(g.std(ddof=1)) if len(piles) > 1 else 0.0,
             "percent_G_more": 100.0 * float((g > n).mean()),
             # The paper's "% of trials where more picks found using {G}" (97, 90, 83) is this one: its Table 4.7
             # gives 97, 83 and 73 % for strictly more, 97, 90 and 83 % for at least as many.
             "percent_G_at_least": 100.0 * float((g >= n).mean()),
-            "t": t, "p": p, "df": df,
-            "piles_without_pick_N": int((n == 0).sum()), "piles_without_pick_G": int((g == 0).sum()),
+            "t": t,
+            "p": p,
+            "df": df,
+            "piles_without_pick_N": int((n == 0).sum()),
+            "piles_without_pick_G": int((g == 0).sum()),
         }
     return out
 
@@ -289,18 +368,32 @@ def check_observations(piles, levels, summary):
     obs = []
     more = all(summary[str(L)]["mean_G"] > summary[str(L)]["mean_N"] for L in levels)
     significant = all(summary[str(L)]["p"] is not None and summary[str(L)]["p"] < 0.05 for L in levels)
-    obs.append({
-        "number": 1, "claim": "Using {G} generated significantly more picks, on average, than using {N}, for all "
-                              "three clearance levels.",
-        "holds": bool(more and significant),
-        "detail": "; ".join(f"level {L}: {summary[str(L)]['mean_G']:.1f} vs {summary[str(L)]['mean_N']:.1f}, "
-                            f"paired t-test p = {format_p(summary[str(L)]['p'])}" for L in levels)})
-    obs.append({
-        "number": 2, "claim": "In the majority of trials, more picks were found using {G} than using {N}, for all "
-                              "three clearance levels (paper: 97 %, 90 %, 83 %).",
-        "holds": all(summary[str(L)]["percent_G_more"] > 50 for L in levels),
-        "detail": ", ".join(f"level {L}: {summary[str(L)]['percent_G_more']:.0f} % more "
-                            f"({summary[str(L)]['percent_G_at_least']:.0f} % at least as many)" for L in levels)})
+    obs.append(
+        {
+            "number": 1,
+            "claim": "Using {G} generated significantly more picks, on average, than using {N}, for all "
+            "three clearance levels.",
+            "holds": bool(more and significant),
+            "detail": "; ".join(
+                f"level {L}: {summary[str(L)]['mean_G']:.1f} vs {summary[str(L)]['mean_N']:.1f}, "
+                f"paired t-test p = {format_p(summary[str(L)]['p'])}"
+                for L in levels
+            ),
+        }
+    )
+    obs.append(
+        {
+            "number": 2,
+            "claim": "In the majority of trials, more picks were found using {G} than using {N}, for all "
+            "three clearance levels (paper: 97 %, 90 %, 83 %).",
+            "holds": all(summary[str(L)]["percent_G_more"] > 50 for L in levels),
+            "detail": ", ".join(
+                f"level {L}: {summary[str(L)]['percent_G_more']:.0f} % more "
+                f"({summary[str(L)]['percent_G_at_least']:.0f} % at least as many)"
+                for L in levels
+            ),
+        }
+    )
     both, exceptions = 0, []
     for i, p in enumerate(piles):
         for L in levels:
@@ -309,13 +402,20 @@ def check_observations(piles, levels, summary):
                 both += 1
                 if not qg > qn:
                     exceptions.append(f"pile {i + 1} level {L} ({{G}} {qg:.3f}, {{N}} {qn:.3f})")
-    obs.append({
-        "number": 3, "claim": "In all trials where both grasp sets found at least one pick, the quality of the best "
-                              "pick found using {G} was higher than that using {N}.",
-        "holds": not exceptions,
-        "detail": f"{both - len(exceptions)} of {both} (pile, level) cases where both found a pick"
-                  + (": exceptions " + ", ".join(exceptions[:8]) + (" ..." if len(exceptions) > 8 else "")
-                     if exceptions else "")})
+    obs.append(
+        {
+            "number": 3,
+            "claim": "In all trials where both grasp sets found at least one pick, the quality of the best "
+            "pick found using {G} was higher than that using {N}.",
+            "holds": not exceptions,
+            "detail": f"{both - len(exceptions)} of {both} (pile, level) cases where both found a pick"
+            + (
+                ": exceptions " + ", ".join(exceptions[:8]) + (" ..." if len(exceptions) > 8 else "")
+                if exceptions
+                else ""
+            ),
+        }
+    )
     n_more, exceptions = 0, []
     for i, p in enumerate(piles):
         for L in levels:
@@ -324,30 +424,54 @@ def check_observations(piles, levels, summary):
                 n_more += 1
                 if qn is not None and qn >= 0:
                     exceptions.append(f"pile {i + 1} level {L} ({{N}} {cn} picks, best Q {qn:.3f})")
-    obs.append({
-        "number": 4, "claim": "In all trials where using {N} generated more picks, the best pick found using {N} "
-                              "was unstable.",
-        "holds": not exceptions,
-        "detail": (f"{n_more} (pile, level) cases where {{N}} found more picks"
-                   + (f", {n_more - len(exceptions)} of them with a best {{N}} pick of Q = −1 (not robust)" if n_more
-                      else "")
-                   + (": exceptions " + ", ".join(exceptions[:8]) + (" ..." if len(exceptions) > 8 else "")
-                      if exceptions else "")),
-        "vacuous": n_more == 0})
-    monotone = all(p["levels"][str(a)][name][0] >= p["levels"][str(b)][name][0]
-                   for p in piles for name in ("N", "G") for a, b in zip(levels, levels[1:]))
-    obs.append({
-        "number": 5, "claim": "For all piles and both grasp sets, the number of clear picks decreases as the "
-                              "minimum required clearance increases.",
-        "holds": monotone, "detail": "never increases from one level to the next (it is non-increasing by "
-                                     "construction: a level's fingers contain the lower levels')"})
+    obs.append(
+        {
+            "number": 4,
+            "claim": "In all trials where using {N} generated more picks, the best pick found using {N} was unstable.",
+            "holds": not exceptions,
+            "detail": (
+                f"{n_more} (pile, level) cases where {{N}} found more picks"
+                + (
+                    f", {n_more - len(exceptions)} of them with a best {{N}} pick of Q = −1 (not robust)"
+                    if n_more
+                    else ""
+                )
+                + (
+                    ": exceptions " + ", ".join(exceptions[:8]) + (" ..." if len(exceptions) > 8 else "")
+                    if exceptions
+                    else ""
+                )
+            ),
+            "vacuous": n_more == 0,
+        }
+    )
+    monotone = all(
+        p["levels"][str(a)][name][0] >= p["levels"][str(b)][name][0]
+        for p in piles
+        for name in ("N", "G")
+        for a, b in zip(levels, levels[1:])
+    )
+    obs.append(
+        {
+            "number": 5,
+            "claim": "For all piles and both grasp sets, the number of clear picks decreases as the "
+            "minimum required clearance increases.",
+            "holds": monotone,
+            "detail": "never increases from one level to the next (it is non-increasing by "
+            "construction: a level's fingers contain the lower levels')",
+        }
+    )
     return obs
 
 
 def _stats(values):
     values = np.asarray(values, dtype=float)
-    return {"mean": float(values.mean()), "median": float(np.median(values)), "max": float(values.max()),
-            "min": float(values.min())}
+    return {
+        "mean": float(values.mean()),
+        "median": float(np.median(values)),
+        "max": float(values.max()),
+        "min": float(values.min()),
+    }
 
 
 def _cycle_time(piles):
@@ -376,9 +500,11 @@ def _noise_summary(rows, noise, levels):
                 hit = np.array([c["hit"] for c in cells], dtype=float)
                 best = [c["best_hits"] for c in cells if c["best_hits"] is not None]
                 entry[name][str(L)] = {
-                    "mean_clear": float(clear.mean()), "mean_hit": float(hit.mean()),
+                    "mean_clear": float(clear.mean()),
+                    "mean_hit": float(hit.mean()),
                     "percent_hit": 100.0 * float(hit.sum() / clear.sum()) if clear.sum() else 0.0,
-                    "piles_with_pick": len(best), "best_pick_hits": int(sum(best)),
+                    "piles_with_pick": len(best),
+                    "best_pick_hits": int(sum(best)),
                 }
         out.append(entry)
     return out

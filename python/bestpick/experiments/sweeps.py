@@ -41,8 +41,15 @@ def _worker_context(spec, sets):
 
     key = (spec["mu"], spec["seed"], tuple(sorted(spec["sizes"].items())))
     if _WORKER.get("key") != key:
-        ctx = Context(sizes=Sizes(**spec["sizes"]), seed=spec["seed"], output=None, outputs=None, cache_dir=None,
-                      log=lambda *args: None, mu=spec["mu"])
+        ctx = Context(
+            sizes=Sizes(**spec["sizes"]),
+            seed=spec["seed"],
+            output=None,
+            outputs=None,
+            cache_dir=None,
+            log=lambda *args: None,
+            mu=spec["mu"],
+        )
         _prepare(ctx, sets=False)
         _WORKER.clear()
         _WORKER.update(key=key, ctx=ctx)
@@ -88,7 +95,8 @@ def run_tasks(ctx, function, items):
             if outcome["fingerprint"] not in (None, expected):
                 raise bestpick.InputError(
                     f"{function.__name__}: a worker's grasp set ({outcome['fingerprint']}) is not this process's "
-                    f"({expected}): install the same bestpick on every node")
+                    f"({expected}): install the same bestpick on every node"
+                )
             done[index] = outcome["result"]
 
     try:

@@ -59,8 +59,8 @@ TEST(RunInChild, AnAnswerPastTheLimitIsCutAndReported) {
 }
 
 TEST(RunInChild, AnEscapedExceptionIsAFailure) {
-  const ChildOutcome outcome = RunInChild(
-      []() -> std::string { throw std::runtime_error("parser gave up"); }, ChildLimits{}, "test");
+  const ChildOutcome outcome =
+      RunInChild([]() -> std::string { throw std::runtime_error("parser gave up"); }, ChildLimits{}, "test");
   EXPECT_FALSE(outcome.answered);
   EXPECT_EQ(outcome.failure, "it failed (an unexpected exception)");
 }

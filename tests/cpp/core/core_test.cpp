@@ -37,7 +37,8 @@ TEST(Units, KnownAndUnknown) {
   EXPECT_EQ(UnitScale("m"), 1.0);
   EXPECT_EQ(UnitScale("mm"), 0.001);
   EXPECT_EQ(UnitScale("inch"), 0.0254);
-  BESTPICK_EXPECT_THROWS_MESSAGE(UnitScale("furlong"), InputError, "unit: expected one of m, cm, mm, inch; got 'furlong'");
+  BESTPICK_EXPECT_THROWS_MESSAGE(UnitScale("furlong"), InputError,
+                                 "unit: expected one of m, cm, mm, inch; got 'furlong'");
 }
 
 TEST(Pose, JsonRoundTrip) {
@@ -50,7 +51,8 @@ TEST(Pose, JsonRoundTrip) {
 
 TEST(Pose, QuaternionIsRosOrderAndNormalised) {
   // 90° about z, given unnormalised (x, y, z, w) = 2 · (0, 0, sin 45°, cos 45°).
-  const Eigen::Isometry3d pose = PoseFromJson(R"({"position": [1, 2, 3], "quaternion": [0, 0, 1.4142135623730951, 1.4142135623730951]})");
+  const Eigen::Isometry3d pose =
+      PoseFromJson(R"({"position": [1, 2, 3], "quaternion": [0, 0, 1.4142135623730951, 1.4142135623730951]})");
   EXPECT_NEAR((pose.linear() * Eigen::Vector3d::UnitX() - Eigen::Vector3d::UnitY()).norm(), 0, 1e-12);
   EXPECT_EQ(pose.translation(), Eigen::Vector3d(1, 2, 3));
 }

@@ -24,8 +24,7 @@ std::string NextTemporaryOf(const std::string& target) {
   const std::string stem = path.stem().string();  // ".picks.tmp<pid>-<n>"
   const std::size_t dash = stem.rfind('-');
   const int next = std::stoi(stem.substr(dash + 1)) + 1;
-  return (path.parent_path() / (stem.substr(0, dash + 1) + std::to_string(next) + path.extension().string()))
-      .string();
+  return (path.parent_path() / (stem.substr(0, dash + 1) + std::to_string(next) + path.extension().string())).string();
 }
 
 std::string MessageOf(const std::string& target, const std::string& bytes) {

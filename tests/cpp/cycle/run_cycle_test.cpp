@@ -132,8 +132,8 @@ TEST_F(DemoCycle, ThePicksFileRecordsTheCycle) {
   // The first pick's candidate is the scene's id, its contacts in the camera frame.
   const picks::Pick& best = result.picks.picks[0];
   EXPECT_EQ(doc["picks"][0]["candidate"], result.scene.candidates[best.candidate].id);
-  const Eigen::Vector3d expected =
-      result.scene.candidates[best.candidate].camera_from_part * Eigen::Vector3d(grasps_->grasps[best.grasp].points.row(0).transpose());
+  const Eigen::Vector3d expected = result.scene.candidates[best.candidate].camera_from_part *
+                                   Eigen::Vector3d(grasps_->grasps[best.grasp].points.row(0).transpose());
   for (int k = 0; k < 3; ++k)
     EXPECT_NEAR(doc["picks"][0]["contacts"]["points"][0][k].get<double>(), expected[k], 1e-12);
   EXPECT_EQ(CycleToJson(result, options, *grasps_, "grasps.json", {{"total", 0.25}}), ReadFile(path));
@@ -156,7 +156,9 @@ TEST_F(DemoCycle, AnAllInvalidDepthMapGivesZeroPicksAndSaysWhy) {
   EXPECT_NE(result.notes[0].find("depth.png: the depth map has no valid pixel"), std::string::npos) << result.notes[0];
   const nlohmann::json doc = nlohmann::json::parse(CycleToJson(result, {}, *grasps_, "grasps.json"));
   EXPECT_EQ(doc["notes"][0], result.notes[0]);
-  EXPECT_TRUE(nlohmann::json::parse(CycleToJson(RunCycle(scene_path, *grasps_, gripper), {}, *grasps_, "g.json"))["notes"].empty());
+  EXPECT_TRUE(
+      nlohmann::json::parse(CycleToJson(RunCycle(scene_path, *grasps_, gripper), {}, *grasps_, "g.json"))["notes"]
+          .empty());
 }
 
 // The hashes grasp files record: computed once per part model, and the same values as before (grasp files written by
@@ -172,8 +174,7 @@ TEST_F(DemoCycle, ContentHashesAreComputedOnceAndStable) {
 TEST_F(DemoCycle, RefusesBadOptionsBeforeReadingAndBadScenesByName) {
   CycleOptions options;
   options.picks.eta = -1;
-  BESTPICK_EXPECT_THROWS_MESSAGE(RunCycle(dir.file("none.json"), *grasps_, gripper, options), InputError,
-                                 "eta");
+  BESTPICK_EXPECT_THROWS_MESSAGE(RunCycle(dir.file("none.json"), *grasps_, gripper, options), InputError, "eta");
   BESTPICK_EXPECT_THROWS_MESSAGE(RunCycle(dir.file("none.json"), *grasps_, gripper), InputError,
                                  "none.json: no such file");
   // A grasp set made for another part is refused unless the check is switched off.

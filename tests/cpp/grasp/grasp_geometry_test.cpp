@@ -60,8 +60,8 @@ TEST(SamplingGrid, ClosedUnderTheTwinMapForEveryStep) {
     ASSERT_EQ(grid.n_phi(), 2 * K + 1) << step;
     EXPECT_NEAR(grid.delta_theta(), kPi / (2 * K), 1e-15);
     EXPECT_EQ(grid.delta_theta(), grid.delta_phi());
-    EXPECT_NEAR(K * grid.delta_phi(), kPi / 2, 1e-14);         // φ = π/2 on the grid
-    EXPECT_NEAR(2 * K * grid.delta_theta(), kPi, 1e-14);       // θ = π on the grid
+    EXPECT_NEAR(K * grid.delta_phi(), kPi / 2, 1e-14);    // φ = π/2 on the grid
+    EXPECT_NEAR(2 * K * grid.delta_theta(), kPi, 1e-14);  // θ = π on the grid
     EXPECT_EQ(grid.num_canonical() * 2, grid.num_samples());
     std::set<std::int64_t> seen;
     for (std::int64_t c = 0; c < grid.num_canonical(); ++c) {
@@ -132,10 +132,10 @@ TEST(MeanSurfaceDistance, CylinderLikeBoxAroundItsAxis) {
 TEST(TriangleBvh, ContainsAndPlaneQueryAgreeWithBruteForce) {
   const auto conrod = mesh::MakeConrod();
   const mesh::TriangleBvh bvh(conrod);
-  EXPECT_TRUE(bvh.Contains(Eigen::Vector3d(0.06, 0, 0.0)));         // in the web
-  EXPECT_FALSE(bvh.Contains(Eigen::Vector3d(0, 0, 0)));             // in the big-end bore
-  EXPECT_TRUE(bvh.Contains(Eigen::Vector3d(-0.0275, 0, 0.005)));    // in the big-end ring
-  EXPECT_FALSE(bvh.Contains(Eigen::Vector3d(0.06, 0, 0.008)));      // in the pocket
+  EXPECT_TRUE(bvh.Contains(Eigen::Vector3d(0.06, 0, 0.0)));       // in the web
+  EXPECT_FALSE(bvh.Contains(Eigen::Vector3d(0, 0, 0)));           // in the big-end bore
+  EXPECT_TRUE(bvh.Contains(Eigen::Vector3d(-0.0275, 0, 0.005)));  // in the big-end ring
+  EXPECT_FALSE(bvh.Contains(Eigen::Vector3d(0.06, 0, 0.008)));    // in the pocket
   EXPECT_FALSE(bvh.Contains(Eigen::Vector3d(0.3, 0, 0)));
   const Eigen::Vector3d n = Eigen::Vector3d(0.3, -0.2, 1).normalized();
   const Eigen::Vector3d center(0.05, 0.01, 0.0);

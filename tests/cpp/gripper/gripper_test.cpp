@@ -20,7 +20,8 @@ TEST(Gripper, DefaultGeometryFollowsDesign) {
   EXPECT_DOUBLE_EQ(left.X_GB.translation().x() + left.size.x() / 2, -0.04);
   EXPECT_NEAR(right.X_GB.translation().z() + right.size.z() / 2, g.params().tip, 1e-15);
   // The palm sits right behind the fingers.
-  EXPECT_NEAR(palm.X_GB.translation().z() + palm.size.z() / 2, right.X_GB.translation().z() - right.size.z() / 2, 1e-15);
+  EXPECT_NEAR(palm.X_GB.translation().z() + palm.size.z() / 2, right.X_GB.translation().z() - right.size.z() / 2,
+              1e-15);
   EXPECT_EQ(g.Bodies().size(), 3u);
   EXPECT_EQ(g.psi_half_extents(), Eigen::Vector2d(0.04, 0.01));
 }
@@ -81,13 +82,15 @@ TEST(Gripper, ClearanceLevelsScaleFingersAboutTheirCentres) {
 TEST(Gripper, BadDimensions) {
   ParallelGripperParams p;
   p.opening = -0.01;
-  BESTPICK_EXPECT_THROWS_MESSAGE(Gripper::Parallel(p), InputError, "opening must be between 0.1 mm and 10 m, got -10 mm");
+  BESTPICK_EXPECT_THROWS_MESSAGE(Gripper::Parallel(p), InputError,
+                                 "opening must be between 0.1 mm and 10 m, got -10 mm");
   p = {};
   p.palm_size.x() = 0.05;
   BESTPICK_EXPECT_THROWS_MESSAGE(Gripper::Parallel(p), InputError, "palm size x .* must span the open fingers");
   p = {};
   p.tip = p.finger_length;
-  BESTPICK_EXPECT_THROWS_MESSAGE(Gripper::Parallel(p), InputError, "tip must be at least 0.1 mm and shorter than the finger");
+  BESTPICK_EXPECT_THROWS_MESSAGE(Gripper::Parallel(p), InputError,
+                                 "tip must be at least 0.1 mm and shorter than the finger");
 }
 
 // The hostile-input campaign's grippers: 1e6 m and 1e-12 m fingers and palms were accepted, and a finger width of
@@ -100,8 +103,9 @@ TEST(Gripper, ImplausibleDimensionsAreRefusedNamingTheDimension) {
   for (const auto& c : cases) {
     ParallelGripperParams p;
     p.finger_width = c.value;
-    BESTPICK_EXPECT_THROWS_MESSAGE(Gripper::Parallel(p), InputError,
-                                   std::string("gripper: finger width must be between 0.1 mm and 10 m, got ") + c.found);
+    BESTPICK_EXPECT_THROWS_MESSAGE(
+        Gripper::Parallel(p), InputError,
+        std::string("gripper: finger width must be between 0.1 mm and 10 m, got ") + c.found);
     p = {};
     p.palm_size.z() = c.value;
     BESTPICK_EXPECT_THROWS_MESSAGE(Gripper::Parallel(p), InputError, "gripper: palm size z must be between");
@@ -132,14 +136,16 @@ TEST(GripperJson, BadFiles) {
   testing::ScratchDir dir;
   BESTPICK_EXPECT_THROWS_MESSAGE(io::LoadGripper(dir.file("none.json")), InputError, "none.json: no such file");
   dir.write("bad.json", "{\"format\": \"bestpick.gripper\", ");
-  BESTPICK_EXPECT_THROWS_MESSAGE(io::LoadGripper(dir.file("bad.json")), InputError, "bad.json: line 1, column 32: unexpected end of file");
+  BESTPICK_EXPECT_THROWS_MESSAGE(io::LoadGripper(dir.file("bad.json")), InputError,
+                                 "bad.json: line 1, column 32: unexpected end of file");
   std::string text = io::GripperToJson(Gripper::Default());
   auto replaced = [&](const std::string& from, const std::string& to) {
     std::string t = text;
     t.replace(t.find(from), from.size(), to);
     return t;
   };
-  BESTPICK_EXPECT_THROWS_MESSAGE(io::GripperFromJson(replaced("\"version\": 1", "\"version\": 9"), "g.json"), InputError,
+  BESTPICK_EXPECT_THROWS_MESSAGE(io::GripperFromJson(replaced("\"version\": 1", "\"version\": 9"), "g.json"),
+                                 InputError,
                                  "g.json: version: expected 1 \\(the version this bestpick reads\\), got 9");
   BESTPICK_EXPECT_THROWS_MESSAGE(io::GripperFromJson(replaced("\"opening\": 0.08", "\"opening\": \"wide\""), "g.json"),
                                  InputError, "g.json: opening: expected a length > 0 and at most 1000 m, got \"wide\"");

@@ -42,8 +42,9 @@ TEST_F(BopCameraFiles, OneEntryAloneAndADatasetCameraFile) {
   const BopCamera entry = LoadBopCamera(dir.file("entry.json"));
   EXPECT_DOUBLE_EQ(entry.intrinsics.fy, 610);
   EXPECT_DOUBLE_EQ(entry.depth_metres_per_count, 1e-3);  // no depth_scale: 1 mm a count
-  dir.write("camera.json",
-            R"({"fx": 1122.5, "fy": 1123, "cx": 1031.5, "cy": 771.5, "width": 2064, "height": 1544, "depth_scale": 0.1})");
+  dir.write(
+      "camera.json",
+      R"({"fx": 1122.5, "fy": 1123, "cx": 1031.5, "cy": 771.5, "width": 2064, "height": 1544, "depth_scale": 0.1})");
   const BopCamera dataset = LoadBopCamera(dir.file("camera.json"));
   EXPECT_DOUBLE_EQ(dataset.intrinsics.fx, 1122.5);
   EXPECT_DOUBLE_EQ(dataset.intrinsics.cx, 1031.5);

@@ -162,8 +162,7 @@ TEST_F(BopDataset, ASensorSelectsItsOwnFiles) {
                                  "000001/scene_camera.json: no such file; the scene's sensors are cam1, photoneo "
                                  "\\(scene_camera_<sensor>.json\\): choose one");
   r.sensor = "cam1";  // its camera file but no depth maps
-  BESTPICK_EXPECT_THROWS_MESSAGE(SceneFromBop(r), InputError,
-                                 "depth_cam1/000000.png: no such depth map \\(view 0\\)");
+  BESTPICK_EXPECT_THROWS_MESSAGE(SceneFromBop(r), InputError, "depth_cam1/000000.png: no such depth map \\(view 0\\)");
   r.sensor = "../x";
   BESTPICK_EXPECT_THROWS_MESSAGE(SceneFromBop(r), InputError, "BOP sensor '../x': expected a name of letters");
   // A colour PNG of another size than the depth map's is not this view's.

@@ -22,7 +22,8 @@ constexpr const char* kRz90 = "[0, -1, 0, 1, 0, 0, 0, 0, 1]";
 TEST_F(BopPoseFiles, GroundTruthInMetresInNumericOrderOfImages) {
   dir.write("scene_gt.json", std::string(R"({
     "10": [{"cam_R_m2c": [1, 0, 0, 0, 1, 0, 0, 0, 1], "cam_t_m2c": [10.5, -20, 900], "obj_id": 3}],
-    "2": [{"cam_R_m2c": )") + kRz90 + R"(, "cam_t_m2c": [0, 0, 1000], "obj_id": 1},
+    "2": [{"cam_R_m2c": )") + kRz90 +
+                                 R"(, "cam_t_m2c": [0, 0, 1000], "obj_id": 1},
           {"cam_R_m2c": [0.99999, 0, 0, 0, 1, 0, 0, 0, 1.00001], "cam_t_m2c": [-50, 30, 1200], "obj_id": 1}]
   })");
   const BopGroundTruth truth = LoadBopGroundTruth(dir.file("scene_gt.json"));
@@ -126,8 +127,7 @@ TEST_F(BopPoseFiles, ResultsCsvRefusesColumnsNanRotationsAndMetres) {
       {"1,0,5,nan," + R + "," + t + ",-1", "r.csv: line 2, score: expected a finite number, got 'nan'"},
       {"1,0,5,0.9,1 0 0 0 NaN 0 0 0 1," + t + ",-1", "r.csv: line 2, R\\[4\\]: expected a finite number, got 'NaN'"},
       {"1,0,5,0.9," + R + ",0 inf 900,-1", "r.csv: line 2, t\\[1\\]: expected a finite number, got 'inf'"},
-      {"1,0,5,0.9,1 0 0 0 1 0 0 0," + t + ",-1",
-       "r.csv: line 2, R: expected 9 numbers separated by spaces, got 8"},
+      {"1,0,5,0.9,1 0 0 0 1 0 0 0," + t + ",-1", "r.csv: line 2, R: expected 9 numbers separated by spaces, got 8"},
       {"1,0,5,0.9," + R + ",0 0,-1", "r.csv: line 2, t: expected 3 numbers separated by spaces, got 2"},
       {"1,0,5,0.9,1 0 0 0 1 0 0 0.5 1," + t + ",-1",
        "r.csv: line 2, R: expected a rotation \\(orthonormal within 0.001, determinant \\+1\\), got max"},

@@ -121,8 +121,8 @@ TEST(JsonInputs, NumbersBeyondADoubleNameTheirField) {
                 "grasps.json: grasps[0].pose.quaternion[2]: expected a finite number, got -1e999");
   ExpectRefused([&] { GraspSetFromJson(With(GraspSetText(), "/parameters/mu", "1e999"), s); }, s,
                 "grasps.json: parameters.mu: expected a finite number, got 1e999");
-  ExpectRefused([&] { SceneFromJson(With(SceneText(), "/candidates/0/camera_from_part/position/2", "1e999"), sc); },
-                sc, "scene.json: candidates[0].camera_from_part.position[2]: expected a finite number, got 1e999");
+  ExpectRefused([&] { SceneFromJson(With(SceneText(), "/candidates/0/camera_from_part/position/2", "1e999"), sc); }, sc,
+                "scene.json: candidates[0].camera_from_part.position[2]: expected a finite number, got 1e999");
   ExpectRefused([&] { SceneFromJson(With(SceneText(), "/camera/K/0/0", "-1e999"), sc); }, sc,
                 "scene.json: camera.K[0][0]: expected a finite number, got -1e999");
   ExpectRefused([&] { PoseFromJson(R"({"position": [1e999, 0, 0], "quaternion": [0, 0, 0, 1]})", "cHp"); }, "cHp",
@@ -133,14 +133,15 @@ TEST(JsonInputs, NumbersBeyondADoubleNameTheirField) {
 
   testing::ScratchDir dir;
   dir.write("poses.json", With(R"({"format": "bestpick.grasp_poses", "version": 1, "poses": [{"name": "top",
-      "pose": {"position": [0, 0, 0.1], "quaternion": [0, 0, 0, 1]}}]})", "/poses/0/pose/position/0", "1e999"));
+      "pose": {"position": [0, 0, 0.1], "quaternion": [0, 0, 0, 1]}}]})",
+                               "/poses/0/pose/position/0", "1e999"));
   ExpectRefused([&] { LoadGraspPoses(dir.file("poses.json")); }, dir.file("poses.json"),
                 "poses[0].pose.position[0]: expected a finite number, got 1e999");
   dir.write("camera.json", With(kBopCamera, "/0/cam_K/0", "1e999"));
   ExpectRefused([&] { LoadBopCamera(dir.file("camera.json")); }, dir.file("camera.json"),
                 "[\"0\"].cam_K[0]: expected a finite number, got 1e999");
-  dir.write("camera.json", With(R"({"fx": 600, "fy": 600, "cx": 320, "cy": 240, "width": 640, "height": 480})",
-                                "/cy", "-1e999"));
+  dir.write("camera.json",
+            With(R"({"fx": 600, "fy": 600, "cx": 320, "cy": 240, "width": 640, "height": 480})", "/cy", "-1e999"));
   ExpectRefused([&] { LoadBopCamera(dir.file("camera.json")); }, dir.file("camera.json"),
                 "cy: expected a finite number, got -1e999");
 }
@@ -154,12 +155,16 @@ TEST(JsonInputs, SyntaxErrorsGiveTheLineAndColumn) {
                 "w.json: line 1, column 41: unexpected end of file in a string");
   ExpectRefused([&] { WireframeFromJson("", w); }, w, "w.json: line 1, column 1: unexpected end of file");
   // Cut inside a number or a literal: still the end of the file, not "invalid number".
-  ExpectRefused([&] { WireframeFromJson("{\"version\": 1.", w); }, w, "w.json: line 1, column 15: unexpected end of file");
-  ExpectRefused([&] { WireframeFromJson("{\"version\": tr", w); }, w, "w.json: line 1, column 15: unexpected end of file");
+  ExpectRefused([&] { WireframeFromJson("{\"version\": 1.", w); }, w,
+                "w.json: line 1, column 15: unexpected end of file");
+  ExpectRefused([&] { WireframeFromJson("{\"version\": tr", w); }, w,
+                "w.json: line 1, column 15: unexpected end of file");
   ExpectRefused([&] { WireframeFromJson(R"({"format" "bestpick.wireframe"})", w); }, w,
                 "w.json: line 1, column 11: unexpected string literal, expected ':'");
-  ExpectRefused([&] { WireframeFromJson("{\"format\": 1,}", w); }, w, "w.json: line 1, column 14: unexpected '}', expected string literal");
-  ExpectRefused([&] { WireframeFromJson("{\"a\": 1} x", w); }, w, "w.json: line 1, column 10: not a JSON value, expected end of file");
+  ExpectRefused([&] { WireframeFromJson("{\"format\": 1,}", w); }, w,
+                "w.json: line 1, column 14: unexpected '}', expected string literal");
+  ExpectRefused([&] { WireframeFromJson("{\"a\": 1} x", w); }, w,
+                "w.json: line 1, column 10: not a JSON value, expected end of file");
 }
 
 TEST(JsonInputs, InvalidUtf8IsRefusedWithItsPlace) {
@@ -247,8 +252,8 @@ TEST(JsonInputs, WrongTypesAndMissingFields) {
 
 TEST(JsonInputs, IntegersOutOfRangeNameTheirField) {
   const std::string s = "s.json", sc = "scene.json";
-  ExpectRefused([&] { GraspSetFromJson(With(GraspSetText(), "/parameters/cone_edges", "18446744073709551616"), s); },
-                s, "s.json: parameters.cone_edges: expected an integer in 3..32, got 1.8446744073709552e+19");
+  ExpectRefused([&] { GraspSetFromJson(With(GraspSetText(), "/parameters/cone_edges", "18446744073709551616"), s); }, s,
+                "s.json: parameters.cone_edges: expected an integer in 3..32, got 1.8446744073709552e+19");
   ExpectRefused([&] { GraspSetFromJson(With(GraspSetText(), "/parameters/cone_edges", "2147483648"), s); }, s,
                 "parameters.cone_edges: expected an integer in 3..32, got 2147483648");
   ExpectRefused([&] { GraspSetFromJson(With(GraspSetText(), "/funnel/samples", "-1"), s); }, s,
@@ -335,7 +340,8 @@ TEST(JsonInputs, ImplausibleScenesAndCamerasAreRefused) {
   testing::ScratchDir dir;
   const std::string camera = dir.file("camera.json");
   dir.write("camera.json", With(kBopCamera, "/0/cam_K/0", "1e300"));
-  ExpectRefused([&] { LoadBopCamera(camera); }, camera, "[\"0\"].cam_K[0]: expected a number in [1, 1e+06], got 1e+300");
+  ExpectRefused([&] { LoadBopCamera(camera); }, camera,
+                "[\"0\"].cam_K[0]: expected a number in [1, 1e+06], got 1e+300");
   dir.write("camera.json", With(kBopCamera, "/0/cam_K/4", "1e-300"));
   ExpectRefused([&] { LoadBopCamera(camera); }, camera, "[\"0\"].cam_K[4]: expected a number in [1, 1e+06]");
   dir.write("camera.json", R"({"fx": 600, "fy": 600, "cx": 320, "cy": 240, "width": 0, "height": 480})");

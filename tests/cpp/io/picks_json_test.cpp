@@ -88,12 +88,12 @@ TEST(PicksFile, RecordsThePicksInTheCameraFrame) {
 TEST(PicksFile, RefusesPicksThatNameNothingAndLeavesNoPartialFile) {
   Fixture f;
   f.result.picks[0].grasp = 3;
-  BESTPICK_EXPECT_THROWS_MESSAGE(PicksToJson(f.result, f.options, f.grasps, f.camera_from_parts, f.context),
-                                 InputError, "grasp 3");
+  BESTPICK_EXPECT_THROWS_MESSAGE(PicksToJson(f.result, f.options, f.grasps, f.camera_from_parts, f.context), InputError,
+                                 "grasp 3");
   f.result.picks[0].grasp = 2;
   f.context.candidate_ids = {1};
-  BESTPICK_EXPECT_THROWS_MESSAGE(PicksToJson(f.result, f.options, f.grasps, f.camera_from_parts, f.context),
-                                 InputError, "1 candidate ids for 2 candidates");
+  BESTPICK_EXPECT_THROWS_MESSAGE(PicksToJson(f.result, f.options, f.grasps, f.camera_from_parts, f.context), InputError,
+                                 "1 candidate ids for 2 candidates");
   f.context.candidate_ids.clear();
   const testing::ScratchDir dir;
   const std::string missing = dir.file("no such folder/picks.json");

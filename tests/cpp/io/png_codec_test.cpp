@@ -101,7 +101,8 @@ TEST(PngCodec, RefusesTruncatedFlippedAndOversizedFilesInOneLine) {
   dir.write("wide.png", WithDeclaredSize(good, 19000, 19000));
   ExpectRefused(ReadDepthPng, dir.file("wide.png"), "more pixels than the limit of 100 M");
   // The fuzzer's 103-byte file whose colour profile inflated to 2 GB: its chunks are ignored, the file refused.
-  ExpectRefused(ReadDepthPng, std::string(BESTPICK_SOURCE_DIR) + "/tests/fuzz/regressions/depth_png/iccp-inflates-to-2gb.png",
+  ExpectRefused(ReadDepthPng,
+                std::string(BESTPICK_SOURCE_DIR) + "/tests/fuzz/regressions/depth_png/iccp-inflates-to-2gb.png",
                 "not a readable PNG file");
   // Not a file at all.
   ExpectRefused(ReadDepthPng, dir.path_string(), "no such image file");

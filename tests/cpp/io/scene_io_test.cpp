@@ -53,7 +53,8 @@ TEST(Camera, LookingDownSeesTheWorldPointAtTheImageCentreOfTheHead) {
 TEST(Camera, RejectsBadIntrinsics) {
   PinholeCamera c;
   c.fx = 0;
-  BESTPICK_EXPECT_THROWS_MESSAGE(c.Validate("cam"), InputError, "cam: expected focal lengths fx, fy of 1 to 1e\\+06 pixels");
+  BESTPICK_EXPECT_THROWS_MESSAGE(c.Validate("cam"), InputError,
+                                 "cam: expected focal lengths fx, fy of 1 to 1e\\+06 pixels");
   c = PinholeCamera();
   c.width = 0;
   BESTPICK_EXPECT_THROWS_MESSAGE(c.Validate("cam"), InputError, "expected an image size of 1 to 20000 pixels a side");
@@ -149,9 +150,10 @@ TEST(StereoCalibration, AFileReadAgainGivesItsOwnBytesCamera) {
 
 TEST(StereoCalibration, ReadsQAloneAndRefusesBrokenFiles) {
   ScratchDir dir;
-  WriteFileAtomic(dir.file("q.yml"),
-                  "%YAML:1.0\n---\nQ: !!opencv-matrix\n   rows: 4\n   cols: 4\n   dt: d\n"
-                  "   data: [1., 0., 0., -320., 0., 1., 0., -240., 0., 0., 0., 800., 0., 0., 8.3333333333333339, 0.]\n");
+  WriteFileAtomic(
+      dir.file("q.yml"),
+      "%YAML:1.0\n---\nQ: !!opencv-matrix\n   rows: 4\n   cols: 4\n   dt: d\n"
+      "   data: [1., 0., 0., -320., 0., 1., 0., -240., 0., 0., 0., 800., 0., 0., 8.3333333333333339, 0.]\n");
   const StereoCamera q = LoadStereoCalibration(dir.file("q.yml"));
   EXPECT_DOUBLE_EQ(q.intrinsics.fx, 800);
   EXPECT_NEAR(q.baseline, 0.12, 1e-12);
@@ -267,7 +269,8 @@ TEST(SceneJson, RefusesBrokenFilesNamingTheField) {
   BESTPICK_EXPECT_THROWS_MESSAGE(io::SceneFromJson(with("bestpick.scene", "bestpick.grasps"), "s.json"), InputError,
                                  "s.json: format: expected \"bestpick.scene\", got \"bestpick.grasps\"");
   BESTPICK_EXPECT_THROWS_MESSAGE(io::SceneFromJson(with("\"part_index\": 1", "\"part_index\": 9"), "s.json"),
-                                 InputError, "s.json: candidates\\[0\\].part_index: expected an integer in 0..1, got 9");
+                                 InputError,
+                                 "s.json: candidates\\[0\\].part_index: expected an integer in 0..1, got 9");
   BESTPICK_EXPECT_THROWS_MESSAGE(io::SceneFromJson(with("\"width\": 640", "\"width\": -640"), "s.json"), InputError,
                                  "s.json: camera.width: expected an integer in 1..20000, got -640");
   BESTPICK_EXPECT_THROWS_MESSAGE(io::SceneFromJson(with("\"num_disparities\": 48", "\"num_disparities\": 50"), "s"),

@@ -32,7 +32,8 @@ TEST(PinholeCamera, RefusesImplausibleIntrinsics) {
   for (const double f : {1e-300, 0.5, 1e300, std::numeric_limits<double>::quiet_NaN()}) {
     c = {};
     c.fx = f;
-    BESTPICK_EXPECT_THROWS_MESSAGE(c.Validate("cam"), InputError, "^cam: expected focal lengths fx, fy of 1 to 1e\\+06 pixels");
+    BESTPICK_EXPECT_THROWS_MESSAGE(c.Validate("cam"), InputError,
+                                   "^cam: expected focal lengths fx, fy of 1 to 1e\\+06 pixels");
   }
   c = {};
   c.width = 1000000;
@@ -44,7 +45,8 @@ TEST(PinholeCamera, RefusesImplausibleIntrinsics) {
   BESTPICK_EXPECT_THROWS_MESSAGE(c.Validate("cam"), InputError, "^cam: expected a principal point");
   StereoCamera pair;
   pair.baseline = 1e6;
-  BESTPICK_EXPECT_THROWS_MESSAGE(pair.Validate("cam"), InputError, "^cam: expected a baseline of 0.1 mm to 10 m, got 1e\\+06 m$");
+  BESTPICK_EXPECT_THROWS_MESSAGE(pair.Validate("cam"), InputError,
+                                 "^cam: expected a baseline of 0.1 mm to 10 m, got 1e\\+06 m$");
 }
 
 class CalibrationFiles : public ::testing::Test {
@@ -70,14 +72,16 @@ TEST_F(CalibrationFiles, RefuseAQBesideK1ThatIsNanZeroOrDisagrees) {
   std::string nan;
   for (int i = 0; i < 16; ++i) nan += std::string(i ? ", " : "") + ".Nan";
   dir.write("nan.yml", WithQ(nan));
-  BESTPICK_EXPECT_THROWS_MESSAGE(LoadStereoCalibration(dir.file("nan.yml")), InputError, "nan.yml: entry 'Q' has non-finite values$");
+  BESTPICK_EXPECT_THROWS_MESSAGE(LoadStereoCalibration(dir.file("nan.yml")), InputError,
+                                 "nan.yml: entry 'Q' has non-finite values$");
   std::string zeros;
   for (int i = 0; i < 16; ++i) zeros += std::string(i ? ", " : "") + "0.";
   dir.write("zero.yml", WithQ(zeros));
   BESTPICK_EXPECT_THROWS_MESSAGE(LoadStereoCalibration(dir.file("zero.yml")), InputError,
                                  "zero.yml: entry 'Q': expected the reprojection matrix of a rectified pair");
   // A valid Q of another focal length.
-  dir.write("other.yml", WithQ("1., 0., 0., -319.5, 0., 1., 0., -239.5, 0., 0., 0., 500., 0., 0., 8.3333333333333339, 0."));
+  dir.write("other.yml",
+            WithQ("1., 0., 0., -319.5, 0., 1., 0., -239.5, 0., 0., 0., 500., 0., 0., 8.3333333333333339, 0."));
   BESTPICK_EXPECT_THROWS_MESSAGE(LoadStereoCalibration(dir.file("other.yml")), InputError,
                                  "other.yml: entry 'Q' disagrees with 'K1' and 'T'");
 }
@@ -116,17 +120,19 @@ TEST_F(CalibrationFiles, ACrashOfOpenCvsParserIsAnInputErrorNamingTheFile) {
       std::string(BESTPICK_SOURCE_DIR) + "/tests/fuzz/regressions/calibration/opencv-filestorage-segv.yml";
   ASSERT_TRUE(std::filesystem::is_regular_file(crash));
   BESTPICK_EXPECT_THROWS_MESSAGE(LoadStereoCalibration(crash), InputError,
-                                 "^" + crash + ": not a readable OpenCV FileStorage file: OpenCV could not parse it: "
-                                 "it crashed \\(Segmentation fault\\)$");
+                                 "^" + crash +
+                                     ": not a readable OpenCV FileStorage file: OpenCV could not parse it: "
+                                     "it crashed \\(Segmentation fault\\)$");
 }
 
 TEST_F(CalibrationFiles, AnEntryThatIsNotAMatrixIsNamed) {
   dir.write("scalar.yml", "%YAML:1.0\n---\nQ: 3\n");
   BESTPICK_EXPECT_THROWS_MESSAGE(LoadStereoCalibration(dir.file("scalar.yml")), InputError,
                                  "scalar.yml: entry 'Q' is not an OpenCV matrix$");
-  dir.write("channels.yml", "%YAML:1.0\n---\nQ: !!opencv-matrix\n   rows: 4\n   cols: 4\n   dt: \"3d\"\n   data: [" +
-                                std::string("0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, ") +
-                                "0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0]\n");
+  dir.write("channels.yml",
+            "%YAML:1.0\n---\nQ: !!opencv-matrix\n   rows: 4\n   cols: 4\n   dt: \"3d\"\n   data: [" +
+                std::string("0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, ") +
+                "0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0]\n");
   BESTPICK_EXPECT_THROWS_MESSAGE(LoadStereoCalibration(dir.file("channels.yml")), InputError,
                                  "channels.yml: entry 'Q' is not an OpenCV matrix$");
 }
@@ -143,9 +149,10 @@ TEST_F(DemoScene, RefusesACameraSizeThatDoesNotMatchTheImages) {
     SceneDescription wrong = scene;
     wrong.camera.intrinsics.width = width;
     wrong.camera.intrinsics.height = height;
-    BESTPICK_EXPECT_THROWS_MESSAGE(io::PileModelFromScene(wrong), InputError,
-                                   "left.png: the image is 640 x 480, the scene's camera \\(camera.width, camera.height\\) " +
-                                       std::to_string(width) + " x " + std::to_string(height) + "$");
+    BESTPICK_EXPECT_THROWS_MESSAGE(
+        io::PileModelFromScene(wrong), InputError,
+        "left.png: the image is 640 x 480, the scene's camera \\(camera.width, camera.height\\) " +
+            std::to_string(width) + " x " + std::to_string(height) + "$");
   }
 }
 

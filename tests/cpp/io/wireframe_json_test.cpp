@@ -25,7 +25,9 @@ TEST(WireframeJson, OptionalUnitScalesToMetres) {
       R"({"format": "bestpick.wireframe", "version": 1, "unit": "mm", "segments": [{"a": [0, 0, 0], "b": [0, 0, 25]}]})");
   EXPECT_DOUBLE_EQ(w.segments()[0].b.z(), 0.025);
   BESTPICK_EXPECT_THROWS_MESSAGE(
-      WireframeFromJson(R"({"format": "bestpick.wireframe", "version": 1, "unit": "ft", "segments": [{"a": [0, 0, 0], "b": [0, 0, 1]}]})", "w.json"),
+      WireframeFromJson(
+          R"({"format": "bestpick.wireframe", "version": 1, "unit": "ft", "segments": [{"a": [0, 0, 0], "b": [0, 0, 1]}]})",
+          "w.json"),
       InputError, "w.json: unit: expected one of \"m\", \"cm\", \"mm\", \"inch\", got \"ft\"");
 }
 
@@ -33,18 +35,20 @@ TEST(WireframeJson, BadFiles) {
   const std::string head = R"({"format": "bestpick.wireframe", "version": 1, "segments": )";
   BESTPICK_EXPECT_THROWS_MESSAGE(WireframeFromJson(head + "[]}", "w.json"), InputError,
                                  "w.json: segments: expected a non-empty array, got an empty one");
-  BESTPICK_EXPECT_THROWS_MESSAGE(WireframeFromJson(head + R"([{"a": [0, 0, 0], "b": [0, 0]}]})", "w.json"),
-                                 InputError, "w.json: segments\\[0\\].b: expected 3 coordinates, got 2");
+  BESTPICK_EXPECT_THROWS_MESSAGE(WireframeFromJson(head + R"([{"a": [0, 0, 0], "b": [0, 0]}]})", "w.json"), InputError,
+                                 "w.json: segments\\[0\\].b: expected 3 coordinates, got 2");
   BESTPICK_EXPECT_THROWS_MESSAGE(WireframeFromJson(head + R"([{"a": [0, 0, 0], "b": [0, 0, 0]}]})", "w.json"),
                                  InputError, "^w.json: segments\\[0\\]: expected a segment of length > 0, got a = b$");
   std::string many = head + "[";
-  for (int i = 0; i <= mesh::kMaxWireframeSegments; ++i) many += std::string(i ? ", " : "") + R"({"a": [0, 0, 0], "b": [0, 0, 0.01]})";
+  for (int i = 0; i <= mesh::kMaxWireframeSegments; ++i)
+    many += std::string(i ? ", " : "") + R"({"a": [0, 0, 0], "b": [0, 0, 0.01]})";
   BESTPICK_EXPECT_THROWS_MESSAGE(WireframeFromJson(many + "]}", "w.json"), InputError,
                                  "^w.json: segments: expected an array of 1 to 1000, got 1001$");
   BESTPICK_EXPECT_THROWS_MESSAGE(WireframeFromJson(R"({"format": "bestpick.gripper", "version": 1})", "w.json"),
-                                 InputError, "w.json: format: expected \"bestpick.wireframe\", got \"bestpick.gripper\"");
-  BESTPICK_EXPECT_THROWS_MESSAGE(WireframeFromJson(head + R"([{"a": [0, 0, 0], "b": [0, 0, 1]})", "w.json"),
-                                 InputError, "w.json: line 1, column [0-9]+: unexpected end of file");  // truncated
+                                 InputError,
+                                 "w.json: format: expected \"bestpick.wireframe\", got \"bestpick.gripper\"");
+  BESTPICK_EXPECT_THROWS_MESSAGE(WireframeFromJson(head + R"([{"a": [0, 0, 0], "b": [0, 0, 1]})", "w.json"), InputError,
+                                 "w.json: line 1, column [0-9]+: unexpected end of file");  // truncated
 }
 
 }  // namespace

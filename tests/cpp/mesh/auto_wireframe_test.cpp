@@ -17,11 +17,15 @@ namespace {
 // What the shape analysis must pick for each part of the zoo.
 const std::map<std::string, WireframeMethod>& ExpectedMethods() {
   static const std::map<std::string, WireframeMethod> methods = {
-      {"t-bracket", WireframeMethod::kPlate},   {"l-bracket", WireframeMethod::kPlate},
+      {"t-bracket", WireframeMethod::kPlate},
+      {"l-bracket", WireframeMethod::kPlate},
       {"punched-t-bracket", WireframeMethod::kPlate},
-      {"gear", WireframeMethod::kRing},         {"ring", WireframeMethod::kRing},
-      {"pulley", WireframeMethod::kRing},       {"hexnut-tn06", WireframeMethod::kRing},
-      {"shaft", WireframeMethod::kCurve},       {"two-shells", WireframeMethod::kCurve},
+      {"gear", WireframeMethod::kRing},
+      {"ring", WireframeMethod::kRing},
+      {"pulley", WireframeMethod::kRing},
+      {"hexnut-tn06", WireframeMethod::kRing},
+      {"shaft", WireframeMethod::kCurve},
+      {"two-shells", WireframeMethod::kCurve},
       {"conrod-cad", WireframeMethod::kCurve},
   };
   return methods;

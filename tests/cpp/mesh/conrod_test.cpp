@@ -1,9 +1,9 @@
 #include "bestpick/mesh/conrod.hpp"
 
-#include <cmath>
-#include <cstring>
 #include <algorithm>
 #include <array>
+#include <cmath>
+#include <cstring>
 #include <functional>
 #include <map>
 #include <set>
@@ -43,10 +43,10 @@ Analytic ComputeAnalytic(const ConrodParams& p) {
   const auto arc = [&](double cx, double r, double from, double to) {  // counter-clockwise, centre on y = 0
     a.outline_area += 0.5 * (r * cx * (std::sin(to) - std::sin(from)) + r * r * (to - from));
     const auto cube = [](double t) { return std::sin(t) - std::pow(std::sin(t), 3) / 3; };
-    a.outline_qx += 0.5 * r *
-                    (cx * cx * (std::sin(to) - std::sin(from)) +
-                     cx * r * ((to - from) + 0.5 * (std::sin(2 * to) - std::sin(2 * from))) +
-                     r * r * (cube(to) - cube(from)));
+    a.outline_qx +=
+        0.5 * r *
+        (cx * cx * (std::sin(to) - std::sin(from)) +
+         cx * r * ((to - from) + 0.5 * (std::sin(2 * to) - std::sin(2 * from))) + r * r * (cube(to) - cube(from)));
     a.perimeter += r * (to - from);
   };
   const auto segment = [&](const Eigen::Vector2d& s, const Eigen::Vector2d& e, double* area, double* qx) {
@@ -64,11 +64,11 @@ Analytic ComputeAnalytic(const ConrodParams& p) {
 
   // Pocket: the upper shank edge moved down by flange_width along its normal, cut at x = r1 and x = lc − r2.
   const Eigen::Vector2d d = (p2 - p1).normalized();
-  const Eigen::Vector2d inward(d.y(), -d.x());  // the edge runs left to right, so the shank is on its right
+  const Eigen::Vector2d inward(d.y(), -d.x());             // the edge runs left to right, so the shank is on its right
   const Eigen::Vector2d q = p1 + p.flange_width * inward;  // a point of the inset line
   const auto inset_y = [&](double x) { return q.y() + (x - q.x()) * d.y() / d.x(); };
-  const std::vector<Eigen::Vector2d> pocket = {{r1, -inset_y(r1)}, {lc - r2, -inset_y(lc - r2)},
-                                               {lc - r2, inset_y(lc - r2)}, {r1, inset_y(r1)}};
+  const std::vector<Eigen::Vector2d> pocket = {
+      {r1, -inset_y(r1)}, {lc - r2, -inset_y(lc - r2)}, {lc - r2, inset_y(lc - r2)}, {r1, inset_y(r1)}};
   for (size_t i = 0; i < pocket.size(); ++i)
     segment(pocket[i], pocket[(i + 1) % pocket.size()], &a.pocket_area, &a.pocket_qx);
   a.perimeter += 2 * kPi * (p.big_bore_radius + p.small_bore_radius);
@@ -86,10 +86,11 @@ Analytic ComputeAnalytic(const ConrodParams& p) {
 void ExpectVolumeNearAnalytic(const ConrodParams& p, double volume) {
   const Analytic a = ComputeAnalytic(p);
   const double step = 2 * kPi / p.circle_segments;
-  const double outline_loss = (a.big_arc * std::pow(p.big_outer_radius, 2) +
-                               a.small_arc * std::pow(p.small_outer_radius, 2)) * std::pow(1.5 * step, 2) / 12;
-  const double bore_loss = 2 * kPi * (std::pow(p.big_bore_radius, 2) + std::pow(p.small_bore_radius, 2)) *
-                           step * step / 12;
+  const double outline_loss =
+      (a.big_arc * std::pow(p.big_outer_radius, 2) + a.small_arc * std::pow(p.small_outer_radius, 2)) *
+      std::pow(1.5 * step, 2) / 12;
+  const double bore_loss =
+      2 * kPi * (std::pow(p.big_bore_radius, 2) + std::pow(p.small_bore_radius, 2)) * step * step / 12;
   const double rounding = p.thickness * a.perimeter * 1e-8;
   EXPECT_GT(volume, a.volume - p.thickness * outline_loss - rounding);
   EXPECT_LT(volume, a.volume + p.thickness * bore_loss + rounding);
@@ -290,7 +291,7 @@ TEST(ConrodFilletedTest, IsAFineClosedSolidOfTheSameOutline) {
   EXPECT_EQ(report.boundary_edges, 0);
   EXPECT_EQ(report.non_manifold_edges, 0);
   EXPECT_EQ(m.num_vertices() - m.num_faces() / 2, -2);  // genus 2: the two bores
-  EXPECT_GT(m.num_faces(), 20000);                        // fine enough for the contact rule
+  EXPECT_GT(m.num_faces(), 20000);                      // fine enough for the contact rule
   for (int f = 0; f < m.num_faces(); ++f) ASSERT_GT(m.face_area(f), 1e-12) << "face " << f;
   // The outline is the sharp one's at the parting plane (the draft makes z = 0 the widest): the same extents.
   const Eigen::AlignedBox3d box = m.bounds();

@@ -56,8 +56,9 @@ TEST(MeshReaders, TruncatedPlyIsRefusedEverywhere) {
   EXPECT_TRUE(Reads(ply, ".ply"));
   BESTPICK_EXPECT_THROWS_MESSAGE(ReadMeshBytes(ply.substr(0, 100), ".ply", "cut.ply"), InputError,
                                  "^cut.ply: not a readable mesh \\(the PLY header has no end_header line");
-  BESTPICK_EXPECT_THROWS_MESSAGE(ReadMeshBytes(ply.substr(0, ply.size() - 5), ".ply", "cut.ply"), InputError,
-                                 "cut.ply: not a readable mesh \\(the file ends in element 'face' entry 49731 of 49732");
+  BESTPICK_EXPECT_THROWS_MESSAGE(
+      ReadMeshBytes(ply.substr(0, ply.size() - 5), ".ply", "cut.ply"), InputError,
+      "cut.ply: not a readable mesh \\(the file ends in element 'face' entry 49731 of 49732");
 }
 
 // Bit flips in the header and the faces (a fixed seed): every outcome is a mesh or an InputError.
@@ -109,8 +110,9 @@ TEST(MeshReaders, EveryPlyFlavour) {
   EXPECT_EQ(ascii.vertices.size(), 12u);
   EXPECT_EQ(ascii.triangles, (std::vector<std::int32_t>{0, 1, 2, 0, 2, 3}));  // the quad as a fan
   // The same as big-endian binary, with a double and a short.
-  std::string big = "ply\nformat binary_big_endian 1.0\nelement vertex 3\nproperty double x\nproperty double y\n"
-                    "property short z\nelement face 1\nproperty list uchar uint vertex_index\nend_header\n";
+  std::string big =
+      "ply\nformat binary_big_endian 1.0\nelement vertex 3\nproperty double x\nproperty double y\n"
+      "property short z\nelement face 1\nproperty list uchar uint vertex_index\nend_header\n";
   const auto put = [&](const void* p, std::size_t n) {
     const auto* b = static_cast<const char*>(p);
     for (std::size_t i = 0; i < n; ++i) big.push_back(b[n - 1 - i]);  // host is little-endian
@@ -166,8 +168,8 @@ TEST(MeshReaders, StlObjAndOff) {
   EXPECT_EQ(ReadMeshBytes(off, ".off", "s.off").triangles.size(), 6u);
   EXPECT_FALSE(Reads(off.substr(0, off.size() - 4), ".off"));
   // Every truncation of each is refused or loads, never crashes.
-  for (const auto& [bytes, extension] : {std::pair<std::string, std::string>{ascii, ".stl"}, {obj, ".obj"},
-                                         {off, ".off"}})
+  for (const auto& [bytes, extension] :
+       {std::pair<std::string, std::string>{ascii, ".stl"}, {obj, ".obj"}, {off, ".off"}})
     for (std::size_t cut = 0; cut <= bytes.size(); ++cut) Reads(bytes.substr(0, cut), extension);
 }
 

@@ -61,8 +61,8 @@ TEST(MassProperties, UnitCubeAndBox) {
   Eigen::Matrix3d expected = Eigen::Matrix3d::Zero();
   expected.diagonal() << volume / 12 * (b * b + c * c), volume / 12 * (a * a + c * c), volume / 12 * (a * a + b * b);
   EXPECT_LT((box.inertia - expected).cwiseAbs().maxCoeff(), 1e-9 * expected.maxCoeff());
-  EXPECT_NEAR(MaxRadius(MakeBox(a, b, c), Eigen::Vector3d(a / 2, b / 2, c / 2)),
-              0.5 * std::sqrt(a * a + b * b + c * c), 1e-15);
+  EXPECT_NEAR(MaxRadius(MakeBox(a, b, c), Eigen::Vector3d(a / 2, b / 2, c / 2)), 0.5 * std::sqrt(a * a + b * b + c * c),
+              1e-15);
 }
 
 TEST(MassProperties, RotationInvariantVolumeAndRotatedInertia) {
@@ -145,7 +145,7 @@ TEST(Repair, FixesSoupHoleFlipAndJunk) {
   const TriangleMesh box = MakeBox(0.1, 0.1, 0.1);
   Faces f(13, 3);
   f << box.faces().topRows(11), box.faces().row(0), 0, 0, 1;  // face 11 lost (a hole), a duplicate, a degenerate
-  std::swap(f(4, 1), f(4, 2));                                 // and one face flipped
+  std::swap(f(4, 1), f(4, 2));                                // and one face flipped
   RepairReport report;
   const TriangleMesh repaired = RepairMesh(Unwelded(WithFaces(box, f)), {}, &report);
   SetLogHandler(nullptr);
@@ -192,7 +192,8 @@ TEST(MeshIo, SaveLoadRoundTripInEveryFormat) {
     EXPECT_DOUBLE_EQ(ComputeMassProperties(back).volume, 0.25 * 0.5 * 0.125) << name;
   }
   EXPECT_EQ(dir.num_entries(), 3);
-  BESTPICK_EXPECT_THROWS_MESSAGE(SaveMesh(box, dir.file("box.xyz")), InputError, "box.xyz: cannot save a mesh as '.xyz'");
+  BESTPICK_EXPECT_THROWS_MESSAGE(SaveMesh(box, dir.file("box.xyz")), InputError,
+                                 "box.xyz: cannot save a mesh as '.xyz'");
   EXPECT_EQ(dir.num_entries(), 3);  // nothing partial left behind
 }
 
@@ -251,20 +252,26 @@ TEST(MeshIo, BadInputsNameTheFileAndTheProblem) {
   const std::string prose = "This is a shopping list.\nEggs, milk, bread.\n";
   for (const std::string name : {"notes.stl", "notes.ply", "notes.txt", "notes.off"}) {
     dir.write(name, prose);
-    BESTPICK_EXPECT_THROWS_MESSAGE(LoadMesh(dir.file(name)), InputError, name + ": (not a readable mesh|the file holds no triangles)");
+    BESTPICK_EXPECT_THROWS_MESSAGE(LoadMesh(dir.file(name)), InputError,
+                                   name + ": (not a readable mesh|the file holds no triangles)");
   }
   dir.write("notes.obj", prose);  // OBJ ignores unknown lines: it reads as a file with no triangles
-  BESTPICK_EXPECT_THROWS_MESSAGE(LoadMesh(dir.file("notes.obj")), InputError, "notes.obj: (not a readable mesh|the file holds no triangles)");
+  BESTPICK_EXPECT_THROWS_MESSAGE(LoadMesh(dir.file("notes.obj")), InputError,
+                                 "notes.obj: (not a readable mesh|the file holds no triangles)");
 
   dir.write("nan.stl", BinaryStlWithOneTriangle(std::numeric_limits<float>::quiet_NaN()));
-  BESTPICK_EXPECT_THROWS_MESSAGE(LoadMesh(dir.file("nan.stl")), InputError, "nan.stl: vertex [0-9]+ has a non-finite coordinate");
+  BESTPICK_EXPECT_THROWS_MESSAGE(LoadMesh(dir.file("nan.stl")), InputError,
+                                 "nan.stl: vertex [0-9]+ has a non-finite coordinate");
   dir.write("nan.obj", "v 0 0 0\nv nan 0 0\nv 0 1 0\nf 1 2 3\n");
-  BESTPICK_EXPECT_THROWS_MESSAGE(LoadMesh(dir.file("nan.obj")), InputError, "nan.obj: (vertex 1 has a non-finite coordinate|not a readable mesh)");
+  BESTPICK_EXPECT_THROWS_MESSAGE(LoadMesh(dir.file("nan.obj")), InputError,
+                                 "nan.obj: (vertex 1 has a non-finite coordinate|not a readable mesh)");
 
   dir.write("points.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\n");
-  BESTPICK_EXPECT_THROWS_MESSAGE(LoadMesh(dir.file("points.obj")), InputError, "points.obj: (the file holds no triangles|not a readable mesh)");
+  BESTPICK_EXPECT_THROWS_MESSAGE(LoadMesh(dir.file("points.obj")), InputError,
+                                 "points.obj: (the file holds no triangles|not a readable mesh)");
   dir.write("lines.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nl 1 2\nl 2 3\n");
-  BESTPICK_EXPECT_THROWS_MESSAGE(LoadMesh(dir.file("lines.obj")), InputError, "lines.obj: (the file holds no triangles|not a readable mesh)");
+  BESTPICK_EXPECT_THROWS_MESSAGE(LoadMesh(dir.file("lines.obj")), InputError,
+                                 "lines.obj: (the file holds no triangles|not a readable mesh)");
 
   BESTPICK_EXPECT_THROWS_MESSAGE(LoadMesh(dir.path_string()), InputError, "not a regular file");
 }

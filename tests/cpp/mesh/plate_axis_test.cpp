@@ -140,9 +140,7 @@ int NumComponents(const MedialGraph& g) {
 }
 
 // Independent cycles (the holes the graph goes around).
-int CycleRank(const MedialGraph& g) {
-  return NumEdges(g) - static_cast<int>(g.points.size()) + NumComponents(g);
-}
+int CycleRank(const MedialGraph& g) { return NumEdges(g) - static_cast<int>(g.points.size()) + NumComponents(g); }
 
 std::vector<int> NodesOfDegree(const MedialGraph& g, int degree) {
   std::vector<int> nodes;
@@ -168,8 +166,8 @@ void ExpectWellFormed(const MedialGraph& g) {
     }
     EXPECT_GT(g.radius[v], 0) << v;
     if (v > 0) {
-      EXPECT_TRUE(std::lexicographical_compare(g.points[v - 1].data(), g.points[v - 1].data() + 3,
-                                               g.points[v].data(), g.points[v].data() + 3))
+      EXPECT_TRUE(std::lexicographical_compare(g.points[v - 1].data(), g.points[v - 1].data() + 3, g.points[v].data(),
+                                               g.points[v].data() + 3))
           << v;
     }
   }
@@ -543,8 +541,7 @@ TEST(PlateMedialAxis, Errors) {
   const TriangleMesh one = Without(mesh, [&](int f) { return f != wall; });
   ASSERT_EQ(one.num_faces(), 1);
   SetLogHandler([](LogLevel, const std::string&) {});  // the open chain's warning
-  BESTPICK_EXPECT_THROWS_MESSAGE(PlateMedialAxis(one, frame), InputError,
-                                 "encloses no area.*1 piece, 1 open chain");
+  BESTPICK_EXPECT_THROWS_MESSAGE(PlateMedialAxis(one, frame), InputError, "encloses no area.*1 piece, 1 open chain");
   SetLogHandler(nullptr);
 
   PlateFrame skew = frame;

@@ -65,8 +65,8 @@ TriangleMesh Prism(int n, double r, double h) {
   Faces f(2 * (n - 2) + 2 * n, 3);
   int k = 0;
   for (int i = 1; i + 1 < n; ++i) {
-    f.row(k++) << 0, i + 1, i;              // bottom, seen from below
-    f.row(k++) << n, n + i, n + i + 1;      // top
+    f.row(k++) << 0, i + 1, i;          // bottom, seen from below
+    f.row(k++) << n, n + i, n + i + 1;  // top
   }
   for (int i = 0; i < n; ++i) {
     const int j = (i + 1) % n;
@@ -231,8 +231,8 @@ TriangleMesh ChamferedBox(std::vector<Eigen::Vector3d>& normals, std::vector<dou
     for (const Eigen::Vector2d& xz : {Eigen::Vector2d(0, 0), Eigen::Vector2d(2, 0), Eigen::Vector2d(2, 0.5),
                                       Eigen::Vector2d(1.5, 1), Eigen::Vector2d(0, 1)})
       points.emplace_back(xz.x(), y, xz.y());
-  normals = {{0, 0, -1}, {0, 0, 1}, {-1, 0, 0}, {1, 0, 0},
-             {0, -1, 0}, {0, 1, 0}, Eigen::Vector3d(1, 0, 1) / std::sqrt(2)};
+  normals = {
+      {0, 0, -1}, {0, 0, 1}, {-1, 0, 0}, {1, 0, 0}, {0, -1, 0}, {0, 1, 0}, Eigen::Vector3d(1, 0, 1) / std::sqrt(2)};
   offsets = {0, 1, 0, 2, 0, 1, 2.5 / std::sqrt(2)};
   return PointsOnly(points);
 }
@@ -397,8 +397,8 @@ TEST(RestingPoses, RejectsDegenerateInput) {
   // A flat square (two triangles) and a flat box.
   BESTPICK_EXPECT_THROWS_MESSAGE(ComputeRestingPoses(MakeBox(1, 1, 0), Eigen::Vector3d(0.5, 0.5, 0)), InputError,
                                  "the part is flat");
-  BESTPICK_EXPECT_THROWS_MESSAGE(ComputeRestingPoses(PointsOnly({{0, 0, 0}, {1, 0, 0}, {0, 1, 0}}), centre),
-                                 InputError, "the part is flat");
+  BESTPICK_EXPECT_THROWS_MESSAGE(ComputeRestingPoses(PointsOnly({{0, 0, 0}, {1, 0, 0}, {0, 1, 0}}), centre), InputError,
+                                 "the part is flat");
   RestingPoseOptions options;
   for (double bad : {0.0, -1e-3, 0.5, std::numeric_limits<double>::infinity(), std::nan("")}) {
     options.coplanar_angle = bad;

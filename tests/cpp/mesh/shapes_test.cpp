@@ -139,8 +139,8 @@ TEST(ExtrudeRegionTest, LoopOrientationDoesNotMatter) {
 TEST(ExtrudeRegionTest, NonConvexOutlineWithCollinearPoints) {
   // A U shape with a point in the middle of an edge (collinear neighbours are fine) and a notch.
   Region2 u;
-  u.outer = {{0, 0}, {0.05, 0}, {0.1, 0}, {0.1, 0.08}, {0.07, 0.08}, {0.07, 0.02}, {0.03, 0.02}, {0.03, 0.08},
-             {0, 0.08}};
+  u.outer = {{0, 0},       {0.05, 0},    {0.1, 0},     {0.1, 0.08}, {0.07, 0.08},
+             {0.07, 0.02}, {0.03, 0.02}, {0.03, 0.08}, {0, 0.08}};
   const double area = 0.1 * 0.08 - 0.04 * 0.06;
   for (double max_edge : {0.0, 0.005}) {
     const TriangleMesh m = ExtrudeRegion(u, -0.001, 0.002, max_edge);
@@ -251,8 +251,7 @@ TEST(RevolveProfileTest, OffAxisSectionInEitherOrientation) {
 TEST(RevolveProfileTest, RefusesBadInput) {
   const double inf = std::numeric_limits<double>::infinity();
   const Polygon2 square = {{0, 0}, {1, 0}, {1, 1}, {0, 1}};
-  BESTPICK_EXPECT_THROWS_MESSAGE(RevolveProfile(square, 2), InputError,
-                                 "^segments = 2 must be in \\[3, 65536\\]");
+  BESTPICK_EXPECT_THROWS_MESSAGE(RevolveProfile(square, 2), InputError, "^segments = 2 must be in \\[3, 65536\\]");
   BESTPICK_EXPECT_THROWS_MESSAGE(RevolveProfile({{0, 0}, {1, 0}}, 8), InputError,
                                  "the profile has 2 points, expected at least 3");
   BESTPICK_EXPECT_THROWS_MESSAGE(RevolveProfile({{0, 0}, {1, inf}, {0, 1}}, 8), InputError,
@@ -310,32 +309,50 @@ TEST(CombineShellsTest, ShellsStaySeparate) {
 
 struct Expected {
   std::string name;
-  Eigen::Vector3d min, max;  // [mm]
-  double extent_tolerance;   // [mm]
+  Eigen::Vector3d min, max;           // [mm]
+  double extent_tolerance;            // [mm]
   std::vector<double> shell_volumes;  // hand-computed from the drawing dimensions, true circles [mm³]
-  double volume_tolerance;   // relative
-  double longest_edge;       // [mm]
-  double worst_aspect;       // WorstAspect(): a guard against needles
+  double volume_tolerance;            // relative
+  double longest_edge;                // [mm]
+  double worst_aspect;                // WorstAspect(): a guard against needles
 };
 
 std::vector<Expected> ExpectedParts() {
   const double gear_tip_half = 2.2 * kPi / 180, gear_root_half = 5.5 * kPi / 180, rr = 32.5, rt = 39;
   // The gear outline as triangles from the centre: per tooth, the two flanks and the tip land, and one root land.
-  const double gear_area = 24 * 0.5 *
-                               (2 * rr * rt * std::sin(gear_root_half - gear_tip_half) +
-                                rt * rt * std::sin(2 * gear_tip_half) +
-                                rr * rr * std::sin(2 * kPi / 24 - 2 * gear_root_half)) -
-                           kPi * 10 * 10;
+  const double gear_area =
+      24 * 0.5 *
+          (2 * rr * rt * std::sin(gear_root_half - gear_tip_half) + rt * rt * std::sin(2 * gear_tip_half) +
+           rr * rr * std::sin(2 * kPi / 24 - 2 * gear_root_half)) -
+      kPi * 10 * 10;
   const double gear_x = rt * std::cos(gear_tip_half);  // the tip lands are chords: their corners are the extremes
   return {
-      {"t-bracket", {-63.5, -63.5, -0.9}, {63.5, 63.5, 0.9}, 1e-9,
-       {(127 * 38 + 38 * 89 - 3 * kPi * 4 * 4) * 1.8}, 2e-4, 5, 8},
+      {"t-bracket",
+       {-63.5, -63.5, -0.9},
+       {63.5, 63.5, 0.9},
+       1e-9,
+       {(127 * 38 + 38 * 89 - 3 * kPi * 4 * 4) * 1.8},
+       2e-4,
+       5,
+       8},
       {"l-bracket", {-50, -40, -1}, {50, 40, 1}, 1e-9, {(100 * 30 + 30 * 50 - 4 * kPi * 3.25 * 3.25) * 2}, 2e-4, 5, 9},
       {"gear", {-gear_x, -gear_x, -6}, {gear_x, gear_x, 6}, 1e-9, {gear_area * 12}, 5e-4, 12.5, 10},
       {"ring", {-30, -30, -7.5}, {30, 30, 7.5}, 1e-9, {kPi * (30 * 30 - 22 * 22) * 15}, 1e-3, 4, 3},
-      {"pulley", {-70, -70, -21.5}, {70, 70, 21.5}, 1e-9,
-       {kPi * ((70 * 70 - 62 * 62) * 43 + (62 * 62 - 22.5 * 22.5) * 10 + (22.5 * 22.5 - 10 * 10) * 43)}, 1e-3, 6.5, 7},
-      {"shaft", {-75, -15, -15}, {75, 15, 15}, 1e-9, {kPi * (10 * 10 * 50 + 15 * 15 * 50 + 10 * 10 * 50)}, 2e-3, 4.5,
+      {"pulley",
+       {-70, -70, -21.5},
+       {70, 70, 21.5},
+       1e-9,
+       {kPi * ((70 * 70 - 62 * 62) * 43 + (62 * 62 - 22.5 * 22.5) * 10 + (22.5 * 22.5 - 10 * 10) * 43)},
+       1e-3,
+       6.5,
+       7},
+      {"shaft",
+       {-75, -15, -15},
+       {75, 15, 15},
+       1e-9,
+       {kPi * (10 * 10 * 50 + 15 * 15 * 50 + 10 * 10 * 50)},
+       2e-3,
+       4.5,
        11},
       {"two-shells", {-50, -20, -10}, {70, 20, 10}, 1e-9, {100 * 30 * 20, kPi * 20 * 20 * 20}, 2e-3, 20.5, 11},
   };
@@ -407,10 +424,10 @@ TEST(ExamplePartsTest, SheetMetalHolesAreWhereDocumented) {
     EXPECT_TRUE(covered(t, (c + Eigen::Vector2d(4.2, 0)) * mm)) << c.transpose();
   }
   EXPECT_FALSE(covered(t, Eigen::Vector2d(30, 0) * mm));  // beside the stem
-  EXPECT_TRUE(covered(t, Eigen::Vector2d(0, -60) * mm));   // its end
+  EXPECT_TRUE(covered(t, Eigen::Vector2d(0, -60) * mm));  // its end
   const TriangleMesh l = MakeExamplePart("l-bracket");
-  for (const Eigen::Vector2d& c : {Eigen::Vector2d(5, -25), Eigen::Vector2d(35, -25), Eigen::Vector2d(-35, 5),
-                                   Eigen::Vector2d(-35, 25)}) {
+  for (const Eigen::Vector2d& c :
+       {Eigen::Vector2d(5, -25), Eigen::Vector2d(35, -25), Eigen::Vector2d(-35, 5), Eigen::Vector2d(-35, 25)}) {
     EXPECT_FALSE(covered(l, c * mm)) << c.transpose();
     EXPECT_TRUE(covered(l, (c + Eigen::Vector2d(0, 3.5)) * mm)) << c.transpose();
   }

@@ -106,9 +106,9 @@ TEST(GroupTouchingShells, DisjointNearNestedAndTouching) {
   EXPECT_EQ(GroupTouchingShells(CombineShells({inner, Inverted(box)}), 0).size(), 1u);
 
   // Transitive: A touches B, B touches C, A and C are far apart.
-  const TriangleMesh chain = CombineShells({box, Moved(box, {0.2, 0, 0}), Moved(box, {0.01, 0, 0}),
-                                            Moved(box, {0.19, 0, 0}), Moved(box, {0.1, 0, 0}),
-                                            Moved(box, {0.02, 0, 0})});
+  const TriangleMesh chain =
+      CombineShells({box, Moved(box, {0.2, 0, 0}), Moved(box, {0.01, 0, 0}), Moved(box, {0.19, 0, 0}),
+                     Moved(box, {0.1, 0, 0}), Moved(box, {0.02, 0, 0})});
   const std::vector<TriangleMesh> groups = GroupTouchingShells(chain, 0);
   ASSERT_EQ(groups.size(), 3u);
   EXPECT_EQ(groups[0].num_faces(), 36);  // shells 0, 2, 5

@@ -62,9 +62,7 @@ TriangleMesh WithoutFaces(const TriangleMesh& mesh, const std::vector<int>& drop
   return TriangleMesh(mesh.vertices(), faces);
 }
 
-bool Mentions(const PreparedSolid& p, const std::string& text) {
-  return p.Summary().find(text) != std::string::npos;
-}
+bool Mentions(const PreparedSolid& p, const std::string& text) { return p.Summary().find(text) != std::string::npos; }
 
 // What every prepared solid must be: closed, outward, manifold, without degenerate faces or self-intersections.
 void ExpectSolid(const TriangleMesh& solid) {
@@ -189,8 +187,9 @@ TEST(PrepareSolid, LargeHoleIsClosedInTheSolidOnly) {
   EXPECT_EQ(p.surface.num_faces(), open.num_faces());
   EXPECT_EQ(AnalyzeTopology(p.surface).boundary_edges, 320);
   ExpectFacesAwayFrom(p.surface, Eigen::Vector3d(0.02, 0.02, 0.02));
-  EXPECT_EQ(p.Summary(), "closed 1 hole of 320 edges in the solid only (more than max_hole_edges = 256; contacts see "
-                         "it open)");
+  EXPECT_EQ(p.Summary(),
+            "closed 1 hole of 320 edges in the solid only (more than max_hole_edges = 256; contacts see "
+            "it open)");
 
   // With a larger limit the hole is filled in the surface as well.
   SolidPreparationOptions options;
@@ -426,8 +425,8 @@ TEST(PrepareSolid, DISABLED_TimingOfTheWrap) {
   const TriangleMesh fine = MakeConrod20k();
   const TriangleMesh coarse = MakeConrod();
   for (const auto& [name, part, volume] : {std::make_tuple("CAD con-rod", &cad, Volume(PrepareSolid(cad).solid)),
-                                          std::make_tuple("con-rod (96 segments)", &coarse, Volume(coarse)),
-                                          std::make_tuple("con-rod (1324 segments)", &fine, Volume(fine))}) {
+                                           std::make_tuple("con-rod (96 segments)", &coarse, Volume(coarse)),
+                                           std::make_tuple("con-rod (1324 segments)", &fine, Volume(fine))}) {
     const double alpha = DefaultWrapAlpha(*part);
     TriangleMesh wrap;
     const double seconds = Seconds([&] { wrap = AlphaWrap(*part, alpha, alpha / 30); });
@@ -494,7 +493,7 @@ TEST(CountSelfIntersections, CountsCrossingPairsUpToTheLimit) {
 }
 
 TEST(DefaultWrapAlpha, MillimetreSmallPartAndBudget) {
-  EXPECT_NEAR(DefaultWrapAlpha(MakeBox(0.03, 0.03, 0.03)), 1e-3, 1e-15);                         // 1 mm
+  EXPECT_NEAR(DefaultWrapAlpha(MakeBox(0.03, 0.03, 0.03)), 1e-3, 1e-15);                        // 1 mm
   EXPECT_NEAR(DefaultWrapAlpha(MakeBox(0.01, 0.01, 0.01)), 0.01 * std::sqrt(3.0) / 40, 1e-15);  // diagonal / 40
   // The triangle budget: 2 · area / alpha² = 20,000.
   EXPECT_NEAR(DefaultWrapAlpha(MakeBox(0.1, 0.1, 0.1)), std::sqrt(2 * 0.06 / 20000), 1e-15);

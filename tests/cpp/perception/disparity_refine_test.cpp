@@ -121,7 +121,8 @@ TEST(DisparityRefine, StaysWithinTheBandTheLevelAllows) {
     EXPECT_LE(d, kBackground + 2 + 0.5f);
   }
   // Where the coarse map has nothing, the refinement has nothing.
-  const ImageF none = ImageF::Constant((kRows + 1) / 2, (kCols + 1) / 2, SgbmAtLevel(Parameters(), 1).min_disparity - 1);
+  const ImageF none =
+      ImageF::Constant((kRows + 1) / 2, (kCols + 1) / 2, SgbmAtLevel(Parameters(), 1).min_disparity - 1);
   const ImageF empty = RefineDisparity(left, right, none, 1, Parameters());
   EXPECT_TRUE((empty.array() < Parameters().min_disparity).all());
 }

@@ -31,10 +31,10 @@ ImageF NoisyDepth(int rows, int cols, unsigned seed) {
 TEST(Downsample, TheBlockMedianOfTheValidPixels) {
   ImageF map = ImageF::Zero(4, 4);
   Mask invalid = Mask::Zero(4, 4);
-  map.block(0, 0, 2, 2) << 1, 5, 3, 9;          // median of 4: the upper one, 5
-  map.block(0, 2, 2, 2) << 7, 2, 0, 0;          // two valid of 4: still a cell (half), upper median 7
+  map.block(0, 0, 2, 2) << 1, 5, 3, 9;  // median of 4: the upper one, 5
+  map.block(0, 2, 2, 2) << 7, 2, 0, 0;  // two valid of 4: still a cell (half), upper median 7
   invalid.block(0, 2, 2, 2) << 0, 0, 1, 1;
-  map.block(2, 0, 2, 2) << 4, 0, 0, 0;          // one valid of 4: invalid
+  map.block(2, 0, 2, 2) << 4, 0, 0, 0;  // one valid of 4: invalid
   invalid.block(2, 0, 2, 2) << 0, 1, 1, 1;
   map.block(2, 2, 2, 2) << 6, 6, 8, 1;
   ImageF out;
@@ -88,7 +88,7 @@ TEST(Downsample, EveryStepsMedianIsTheSortedBlocksOrderStatistic) {
           continue;
         }
         EXPECT_EQ(out_invalid(v, u), 0) << factor << ": " << v << ", " << u;
-        EXPECT_EQ(out(v, u), values[n / 2]) << factor << ": " << v << ", " << u;  // the upper median
+        EXPECT_EQ(out(v, u), values[n / 2]) << factor << ": " << v << ", " << u;      // the upper median
         EXPECT_EQ(depth(v, u), static_cast<float>(valid_counts[(n - 1) / 2] * 1e-4))  // the lower one
             << factor << ": " << v << ", " << u;
       }
@@ -140,8 +140,8 @@ TEST(Downsample, TheAutomaticStepAndTheTypicalDepth) {
   // fx = 2600 px → 13.
   EXPECT_EQ(DownsampleForCell(811, 0.97, kDefaultCellSize, 640, 480), 4);
   EXPECT_EQ(DownsampleForCell(2600, 0.97, kDefaultCellSize, 2064, 1544), 13);
-  EXPECT_EQ(DownsampleForCell(100, 5.0, kDefaultCellSize, 640, 480), 1);   // never below 1
-  EXPECT_EQ(DownsampleForCell(811, 0.01, kDefaultCellSize, 64, 48), 24);   // keeps a 2 x 2 grid
+  EXPECT_EQ(DownsampleForCell(100, 5.0, kDefaultCellSize, 640, 480), 1);  // never below 1
+  EXPECT_EQ(DownsampleForCell(811, 0.01, kDefaultCellSize, 64, 48), 24);  // keeps a 2 x 2 grid
   BESTPICK_EXPECT_THROWS_MESSAGE(DownsampleForCell(811, 0, 0.005, 640, 480), InputError, "typical depth");
   BESTPICK_EXPECT_THROWS_MESSAGE(DownsampleForCell(811, 1, -1, 640, 480), InputError, "cell size");
 
@@ -172,10 +172,10 @@ TEST(Downsample, TheGridCameraSeesEachCellAtItsBlocksCentre) {
 TEST(Downsample, RefusesBadInput) {
   ImageF out;
   Mask out_invalid;
-  BESTPICK_EXPECT_THROWS_MESSAGE(DownsampleMap(ImageF::Ones(8, 8), Mask::Zero(8, 8), 0, out, out_invalid),
-                                 InputError, "expected an integer >= 1");
-  BESTPICK_EXPECT_THROWS_MESSAGE(DownsampleMap(ImageF::Ones(8, 8), Mask::Zero(8, 7), 2, out, out_invalid),
-                                 InputError, "expected the same size");
+  BESTPICK_EXPECT_THROWS_MESSAGE(DownsampleMap(ImageF::Ones(8, 8), Mask::Zero(8, 8), 0, out, out_invalid), InputError,
+                                 "expected an integer >= 1");
+  BESTPICK_EXPECT_THROWS_MESSAGE(DownsampleMap(ImageF::Ones(8, 8), Mask::Zero(8, 7), 2, out, out_invalid), InputError,
+                                 "expected the same size");
   BESTPICK_EXPECT_THROWS_MESSAGE(DownsampleDepth(ImageF::Ones(8, 8), 5), InputError, "leaves no grid");
   BESTPICK_EXPECT_THROWS_MESSAGE(DownsampleDepth(ImageU16::Ones(8, 8), 1e-3, 0), InputError, "expected an integer");
 }

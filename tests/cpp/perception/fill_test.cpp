@@ -8,8 +8,8 @@
 #include <string>
 #include <vector>
 
-#include <Eigen/SparseCholesky>
 #include <gtest/gtest.h>
+#include <Eigen/SparseCholesky>
 
 #include "bestpick/core/error.hpp"
 #include "bestpick/core/parallel.hpp"
@@ -343,14 +343,14 @@ TEST(FillTest, SameOutputForOneAndTwoThreadsOnALargeSolve) {
   EXPECT_LE(fast[0].error_bound, 5e-4 * (kBInit - d.minCoeff()));
 }
 
-#define EXPECT_INPUT_ERROR(statement, pattern)                                          \
-  do {                                                                                  \
-    try {                                                                               \
-      statement;                                                                        \
-      ADD_FAILURE() << "no InputError from " #statement;                                \
-    } catch (const InputError& e) {                                                     \
-      EXPECT_NE(std::string(e.what()).find(pattern), std::string::npos) << e.what();     \
-    }                                                                                   \
+#define EXPECT_INPUT_ERROR(statement, pattern)                                       \
+  do {                                                                               \
+    try {                                                                            \
+      statement;                                                                     \
+      ADD_FAILURE() << "no InputError from " #statement;                             \
+    } catch (const InputError& e) {                                                  \
+      EXPECT_NE(std::string(e.what()).find(pattern), std::string::npos) << e.what(); \
+    }                                                                                \
   } while (0)
 
 TEST(FillTest, BadInputThrowsInputError) {
@@ -372,8 +372,7 @@ TEST(FillTest, BadInputThrowsInputError) {
   EXPECT_INPUT_ERROR(FillInvalid(d, m, kBInit, with([](FillOptions& o) { o.thres_stop = -1; })), "thres_stop");
   EXPECT_INPUT_ERROR(FillInvalid(d, m, kBInit, with([](FillOptions& o) { o.tolerance = 0; })), "tolerance");
   EXPECT_INPUT_ERROR(FillInvalid(d, m, kBInit, with([](FillOptions& o) { o.max_sweeps = 0; })), "max_sweeps");
-  EXPECT_INPUT_ERROR(FillInvalid(d, m, kBInit, with([](FillOptions& o) { o.max_iterations = 0; })),
-                     "max_iterations");
+  EXPECT_INPUT_ERROR(FillInvalid(d, m, kBInit, with([](FillOptions& o) { o.max_iterations = 0; })), "max_iterations");
   ImageF nan_valid = d;
   nan_valid(4, 5) = std::numeric_limits<float>::quiet_NaN();
   EXPECT_INPUT_ERROR(FillInvalid(nan_valid, m, kBInit), "row 4, column 5");

@@ -75,8 +75,10 @@ TEST(HeightFieldPyramid, EarlyDecisions) {
   const HeightField field(camera, ImageF::Constant(48, 64, 1.0f));
   const Eigen::Isometry3d on_surface(Eigen::Translation3d(0, 0, 1.0));
   EXPECT_TRUE(field.BoxCrossesSurface(Eigen::Vector3d(0.2, 0.2, 0.05), on_surface));
-  EXPECT_FALSE(field.BoxCrossesSurface(Eigen::Vector3d(0.2, 0.2, 0.05), Eigen::Isometry3d(Eigen::Translation3d(0, 0, 0.5))));
-  EXPECT_FALSE(field.BoxCrossesSurface(Eigen::Vector3d(0.2, 0.2, 0.05), Eigen::Isometry3d(Eigen::Translation3d(0, 0, 1.5))));
+  EXPECT_FALSE(
+      field.BoxCrossesSurface(Eigen::Vector3d(0.2, 0.2, 0.05), Eigen::Isometry3d(Eigen::Translation3d(0, 0, 0.5))));
+  EXPECT_FALSE(
+      field.BoxCrossesSurface(Eigen::Vector3d(0.2, 0.2, 0.05), Eigen::Isometry3d(Eigen::Translation3d(0, 0, 1.5))));
   // A long box from in front of the camera through the surface.
   EXPECT_TRUE(field.BoxCrossesSurface(Eigen::Vector3d(0.02, 0.02, 2.4), on_surface));
   EXPECT_EQ(field.BoxCrossesSurface(Eigen::Vector3d(0.02, 0.02, 2.4), on_surface),

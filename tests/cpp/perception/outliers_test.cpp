@@ -76,9 +76,9 @@ TEST(CullOutliers, AConsistentMapLosesNothing) {
 
 TEST(CullOutliers, TheLocalMedianRemovesExactlyTheSpikes) {
   ImageF map = Slope();
-  map(10, 10) += 8.0f;   // far above k · MAD = 4 · 0.5 = 2 px
+  map(10, 10) += 8.0f;  // far above k · MAD = 4 · 0.5 = 2 px
   map(30, 45) -= 5.0f;
-  map(20, 20) += 1.5f;   // within 2 px of the median: kept
+  map(20, 20) += 1.5f;  // within 2 px of the median: kept
   const ImageF before = map;
   Mask invalid = Mask::Zero(map.rows(), map.cols());
   const OutlierReport report = CullOutliers(map, invalid, MedianOnly());

@@ -58,7 +58,7 @@ TEST(StereoPyramid, SgbmParametersScaleWithTheLevel) {
   EXPECT_EQ(two.min_disparity, 20);
   EXPECT_EQ(two.num_disparities, 16);
   EXPECT_EQ(two.block_size, 1);
-  EXPECT_EQ(two.p1, 8);   // 200 · 1² / 5²
+  EXPECT_EQ(two.p1, 8);  // 200 · 1² / 5²
   EXPECT_EQ(two.p2, 32);
   EXPECT_EQ(two.disp12_max_diff, -1);  // off stays off
   two.Validate();
@@ -68,7 +68,7 @@ TEST(StereoPyramid, SgbmParametersScaleWithTheLevel) {
 TEST(StereoPyramid, TheLevelOfAGridStep) {
   EXPECT_EQ(StereoLevelForStep(1), 0);
   EXPECT_EQ(StereoLevelForStep(3), 0);
-  EXPECT_EQ(StereoLevelForStep(4), 1);   // 2 × 2 level-1 pixels per cell
+  EXPECT_EQ(StereoLevelForStep(4), 1);  // 2 × 2 level-1 pixels per cell
   EXPECT_EQ(StereoLevelForStep(6), 1);
   EXPECT_EQ(StereoLevelForStep(8), 2);
   EXPECT_EQ(StereoLevelForStep(12), 2);

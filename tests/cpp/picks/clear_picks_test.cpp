@@ -105,8 +105,8 @@ TEST(ClearPicks, ClearanceLevelsAreMonotoneAndRankingIsDeterministic) {
   EXPECT_EQ(one.checks, two.checks);
   for (size_t i = 1; i < one.picks.size(); ++i) {
     const Pick &a = one.picks[i - 1], &b = one.picks[i];
-    EXPECT_TRUE(a.Q > b.Q || (a.Q == b.Q && (a.candidate < b.candidate ||
-                                              (a.candidate == b.candidate && a.grasp < b.grasp))));
+    EXPECT_TRUE(a.Q > b.Q ||
+                (a.Q == b.Q && (a.candidate < b.candidate || (a.candidate == b.candidate && a.grasp < b.grasp))));
   }
   // Monotone: the picks clear at level 3 alone are those the full sweep found clear up to level 3, and they are
   // among those clear at level 2 alone.
@@ -114,7 +114,8 @@ TEST(ClearPicks, ClearanceLevelsAreMonotoneAndRankingIsDeterministic) {
     PickOptions only = options;
     only.clearance_levels = {level};
     std::set<std::pair<int, int>> out;
-    for (const Pick& p : PlanPicks(set, pile, gripper::Gripper::Default(), only).picks) out.insert({p.candidate, p.grasp});
+    for (const Pick& p : PlanPicks(set, pile, gripper::Gripper::Default(), only).picks)
+      out.insert({p.candidate, p.grasp});
     return out;
   };
   std::set<std::pair<int, int>> level3;
@@ -189,9 +190,9 @@ TEST(ClearPicks, APreGraspThatCollidesRemovesItsPick) {
   ASSERT_EQ(near.picks.size(), 1u);
   const Pick& pick = near.picks[0];
   const Eigen::Vector3d approach = pick.camera_from_gripper.linear().col(2);
-  EXPECT_LT((pick.camera_from_pregrasp.translation() - (pick.camera_from_gripper.translation() - 0.005 * approach))
-                .norm(),
-            1e-12);
+  EXPECT_LT(
+      (pick.camera_from_pregrasp.translation() - (pick.camera_from_gripper.translation() - 0.005 * approach)).norm(),
+      1e-12);
   EXPECT_TRUE(pick.camera_from_pregrasp.linear().isApprox(pick.camera_from_gripper.linear(), 1e-12));
   options.pregrasp_distance = 0.05;
   EXPECT_TRUE(PlanPicks(set, pile, gripper::Gripper::Default(), options).picks.empty());
@@ -217,8 +218,7 @@ TEST(ClearPicks, RefusesAGraspSetOfAnotherPartOrGripperAndBadOptions) {
                                  "made for gripper");
   PickOptions options;
   options.clearance_levels = {2, 1};
-  BESTPICK_EXPECT_THROWS_MESSAGE(PlanPicks(set, pile, gripper::Gripper::Default(), options), InputError,
-                                 "ascending");
+  BESTPICK_EXPECT_THROWS_MESSAGE(PlanPicks(set, pile, gripper::Gripper::Default(), options), InputError, "ascending");
   options = PickOptions();
   options.eta = -1;
   BESTPICK_EXPECT_THROWS_MESSAGE(options.Validate(), InputError, "eta");

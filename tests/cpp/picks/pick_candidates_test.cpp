@@ -12,9 +12,7 @@ namespace bestpick::picks {
 namespace {
 
 // A box part (its frame at a corner) lying on the bin floor with its x range starting at x0, centred on y = 0.
-Eigen::Isometry3d OnFloor(double x0, double sy) {
-  return Eigen::Isometry3d(Eigen::Translation3d(x0, -sy / 2, 0.0));
-}
+Eigen::Isometry3d OnFloor(double x0, double sy) { return Eigen::Isometry3d(Eigen::Translation3d(x0, -sy / 2, 0.0)); }
 
 // A grasp from above (approach = part −z) at the centre of an sx × sy box, pinching along x, 10 mm up.
 quality::Grasp FromAbove(int id, double sx, double sy, double Q) {
@@ -94,7 +92,8 @@ TEST(PickCandidates, RefusesIndicesOutsideThePileAndRepeats) {
   BESTPICK_EXPECT_THROWS_MESSAGE(PlanPicks(set, pile, gripper::Gripper::Default(), options), InputError,
                                  "candidates: expected instance indices >= 0");
   // A grasp set for another part is refused on a pile of parts too.
-  const quality::GraspSet other = testing::GraspSetFor(testing::MakeBox(0.05, 0.04, 0.02), {FromAbove(0, 0.05, 0.04, 0.5)});
+  const quality::GraspSet other =
+      testing::GraspSetFor(testing::MakeBox(0.05, 0.04, 0.02), {FromAbove(0, 0.05, 0.04, 0.5)});
   BESTPICK_EXPECT_THROWS_MESSAGE(PlanPicks(other, pile, gripper::Gripper::Default()), InputError,
                                  "not for the pile.s part");
 }

@@ -74,7 +74,7 @@ TEST(Burial, AnUncoveredPartIsNotBuriedAHalfCoveredOneIsHalfBuried) {
 
 TEST(Burial, PixelsWithoutAMeasurementAreLeftOutAndCountedApart) {
   BoxScene scene;
-  scene.Paint(0.05, 0.05, kFloor - 0.05, 0.0);  // the plate over x < 0
+  scene.Paint(0.05, 0.05, kFloor - 0.05, 0.0);      // the plate over x < 0
   scene.Paint(0.05, 0.05, kFloor, 1e9, 0.0, 0.0f);  // no depth over y < 0 (0 = no measurement)
   const Burial burial = MeasureBurial(scene.Pile(), scene.part, scene.camera_from_part);
   EXPECT_NEAR(burial.unmeasured(), 0.5, 0.07);
@@ -149,8 +149,8 @@ struct RenderedPile {
           Eigen::Vector3d(x, y, z - box.min().z()) - pose.linear() * Eigen::Vector3d(centre.x(), centre.y(), 0);
       return pose;
     };
-    world_from_parts = {at(-0.06, -0.05, 0.0, 0.3), at(-0.06 + 0.012 * std::cos(0.3), -0.05 + 0.012 * std::sin(0.3),
-                                                      thickness + 0.0005, 0.3),
+    world_from_parts = {at(-0.06, -0.05, 0.0, 0.3),
+                        at(-0.06 + 0.012 * std::cos(0.3), -0.05 + 0.012 * std::sin(0.3), thickness + 0.0005, 0.3),
                         at(0.09, 0.07, 0.0, -1.0)};
     scene = synth::RenderScene::FromParts(conrod, world_from_parts, &bin);
   }
@@ -204,8 +204,8 @@ TEST(Burial, SameCountsForAnyThreadCount) {
   const PileModel model =
       PileModel::FromDepth(sensor, pile.camera, pile.CameraFromParts(), &pile.part, pile.bin, PileOptions{});
   // And a con-rod 20 cm from the camera: its box covers enough of the grid for the rows to go to threads.
-  Eigen::Isometry3d near = Eigen::Isometry3d(Eigen::Translation3d(-0.07, -0.01, 0.2)) *
-                           Eigen::AngleAxisd(0.2, Eigen::Vector3d::UnitZ());
+  Eigen::Isometry3d near =
+      Eigen::Isometry3d(Eigen::Translation3d(-0.07, -0.01, 0.2)) * Eigen::AngleAxisd(0.2, Eigen::Vector3d::UnitZ());
   std::vector<std::vector<int>> counts;
   for (const int threads : {1, 2, 5}) {
     SetNumThreads(threads);
@@ -216,8 +216,8 @@ TEST(Burial, SameCountsForAnyThreadCount) {
     counts.push_back(these);
   }
   EXPECT_GT(counts[0][9], 2000);  // the near one's silhouette (its box, over 8192 pixels, goes to threads)
-  EXPECT_GT(counts[0][10], 0);   // measured: the pile behind it ...
-  EXPECT_EQ(counts[0][11], 0);   // ... does not cover it
+  EXPECT_GT(counts[0][10], 0);    // measured: the pile behind it ...
+  EXPECT_EQ(counts[0][11], 0);    // ... does not cover it
   SetNumThreads(0);
   EXPECT_EQ(counts[0], counts[1]);
   EXPECT_EQ(counts[0], counts[2]);
@@ -259,8 +259,7 @@ TEST(Burial, AKeptRenderGivesTheSameCountsAndTheModelRefusesAWrongOne) {
 
   PartRender small = renders[0];
   small.camera.width = 80;
-  BESTPICK_EXPECT_THROWS_MESSAGE(MeasureBurial(small, model.measured_depth()), InputError,
-                                 "the render's grid 80 x");
+  BESTPICK_EXPECT_THROWS_MESSAGE(MeasureBurial(small, model.measured_depth()), InputError, "the render's grid 80 x");
 }
 
 }  // namespace

@@ -19,9 +19,7 @@ using namespace bestpick::perception;
 namespace {
 
 // A 40 × 40 × 20 mm box part (its frame at a corner) lying on the floor of the default bin at x = x0.
-Eigen::Isometry3d OnFloor(double x0) {
-  return Eigen::Isometry3d(Eigen::Translation3d(x0, -0.02, 0.0));
-}
+Eigen::Isometry3d OnFloor(double x0) { return Eigen::Isometry3d(Eigen::Translation3d(x0, -0.02, 0.0)); }
 
 const Eigen::Vector3d kCube(0.01, 0.01, 0.01);
 

@@ -67,13 +67,13 @@ TEST(PileModel, BuriedBoxCollidesAndBoxInFrontIsClear) {
   const StereoCamera camera = SmallCamera();
   PileOptions options;
   options.downsample = 2;
-  const PileModel pile = PileModel::FromDisparity(PlaneDisparity(camera, 1.0), camera, 10.0, {}, nullptr,
-                                                  std::nullopt, options);
+  const PileModel pile =
+      PileModel::FromDisparity(PlaneDisparity(camera, 1.0), camera, 10.0, {}, nullptr, std::nullopt, options);
   const Eigen::Vector3d size(0.02, 0.02, 0.02);
   auto at = [](double x, double y, double z) { return Eigen::Isometry3d(Eigen::Translation3d(x, y, z)); };
-  EXPECT_FALSE(pile.Collides(size, at(0, 0, 0.9)));   // in front
-  EXPECT_TRUE(pile.Collides(size, at(0, 0, 1.0)));    // crossing
-  EXPECT_TRUE(pile.Collides(size, at(0, 0, 1.2)));    // buried: behind the surface, no crossing
+  EXPECT_FALSE(pile.Collides(size, at(0, 0, 0.9)));  // in front
+  EXPECT_TRUE(pile.Collides(size, at(0, 0, 1.0)));   // crossing
+  EXPECT_TRUE(pile.Collides(size, at(0, 0, 1.2)));   // buried: behind the surface, no crossing
   EXPECT_TRUE(pile.Collides(Eigen::Vector3d(0.001, 0.001, 0.001), at(0.01, -0.02, 1.05)));
   EXPECT_FALSE(pile.Collides(size, at(5.0, 0, 1.2)));  // outside the view: no surface there
   const auto many = pile.CollidesMany(size, {at(0, 0, 0.9), at(0, 0, 1.2), at(0, 0, 0.95)});
@@ -88,13 +88,13 @@ TEST(PileModel, PartInstancesAndBinAreSolid) {
   bin.world_from_bin = Eigen::Translation3d(0, 0, 1.5) * Eigen::AngleAxisd(M_PI, Eigen::Vector3d::UnitX());
   PileOptions options;
   options.downsample = 2;
-  const PileModel pile = PileModel::FromDisparity(PlaneDisparity(camera, 2.0), camera, 5.0, {camera_from_part},
-                                                  &cube, bin, options);
+  const PileModel pile =
+      PileModel::FromDisparity(PlaneDisparity(camera, 2.0), camera, 5.0, {camera_from_part}, &cube, bin, options);
   EXPECT_EQ(pile.num_instances(), 1);
   EXPECT_TRUE(pile.has_bin());
   const Eigen::Vector3d tiny(0.004, 0.004, 0.004);
   const Eigen::Isometry3d inside_part = camera_from_part * Eigen::Translation3d(0.025, 0.025, 0.025);
-  EXPECT_TRUE(pile.Collides(tiny, inside_part));  // wholly inside the part
+  EXPECT_TRUE(pile.Collides(tiny, inside_part));                            // wholly inside the part
   EXPECT_TRUE(pile.Collides(Eigen::Vector3d(0.2, 0.2, 0.2), inside_part));  // encloses it
   EXPECT_FALSE(pile.Collides(tiny, camera_from_part * Eigen::Translation3d(0.1, 0.025, 0.025)));
   // The bin's floor is 1.5 m from the camera (rotated to face it): a box in the floor slab collides.
@@ -146,38 +146,37 @@ TEST(PileModel, RefusesBadInput) {
   BESTPICK_EXPECT_THROWS_MESSAGE(PileModel::FromDisparity(ImageF(), camera, 10.0, {}, nullptr, std::nullopt),
                                  InputError, "empty");
   BESTPICK_EXPECT_THROWS_MESSAGE(
-      PileModel::FromDisparity(ImageF::Constant(100, 160, 20.0f), camera, 10.0, {}, nullptr, std::nullopt),
-      InputError, "expected the same size");
+      PileModel::FromDisparity(ImageF::Constant(100, 160, 20.0f), camera, 10.0, {}, nullptr, std::nullopt), InputError,
+      "expected the same size");
   Eigen::Isometry3d nan_pose = Eigen::Isometry3d::Identity();
   nan_pose(0, 3) = std::numeric_limits<double>::quiet_NaN();
   const PartModel cube(testing::MakeBox(0.05, 0.05, 0.05));
   BESTPICK_EXPECT_THROWS_MESSAGE(
-      PileModel::FromDisparity(PlaneDisparity(camera, 1.0), camera, 10.0, {nan_pose}, &cube, std::nullopt),
-      InputError, "candidate 0 has a non-finite pose");
-  BESTPICK_EXPECT_THROWS_MESSAGE(
-      PileModel::FromDisparity(PlaneDisparity(camera, 1.0), camera, 10.0, {Eigen::Isometry3d::Identity()}, nullptr,
-                               std::nullopt),
-      InputError, "no part mesh");
-  const PileModel pile =
-      PileModel::FromDisparity(PlaneDisparity(camera, 1.0), camera, 10.0, {}, nullptr, std::nullopt);
+      PileModel::FromDisparity(PlaneDisparity(camera, 1.0), camera, 10.0, {nan_pose}, &cube, std::nullopt), InputError,
+      "candidate 0 has a non-finite pose");
+  BESTPICK_EXPECT_THROWS_MESSAGE(PileModel::FromDisparity(PlaneDisparity(camera, 1.0), camera, 10.0,
+                                                          {Eigen::Isometry3d::Identity()}, nullptr, std::nullopt),
+                                 InputError, "no part mesh");
+  const PileModel pile = PileModel::FromDisparity(PlaneDisparity(camera, 1.0), camera, 10.0, {}, nullptr, std::nullopt);
   BESTPICK_EXPECT_THROWS_MESSAGE(pile.Collides(Eigen::Vector3d(0.01, 0.01, 0.01), nan_pose), InputError,
                                  "box pose: expected finite values");
-  BESTPICK_EXPECT_THROWS_MESSAGE(pile.CollidesMany(Eigen::Vector3d(0.01, -1, 0.01), {}), InputError, "box size: expected three finite lengths > 0");
+  BESTPICK_EXPECT_THROWS_MESSAGE(pile.CollidesMany(Eigen::Vector3d(0.01, -1, 0.01), {}), InputError,
+                                 "box size: expected three finite lengths > 0");
   PileOptions options;
   options.downsample = -1;
-  BESTPICK_EXPECT_THROWS_MESSAGE(PileModel::FromDepth(ImageF::Ones(120, 160), camera, {}, nullptr, std::nullopt,
-                                                      options),
-                                 InputError, "downsample: expected an integer >= 1, or 0 for the automatic step");
+  BESTPICK_EXPECT_THROWS_MESSAGE(
+      PileModel::FromDepth(ImageF::Ones(120, 160), camera, {}, nullptr, std::nullopt, options), InputError,
+      "downsample: expected an integer >= 1, or 0 for the automatic step");
   options = PileOptions();
   options.cell_size = 0;
-  BESTPICK_EXPECT_THROWS_MESSAGE(PileModel::FromDepth(ImageF::Ones(120, 160), camera, {}, nullptr, std::nullopt,
-                                                      options),
-                                 InputError, "cell_size: expected a length in \\(0, 1\\] m");
+  BESTPICK_EXPECT_THROWS_MESSAGE(
+      PileModel::FromDepth(ImageF::Ones(120, 160), camera, {}, nullptr, std::nullopt, options), InputError,
+      "cell_size: expected a length in \\(0, 1\\] m");
   options = PileOptions();
   options.stereo_level = 5;
-  BESTPICK_EXPECT_THROWS_MESSAGE(PileModel::FromDepth(ImageF::Ones(120, 160), camera, {}, nullptr, std::nullopt,
-                                                      options),
-                                 InputError, "stereo_level");
+  BESTPICK_EXPECT_THROWS_MESSAGE(
+      PileModel::FromDepth(ImageF::Ones(120, 160), camera, {}, nullptr, std::nullopt, options), InputError,
+      "stereo_level");
   BESTPICK_EXPECT_THROWS_MESSAGE(
       PileModel::FromDepthCounts(ImageU16::Ones(120, 160), 0.0, camera, {}, nullptr, std::nullopt), InputError,
       "depth scale");
@@ -200,8 +199,8 @@ TEST(PileModel, AMapWithoutAValidPixelMakesEverythingInViewOccupied) {
       EXPECT_TRUE(pile.Collides(Eigen::Vector3d(0.01, 0.01, 0.01), pose)) << "z " << z;
     }
   }
-  EXPECT_TRUE(PileModel::FromDepth(ImageF::Constant(120, 160, 0.9f), camera, {}, nullptr, std::nullopt)
-                  .has_measurement());
+  EXPECT_TRUE(
+      PileModel::FromDepth(ImageF::Constant(120, 160, 0.9f), camera, {}, nullptr, std::nullopt).has_measurement());
 }
 
 // The automatic step: fx = 200 px over a plane 0.2 m away, cells of 5 mm → 5 pixels; the counts path and the float
@@ -217,8 +216,9 @@ TEST(PileModel, TheAutomaticStepGivesCellsOfTheCellSize) {
   EXPECT_TRUE(from_depth.surface().depth().isApprox(from_counts.surface().depth(), 1e-6));
   PileOptions options;
   options.cell_size = 0.002;
-  EXPECT_EQ(PileModel::FromDepthCounts(counts, 1e-4, camera, {}, nullptr, std::nullopt, options)
-                .surface().depth().cols(), 80);
+  EXPECT_EQ(
+      PileModel::FromDepthCounts(counts, 1e-4, camera, {}, nullptr, std::nullopt, options).surface().depth().cols(),
+      80);
 }
 
 }  // namespace
@@ -246,15 +246,16 @@ TEST(HeightField, BoxCollidesIffSomePointOfTheBoxIsBehindTheSurface) {
     const Eigen::Vector3d size(0.01 + 0.03 * std::abs(uniform(rng)), 0.01 + 0.03 * std::abs(uniform(rng)),
                                0.01 + 0.05 * std::abs(uniform(rng)));
     const Eigen::Quaterniond q(Eigen::Vector4d(uniform(rng), uniform(rng), uniform(rng), uniform(rng)).normalized());
-    const Eigen::Isometry3d pose = Eigen::Translation3d(0.25 * uniform(rng), 0.18 * uniform(rng),
-                                                        0.95 + 0.06 * uniform(rng)) * q;
+    const Eigen::Isometry3d pose =
+        Eigen::Translation3d(0.25 * uniform(rng), 0.18 * uniform(rng), 0.95 + 0.06 * uniform(rng)) * q;
     bool behind = false;
     double closest = 1e9;  // how near the box's samples come to the surface, along the rays
     const int n = 12;
     for (int i = 0; i <= n; ++i) {
       for (int j = 0; j <= n; ++j) {
         for (int k = 0; k <= n; ++k) {
-          const Eigen::Vector3d local = (Eigen::Vector3d(i, j, k) / n - Eigen::Vector3d::Constant(0.5)).cwiseProduct(size);
+          const Eigen::Vector3d local =
+              (Eigen::Vector3d(i, j, k) / n - Eigen::Vector3d::Constant(0.5)).cwiseProduct(size);
           const Eigen::Vector3d p = pose * local;
           const double surface = field.SurfaceDepthAt(p);
           if (!std::isfinite(surface)) continue;
@@ -301,7 +302,8 @@ TEST(PileModel, HeightFieldPathAgreesWithFclOnTheDemoPile) {
   int agree = 0, total = 0;
   for (int trial = 0; trial < 2000; ++trial) {
     // A point on the surface near the bin, a box around it shifted along the optical axis by ±3 cm.
-    const double u = field.camera().width * (0.3 + 0.2 * uniform(rng)), v = field.camera().height * (0.5 + 0.3 * uniform(rng));
+    const double u = field.camera().width * (0.3 + 0.2 * uniform(rng)),
+                 v = field.camera().height * (0.5 + 0.3 * uniform(rng));
     const Eigen::Vector3d ray = field.camera().PixelRay(u, v);
     const double z = field.SurfaceDepthAt(ray) + 0.03 * uniform(rng);
     const Eigen::Quaterniond q(Eigen::Vector4d(uniform(rng), uniform(rng), uniform(rng), uniform(rng)).normalized());

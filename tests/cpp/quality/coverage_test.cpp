@@ -8,8 +8,8 @@
 #include <random>
 #include <vector>
 
-#include <Eigen/Geometry>
 #include <gtest/gtest.h>
+#include <Eigen/Geometry>
 
 #include "bestpick/core/error.hpp"
 #include "bestpick/mesh/mesh_io.hpp"
@@ -146,8 +146,8 @@ TEST(Coverage, RegionsLargestFirst) {
   EXPECT_GT(coverage.uncovered[0].area_fraction, coverage.uncovered[1].area_fraction);
   EXPECT_GT(coverage.uncovered[0].center_P.x(), 0.1);
   EXPECT_LT(coverage.uncovered[1].center_P.x(), 0.05);
-  EXPECT_NEAR(coverage.uncovered[0].area_fraction + coverage.uncovered[1].area_fraction,
-              1 - coverage.covered_fraction, 1e-12);
+  EXPECT_NEAR(coverage.uncovered[0].area_fraction + coverage.uncovered[1].area_fraction, 1 - coverage.covered_fraction,
+              1e-12);
   // A bare gap smaller than 2 % of the area is not reported.
   std::vector<double> xs;
   for (int i = 0; i <= 20; ++i)

@@ -4,8 +4,8 @@
 #include <random>
 #include <string>
 
-#include <Eigen/Geometry>
 #include <gtest/gtest.h>
+#include <Eigen/Geometry>
 
 #include "bestpick/core/error.hpp"
 #include "test_util.hpp"
@@ -27,8 +27,8 @@ void ExpectSameQ(double fast, double qhull, const std::string& what) {
   }
 }
 
-double Q(EpsilonEvaluator& evaluator, const Contacts& c, const Eigen::Vector3d& com, double rho, double mu,
-         int edges, EpsilonMethod method) {
+double Q(EpsilonEvaluator& evaluator, const Contacts& c, const Eigen::Vector3d& com, double rho, double mu, int edges,
+         EpsilonMethod method) {
   EpsilonOptions options;
   options.mu = mu;
   options.cone_edges = edges;
@@ -37,8 +37,8 @@ double Q(EpsilonEvaluator& evaluator, const Contacts& c, const Eigen::Vector3d& 
 }
 
 // Fast vs qhull on one set; returns the qhull value.
-double CompareMethods(EpsilonEvaluator& evaluator, const Contacts& c, const Eigen::Vector3d& com, double rho,
-                      double mu, int edges, const std::string& what) {
+double CompareMethods(EpsilonEvaluator& evaluator, const Contacts& c, const Eigen::Vector3d& com, double rho, double mu,
+                      int edges, const std::string& what) {
   const double fast = Q(evaluator, c, com, rho, mu, edges, EpsilonMethod::kFast);
   const double qhull = Q(evaluator, c, com, rho, mu, edges, EpsilonMethod::kQhull);
   ExpectSameQ(fast, qhull, what);
@@ -103,8 +103,8 @@ TEST(EpsilonQuality, BoxGrippedAcrossParallelFacesIsStable) {
   const double q_more = CompareMethods(evaluator, c, Eigen::Vector3d::Zero(), kRho, 0.8, 8, "box pinch, mu 0.8");
   EXPECT_GT(q_more, q);
   // The free function gives the same value as the evaluator.
-  EXPECT_EQ(EpsilonQuality(c.points, c.normals, Eigen::Vector3d::Zero(), kRho), q > 0 ? Q(evaluator, c,
-            Eigen::Vector3d::Zero(), kRho, 0.5, 8, EpsilonMethod::kFast) : -1.0);
+  EXPECT_EQ(EpsilonQuality(c.points, c.normals, Eigen::Vector3d::Zero(), kRho),
+            q > 0 ? Q(evaluator, c, Eigen::Vector3d::Zero(), kRho, 0.5, 8, EpsilonMethod::kFast) : -1.0);
 }
 
 TEST(EpsilonQuality, TwoOpposedPointContactsAreRankDeficient) {
@@ -144,9 +144,9 @@ TEST(EpsilonQuality, FastAgreesWithQhullOnRandomContacts) {
     const bool sphere = trial % 2 == 0;
     const Contacts c = sphere ? SphereContacts(n, 0.04, rng) : BoxContacts(n, kHalf, rng);
     const Eigen::Vector3d com = sphere ? Eigen::Vector3d(0.002, -0.001, 0.003) : Eigen::Vector3d(0.001, 0, -0.002);
-    const double q = CompareMethods(evaluator, c, com, sphere ? 0.045 : kRho, mu(rng), m,
-                                    "trial " + std::to_string(trial) + " n " + std::to_string(n) + " m " +
-                                        std::to_string(m));
+    const double q =
+        CompareMethods(evaluator, c, com, sphere ? 0.045 : kRho, mu(rng), m,
+                       "trial " + std::to_string(trial) + " n " + std::to_string(n) + " m " + std::to_string(m));
     closed += q > 0;
   }
   EXPECT_GT(closed, 10);  // the comparison covers force-closed sets, not only -1 ones
@@ -231,8 +231,7 @@ TEST(EpsilonQuality, TranslationLeavesQUnchanged) {
 TEST(EpsilonQuality, RotationChangesQOnlyWithinTheConeDiscretisation) {
   std::mt19937 rng(13);
   EpsilonEvaluator evaluator;
-  const Eigen::Matrix3d rotation =
-      Eigen::AngleAxisd(0.7, Eigen::Vector3d(1, 2, -0.5).normalized()).toRotationMatrix();
+  const Eigen::Matrix3d rotation = Eigen::AngleAxisd(0.7, Eigen::Vector3d(1, 2, -0.5).normalized()).toRotationMatrix();
   const Eigen::Vector3d com(0.002, -0.001, 0.001);
   EpsilonOptions options;
   options.cone_edges = 16;
@@ -291,7 +290,7 @@ TEST(EpsilonQuality, DegenerateInputsPrintNothing) {
   WrenchMatrix flat(6, 30), thin(6, 30), line(6, 12);
   for (int j = 0; j < 30; ++j)
     for (int k = 0; k < 6; ++k) {
-      flat(k, j) = k == 5 ? 0.0 : gauss(rng);            // exactly rank 5
+      flat(k, j) = k == 5 ? 0.0 : gauss(rng);                // exactly rank 5
       thin(k, j) = k == 5 ? 1e-7 * gauss(rng) : gauss(rng);  // passes the rank test, nearly flat for qhull
     }
   for (int j = 0; j < 12; ++j) line.col(j) = (j - 5.5) * Eigen::Matrix<double, 6, 1>::Ones();

@@ -49,7 +49,7 @@ TEST(Robustness, StencilExistenceWrapAndFloor) {
   // Varying q: r is 1 / the sample standard deviation of the 27 (N − 1).
   for (std::int64_t s = 0; s < grid.num_samples(); ++s) qualities.q[s] = 0.1 + 0.01 * grid.Index(s).m;
   const RobustSamples ramp = ComputeRobustness(grid, qualities, 1e-3);
-  const double values[27] = {0.1, 0.1, 0.1, 0.1, 0.1, 0.1, 0.1, 0.1, 0.1, 0.11, 0.11, 0.11, 0.11, 0.11,
+  const double values[27] = {0.1,  0.1,  0.1,  0.1,  0.1,  0.1,  0.1,  0.1,  0.1,  0.11, 0.11, 0.11, 0.11, 0.11,
                              0.11, 0.11, 0.11, 0.11, 0.12, 0.12, 0.12, 0.12, 0.12, 0.12, 0.12, 0.12, 0.12};
   EXPECT_NEAR(ramp.r.front(), 1.0 / SampleStandardDeviation(values, 27), 1e-9);
   EXPECT_NEAR(SampleStandardDeviation(values, 27), 0.01 * std::sqrt(18.0 / 26.0), 1e-15);
@@ -137,8 +137,9 @@ TEST(GraspSetJson, RoundTripAndBadFiles) {
   };
   BESTPICK_EXPECT_THROWS_MESSAGE(io::GraspSetFromJson(replaced("\"version\": 1", "\"version\": 2"), "g.json"),
                                  InputError, "g.json: version: expected 1");
-  BESTPICK_EXPECT_THROWS_MESSAGE(io::GraspSetFromJson(replaced("\"rho\":", "\"rhox\":"), "g.json"), InputError,
-                                 "g.json: parameters.rho: expected a length > 0 and at most 1000 m, got nothing \\(the field is missing\\)");
+  BESTPICK_EXPECT_THROWS_MESSAGE(
+      io::GraspSetFromJson(replaced("\"rho\":", "\"rhox\":"), "g.json"), InputError,
+      "g.json: parameters.rho: expected a length > 0 and at most 1000 m, got nothing \\(the field is missing\\)");
   BESTPICK_EXPECT_THROWS_MESSAGE(io::GraspSetFromJson(text.substr(0, text.size() / 2), "g.json"), InputError,
                                  "g.json: line [0-9]+, column [0-9]+: ");
   // A quaternion scaled by 2 is not a rotation a grasp file can hold.
@@ -160,13 +161,12 @@ TEST(Generate, EvaluateGivenPosesAgainstReference) {
   Eigen::Isometry3d across = Eigen::Isometry3d::Identity();  // pinch x across 40 mm, approach z from below
   Eigen::Isometry3d outside = Eigen::Isometry3d::Identity();
   outside.translation() = Eigen::Vector3d(0.3, 0, 0);
-  const GraspSet evaluated =
-      EvaluateGrasps(box, gripper, {{"across", across}, {"outside", outside}, {"best", reference.grasps[0].X_PG}},
-                     reference);
+  const GraspSet evaluated = EvaluateGrasps(
+      box, gripper, {{"across", across}, {"outside", outside}, {"best", reference.grasps[0].X_PG}}, reference);
   ASSERT_EQ(evaluated.grasps.size(), 3u);
   EXPECT_GT(evaluated.grasps[0].q, 0);
   EXPECT_GT(evaluated.grasps[0].Q, 0);
-  EXPECT_EQ(evaluated.grasps[1].Q, -1);  // nothing between the fingers
+  EXPECT_EQ(evaluated.grasps[1].Q, -1);                              // nothing between the fingers
   EXPECT_NEAR(evaluated.grasps[2].q, reference.grasps[0].q, 1e-12);  // same code, same q
   // A reference grasp's pose a rounding away (as a JSON round trip leaves it) is that grasp: exactly its pose and
   // its ratings (the grid's r, which the pose-only stencil does not always reproduce); a pose a micrometre away is a
@@ -265,7 +265,8 @@ TEST(Generate, RejectsOpenPartAndBadOptions) {
                                  "step: expected 0.1 mm to 1000 mm, got -1000 mm");
   o = {};
   o.mu = NAN;
-  BESTPICK_EXPECT_THROWS_MESSAGE(GenerateGrasps(box, wire, gripper::Gripper::Default(), o), InputError, "mu: expected 0 to 10, got nan");
+  BESTPICK_EXPECT_THROWS_MESSAGE(GenerateGrasps(box, wire, gripper::Gripper::Default(), o), InputError,
+                                 "mu: expected 0 to 10, got nan");
 }
 
 }  // namespace

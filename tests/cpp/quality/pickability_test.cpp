@@ -4,8 +4,8 @@
 #include <limits>
 #include <vector>
 
-#include <Eigen/Geometry>
 #include <gtest/gtest.h>
+#include <Eigen/Geometry>
 
 #include "bestpick/core/error.hpp"
 #include "bestpick/mesh/resting_poses.hpp"
@@ -115,8 +115,7 @@ TEST(Pickability, FingertipsMustNotGoBelowTheTable) {
   // Tilted by 30° within the pinch plane (about y): the TCP is 8 mm up, above the straight-down limit of 5 mm, but
   // the lower finger swings 22.5 mm down and goes through the table.
   Grasp tilted = FromAbove(0.008, 0.5);
-  tilted.X_PG.linear() = Eigen::AngleAxisd(kPi / 6, Eigen::Vector3d::UnitY()).toRotationMatrix() *
-                         tilted.X_PG.linear();
+  tilted.X_PG.linear() = Eigen::AngleAxisd(kPi / 6, Eigen::Vector3d::UnitY()).toRotationMatrix() * tilted.X_PG.linear();
   result = PickableFromAbove(SetOf({tilted}), gripper, part.poses);
   EXPECT_EQ(result[bottom].pickable, 0);
   tilted.X_PG.translation().z() = 0.03;

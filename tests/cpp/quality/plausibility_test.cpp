@@ -54,9 +54,10 @@ TEST(SamplingGrid, CountsWithoutBuildingAndRefusesAGridOverTheBudget) {
     EXPECT_EQ(grasp::SamplingGrid::CountSamples(wire, 0.003, angle_step), static_cast<double>(grid.num_samples()));
   }
   // `--angle-step 1e-6` ended in bad_alloc and `--step 1e-9` in "vector larger than max_size()".
-  BESTPICK_EXPECT_THROWS_MESSAGE(grasp::SamplingGrid(wire, 0.003, 1e-6), InputError,
-                                 "^the grid would have [0-9.]+e\\+14 samples, more than the limit of 50000000: choose a "
-                                 "larger step \\(Δd = 3 mm now\\) or angle step \\(1e-06 rad now\\)$");
+  BESTPICK_EXPECT_THROWS_MESSAGE(
+      grasp::SamplingGrid(wire, 0.003, 1e-6), InputError,
+      "^the grid would have [0-9.]+e\\+14 samples, more than the limit of 50000000: choose a "
+      "larger step \\(Δd = 3 mm now\\) or angle step \\(1e-06 rad now\\)$");
   BESTPICK_EXPECT_THROWS_MESSAGE(grasp::SamplingGrid(wire, 1e-9, 0.3), InputError,
                                  "the grid would have .* samples, more than the limit of 50000000");
   BESTPICK_EXPECT_THROWS_MESSAGE(grasp::SamplingGrid(wire, 0.003, 1e-300), InputError, "more than the limit");
@@ -102,8 +103,9 @@ TEST(Generate, RefusesAWireframeAwayFromThePartNamingTheDistance) {
   // 1 m above the part (the campaign's case): the box's top is at z = 0.015.
   const mesh::Wireframe above({{Eigen::Vector3d(0, -0.04, 1.015), Eigen::Vector3d(0, 0.04, 1.015)}});
   const auto started = std::chrono::steady_clock::now();
-  BESTPICK_EXPECT_THROWS_MESSAGE(GenerateGrasps(box, above, gripper), InputError,
-                                 "^wire-frame: segment 0 lies 1000 mm from the part, beyond the 61 mm the gripper reaches");
+  BESTPICK_EXPECT_THROWS_MESSAGE(
+      GenerateGrasps(box, above, gripper), InputError,
+      "^wire-frame: segment 0 lies 1000 mm from the part, beyond the 61 mm the gripper reaches");
   // Refused before any work, not after a grid of millions of samples.
   EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count(), 5.0);
   // One far segment among near ones is named by its index; one that passes beside the part is kept.

@@ -40,8 +40,7 @@ TEST(ZooGrasps, EveryPartGetsRobustGraspsSpreadOverIt) {
     EXPECT_GE(set.analysis.coverage->covered_fraction, kMinCoverage);
     EXPECT_EQ(set.analysis.coverage->num_grasps, static_cast<int>(set.grasps.size()));
     // A mesh that is not a solid says what was done to it.
-    EXPECT_EQ(part.solid && part.name != "two-shells" && part.name != "conrod-cad",
-              set.analysis.preparation.empty());
+    EXPECT_EQ(part.solid && part.name != "two-shells" && part.name != "conrod-cad", set.analysis.preparation.empty());
     // Resting poses: probabilities sum to 1, most probable first, and the best grasp of a pose is pickable.
     double total = 0;
     for (size_t i = 0; i < set.analysis.resting_poses.size(); ++i) {
@@ -114,8 +113,8 @@ TEST(ZooGrasps, RefusalsSayWhy) {
   BESTPICK_EXPECT_THROWS_MESSAGE(GenerateGrasps(ring, beside, gripper, Options()), InputError,
                                  "every cross-section is empty");
   // Smaller than the step.
-  BESTPICK_EXPECT_THROWS_MESSAGE(GenerateGrasps(testing::MakeBox(0.002, 0.002, 0.002), gripper, Options()),
-                                 InputError, "smaller than the grid step");
+  BESTPICK_EXPECT_THROWS_MESSAGE(GenerateGrasps(testing::MakeBox(0.002, 0.002, 0.002), gripper, Options()), InputError,
+                                 "smaller than the grid step");
 }
 
 }  // namespace

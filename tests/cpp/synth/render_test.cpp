@@ -27,9 +27,7 @@ using testing::MakeBox;
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
-Eigen::Isometry3d Translation(double x, double y, double z) {
-  return Eigen::Isometry3d(Eigen::Translation3d(x, y, z));
-}
+Eigen::Isometry3d Translation(double x, double y, double z) { return Eigen::Isometry3d(Eigen::Translation3d(x, y, z)); }
 
 // A 4 m × 4 m slab whose near face is the plane z = depth, centred on the optical axis of an identity camera.
 RenderScene FrontalPlane(double depth) {
@@ -76,8 +74,8 @@ ImageF Sgbm(const StereoView& view, int num_disparities = 128) {
   const cv::Mat left(H, W, CV_8U, const_cast<std::uint8_t*>(view.left.data()));
   const cv::Mat right(H, W, CV_8U, const_cast<std::uint8_t*>(view.right.data()));
   const int block = 5;
-  auto sgbm = cv::StereoSGBM::create(0, num_disparities, block, 8 * block * block, 32 * block * block, 1, 0, 10, 100,
-                                     2, cv::StereoSGBM::MODE_SGBM);
+  auto sgbm = cv::StereoSGBM::create(0, num_disparities, block, 8 * block * block, 32 * block * block, 1, 0, 10, 100, 2,
+                                     cv::StereoSGBM::MODE_SGBM);
   cv::Mat disparity;
   sgbm->compute(left, right, disparity);  // CV_16S, fixed point × 16
   ImageF out(H, W);
@@ -101,10 +99,10 @@ TEST(Render, BvhRaycastHitsABoxAtTheAnalyticT) {
   const Eigen::Vector3d p = Eigen::Vector3d(-1, 1, 1.5) + hit.t * Eigen::Vector3d(1, 0, 0);
   const Eigen::Vector3d q = (1 - hit.u - hit.v) * bvh.corner(hit.triangle, 0) + hit.u * bvh.corner(hit.triangle, 1) +
                             hit.v * bvh.corner(hit.triangle, 2);
-  EXPECT_LT((p - q).norm(), 1e-12);  // the barycentrics give the hit point
-  EXPECT_FALSE(bvh.Raycast({-1, 1, 1.5}, {1, 0, 0}, 0.99, hit));  // t_max
+  EXPECT_LT((p - q).norm(), 1e-12);                                // the barycentrics give the hit point
+  EXPECT_FALSE(bvh.Raycast({-1, 1, 1.5}, {1, 0, 0}, 0.99, hit));   // t_max
   EXPECT_FALSE(bvh.Raycast({-1, 1, 1.5}, {-1, 0, 0}, kInf, hit));  // pointing away
-  EXPECT_FALSE(bvh.Raycast({-1, 3, 1.5}, {1, 0, 0}, kInf, hit));  // beside it
+  EXPECT_FALSE(bvh.Raycast({-1, 3, 1.5}, {1, 0, 0}, kInf, hit));   // beside it
 }
 
 TEST(Render, BvhRaycastMatchesBruteForceOnTheConrod) {
@@ -198,7 +196,8 @@ TEST(Render, SceneRaycastAndBadInstances) {
   EXPECT_NEAR(std::abs(hit.normal.z()), 1.0, 1e-12);
   EXPECT_FALSE(scene.Raycast({0.5, 0.5, 0}, {0, 0, -1}, kInf, hit));
   BESTPICK_EXPECT_THROWS_MESSAGE(scene.AddInstance(7, Eigen::Isometry3d::Identity(), 0), InputError, "mesh index");
-  BESTPICK_EXPECT_THROWS_MESSAGE(scene.AddInstance(m, Eigen::Isometry3d::Identity(), -1), InputError, "id: expected a part index >= 0");
+  BESTPICK_EXPECT_THROWS_MESSAGE(scene.AddInstance(m, Eigen::Isometry3d::Identity(), -1), InputError,
+                                 "id: expected a part index >= 0");
   Eigen::Isometry3d sheared = Eigen::Isometry3d::Identity();
   sheared.linear()(0, 1) = 0.5;
   EXPECT_THROW(scene.AddInstance(m, sheared, 0), InputError);
@@ -252,8 +251,10 @@ TEST(Render, SgbmGivesValidDisparityOnMostOfAConrodPile) {
       if (std::abs(fb / disparity(v, u) - z) < 0.01 * z) ++good;
     }
   }
-  std::printf("SGBM on the con-rod pile: valid disparity on %.1f%% of the bin's parts and floor, %.1f%% of it within "
-              "1%% of the true depth\n", 100.0 * valid / inside, 100.0 * good / valid);
+  std::printf(
+      "SGBM on the con-rod pile: valid disparity on %.1f%% of the bin's parts and floor, %.1f%% of it within "
+      "1%% of the true depth\n",
+      100.0 * valid / inside, 100.0 * good / valid);
   EXPECT_GT(valid, 0.8 * inside);
   EXPECT_GT(good, 0.9 * valid);
   // Real holes: occlusions and projector shadows leave unmatched pixels.
@@ -366,9 +367,9 @@ TEST(Render, StereoShowsProjectorShadows) {
 TEST(Render, VisibleFractions) {
   RenderScene scene;
   const int m = scene.AddMesh(MakeBox(0.2, 0.2, 0.01));
-  scene.AddInstance(m, Translation(-0.1, -0.1, 1.0), 0);   // behind
-  scene.AddInstance(m, Translation(0.0, -0.1, 0.9), 1);    // covers the right half of part 0 (seen from the camera)
-  scene.AddInstance(m, Translation(5.0, 0.0, 1.0), 2);     // out of view
+  scene.AddInstance(m, Translation(-0.1, -0.1, 1.0), 0);  // behind
+  scene.AddInstance(m, Translation(0.0, -0.1, 0.9), 1);   // covers the right half of part 0 (seen from the camera)
+  scene.AddInstance(m, Translation(5.0, 0.0, 1.0), 2);    // out of view
   const PinholeCamera camera;
   const std::vector<double> f = VisibleFractions(scene, camera, Eigen::Isometry3d::Identity(), {0, 1, 2, 7});
   ASSERT_EQ(f.size(), 4u);
@@ -418,8 +419,7 @@ TEST(Render, BadOptionsThrow) {
                                  "max_incidence");
   BESTPICK_EXPECT_THROWS_MESSAGE(sensor_with([](DepthSensorOptions& o) { o.sigma_1m = -1e-3; }), InputError,
                                  "sigma_1m");
-  BESTPICK_EXPECT_THROWS_MESSAGE(sensor_with([](DepthSensorOptions& o) { o.edge_jump = 0; }), InputError,
-                                 "edge_jump");
+  BESTPICK_EXPECT_THROWS_MESSAGE(sensor_with([](DepthSensorOptions& o) { o.edge_jump = 0; }), InputError, "edge_jump");
   BESTPICK_EXPECT_THROWS_MESSAGE(sensor_with([](DepthSensorOptions& o) { o.edge_dilation = -1; }), InputError,
                                  "edge_dilation");
   PinholeCamera bad;
