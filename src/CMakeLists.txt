@@ -1,4 +1,4 @@
-# One folder per module (DESIGN §2); every .cpp in it belongs to the library.
+# One folder per module (docs/architecture.md, "Layout"); every .cpp in it belongs to the library.
 file(GLOB BESTPICK_SOURCES CONFIGURE_DEPENDS
   ${CMAKE_CURRENT_SOURCE_DIR}/core/*.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/mesh/*.cpp

@@ -1,5 +1,5 @@
-"""Output files written atomically (DESIGN §6: bad input never leaves a partial output file): each is made under a
-temporary name beside its target and renamed into place once it is whole. One file: :func:`atomic_path` or
+"""Output files written atomically (bad input never leaves a partial output file: docs/bad-input.md): each is made
+under a temporary name beside its target and renamed into place once it is whole. One file: :func:`atomic_path` or
 :func:`write_text_atomic`; several files all together or not at all: :class:`StagedOutputs`. An error that names
 a temporary file is raised again naming its target, the file the user asked for."""
 

@@ -1,6 +1,6 @@
 """The ``bestpick`` command line: the parsing of its arguments and the printing of its results; the work is done
 by the core and the Python modules beside this one (nominal, demo, parts, picking, synth, plots, experiments). Bad
-input prints one line ``bestpick: error: ...`` and exits with 2; an internal error exits with 1 (DESIGN §6)."""
+input prints one line ``bestpick: error: ...`` and exits with 2; an internal error exits with 1 (docs/bad-input.md)."""
 
 import argparse
 import json
@@ -1209,7 +1209,7 @@ def build_parser():
     )
     p.set_defaults(run=cmd_make_conrod)
 
-    p = sub.add_parser("generate", help="the ranked robust grasp set of a part (offline, DESIGN §4)")
+    p = sub.add_parser("generate", help="the ranked robust grasp set of a part (offline)")
     p.add_argument("--part", required=True, help="closed part mesh")
     _add_unit(p)
     p.add_argument("--wireframe", help="wire-frame JSON (default: chosen from the part's shape, as bestpick skeleton)")

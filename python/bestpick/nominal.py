@@ -1,19 +1,19 @@
-"""Grasps given by their poses: the nominal set {N} of the demo con-rod (DESIGN §4, Figure 4.2 of the thesis) and
-the grasp pose file (format ``bestpick.grasp_poses``, version 1) they are shipped in, ``data/conrod/nominal.json``.
-The reader of that file is the core's :func:`bestpick.load_grasp_poses`; :func:`bestpick.evaluate_grasps` evaluates
-such grasps like generated ones.
+"""Grasps given by their poses: the nominal set {N} of the demo con-rod (docs/any-part.md, "The nominal grasps";
+Figure 4.2 of the thesis) and the grasp pose file (format ``bestpick.grasp_poses``, version 1) they are shipped in,
+``data/conrod/nominal.json``. The reader of that file is the core's :func:`bestpick.load_grasp_poses`;
+:func:`bestpick.evaluate_grasps` evaluates such grasps like generated ones.
 
 {N} of the filleted demo con-rod is Figure 4.2's shape: six pinches drawn in the top view (pinch
 directions in the part's xy-plane), each with the two opposed approaches along the part's thickness axis (from +z,
 down onto the top face, and from −z), twelve grasps in all. Every one of them is a sample of the sampling grid at
 the paper's Δd = 3 mm: its pinch is θ = 0 or π and its approach φ = π/2 on the wire-frame's rod-axis segment, angles
-that every grid closed under the mirror twin holds (DESIGN §4), and its centre is the grid position m nearest the
-station it was chosen for. So the two approaches of a pinch are mirror twins, with the same contacts and q, and
-each nominal grasp is rated exactly as the generator rates that sample. Why these six: on this wire-frame the
-pinches the top view can show are across the rod (the rod-axis segment, pinch ⊥ axis) or radial through a ring (the
-chords); a radial pinch needs one open finger inside the bore, and with the default gripper's 80 mm opening that
-finger lands on the far side of the ring, so every radial grasp is infeasible. The six are therefore across the rod,
-at the stations an engineer would pick (:func:`conrod_nominal_stations`).
+that every grid closed under the mirror twin holds (docs/any-part.md, "The sampling grid and its mirror twins"),
+and its centre is the grid position m nearest the station it was chosen for. So the two approaches of a pinch are mirror
+twins, with the same contacts and q, and each nominal grasp is rated exactly as the generator rates that sample. Why
+these six: on this wire-frame the pinches the top view can show are across the rod (the rod-axis segment, pinch ⊥ axis)
+or radial through a ring (the chords); a radial pinch needs one open finger inside the bore, and with the default
+gripper's 80 mm opening that finger lands on the far side of the ring, so every radial grasp is infeasible. The six are
+therefore across the rod, at the stations an engineer would pick (:func:`conrod_nominal_stations`).
 """
 
 import json
@@ -69,7 +69,8 @@ def conrod_nominal_stations(params, mesh):
 def _axis_grid_pose(params, m, pinch_sign):
     """The grid sample at position m of the filleted wire-frame's rod-axis segment (A = (−big_bore_radius, 0, 0),
     e = +x, d = m·GRID_STEP) with θ = 0 (pinch_sign −1: pinch −y, approach +z, i.e. from −z) or θ = π (pinch +y,
-    approach −z, from +z), φ = π/2: DESIGN §4's formulas with u0 = e × z = −y and e × u0 = −z."""
+    approach −z, from +z), φ = π/2: the grid's formulas (docs/any-part.md, "The sampling grid and its mirror
+    twins") with u0 = e × z = −y and e × u0 = −z."""
     e = np.array([1.0, 0.0, 0.0])
     u0 = np.cross(e, [0.0, 0.0, 1.0])
     theta = 0.0 if pinch_sign < 0 else np.pi

@@ -112,7 +112,7 @@ def clear_by_level(picks, levels=(1, 2, 3)):
 
 def _nominal_set(nominal, part, gripper, reference):
     """{N} as a grasp set: a grasp set file as it is, a grasp pose file (bestpick.grasp_poses) evaluated on the part
-    with the generated set's normalisation (DESIGN §4)."""
+    with the generated set's normalisation (docs/concepts.md, "The offline stage: the grasp set")."""
     if isinstance(nominal, bestpick.GraspSet):
         return nominal
     path = os.fspath(nominal)

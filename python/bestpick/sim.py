@@ -5,7 +5,8 @@ MuJoCo simulates the parts as rigid bodies, each a union of convex pieces that C
 bin is its five boxes (:meth:`bestpick.Bin.box`). Both come from the optional extra: ``pip install "bestpick[sim]"``.
 
 The simulation runs in the bin frame with gravity along the world's −z (expressed in the bin frame), so a tilted bin
-is handled too; the poses returned are world_from_part (part frame = the mesh's own coordinates, DESIGN §3).
+is handled too; the poses returned are world_from_part (part frame = the mesh's own coordinates; see
+docs/concepts.md, "Frames and poses").
 
 Physical model (the defaults of :func:`drop_pile`):
 

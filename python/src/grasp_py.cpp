@@ -33,7 +33,8 @@ void DefineGrasp(py::module_& m) {
   m.attr("MAX_GRID_SAMPLES") = grasp::kMaxGridSamples;
   py::class_<grasp::SamplingGrid>(m, "SamplingGrid",
                                   "The (d, θ, φ) sampling grid along a wire-frame, closed under the mirror twin "
-                                  "(DESIGN §4); the grid of a grasp set is SamplingGrid(wireframe, "
+                                  "(docs/any-part.md, \"The sampling grid and its mirror twins\"); the grid of a "
+                                  "grasp set is SamplingGrid(wireframe, "
                                   "parameters['step'], parameters['delta_theta']).")
       .def(py::init<const mesh::Wireframe&, double, double>(), py::arg("wireframe"), py::arg("step"),
            py::arg("angle_step"), "step Δd [m] > 0; angle_step the nominal Δ [rad] in (0, π].")

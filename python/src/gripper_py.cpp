@@ -35,8 +35,8 @@ gripper::Clearance ClearanceFrom(py::object level, py::object margin) {
 
 void DefineGripper(py::module_& m) {
   py::class_<Gripper>(m, "Gripper",
-                      "A parallel two-finger gripper (DESIGN §3): frame g at the centre of Ψ_g, x = pinch, "
-                      "z = approach. Immutable.")
+                      "A parallel two-finger gripper (docs/concepts.md, \"The gripper\"): frame g at the centre of "
+                      "Ψ_g, x = pinch, z = approach. Immutable.")
       .def(py::init([](const std::string& name, double opening, double finger_thickness, double finger_width,
                        double finger_length, double tip, const Eigen::Vector3d& palm_size,
                        const std::optional<Eigen::Matrix4d>& flange_from_tcp) {

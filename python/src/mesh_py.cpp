@@ -150,7 +150,9 @@ void DefineMesh(py::module_& m) {
                std::to_string(mesh.num_faces()) + " triangles>";
       });
 
-  py::class_<mesh::Wireframe>(m, "Wireframe", "Straight segments A -> B [m] in the part frame (DESIGN §4).")
+  py::class_<mesh::Wireframe>(m, "Wireframe",
+                              "Straight segments A -> B [m] in the part frame (docs/concepts.md, \"The offline "
+                              "stage: the grasp set\").")
       .def(py::init([](const Eigen::Matrix<double, Eigen::Dynamic, 3, Eigen::RowMajor>& a,
                        const Eigen::Matrix<double, Eigen::Dynamic, 3, Eigen::RowMajor>& b) {
              if (a.rows() != b.rows())

@@ -65,9 +65,10 @@ void BindFill(py::module_& m) {
       },
       py::arg("disparity"), py::arg("invalid_mask"), py::arg("b_init"), py::arg("dx") = perception::FillOptions().dx,
       py::arg("thres_stop") = perception::FillOptions().thres_stop, py::arg("method") = "fast",
-      "Fills the invalid pixels of an h x w disparity map by the paper's Iterative Averaging (DESIGN §5 step 3): the "
-      "border is set to b_init, valid pixels are kept, invalid_mask (bool or uint8, nonzero = invalid, same shape) "
-      "marks the holes, which become the harmonic interpolation of their rim. method 'fast' (default) solves the "
+      "Fills the invalid pixels of an h x w disparity map by the paper's Iterative Averaging (docs/sensors.md, "
+      "\"The pile model\", step 4): the border is set to b_init, valid pixels are kept, invalid_mask (bool or "
+      "uint8, nonzero = invalid, same shape) marks the holes, which become the harmonic interpolation of their rim. "
+      "method 'fast' (default) solves the "
       "fixed point to 1e-4 of the data's range (multigrid-preconditioned CG); 'paper' runs the literal damped Jacobi "
       "sweep ``D' = D + dx (avg4 - D)`` until ``max |avg4 - D| <= thres_stop``, which on large holes stops far from "
       "the "

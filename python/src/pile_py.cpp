@@ -121,7 +121,7 @@ void DefinePile(py::module_& m) {
   py::class_<PileModel>(m, "PileModel",
                         "The pile model of one cycle, camera frame: the surface (a height field seen from the "
                         "camera), part instances at the candidates' poses, the bin. Everything behind the surface "
-                        "counts as occupied (DESIGN §5).")
+                        "counts as occupied (docs/concepts.md, \"The online stage: the clear picks\").")
       .def_static(
           "from_scene",
           [](const std::string& path, const PileOptions& options, const py::object& part) {

@@ -196,7 +196,8 @@ void BindGraspSet(py::module_& m) {
                          : quality::GenerateGrasps(model, gripper, o);
       },
       py::arg("part"), py::arg("wireframe") = nullptr, py::arg("gripper"), py::arg("options") = py::none(),
-      "The ranked robust grasp set of a part (a Mesh or a PartModel) along a wire-frame (DESIGN §4); without one "
+      "The ranked robust grasp set of a part (a Mesh or a PartModel) along a wire-frame (docs/concepts.md, \"The "
+      "offline stage: the grasp set\"); without one "
       "(wireframe=None) the wire-frame is chosen from the part's shape (wireframe_method). The parameters are "
       "those of GenerateOptions, given as options= and/or as keywords (step=0.006, mu=0.3, edges=8, "
       "contact_model='pad', ...; GenerateOptions.parameters() lists them). A mesh that is not a solid is repaired or "

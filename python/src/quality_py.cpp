@@ -36,7 +36,8 @@ void DefineQuality(py::module_& m) {
       py::arg("points"), py::arg("normals"), py::arg("center"), py::arg("radius"),
       py::arg("mu") = quality::EpsilonOptions().mu, py::arg("edges") = quality::EpsilonOptions().cone_edges,
       py::arg("method") = "fast", py::call_guard<py::gil_scoped_release>(),
-      "Ferrari–Canny L1 epsilon quality q of a grasp (DESIGN §4): points and OUTWARD normals are n x 3 float64 "
+      "Ferrari–Canny L1 epsilon quality q of a grasp (docs/concepts.md, \"The offline stage: the grasp set\"): "
+      "points and OUTWARD normals are n x 3 float64 "
       "arrays (part frame, metres), center the centre of mass, radius the torque radius rho (> 0), mu the friction "
       "coefficient, edges the friction-cone edges (>= 3), method 'fast' (exact expanding polytope) or 'qhull' (the "
       "full-hull reference). Returns q > 0, or -1 when the grasp is not force-closed. Raises InputError on bad "

@@ -1,5 +1,6 @@
-// The epsilon quality (DESIGN §4, §7): the fast expanding polytope beside the full qhull hull, on the same sets in
-// the same run, with the largest relative difference of q between them.
+// The epsilon quality (see docs/design-decisions.md, "The epsilon quality's fast path"; its timings:
+// docs/performance.md, "The epsilon quality"): the fast expanding polytope beside the full qhull hull, on the same
+// sets in the same run, with the largest relative difference of q between them.
 #include <algorithm>
 #include <cmath>
 #include <cstdio>

@@ -1,5 +1,6 @@
-// The cross-section's own BVH beside CGAL's AABB tree (the library candidate DESIGN §4 names): both give the
-// triangles the grasp plane cuts, the same code cuts and clips them; the own BVH also prunes to Ψ_g's ball.
+// The cross-section's own BVH beside CGAL's AABB tree (the library candidate, docs/design-decisions.md,
+// "Cross-sections and collisions"): both give the triangles the grasp plane cuts, the same code cuts and clips them;
+// the own BVH also prunes to Ψ_g's ball.
 #include <algorithm>
 #include <cstdio>
 #include <iterator>

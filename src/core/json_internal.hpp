@@ -72,7 +72,8 @@ class JsonView {
   Eigen::VectorXd vector(int n) const;
   /// An array of 3 coordinates (see coordinate()), in metres.
   Eigen::Vector3d point(double scale = 1.0) const;
-  /// A pose {"position": [3], "quaternion": [x, y, z, w]} (DESIGN §3), the position within kMaxCoordinate.
+  /// A pose {"position": [3], "quaternion": [x, y, z, w]} (docs/concepts.md, "Frames and poses"), the position
+  /// within kMaxCoordinate.
   Eigen::Isometry3d pose() const;
   /// Checks the `format` and `version` fields of a versioned file.
   void RequireFormat(const std::string& format, int version) const;

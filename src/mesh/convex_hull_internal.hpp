@@ -1,5 +1,6 @@
 #pragma once
-// The 3-D convex hull of a point set through reentrant qhull, kept out of the public headers (DESIGN §2).
+// The 3-D convex hull of a point set through reentrant qhull, kept out of the public headers
+// (docs/architecture.md, "The modules").
 
 #include <array>
 #include <vector>

@@ -1,9 +1,10 @@
 #pragma once
 /// \file
-/// The plate method of the wire-frame (private to the library, DESIGN §4 "Wire-frame"): for a part with one extent
-/// much smaller than the other two (sheet metal, where the mean curvature flow collapses to a star), the medial axis
-/// of the part's outline in its mid-plane, as the same kind of point graph as the curve skeleton, so that the
-/// skeleton's pruning and Douglas–Peucker simplification turn it into straight segments.
+/// The plate method of the wire-frame (private to the library; docs/any-part.md, "Wire-frames chosen from the
+/// shape"): for a part with one extent much smaller than the other two (sheet metal, where the mean curvature flow
+/// collapses to a star), the medial axis of the part's outline in its mid-plane, as the same kind of point graph as
+/// the curve skeleton, so that the skeleton's pruning and Douglas–Peucker simplification turn it into straight
+/// segments.
 
 #include <optional>
 #include <vector>

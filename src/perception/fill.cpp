@@ -143,9 +143,10 @@ internal::Holes FindHoles(const Mask& unknown) {
   return holes;
 }
 
-// The literal sweep of Figure 3.8 with its intent (DESIGN §5): the mask is kept, DIFF_max is reset every sweep and
-// compares |diff|. Jacobi with two buffers: every update reads the previous sweep only, so the result does not
-// depend on the threads. Like the paper, the sweep that passes the test still applies its update.
+// The literal sweep of Figure 3.8 with its intent (docs/sensors.md, "The pile model", step 4): the mask is kept,
+// DIFF_max is reset every sweep and compares |diff|. Jacobi with two buffers: every update reads the previous sweep
+// only, so the result does not depend on the threads. Like the paper, the sweep that passes the test still applies
+// its update.
 FillResult PaperSweep(ImageD& map, const Mask& unknown, const FillOptions& options) {
   const int rows = static_cast<int>(map.rows()), cols = static_cast<int>(map.cols());
   const double dx = options.dx;

@@ -43,7 +43,8 @@ void CheckContacts(const ContactMatrixRef& points, const ContactMatrixRef& norma
   }
 }
 
-// Fills `w` (resized to 6 × N·m) with the wrenches of DESIGN §4; the contacts are valid.
+// Fills `w` (resized to 6 × N·m) with the wrenches of docs/concepts.md ("The offline stage: the grasp set"); the
+// contacts are valid.
 void BuildWrenches(const ContactMatrixRef& points, const ContactMatrixRef& normals, const Eigen::Vector3d& center,
                    double rho, const EpsilonOptions& options, std::vector<double>* cosines, std::vector<double>* sines,
                    WrenchMatrix* w) {

@@ -1,4 +1,5 @@
-// The production epsilon quality: an exact expanding polytope (DESIGN §4).
+// The production epsilon quality: an exact expanding polytope
+// (docs/design-decisions.md, "The epsilon quality's fast path").
 //
 // P_k = conv(some wrenches) ⊂ GWS, kept as a simplicial incremental hull. Each step takes the facet F of P_k nearest
 // the origin (offset δ, unit normal u, the min-heap top) and the support point s = argmax_j u·w_j over ALL wrenches.

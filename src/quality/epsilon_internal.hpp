@@ -1,6 +1,7 @@
 #pragma once
-// Private pieces of the epsilon quality (DESIGN §4): the shared tolerances and tests, the qhull reference and the
-// expanding polytope. Both implementations see the same wrench set, the same rank test and the same tolerances.
+// Private pieces of the epsilon quality (docs/design-decisions.md, "The epsilon quality's fast path"): the shared
+// tolerances and tests, the qhull reference and the expanding polytope. Both implementations see the same wrench
+// set, the same rank test and the same tolerances.
 
 #include <array>
 #include <cstdio>
@@ -64,8 +65,8 @@ class QhullEpsilon {
 /// Outcome of ExpandingPolytope::Run().
 enum class PolytopeOutcome { kClosed, kNotClosed, kInconsistent };
 
-/// The exact expanding polytope (DESIGN §4): an incremental hull P_k ⊂ GWS refined only at its facet nearest the
-/// origin until that facet supports every wrench.
+/// The exact expanding polytope (docs/design-decisions.md, "The epsilon quality's fast path"): an incremental hull
+/// P_k ⊂ GWS refined only at its facet nearest the origin until that facet supports every wrench.
 class ExpandingPolytope {
  public:
   /// Runs on `w` (full affine rank). On kClosed, *q is the distance of the supporting nearest facet. On

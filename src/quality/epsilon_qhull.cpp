@@ -1,4 +1,5 @@
-// The reference epsilon quality: the full 6-D hull with reentrant qhull (DESIGN §4), never printing anything.
+// The reference epsilon quality: the full 6-D hull with reentrant qhull, never printing anything
+// (docs/design-decisions.md, "The epsilon quality's fast path").
 #include <algorithm>
 #include <cmath>
 #include <limits>

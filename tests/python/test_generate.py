@@ -104,8 +104,9 @@ def test_nominal_grasps_evaluate_like_generated_ones(demo, coarse_set):
     assert len(nominal) == 12
     # Opposed approaches give the same contacts (Section 4.2 of the paper): on the z-symmetric demo part, mirror
     # images of each other, point for point. Their q agree to the linearised friction cone's orientation, which
-    # the fixed tangent basis (DESIGN §4) does not mirror: within 10 % on the filleted part, whose normals are not
-    # axis-aligned like the sharp part's (where they agreed exactly). The generator shares one q between twins.
+    # the cone edges' fixed tangent basis (t1 = unit(n × x), or n × y where n is near ±x) does not mirror: within
+    # 10 % on the filleted part, whose normals are not axis-aligned like the sharp part's (where they agreed
+    # exactly). The generator shares one q between twins.
     for i in range(0, 12, 2):
         a, b = np.asarray(nominal.contacts(i)[0]), np.asarray(nominal.contacts(i + 1)[0])
         mirrored = {tuple(p) for p in np.round(a * [1, 1, -1] * 1e7).astype(int)}

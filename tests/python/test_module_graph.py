@@ -1,4 +1,5 @@
-"""The C++ modules include only modules below them (DESIGN §2), read from the #include lines of include/ and src/."""
+"""The C++ modules include only modules below them (docs/architecture.md, "The modules"), read from the #include
+lines of include/ and src/."""
 
 import re
 from pathlib import Path

@@ -1,5 +1,5 @@
-"""The one atomic-write helper (DESIGN §6: no partial output file): a file appears whole or not at all, and a
-failure leaves neither the file nor its temporary one; an older file stays as it was."""
+"""The one atomic-write helper (no partial output file: docs/bad-input.md): a file appears whole or not at all, and
+a failure leaves neither the file nor its temporary one; an older file stays as it was."""
 
 import os
 

@@ -1,6 +1,6 @@
 #pragma once
 /// \file
-/// The error types of bestpick (DESIGN §6) and the argument-check macros.
+/// The error types of bestpick (docs/bad-input.md) and the argument-check macros.
 
 #include <stdexcept>
 #include <string>

@@ -1,6 +1,6 @@
 #pragma once
 /// \file
-/// Whole-file reads and atomic writes: an output file is either complete or absent (DESIGN §6).
+/// Whole-file reads and atomic writes: an output file is either complete or absent (docs/bad-input.md).
 
 #include <string>
 

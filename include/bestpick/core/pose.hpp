@@ -1,6 +1,6 @@
 #pragma once
 /// \file
-/// Rigid poses aHb (DESIGN §3): checked construction and the JSON form
+/// Rigid poses aHb (docs/concepts.md, "Frames and poses"): checked construction and the JSON form
 /// `{"position": [x, y, z], "quaternion": [x, y, z, w]}` (ROS order, metres).
 
 #include <string>

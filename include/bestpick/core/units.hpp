@@ -1,6 +1,6 @@
 #pragma once
 /// \file
-/// Length units of input files (STL carries none; DESIGN §3).
+/// Length units of input files (STL carries none; docs/file-formats.md, "Meshes").
 
 #include <string>
 

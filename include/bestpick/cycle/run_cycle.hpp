@@ -1,7 +1,8 @@
 #pragma once
 /// \file
-/// One online cycle from files, the way a cell runs it (DESIGN §5): read the scene file, build its pile model
-/// (SGBM on the stereo pair, or the depth map), sweep the grasp set over its candidates, and write picks.json.
+/// One online cycle from files, the way a cell runs it (docs/concepts.md, "The online stage: the clear picks"):
+/// read the scene file, build its pile model (SGBM on the stereo pair, or the depth map), sweep the grasp set over
+/// its candidates, and write picks.json.
 /// The command line (`bestpick pick`, `demo`), the experiments and `bestpick-bench --filter cycle` all run this.
 
 #include <optional>

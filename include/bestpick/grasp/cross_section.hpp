@@ -1,6 +1,7 @@
 #pragma once
 /// \file
-/// The planar cross-section of the part by Ψ_g and the contacts at its pinch extremes (DESIGN §4).
+/// The planar cross-section of the part by Ψ_g and the contacts at its pinch extremes (see docs/concepts.md,
+/// "The offline stage: the grasp set").
 
 #include <vector>
 
@@ -51,9 +52,10 @@ void ComputeCrossSection(const mesh::TriangleBvh& bvh, const Eigen::Isometry3d& 
 void CutTriangles(const mesh::TriangleBvh& bvh, const std::vector<int>& triangles, const Eigen::Isometry3d& X_PG,
                   const Eigen::Vector2d& half_extents, std::vector<SectionSegment>& out);
 
-/// The contacts of a section (DESIGN §4): with x_min, x_max the extremes of the section along x, the points with
-/// x >= x_max − ε touch the +x finger and those with x <= x_min + ε the −x finger; equal points with equal normals
-/// are merged. Returns them +x side first, each side in a deterministic order. Empty for an empty section.
+/// The contacts of a section (docs/concepts.md, "The offline stage: the grasp set"): with x_min, x_max the
+/// extremes of the section along x, the points with x >= x_max − ε touch the +x finger and those with
+/// x <= x_min + ε the −x finger; equal points with equal normals are merged. Returns them +x side first, each side
+/// in a deterministic order. Empty for an empty section.
 std::vector<Contact> ComputeContacts(const std::vector<SectionSegment>& section, const Eigen::Isometry3d& X_PG,
                                      const ContactOptions& options = {});
 

@@ -1,6 +1,7 @@
 #pragma once
 /// \file
-/// Feasibility of a grasp (DESIGN §4): the fully opened gripper must not collide with the part.
+/// Feasibility of a grasp (docs/concepts.md, "The offline stage: the grasp set"): the fully opened gripper must
+/// not collide with the part.
 
 #include <memory>
 

@@ -22,9 +22,10 @@ struct PadFootprint {
 };
 
 /// The pad contact model: with x_min, x_max the extremes along x of the part's surface inside the footprint, the
-/// +x pad touches the surface where x >= x_max − ε and the −x pad where x <= x_min + ε (DESIGN §4's rule, over the
-/// pads' area instead of the line Ψ_g). Each triangle is clipped to the footprint and to the band: the union of
-/// the clipped polygons is the pad's contact patch. The patch is split by its faces' normals into cones of 25° (in
+/// +x pad touches the surface where x >= x_max − ε and the −x pad where x <= x_min + ε (the contact rule of
+/// docs/concepts.md, "The offline stage: the grasp set", over the pads' area instead of the line Ψ_g). Each
+/// triangle is clipped to the footprint and to the band: the union of the clipped polygons is the pad's contact
+/// patch. The patch is split by its faces' normals into cones of 25° (in
 /// triangle order, each face joining the first cone whose first normal is within 25° of its own), and each cone is
 /// represented by its support points: its deepest point (the extreme along ±x) and its extremes in the four
 /// diagonal directions y ± z of the pad's plane, each with the outward normal of the face it lies on. For a flat

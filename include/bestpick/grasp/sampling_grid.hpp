@@ -1,6 +1,7 @@
 #pragma once
 /// \file
-/// The (d, θ, φ) sampling grid of GRASP_GENERATOR along a wire-frame (DESIGN §4).
+/// The (d, θ, φ) sampling grid of GRASP_GENERATOR along a wire-frame
+/// (docs/concepts.md, "The offline stage: the grasp set"; docs/any-part.md, "The sampling grid and its mirror twins").
 
 #include <cstdint>
 #include <optional>
@@ -24,10 +25,11 @@ struct GridIndex {
   bool operator<(const GridIndex& o) const;
 };
 
-/// The grid over a wire-frame, closed under the mirror twin (DESIGN §4): with K = max(1, round(π / (2Δ))) for the
-/// nominal angle step Δ, Δθ = Δφ = π / (2K), n_θ = 4K and n_φ = 2K + 1, so that θ = 0, π/2, π, 3π/2 and φ = π/2
-/// lie on the grid and every sample (m, k, j) has its twin (m, k + n_θ/2 mod n_θ, n_φ − 1 − j): the same plane Ψ_g
-/// and the same contacts approached from the other side (pHg turned by π about its y axis). Samples are numbered
+/// The grid over a wire-frame, closed under the mirror twin
+/// (docs/any-part.md, "The sampling grid and its mirror twins"): with K = max(1, round(π / (2Δ))) for the nominal
+/// angle step Δ, Δθ = Δφ = π / (2K), n_θ = 4K and n_φ = 2K + 1, so that θ = 0, π/2, π, 3π/2 and φ = π/2 lie on the
+/// grid and every sample (m, k, j) has its twin (m, k + n_θ/2 mod n_θ, n_φ − 1 − j): the same plane Ψ_g and the
+/// same contacts approached from the other side (pHg turned by π about its y axis). Samples are numbered
 /// segment-major, then m, k, j (j fastest), so the canonical half of a position (k < n_θ/2) comes first.
 /// The largest grid the constructor accepts: 50 million samples (about half a gigabyte of per-sample state and,
 /// at ~20 µs a sample, a quarter of an hour on 2 cores). A step that would give more is a typing error.
@@ -36,7 +38,8 @@ inline constexpr std::int64_t kMaxGridSamples = 50'000'000;
 class SamplingGrid {
  public:
   /// \param step Δd [m], > 0
-  /// \param angle_step nominal Δ [rad], in (0, π] (DESIGN §4: Δd / r_avg); the grid's steps are π / (2K) as above
+  /// \param angle_step nominal Δ [rad], in (0, π] (Δd / r_avg, see docs/concepts.md, "Symbols"); the grid's steps
+  ///        are π / (2K) as above
   /// \throws InputError on an empty wire-frame, a step that is not finite and > 0, or a grid of more than
   ///         kMaxGridSamples samples (naming the count and both steps)
   SamplingGrid(const mesh::Wireframe& wireframe, double step, double angle_step);
@@ -82,12 +85,14 @@ class SamplingGrid {
   std::int64_t num_samples_ = 0;
 };
 
-/// r_avg of DESIGN §4: the area-weighted mean distance from the part's surface to the nearest wire-frame segment
-/// (each triangle sampled at its centroid and at the midpoints between the centroid and its corners).
+/// r_avg (docs/concepts.md, "Symbols"): the area-weighted mean distance from the part's surface to the nearest
+/// wire-frame segment (each triangle sampled at its centroid and at the midpoints between the centroid and its
+/// corners).
 double MeanSurfaceDistance(const mesh::TriangleMesh& mesh, const mesh::Wireframe& wireframe);
 
 /// The grasp pose a grid sample with e = y would have near `pose`: the stencil step (dm, dk, dj) of a grasp known
-/// only by its pose (DESIGN §4): ±Δd along y, ±Δθ about y, ±Δφ about x, each through the grasp centre.
+/// only by its pose (docs/any-part.md, "Where the thesis leaves a choice"): ±Δd along y, ±Δθ about y, ±Δφ about
+/// x, each through the grasp centre.
 Eigen::Isometry3d StencilPose(const Eigen::Isometry3d& pose, int dm, int dk, int dj, double step, double delta_theta,
                               double delta_phi);
 

@@ -1,7 +1,7 @@
 #pragma once
 /// \file
-/// The two-fingered parallel gripper of DESIGN §3 as boxes in the gripper frame g, and the clearance levels of
-/// Table 4.6 of the paper.
+/// The two-fingered parallel gripper (docs/concepts.md, "The gripper") as boxes in the gripper frame g, and the
+/// clearance levels of Table 4.6 of the paper.
 
 #include <optional>
 #include <string>
@@ -23,8 +23,8 @@ struct Box {
 inline constexpr double kMinDimension = 1e-4;
 inline constexpr double kMaxDimension = 10.0;
 
-/// Dimensions [m] of a parametric parallel gripper (DESIGN §3). Frame g: origin at the centre of Ψ_g, x the pinch
-/// direction, z the approach direction (palm → fingertips).
+/// Dimensions [m] of a parametric parallel gripper (docs/concepts.md, "The gripper"). Frame g: origin at the
+/// centre of Ψ_g, x the pinch direction, z the approach direction (palm → fingertips).
 struct ParallelGripperParams {
   std::string name = "parallel";
   double opening = 0.080;                          ///< w: distance between the inner finger faces, fully open
@@ -38,8 +38,9 @@ struct ParallelGripperParams {
   std::optional<Eigen::Isometry3d> flange_from_tcp;
 };
 
-/// How much to enlarge the fingers for clearance (DESIGN §3): each finger's size is scaled by `finger_scale` about
-/// the finger's own centre, then grown by `margin` on every side. The palm is not enlarged.
+/// How much to enlarge the fingers for clearance (docs/concepts.md, "Clearance levels"): each finger's size is
+/// scaled by `finger_scale` about the finger's own centre, then grown by `margin` on every side. The palm is not
+/// enlarged.
 struct Clearance {
   Eigen::Vector3d finger_scale{1, 1, 1};
   double margin = 0;  ///< [m], >= 0

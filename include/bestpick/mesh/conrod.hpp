@@ -74,9 +74,10 @@ struct ConrodParams {
 /// pocket_rim_radius and into the web by pocket_floor_radius. Every wall is a structured strip: each outline
 /// sampled at about mesh_step (circles at a multiple of 4 points), each fillet in at least fillet_segments arcs
 /// and each straight wall in pieces of at most mesh_step, so that a cross-section finds contacts every
-/// millimetre or so (the contact rule of DESIGN §4 takes the section's end points) and the normal at the section's
-/// extreme turns with the pinch direction; the flat faces are constrained Delaunay triangulations of their
-/// boundaries. Mirror-symmetric in y = 0 and z = 0 by construction, float32 coordinates, deterministic.
+/// millimetre or so (the contact rule, docs/concepts.md, "The offline stage: the grasp set", takes the section's
+/// end points) and the normal at the section's extreme turns with the pinch direction; the flat faces are
+/// constrained Delaunay triangulations of their boundaries. Mirror-symmetric in y = 0 and z = 0 by construction,
+/// float32 coordinates, deterministic.
 /// \throws InputError also on a filleted-style field that is non-finite or out of range (radii > 0, draft in
 ///   [0, 15°], mesh_step in [0.1 mm, 5 mm], fillet_segments in [2, 64]) or that leaves no flat top on a flange or a
 ///   ring, no straight wall, or a blend that does not fit between the bosses

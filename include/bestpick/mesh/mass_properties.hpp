@@ -1,7 +1,7 @@
 #pragma once
 /// \file
-/// Volume, centre of mass and inertia of a closed mesh (DESIGN §3: the part frame's centre of mass), and the torque
-/// radius ρ of DESIGN §4.
+/// Volume, centre of mass and inertia of a closed mesh (the part frame's centre of mass, docs/concepts.md,
+/// "Frames and poses"), and the torque radius ρ (docs/concepts.md, "Symbols").
 
 #include <Eigen/Core>
 
@@ -26,7 +26,7 @@ MassProperties ComputeMassProperties(const TriangleMesh& mesh);
 /// \throws InputError for a mesh without area
 Eigen::Vector3d CenterOfMass(const TriangleMesh& mesh);
 
-/// ρ of DESIGN §4: the largest distance from `center` to a vertex of the mesh [m].
+/// ρ (docs/concepts.md, "Symbols"): the largest distance from `center` to a vertex of the mesh [m].
 double MaxRadius(const TriangleMesh& mesh, const Eigen::Vector3d& center);
 
 }  // namespace bestpick::mesh

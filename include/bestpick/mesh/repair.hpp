@@ -1,6 +1,7 @@
 #pragma once
 /// \file
-/// Repair of imperfect meshes (DESIGN §6) through CGAL's Polygon Mesh Processing: only what is safe.
+/// Repair of imperfect meshes (docs/any-part.md, "Mesh preparation") through CGAL's Polygon Mesh Processing: only
+/// what is safe.
 
 #include <string>
 #include <vector>

@@ -1,7 +1,7 @@
 #pragma once
 /// \file
-/// A wire-frame derived from the part mesh (DESIGN §4 "Wire-frame", beyond the paper): the mean curvature flow curve
-/// skeleton of the closed mesh (CGAL), simplified to a few straight segments.
+/// A wire-frame derived from the part mesh (docs/any-part.md, "Wire-frames chosen from the shape"; beyond the
+/// paper): the mean curvature flow curve skeleton of the closed mesh (CGAL), simplified to a few straight segments.
 
 #include "bestpick/mesh/triangle_mesh.hpp"
 #include "bestpick/mesh/wireframe.hpp"

@@ -1,9 +1,10 @@
 #pragma once
 /// \file
-/// Making an imperfect part mesh fit for the offline stage (DESIGN §4, §6). Contacts need the part's surface;
-/// feasibility (box vs mesh plus ray-parity containment) and the centre of mass (volume centroid) need a solid: a
-/// closed, outward, manifold mesh without self-intersections. PrepareSolid() gives both, from the mesh as given
-/// when it is already solid, else by exact repairs, else through an alpha wrap that stands in for the solid only.
+/// Making an imperfect part mesh fit for the offline stage (docs/any-part.md, "Mesh preparation"; docs/bad-input.md).
+/// Contacts need the part's surface; feasibility (box vs mesh plus ray-parity containment) and the centre of mass
+/// (volume centroid) need a solid: a closed, outward, manifold mesh without self-intersections. PrepareSolid() gives
+/// both, from the mesh as given when it is already solid, else by exact repairs, else through an alpha wrap that
+/// stands in for the solid only.
 ///
 /// How shells are read (a mesh of several connected components, e.g. a CAD export of overlapping solids):
 /// - A closed shell inside no other is material: its faces are turned outward if they face inward, together with

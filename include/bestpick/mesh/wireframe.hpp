@@ -1,6 +1,7 @@
 #pragma once
 /// \file
-/// A wire-frame S_p (DESIGN §4): straight segments A_i → B_i in the part frame along which grasps are sampled.
+/// A wire-frame S_p (docs/concepts.md, "The offline stage: the grasp set"): straight segments A_i → B_i in the
+/// part frame along which grasps are sampled.
 
 #include <vector>
 

@@ -1,6 +1,7 @@
 #pragma once
 /// \file
-/// Pinhole cameras and the rectified stereo head (DESIGN §3: camera frame x right, y down, z forward).
+/// Pinhole cameras and the rectified stereo head (camera frame x right, y down, z forward: docs/concepts.md,
+/// "Frames and poses").
 
 #include <string>
 

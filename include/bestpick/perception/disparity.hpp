@@ -1,6 +1,7 @@
 #pragma once
 /// \file
-/// Disparity from a rectified stereo pair with OpenCV's semi-global block matching (DESIGN §5, step 1).
+/// Disparity from a rectified stereo pair with OpenCV's semi-global block matching
+/// (docs/sensors.md, "The pile model", step 1).
 
 #include <string>
 #include <vector>
@@ -41,7 +42,7 @@ const std::vector<SgbmField>& SgbmFields();
 
 /// The disparity of every left pixel in pixels (sub-pixel, 1/16 steps). Invalid pixels (no match, failed
 /// uniqueness or left-right check, speckles removed, the left border where the search leaves the right image)
-/// hold `min_disparity − 1`, i.e. `disparity < min_disparity` ⇔ invalid (DESIGN §5).
+/// hold `min_disparity − 1`, i.e. `disparity < min_disparity` ⇔ invalid (docs/sensors.md, "The pile model").
 /// \throws InputError when the images are empty or differ in size, or on bad parameters
 ImageF ComputeDisparity(const ImageU8& left, const ImageU8& right, const SgbmParameters& parameters = {});
 

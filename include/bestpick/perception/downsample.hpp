@@ -1,8 +1,9 @@
 #pragma once
 /// \file
-/// The down-sampling of a map to the pile model's grid (DESIGN §5): a grid cell is the median of the valid pixels of
-/// a factor × factor block. The factor follows from the cell size wanted on the bin, the focal length and the map's
-/// typical depth, so that a 3 MP sensor map and a 640 × 480 pair give grids of about the same cell size.
+/// The down-sampling of a map to the pile model's grid (docs/sensors.md, "The pile model", step 2): a grid cell is
+/// the median of the valid pixels of a factor × factor block. The factor follows from the cell size wanted on the
+/// bin, the focal length and the map's typical depth, so that a 3 MP sensor map and a 640 × 480 pair give grids of
+/// about the same cell size.
 
 #include <cstdint>
 

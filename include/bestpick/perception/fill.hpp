@@ -1,7 +1,7 @@
 #pragma once
 /// \file
-/// The hole fill of disparity maps: the paper's Iterative Averaging (Figure 3.8, DESIGN §5 step 3) and a fast
-/// solver of its fixed point.
+/// The hole fill of disparity maps: the paper's Iterative Averaging (Figure 3.8; docs/sensors.md, "The pile model",
+/// step 4) and a fast solver of its fixed point.
 ///
 /// Every border pixel is set to `b_init` and fixed, valid interior pixels are fixed, and the invalid interior
 /// pixels relax towards the mean of their four neighbours. The fixed point is the discrete harmonic interpolation
@@ -53,7 +53,7 @@ struct FillResult {
   bool converged = false;  ///< the stop test passed before the cap (max_sweeps or max_iterations)
 };
 
-/// Fills the invalid pixels of a disparity map by Iterative Averaging (DESIGN §5 step 3).
+/// Fills the invalid pixels of a disparity map by Iterative Averaging (docs/sensors.md, "The pile model", step 4).
 /// \param disparity an h × w map [pixels of disparity]; invalid pixels may hold anything (NaN too)
 /// \param invalid   h × w, nonzero = invalid (e.g. InvalidDisparity())
 /// \param b_init    the border value and the holes' start value; a large disparity (near the camera) gives the

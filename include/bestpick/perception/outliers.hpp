@@ -1,7 +1,7 @@
 #pragma once
 /// \file
-/// Statistical outlier culling of a disparity or depth map (DESIGN §5, step 2): small isolated blobs (speckles),
-/// then pixels far from their local median by more than k local MADs.
+/// Statistical outlier culling of a disparity or depth map (docs/sensors.md, "The pile model", step 3): small
+/// isolated blobs (speckles), then pixels far from their local median by more than k local MADs.
 
 #include <string>
 

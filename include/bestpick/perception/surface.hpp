@@ -1,8 +1,9 @@
 #pragma once
 /// \file
-/// The pile surface as a height field seen from the camera (DESIGN §5, steps 4–5): a depth grid, reprojected to
-/// the camera frame and triangulated as a grid mesh. Every grid cell is triangulated, also across depth jumps: with
-/// the occupancy semantics a jump is a wall of the pile, and leaving it open would let a finger pass through.
+/// The pile surface as a height field seen from the camera (docs/sensors.md, "The pile model", step 5): a depth
+/// grid, reprojected to the camera frame and triangulated as a grid mesh. Every grid cell is triangulated, also
+/// across depth jumps: with the occupancy semantics a jump is a wall of the pile, and leaving it open would let a
+/// finger pass through.
 
 #include <string>
 #include <vector>
@@ -61,7 +62,8 @@ class HeightField {
   bool BoxCrossesSurfaceExhaustive(const Eigen::Vector3d& size, const Eigen::Isometry3d& camera_from_box) const;
   /// Whether the box's centre or a corner lies behind the surface (what a crossing test alone misses).
   bool BoxBehindSurface(const Eigen::Vector3d& size, const Eigen::Isometry3d& camera_from_box) const;
-  /// The occupancy test of DESIGN §5: the box crosses the surface, or its centre or a corner lies behind it.
+  /// The occupancy test (docs/concepts.md, "The online stage: the clear picks"): the box crosses the surface, or
+  /// its centre or a corner lies behind it.
   bool BoxCollides(const Eigen::Vector3d& size, const Eigen::Isometry3d& camera_from_box) const;
 
  private:

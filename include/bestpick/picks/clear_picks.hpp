@@ -1,7 +1,7 @@
 #pragma once
 /// \file
-/// The clear-pick sweep (Procedure 3 of the paper, DESIGN §5): every grasp of the set on every candidate, the
-/// enlarged gripper against the pile model, the clear picks ranked by Q.
+/// The clear-pick sweep (Procedure 3 of the paper; docs/burial.md, "The clear picks"): every grasp of the set on
+/// every candidate, the enlarged gripper against the pile model, the clear picks ranked by Q.
 
 #include <cstdint>
 #include <optional>

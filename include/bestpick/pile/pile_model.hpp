@@ -1,11 +1,13 @@
 #pragma once
 /// \file
-/// The pile model of one bin-picking cycle (DESIGN §5, Procedure 2 of the paper), in the camera frame: the pile
-/// surface from stereo, disparity or depth, the part instances at the candidates' poses, and the bin.
+/// The pile model of one bin-picking cycle (docs/sensors.md, "The pile model"; Procedure 2 of the paper), in the
+/// camera frame: the pile surface from stereo, disparity or depth, the part instances at the candidates' poses,
+/// and the bin.
 ///
-/// Collision semantics (DESIGN §5): seen from one camera, everything behind the visible surface is unknown and
-/// counts as occupied. A box collides with the pile when it crosses the surface or lies behind it, with a part
-/// instance when it intersects it or lies inside it (or encloses it), and with a bin box when they overlap.
+/// Collision semantics (docs/concepts.md, "The online stage: the clear picks"): seen from one camera, everything
+/// behind the visible surface is unknown and counts as occupied. A box collides with the pile when it crosses the
+/// surface or lies behind it, with a part instance when it intersects it or lies inside it (or encloses it), and
+/// with a bin box when they overlap.
 /// Space outside the camera's view is not part of the surface (only the bin and the instances are there).
 
 #include <memory>

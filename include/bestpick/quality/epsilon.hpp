@@ -1,7 +1,8 @@
 #pragma once
 /// \file
-/// The Ferrari–Canny L1 epsilon quality q of a grasp (DESIGN §4, GraspIt! convention), with two implementations
-/// behind one function: an exact expanding polytope (the production path) and the full qhull hull (the reference).
+/// The Ferrari–Canny L1 epsilon quality q of a grasp (docs/concepts.md, "The offline stage: the grasp set";
+/// GraspIt! convention), with two implementations behind one function: an exact expanding polytope (the
+/// production path) and the full qhull hull (the reference).
 
 #include <memory>
 
@@ -42,9 +43,10 @@ struct EpsilonStats {
   long fallbacks = 0;        ///< fast-path runs that met a numerical inconsistency and fell back to qhull
 };
 
-/// The 6 × (N·m) wrench matrix of DESIGN §4: column i·m + j is w_ij = [f_ij ; (c_i − com) × f_ij / ρ], with
-/// f_ij = n_i + μ (cos α_j t1 + sin α_j t2), n_i = −normals.row(i) / |normals.row(i)|, α_j = 2πj/m,
-/// t1 = unit(n_i × k) (k = x when |n_i,x| < 0.9, else y), t2 = n_i × t1.
+/// The 6 × (N·m) wrench matrix (docs/concepts.md, "The offline stage: the grasp set"): column i·m + j is
+/// w_ij = [f_ij ; (c_i − com) × f_ij / ρ], with f_ij = n_i + μ (cos α_j t1 + sin α_j t2),
+/// n_i = −normals.row(i) / |normals.row(i)|, α_j = 2πj/m, t1 = unit(n_i × k) (k = x when |n_i,x| < 0.9, else y),
+/// t2 = n_i × t1.
 /// \param points  contact points c_i, N × 3, part frame [m]
 /// \param normals outward surface normals at the contacts, N × 3, non-zero (normalised here)
 /// \param center  centre of mass com, part frame [m]
@@ -85,14 +87,16 @@ class EpsilonEvaluator {
   std::unique_ptr<Scratch> scratch_;
 };
 
-/// Ferrari–Canny L1 epsilon quality q (DESIGN §4): the distance from the origin to the nearest facet of the convex
-/// hull of ContactWrenches() when the origin is strictly inside it; -1 when the grasp is not force-closed (also for
-/// fewer than 2 contacts, a wrench set of affine rank < 6, or the origin within 1e-9 × the largest wrench norm of
-/// the boundary). Allocates a fresh evaluator: in a hot loop keep one EpsilonEvaluator per thread instead.
+/// Ferrari–Canny L1 epsilon quality q (docs/concepts.md, "The offline stage: the grasp set"): the distance from
+/// the origin to the nearest facet of the convex hull of ContactWrenches() when the origin is strictly inside it;
+/// -1 when the grasp is not force-closed (also for fewer than 2 contacts, a wrench set of affine rank < 6, or the
+/// origin within 1e-9 × the largest wrench norm of the boundary). Allocates a fresh evaluator: in a hot loop keep
+/// one EpsilonEvaluator per thread instead.
 /// \param points  contact points, N × 3, part frame [m]
 /// \param normals OUTWARD surface normals at the contacts, N × 3, non-zero (normalised here)
 /// \param center  centre of mass, part frame [m]
-/// \param rho     torque radius [m], finite, > 0 (DESIGN §4: the largest distance from com to a mesh vertex)
+/// \param rho     torque radius [m], finite, > 0 (the largest distance from com to a mesh vertex; docs/concepts.md,
+///                "Symbols")
 /// \return q > 0, or -1
 /// \throws InputError on a shape mismatch, a non-finite value, a zero normal, ρ <= 0, μ < 0 or cone_edges < 3
 double EpsilonQuality(const ContactMatrixRef& points, const ContactMatrixRef& normals, const Eigen::Vector3d& center,

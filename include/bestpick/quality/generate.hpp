@@ -1,6 +1,7 @@
 #pragma once
 /// \file
-/// GRASP_GENERATOR made fast (DESIGN §4): sample the grid, keep the feasible, stable, robust grasps, rank by Q.
+/// GRASP_GENERATOR made fast (docs/concepts.md, "The offline stage: the grasp set"): sample the grid, keep the
+/// feasible, stable, robust grasps, rank by Q.
 
 #include <string>
 #include <vector>
@@ -63,12 +64,13 @@ struct GraspPose {
   Eigen::Isometry3d X_PG = Eigen::Isometry3d::Identity();
 };
 
-/// Evaluates given grasps with the same code (DESIGN §4): contacts, q, and r over the pose-only stencil (±Δd along
-/// y, ±Δθ about y, ±Δφ about x; an infeasible or unstable neighbour counts q = 0), normalised with `reference`'s
-/// q_max and r_max (the robust set of the same part and gripper) so that Q compares with it. A grasp that is not
-/// robust (unstable, or a stencil neighbour infeasible or unstable) has Q = −1 and Grasp::robust false; its q and r
-/// are kept: it is reported as what it is, not rated as if it were robust. The steps Δd, Δθ, Δφ and s_min come from
-/// `reference`.
+/// Evaluates given grasps with the same code (docs/concepts.md, "The offline stage: the grasp set", the nominal
+/// set): contacts, q, and r over the pose-only stencil (±Δd along y, ±Δθ about y, ±Δφ about x; an infeasible or
+/// unstable neighbour counts q = 0; docs/any-part.md, "Where the thesis leaves a choice"), normalised with
+/// `reference`'s q_max and r_max (the robust set of the same part and gripper) so that Q compares with it. A grasp
+/// that is not robust (unstable, or a stencil neighbour infeasible or unstable) has Q = −1 and Grasp::robust false;
+/// its q and r are kept: it is reported as what it is, not rated as if it were robust. The steps Δd, Δθ, Δφ and
+/// s_min come from `reference`.
 /// A pose that agrees with one of `reference`'s grasps to within kSameGraspTolerance in every entry of its matrix
 /// is that grasp: it gets the grasp's pose, contacts, q, r and Q as generated (its name stays the given one).
 /// Rated again it would differ: a pose read back from JSON is a rounding away, at a pinch square on to flat sides

@@ -14,7 +14,7 @@
 
 namespace bestpick::quality {
 
-/// Where the fingers touch the part (DESIGN §4).
+/// Where the fingers touch the part (docs/concepts.md, "The offline stage: the grasp set").
 enum class ContactModel {
   kPlane,  ///< the paper's: the section of the part by the plane Ψ_g (z = 0 of g), each pad a line
   kPad,    ///< beyond the paper: the part's extreme points along ±x anywhere in the pads' footprint (|y| <= b/2,
@@ -40,7 +40,7 @@ struct GenerationParameters {
 
 /// Options of GenerateGrasps() and EvaluateGrasps(): the recorded parameters and how to compute.
 struct GenerateOptions : GenerationParameters {
-  double angle_step = 0.0;  ///< nominal Δθ = Δφ [rad]; 0: Δd / r_avg (DESIGN §4)
+  double angle_step = 0.0;  ///< nominal Δθ = Δφ [rad]; 0: Δd / r_avg (docs/concepts.md, "Symbols")
   mesh::WireframeMethod wireframe_method = mesh::WireframeMethod::kAuto;  ///< when no wire-frame is given
   EpsilonMethod method = EpsilonMethod::kFast;
 };

@@ -1,6 +1,7 @@
 #pragma once
 /// \file
-/// Robustness r over the 3×3×3 stencil of the sampling grid, and the overall quality Q = q̂^γ·r̂ (DESIGN §4).
+/// Robustness r over the 3×3×3 stencil of the sampling grid, and the overall quality Q = q̂^γ·r̂ (see
+/// docs/concepts.md, "The offline stage: the grasp set").
 
 #include <cstdint>
 #include <vector>
@@ -34,7 +35,7 @@ double RobustnessFloor(const SampleQualities& qualities, double factor);
 
 /// A feasible, stable sample is robust iff all 26 stencil neighbours exist (no wrap in m or j), are feasible and
 /// stable; its r = 1 / max(s, s_min), s the sample standard deviation of q over the 27.
-/// \param s_min_factor s_min = s_min_factor × median q of the stable samples (DESIGN default 1e-3), > 0
+/// \param s_min_factor s_min = s_min_factor × median q of the stable samples (bestpick's default 1e-3), > 0
 RobustSamples ComputeRobustness(const grasp::SamplingGrid& grid, const SampleQualities& qualities,
                                 double s_min_factor = 1e-3);
 

@@ -149,8 +149,8 @@ def _load_part(spec, mesh, folder):
 
 
 def _solid(part):
-    """The closed solid of the part (DESIGN §6: repaired as the offline stage repairs it), for the simulation and
-    the pile's instances, which need a closed mesh."""
+    """The closed solid of the part (repaired as the offline stage repairs it, see docs/any-part.md,
+    "Mesh preparation"), for the simulation and the pile's instances, which need a closed mesh."""
     try:
         _, solid, _ = bestpick.prepare_solid(mesh=part)
     except bestpick.InputError as e:

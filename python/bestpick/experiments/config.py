@@ -27,7 +27,7 @@ PARTS = ("grasps", "sim-piles", "stereo-piles")
 MU = 1.0
 
 #: The μ values of the funnel's sensitivity table (Table 4.2 at each): GraspIt!'s metal-metal 0.2 and wood-metal
-#: 0.3, the DESIGN default 0.5, rubber-metal 1.0.
+#: 0.3, bestpick's default 0.5, rubber-metal 1.0.
 MU_SENSITIVITY = (0.2, 0.3, 0.5, 1.0)
 
 #: The ground plane of Section 4.2.1 ("we checked for collisions with the ground plane and all other parts in the

@@ -22,8 +22,9 @@ namespace {
 
 constexpr double kPi = 3.14159265358979323846;
 
-// The con-rod's exact (curved) area and first moment ∫x dA, from Green's theorem on the outline of DESIGN: arcs of
-// the two bosses joined by straight shank edges; and the pocket trapezoid. Independent of the polygonisation.
+// The con-rod's exact (curved) area and first moment ∫x dA, from Green's theorem on its designed outline (the sharp
+// style of docs/any-part.md, "The demo part"): arcs of the two bosses joined by straight shank edges; and the
+// pocket trapezoid. Independent of the polygonisation.
 struct Analytic {
   double outline_area = 0, outline_qx = 0;
   double pocket_area = 0, pocket_qx = 0;

@@ -1,4 +1,4 @@
-// CullOutliers (DESIGN §5, step 2) on small maps whose outliers are known by construction.
+// CullOutliers (docs/sensors.md, "The pile model", step 3) on small maps whose outliers are known by construction.
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -37,8 +37,8 @@ OutlierOptions SpecklesOnly() {
 
 int CountInvalid(const Mask& m) { return static_cast<int>((m.array() != 0).count()); }
 
-// The local-median rule as DESIGN §5 states it, with both selections for every pixel: what CullOutliers's
-// shortcut (a median within k · mad_floor is told by counting) must reproduce exactly.
+// The local-median rule as docs/sensors.md ("The pile model", step 3) states it, with both selections for every
+// pixel: what CullOutliers's shortcut (a median within k · mad_floor is told by counting) must reproduce exactly.
 Mask ReferenceMedianCull(const ImageF& map, const Mask& invalid, const OutlierOptions& o) {
   Mask out = invalid;
   const int rows = static_cast<int>(map.rows()), cols = static_cast<int>(map.cols()), r = o.median_radius;

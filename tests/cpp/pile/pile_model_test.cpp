@@ -1,4 +1,5 @@
-// The pile model: reprojection, the height field, and the occupancy semantics of DESIGN §5.
+// The pile model: reprojection, the height field, and the occupancy semantics
+// (docs/concepts.md, "The online stage: the clear picks").
 #include <cmath>
 #include <cstdio>
 #include <limits>
