@@ -52,6 +52,12 @@ def test_no_tracker_numbers_in_code_docs_tests_or_messages():
     assert _offending_lines(tracker) == []
 
 
+def test_no_sections_of_a_design_document_outside_the_clone():
+    # The docs/ pages are the design as it is; sections of a document a clone does not have mean nothing.
+    section = re.compile("DESIGN" + r"(\s*§|\s+default|:)")
+    assert _offending_lines(section) == []
+
+
 def _provenance_rows():
     """(file, sha256) of every mesh that tests/data/PROVENANCE.md lists."""
     text = (TEST_DATA / "PROVENANCE.md").read_text()
