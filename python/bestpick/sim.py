@@ -16,16 +16,32 @@ Physical model (the defaults of :func:`drop_pile`):
   (``condim`` 6). A contact between two convex pieces is a few points where the real parts touch along a face; the
   rolling and torsional terms stand in for that contact patch and stop the endless rocking of a part lying on an
   edge that point contacts alone allow;
-- MuJoCo's default soft contacts (solref 0.02 s, damping ratio 1), implicit-fast integration, time step 4 ms.
+- the standard model: MuJoCo's default soft contacts (solref 0.02 s, damping ratio 1), implicit-fast integration,
+  time step 4 ms;
+- the stiff model: a time step of at most 1 ms and at most thickness / (4 m/s), so that a part falling at 2 m/s
+  moves at most half its thickness in a step, and contacts whose time constant is two steps (the stiffest that
+  MuJoCo integrates stably). The part's thickness is 2 · volume / surface area (:func:`thickness`).
+
+Why two models: the default soft contacts let a landing part sink 3-15 mm into what it hits (the deepest contact,
+sampled every 50 ms; it lands at 1-2 m/s, and a 4 ms step moves it 4-8 mm). A con-rod (22 mm thick, 19 convex
+pieces) comes out again. A 1.8 mm plate passes into or through another plate or the 10 mm floor: beyond half a
+plate's thickness the contact pushes it on through, and plates caught in each other shake for good. A part of two
+or three convex pieces (the shaft, the lever) keeps 1-5 mm deep in the floor on one contact point per piece and
+rocks. The stiff model keeps landings within 0.3 mm and piles at rest within 0.1 mm, for 4-10 times the steps.
+Sheet-metal parts (thinner than ``THIN``) use it from the first drop; any other part uses the standard model until
+a drop fails all its attempts, and the stiff model from that drop on (so that the piles the standard model drops,
+the shipped demo pile among them, stay exactly as they were).
 
 A part is released at rest from a uniformly random orientation, above the current pile by ``drop_clearance`` and
 with its bounding box over the inner floor. The drop has settled when every part's speed stayed below
 ``speed_threshold`` for ``hold_time``; a part's speed is the largest distance any of its points moved in the last
 50 ms, divided by 50 ms (an average, so that MuJoCo's sub-millimetre contact chatter between convex pieces does not
-count as motion). A drop that does not settle
-within ``max_settle_time``, or after which some part is not inside the bin, is undone and retried with the next random
-pose; after ``retries`` retries :class:`bestpick.Error` says which part failed and why. All randomness comes from
-``numpy.random.default_rng(seed)`` and MuJoCo is deterministic on one machine, so one seed gives bit-identical poses.
+count as motion). A part is inside the bin when it lies within the walls and above the floor; it may stick out
+above the walls, as in a full bin. A drop that does not settle within ``max_settle_time``, or after which some part
+is not inside the bin, is undone and retried with the next random pose; after ``retries`` retries (and as many
+again with the stiff model, for a part that started with the standard one) :class:`UnsettledError` (a
+:class:`bestpick.Error`) says which part failed and why. All randomness comes from ``numpy.random.default_rng(seed)``
+and MuJoCo is deterministic on one machine, so one seed gives bit-identical poses.
 """
 
 from __future__ import annotations
@@ -50,6 +66,9 @@ TORSIONAL_FRICTION = 0.005  # m, MuJoCo's torsional friction length
 ROLLING_FRICTION = 0.001  # m, rolling friction length (stands in for the contact patch, see the module doc)
 CHECK_INTERVAL = 0.05  # s of simulated time between the checks of the parts' speeds
 GRAVITY = 9.81  # m/s²
+STIFF_TIMESTEP = 0.001  # s, the stiff model's largest time step
+STIFF_STEP_PER_THICKNESS = 0.25  # s/m, = 1 / (4 m/s): a part falling at 2 m/s moves half its thickness a step
+THIN = 0.003  # m: parts thinner than this (2 · volume / area; sheet metal) get the stiff model from the start
 
 # CoACD's parameters, fixed so that a mesh always gives the same pieces (and the cache key can name them). Cheaper
 # than CoACD's defaults (4-10 s instead of over a minute for the demo con-rod) with the same kind of result: ~20
@@ -196,6 +215,7 @@ class Pile:
     settle_times: np.ndarray  # n, simulated seconds from the release of each part until all parts had settled
     final_speeds: np.ndarray  # n, the largest part speed [m/s] when that drop had settled
     attempts: np.ndarray  # n, how many releases each part needed (1 = no retry)
+    timesteps: np.ndarray  # n, the time step [s] of each drop: 4 ms by default, less with the stiff model
     at_rest: bool  # every part below the speed threshold at the end
     max_penetration: float  # deepest contact penetration [m] at the end
     decomposition_seconds: float
@@ -242,6 +262,16 @@ def _random_rotation(rng) -> np.ndarray:
             [2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y)],
         ]
     )
+
+
+class UnsettledError(Error):
+    """A drop of :func:`drop_pile` that did not come to rest inside the bin in all its attempts. Besides the message,
+    ``part`` (its index) and ``reason`` (what went wrong in its last attempt)."""
+
+
+def thickness(mesh: Mesh) -> float:
+    """The part's thickness [m]: 2 · volume / surface area, the thickness of a plate (a sphere's: 2/3 of its radius)."""
+    return 2.0 * mesh.volume / mesh.surface_area
 
 
 def _mat_to_quat(rotation: np.ndarray, mujoco) -> np.ndarray:
@@ -314,10 +344,11 @@ def drop_pile(
     ``bestpick.Bin()`` (0.40 × 0.30 × 0.12 m, which holds 25 demo con-rods). ``tolerance`` [m]: how far a vertex may
     lie outside the bin's inner volume (contacts are soft). ``drop_area`` (x, y) [m]: release the parts over this
     rectangle about the bin's centre instead of over its whole inner floor; with a bin much larger than the area it
-    drops a pile onto what is in effect a ground plane (the paper's Section 4.2.1). Raises
-    :class:`bestpick.InputError` on bad arguments and :class:`bestpick.Error` when a part does not come to rest inside
-    the bin. ``progress``: a handler like that of :func:`bestpick.set_progress_handler` (the CLI's progress bar),
-    told of the convex decomposition and of each part dropped.
+    drops a pile onto what is in effect a ground plane (the paper's Section 4.2.1). ``timestep``: the standard
+    model's; the stiff model's is at most this too. Raises :class:`bestpick.InputError` on bad arguments and
+    :class:`UnsettledError` (a :class:`bestpick.Error`) when a part does not come to rest inside the bin.
+    ``progress``: a handler like that of :func:`bestpick.set_progress_handler` (the CLI's progress bar), told of the
+    convex decomposition and of each part dropped.
     """
     n = _check_int(n, "n (number of parts; no parts to drop)", 1)
     seed = _check_int(seed, "seed", 0)
@@ -390,17 +421,22 @@ def drop_pile(
     )
     data = mujoco.MjData(model)
     sim = _Simulation(mujoco, model, data, np.array(mesh.vertices), bin_, tolerance, area)
+    stiff_timestep = min(timestep, STIFF_TIMESTEP, STIFF_STEP_PER_THICKNESS * thickness(mesh))
+    if thickness(mesh) < THIN:
+        sim.stiffen(stiff_timestep)
 
     rng = np.random.default_rng(seed)
     settle_times = np.zeros(n)
     final_speeds = np.zeros(n)
     attempts = np.zeros(n, dtype=int)
+    timesteps = np.zeros(n)
     state = np.zeros(mujoco.mj_stateSize(model, mujoco.mjtState.mjSTATE_INTEGRATION))
     report("simulate pile", 0, n)
     for k in range(n):
         mujoco.mj_getState(model, data, state, mujoco.mjtState.mjSTATE_INTEGRATION)
         reasons = []
-        for attempt in range(retries + 1):
+        attempt, last = 0, retries
+        while True:
             if attempt:
                 mujoco.mj_setState(model, data, state, mujoco.mjtState.mjSTATE_INTEGRATION)
                 sim.park(k)
@@ -410,12 +446,21 @@ def drop_pile(
             if problem is None:
                 break
             reasons.append(problem)
-        else:
-            raise Error(
-                f"drop_pile: part {k} of {n} did not come to rest inside the bin in {retries + 1} attempts: "
-                + "; ".join(reasons)
-            )
+            if attempt == last:
+                if sim.stiff:
+                    error = UnsettledError(
+                        f"drop_pile: part {k} of {n} did not come to rest inside the bin in {attempt + 1} attempts: "
+                        + "; ".join(reasons)
+                    )
+                    error.part, error.reason = k, problem
+                    raise error
+                # The standard model could not drop this part (see the module doc): this drop and the later ones
+                # get the stiff model, and as many attempts again.
+                sim.stiffen(stiff_timestep)
+                last += retries + 1
+            attempt += 1
         settle_times[k], final_speeds[k], attempts[k] = seconds, speed, attempt + 1
+        timesteps[k] = model.opt.timestep
         report("simulate pile", k + 1, n)
 
     poses = np.array([world_from_bin @ sim.bin_from_part(k) for k in range(n)])
@@ -426,6 +471,7 @@ def drop_pile(
         settle_times=settle_times,
         final_speeds=final_speeds,
         attempts=attempts,
+        timesteps=timesteps,
         at_rest=bool(sim.speeds(n).max() < speed_threshold),
         max_penetration=sim.max_penetration(),
         decomposition_seconds=decomposition.seconds,
@@ -450,8 +496,17 @@ class _Simulation:
         self.area = area if area is not None else (bin_.inner_x, bin_.inner_y)
         self.n = model.nbody - 1
         self.chunk = max(1, int(round(CHECK_INTERVAL / model.opt.timestep)))
+        self.stiff = False
         mujoco.mj_forward(model, data)
         self.last = self._corner_positions()
+
+    def stiffen(self, timestep: float) -> None:
+        """The stiff model from now on (module doc): a shorter time step and contacts with a time constant of two
+        steps, set in the compiled model so that the standard one stays exactly as it was built."""
+        self.model.opt.timestep = timestep
+        self.model.geom_solref[:] = [2 * timestep, 1.0]
+        self.chunk = max(1, int(round(CHECK_INTERVAL / timestep)))
+        self.stiff = True
 
     def _collide(self, k: int, on: bool) -> None:
         body = k + 1
@@ -546,7 +601,9 @@ class _Simulation:
             # The inner volume is an axis-aligned box in the bin frame: the extreme vertices along its axes decide.
             extremes = points[np.concatenate([points.argmin(axis=0), points.argmax(axis=0)])]
             for p in extremes:
-                if not self.bin.inner_contains(p, self.tolerance):
+                # Above the walls counts as inside (a full bin: 13 pulleys of 140 mm stack higher than 120 mm walls),
+                # over them does not.
+                if not self.bin.inner_contains([p[0], p[1], min(p[2], self.bin.wall_height)], self.tolerance):
                     return f"part {j} is not inside the bin (a vertex at {np.round(p, 4).tolist()} m, bin frame)"
         return None
 

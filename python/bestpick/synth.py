@@ -23,6 +23,8 @@ from bestpick._outputs import StagedOutputs, output_folder
 
 #: The depth PNG's scale: 0.1 mm per count (6.5 m of range in 16 bits).
 DEPTH_METRES_PER_COUNT = 1e-4
+#: How many more seeds :func:`synthesize` tries when a pile does not come to rest: the next ones after its seed.
+SEED_RETRIES = 3
 
 
 @dataclass
@@ -138,10 +140,16 @@ def synthesize(
     command=None,
     log=None,
     progress=None,
+    max_settle_time=None,
 ):
     """Drops `parts` copies of the part into the bin, renders the default stereo head's view and a depth sensor's,
     picks the `candidates` most visible parts, and writes left.png, right.png, depth.png, calib.yml and scene.json
-    into `out_dir`. The same arguments give the same files. `progress`, a handler like that of
+    into `out_dir`. The same arguments give the same files. A pile that does not come to rest inside the bin
+    (:func:`bestpick.sim.drop_pile` raises :class:`bestpick.sim.UnsettledError`) is dropped again with the next
+    seeds, up to :data:`SEED_RETRIES` more; the scene's generator then records the seed used as ``pile_seed`` (which
+    also draws the pose noise, so that ``seed=pile_seed`` gives the same files), and when none settles
+    :class:`bestpick.InputError` says so in one line and nothing is written. `max_settle_time`: the simulated
+    seconds a drop may take to come to rest (default drop_pile's). `progress`, a handler like that of
     :func:`bestpick.set_progress_handler`, is told of the simulation part by part and of the rendering. Returns a
     :class:`Synthesis`."""
     from bestpick import sim
@@ -150,42 +158,66 @@ def synthesize(
         raise bestpick.InputError(f"parts: expected a number of parts >= 1, got {parts!r}")
     if isinstance(candidates, bool) or not isinstance(candidates, (int, np.integer)) or not 0 <= candidates <= parts:
         raise bestpick.InputError(f"candidates: expected a number in 0..{parts}, got {candidates!r}")
+    if isinstance(seed, bool) or not isinstance(seed, (int, np.integer)) or seed < 0:
+        raise bestpick.InputError(f"seed: expected an integer >= 0, got {seed!r}")
     if not (height > 0 and np.isfinite(height)):
         raise bestpick.InputError(f"camera height: expected a positive number of metres, got {height}")
     bin = bin if bin is not None else bestpick.Bin()
     bin.validate()
     part_path = Path(part)
     mesh = bestpick.Mesh.load(str(part_path), unit=unit)
-    out = output_folder(out_dir)
+    out = output_folder(out_dir, create=False)  # made once the pile is there: a failed pile leaves no folder
     timings = {}
     say = log or (lambda message: None)
 
     start = time.perf_counter()
-    pile = sim.drop_pile(mesh, parts, seed, bin=bin, cache_dir=cache_dir, progress=progress)
+    settle = {} if max_settle_time is None else {"max_settle_time": max_settle_time}
+    pile, tried = None, []
+    # The given seed, then the next ones (wrapping at the CLI's largest seed): whether a pile comes to rest is a
+    # matter of its random drops, and another seed is another pile of the same parts in the same bin.
+    for pile_seed in [int(seed)] + [(int(seed) + i) % 2**32 for i in range(1, SEED_RETRIES + 1)]:
+        try:
+            pile = sim.drop_pile(mesh, parts, pile_seed, bin=bin, cache_dir=cache_dir, progress=progress, **settle)
+            break
+        except sim.UnsettledError as e:
+            tried.append(pile_seed)
+            problem = f"part {e.part} of {parts}: {e.reason}"
+            say(f"simulate: seed {pile_seed} did not come to rest ({problem})")
+    seeds = f"seed{'s' if len(tried) > 1 else ''} {', '.join(map(str, tried))}"
+    if pile is None:
+        raise bestpick.InputError(
+            f"synth: {parts} parts of {part} did not come to rest inside the bin with {seeds} (with seed {tried[-1]}, "
+            f"{problem}); try fewer parts (--parts) or a larger bin (--bin)"
+        )
     timings["simulate"] = time.perf_counter() - start
-    say(f"simulate: {parts} parts dropped and at rest in {timings['simulate']:.1f} s")
+    retried = f" with seed {pile_seed} ({seeds} did not)" if tried else ""
+    say(f"simulate: {parts} parts dropped and at rest in {timings['simulate']:.1f} s{retried}")
 
+    generator = {
+        "command": command or "bestpick.synth.synthesize",
+        "seed": int(seed),
+        "parts": int(parts),
+        "candidates": int(candidates),
+        "camera_height": float(height),
+        "pose_noise": {"sigma_translation": float(sigma_translation), "sigma_rotation": float(sigma_rotation)},
+        "versions": _versions(),
+    }
+    if tried:  # only then, so that a scene dropped at the first try keeps its old generator
+        generator["pile_seed"] = int(pile_seed)
+    out = output_folder(out)
     synthesis = render_pile(
         mesh,
         pile.world_from_parts,
         out,
         _relative(part_path.resolve(), out.resolve()),
         candidates=candidates,
-        seed=seed,
+        seed=pile_seed,
         unit=unit,
         bin=bin,
         height=height,
         sigma_translation=sigma_translation,
         sigma_rotation=sigma_rotation,
-        generator={
-            "command": command or "bestpick.synth.synthesize",
-            "seed": int(seed),
-            "parts": int(parts),
-            "candidates": int(candidates),
-            "camera_height": float(height),
-            "pose_noise": {"sigma_translation": float(sigma_translation), "sigma_rotation": float(sigma_rotation)},
-            "versions": _versions(),
-        },
+        generator=generator,
         log=say,
         progress=progress,
     )
