@@ -239,6 +239,19 @@ def _approach_axis(text):
     return axis
 
 
+def _lift_axis(scene, along):
+    """--lift-along as the core takes it: None (back along each approach) or the world's up in the camera frame."""
+    if along == "approach":
+        return None
+    if not isinstance(scene, bestpick.Scene):
+        scene = bestpick.Scene.load(scene)
+    if not scene.camera_pose_given:
+        raise bestpick.InputError(
+            "pick: --lift-along up: the scene gives no camera.world_from_camera, so its up is unknown"
+        )
+    return _approach_in_camera(scene, [0.0, 0.0, 1.0])
+
+
 def _approach_in_camera(scene, axis):
     """The approach axis in the camera frame: the optical axis for 'view', else a world direction turned by the
     scene's camera pose (camera.world_from_camera). `scene` is a Scene or the path of a scene file."""
@@ -359,7 +372,40 @@ MAX_SEED = 2**32 - 1
 _THREADS = _integer(1, MAX_THREADS, zero="all cores")
 _THREADS_HELP = f"threads, 1..{MAX_THREADS} (default 0: all cores)"
 _STEP = _length("0.1mm", "1m")
-_ETA = _integer(1, MAX_COUNT, zero="all")
+_ETA_COUNT = _integer(1, MAX_COUNT, zero="all")
+
+
+def _ETA(text):
+    """An argparse type for --eta: 'auto' (by the sweep budget), 0 (all) or a count; the core's eta ('auto',
+    None for all, or the count)."""
+    if str(text).strip().lower() == "auto":
+        return "auto"
+    try:
+        return _ETA_COUNT(text) or None
+    except argparse.ArgumentTypeError:
+        raise argparse.ArgumentTypeError(
+            f"expected auto, 0 (all) or an integer in 1..{MAX_COUNT}, got '{text}'"
+        ) from None
+
+
+#: The largest --sweep-budget [s] (the core's PickOptions::kMaxSweepBudget, which refuses more).
+MAX_SWEEP_BUDGET = 10.0
+
+
+def _duration(text):
+    """An argparse type for --sweep-budget: a time like 20ms, 0.5s or 0.02 (seconds), in (0, 10 s]."""
+    words = str(text).strip().lower()
+    scale = 1e-3 if words.endswith("ms") else 1.0
+    number = words[:-2] if words.endswith("ms") else words[:-1] if words.endswith("s") else words
+    try:
+        value = float(number) * scale
+    except ValueError:
+        value = math.nan
+    if not 0 < value <= MAX_SWEEP_BUDGET:
+        raise argparse.ArgumentTypeError(f"expected a time in (0, 10s] like 20ms or 0.5s, got '{text}'")
+    return value
+
+
 _SEED = _integer(0, MAX_SEED)
 
 
@@ -384,11 +430,28 @@ def _add_threads(parser):
     parser.add_argument("--threads", type=_THREADS, default=0, help=_THREADS_HELP)
 
 
-def _add_sweep(parser, grasps="top grasps"):
-    """The clear-pick sweep's --eta (0 for all, which the commands pass on as None) and --clearance."""
-    parser.add_argument(
-        "--eta", type=_ETA, default=120, help=f"{grasps} per candidate, 1..{MAX_COUNT:,} (default 120; 0 = all)"
-    )
+def _add_sweep(parser, grasps="top grasps", eta="auto"):
+    """The clear-pick sweep's --eta ('auto', None for 0 = all, or a count), --sweep-budget and --clearance."""
+    if eta == "auto":
+        parser.add_argument(
+            "--eta",
+            type=_ETA,
+            default="auto",
+            help=f"{grasps} per candidate: auto (default: every grasp when the sweep fits --sweep-budget, else the "
+            f"best that fit it), 0 (all) or 1..{MAX_COUNT:,}",
+        )
+        parser.add_argument(
+            "--sweep-budget",
+            type=_duration,
+            default=bestpick.DEFAULT_SWEEP_BUDGET,
+            help="with --eta auto: the sweep's budget, counted in pick checks (not a clock, so the picks are the "
+            f"same on any machine) at {bestpick.SWEEP_CHECKS_PER_SECOND:,.0f} a second (default "
+            f"{1000 * bestpick.DEFAULT_SWEEP_BUDGET:g}ms, at most 10s)",
+        )
+    else:
+        parser.add_argument(
+            "--eta", type=_ETA, default=eta, help=f"{grasps} per candidate, 0 (all) or 1..{MAX_COUNT:,} (default {eta})"
+        )
     parser.add_argument(
         "--clearance", type=_levels, default="1,2,3", help="clearance levels of 1, 2 and 3, ascending (default 1,2,3)"
     )
@@ -659,7 +722,7 @@ def cmd_demo(args):
     picks, scene = demo.cycle.picks, demo.cycle.scene
     print(
         f"\nonline: one cycle on the demo pile ({demo.scene_path.parent.name}: 13 con-rods, 3 candidates, "
-        "eta 120, clearance levels 1-3)"
+        f"eta auto: {_swept(picks)}, clearance levels 1-3)"
     )
     print(
         f"{len(picks['Q'])} clear picks ({picks['checks']} pick checks); per candidate: "
@@ -1009,10 +1072,14 @@ def cmd_pick(args):
         scene_source,
         args.grasps,
         gripper,
-        eta=args.eta or None,
+        eta=args.eta,
+        sweep_budget=args.sweep_budget,
         clearance=args.clearance,
         check_hashes=not args.no_hash_check,
         pregrasp=args.pregrasp,
+        lift=args.lift,
+        lift_axis=_lift_axis(scene_source, args.lift_along) if args.lift else None,
+        opening_margin=args.opening_margin,
         scene_path=recorded,
         pile_options=_pile_options(args),
         max_burial=args.max_burial,
@@ -1042,15 +1109,17 @@ def cmd_pick(args):
         "burial per candidate (covered share of the measured silhouette): "
         + _per_candidate([{"id": c.id, "clear": _share(burial[i])} for i, c in enumerate(scene.candidates)])
     )
+    print(f"swept: {_swept(picks)} (eta {args.eta or 'all'})")
     for i, c in enumerate(scene.candidates):
-        if picks["skipped_per_candidate"][i]:
-            print(f"candidate {c.id} skipped: {picks['skipped_per_candidate'][i]}")
-    print(" rank  candidate  grasp        Q        q        r  level  burial")
+        if picks["reason_per_candidate"][i]:
+            print(f"candidate {c.id}: no pick: {picks['reason_per_candidate'][i]}")
+    print(" rank  candidate  grasp        Q        q        r  level  burial  opening")
     for rank in range(min(args.top, n)):
         print(
             f" {rank:4d}  {scene.candidates[picks['candidate'][rank]].id:9d}  {picks['grasp'][rank]:5d}  "
             f"{picks['Q'][rank]:7.4f}  {picks['q'][rank]:7.4f}  {picks['r'][rank]:7.1f}"
             f"  {picks['clearance_level'][rank]:5d}  {_share(burial[picks['candidate'][rank]]):>6}"
+            f"  {1000 * picks['opening'][rank]:5.1f}mm"
         )
     _print_stages(cycle.stages, total)
     # Both files or neither: picks.json is renamed into place only once the picture is drawn.
@@ -1062,6 +1131,13 @@ def cmd_pick(args):
             show_picks(scene, picks, gripper or bestpick.Gripper.default(), output=outputs.path(args.png))
     print(f"wrote {out}" + (f" and {args.png}" if args.png else ""))
     return 0
+
+
+def _swept(picks):
+    """What the sweep covered: 'every reachable grasp of each candidate' or 'the best 120 grasps of each candidate'."""
+    if picks["whole_set"]:
+        return "every reachable grasp of each candidate"
+    return f"the best {picks['eta']} grasps of each candidate"
 
 
 def _per_candidate(candidates, limit=20):
@@ -1093,7 +1169,7 @@ def cmd_compare(args):
         args.grasps,
         args.nominal,
         _load_gripper(args),
-        eta=args.eta or None,
+        eta=args.eta,
         clearance=args.clearance,
         max_candidates=MAX_CANDIDATES,
     )
@@ -1395,6 +1471,27 @@ def build_parser():
         "write it (camera_from_pregrasp), 0..1m (default 0: none)",
     )
     p.add_argument(
+        "--lift",
+        type=_length("0", "1m"),
+        default="0",
+        help="check a lift pose this far from each grasp (see --lift-along) like the grasp itself, and write it "
+        "(camera_from_lift), 0..1m (default 0: none)",
+    )
+    p.add_argument(
+        "--lift-along",
+        choices=("approach", "up"),
+        default="approach",
+        help="the lift's direction: approach (default: back along the approach) or up (the world's +z; the scene "
+        "must give world_from_camera)",
+    )
+    p.add_argument(
+        "--opening-margin",
+        type=_length("0", "100mm"),
+        default="10mm",
+        help="the opening written per pick is the width at the contacts plus this, at most the gripper's "
+        "opening, 0..100mm (default 10mm)",
+    )
+    p.add_argument(
         "--approach-axis",
         type=_approach_axis,
         default="view",
@@ -1432,7 +1529,7 @@ def build_parser():
         help="the nominal set {N}: a grasp set (bestpick evaluate) or a grasp pose file, evaluated here",
     )
     _add_gripper(p)
-    _add_sweep(p, grasps="top grasps of {G}")
+    _add_sweep(p, grasps="top grasps of {G}", eta=120)  # the paper's comparison: its top 120
     _add_threads(p)
     p.add_argument("-o", "--output", help="the row as JSON (optional)")
     p.set_defaults(run=cmd_compare)

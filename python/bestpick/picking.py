@@ -27,15 +27,17 @@ def plan_cycle(
     scene_path,
     grasps,
     gripper=None,
-    eta=120,
+    eta="auto",
     clearance=(1, 2, 3),
     margin=None,
     pile_options=None,
     max_candidates=None,
     check_hashes=True,
+    sweep_budget=None,
 ):
     """One cycle (the C++ run_cycle): the pile model of `scene_path` and the sweep of `grasps` (a GraspSet or a
-    path) over its candidates. A scene with more than `max_candidates` candidates (None: the scene file's own limit,
+    path) over its candidates, `eta` and `sweep_budget` [s] as run_cycle takes them (None: its default budget). A
+    scene with more than `max_candidates` candidates (None: the scene file's own limit,
     bestpick.MAX_CANDIDATES) is refused before the pile model.
     Returns (picks dict of plan_picks, the scene, the grasp set, stage times [(name, seconds)]); run_cycle itself
     gives the CycleResult, whose save() writes picks.json."""
@@ -50,6 +52,7 @@ def plan_cycle(
         margin=margin,
         pile_options=pile_options or bestpick.PileOptions(),
         check_hashes=check_hashes,
+        **({} if sweep_budget is None else {"sweep_budget": sweep_budget}),
     )
     return result.picks, result.scene, result.grasps, result.stages
 
@@ -61,10 +64,11 @@ def picks_document(
     stages,
     scene_path="",
     grasps_path="",
-    eta=120,
+    eta="auto",
     clearance=(1, 2, 3),
     margin=None,
     progress=None,
+    sweep_budget=None,
 ):
     """The picks.json content as a dict (see the README): every clear pick (ranked) with its candidate and grasp
     ids, Q, q, r, cHg, the contacts in the camera frame and the highest clearance level it passed; per-candidate
@@ -77,9 +81,10 @@ def picks_document(
         [(name, float(seconds)) for name, seconds in stages],
         str(scene_path),
         str(grasps_path),
-        0 if eta is None else int(eta),
+        eta,
         list(clearance),
         margin,
+        **({} if sweep_budget is None else {"sweep_budget": sweep_budget}),
     )
     total = len(picks["Q"])
     if progress is not None:

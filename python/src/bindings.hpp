@@ -43,7 +43,12 @@ picks::PickOptions PickOptionsArg(const pybind11::object& eta, const std::vector
                                   const std::optional<Eigen::Vector3d>& approach_axis, double approach_half_angle,
                                   const std::optional<Eigen::Matrix<double, 2, 3, Eigen::RowMajor>>& workspace,
                                   bool check_hashes, double pregrasp_distance, double max_burial,
-                                  double burial_tolerance);
+                                  double burial_tolerance, double sweep_budget, double lift,
+                                  const std::optional<Eigen::Vector3d>& lift_axis, double opening_margin,
+                                  double spread);
+/// η as Python gives it: "auto" (by the sweep budget), None (the whole set) or a count >= 1.
+/// \throws InputError naming `eta` otherwise
+int EtaArg(const pybind11::object& eta);
 /// A sweep's result as the dict plan_picks returns (arrays candidate, grasp, Q, q, r, camera_from_gripper,
 /// clearance_level; checks; the per-candidate counts).
 pybind11::dict PicksDict(const picks::PickResult& result);

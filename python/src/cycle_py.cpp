@@ -79,10 +79,13 @@ void DefineCycle(py::module_& m) {
          const std::optional<Eigen::Vector3d>& approach_axis, double approach_half_angle,
          const std::optional<Eigen::Matrix<double, 2, 3, Eigen::RowMajor>>& workspace,
          const pile::PileOptions& pile_options, const py::object& part, bool check_hashes, double pregrasp,
-         const std::optional<std::string>& scene_path_recorded, double max_burial, double burial_tolerance) {
+         const std::optional<std::string>& scene_path_recorded, double max_burial, double burial_tolerance,
+         double sweep_budget, double lift, const std::optional<Eigen::Vector3d>& lift_axis, double opening_margin,
+         double spread) {
         cycle::CycleOptions options;
         options.picks = PickOptionsArg(eta, clearance, margin, approach_axis, approach_half_angle, workspace,
-                                       check_hashes, pregrasp, max_burial, burial_tolerance);
+                                       check_hashes, pregrasp, max_burial, burial_tolerance, sweep_budget, lift,
+                                       lift_axis, opening_margin, spread);
         options.pile = pile_options;
         options.picks.Validate();
         // The scene first, then the grasp file: a bad scene is named even when the grasp file is bad too.
@@ -121,13 +124,16 @@ void DefineCycle(py::module_& m) {
         result.stages.insert(result.stages.begin(), stages.begin(), stages.end());
         return BoundCycle{std::move(result), options, set, grasps_path};
       },
-      py::arg("scene"), py::arg("grasps"), py::arg("gripper") = py::none(), py::arg("eta") = picks::PickOptions().eta,
+      py::arg("scene"), py::arg("grasps"), py::arg("gripper") = py::none(), py::arg("eta") = "auto",
       py::arg("clearance") = picks::PickOptions().clearance_levels, py::arg("margin") = py::none(),
       py::arg("approach_axis") = py::none(), py::arg("approach_half_angle") = picks::PickOptions().approach_half_angle,
       py::arg("workspace") = py::none(), py::arg("pile_options") = pile::PileOptions(), py::arg("part") = py::none(),
       py::arg("check_hashes") = true, py::arg("pregrasp") = picks::PickOptions().pregrasp_distance,
       py::arg("scene_path") = py::none(), py::arg("max_burial") = picks::PickOptions().max_burial,
       py::arg("burial_tolerance") = picks::PickOptions().burial.tolerance,
+      py::arg("sweep_budget") = picks::PickOptions().sweep_budget, py::arg("lift") = picks::PickOptions().lift_distance,
+      py::arg("lift_axis") = py::none(), py::arg("opening_margin") = picks::PickOptions().opening_margin,
+      py::arg("spread") = picks::PickOptions().spread,
       "One online cycle (C++ RunCycle): reads the scene file (or takes a Scene), builds its pile model (SGBM on the "
       "stereo pair, else "
       "the depth map), sweeps grasps (a GraspSet or a grasp file's path) over its candidates with the options of "

@@ -123,11 +123,17 @@ void DefineIo(py::module_& m) {
       "picks_to_json",
       [](const py::object& picks, const io::SceneDescription& scene, const quality::GraspSet& grasps,
          const std::vector<std::pair<std::string, double>>& stages, const std::string& scene_path,
-         const std::string& grasps_path, int eta, const std::vector<int>& clearance,
+         const std::string& grasps_path, const py::object& eta, const std::vector<int>& clearance,
          const std::optional<double>& margin, const std::optional<gripper::Gripper>& gripper, double max_burial,
-         double burial_tolerance) {
+         double burial_tolerance, double sweep_budget, double lift, const std::optional<Eigen::Vector3d>& lift_axis,
+         double opening_margin, double pregrasp) {
         picks::PickOptions options;
-        options.eta = eta;
+        options.lift_distance = lift;
+        options.lift_axis = lift_axis;
+        options.opening_margin = opening_margin;
+        options.pregrasp_distance = pregrasp;
+        options.eta = EtaArg(eta);
+        options.sweep_budget = sweep_budget;
         options.clearance_levels = clearance;
         options.margin = margin;
         options.max_burial = max_burial;  // recorded in the file's options, as the sweep ran
@@ -143,10 +149,13 @@ void DefineIo(py::module_& m) {
         return io::PicksToJson(PickResultArg(picks), options, grasps, camera_from_parts, context);
       },
       py::arg("picks"), py::arg("scene"), py::arg("grasps"), py::arg("stages"), py::arg("scene_path") = "",
-      py::arg("grasps_path") = "", py::arg("eta") = picks::PickOptions().eta,
+      py::arg("grasps_path") = "", py::arg("eta") = "auto",
       py::arg("clearance") = picks::PickOptions().clearance_levels, py::arg("margin") = py::none(),
       py::arg("gripper") = py::none(), py::arg("max_burial") = picks::PickOptions().max_burial,
       py::arg("burial_tolerance") = picks::PickOptions().burial.tolerance,
+      py::arg("sweep_budget") = picks::PickOptions().sweep_budget, py::arg("lift") = picks::PickOptions().lift_distance,
+      py::arg("lift_axis") = py::none(), py::arg("opening_margin") = picks::PickOptions().opening_margin,
+      py::arg("pregrasp") = picks::PickOptions().pregrasp_distance,
       "The picks file's text for plan_picks' dict on a scene's candidates (the C++ writer CycleResult.save uses); "
       "the options given are recorded as the sweep's.");
 }

@@ -72,7 +72,7 @@ void DefinePile(py::module_& m) {
       });
 
   py::class_<PileOptions>(m, "PileOptions",
-                          "Parameters of the pile model's stages (Procedure 2); the README lists the defaults.")
+                          "Parameters of the pile model's stages (Procedure 2); docs/sensors.md describes them.")
       .def(py::init([](int downsample, double b_init_depth, const std::string& fill_method, int smoothing_iterations,
                        double smoothing_jump, int speckle_size, double speckle_range, int median_radius, double mad_k,
                        double mad_floor, bool use_bin, double cell_size, int stereo_level, bool stereo_refine) {

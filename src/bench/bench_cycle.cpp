@@ -1,8 +1,7 @@
 // One whole online cycle as a cell runs it (target: under 200 ms on 2 cores), through cycle::RunCycle as
 // `bestpick pick` does: read the scene file and its stereo pair, SGBM, the pile model, the clear-pick sweep
-// (3 candidates × 120 grasps × 3 levels), picks.json written. The part model and the grasp set are loaded once,
-// before the cycles. Beside it, the same cycle on FCL's tree of the
-// surface (the baseline).
+// (3 candidates, η by the default budget: the whole robust set, 3 levels), picks.json written. The part model and the
+// grasp set are loaded once, before the cycles. Beside it, the same cycle on FCL's tree of the surface (the baseline).
 #include <chrono>
 #include <cstdio>
 #include <filesystem>

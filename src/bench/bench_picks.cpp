@@ -1,6 +1,6 @@
 // The clear-pick sweep (Procedure 3) on the demo pile: the paper's online case (3 candidates × 120 grasps × 3
-// clearance levels) and the sweep at scale (15 candidates × the whole robust set), with the speed-up from 1 to 2
-// threads.
+// clearance levels), the default (η by the 30 ms budget) and the sweep at scale (15 candidates × the whole robust set),
+// with the speed-up from 1 to 2 threads.
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -36,10 +36,18 @@ void BenchPicks(const BenchOptions& options) {
   const int repeats = options.quick ? 3 : 21;
 
   picks::PickResult result;
-  const double paper = MedianSeconds([&] { result = picks::PlanPicks(grasps, pile, gripper); }, repeats);
+  picks::PickOptions paper_options;
+  paper_options.eta = 120;
+  const double paper = MedianSeconds([&] { result = picks::PlanPicks(grasps, pile, gripper, paper_options); }, repeats);
   PrintRow("sweep: 3 candidates x 120 grasps x levels 1-3 (demo pile)", paper,
            Format("%.0f checks, %.0f clear picks; target < 10 ms", static_cast<double>(result.checks),
                   static_cast<double>(result.picks.size())));
+  const double budget = MedianSeconds([&] { result = picks::PlanPicks(grasps, pile, gripper); }, repeats);
+  PrintRow("sweep: the default, eta auto (30 ms budget of checks)", budget,
+           Format("eta %.0f, %.0f checks, %.0f clear picks", static_cast<double>(result.eta),
+                  static_cast<double>(result.checks), static_cast<double>(result.picks.size())) +
+               (result.whole_set ? " (the whole set)" : "") +
+               Format("; %.2fx the budget", budget / picks::PickOptions().sweep_budget));
 
   // At scale: every part of the pile as a candidate (13, two of them twice: 15), the whole robust set.
   std::vector<Eigen::Isometry3d> candidates;
@@ -120,6 +128,7 @@ void BenchManyCandidates(const BenchOptions& options) {
   if (!demo) return;
   const mesh::PartModel model(demo->part);
   picks::PickOptions pick_options;  // η = 120, levels 1-3
+  pick_options.eta = 120;
   double seconds[2] = {0, 0};
   const int sizes[2] = {50, io::kMaxCandidates};
   std::vector<Eigen::Isometry3d> poses;

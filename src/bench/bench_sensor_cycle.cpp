@@ -87,7 +87,8 @@ void BenchStereoAtModelResolution(const DemoPicksData& demo, const mesh::PartMod
   const std::vector<double> seconds =
       AlternatingMedianSeconds({sgbm, std::ref(model_cycle), std::ref(full_cycle)}, repeats);
   PrintRow("stereo: OpenCV SGBM alone on the full 640 x 480 pair (the baseline)", seconds[0]);
-  model_cycle.Print("stereo cycle, SGBM at the model's resolution", seconds[1], seconds[0], "target <= 0.8x");
+  model_cycle.Print("stereo cycle, SGBM at the model's resolution (--stereo-level auto), eta auto", seconds[1],
+                    seconds[0], "target <= 1.0x");
   full_cycle.Print("stereo cycle, SGBM at full resolution", seconds[2], seconds[0], "(the default)");
 }
 

@@ -29,6 +29,13 @@ CycleResult RunCycle(io::SceneDescription scene, const quality::GraspSet& grasps
   StageTimer timer(stages);
   picks::PickResult result = picks::PlanPicks(grasps, pile, gripper, options.picks);
   timer.Lap("sweep");
+  // The reasons name the other instances by the scene's candidate ids, as picks.json and the CLI show them.
+  std::vector<std::string> labels;
+  for (const io::SceneCandidate& c : scene.candidates) labels.push_back("candidate " + std::to_string(c.id));
+  for (size_t c = 0; c < result.reason_per_candidate.size(); ++c) {
+    if (!result.reason_per_candidate[c].empty())
+      result.reason_per_candidate[c] = picks::NoPickReason(result, static_cast<int>(c), options.picks, labels);
+  }
   std::vector<std::string> notes;
   if (!pile.has_measurement()) {
     const bool stereo = !scene.left_path.empty();

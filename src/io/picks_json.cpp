@@ -12,7 +12,7 @@ using internal::Json;
 
 namespace {
 constexpr const char* kFormat = "bestpick.picks";
-constexpr int kVersion = 1;
+constexpr int kVersion = 2;  // 2: eta may be "auto"; the sweep and the reasons per candidate
 
 Json RowsToJson(const quality::ContactMatrix& rows) {
   Json out = Json::array();
@@ -50,6 +50,26 @@ std::string PicksToJson(const picks::PickResult& result, const picks::PickOption
     const bool skipped =
         c < static_cast<int>(result.skipped_per_candidate.size()) && !result.skipped_per_candidate[c].empty();
     written["skipped"] = skipped ? Json(result.skipped_per_candidate[c]) : Json();
+    // The sweep: the grasps swept, and what the first level of those that are no pick met first.
+    written["swept"] = count(result.swept_per_candidate);
+    const picks::Blockers blocked =
+        c < static_cast<int>(result.blocked_per_candidate.size()) ? result.blocked_per_candidate[c] : picks::Blockers{};
+    Json instances = Json::array();
+    for (const auto& [instance, grasps_hit] : blocked.instances) {
+      if (instance < 0 || instance >= num_candidates) {
+        throw InputError("picks file: candidate " + std::to_string(id_of(c)) + " is blocked by instance " +
+                         std::to_string(instance) + ", which is not there");
+      }
+      instances.push_back({{"candidate", id_of(instance)}, {"grasps", grasps_hit}});
+    }
+    written["blocked"] = {{"surface", blocked.surface},
+                          {"bin", blocked.bin},
+                          {"instances", instances},
+                          {"pregrasp", blocked.pregrasp},
+                          {"lift", blocked.lift}};
+    const bool has_reason =
+        c < static_cast<int>(result.reason_per_candidate.size()) && !result.reason_per_candidate[c].empty();
+    written["reason"] = has_reason ? Json(result.reason_per_candidate[c]) : Json();
   }
   Json timing = Json::object();
   for (const auto& [stage, seconds] : context.timing) timing[stage] = seconds;
@@ -75,10 +95,17 @@ std::string PicksToJson(const picks::PickResult& result, const picks::PickOption
                      {"r", pick.r},
                      {"clearance_level", pick.clearance_level},
                      {"camera_from_gripper", internal::PoseToJsonValue(pick.camera_from_gripper)},
-                     {"contacts", {{"points", RowsToJson(points)}, {"normals", RowsToJson(normals)}}}});
+                     {"contacts", {{"points", RowsToJson(points)}, {"normals", RowsToJson(normals)}}},
+                     {"opening", pick.opening}});
     Json& written = picks.back();
+    // The approach: the gripper's z (palm towards fingertips), the direction the robot moves in along.
+    const Eigen::Vector3d approach = pick.camera_from_gripper.linear().col(2);
+    written["approach"] = {{"camera", internal::VectorToJson(approach)}};
+    if (context.world_from_camera)
+      written["approach"]["world"] = internal::VectorToJson(context.world_from_camera->linear() * approach);
     if (options.pregrasp_distance > 0)
       written["camera_from_pregrasp"] = internal::PoseToJsonValue(pick.camera_from_pregrasp);
+    if (options.lift_distance > 0) written["camera_from_lift"] = internal::PoseToJsonValue(pick.camera_from_lift);
     if (context.world_from_camera) {
       // wHg = wHc · cHg; the flange wHf = wHg · (fHg)⁻¹ (fHg: flange_from_tcp, the TCP being Ψ_g).
       const Eigen::Isometry3d world_from_gripper = *context.world_from_camera * pick.camera_from_gripper;
@@ -93,6 +120,13 @@ std::string PicksToJson(const picks::PickResult& result, const picks::PickOption
           written["world_from_pregrasp_flange"] =
               internal::PoseToJsonValue(world_from_pregrasp * context.flange_from_tcp->inverse());
       }
+      if (options.lift_distance > 0) {
+        const Eigen::Isometry3d world_from_lift = *context.world_from_camera * pick.camera_from_lift;
+        written["world_from_lift"] = internal::PoseToJsonValue(world_from_lift);
+        if (context.flange_from_tcp)
+          written["world_from_lift_flange"] =
+              internal::PoseToJsonValue(world_from_lift * context.flange_from_tcp->inverse());
+      }
     }
   }
   Json levels = Json::array();
@@ -100,19 +134,32 @@ std::string PicksToJson(const picks::PickResult& result, const picks::PickOption
   Json document = {
       {"format", kFormat},
       {"version", kVersion},
+      // Stated in the file for whoever reads it without the docs (docs/concepts.md, "Frames and poses").
+      {"units", {{"length", "m"}, {"angle", "rad"}, {"time", "s"}}},
+      {"frames",
+       "a_from_b is the pose of frame b in frame a: it maps b coordinates to a coordinates. camera: x right, y "
+       "down, z along the optical axis (OpenCV). gripper: origin the tool centre point, x the closing direction, "
+       "z the approach (palm towards fingertips). A pose is {position [m], quaternion [x, y, z, w]}."},
       {"scene", context.scene_path},
       {"grasps", context.grasps_path},
       {"part_hash", grasps.part_hash},
       {"gripper_hash", grasps.gripper_hash},
       {"options",
-       {{"eta", options.eta},
+       {{"eta", options.eta == picks::PickOptions::kEtaAuto ? Json("auto") : Json(options.eta)},
+        {"sweep_budget", options.eta == picks::PickOptions::kEtaAuto ? Json(options.sweep_budget) : Json()},
+        {"spread", options.spread},
         {"clearance_levels", levels},
         {"margin", options.margin ? Json(*options.margin) : Json()},
         {"approach_axis", options.approach_axis ? internal::VectorToJson(options.approach_axis->normalized()) : Json()},
         {"approach_half_angle", options.approach_axis ? Json(options.approach_half_angle) : Json()},
         {"pregrasp_distance", options.pregrasp_distance},
+        {"lift_distance", options.lift_distance},
+        {"lift_axis", options.lift_axis ? internal::VectorToJson(options.lift_axis->normalized()) : Json()},
+        {"opening_margin", options.opening_margin},
         {"max_burial", options.max_burial},
         {"burial_tolerance", options.burial.tolerance}}},
+      {"eta", result.eta},
+      {"whole_set", result.whole_set},
       {"checks", result.checks},
       {"notes", context.notes},
       {"candidates", candidates},

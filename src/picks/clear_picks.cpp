@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdio>
 #include <exception>
+#include <map>
 #include <vector>
 
 #include "bestpick/core/error.hpp"
@@ -12,7 +13,13 @@
 namespace bestpick::picks {
 
 void PickOptions::Validate(const std::string& what) const {
-  if (eta < 0) throw InputError(what + ".eta: expected a number of grasps >= 0 (0 = all), got " + std::to_string(eta));
+  if (eta < kEtaAuto) {
+    throw InputError(what + ".eta: expected a number of grasps >= 0 (0 = all) or kEtaAuto (-1, by the budget), got " +
+                     std::to_string(eta));
+  }
+  if (!(sweep_budget > 0 && sweep_budget <= kMaxSweepBudget)) {
+    throw InputError(what + ".sweep_budget: expected seconds in (0, 10], got " + std::to_string(sweep_budget));
+  }
   if (margin) {
     if (!(std::isfinite(*margin) && *margin >= 0)) throw InputError(what + ".margin: expected metres >= 0");
   } else {
@@ -44,6 +51,18 @@ void PickOptions::Validate(const std::string& what) const {
   if (!(std::isfinite(pregrasp_distance) && pregrasp_distance >= 0 && pregrasp_distance <= 1)) {
     throw InputError(what + ".pregrasp_distance: expected metres in [0, 1], got " + std::to_string(pregrasp_distance));
   }
+  if (!(std::isfinite(lift_distance) && lift_distance >= 0 && lift_distance <= 1)) {
+    throw InputError(what + ".lift_distance: expected metres in [0, 1], got " + std::to_string(lift_distance));
+  }
+  if (lift_axis && !(lift_axis->allFinite() && lift_axis->norm() > 0)) {
+    throw InputError(what + ".lift_axis: expected a finite non-zero direction");
+  }
+  if (!(spread >= 0 && spread <= 0.1)) {
+    throw InputError(what + ".spread: expected metres in [0, 0.1], got " + std::to_string(spread));
+  }
+  if (!(opening_margin >= 0 && opening_margin <= 0.1)) {
+    throw InputError(what + ".opening_margin: expected metres in [0, 0.1], got " + std::to_string(opening_margin));
+  }
   if (!(max_burial >= 0 && max_burial <= 1)) {
     throw InputError(what + ".max_burial: expected a share in [0, 1] (1 = skip none), got " +
                      std::to_string(max_burial));
@@ -57,7 +76,124 @@ std::string Share(double x) {
   std::snprintf(text, sizeof text, "%.2f", x);
   return text;
 }
+
+// η of the budget: the largest per-candidate count whose sweep, at its most checks (every level of every pair),
+// fits `budget_checks`, each candidate taking at most what it has (a candidate with fewer reachable grasps leaves
+// the rest to the others); at least 1, so that each candidate has its best grasp swept.
+int EtaOfBudget(const std::vector<int>& reachable, int checks_per_pair, std::int64_t budget_checks) {
+  const auto cost = [&](int eta) {
+    std::int64_t pairs = 0;
+    for (const int n : reachable) pairs += std::min(n, eta);
+    return pairs * checks_per_pair;
+  };
+  int low = 1, high = 1;
+  for (const int n : reachable) high = std::max(high, n);
+  if (cost(high) <= budget_checks) return high;
+  while (high - low > 1) {  // cost(low) fits (or low is 1), cost(high) does not
+    const int mid = low + (high - low) / 2;
+    (cost(mid) <= budget_checks ? low : high) = mid;
+  }
+  return low;
+}
+
+// The gripper `distance` from cHg: back along its approach (−z of Ψ_g), or along `axis` (camera frame).
+Eigen::Isometry3d Moved(const Eigen::Isometry3d& camera_from_gripper, double distance,
+                        const std::optional<Eigen::Vector3d>& axis) {
+  if (!axis) return camera_from_gripper * Eigen::Translation3d(0, 0, -distance);
+  return Eigen::Translation3d(distance * axis->normalized()) * camera_from_gripper;
+}
+
+// The grasp's width at its contacts along the closing direction (gripper x), plus the margin, at most `opening`.
+double OpeningOf(const quality::Grasp& grasp, double margin, double opening) {
+  if (grasp.points.rows() == 0) return opening;
+  const Eigen::Vector3d closing = grasp.X_PG.linear().col(0);
+  const Eigen::VectorXd along = grasp.points * closing;
+  return std::min(opening, along.maxCoeff() - along.minCoeff() + margin);
+}
+
+// The `eta` grasps to sweep of `ranked` (indices into the set, ascending: best first): the best ones, or with `spread`
+// > 0 the best that are no near-duplicate of a better one chosen (a tool centre point within `spread` metres and an
+// approach within 45°: one neighbour would block both), topped up with the best skipped ones.
+std::vector<int> ChooseGrasps(const quality::GraspSet& grasps, const std::vector<int>& ranked, int eta, double spread) {
+  const size_t count = std::min<size_t>(ranked.size(), static_cast<size_t>(std::max(eta, 0)));
+  if (spread <= 0 || count == ranked.size()) return std::vector<int>(ranked.begin(), ranked.begin() + count);
+  const double cos_near = std::cos(M_PI / 4);
+  std::vector<int> chosen, skipped;
+  for (const int g : ranked) {
+    if (chosen.size() == count) break;
+    const Eigen::Isometry3d& pose = grasps.grasps[g].X_PG;
+    bool near = false;
+    for (const int c : chosen) {
+      const Eigen::Isometry3d& other = grasps.grasps[c].X_PG;
+      if ((pose.translation() - other.translation()).norm() < spread &&
+          pose.linear().col(2).dot(other.linear().col(2)) > cos_near) {
+        near = true;
+        break;
+      }
+    }
+    (near ? skipped : chosen).push_back(g);
+  }
+  for (size_t k = 0; chosen.size() < count && k < skipped.size(); ++k) chosen.push_back(skipped[k]);
+  std::sort(chosen.begin(), chosen.end());  // back in rank order: a set's indices are its ranks
+  return chosen;
+}
+
+std::string Degrees(double radians) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%.0f°", radians * 180 / M_PI);
+  return text;
+}
 }  // namespace
+
+int Blockers::total() const {
+  int n = surface + bin;
+  for (const auto& [instance, count] : instances) n += count;
+  return n;
+}
+
+std::string NoPickReason(const PickResult& result, int instance, const PickOptions& options,
+                         const std::vector<std::string>& labels) {
+  const auto at = [instance](const auto& per_candidate) {
+    using Value = typename std::decay_t<decltype(per_candidate)>::value_type;
+    return instance >= 0 && instance < static_cast<int>(per_candidate.size()) ? per_candidate[instance] : Value{};
+  };
+  if (!at(result.skipped_per_candidate).empty()) return at(result.skipped_per_candidate);
+  if (at(result.clear_per_candidate) > 0) return "";
+  if (at(result.reachable_per_candidate) == 0) {
+    if (at(result.filtered_per_candidate) == 0) return "the grasp set is empty";
+    const bool cone = options.approach_axis.has_value(), box = options.workspace.has_value();
+    if (cone && box)
+      return "no grasp within the " + Degrees(options.approach_half_angle) + " approach cone and the workspace";
+    if (cone) return "no grasp within the " + Degrees(options.approach_half_angle) + " approach cone";
+    return "no grasp with its tool centre point inside the workspace";
+  }
+  const Blockers blocked = at(result.blocked_per_candidate);
+  const int first_level = options.margin ? 1 : options.clearance_levels.front();
+  std::string text = "every grasp swept collides at " +
+                     (options.margin ? std::string("the margin") : "clearance level " + std::to_string(first_level)) +
+                     ":";
+  const char* separator = " ";
+  const auto add = [&](int count, const std::string& what) {
+    if (count == 0) return;
+    text += separator + std::to_string(count) + " with " + what;
+    separator = ", ";
+  };
+  add(blocked.surface, "the measured surface");
+  add(blocked.bin, "the bin");
+  for (const auto& [other, count] : blocked.instances) {
+    add(count, other < static_cast<int>(labels.size()) ? labels[other] : "instance " + std::to_string(other));
+  }
+  if (blocked.pregrasp > 0 || blocked.lift > 0) {
+    std::string where;
+    if (blocked.pregrasp > 0) where = std::to_string(blocked.pregrasp) + " of them at the pre-grasp";
+    if (blocked.lift > 0) {
+      where += (where.empty() ? "" : ", ") + std::to_string(blocked.lift) + (where.empty() ? " of them" : "") +
+               " at the lift";
+    }
+    text += " (" + where + ")";
+  }
+  return text;
+}
 
 PickResult PlanPicks(const quality::GraspSet& grasps, const pile::PileModel& pile, const gripper::Gripper& gripper,
                      const PickOptions& options) {
@@ -102,6 +238,7 @@ PickResult PlanPicks(const quality::GraspSet& grasps, const pile::PileModel& pil
   }
   result.burial_per_candidate.assign(num_instances, pile::Burial{});
   result.skipped_per_candidate.assign(num_instances, "");
+  const std::vector<int> planned = candidates;  // the candidates asked for, the skipped ones included
   std::vector<int> swept;
   // The instances cast on the grid: kept in the model when they were cast beside SGBM, else cast here, one candidate
   // per thread (a candidate's box is too small to share out its rows).
@@ -160,58 +297,111 @@ PickResult PlanPicks(const quality::GraspSet& grasps, const pile::PileModel& pil
   // and η counts the best grasps that pass them, so a cone cannot leave a candidate with fewer grasps than it could
   // use. Without a filter this is the paper's top η of the set.
   result.clear_per_candidate.assign(num_instances, 0);
+  result.swept_per_candidate.assign(num_instances, 0);
+  result.blocked_per_candidate.assign(num_instances, Blockers{});
+  result.reason_per_candidate.assign(num_instances, "");
   result.filtered_per_candidate.assign(num_instances, 0);
   result.reachable_per_candidate.assign(num_instances, 0);
   const int set_size = static_cast<int>(grasps.grasps.size());
-  const int eta = options.eta == 0 ? set_size : std::min(options.eta, set_size);
-  std::vector<std::vector<int>> chosen(candidates.size());
+  // Per candidate, its reachable grasps in rank order (without a filter: the whole set, not listed).
+  std::vector<std::vector<int>> kept(candidates.size());
 #pragma omp parallel for schedule(dynamic, 1)
   for (int i = 0; i < static_cast<int>(candidates.size()); ++i) {
     const int c = candidates[i];
-    int& kept = result.reachable_per_candidate[c];
     if (!has_filter) {
-      for (int g = 0; g < eta; ++g) chosen[i].push_back(g);
-      kept = set_size;
+      result.reachable_per_candidate[c] = set_size;
       continue;
     }
-    for (int g = 0; g < set_size; ++g) {
-      if (!reachable(c, g)) continue;
-      ++kept;
-      if (static_cast<int>(chosen[i].size()) < eta) chosen[i].push_back(g);
-    }
-    result.filtered_per_candidate[c] = set_size - kept;
+    for (int g = 0; g < set_size; ++g)
+      if (reachable(c, g)) kept[i].push_back(g);
+    result.reachable_per_candidate[c] = static_cast<int>(kept[i].size());
+    result.filtered_per_candidate[c] = set_size - result.reachable_per_candidate[c];
+  }
+  std::vector<int> reachable_counts;
+  for (const int c : candidates) reachable_counts.push_back(result.reachable_per_candidate[c]);
+  int most_reachable = 0;
+  for (const int n : reachable_counts) most_reachable = std::max(most_reachable, n);
+  // The most checks a pair can cost: every level, for the grasp and for its pre-grasp and lift when asked for.
+  const int poses_per_pair = 1 + (options.pregrasp_distance > 0) + (options.lift_distance > 0);
+  const int checks_per_pair = poses_per_pair * static_cast<int>(options.margin ? 1 : options.clearance_levels.size());
+  int eta = set_size;
+  if (options.eta == PickOptions::kEtaAuto) {
+    const auto budget_checks = static_cast<std::int64_t>(options.sweep_budget * PickOptions::kBudgetChecksPerSecond);
+    eta = EtaOfBudget(reachable_counts, checks_per_pair, budget_checks);
+  } else if (options.eta > 0) {
+    eta = std::min(options.eta, set_size);
+  }
+  result.eta = std::min(eta, std::max(most_reachable, 0));
+  result.whole_set = eta >= most_reachable;
+  std::vector<int> whole_set(set_size);
+  for (int g = 0; g < set_size; ++g) whole_set[g] = g;
+  const std::vector<int> unfiltered = ChooseGrasps(grasps, whole_set, eta, options.spread);  // the same for all
+  std::vector<std::vector<int>> chosen(candidates.size());
+  for (size_t i = 0; i < candidates.size(); ++i) {
+    chosen[i] = has_filter ? ChooseGrasps(grasps, kept[i], eta, options.spread) : unfiltered;
+    result.swept_per_candidate[candidates[i]] = static_cast<int>(chosen[i].size());
   }
   std::vector<std::pair<int, int>> pairs;  // (candidate, grasp), candidates in order, grasps best first
   for (size_t i = 0; i < candidates.size(); ++i)
     for (const int g : chosen[i]) pairs.emplace_back(candidates[i], g);
 
-  // The pre-grasp pose in the gripper frame: Ψ_g moved back along the approach.
-  const Eigen::Isometry3d pregrasp_from_gripper(Eigen::Translation3d(0, 0, options.pregrasp_distance));
   const int num_pairs = static_cast<int>(pairs.size());
   std::vector<int> passed(num_pairs, 0);  // highest index into `levels` passed + 1
   std::vector<std::int64_t> checks(num_pairs, 0);
+  // What the first level met first, for the pairs that are no pick, and where: 0 the grasp, 1 the pre-grasp, 2 the
+  // lift.
+  std::vector<pile::Obstacle> first_hit(num_pairs);
+  std::vector<char> hit_where(num_pairs, 0);
 #pragma omp parallel for schedule(dynamic, 16)
   for (int k = 0; k < num_pairs; ++k) {
     const auto [c, g] = pairs[k];
     const Eigen::Isometry3d camera_from_gripper = pile.camera_from_parts()[c] * grasps.grasps[g].X_PG;
-    const Eigen::Isometry3d camera_from_pregrasp = camera_from_gripper * pregrasp_from_gripper.inverse();
-    const auto clear_at = [&](const std::vector<gripper::Box>& bodies, const Eigen::Isometry3d& camera_from_g) {
-      for (const gripper::Box& body : bodies)
-        if (pile.Collides(body.size, camera_from_g * body.X_GB)) return false;
-      return true;
+    const Eigen::Isometry3d camera_from_pregrasp = Moved(camera_from_gripper, options.pregrasp_distance, {});
+    const Eigen::Isometry3d camera_from_lift = Moved(camera_from_gripper, options.lift_distance, options.lift_axis);
+    const auto hit_at = [&](const std::vector<gripper::Box>& bodies, const Eigen::Isometry3d& camera_from_g) {
+      for (const gripper::Box& body : bodies) {
+        const pile::Obstacle hit = pile.FirstHit(body.size, camera_from_g * body.X_GB);
+        if (hit) return hit;
+      }
+      return pile::Obstacle{};
     };
     for (size_t l = 0; l < levels.size(); ++l) {
       ++checks[k];
-      if (!clear_at(levels[l], camera_from_gripper)) break;
-      if (options.pregrasp_distance > 0 && !clear_at(levels[l], camera_from_pregrasp)) break;
+      pile::Obstacle hit = hit_at(levels[l], camera_from_gripper);
+      char where = 0;
+      if (!hit && options.pregrasp_distance > 0) {
+        hit = hit_at(levels[l], camera_from_pregrasp);
+        where = 1;
+      }
+      if (!hit && options.lift_distance > 0) {
+        hit = hit_at(levels[l], camera_from_lift);
+        where = 2;
+      }
+      if (hit) {
+        if (l == 0) {
+          first_hit[k] = hit;
+          hit_where[k] = where;
+        }
+        break;
+      }
       passed[k] = static_cast<int>(l) + 1;
     }
   }
 
+  std::map<std::pair<int, int>, int> instance_hits;  // (candidate, instance) -> grasps, in order
   for (int k = 0; k < num_pairs; ++k) {
     const auto [c, g] = pairs[k];
     result.checks += checks[k];
-    if (passed[k] == 0) continue;
+    if (passed[k] == 0) {
+      Blockers& blocked = result.blocked_per_candidate[c];
+      const pile::Obstacle& hit = first_hit[k];
+      if (hit.kind == pile::Obstacle::Kind::kSurface) ++blocked.surface;
+      if (hit.kind == pile::Obstacle::Kind::kBin) ++blocked.bin;
+      if (hit.kind == pile::Obstacle::Kind::kInstance) ++instance_hits[{c, hit.instance}];
+      blocked.pregrasp += hit_where[k] == 1;
+      blocked.lift += hit_where[k] == 2;
+      continue;
+    }
     ++result.clear_per_candidate[c];
     const quality::Grasp& grasp = grasps.grasps[g];
     Pick pick;
@@ -221,15 +411,20 @@ PickResult PlanPicks(const quality::GraspSet& grasps, const pile::PileModel& pil
     pick.q = grasp.q;
     pick.r = grasp.r;
     pick.camera_from_gripper = pile.camera_from_parts()[c] * grasp.X_PG;
-    pick.camera_from_pregrasp = pick.camera_from_gripper * pregrasp_from_gripper.inverse();
+    pick.camera_from_pregrasp = Moved(pick.camera_from_gripper, options.pregrasp_distance, {});
+    pick.camera_from_lift = Moved(pick.camera_from_gripper, options.lift_distance, options.lift_axis);
+    pick.opening = OpeningOf(grasp, options.opening_margin, gripper.opening());
     pick.clearance_level = level_numbers[passed[k] - 1];
     result.picks.push_back(pick);
   }
+  for (const auto& [key, count] : instance_hits)
+    result.blocked_per_candidate[key.first].instances.push_back({key.second, count});
   std::stable_sort(result.picks.begin(), result.picks.end(), [](const Pick& a, const Pick& b) {
     if (a.Q != b.Q) return a.Q > b.Q;
     if (a.candidate != b.candidate) return a.candidate < b.candidate;
     return a.grasp < b.grasp;
   });
+  for (const int c : planned) result.reason_per_candidate[c] = NoPickReason(result, c, options);
   return result;
 }
 

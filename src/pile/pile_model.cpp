@@ -329,37 +329,45 @@ mesh::TriangleMesh PileModel::Mesh() const {
 }
 
 bool PileModel::Collides(const Eigen::Vector3d& size, const Eigen::Isometry3d& camera_from_box) const {
+  return static_cast<bool>(FirstHit(size, camera_from_box));
+}
+
+Obstacle PileModel::FirstHit(const Eigen::Vector3d& size, const Eigen::Isometry3d& camera_from_box) const {
   if (!camera_from_box.matrix().allFinite()) throw InputError("box pose: expected finite values");
   if (!(size.allFinite() && (size.array() > 0).all())) {
     throw InputError("box size: expected three finite lengths > 0");
   }
   const Impl& impl = *impl_;
+  constexpr Obstacle kSurface{Obstacle::Kind::kSurface, -1};
   if (!impl.surface) {
     // FromParts(): no surface, only the instances and the bin below.
   } else if (impl.surface_fcl) {
-    if (impl.surface->BoxBehindSurface(size, camera_from_box)) return true;
+    if (impl.surface->BoxBehindSurface(size, camera_from_box)) return kSurface;
     const fcl::Boxd box(size);
     fcl::CollisionRequestd request;
     fcl::CollisionResultd result;
     fcl::collide(&box, fcl::Transform3d(camera_from_box.matrix()), impl.surface_fcl.get(), fcl::Transform3d::Identity(),
                  request, result);
-    if (result.isCollision()) return true;
+    if (result.isCollision()) return kSurface;
   } else if (impl.surface->BoxCollides(size, camera_from_box)) {
-    return true;
+    return kSurface;
   }
-  const bool hits_an_instance = impl.instance_spheres.AnyNear(
-      camera_from_box.translation(), 0.5 * size.norm(),
-      [&](int i) { return impl.part->BoxCollides(size, impl.parts_from_camera[i] * camera_from_box); });
-  if (hits_an_instance) return true;
+  int instance = -1;
+  impl.instance_spheres.AnyNear(camera_from_box.translation(), 0.5 * size.norm(), [&](int i) {
+    if (!impl.part->BoxCollides(size, impl.parts_from_camera[i] * camera_from_box)) return false;
+    instance = i;
+    return true;
+  });
+  if (instance >= 0) return Obstacle{Obstacle::Kind::kInstance, instance};
   const fcl::Boxd box(size);
   fcl::CollisionRequestd request;
   for (size_t i = 0; i < impl.bin_boxes.size(); ++i) {
     fcl::CollisionResultd result;
     fcl::collide(&box, fcl::Transform3d(camera_from_box.matrix()), &impl.bin_boxes[i],
                  fcl::Transform3d(impl.camera_from_bin_boxes[i].matrix()), request, result);
-    if (result.isCollision()) return true;
+    if (result.isCollision()) return Obstacle{Obstacle::Kind::kBin, -1};
   }
-  return false;
+  return Obstacle{};
 }
 
 std::vector<std::uint8_t> PileModel::CollidesMany(const Eigen::Vector3d& size,

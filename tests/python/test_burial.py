@@ -155,7 +155,7 @@ def test_pick_cli_prints_the_burial_and_skips_a_buried_candidate(tmp_path, burie
     result = run_cli("pick", "--grasps", grasps_file, "--scene", scene_path, "--max-burial", "0.3", "-o", out)
     assert result.returncode == 0, result.stderr
     assert "burial per candidate (covered share of the measured silhouette): " in result.stdout
-    assert f"candidate {scene.candidates[buried].id} skipped: burial " in result.stdout
+    assert f"candidate {scene.candidates[buried].id}: no pick: burial " in result.stdout
     assert " rank  candidate  grasp        Q        q        r  level  burial" in result.stdout
     document = json.loads(out.read_text())
     entry = document["candidates"][buried]

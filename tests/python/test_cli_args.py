@@ -115,7 +115,7 @@ OTHERS = [
     (
         ["pick", "--grasps", "g.json", "--scene", SCENE, "-o", "p.json", "--eta", "99999999999999999999"],
         "--eta",
-        "expected an integer 0 (all) or 1..1000000",
+        "expected auto, 0 (all) or an integer in 1..1000000",
     ),
     (
         ["pick", "--grasps", "g.json", "--scene", SCENE, "-o", "p.json", "--top", "-1"],
@@ -135,7 +135,7 @@ OTHERS = [
     (
         ["compare", "--scene", SCENE, "--grasps", "g.json", "--nominal", "n.json", "--eta", "-1"],
         "--eta",
-        "expected an integer 0 (all) or 1..1000000",
+        "expected auto, 0 (all) or an integer in 1..1000000",
     ),
     (["experiment", "grasps", "-o", "x", "--seed", "-1"], "--seed", "expected an integer in 0..4294967295"),
     (["experiment", "grasps", "-o", "x", "--sim-piles", "0"], "--sim-piles", "expected an integer in 1..10000"),

@@ -41,7 +41,7 @@ def test_plan_picks_ranks_clear_picks(demo):
         picks["camera_from_gripper"][0], scene.candidates[c].camera_from_part @ grasps.poses[g], atol=1e-12
     )
     # A pick clear at level 3 is clear with level 3 alone.
-    level3 = bestpick.plan_picks(grasps, pile, gripper, clearance=(3,))
+    level3 = bestpick.plan_picks(grasps, pile, gripper, eta=120, clearance=(3,))
     assert len(level3["Q"]) == int((picks["clearance_level"] == 3).sum())
 
 
@@ -63,6 +63,19 @@ def test_plan_picks_refuses_another_gripper_and_bad_options(demo):
         bestpick.plan_picks(grasps, pile, bestpick.Gripper.default(), clearance=(4,))
     with pytest.raises(bestpick.InputError, match="eta"):
         bestpick.plan_picks(grasps, pile, bestpick.Gripper.default(), eta=0)
+
+
+def pose_matrix(pose):
+    """The 4x4 matrix of a JSON pose {position, quaternion [x, y, z, w]}."""
+    m = np.eye(4)
+    x, y, z, w = pose["quaternion"]
+    m[:3, :3] = [
+        [1 - 2 * (y * y + z * z), 2 * (x * y - z * w), 2 * (x * z + y * w)],
+        [2 * (x * y + z * w), 1 - 2 * (x * x + z * z), 2 * (y * z - x * w)],
+        [2 * (x * z - y * w), 2 * (y * z + x * w), 1 - 2 * (x * x + y * y)],
+    ]
+    m[:3, 3] = pose["position"]
+    return m
 
 
 def run_cli(*args):
@@ -93,7 +106,7 @@ def test_pick_cli_writes_picks_json_and_the_picture(demo, tmp_path):
     assert result.returncode == 0, result.stderr
     assert "sweep" in result.stdout and "disparity (SGBM)" in result.stdout and " rank " in result.stdout
     document = json.loads((tmp_path / "picks.json").read_text())
-    assert document["format"] == "bestpick.picks" and document["version"] == 1
+    assert document["format"] == "bestpick.picks" and document["version"] == 2
     assert [c["id"] for c in document["candidates"]] == [0, 1, 2]
     assert sum(c["clear"] for c in document["candidates"]) == len(document["picks"]) > 0
     best = document["picks"][0]
@@ -363,17 +376,6 @@ def test_picks_in_the_world_and_flange_frames(demo, tmp_path):
     plain = json.loads((tmp_path / "picks.json").read_text())
     assert "world_from_gripper" in plain["picks"][0] and "world_from_flange" not in plain["picks"][0]
 
-    def matrix(pose):
-        m = np.eye(4)
-        x, y, z, w = pose["quaternion"]
-        m[:3, :3] = [
-            [1 - 2 * (y * y + z * z), 2 * (x * y - z * w), 2 * (x * z + y * w)],
-            [2 * (x * y + z * w), 1 - 2 * (x * x + z * z), 2 * (y * z - x * w)],
-            [2 * (x * z - y * w), 2 * (y * z + x * w), 1 - 2 * (x * x + y * y)],
-        ]
-        m[:3, 3] = pose["position"]
-        return m
-
     # The default gripper with the flange offset (same hash: the grasp set still fits it).
     default = bestpick.Gripper.default()
     mounted_default = bestpick.Gripper(
@@ -391,11 +393,13 @@ def test_picks_in_the_world_and_flange_frames(demo, tmp_path):
     mounted_picks = json.loads((tmp_path / "mounted.json").read_text())["picks"]
     world_from_camera = np.asarray(scene.camera.world_from_left)
     for rank, pick in enumerate(mounted_picks[:10]):
-        world_from_gripper = matrix(pick["world_from_gripper"])
+        world_from_gripper = pose_matrix(pick["world_from_gripper"])
         assert np.allclose(world_from_gripper, world_from_camera @ cycle.picks.camera_from_gripper[rank], atol=1e-9)
-        assert np.allclose(matrix(pick["world_from_flange"]) @ flange_from_tcp, world_from_gripper, atol=1e-9)
+        assert np.allclose(pose_matrix(pick["world_from_flange"]) @ flange_from_tcp, world_from_gripper, atol=1e-9)
         assert np.allclose(
-            matrix(pick["world_from_pregrasp"]), world_from_camera @ cycle.picks.camera_from_pregrasp[rank], atol=1e-9
+            pose_matrix(pick["world_from_pregrasp"]),
+            world_from_camera @ cycle.picks.camera_from_pregrasp[rank],
+            atol=1e-9,
         )
     # Without the camera's pose: the camera frame only.
     scene.camera_pose_given = False
@@ -512,3 +516,183 @@ def test_bad_depth_maps_are_named_and_an_all_invalid_one_gives_zero_picks(demo, 
         line = result.stderr.strip()
         assert "depth.png" in line and "\n" not in line, (name, line)
         assert not (tmp_path / f"{name}.json").exists() and not (tmp_path / f"{name}.png").exists(), name
+
+
+def test_eta_auto_sweeps_the_whole_set_when_it_fits_the_budget(demo):
+    """The default eta is 'auto': the whole robust set when its sweep fits the budget (the demo pile's three
+    candidates do at the default 30 ms), else the most grasps per candidate that fit it, from the count of checks."""
+    grasps, pile, gripper = demo
+    automatic = bestpick.plan_picks(grasps, pile, gripper)
+    whole = bestpick.plan_picks(grasps, pile, gripper, eta=None)
+    assert automatic["whole_set"] and automatic["eta"] == len(grasps)
+    for key in ("candidate", "grasp", "clearance_level"):
+        np.testing.assert_array_equal(automatic[key], whole[key])
+    assert list(automatic["swept_per_candidate"]) == [len(grasps)] * pile.num_instances
+    # A budget of 3 levels x 3 candidates x 40 grasps of checks: the best 40 of each.
+    budget = 3 * 3 * 40 / bestpick.SWEEP_CHECKS_PER_SECOND
+    cut = bestpick.plan_picks(grasps, pile, gripper, sweep_budget=budget)
+    assert not cut["whole_set"] and cut["eta"] == 40 and cut["checks"] <= 3 * 3 * 40
+    top = bestpick.plan_picks(grasps, pile, gripper, eta=40)
+    for key in ("candidate", "grasp", "clearance_level"):
+        np.testing.assert_array_equal(cut[key], top[key])
+    # The same choice on one thread and on two.
+    bestpick.set_num_threads(1)
+    one = bestpick.plan_picks(grasps, pile, gripper, sweep_budget=budget)
+    bestpick.set_num_threads(2)
+    two = bestpick.plan_picks(grasps, pile, gripper, sweep_budget=budget)
+    assert one["eta"] == two["eta"] and one["checks"] == two["checks"]
+    np.testing.assert_array_equal(one["grasp"], two["grasp"])
+    assert one["reason_per_candidate"] == two["reason_per_candidate"]
+
+
+@pytest.mark.parametrize("eta", ["sometimes", -1, 0, 1.5, True])
+def test_a_bad_eta_is_refused_by_name(demo, eta):
+    grasps, pile, gripper = demo
+    with pytest.raises(bestpick.InputError, match="eta"):
+        bestpick.plan_picks(grasps, pile, gripper, eta=eta)
+
+
+@pytest.mark.parametrize("budget", [0.0, -0.02, math.nan, 10.5])
+def test_a_bad_sweep_budget_is_refused_by_name(demo, budget):
+    grasps, pile, gripper = demo
+    with pytest.raises(bestpick.InputError, match=r"sweep_budget: expected seconds in \(0, 10\]"):
+        bestpick.plan_picks(grasps, pile, gripper, sweep_budget=budget)
+    with pytest.raises(bestpick.InputError, match="sweep_budget"):
+        bestpick.run_cycle(str(DEMO_SCENE), grasps, gripper, sweep_budget=budget)
+
+
+@pytest.mark.parametrize(
+    "option, value, expected",
+    [
+        ("--eta", "-3", "--eta: expected auto, 0 (all) or an integer in 1..1000000, got '-3'"),
+        ("--eta", "often", "--eta: expected auto, 0 (all) or an integer in 1..1000000, got 'often'"),
+        ("--eta", "2.5", "--eta: expected auto, 0 (all) or an integer in 1..1000000, got '2.5'"),
+        ("--sweep-budget", "0", "--sweep-budget: expected a time in (0, 10s] like 20ms or 0.5s, got '0'"),
+        ("--sweep-budget", "-5ms", "--sweep-budget: expected a time in (0, 10s] like 20ms or 0.5s, got '-5ms'"),
+        ("--sweep-budget", "nan", "--sweep-budget: expected a time in (0, 10s] like 20ms or 0.5s, got 'nan'"),
+        ("--sweep-budget", "11s", "--sweep-budget: expected a time in (0, 10s] like 20ms or 0.5s, got '11s'"),
+    ],
+)
+def test_pick_refuses_a_bad_eta_or_budget_in_one_line(tmp_path, option, value, expected):
+    result = run_cli(
+        "pick", "--grasps", "g.json", "--scene", DEMO_SCENE, "-o", tmp_path / "p.json", f"{option}={value}"
+    )
+    assert result.returncode == 2
+    lines = result.stderr.strip().splitlines()
+    assert len(lines) == 1 and expected in lines[0], result.stderr
+    assert not (tmp_path / "p.json").exists()
+
+
+def test_every_candidate_without_a_pick_says_why(demo, tmp_path):
+    """picks.json, the CLI and the Python result give each candidate without a pick a reason; here the approach
+    cone removes every grasp, then the bin and the neighbours block every grasp of a candidate."""
+    import json
+
+    grasps, pile, gripper = demo
+    grasps.save(str(tmp_path / "grasps.json"))
+    sideways = run_cli(
+        "pick",
+        "--grasps",
+        tmp_path / "grasps.json",
+        "--scene",
+        DEMO_SCENE,
+        "-o",
+        tmp_path / "cone.json",
+        "--approach-axis",
+        "1,0,0",
+        "--approach-cone",
+        "1deg",
+    )
+    assert sideways.returncode == 0, sideways.stderr
+    written = json.loads((tmp_path / "cone.json").read_text())
+    assert written["version"] == 2 and written["options"]["eta"] == "auto"
+    for candidate in written["candidates"]:
+        if candidate["clear"] == 0 and candidate["reachable"] == 0:
+            assert candidate["reason"] == "no grasp within the 1° approach cone"
+            assert f"candidate {candidate['id']}: no pick: no grasp within the 1° approach cone" in sideways.stdout
+    assert any(c["reason"] for c in written["candidates"])
+
+    # Known parts on a bin's floor 1 m thick: sunk into it, every grasp of the candidate meets the bin.
+    part = bestpick.PartModel(bestpick.Mesh.load(str(bestpick.data_path("conrod/conrod.ply"))))
+    sunk = np.eye(4)
+    sunk[2, 3] = -0.5
+    buried = bestpick.PileModel.from_parts(part, [sunk], bestpick.Bin(floor_thickness=1.0))
+    picks = bestpick.plan_picks(grasps, buried, gripper)
+    n = len(grasps)
+    assert picks["clear_per_candidate"] == [0] and picks["swept_per_candidate"] == [n]
+    assert picks["blocked_per_candidate"][0] == {"surface": 0, "bin": n, "instances": {}, "pregrasp": 0, "lift": 0}
+    assert picks["reason_per_candidate"] == [f"every grasp swept collides at clearance level 1: {n} with the bin"]
+    # Two con-rods crossed at right angles: the second is named among what the first one's grasps meet, and every
+    # swept grasp that is no pick is counted once.
+    crossed = np.eye(4)
+    crossed[:2, :2] = [[0.0, -1.0], [1.0, 0.0]]
+    pile2 = bestpick.PileModel.from_parts(part, [np.eye(4), crossed], bestpick.Bin())
+    picks = bestpick.plan_picks(grasps, pile2, gripper, candidates=[0])
+    blocked = picks["blocked_per_candidate"][0]
+    assert blocked["instances"].get(1, 0) > 0 and blocked["surface"] == 0
+    assert blocked["bin"] + sum(blocked["instances"].values()) == n - picks["clear_per_candidate"][0]
+    assert picks["reason_per_candidate"][1] == "" and picks["swept_per_candidate"][1] == 0  # not a candidate
+
+
+def test_picks_a_robot_programmer_can_use_as_they_are(demo, tmp_path):
+    """picks.json states its units and frames, and gives each pick its approach in the camera and world frames, the
+    opening to command (the width at the contacts plus a margin, at most the gripper's) and a lift pose, checked for
+    collision like the pre-grasp, back along the approach or up in the world."""
+    import json
+
+    grasps, _, gripper = demo
+    grasps.save(str(tmp_path / "grasps.json"))
+    scene = bestpick.Scene.load(str(DEMO_SCENE))
+    world_from_camera = np.asarray(scene.camera.world_from_left)
+    common = ["pick", "--grasps", tmp_path / "grasps.json", "--scene", DEMO_SCENE]
+    result = run_cli(
+        *common, "-o", tmp_path / "p.json", "--lift", "100mm", "--lift-along", "up", "--opening-margin", "5mm"
+    )
+    assert result.returncode == 0, result.stderr
+    assert " opening" in result.stdout
+    document = json.loads((tmp_path / "p.json").read_text())
+    assert document["units"] == {"length": "m", "angle": "rad", "time": "s"}
+    assert "a_from_b is the pose of frame b in frame a" in document["frames"]
+    up_in_camera = world_from_camera[:3, :3].T @ [0.0, 0.0, 1.0]
+    assert document["options"]["lift_distance"] == pytest.approx(0.1)
+    np.testing.assert_allclose(document["options"]["lift_axis"], up_in_camera, atol=1e-12)
+    assert document["options"]["opening_margin"] == pytest.approx(0.005)
+    assert document["picks"], result.stdout
+    for pick in document["picks"][:20]:
+        approach = np.asarray(pick["approach"]["camera"])
+        assert np.linalg.norm(approach) == pytest.approx(1)
+        np.testing.assert_allclose(pick["approach"]["world"], world_from_camera[:3, :3] @ approach, atol=1e-12)
+        camera_from_gripper = pose_matrix(pick["camera_from_gripper"])
+        np.testing.assert_allclose(approach, camera_from_gripper[:3, 2], atol=1e-9)
+        lifted = pose_matrix(pick["camera_from_lift"])
+        np.testing.assert_allclose(lifted[:3, 3] - camera_from_gripper[:3, 3], 0.1 * up_in_camera, atol=1e-9)
+        np.testing.assert_allclose(pose_matrix(pick["world_from_lift"]), world_from_camera @ lifted, atol=1e-9)
+        # The width along the closing direction (the gripper's x), plus 5 mm, at most the opening.
+        width = np.ptp(np.asarray(pick["contacts"]["points"]) @ camera_from_gripper[:3, 0])
+        assert pick["opening"] == pytest.approx(min(width + 0.005, gripper.opening), abs=1e-9)
+    # The same through Python, with the lift back along the approach; a lift that no pick clears gives none.
+    along = bestpick.run_cycle(str(DEMO_SCENE), grasps, gripper, lift=0.1)
+    offsets = along.picks["camera_from_lift"][:, :3, 3] - along.picks["camera_from_gripper"][:, :3, 3]
+    np.testing.assert_allclose(offsets, -0.1 * along.picks["camera_from_gripper"][:, :3, 2], atol=1e-9)
+    plain = bestpick.run_cycle(str(DEMO_SCENE), grasps, gripper)
+    assert 0 < len(along.picks["Q"]) <= len(plain.picks["Q"])
+    # --lift-along up needs the camera's pose in the world.
+    without = depth_only_scene(tmp_path / "nopose" / "scene.json")
+    without.camera_pose_given = False
+    without.camera.world_from_left = np.eye(4)
+    without.save(str(tmp_path / "nopose" / "scene.json"))
+    refused = run_cli(
+        "pick",
+        "--grasps",
+        tmp_path / "grasps.json",
+        "--scene",
+        tmp_path / "nopose" / "scene.json",
+        "-o",
+        tmp_path / "q.json",
+        "--lift",
+        "50mm",
+        "--lift-along",
+        "up",
+    )
+    assert refused.returncode == 2 and "--lift-along up: the scene gives no camera.world_from_camera" in refused.stderr
+    assert not (tmp_path / "q.json").exists()

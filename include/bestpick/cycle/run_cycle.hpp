@@ -51,9 +51,9 @@ CycleResult RunCycle(const std::string& scene_path, const quality::GraspSet& gra
 CycleResult RunCycle(io::SceneDescription scene, const quality::GraspSet& grasps, const gripper::Gripper& gripper,
                      const CycleOptions& options = {}, const mesh::PartModel* part = nullptr);
 
-/// The picks file of a cycle (format "bestpick.picks", version 1; the README documents it). `grasps` is the set the
-/// cycle ran with (the contacts are written in the camera frame); `grasps_path` is recorded for the reader.
-/// `extra_stages` are appended to the timing (a caller's own, such as "total").
+/// The picks file of a cycle (format "bestpick.picks", version 2; docs/file-formats.md, "Picks", documents it).
+/// `grasps` is the set the cycle ran with (the contacts are written in the camera frame); `grasps_path` is recorded for
+/// the reader. `extra_stages` are appended to the timing (a caller's own, such as "total").
 std::string CycleToJson(const CycleResult& result, const CycleOptions& options, const quality::GraspSet& grasps,
                         const std::string& grasps_path, const pile::StageTimes& extra_stages = {});
 /// The same, written atomically.

@@ -1,7 +1,7 @@
 #pragma once
 /// \file
 /// The grasp set file (JSON, format "bestpick.grasps", version 1) and the grasp pose file (format
-/// "bestpick.grasp_poses", version 1) of given grasps such as the nominal set. The README documents both.
+/// "bestpick.grasp_poses", version 1) of given grasps such as the nominal set. docs/file-formats.md documents both.
 
 #include <string>
 #include <vector>

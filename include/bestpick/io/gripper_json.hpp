@@ -1,6 +1,6 @@
 #pragma once
 /// \file
-/// The gripper file (JSON, format "bestpick.gripper", version 1); the README documents its fields.
+/// The gripper file (JSON, format "bestpick.gripper", version 1); docs/file-formats.md documents its fields.
 
 #include <string>
 

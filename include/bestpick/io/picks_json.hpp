@@ -1,7 +1,7 @@
 #pragma once
 /// \file
-/// The picks file (JSON, format "bestpick.picks", version 1): the online stage's answer to the robot controller,
-/// every clear pick ranked, per-candidate counts and the time of every stage. The README documents it.
+/// The picks file (JSON, format "bestpick.picks", version 2): the online stage's answer to the robot controller,
+/// every clear pick ranked, per-candidate counts and the time of every stage. docs/file-formats.md documents it.
 
 #include <optional>
 #include <string>

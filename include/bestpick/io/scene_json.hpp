@@ -1,6 +1,7 @@
 #pragma once
 /// \file
-/// The scene file (JSON, format "bestpick.scene", version 1): the online stage's input. The README documents it.
+/// The scene file (JSON, format "bestpick.scene", version 1): the online stage's input. docs/file-formats.md documents
+/// it.
 
 #include <string>
 

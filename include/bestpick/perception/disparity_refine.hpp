@@ -13,7 +13,7 @@
 ///   check disagrees by more than disp12_max_diff (the right image's best match, over the same bands), and in
 ///   speckles (cv::filterSpeckles with SGBM's window and range).
 /// On the 30 stereo piles of the experiment, the level-1 disparity refined this way gives the surface error of
-/// SGBM at full resolution (README, "Sensor resolution"); a pixel costs ~band × block² operations, not SGBM's
+/// SGBM at full resolution (docs/sensors.md, "Sensor resolution"); a pixel costs ~band × block² operations, not SGBM's
 /// num_disparities × 5 path updates.
 
 #include "bestpick/perception/disparity.hpp"

@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <Eigen/Geometry>
@@ -18,9 +19,29 @@
 namespace bestpick::picks {
 
 struct PickOptions {
-  /// The best η grasps per candidate that pass the approach cone and the workspace (the paper's top 120 of the set
-  /// when there is no filter, as in its experiments); 0 = every grasp that passes.
-  int eta = 120;
+  /// `eta` chosen by the budget: every grasp that passes the filters when the whole sweep fits `sweep_budget`, and
+  /// otherwise the most best grasps per candidate that fit it (the default).
+  static constexpr int kEtaAuto = -1;
+  /// The rate that turns `sweep_budget` into a number of checks [checks/s]: about what the sweep does on two cores
+  /// (bestpick-bench). A fixed figure, never a measurement at run time, so that the same input gives the same
+  /// picks on any machine, at any load and on any number of threads.
+  static constexpr double kBudgetChecksPerSecond = 1.0e6;
+  /// The largest `sweep_budget` [s].
+  static constexpr double kMaxSweepBudget = 10.0;
+
+  /// The best η grasps per candidate that pass the approach cone and the workspace; 0 = every grasp that passes;
+  /// kEtaAuto = by `sweep_budget`. The paper swept its top 120 (its experiments still do), because its sweep took
+  /// minutes; this one checks about a million placements a second.
+  int eta = kEtaAuto;
+  /// With kEtaAuto: the sweep's budget [s], in (0, 10], counted in checks at kBudgetChecksPerSecond, each pair of a
+  /// candidate and a grasp costing its most checks (one per clearance level, for the grasp and for its pre-grasp
+  /// and lift when they are asked for). A budget too small for one grasp per candidate still sweeps each
+  /// candidate's best. The default fits the demo pile's whole set (2328 grasps × 3 candidates × 3 levels).
+  double sweep_budget = 0.030;
+  /// When η leaves grasps out: 0 sweeps the best η; > 0 the best η that are no near-duplicate of a better one
+  /// chosen, a tool centre point within `spread` metres and an approach within 45° (one neighbour would block
+  /// both), topped up with the best skipped ones. In [0, 0.1]; the same count of checks either way.
+  double spread = 0.0;
   /// Clearance levels of Table 4.6, tested in ascending order (a pick clear at a level is clear at every lower one:
   /// each level's fingers contain the lower levels'). The first one decides whether a pick is clear at all.
   std::vector<int> clearance_levels = {1, 2, 3};
@@ -48,6 +69,14 @@ struct PickOptions {
   /// moves in; 0 = none. It is checked like the grasp, at the same levels: a pick's level is the highest at which
   /// both are clear, and a pick whose pre-grasp collides at the first level is no pick.
   double pregrasp_distance = 0.0;
+  /// The lift: the gripper this far from the grasp [m], where the robot takes the part out; 0 = none. Back along
+  /// the approach, or along `lift_axis` (a camera-frame direction, e.g. the world's up) when it is given. It is
+  /// checked like the pre-grasp, the gripper's bodies at the same levels (the part it carries is not checked).
+  double lift_distance = 0.0;
+  std::optional<Eigen::Vector3d> lift_axis;
+  /// The opening to command before the approach: the grasp's width at its contacts (along the closing direction)
+  /// plus this margin [m], at most the gripper's full opening. In [0, 0.1].
+  double opening_margin = 0.010;
   /// Whether a grasp set made for another part or gripper (its content hashes differ from theirs) is refused. The
   /// explicit way to use one anyway, e.g. a part exported again with the same geometry in another vertex order.
   bool check_hashes = true;
@@ -58,7 +87,8 @@ struct PickOptions {
   /// How the burial is measured (its depth tolerance).
   pile::BurialOptions burial;
 
-  /// \throws InputError naming the field: η < 0, an unknown level, levels not ascending, a negative margin, a bad
+  /// \throws InputError naming the field: η < 0 other than kEtaAuto, a budget outside (0, 10 s], an unknown level,
+  /// levels not ascending, a negative margin, a bad
   ///         cone, an empty workspace, a pre-grasp distance outside [0, 1 m], max_burial outside [0, 1] or a bad
   ///         burial tolerance
   void Validate(const std::string& what = "pick options") const;
@@ -73,12 +103,34 @@ struct Pick {
   Eigen::Isometry3d camera_from_gripper = Eigen::Isometry3d::Identity();  ///< cHg = cHp · pHg
   /// The pre-grasp: cHg moved PickOptions::pregrasp_distance back along the approach (cHg without one).
   Eigen::Isometry3d camera_from_pregrasp = Eigen::Isometry3d::Identity();
+  /// The lift: cHg moved PickOptions::lift_distance back along the approach or along lift_axis (cHg without one).
+  Eigen::Isometry3d camera_from_lift = Eigen::Isometry3d::Identity();
+  /// The opening to command before the approach [m]: the width at the contacts plus PickOptions::opening_margin,
+  /// at most the gripper's full opening.
+  double opening = 0;
   /// The highest clearance level of `clearance_levels` at which the gripper is clear (with `margin`: 1).
   int clearance_level = 0;
 };
 
+/// What stopped the swept grasps of a candidate that are no pick: the first obstacle that the gripper of the first
+/// clearance level (or its pre-grasp) met, in the order the pile model tests them (PileModel::FirstHit()).
+struct Blockers {
+  int surface = 0;  ///< the measured pile surface
+  int bin = 0;      ///< a box of the bin
+  /// (instance, grasps) for each other part instance that was met, instance ascending (the candidate's own
+  /// instance too, when the enlarged gripper of a first level above 1 meets it).
+  std::vector<std::pair<int, int>> instances;
+  int pregrasp = 0;   ///< of all of them, those whose grasp was clear and whose pre-grasp was not
+  int lift = 0;       ///< of all of them, those whose grasp and pre-grasp were clear and whose lift was not
+  int total() const;  ///< surface + bin + the instances' grasps
+};
+
 struct PickResult {
   std::vector<Pick> picks;  ///< ranked: Q descending, then candidate, then grasp
+  /// The most grasps swept per candidate: η as given or as the budget chose it, at most what a candidate has.
+  int eta = 0;
+  /// Whether every candidate had every grasp the filters kept swept (η cut none).
+  bool whole_set = false;
   std::int64_t checks = 0;  ///< gripper placements tested (one per pick and clearance level tried)
   /// Clear picks per instance of the pile model (one entry per instance; 0 for an instance not among
   /// PickOptions::candidates).
@@ -93,10 +145,26 @@ struct PickResult {
   /// Per instance: why the candidate was skipped, empty when it was swept (or is not a candidate), e.g. "burial
   /// 0.62 above max_burial 0.30". A skipped candidate has no picks and no reachability counts.
   std::vector<std::string> skipped_per_candidate;
+  /// Per instance: the grasps swept (at most η of the reachable ones; 0 for a skipped candidate or another instance).
+  std::vector<int> swept_per_candidate;
+  /// Per instance: what the swept grasps that are no pick met first.
+  std::vector<Blockers> blocked_per_candidate;
+  /// Per instance: one line saying why a candidate has no pick (NoPickReason()); empty when it has one or is not a
+  /// candidate.
+  std::vector<std::string> reason_per_candidate;
 };
 
-/// The sweep. The candidates' burial first (on a model with a surface), then OpenMP over (candidate, grasp) pairs;
-/// the ranking and every count are the same for any number of threads. No candidate: no pick.
+/// Why candidate `instance` of `result` has no pick, in one line, or "" when it has one: why it was skipped (its
+/// burial), that the approach cone or the workspace left it no grasp, that the set is empty, or what every swept
+/// grasp collided with, e.g. "every grasp swept collides at clearance level 1: 1411 with the measured surface, 386
+/// with the bin, 12 with instance 4". `labels` names the instances (e.g. "candidate 17" for a scene's ids);
+/// without one an instance is "instance i".
+std::string NoPickReason(const PickResult& result, int instance, const PickOptions& options,
+                         const std::vector<std::string>& labels = {});
+
+/// The sweep. The candidates' burial first (on a model with a surface), then η (by the budget with kEtaAuto, from
+/// the count of checks), then OpenMP over (candidate, grasp) pairs; the ranking, every count and every reason are
+/// the same for any number of threads. No candidate: no pick.
 /// \throws InputError for bad options (also a candidate index outside the pile model's instances, or one given
 ///         twice; max_burial < 1 on a model without a surface, which has no measured depth to judge burial by),
 ///         or a grasp set made for another part (the pile's) or another gripper (their content hashes differ)

@@ -58,7 +58,7 @@ struct PileOptions {
   int stereo_level = 0;
   /// On a level above 0: refine the level's disparity at full resolution (perception::RefineDisparity, SGBM's cost
   /// and checks in the band the level allows) before the grid takes it. Without it the level's own disparity goes
-  /// to the grid; its rims bleed (README, "Sensor resolution").
+  /// to the grid; its rims bleed (docs/sensors.md, "Sensor resolution").
   bool stereo_refine = true;
   /// Both tests run on the grid, in the units of the map given (disparity pixels, or fx · baseline / z for a depth
   /// map): the speckle size (pixels) becomes ⌈size / step²⌉ cells and the speckle range (per pixel) × step per
@@ -82,6 +82,14 @@ struct PileOptions {
 
 /// Seconds per stage, in order.
 using StageTimes = bestpick::StageTimes;  // (stage, seconds), in order
+
+/// What a box of the gripper meets first in a pile model (PileModel::FirstHit()).
+struct Obstacle {
+  enum class Kind { kNone, kSurface, kInstance, kBin };
+  Kind kind = Kind::kNone;
+  int instance = -1;  ///< with kInstance: the instance's index
+  explicit operator bool() const { return kind != Kind::kNone; }
+};
 
 class PileModel {
  public:
@@ -150,6 +158,9 @@ class PileModel {
   /// Whether a box of full sizes `size` at `camera_from_box` collides with the pile (semantics above).
   /// Thread-safe. \throws InputError for a non-finite pose or non-positive size
   bool Collides(const Eigen::Vector3d& size, const Eigen::Isometry3d& camera_from_box) const;
+  /// What Collides() found first: the surface, then the instances (in their order along camera x), then the bin's
+  /// boxes; Obstacle{} (kNone) when the box is free. The same checks, so the same cost.
+  Obstacle FirstHit(const Eigen::Vector3d& size, const Eigen::Isometry3d& camera_from_box) const;
   /// Collides() for many poses (OpenMP); element i is 1 when pose i collides.
   std::vector<std::uint8_t> CollidesMany(const Eigen::Vector3d& size,
                                          const std::vector<Eigen::Isometry3d>& camera_from_boxes) const;

@@ -117,7 +117,7 @@ TEST_F(DemoCycle, ThePicksFileRecordsTheCycle) {
   SaveCycle(result, options, *grasps_, "grasps.json", path, {{"total", 0.25}});
   const nlohmann::json doc = nlohmann::json::parse(ReadFile(path));
   EXPECT_EQ(doc["format"], "bestpick.picks");
-  EXPECT_EQ(doc["version"], 1);
+  EXPECT_EQ(doc["version"], 2);
   EXPECT_EQ(doc["scene"], scene_path);
   EXPECT_EQ(doc["grasps"], "grasps.json");
   EXPECT_EQ(doc["options"]["eta"], 300);
@@ -173,7 +173,7 @@ TEST_F(DemoCycle, ContentHashesAreComputedOnceAndStable) {
 
 TEST_F(DemoCycle, RefusesBadOptionsBeforeReadingAndBadScenesByName) {
   CycleOptions options;
-  options.picks.eta = -1;
+  options.picks.eta = -2;  // -1 is kEtaAuto
   BESTPICK_EXPECT_THROWS_MESSAGE(RunCycle(dir.file("none.json"), *grasps_, gripper, options), InputError, "eta");
   BESTPICK_EXPECT_THROWS_MESSAGE(RunCycle(dir.file("none.json"), *grasps_, gripper), InputError,
                                  "none.json: no such file");

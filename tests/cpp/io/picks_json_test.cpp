@@ -58,9 +58,12 @@ TEST(PicksFile, RecordsThePicksInTheCameraFrame) {
   const Fixture f;
   const auto j = nlohmann::json::parse(PicksToJson(f.result, f.options, f.grasps, f.camera_from_parts, f.context));
   EXPECT_EQ(j["format"], "bestpick.picks");
-  EXPECT_EQ(j["version"], 1);
+  EXPECT_EQ(j["version"], 2);
   EXPECT_EQ(j["part_hash"], "fnv1a64:part");
-  EXPECT_EQ(j["options"]["eta"], 120);
+  EXPECT_EQ(j["options"]["eta"], "auto");  // the default, with its budget
+  EXPECT_DOUBLE_EQ(j["options"]["sweep_budget"].get<double>(), 0.030);
+  EXPECT_EQ(j["units"]["length"], "m");
+  EXPECT_NE(j["frames"].get<std::string>().find("a_from_b is the pose of frame b in frame a"), std::string::npos);
   EXPECT_EQ(j["options"]["clearance_levels"], nlohmann::json::array({1, 2, 3}));
   EXPECT_TRUE(j["options"]["margin"].is_null());
   EXPECT_EQ(j["checks"], 9);
@@ -83,6 +86,45 @@ TEST(PicksFile, RecordsThePicksInTheCameraFrame) {
   EXPECT_NEAR(normal[0], -1, 1e-12);
   EXPECT_NEAR(normal[1], 0, 1e-12);
   EXPECT_NEAR(best["camera_from_gripper"]["position"][2].get<double>(), 0.9, 1e-12);
+}
+
+// Per candidate, the sweep and what blocked it, the neighbours named by the scene's candidate ids; a fixed η is a
+// number in the options.
+TEST(PicksFile, RecordsWhatBlockedEachCandidateAndWhy) {
+  Fixture f;
+  f.options.eta = 120;
+  f.result.eta = 120;
+  f.result.swept_per_candidate = {120, 118};
+  picks::Blockers blocked;
+  blocked.surface = 100;
+  blocked.bin = 19;
+  blocked.instances = {{1, 1}};
+  blocked.pregrasp = 3;
+  blocked.lift = 2;
+  f.result.blocked_per_candidate = {blocked, picks::Blockers{}};
+  f.result.reason_per_candidate = {"every grasp swept collides", ""};
+  const auto j = nlohmann::json::parse(PicksToJson(f.result, f.options, f.grasps, f.camera_from_parts, f.context));
+  EXPECT_EQ(j["options"]["eta"], 120);
+  EXPECT_TRUE(j["options"]["sweep_budget"].is_null());
+  EXPECT_EQ(j["eta"], 120);
+  EXPECT_EQ(j["whole_set"], false);
+  const auto& first = j["candidates"][0];
+  EXPECT_EQ(first["swept"], 120);
+  EXPECT_EQ(first["blocked"]["surface"], 100);
+  EXPECT_EQ(first["blocked"]["bin"], 19);
+  EXPECT_EQ(first["blocked"]["pregrasp"], 3);
+  EXPECT_EQ(first["blocked"]["lift"], 2);
+  EXPECT_EQ(first["blocked"]["instances"], nlohmann::json::parse(R"([{"candidate": 8, "grasps": 1}])"));
+  EXPECT_EQ(first["reason"], "every grasp swept collides");
+  EXPECT_TRUE(j["candidates"][1]["reason"].is_null());
+  // Each pick's approach (the gripper's z) and its opening.
+  EXPECT_EQ(j["picks"][0]["approach"]["camera"].size(), 3u);
+  EXPECT_FALSE(j["picks"][0]["approach"].contains("world"));  // no camera pose
+  EXPECT_TRUE(j["picks"][0].contains("opening"));
+  EXPECT_FALSE(j["picks"][0].contains("camera_from_lift"));  // no lift asked for
+  f.result.blocked_per_candidate[0].instances = {{5, 1}};
+  BESTPICK_EXPECT_THROWS_MESSAGE(PicksToJson(f.result, f.options, f.grasps, f.camera_from_parts, f.context), InputError,
+                                 "blocked by instance 5, which is not there");
 }
 
 TEST(PicksFile, RefusesPicksThatNameNothingAndLeavesNoPartialFile) {

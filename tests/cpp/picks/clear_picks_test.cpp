@@ -220,7 +220,7 @@ TEST(ClearPicks, RefusesAGraspSetOfAnotherPartOrGripperAndBadOptions) {
   options.clearance_levels = {2, 1};
   BESTPICK_EXPECT_THROWS_MESSAGE(PlanPicks(set, pile, gripper::Gripper::Default(), options), InputError, "ascending");
   options = PickOptions();
-  options.eta = -1;
+  options.eta = -2;  // -1 is kEtaAuto
   BESTPICK_EXPECT_THROWS_MESSAGE(options.Validate(), InputError, "eta");
 }
 
