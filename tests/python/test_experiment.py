@@ -182,6 +182,37 @@ def test_quick_run_writes_the_report_and_nothing_else(quick_run):
     assert summary["run"]["quick"] is True
 
 
+def test_quick_run_oracle(quick_run):
+    """The oracle benchmark's quick version: per part and sensor, the measured and the oracle pile's counts, false
+    clears checked against the true parts, and its report section."""
+    out, summary, _ = quick_run
+    o = summary["oracle"]
+    assert list(o["parts"]) == ["t-bracket", "l-bracket", "con-rod"]
+    for name, part in o["parts"].items():
+        assert part["grasps"] > 0 and len(part["piles"]) == experiment.QUICK.oracle_piles
+        for sensor in ("depth", "stereo"):
+            r = part["summary"][sensor]
+            pile = part["piles"][0][sensor]
+            assert r["candidates"] == len(pile["candidates"]) >= 1, (name, sensor)
+            assert all(v >= 0.5 for v in pile["visible"])
+            assert r["with_pick_both"] <= min(r["with_pick_measured"], r["with_pick_oracle"])
+            assert r["recall"] is None or 0 <= r["recall"] <= 1
+            assert 0 <= r["false_clears"] <= r["planned"] == r["clear_picks_measured"]
+            # A candidate the measured pile loses and the oracle keeps is named with what blocked it.
+            for lost in pile["lost"]:
+                assert lost["reason"] and lost["blocked"] in ("surface", "bin", "instances", "filters")
+    report = (out / "REPORT.md").read_text()
+    assert "against a perfect-perception oracle" in report and "| t-bracket | depth |" in report
+
+
+def test_an_oracle_part_the_renderer_cannot_drop_is_refused(tmp_path):
+    result = run_cli("experiment", "oracle", "-o", tmp_path / "out", "--quick", "--oracle-parts", "t-bracket,anvil")
+    assert result.returncode == 2
+    lines = result.stderr.strip().splitlines()
+    assert len(lines) == 1 and "--oracle-parts: 'anvil' is no part the renderer can drop" in lines[0], result.stderr
+    assert not (tmp_path / "out").exists()
+
+
 def test_quick_run_grasps(quick_run):
     g = quick_run[1]["grasps"]
     f = g["funnel"]

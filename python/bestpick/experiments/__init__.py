@@ -55,6 +55,8 @@ from .config import (
 )
 from .figures import _pyplot
 from .grasps import run_grasps
+from .oracle import check_parts as check_oracle_parts
+from .oracle import run_oracle
 from .paper import PAPER, paper_table_4_7  # noqa: F401
 from .piles import default_workers, dropped_piles, pile_cache_dir, simulate_piles, simulated_pile  # noqa: F401
 from .report import _report
@@ -174,7 +176,7 @@ def run(
     workers = default_workers() if workers is None else workers
     if isinstance(workers, bool) or not isinstance(workers, (int, np.integer)) or workers < 1:
         raise bestpick.InputError(f"--workers: expected an integer >= 1, got {workers!r}")
-    for name in ("sim_piles", "sim_parts", "stereo_piles", "stereo_parts", "eta"):
+    for name in ("sim_piles", "sim_parts", "stereo_piles", "stereo_parts", "eta", "oracle_piles", "oracle_parts"):
         value = getattr(sizes, name)
         if isinstance(value, bool) or not isinstance(value, (int, np.integer)) or value < 1:
             raise bestpick.InputError(f"experiment sizes: {name} must be an integer >= 1, got {value!r}")
@@ -182,6 +184,8 @@ def run(
         raise bestpick.InputError(f"experiment sizes: top_fraction must be in (0, 1], got {sizes.top_fraction}")
     if not 1 <= sizes.stereo_candidates <= sizes.stereo_parts:
         raise bestpick.InputError(f"experiment sizes: expected 1..{sizes.stereo_parts} stereo candidates")
+    if which in ("all", "oracle"):
+        check_oracle_parts(sizes.oracle_part_names)  # before any work: a part the renderer cannot drop
     previous = load_previous(previous) if previous is not None else None
     out = output_folder(output, create=False)  # made once the dependencies are there
     own_engine = engine is None and (cluster or address is not None)
@@ -264,7 +268,12 @@ def _run(
                 "started": time.strftime("%Y-%m-%d %H:%M", started),
             }
         }
-        runners = {"grasps": run_grasps, "sim-piles": run_sim_piles, "stereo-piles": run_stereo_piles}
+        runners = {
+            "grasps": run_grasps,
+            "sim-piles": run_sim_piles,
+            "stereo-piles": run_stereo_piles,
+            "oracle": run_oracle,
+        }
         for i, part in enumerate(parts):
             summary[part.replace("-", "_")] = runners[part](ctx)
             stages(i + 2, len(parts) + 1)
@@ -299,6 +308,10 @@ def cmd_experiment(args):
         overrides["sim_piles"] = args.sim_piles
     if args.stereo_piles is not None:
         overrides["stereo_piles"] = args.stereo_piles
+    if args.oracle_piles is not None:
+        overrides["oracle_piles"] = args.oracle_piles
+    if args.oracle_parts is not None:
+        overrides["oracle_part_names"] = tuple(args.oracle_parts)
     if overrides:
         sizes = replace(sizes, **overrides)
     run(
@@ -324,7 +337,7 @@ def register(subparsers):
     from bestpick.cli import _integer  # the CLI's checked integers, with its messages
 
     p = subparsers.add_parser("experiment", help="rerun the paper's experiments (Chapter 4) and write a report")
-    p.add_argument("which", choices=("all",) + PARTS, help="all, or one part: grasps, sim-piles, stereo-piles")
+    p.add_argument("which", choices=("all",) + PARTS, help="all, or one part: grasps, sim-piles, stereo-piles, oracle")
     p.add_argument("-o", "--output", required=True, help="folder for REPORT.md, summary.json and the figures")
     p.add_argument("--quick", action="store_true", help="the test suite's small sizes instead of the paper's")
     p.add_argument(
@@ -335,6 +348,17 @@ def register(subparsers):
     )
     p.add_argument(
         "--stereo-piles", type=_integer(1, 10000), default=None, help="number of stereo piles, 1..10000 (default 30)"
+    )
+    p.add_argument(
+        "--oracle-piles", type=_integer(1, 10000), default=None, help="oracle piles per part, 1..10000 (default 20)"
+    )
+    p.add_argument(
+        "--oracle-parts",
+        type=lambda text: [name.strip() for name in text.split(",") if name.strip()],
+        default=None,
+        metavar="NAMES",
+        help="the oracle's parts, comma-separated zoo parts (bestpick example-part --list) or con-rod "
+        "(default t-bracket,l-bracket,con-rod)",
     )
     p.add_argument("--cache", default=None, help="cache folder of dropped piles (default ~/.cache/bestpick/piles)")
     p.add_argument(

@@ -12,7 +12,7 @@ import bestpick
 from bestpick._progress import ProgressBar
 
 
-PARTS = ("grasps", "sim-piles", "stereo-piles")
+PARTS = ("grasps", "sim-piles", "stereo-piles", "oracle")
 
 #: The Coulomb friction coefficient of the experiments' grasp ratings. The thesis rated its grasps in
 #: GraspIt!, whose friction cones take μ from a table by the materials of the two bodies in contact. Its table
@@ -21,7 +21,7 @@ PARTS = ("grasps", "sim-piles", "stereo-piles")
 #: is wood. A con-rod is forged steel, so the thesis's μ was 0.2 (bare steel fingers), 0.3 (an untagged gripper) or
 #: 1.0 (rubber-padded fingers, the usual industrial fingers for a steel part). Its funnel decides between them:
 #: 17,367 of its 20,501 feasible samples (85 %) are stable, and on the filleted demo con-rod only μ = 1.0 comes near
-#: (README, "The paper's experiments": the stable share of the feasible samples at μ 0.2, 0.3, 0.5 and 1.0). So the
+#: (docs/any-part.md, "Friction": the stable share of the feasible samples at μ 0.2, 0.3, 0.5 and 1.0). So the
 #: experiments rate at μ = 1.0, rubber on metal, and report the funnel at 0.3, 0.5 and 1.0 beside it
 #: (:data:`MU_SENSITIVITY`): μ is the most influential parameter of the offline stage.
 MU = 1.0
@@ -53,6 +53,10 @@ class Sizes:
     stereo_candidates: int = 3
     eta: int = 120
     clearance: tuple = (1, 2, 3)
+    #: The oracle benchmark (beyond the paper, :mod:`.oracle`): piles per part, parts per pile, and its parts.
+    oracle_piles: int = 20
+    oracle_parts: int = 13
+    oracle_part_names: tuple = ("t-bracket", "l-bracket", "con-rod")
     #: Pose-estimation noise (sigma translation [m] per axis, sigma rotation [rad] per rotation-vector component).
     noise: tuple = (
         (0.0, 0.0),
@@ -74,6 +78,8 @@ QUICK = Sizes(
     stereo_parts=6,
     stereo_candidates=3,
     noise=((0.0, 0.0), (0.002, math.radians(2))),
+    oracle_piles=1,
+    oracle_parts=6,
 )
 
 

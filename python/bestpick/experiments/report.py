@@ -67,6 +67,8 @@ def _report(summary, previous=None):
         lines += _report_sim(summary["sim_piles"])
     if "stereo_piles" in summary:
         lines += _report_stereo(summary["stereo_piles"], summary.get("figures", []))
+    if "oracle" in summary:
+        lines += _report_oracle(summary["oracle"])
     lines += _discussion(summary)
     if previous is not None:
         lines += _changes(summary, previous)
@@ -443,6 +445,27 @@ def _report_stereo(s, figures):
     lines += [
         "## 4. Beyond the paper",
         "",
+    ]
+    if s.get("eta_choice"):
+        lines += [
+            "### Which grasps a budget sweeps",
+            "",
+            f"When the budget of `eta = auto` cannot sweep the whole set, it sweeps η grasps per candidate. At η = "
+            f"{z['eta']} (the same checks), the top η by Q beside choices that skip near-duplicates of a better "
+            "grasp chosen (a tool centre point within the spread and an approach within 45°, so that one neighbour "
+            "does not block them all), and the whole set:",
+            "",
+            "| choice | candidates with a clear pick (mean per pile) | clear picks (mean) | checks (mean) | piles with "
+            "more candidates picked than the top η | fewer |",
+            "| --- | --- | --- | --- | --- | --- |",
+        ]
+        for choice, r in s["eta_choice"].items():
+            lines.append(
+                f"| {choice} | {r['mean_candidates_with_pick']:.2f} | {r['mean_clear']:.1f} | {r['mean_checks']:.0f} "
+                f"| {r['piles_more_than_top']} | {r['piles_fewer_than_top']} |"
+            )
+        lines.append("")
+    lines += [
         "### Online cycle time per pile",
         "",
         f"The paper's online stage took {PAPER['cycle_time']}. bestpick's, per stereo pile (part model built "
@@ -510,6 +533,50 @@ def _report_stereo(s, figures):
             "fewer hits at larger σ do not mean better picks.",
         ]
     lines += ["", "![Clear picks and true collisions against pose noise](noise_clear_picks.png)", ""]
+    return lines
+
+
+def _report_oracle(o):
+    """The oracle benchmark: per part and sensor, the measured pile beside the perfect-perception one."""
+    s = o["sizes"]
+    goals = o["goals"]
+    width, height = s["depth_camera"][:2]
+    lines = [
+        "## Beyond the paper: the planner against a perfect-perception oracle",
+        "",
+        f"{s['piles']} piles of {s['parts']} parts per part, dropped into the default bin; the candidates are the "
+        f"parts at least {100 * s['min_visible']:.0f} % visible, at their true poses. Each pile is seen by a "
+        f"{width} × {height} depth sensor and by the 640 × 480 stereo head, and planned with the whole robust set "
+        "at clearance levels " + ", ".join(map(str, s["levels"])) + " on the **measured** pile (the sensor's map, "
+        "the candidates as instances) and on the **oracle** pile (the same map without any true part's pixels, the "
+        "fill making up what lies under them, every true part an exact instance). A *false clear* is a pick of the "
+        "measured pile whose level-1 gripper meets a true part at its true pose, or the bin. The goals: a clear pick "
+        f"on at least {100 * goals['recall']:.0f} % of the candidates the oracle picks (the recall), with at most "
+        f"{100 * goals['false_clear_share']:.0f} % false clears.",
+        "",
+        "| part | sensor | candidates | with a pick: measured | oracle | recall | clear picks: measured | oracle "
+        "| false clears | lost to | none on the oracle | goals |",
+        "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |",
+    ]
+    for name, part in o["parts"].items():
+        for sensor, r in part["summary"].items():
+            recall = "–" if r["recall"] is None else f"{100 * r['recall']:.0f} %"
+            lost = ", ".join(f"{k} {v}" for k, v in sorted(r["lost_blocked_by"].items())) or "–"
+            none = ", ".join(f"{k} {v}" for k, v in sorted(r["oracle_unpickable_blocked_by"].items())) or "–"
+            goal = {True: "met", False: "not met", None: "– (no oracle pick)"}[r["goal_met"]]
+            lines.append(
+                f"| {name} | {sensor} | {r['candidates']} | {r['with_pick_measured']} | {r['with_pick_oracle']} | "
+                f"{recall} | {r['clear_picks_measured']} | {r['clear_picks_oracle']} | {r['false_clears']} of "
+                f"{r['planned']} ({100 * r['false_clear_share']:.1f} %) | {lost} | {none} | {goal} |"
+            )
+    lines += [
+        "",
+        "*Lost to*: what the first clearance level of most grasps of each candidate the measured pile loses (and the "
+        "oracle keeps) met first: the measured surface, the bin, another instance. *None on the oracle*: the same for "
+        "the candidates without a pick even with perfect perception, where this gripper cannot take the part as it "
+        "lies (a plate flat on the floor: its fingertips would go below the plate, into what it lies on).",
+        "",
+    ]
     return lines
 
 

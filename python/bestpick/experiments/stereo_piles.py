@@ -199,6 +199,7 @@ def _stereo_pile(ctx, index, seed, poses, seconds, cached, figure_names):
             "levels": {str(L): {"N": list(counts_N[L]), "G": list(counts_G[L])} for L in levels},
             "mirror": {str(L): list(counts_M[L]) for L in levels},
             "resolution": _resolution_study(ctx, scene_path, render_scene, cycle, levels),
+            "eta_choice": _eta_choice_study(ctx, pile, picks_G, levels),
         }
         figures = {}
         if figure_names:
@@ -258,6 +259,7 @@ def run_stereo_piles(ctx):
         "piles": piles,
     }
     out["summary"] = stereo_summary(piles, levels)
+    out["eta_choice"] = eta_choice_summary(piles)
     out["observations"] = check_observations(piles, levels, out["summary"])
     paper_levels = [L for L in levels if L in (1, 2, 3)]
     out["paper_recomputed"] = stereo_summary(paper_table_4_7(), paper_levels)
@@ -335,6 +337,49 @@ def _noise_study(ctx, scene_path, fractions, camera_from_parts, seed, levels):
             }
         rows.append(row)
     return rows
+
+
+#: The spreads compared with the top eta by Q at the same eta (the same count of checks), and the whole set.
+ETA_CHOICE_SPREADS = (0.01, 0.02)
+
+
+def _eta_choice_study(ctx, pile, picks_top, levels):
+    """Beyond the paper: at the same eta, the top eta by Q against choices that skip near-duplicates (spread), and
+    the whole set: per choice, the candidates with a clear pick, the clear picks and the checks."""
+
+    def row(picks):
+        return {
+            "candidates_with_pick": int(sum(c > 0 for c in picks["clear_per_candidate"])),
+            "clear": int(len(picks["Q"])),
+            "checks": int(picks["checks"]),
+        }
+
+    out = {"top": row(picks_top)}
+    for spread in ETA_CHOICE_SPREADS:
+        picks = bestpick.plan_picks(ctx.grasps, pile, ctx.gripper, eta=ctx.sizes.eta, clearance=levels, spread=spread)
+        out[f"spread {1000 * spread:.0f} mm"] = row(picks)
+    out["whole set"] = row(bestpick.plan_picks(ctx.grasps, pile, ctx.gripper, eta=None, clearance=levels))
+    return out
+
+
+def eta_choice_summary(piles):
+    """Over the piles: per choice of eta's grasps, the mean candidates with a clear pick, the clear picks and the
+    checks per pile, and the piles where it gives more candidates a pick than the top eta, and fewer."""
+    rows = [p["eta_choice"] for p in piles if "eta_choice" in p]
+    if not rows:
+        return {}
+    out = {}
+    for choice in rows[0]:
+        with_pick = np.array([r[choice]["candidates_with_pick"] for r in rows])
+        top = np.array([r["top"]["candidates_with_pick"] for r in rows])
+        out[choice] = {
+            "mean_candidates_with_pick": float(with_pick.mean()),
+            "mean_clear": float(np.mean([r[choice]["clear"] for r in rows])),
+            "mean_checks": float(np.mean([r[choice]["checks"] for r in rows])),
+            "piles_more_than_top": int((with_pick > top).sum()),
+            "piles_fewer_than_top": int((with_pick < top).sum()),
+        }
+    return out
 
 
 def stereo_summary(piles, levels):
