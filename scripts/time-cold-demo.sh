@@ -32,7 +32,7 @@ git -C "$tmp/clone" checkout -q --detach "$(git rev-parse HEAD)"
 
 # What runs in the root: the demo script of the clone, each output line stamped with the seconds since the start.
 cat > "$tmp/inside.sh" <<'INSIDE'
-set -eu
+set -eu -o pipefail
 cd /root/bestpick
 start=$(date +%s)
 bash scripts/demo.sh 2>&1 | while IFS= read -r line; do printf '%5ds  %s\n' $(( $(date +%s) - start )) "$line"; done
@@ -52,6 +52,10 @@ mount -t proc proc "$tmp/merged/proc"
 mount --rbind /dev "$tmp/merged/dev"
 mount --rbind /sys "$tmp/merged/sys"
 cp /etc/resolv.conf "$tmp/merged/etc/resolv.conf"
+# The host's network set-up, which a newcomer's machine has as well: its CA certificates (a proxy's among them) and
+# pip's configuration.
+cp /etc/ssl/certs/ca-certificates.crt "$tmp/merged/etc/ssl/certs/ca-certificates.crt"
+if [ -f /etc/pip.conf ]; then cp /etc/pip.conf "$tmp/merged/etc/pip.conf"; fi
 cp -a "$tmp/clone" "$tmp/merged/root/bestpick"
 cp "$tmp/inside.sh" "$tmp/merged/root/inside.sh"
 exec chroot "$tmp/merged" /usr/bin/env -i PATH=/usr/local/sbin:/usr/local/bin:/usr/sbin:/usr/bin:/sbin:/bin \
