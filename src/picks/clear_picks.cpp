@@ -331,11 +331,15 @@ PickResult PlanPicks(const quality::GraspSet& grasps, const pile::PileModel& pil
   } else if (options.eta > 0) {
     eta = std::min(options.eta, set_size);
   }
-  result.eta = std::min(eta, std::max(most_reachable, 0));
+  result.eta = std::min(eta, most_reachable);
   result.whole_set = eta >= most_reachable;
-  std::vector<int> whole_set(set_size);
-  for (int g = 0; g < set_size; ++g) whole_set[g] = g;
-  const std::vector<int> unfiltered = ChooseGrasps(grasps, whole_set, eta, options.spread);  // the same for all
+  // Without a filter every candidate has the whole set, in rank order, and so the same choice: made once.
+  std::vector<int> unfiltered;
+  if (!has_filter) {
+    std::vector<int> whole_set(set_size);
+    for (int g = 0; g < set_size; ++g) whole_set[g] = g;
+    unfiltered = ChooseGrasps(grasps, whole_set, eta, options.spread);
+  }
   std::vector<std::vector<int>> chosen(candidates.size());
   for (size_t i = 0; i < candidates.size(); ++i) {
     chosen[i] = has_filter ? ChooseGrasps(grasps, kept[i], eta, options.spread) : unfiltered;

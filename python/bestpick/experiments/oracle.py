@@ -88,16 +88,12 @@ def _cameras(bin):
     return {"stereo": stereo, "depth": depth}
 
 
-def _K(pinhole):
-    return np.array([[pinhole.fx, 0, pinhole.cx], [0, pinhole.fy, pinhole.cy], [0, 0, 1.0]])
-
-
 def _measured_pile(sensor, render_scene, camera, candidates, model, bin):
     """The pile model a cell builds from the sensor's view of the pile, the candidates as instances."""
     if sensor == "depth":
         depth = bestpick.render(render_scene, camera, mode="depth_sensor")["depth"]
         return bestpick.PileModel.from_depth(
-            depth, _K(camera.intrinsics), candidates, model, bin, world_from_camera=np.asarray(camera.world_from_left)
+            depth, camera.intrinsics.K, candidates, model, bin, world_from_camera=np.asarray(camera.world_from_left)
         )
     view = bestpick.render(render_scene, camera, mode="stereo")
     parameters = bestpick.SgbmParameters()
@@ -115,7 +111,7 @@ def _oracle_pile(measured, render_scene, camera, camera_from_parts, model, bin):
     depth[instance >= 0] = 0  # the parts' cells: left to the fill, from the background around them
     return bestpick.PileModel.from_depth(
         depth,
-        _K(grid.intrinsics),
+        grid.intrinsics.K,
         camera_from_parts,
         model,
         bin,
