@@ -15,6 +15,7 @@ set(CMAKE_CXX_FLAGS_RELEASE "-O2 -DNDEBUG" CACHE STRING "" FORCE)
 option(BESTPICK_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(BESTPICK_BUILD_PYTHON "Build the pybind11 module bestpick._core" OFF)
 option(BESTPICK_BUILD_BENCH "Build the bestpick-bench executable" ON)
+option(BESTPICK_UNITY_BUILD "Compile the library and the bindings in batches of files (faster from scratch)" ON)
 set(BESTPICK_SANITIZE "" CACHE STRING "Sanitizers to build with, e.g. address;undefined")
 option(BUILD_SHARED_LIBS "Build libbestpick as a shared library" ON)
 

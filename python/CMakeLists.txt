@@ -7,6 +7,11 @@ file(GLOB BESTPICK_BINDING_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}
 pybind11_add_module(_core ${BESTPICK_BINDING_SOURCES})
 target_link_libraries(_core PRIVATE bestpick)
 target_compile_definitions(_core PRIVATE BESTPICK_VERSION="${PROJECT_VERSION}")
+# The binding files spend most of their compile in pybind11's and Eigen's templates, the same in each: in batches
+# of up to 8 files (a unity build, src/CMakeLists.txt) they take about a third of the time they take one by one.
+if(BESTPICK_UNITY_BUILD)
+  set_target_properties(_core PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 8)
+endif()
 
 if(SKBUILD)
   install(TARGETS _core LIBRARY DESTINATION bestpick)

@@ -23,6 +23,16 @@ set_target_properties(bestpick PROPERTIES
   # the same command, so the release build reuses the Python build's objects from ccache (scripts/ccache.sh).
   DEFINE_SYMBOL "")
 target_compile_options(bestpick PRIVATE -Wall -Wextra)
+# A unity build (BESTPICK_UNITY_BUILD): the sources are compiled in batches of 8, so that Eigen's, OpenCV's and the
+# standard library's headers are parsed once a batch instead of once a file. The files that include CGAL are compiled
+# on their own: each is dominated by its own CGAL templates, and apart they compile in parallel. An anonymous
+# namespace spans its batch, so file-local names must differ between files.
+if(BESTPICK_UNITY_BUILD)
+  file(GLOB BESTPICK_CGAL_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/mesh/*.cpp)
+  list(FILTER BESTPICK_CGAL_SOURCES INCLUDE REGEX "/(planar_extrusion|plate_axis|repair|shapes|shells|skeleton|solid_preparation)\\.cpp$")
+  set_source_files_properties(${BESTPICK_CGAL_SOURCES} PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
+  set_target_properties(bestpick PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 8)
+endif()
 target_include_directories(bestpick
   PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
   PRIVATE ${PROJECT_SOURCE_DIR}/src)

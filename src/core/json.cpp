@@ -21,12 +21,6 @@ namespace bestpick::internal {
 namespace {
 
 // "%g" of a bound, for messages ("1000", "1e+06").
-std::string Short(double x) {
-  char text[32];
-  std::snprintf(text, sizeof text, "%g", x);
-  return text;
-}
-
 // "line L, column C" of a byte offset; the column counts characters (UTF-8 lead bytes), not bytes.
 std::string Location(const std::string& text, std::size_t offset) {
   offset = std::min(offset, text.size());
@@ -247,6 +241,12 @@ Json ReadJsonFile(const std::string& path) {
   return ParseJson(text, path);
 }
 
+std::string ShortNumber(double x) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%g", x);
+  return text;
+}
+
 std::string DumpJson(const Json& json) { return json.dump(2) + "\n"; }
 
 Json VectorToJson(const Eigen::Vector3d& v) { return Json::array({v.x(), v.y(), v.z()}); }
@@ -335,7 +335,7 @@ double JsonView::positive() const {
 }
 
 double JsonView::in_range(double lo, double hi) const {
-  const std::string expected = "a number in [" + Short(lo) + ", " + Short(hi) + "]";
+  const std::string expected = "a number in [" + ShortNumber(lo) + ", " + ShortNumber(hi) + "]";
   if (missing() || !value_->is_number()) Fail(expected);
   const double x = number();
   if (!(x >= lo && x <= hi)) Fail(expected);
@@ -345,7 +345,7 @@ double JsonView::in_range(double lo, double hi) const {
 double JsonView::length(double scale) const {
   // The bound in the file's unit, so that the message speaks the file's language.
   const std::string expected =
-      "a length > 0 and at most " + Short(kMaxCoordinate / scale) + (scale == 1.0 ? " m" : " (1 km)");
+      "a length > 0 and at most " + ShortNumber(kMaxCoordinate / scale) + (scale == 1.0 ? " m" : " (1 km)");
   if (missing() || !value_->is_number()) Fail(expected);
   const double x = number() * scale;
   if (!(x > 0 && x <= kMaxCoordinate)) Fail(expected);
@@ -354,7 +354,7 @@ double JsonView::length(double scale) const {
 
 double JsonView::coordinate(double scale) const {
   const std::string expected =
-      "a coordinate within +-" + Short(kMaxCoordinate / scale) + (scale == 1.0 ? " m" : " (1 km)");
+      "a coordinate within +-" + ShortNumber(kMaxCoordinate / scale) + (scale == 1.0 ? " m" : " (1 km)");
   if (missing() || !value_->is_number()) Fail(expected);
   const double x = number() * scale;
   if (!(std::abs(x) <= kMaxCoordinate)) Fail(expected);
@@ -418,7 +418,7 @@ Eigen::Isometry3d JsonView::pose() const {
   const JsonView q = field("quaternion");
   const Eigen::Vector4d quaternion = q.vector(4);
   if (quaternion.norm() < 1e-6)
-    q.Fail("a quaternion [x, y, z, w] of non-zero norm", "norm " + Short(quaternion.norm()));
+    q.Fail("a quaternion [x, y, z, w] of non-zero norm", "norm " + ShortNumber(quaternion.norm()));
   return PoseFromPositionQuaternion(position, quaternion, where());
 }
 

@@ -38,6 +38,9 @@ Json ReadJsonFile(const std::string& path);
 /// Pretty-printed text with a final newline (doubles printed round-trip exactly).
 std::string DumpJson(const Json& json);
 
+/// A number for messages, as printf's %g writes it ("0.5", "1e+30").
+std::string ShortNumber(double x);
+
 Json PoseToJsonValue(const Eigen::Isometry3d& pose);
 Json VectorToJson(const Eigen::Vector3d& v);
 

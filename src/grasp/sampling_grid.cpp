@@ -8,11 +8,11 @@
 #include <tuple>
 
 #include "bestpick/core/error.hpp"
+#include "core/constants_internal.hpp"
 
 namespace bestpick::grasp {
 
 namespace {
-constexpr double kPi = 3.14159265358979323846;
 
 double SegmentDistance(const Eigen::Vector3d& p, const mesh::Segment& s) {
   const Eigen::Vector3d ab = s.b - s.a;

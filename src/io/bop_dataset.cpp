@@ -30,12 +30,6 @@ std::string SixDigits(int id) {
   return text;
 }
 
-std::string Short(double x) {
-  char text[32];
-  std::snprintf(text, sizeof text, "%g", x);
-  return text;
-}
-
 // Absolute and without "." or "..": the scene file may be written anywhere.
 std::string Absolute(const fs::path& path) { return fs::absolute(path).lexically_normal().string(); }
 
@@ -77,14 +71,14 @@ void CheckId(int id, const char* what) {
     throw InputError(std::string("BOP ") + what + ": expected an integer in 0..999999, got " + std::to_string(id));
 }
 
-std::string ColourKind(const internal::PngHeader& header) {
+std::string ColourKind(const png::PngHeader& header) {
   return std::to_string(header.bit_depth) + "-bit " + (header.grey ? "grey" : "colour");
 }
 
 // The depth map's size from its header (BOP's camera files give none), checked against cam_K: a principal point
 // more than a quarter of the image from its centre means a map of another resolution than the intrinsics'.
 void SizeFromDepthMap(const std::string& depth, const std::string& camera_file, perception::PinholeCamera& camera) {
-  const internal::PngHeader header = internal::DecodePngHeader(ReadFile(depth), depth);
+  const png::PngHeader header = png::DecodePngHeader(ReadFile(depth), depth);
   if (header.bit_depth != 16 || !header.grey)
     throw InputError(depth + ": expected a 16-bit single-channel depth image, got " + ColourKind(header));
   const auto off_centre = [](double c, int side) { return std::abs(c - 0.5 * (side - 1)) > 0.25 * side; };
@@ -96,9 +90,9 @@ void SizeFromDepthMap(const std::string& depth, const std::string& camera_file, 
   if (off_centre(camera.cx, header.width) || off_centre(camera.cy, header.height)) {
     throw InputError(depth + ": the depth map is " + std::to_string(header.width) + " x " +
                      std::to_string(header.height) + ", but cam_K of " + camera_file + " has its principal point at (" +
-                     Short(camera.cx) + ", " + Short(camera.cy) + "), which implies about " +
-                     std::to_string(static_cast<long>(std::lround(2 * camera.cx + 1))) + " x " +
-                     std::to_string(static_cast<long>(std::lround(2 * camera.cy + 1))));
+                     internal::ShortNumber(camera.cx) + ", " + internal::ShortNumber(camera.cy) +
+                     "), which implies about " + std::to_string(static_cast<long>(std::lround(2 * camera.cx + 1))) +
+                     " x " + std::to_string(static_cast<long>(std::lround(2 * camera.cy + 1))));
   }
   camera.width = header.width;
   camera.height = header.height;
@@ -108,7 +102,7 @@ void SizeFromDepthMap(const std::string& depth, const std::string& camera_file, 
 void CheckColourImage(const std::string& color, const perception::PinholeCamera& camera) {
   const std::string extension = fs::path(color).extension().string();
   if (extension != ".png") return;
-  const internal::PngHeader header = internal::DecodePngHeader(ReadFile(color), color);
+  const png::PngHeader header = png::DecodePngHeader(ReadFile(color), color);
   if (header.width != camera.width || header.height != camera.height)
     throw InputError(color + ": the colour image is " + std::to_string(header.width) + " x " +
                      std::to_string(header.height) + ", the depth map " + std::to_string(camera.width) + " x " +
@@ -169,9 +163,9 @@ std::vector<Ranked> FromGroundTruth(const BopSceneRequest& r, const BopViewFiles
   }
   if (out.empty())
     throw InputError(files.ground_truth_info + ": [\"" + key + "\"]: no instance of obj_id " +
-                     std::to_string(r.obj_id) + " with visib_fract >= " + Short(r.min_visible) +
-                     " (the most visible of its " + std::to_string(instances.size()) + " is " + Short(most_visible) +
-                     ")");
+                     std::to_string(r.obj_id) + " with visib_fract >= " + internal::ShortNumber(r.min_visible) +
+                     " (the most visible of its " + std::to_string(instances.size()) + " is " +
+                     internal::ShortNumber(most_visible) + ")");
   record["source"] = "ground truth";
   record["ground_truth"] = files.ground_truth;
   record["min_visible"] = r.min_visible;
@@ -202,8 +196,8 @@ std::vector<Ranked> FromEstimates(const BopSceneRequest& r, Json& record) {
   }
   if (out.empty())
     throw InputError(r.estimates_path + ": no estimate of obj_id " + std::to_string(r.obj_id) + " for " + image +
-                     " with score >= " + Short(r.min_score) + " (the best of its " + std::to_string(of_object.size()) +
-                     " is " + Short(best) + ")");
+                     " with score >= " + internal::ShortNumber(r.min_score) + " (the best of its " +
+                     std::to_string(of_object.size()) + " is " + internal::ShortNumber(best) + ")");
   record["source"] = "estimates";
   record["estimates"] = Absolute(r.estimates_path);
   if (std::isfinite(r.min_score)) record["min_score"] = r.min_score;
@@ -266,7 +260,7 @@ SceneDescription SceneFromBop(const BopSceneRequest& r) {
   CheckId(r.view, "view");
   if (r.obj_id < 0) throw InputError("BOP obj_id: expected an integer >= 0, got " + std::to_string(r.obj_id));
   if (!(r.min_visible >= 0 && r.min_visible <= 1))
-    throw InputError("min_visible: expected a visible fraction in [0, 1], got " + Short(r.min_visible));
+    throw InputError("min_visible: expected a visible fraction in [0, 1], got " + internal::ShortNumber(r.min_visible));
   if (std::isnan(r.min_score)) throw InputError("min_score: expected a number, got nan");
   if (r.top < 0 || r.top > kMaxCandidates)
     throw InputError("top: expected 0 (all) to " + std::to_string(kMaxCandidates) + " candidates, got " +

@@ -24,12 +24,6 @@ namespace {
 constexpr std::uintmax_t kMaxResultsBytes = std::uintmax_t{256} << 20;
 constexpr const char* kResultsHeader = "scene_id,im_id,obj_id,score,R,t,time";
 
-std::string Short(double x) {
-  char text[32];
-  std::snprintf(text, sizeof text, "%g", x);
-  return text;
-}
-
 // R (row-major) and t [mm] as a pose in metres. `what_R` and `what_t` name the fields in messages.
 Eigen::Isometry3d PoseFromBop(const Eigen::Matrix<double, 9, 1>& r, const Eigen::Vector3d& t_mm,
                               const std::string& what_R, const std::string& what_t) {
@@ -37,17 +31,18 @@ Eigen::Isometry3d PoseFromBop(const Eigen::Matrix<double, 9, 1>& r, const Eigen:
   const double error = (R.transpose() * R - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff();
   const double det = R.determinant();
   if (!(error <= kBopRotationTolerance) || !(det > 0)) {
-    throw InputError(what_R + ": expected a rotation (orthonormal within " + Short(kBopRotationTolerance) +
-                     ", determinant +1), got max |R^T R - I| = " + Short(error) + ", det = " + Short(det));
+    throw InputError(what_R + ": expected a rotation (orthonormal within " +
+                     internal::ShortNumber(kBopRotationTolerance) + ", determinant +1), got max |R^T R - I| = " +
+                     internal::ShortNumber(error) + ", det = " + internal::ShortNumber(det));
   }
   if (t_mm.cwiseAbs().maxCoeff() < kBopMinTranslationMm) {
-    throw InputError(what_t + ": t looks like metres (every component below " + Short(kBopMinTranslationMm) +
-                     " mm); BOP expects millimetres");
+    throw InputError(what_t + ": t looks like metres (every component below " +
+                     internal::ShortNumber(kBopMinTranslationMm) + " mm); BOP expects millimetres");
   }
   const Eigen::Vector3d t = 1e-3 * t_mm;
   if (!(t.cwiseAbs().maxCoeff() <= internal::kMaxCoordinate)) {
     throw InputError(what_t + ": expected a translation within 1 km (1e+06 mm), got a component of " +
-                     Short(t_mm.cwiseAbs().maxCoeff()) + " mm");
+                     internal::ShortNumber(t_mm.cwiseAbs().maxCoeff()) + " mm");
   }
   // The nearest rotation (polar decomposition), so that poses compose as rigid transforms downstream.
   const Eigen::JacobiSVD<Eigen::Matrix3d> svd(R, Eigen::ComputeFullU | Eigen::ComputeFullV);

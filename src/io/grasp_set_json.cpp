@@ -17,9 +17,9 @@ namespace bestpick::io {
 using internal::Json;
 
 namespace {
-constexpr const char* kFormat = "bestpick.grasps";
+constexpr const char* kGraspSetFormat = "bestpick.grasps";
 constexpr const char* kPosesFormat = "bestpick.grasp_poses";
-constexpr int kVersion = 1;
+constexpr int kGraspSetVersion = 1;
 
 // Plausibility limits of a grasp file (documented in the README).
 // A unit normal or quaternion written by bestpick is unit to ~1e-15; a hand-edited one may be rounded.
@@ -220,7 +220,7 @@ quality::GraspSetAnalysis AnalysisFromJson(const internal::JsonView& j) {
 quality::GraspSet GraspSetFromValue(const Json& json, const std::string& where) {
   constexpr int kIntMin = std::numeric_limits<int>::min(), kIntMax = std::numeric_limits<int>::max();
   const internal::JsonView j(json, where);
-  j.RequireFormat(kFormat, kVersion);
+  j.RequireFormat(kGraspSetFormat, kGraspSetVersion);
   quality::GraspSet set;
   const internal::JsonView part = j.field("part");
   set.part_name = part.field("name").string();
@@ -305,8 +305,8 @@ std::string GraspSetToJson(const quality::GraspSet& set) {
                       {"contacts", {{"points", MatrixRows(g.points)}, {"normals", MatrixRows(g.normals)}}}});
   }
   const Json j = {
-      {"format", kFormat},
-      {"version", kVersion},
+      {"format", kGraspSetFormat},
+      {"version", kGraspSetVersion},
       {"part", {{"name", set.part_name}, {"hash", set.part_hash}, {"path", set.part_path}, {"unit", set.part_unit}}},
       {"gripper", {{"name", set.gripper_name}, {"hash", set.gripper_hash}}},
       {"parameters", ParametersToJson(set.parameters)},
@@ -325,7 +325,7 @@ void SaveGraspSet(const quality::GraspSet& set, const std::string& path) { Write
 std::vector<quality::GraspPose> LoadGraspPoses(const std::string& path) {
   const Json json = internal::ReadJsonFile(path);
   const internal::JsonView j(json, path);
-  j.RequireFormat(kPosesFormat, kVersion);
+  j.RequireFormat(kPosesFormat, kGraspSetVersion);
   const internal::JsonView poses = j.field("poses");
   const std::size_t n = poses.array(std::numeric_limits<std::size_t>::max(), 1);
   std::vector<quality::GraspPose> out;
@@ -339,7 +339,7 @@ std::vector<quality::GraspPose> LoadGraspPoses(const std::string& path) {
 std::string GraspPosesToJson(const std::vector<quality::GraspPose>& poses) {
   Json list = Json::array();
   for (const auto& p : poses) list.push_back({{"name", p.name}, {"pose", internal::PoseToJsonValue(p.X_PG)}});
-  return internal::DumpJson({{"format", kPosesFormat}, {"version", kVersion}, {"poses", list}});
+  return internal::DumpJson({{"format", kPosesFormat}, {"version", kGraspSetVersion}, {"poses", list}});
 }
 
 void SaveGraspPoses(const std::vector<quality::GraspPose>& poses, const std::string& path) {

@@ -10,12 +10,12 @@ namespace bestpick::io {
 using internal::Json;
 
 namespace {
-constexpr const char* kFormat = "bestpick.gripper";
-constexpr int kVersion = 1;
+constexpr const char* kGripperFormat = "bestpick.gripper";
+constexpr int kGripperVersion = 1;
 
 gripper::Gripper GripperFromValue(const Json& json, const std::string& where) {
   const internal::JsonView j(json, where);
-  j.RequireFormat(kFormat, kVersion);
+  j.RequireFormat(kGripperFormat, kGripperVersion);
   const internal::JsonView type = j.field("type");
   if (type.string() != "parallel") type.Fail("\"parallel\"");
   gripper::ParallelGripperParams p;
@@ -65,8 +65,8 @@ gripper::Gripper LoadGripper(const std::string& path) { return GripperFromValue(
 std::string GripperToJson(const gripper::Gripper& g) {
   const auto& p = g.params();
   Json j;
-  j["format"] = kFormat;
-  j["version"] = kVersion;
+  j["format"] = kGripperFormat;
+  j["version"] = kGripperVersion;
   j["name"] = p.name;
   j["type"] = "parallel";
   j["opening"] = p.opening;

@@ -24,17 +24,13 @@ std::string ReadImageBytes(const std::string& path) {
 
 // PNG only: OpenCV's decoders for the other formats (GDAL, DICOM, ...) are a large surface that a damaged file
 // drives to gigabyte allocations.
-ImageU8 ReadGrayImage(const std::string& path) { return internal::DecodeGrayPng(ReadImageBytes(path), path); }
+ImageU8 ReadGrayImage(const std::string& path) { return png::DecodeGrayPng(ReadImageBytes(path), path); }
 
-ImageU16 ReadDepthPng(const std::string& path) { return internal::DecodeDepthPng(ReadImageBytes(path), path); }
+ImageU16 ReadDepthPng(const std::string& path) { return png::DecodeDepthPng(ReadImageBytes(path), path); }
 
-void WritePng(const ImageU8& image, const std::string& path) {
-  WriteFileAtomic(path, internal::EncodePng(image, path));
-}
+void WritePng(const ImageU8& image, const std::string& path) { WriteFileAtomic(path, png::EncodePng(image, path)); }
 
-void WritePng(const ImageU16& image, const std::string& path) {
-  WriteFileAtomic(path, internal::EncodePng(image, path));
-}
+void WritePng(const ImageU16& image, const std::string& path) { WriteFileAtomic(path, png::EncodePng(image, path)); }
 
 ImageU16 DepthToCounts(const ImageF& depth_m, double metres_per_count) {
   if (!(std::isfinite(metres_per_count) && metres_per_count > 0)) {

@@ -11,8 +11,8 @@ namespace bestpick::io {
 using internal::Json;
 
 namespace {
-constexpr const char* kFormat = "bestpick.picks";
-constexpr int kVersion = 2;  // 2: eta may be "auto"; the sweep and the reasons per candidate
+constexpr const char* kPicksFormat = "bestpick.picks";
+constexpr int kPicksVersion = 2;  // 2: eta may be "auto"; the sweep and the reasons per candidate
 
 Json RowsToJson(const quality::ContactMatrix& rows) {
   Json out = Json::array();
@@ -132,8 +132,8 @@ std::string PicksToJson(const picks::PickResult& result, const picks::PickOption
   Json levels = Json::array();
   for (const int level : options.clearance_levels) levels.push_back(level);
   Json document = {
-      {"format", kFormat},
-      {"version", kVersion},
+      {"format", kPicksFormat},
+      {"version", kPicksVersion},
       // Stated in the file for whoever reads it without the docs (docs/concepts.md, "Frames and poses").
       {"units", {{"length", "m"}, {"angle", "rad"}, {"time", "s"}}},
       {"frames",

@@ -29,7 +29,7 @@ void CheckImageSize(const std::string& path, const std::string& what, Eigen::Ind
 }
 
 void CheckDepthHeader(const std::string& path, const perception::PinholeCamera& camera) {
-  const internal::PngHeader header = internal::DecodePngHeader(ReadFile(path), path);
+  const png::PngHeader header = png::DecodePngHeader(ReadFile(path), path);
   if (header.bit_depth != 16 || !header.grey) throw InputError(path + ": expected a 16-bit single-channel depth image");
   CheckImageSize(path, "the depth map", header.width, header.height, camera, "the camera's");
 }

@@ -10,7 +10,7 @@
 
 #include "bestpick/core/error.hpp"
 
-namespace bestpick::io::internal {
+namespace bestpick::io::png {
 
 using perception::Image;
 namespace {
@@ -193,4 +193,4 @@ PngHeader DecodePngHeader(const std::string& bytes, const std::string& where) { 
 std::string EncodePng(const ImageU8& image, const std::string& where) { return Encode(image, where); }
 std::string EncodePng(const ImageU16& image, const std::string& where) { return Encode(image, where); }
 
-}  // namespace bestpick::io::internal
+}  // namespace bestpick::io::png

@@ -7,7 +7,7 @@
 
 #include "bestpick/io/image_io.hpp"
 
-namespace bestpick::io::internal {
+namespace bestpick::io::png {
 
 /// The largest width or height, and pixel count, a PNG may declare (a 2064 × 1544 sensor map is 3.2 M).
 inline constexpr unsigned kMaxPngSide = 20000;
@@ -35,4 +35,4 @@ PngHeader DecodePngHeader(const std::string& bytes, const std::string& where);
 std::string EncodePng(const ImageU8& image, const std::string& where);
 std::string EncodePng(const ImageU16& image, const std::string& where);
 
-}  // namespace bestpick::io::internal
+}  // namespace bestpick::io::png

@@ -15,8 +15,8 @@ using internal::Json;
 using io::SceneDescription;
 
 namespace {
-constexpr const char* kFormat = "bestpick.scene";
-constexpr int kVersion = 1;
+constexpr const char* kSceneFormat = "bestpick.scene";
+constexpr int kSceneVersion = 1;
 
 // Plausibility limits of a scene file (documented in the README).
 // Parts of a simulated pile's ground truth.
@@ -107,8 +107,8 @@ pile::Bin BinFromJson(const internal::JsonView& j) {
 
 std::string SceneToJson(const SceneDescription& scene) {
   Json j;
-  j["format"] = kFormat;
-  j["version"] = kVersion;
+  j["format"] = kSceneFormat;
+  j["version"] = kSceneVersion;
   if (!scene.part_path.empty()) j["part"] = {{"path", scene.part_path}, {"unit", scene.part_unit}};
   j["camera"] = CameraToJson(scene.camera, scene.HasCameraPose());
   Json images = Json::object();
@@ -153,7 +153,7 @@ std::string SceneToJson(const SceneDescription& scene) {
 SceneDescription SceneFromJson(const std::string& json_text, const std::string& where) {
   const Json json = internal::ParseJson(json_text, where);
   const internal::JsonView j(json, where);
-  j.RequireFormat(kFormat, kVersion);
+  j.RequireFormat(kSceneFormat, kSceneVersion);
   SceneDescription scene;
   if (j.has("part")) {
     const internal::JsonView part = j.field("part");

@@ -10,12 +10,12 @@ namespace bestpick::io {
 using internal::Json;
 
 namespace {
-constexpr const char* kFormat = "bestpick.wireframe";
-constexpr int kVersion = 1;
+constexpr const char* kWireframeFormat = "bestpick.wireframe";
+constexpr int kWireframeVersion = 1;
 
 mesh::Wireframe WireframeFromValue(const Json& json, const std::string& where) {
   const internal::JsonView j(json, where);
-  j.RequireFormat(kFormat, kVersion);
+  j.RequireFormat(kWireframeFormat, kWireframeVersion);
   // "unit" is optional (metres by default), for wire-frames written by hand in the part's CAD unit.
   double scale = 1.0;
   if (j.has("unit")) {
@@ -57,7 +57,8 @@ std::string WireframeToJson(const mesh::Wireframe& wireframe) {
   Json segments = Json::array();
   for (const auto& s : wireframe.segments())
     segments.push_back({{"a", internal::VectorToJson(s.a)}, {"b", internal::VectorToJson(s.b)}});
-  return internal::DumpJson({{"format", kFormat}, {"version", kVersion}, {"unit", "m"}, {"segments", segments}});
+  return internal::DumpJson(
+      {{"format", kWireframeFormat}, {"version", kWireframeVersion}, {"unit", "m"}, {"segments", segments}});
 }
 
 void SaveWireframe(const mesh::Wireframe& wireframe, const std::string& path) {

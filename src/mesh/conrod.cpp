@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "bestpick/core/error.hpp"
+#include "core/constants_internal.hpp"
 #include "mesh/planar_extrusion_internal.hpp"
 
 namespace bestpick::mesh {
@@ -24,7 +25,6 @@ namespace {
 using internal::AppendSegmentInterior;
 using internal::UnitCirclePoint;
 
-constexpr double kPi = 3.14159265358979323846;
 constexpr int kMaxCircleSegments = 1 << 16;
 
 using Point2 = Eigen::Vector2d;

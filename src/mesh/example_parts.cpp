@@ -7,12 +7,12 @@
 
 #include "bestpick/core/error.hpp"
 #include "bestpick/mesh/shapes.hpp"
+#include "core/constants_internal.hpp"
 #include "mesh/planar_extrusion_internal.hpp"
 
 namespace bestpick::mesh {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
 constexpr double mm = 1e-3;
 
 using Point2 = Eigen::Vector2d;

@@ -19,6 +19,7 @@
 #include <CGAL/Triangulation_vertex_base_with_info_2.h>
 
 #include "bestpick/core/error.hpp"
+#include "core/constants_internal.hpp"
 
 namespace bestpick::mesh::internal {
 namespace {
@@ -31,7 +32,6 @@ using Tds = CGAL::Triangulation_data_structure_2<VertexBase, FaceBase>;
 // inserting an intersection point that no loop has.
 using Cdt = CGAL::Constrained_Delaunay_triangulation_2<K, Tds, CGAL::No_constraint_intersection_tag>;
 
-constexpr double kPi = 3.14159265358979323846;
 constexpr int kUnvisited = -2;
 
 using Triangle = std::array<int, 3>;

@@ -14,12 +14,12 @@
 
 #include "bestpick/core/error.hpp"
 #include "convex_hull_internal.hpp"
+#include "core/constants_internal.hpp"
 
 namespace bestpick::mesh {
 
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
 constexpr char kWhat[] = "resting poses";
 
 std::string Format(double value) {

@@ -9,13 +9,13 @@
 
 #include "bestpick/core/error.hpp"
 #include "bestpick/mesh/mass_properties.hpp"
+#include "core/constants_internal.hpp"
 #include "mesh/wireframe_methods_internal.hpp"
 
 namespace bestpick::mesh::internal {
 
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
 constexpr int kSectors = 36;    // azimuth sectors of the rotation test
 constexpr int kMeridians = 12;  // half-planes of the radial profile
 constexpr int kRadii = 240;     // radii sampled across the profile

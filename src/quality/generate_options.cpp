@@ -4,11 +4,10 @@
 
 #include "bestpick/core/error.hpp"
 #include "bestpick/core/units.hpp"
+#include "core/constants_internal.hpp"
 
 namespace bestpick::quality {
 namespace {
-
-constexpr double kPi = 3.14159265358979323846;
 
 double Number(const ParameterValue& v) { return std::get<double>(v); }
 const std::string& Text(const ParameterValue& v) { return std::get<std::string>(v); }

@@ -7,12 +7,12 @@
 #include <string>
 
 #include "bestpick/core/error.hpp"
+#include "core/constants_internal.hpp"
 
 namespace bestpick::quality {
 
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
 constexpr double kTableTolerance = 1e-9;  // [m] a corner may touch the table, not go through it
 
 std::string Format(double value) {
