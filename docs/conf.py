@@ -21,7 +21,7 @@ source_suffix = {".md": "markdown"}
 myst_heading_anchors = 3
 myst_enable_extensions = ["colon_fence", "dollarmath"]
 root_doc = "index"
-exclude_patterns = ["_build", "results/summary.json"]
+exclude_patterns = ["_build", "results/summary.json", "results/oracle/summary.json"]
 
 # A warning is an error (scripts/docs.sh builds with -W): broken links and missing references fail the build.
 nitpicky = False
