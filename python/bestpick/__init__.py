@@ -73,7 +73,7 @@ from ._core.perception import (  # noqa: F401
     sgbm_at_level,
 )
 from ._core.pile import Bin, Burial, PileModel, PileOptions, measure_burial  # noqa: F401
-from ._core.picks import DEFAULT_SWEEP_BUDGET, SWEEP_CHECKS_PER_SECOND, Picks, plan_picks  # noqa: F401
+from ._core.picks import BUDGET_SPREAD, DEFAULT_SWEEP_BUDGET, SWEEP_CHECKS_PER_SECOND, Picks, plan_picks  # noqa: F401
 from ._core.io import (  # noqa: F401
     BOP_MIN_VISIBLE,
     MAX_CANDIDATES,

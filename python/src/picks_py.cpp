@@ -25,6 +25,19 @@ int EtaArg(const py::object& eta) {
   return IntArgument(eta, "eta", 1, std::numeric_limits<int>::max());
 }
 
+// spread: "auto" or metres (PickOptions::Validate checks the range).
+double SpreadArg(const py::object& spread) {
+  if (py::isinstance<py::str>(spread)) {
+    if (spread.cast<std::string>() == "auto") return picks::PickOptions::kSpreadAuto;
+    throw InputError("spread: expected 'auto' or metres in [0, 0.1], got '" + spread.cast<std::string>() + "'");
+  }
+  if (!py::isinstance<py::float_>(spread) && !py::isinstance<py::int_>(spread))
+    throw InputError("spread: expected 'auto' or metres in [0, 0.1]");
+  const double metres = spread.cast<double>();
+  if (metres == picks::PickOptions::kSpreadAuto) throw InputError("spread: expected 'auto' or metres in [0, 0.1]");
+  return metres;
+}
+
 picks::PickOptions PickOptionsArg(const py::object& eta, const std::vector<int>& clearance,
                                   const std::optional<double>& margin,
                                   const std::optional<Eigen::Vector3d>& approach_axis, double approach_half_angle,
@@ -32,9 +45,9 @@ picks::PickOptions PickOptionsArg(const py::object& eta, const std::vector<int>&
                                   bool check_hashes, double pregrasp_distance, double max_burial,
                                   double burial_tolerance, double sweep_budget, double lift,
                                   const std::optional<Eigen::Vector3d>& lift_axis, double opening_margin,
-                                  double spread) {
+                                  const py::object& spread) {
   picks::PickOptions options;
-  options.spread = spread;
+  options.spread = SpreadArg(spread);
   options.eta = EtaArg(eta);
   options.sweep_budget = sweep_budget;
   options.lift_distance = lift;
@@ -111,6 +124,7 @@ py::dict PicksDict(const picks::PickResult& result) {
   // The sweep: η as chosen, whether it swept every reachable grasp, and why each candidate without a pick has none.
   out["eta"] = result.eta;
   out["whole_set"] = result.whole_set;
+  out["spread"] = result.spread;
   out["swept_per_candidate"] = result.swept_per_candidate;
   out["reason_per_candidate"] = result.reason_per_candidate;
   py::list blocked;
@@ -181,6 +195,7 @@ picks::PickResult PickResultArg(const py::object& picks) {
     result.skipped_per_candidate = d["skipped_per_candidate"].cast<std::vector<std::string>>();
   if (d.contains("eta")) result.eta = d["eta"].cast<int>();
   if (d.contains("whole_set")) result.whole_set = d["whole_set"].cast<bool>();
+  if (d.contains("spread")) result.spread = d["spread"].cast<double>();
   if (d.contains("swept_per_candidate")) result.swept_per_candidate = d["swept_per_candidate"].cast<std::vector<int>>();
   if (d.contains("reason_per_candidate"))
     result.reason_per_candidate = d["reason_per_candidate"].cast<std::vector<std::string>>();
@@ -213,7 +228,7 @@ void DefinePicks(py::module_& m) {
          const std::optional<Eigen::Matrix<double, 2, 3, Eigen::RowMajor>>& workspace,
          const std::optional<std::vector<int>>& candidates, bool check_hashes, double pregrasp, double max_burial,
          double burial_tolerance, double sweep_budget, double lift, const std::optional<Eigen::Vector3d>& lift_axis,
-         double opening_margin, double spread) {
+         double opening_margin, const py::object& spread) {
         picks::PickOptions options = PickOptionsArg(eta, clearance, margin, approach_axis, approach_half_angle,
                                                     workspace, check_hashes, pregrasp, max_burial, burial_tolerance,
                                                     sweep_budget, lift, lift_axis, opening_margin, spread);
@@ -239,7 +254,7 @@ void DefinePicks(py::module_& m) {
       py::arg("burial_tolerance") = picks::PickOptions().burial.tolerance,
       py::arg("sweep_budget") = picks::PickOptions().sweep_budget, py::arg("lift") = picks::PickOptions().lift_distance,
       py::arg("lift_axis") = py::none(), py::arg("opening_margin") = picks::PickOptions().opening_margin,
-      py::arg("spread") = picks::PickOptions().spread,
+      py::arg("spread") = "auto",
       "The clear picks of every candidate of the pile model with the top eta grasps ('auto': the whole set when its "
       "sweep fits sweep_budget seconds, counted in checks at SWEEP_CHECKS_PER_SECOND, else the most per candidate "
       "that fit; None: the whole set), ranked by Q (then candidate, then grasp): a dict of arrays (candidate, grasp, "
@@ -260,9 +275,11 @@ void DefinePicks(py::module_& m) {
       "opening), camera_from_pregrasp (pregrasp [m] back along the approach) and camera_from_lift (lift [m] back "
       "along the approach, or along lift_axis, a camera-frame direction), both checked like the grasp. spread [m]: "
       "when eta leaves grasps out, skip near-duplicates of "
-      "better grasps chosen (a tool centre point within spread and an approach within 45 degrees); 0: the best eta.");
+      "better grasps chosen (a tool centre point within spread and an approach within 45 degrees); 0: the best eta; "
+      "'auto': 10 mm when eta is 'auto', 0 for a given eta (the result's spread says which).");
   m.attr("SWEEP_CHECKS_PER_SECOND") = picks::PickOptions::kBudgetChecksPerSecond;
   m.attr("DEFAULT_SWEEP_BUDGET") = picks::PickOptions().sweep_budget;
+  m.attr("BUDGET_SPREAD") = picks::PickOptions::kBudgetSpread;
 }
 
 }  // namespace bestpick::python

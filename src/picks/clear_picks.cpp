@@ -57,8 +57,8 @@ void PickOptions::Validate(const std::string& what) const {
   if (lift_axis && !(lift_axis->allFinite() && lift_axis->norm() > 0)) {
     throw InputError(what + ".lift_axis: expected a finite non-zero direction");
   }
-  if (!(spread >= 0 && spread <= 0.1)) {
-    throw InputError(what + ".spread: expected metres in [0, 0.1], got " + std::to_string(spread));
+  if (!(spread == kSpreadAuto || (spread >= 0 && spread <= 0.1))) {
+    throw InputError(what + ".spread: expected metres in [0, 0.1] or auto, got " + std::to_string(spread));
   }
   if (!(opening_margin >= 0 && opening_margin <= 0.1)) {
     throw InputError(what + ".opening_margin: expected metres in [0, 0.1], got " + std::to_string(opening_margin));
@@ -333,16 +333,19 @@ PickResult PlanPicks(const quality::GraspSet& grasps, const pile::PileModel& pil
   }
   result.eta = std::min(eta, most_reachable);
   result.whole_set = eta >= most_reachable;
+  result.spread = options.spread != PickOptions::kSpreadAuto ? options.spread
+                  : options.eta == PickOptions::kEtaAuto     ? PickOptions::kBudgetSpread
+                                                             : 0.0;
   // Without a filter every candidate has the whole set, in rank order, and so the same choice: made once.
   std::vector<int> unfiltered;
   if (!has_filter) {
     std::vector<int> whole_set(set_size);
     for (int g = 0; g < set_size; ++g) whole_set[g] = g;
-    unfiltered = ChooseGrasps(grasps, whole_set, eta, options.spread);
+    unfiltered = ChooseGrasps(grasps, whole_set, eta, result.spread);
   }
   std::vector<std::vector<int>> chosen(candidates.size());
   for (size_t i = 0; i < candidates.size(); ++i) {
-    chosen[i] = has_filter ? ChooseGrasps(grasps, kept[i], eta, options.spread) : unfiltered;
+    chosen[i] = has_filter ? ChooseGrasps(grasps, kept[i], eta, result.spread) : unfiltered;
     result.swept_per_candidate[candidates[i]] = static_cast<int>(chosen[i].size());
   }
   std::vector<std::pair<int, int>> pairs;  // (candidate, grasp), candidates in order, grasps best first

@@ -532,7 +532,12 @@ def test_eta_auto_sweeps_the_whole_set_when_it_fits_the_budget(demo):
     budget = 3 * 3 * 40 / bestpick.SWEEP_CHECKS_PER_SECOND
     cut = bestpick.plan_picks(grasps, pile, gripper, sweep_budget=budget)
     assert not cut["whole_set"] and cut["eta"] == 40 and cut["checks"] <= 3 * 3 * 40
-    top = bestpick.plan_picks(grasps, pile, gripper, eta=40)
+    # The budget's 40 skip near-duplicates (spread 'auto': BUDGET_SPREAD under eta 'auto'); a given eta takes the
+    # top 40 by Q unless told otherwise.
+    assert cut["spread"] == bestpick.BUDGET_SPREAD == 0.010
+    assert automatic["spread"] == bestpick.BUDGET_SPREAD  # recorded, though the whole set left nothing to skip
+    assert bestpick.plan_picks(grasps, pile, gripper, eta=40)["spread"] == 0
+    top = bestpick.plan_picks(grasps, pile, gripper, eta=40, spread=bestpick.BUDGET_SPREAD)
     for key in ("candidate", "grasp", "clearance_level"):
         np.testing.assert_array_equal(cut[key], top[key])
     # The same choice on one thread and on two.
@@ -550,6 +555,13 @@ def test_a_bad_eta_is_refused_by_name(demo, eta):
     grasps, pile, gripper = demo
     with pytest.raises(bestpick.InputError, match="eta"):
         bestpick.plan_picks(grasps, pile, gripper, eta=eta)
+
+
+@pytest.mark.parametrize("spread", ["wide", -1, -0.001, 0.2, math.nan, None])
+def test_a_bad_spread_is_refused_by_name(demo, spread):
+    grasps, pile, gripper = demo
+    with pytest.raises(bestpick.InputError, match="spread: expected"):
+        bestpick.plan_picks(grasps, pile, gripper, spread=spread)
 
 
 @pytest.mark.parametrize("budget", [0.0, -0.02, math.nan, 10.5])

@@ -28,6 +28,12 @@ struct PickOptions {
   static constexpr double kBudgetChecksPerSecond = 1.0e6;
   /// The largest `sweep_budget` [s].
   static constexpr double kMaxSweepBudget = 10.0;
+  /// `spread` by η: kBudgetSpread when η is kEtaAuto, 0 (the top η by Q, the paper's choice) for a given η.
+  static constexpr double kSpreadAuto = -1;
+  /// The spread of kSpreadAuto under kEtaAuto [m]. On 30 stereo piles of 13 con-rods at η = 120 it gave a clear
+  /// pick to 1.87 candidates per pile against the top η's 1.37, at the same checks, and to fewer in no pile
+  /// (docs/burial.md, "Eta by budget").
+  static constexpr double kBudgetSpread = 0.010;
 
   /// The best η grasps per candidate that pass the approach cone and the workspace; 0 = every grasp that passes;
   /// kEtaAuto = by `sweep_budget`. The paper swept its top 120 (its experiments still do), because its sweep took
@@ -40,8 +46,9 @@ struct PickOptions {
   double sweep_budget = 0.030;
   /// When η leaves grasps out: 0 sweeps the best η; > 0 the best η that are no near-duplicate of a better one
   /// chosen, a tool centre point within `spread` metres and an approach within 45° (one neighbour would block
-  /// both), topped up with the best skipped ones. In [0, 0.1]; the same count of checks either way.
-  double spread = 0.0;
+  /// both), topped up with the best skipped ones. In [0, 0.1], or kSpreadAuto (the default); the same count of
+  /// checks either way.
+  double spread = kSpreadAuto;
   /// Clearance levels of Table 4.6, tested in ascending order (a pick clear at a level is clear at every lower one:
   /// each level's fingers contain the lower levels'). The first one decides whether a pick is clear at all.
   std::vector<int> clearance_levels = {1, 2, 3};
@@ -131,6 +138,8 @@ struct PickResult {
   int eta = 0;
   /// Whether every candidate had every grasp the filters kept swept (η cut none).
   bool whole_set = false;
+  /// The spread the η grasps were chosen with [m] (kSpreadAuto resolved).
+  double spread = 0;
   std::int64_t checks = 0;  ///< gripper placements tested (one per pick and clearance level tried)
   /// Clear picks per instance of the pile model (one entry per instance; 0 for an instance not among
   /// PickOptions::candidates).

@@ -62,6 +62,8 @@ TEST(PicksFile, RecordsThePicksInTheCameraFrame) {
   EXPECT_EQ(j["part_hash"], "fnv1a64:part");
   EXPECT_EQ(j["options"]["eta"], "auto");  // the default, with its budget
   EXPECT_DOUBLE_EQ(j["options"]["sweep_budget"].get<double>(), 0.030);
+  EXPECT_EQ(j["options"]["spread"], "auto");
+  EXPECT_TRUE(j["spread"].is_number());  // the spread used
   EXPECT_EQ(j["units"]["length"], "m");
   EXPECT_NE(j["frames"].get<std::string>().find("a_from_b is the pose of frame b in frame a"), std::string::npos);
   EXPECT_EQ(j["options"]["clearance_levels"], nlohmann::json::array({1, 2, 3}));

@@ -237,8 +237,12 @@ TEST(SweepBudget, TheWholeSetWhenItFitsTheBestThatFitOtherwise) {
   EXPECT_EQ(cut.eta, 50);
   EXPECT_EQ(cut.swept_per_candidate, (std::vector<int>{50, 50}));
   EXPECT_LE(cut.checks, 300);
+  // The budget's η grasps skip near-duplicates (the default spread under eta auto): those of η = 50 at that spread.
+  EXPECT_EQ(cut.spread, PickOptions::kBudgetSpread);
   PickOptions fifty;
   fifty.eta = 50;
+  EXPECT_EQ(PlanPicks(set, pile, gripper::Gripper::Default(), fifty).spread, 0);  // a given η: the top η by Q
+  fifty.spread = PickOptions::kBudgetSpread;
   const PickResult top = PlanPicks(set, pile, gripper::Gripper::Default(), fifty);
   ASSERT_EQ(cut.picks.size(), top.picks.size());
   for (size_t i = 0; i < top.picks.size(); ++i) EXPECT_EQ(cut.picks[i].grasp, top.picks[i].grasp);
@@ -290,6 +294,18 @@ TEST(SweepBudget, ASpreadSkipsNearDuplicatesOfABetterGrasp) {
   std::sort(spread.begin(), spread.end());
   EXPECT_EQ(top, (std::vector<int>{0, 1}));
   EXPECT_EQ(spread, (std::vector<int>{0, 4}));
+  // The default spread: kBudgetSpread when the budget chooses η (two checks here: η = 2), none for a given η.
+  PickOptions by_budget;
+  by_budget.clearance_levels = {1};
+  by_budget.sweep_budget = 2 / PickOptions::kBudgetChecksPerSecond;
+  const PickResult budgeted = PlanPicks(set, pile, gripper::Gripper::Default(), by_budget);
+  EXPECT_EQ(budgeted.eta, 2);
+  EXPECT_EQ(budgeted.spread, PickOptions::kBudgetSpread);
+  std::vector<int> chosen;
+  for (const Pick& p : budgeted.picks) chosen.push_back(p.grasp);
+  std::sort(chosen.begin(), chosen.end());
+  EXPECT_EQ(chosen, (std::vector<int>{0, 4}));
+  EXPECT_EQ(swept(PickOptions::kSpreadAuto).spread, 0);  // eta = 2 given
   PickOptions bad;
   bad.spread = 0.2;
   BESTPICK_EXPECT_THROWS_MESSAGE(bad.Validate(), InputError, "spread: expected metres in \\[0, 0.1\\]");
