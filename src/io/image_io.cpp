@@ -26,6 +26,14 @@ std::string ReadImageBytes(const std::string& path) {
 // drives to gigabyte allocations.
 ImageU8 ReadGrayImage(const std::string& path) { return png::DecodeGrayPng(ReadImageBytes(path), path); }
 
+ImageU8 ReadStereoImage(const std::string& path, const std::string& field) {
+  const std::string bytes = ReadImageBytes(path);
+  if (png::DecodePngHeader(bytes, path).bit_depth > 8)
+    throw InputError(path + ": a 16-bit image, expected an 8-bit grey or colour image for " + field +
+                     " (a depth map goes in images.depth)");
+  return png::DecodeGrayPng(bytes, path);
+}
+
 ImageU16 ReadDepthPng(const std::string& path) { return png::DecodeDepthPng(ReadImageBytes(path), path); }
 
 void WritePng(const ImageU8& image, const std::string& path) { WriteFileAtomic(path, png::EncodePng(image, path)); }

@@ -101,7 +101,7 @@ pile::PileModel PileModelFromScene(const SceneDescription& scene, const pile::Pi
 #pragma omp parallel for schedule(static, 1)
     for (int i = 0; i < 2; ++i) {
       try {
-        images[i] = ReadGrayImage(paths[i]);
+        images[i] = ReadStereoImage(paths[i], i == 0 ? "images.left" : "images.right");
       } catch (...) {
         read_failures[i] = std::current_exception();
       }

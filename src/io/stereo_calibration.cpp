@@ -42,7 +42,14 @@ std::string OneLine(std::string text) {
 
 /// One entry of the file as the child saw it.
 struct ParsedEntry {
-  enum State : char { kAbsent = 'a', kNotAMatrix = 'n', kTooLarge = 'l', kMatrix = 'm', kInteger = 'i' };
+  enum State : char {
+    kAbsent = 'a',
+    kNotAMatrix = 'n',
+    kTooLarge = 'l',
+    kMatrix = 'm',
+    kInteger = 'i',
+    kNotAnInteger = 'x'
+  };
   State state = kAbsent;
   int rows = 0, cols = 0;      // the matrix's, or the declared size when too large
   std::vector<double> values;  // row-major; an integer's value alone
@@ -106,8 +113,12 @@ std::string ParseToBytes(const std::string& path) {
     }
     for (const char* name : kSizeNames) {
       const cv::FileNode node = fs[name];
-      if (node.empty() || !node.isInt()) {
+      if (node.empty()) {
         out += ParsedEntry::kAbsent;
+        continue;
+      }
+      if (!node.isInt()) {  // present but not a number of pixels: a typing error, never the scene's size instead
+        out += ParsedEntry::kNotAnInteger;
         continue;
       }
       out += ParsedEntry::kInteger;
@@ -215,8 +226,10 @@ Eigen::MatrixXd Entry(const ParsedFile& file, const char* name, int rows, int co
   return out;
 }
 
-int SizeEntry(const ParsedFile& file, const char* name, int fallback) {
+int SizeEntry(const ParsedFile& file, const char* name, int fallback, const std::string& path) {
   const ParsedEntry& entry = Find(file, name);
+  if (entry.state == ParsedEntry::kNotAnInteger)
+    throw InputError(path + ": entry '" + name + "': expected an integer number of pixels");
   return entry.state == ParsedEntry::kInteger ? static_cast<int>(entry.values[0]) : fallback;
 }
 
@@ -288,8 +301,8 @@ StereoCamera CameraOf(const ParsedFile& fs, const std::string& path) {
                          "baseline differ)");
     }
   }
-  camera.intrinsics.width = SizeEntry(fs, "image_width", camera.intrinsics.width);
-  camera.intrinsics.height = SizeEntry(fs, "image_height", camera.intrinsics.height);
+  camera.intrinsics.width = SizeEntry(fs, "image_width", camera.intrinsics.width, path);
+  camera.intrinsics.height = SizeEntry(fs, "image_height", camera.intrinsics.height, path);
   camera.Validate(path);
   return camera;
 }

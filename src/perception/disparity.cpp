@@ -41,6 +41,11 @@ const std::vector<SgbmField>& SgbmFields() {
 }
 
 void SgbmParameters::Validate(const std::string& what) const {
+  // A disparity is a shift within the image: beyond the largest image side it can match no pixel.
+  if (min_disparity < -kMaxImageSide || min_disparity > kMaxImageSide) {
+    throw InputError(what + ".min_disparity: expected pixels within +-" + std::to_string(kMaxImageSide) + ", got " +
+                     std::to_string(min_disparity));
+  }
   if (num_disparities <= 0 || num_disparities % 16 != 0) {
     throw InputError(what + ".num_disparities: expected a positive multiple of 16, got " +
                      std::to_string(num_disparities));
@@ -63,6 +68,14 @@ void SgbmParameters::Validate(const std::string& what) const {
 ImageF ComputeDisparity(const ImageU8& left, const ImageU8& right, const SgbmParameters& parameters) {
   parameters.Validate();
   internal::CheckStereoPair(left, right);
+  // Beyond the image's width the search leaves the right image at every pixel: an error in the parameters (or in
+  // the image's level), not an empty map.
+  const long search_end = static_cast<long>(parameters.min_disparity) + parameters.num_disparities;
+  if (search_end > left.cols() || parameters.min_disparity <= -left.cols()) {
+    throw InputError("stereo.min_disparity: the search " + std::to_string(parameters.min_disparity) + ".." +
+                     std::to_string(search_end - 1) + " px leaves the " + std::to_string(left.cols()) +
+                     "-pixel-wide image: no pixel could be matched");
+  }
   const int block = parameters.block_size;
   const int p1 = parameters.p1 > 0 ? parameters.p1 : 8 * block * block;
   const int p2 = parameters.p2 > 0 ? parameters.p2 : 32 * block * block;

@@ -274,3 +274,61 @@ def test_last_line_of_defence(monkeypatch, capsys, tmp_path):
         assert cli.main(argv) == status, error
         err = capsys.readouterr().err
         assert err.count("\n") == 1 and err.startswith(start), (error, err)
+
+
+def _stereo_scene(folder, edit_scene=None, edit_calibration=None):
+    """The demo pile's stereo scene (its depth map left out, so that the pair is used) in `folder`, edited."""
+    import json
+    import shutil
+
+    source = bestpick.data_path("demo_pile")
+    for name in ("left.png", "right.png", "depth.png"):
+        shutil.copy(source / name, folder / name)
+    calibration = (source / "calib.yml").read_text()
+    (folder / "calib.yml").write_text(edit_calibration(calibration) if edit_calibration else calibration)
+    scene = json.loads((source / "scene.json").read_text())
+    scene["part"]["path"] = str(bestpick.data_path("conrod/conrod.ply"))
+    del scene["images"]["depth"], scene["images"]["depth_metres_per_count"]
+    if edit_scene:
+        edit_scene(scene)
+    (folder / "scene.json").write_text(json.dumps(scene))
+    return folder / "scene.json"
+
+
+def test_stereo_parameters_images_and_calibration_are_checked_by_pile_and_pick(tmp_path):
+    """pile and pick refuse, in one line and with exit 2, what they used to take without a word: a min_disparity
+    beyond any image, a search that leaves the image's width, a 16-bit depth map as the left image, and an image
+    size in the calibration file that is no number."""
+    grasps = _demo_grasps(tmp_path)
+    cases = {
+        "million": (lambda s: s["stereo"].update(min_disparity=1_000_000), None, r"stereo\.min_disparity: expected"),
+        "past the width": (lambda s: s["stereo"].update(min_disparity=600), None, r"leaves the 640-pixel-wide image"),
+        "depth as left": (
+            lambda s: s["images"].update(left="depth.png"),
+            None,
+            r"depth\.png: a 16-bit image.*images\.left",
+        ),
+        "height abc": (
+            None,
+            lambda c: c.replace("image_height: 480", "image_height: abc"),
+            r"'image_height': expected an integer",
+        ),
+    }
+    for i, (name, (edit_scene, edit_calibration, message)) in enumerate(cases.items()):
+        folder = tmp_path / f"case{i}"
+        folder.mkdir()
+        scene = _stereo_scene(folder, edit_scene, edit_calibration)
+        for command in (
+            ["pile", "--scene", str(scene), "-o", str(folder / "pile.ply")],
+            ["pick", "--scene", str(scene), "--grasps", str(grasps), "-o", str(folder / "picks.json")],
+        ):
+            result = run_cli(*command)
+            assert _refused(result) and re.search(message, result.stderr), (name, command[0], result.stderr)
+            assert not (folder / "pile.ply").exists() and not (folder / "picks.json").exists(), name
+    # The unedited scene still plans.
+    folder = tmp_path / "unedited"
+    folder.mkdir()
+    result = run_cli(
+        "pick", "--scene", str(_stereo_scene(folder)), "--grasps", str(grasps), "-o", str(folder / "p.json")
+    )
+    assert result.returncode == 0, result.stderr

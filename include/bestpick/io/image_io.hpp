@@ -20,6 +20,11 @@ inline constexpr std::uintmax_t kMaxImageFileBytes = std::uintmax_t{1} << 30;
 /// 100 M pixels).
 /// \throws InputError naming the path when the file is missing, too large, or not a readable image
 ImageU8 ReadGrayImage(const std::string& path);
+/// Reads one image of a stereo pair: as ReadGrayImage(), but only from 8 bits a channel. A 16-bit image there is a
+/// depth map in the wrong field, whose high bytes SGBM would match as if they were grey levels.
+/// \throws InputError naming the path and `field` (for example "images.left") for a 16-bit image, and as
+///         ReadGrayImage() does
+ImageU8 ReadStereoImage(const std::string& path, const std::string& field);
 /// Reads a 16-bit single-channel PNG as it is stored (a depth map in counts).
 /// \throws InputError naming the path when the file is missing or not a readable 16-bit single-channel PNG
 ImageU16 ReadDepthPng(const std::string& path);

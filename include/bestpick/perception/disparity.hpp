@@ -43,7 +43,8 @@ const std::vector<SgbmField>& SgbmFields();
 /// The disparity of every left pixel in pixels (sub-pixel, 1/16 steps). Invalid pixels (no match, failed
 /// uniqueness or left-right check, speckles removed, the left border where the search leaves the right image)
 /// hold `min_disparity − 1`, i.e. `disparity < min_disparity` ⇔ invalid (docs/sensors.md, "The pile model").
-/// \throws InputError when the images are empty or differ in size, or on bad parameters
+/// \throws InputError when the images are empty or differ in size, on bad parameters, or when the search
+///         min_disparity .. min_disparity + num_disparities − 1 leaves the image's width
 ImageF ComputeDisparity(const ImageU8& left, const ImageU8& right, const SgbmParameters& parameters = {});
 
 /// 1 where `disparity < min_disparity` or not finite.
