@@ -9,53 +9,24 @@
 #include "bestpick/core/parallel.hpp"
 #include "bestpick/picks/clear_picks.hpp"
 #include "bestpick/quality/generate.hpp"
+#include "box_on_floor.hpp"
 #include "grasp_set_for.hpp"
 #include "test_util.hpp"
 
 namespace bestpick::picks {
 namespace {
 
-constexpr double kFloor = 1.0;  // the floor's depth [m]
+using testing::FromAbove;
 
 struct Scene {
-  mesh::TriangleMesh part = testing::MakeBox(0.04, 0.04, 0.02);  // 40 × 40 × 20 mm, lying on its big face
-  perception::StereoCamera camera;
-  Eigen::Isometry3d camera_from_part = Eigen::Isometry3d::Identity();
-
-  Scene() {
-    camera.intrinsics = perception::PinholeCamera{160, 120, 400.0, 400.0, 79.5, 59.5};
-    // Part z up towards the camera, its bottom on the floor, its centre on the optical axis.
-    camera_from_part.linear() = Eigen::Vector3d(1, -1, -1).asDiagonal();
-    camera_from_part.translation() = Eigen::Vector3d(-0.02, 0.02, kFloor);
-  }
+  const mesh::TriangleMesh& part = testing::BoxPart();
+  Eigen::Isometry3d camera_from_part = testing::CameraFromBox();
 
   pile::PileModel Pile(std::vector<Eigen::Isometry3d> candidates) const {
-    // The depth map: the floor, and the box's top where it lies.
-    perception::ImageF depth = perception::ImageF::Constant(120, 160, static_cast<float>(kFloor));
-    for (int v = 0; v < 120; ++v) {
-      for (int u = 0; u < 160; ++u) {
-        const Eigen::Vector3d p = camera.intrinsics.PixelRay(u, v) * (kFloor - 0.02);
-        if (std::abs(p.x()) < 0.02 && std::abs(p.y()) < 0.02) depth(v, u) = static_cast<float>(kFloor - 0.02);
-      }
-    }
-    pile::PileOptions options;
-    options.downsample = 2;
     const mesh::PartModel model(part);
-    return pile::PileModel::FromDepth(depth, camera, candidates, &model, std::nullopt, options);
+    return testing::BoxOnMeasuredFloor(model, candidates);
   }
 };
-
-// A grasp from above (approach = part −z) pinching along part x, its centre `height` above the part's bottom.
-quality::Grasp FromAbove(int id, double height, double Q, double yaw = 0) {
-  quality::Grasp g;
-  g.id = id;
-  g.X_PG = Eigen::Translation3d(0.02, 0.02, height) * Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()) *
-           Eigen::Isometry3d(Eigen::Vector3d(1, -1, -1).asDiagonal());
-  g.q = Q;
-  g.r = 1;
-  g.Q = Q;
-  return g;
-}
 
 TEST(ClearPicks, AGraspAboveTheFloorIsClearAFingerBehindTheSurfaceIsNot) {
   const Scene scene;

@@ -9,48 +9,19 @@
 #include "bestpick/core/error.hpp"
 #include "bestpick/core/parallel.hpp"
 #include "bestpick/picks/clear_picks.hpp"
+#include "box_on_floor.hpp"
 #include "grasp_set_for.hpp"
 #include "test_util.hpp"
 
 namespace bestpick::picks {
 namespace {
 
-constexpr double kFloor = 1.0;  // the floor's depth [m]
+using testing::FromAbove;
 
-const mesh::TriangleMesh& Part() {
-  static const mesh::TriangleMesh part = testing::MakeBox(0.04, 0.04, 0.02);  // [0, 0.04]² × [0, 0.02]
-  return part;
-}
+const mesh::TriangleMesh& Part() { return testing::BoxPart(); }
 
-// A grasp from above (approach = part −z) pinching along part x, its centre `height` above the part's bottom. The
-// default gripper's open fingers then span part x in [-0.03, -0.02] and [0.06, 0.07]; their tips end 5 mm below
-// the centre.
-quality::Grasp FromAbove(int id, double height, double Q) {
-  quality::Grasp g;
-  g.id = id;
-  g.X_PG = Eigen::Translation3d(0.02, 0.02, height) * Eigen::Isometry3d(Eigen::Vector3d(1, -1, -1).asDiagonal());
-  g.q = g.Q = Q;
-  g.r = 1;
-  return g;
-}
-
-// The box lying on a measured floor 1 m below the camera, its centre on the optical axis.
 pile::PileModel MeasuredFloor(const mesh::PartModel& model) {
-  perception::StereoCamera camera;
-  camera.intrinsics = perception::PinholeCamera{160, 120, 400.0, 400.0, 79.5, 59.5};
-  Eigen::Isometry3d camera_from_part = Eigen::Isometry3d::Identity();
-  camera_from_part.linear() = Eigen::Vector3d(1, -1, -1).asDiagonal();
-  camera_from_part.translation() = Eigen::Vector3d(-0.02, 0.02, kFloor);
-  perception::ImageF depth = perception::ImageF::Constant(120, 160, static_cast<float>(kFloor));
-  for (int v = 0; v < 120; ++v) {
-    for (int u = 0; u < 160; ++u) {
-      const Eigen::Vector3d p = camera.intrinsics.PixelRay(u, v) * (kFloor - 0.02);
-      if (std::abs(p.x()) < 0.02 && std::abs(p.y()) < 0.02) depth(v, u) = static_cast<float>(kFloor - 0.02);
-    }
-  }
-  pile::PileOptions options;
-  options.downsample = 2;
-  return pile::PileModel::FromDepth(depth, camera, {camera_from_part}, &model, std::nullopt, options);
+  return testing::BoxOnMeasuredFloor(model, {testing::CameraFromBox()});
 }
 
 // Known parts on the floor of the default bin (no surface): instances at part-frame offsets `at`, bottoms on z = 0.
