@@ -28,9 +28,13 @@ target_compile_options(bestpick PRIVATE -Wall -Wextra)
 # on their own: each is dominated by its own CGAL templates, and apart they compile in parallel. An anonymous
 # namespace spans its batch, so file-local names must differ between files.
 if(BESTPICK_UNITY_BUILD)
-  file(GLOB BESTPICK_CGAL_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/mesh/*.cpp)
-  list(FILTER BESTPICK_CGAL_SOURCES INCLUDE REGEX "/(planar_extrusion|plate_axis|repair|shapes|shells|skeleton|solid_preparation)\\.cpp$")
-  set_source_files_properties(${BESTPICK_CGAL_SOURCES} PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
+  # The files that include CGAL, found by their includes (a new one needs no list kept by hand).
+  foreach(source ${BESTPICK_SOURCES})
+    file(STRINGS ${source} cgal_includes REGEX "^#include <CGAL/" LIMIT_COUNT 1)
+    if(cgal_includes)
+      set_source_files_properties(${source} PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
+    endif()
+  endforeach()
   set_target_properties(bestpick PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 8)
 endif()
 target_include_directories(bestpick
