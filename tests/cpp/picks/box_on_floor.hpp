@@ -36,7 +36,8 @@ inline Eigen::Isometry3d CameraFromBox() {
 }
 
 /// The pile model of the depth map of the floor and the box's top where it lies, with `candidates` as instances.
-inline pile::PileModel BoxOnMeasuredFloor(const mesh::PartModel& model, const std::vector<Eigen::Isometry3d>& candidates) {
+inline pile::PileModel BoxOnMeasuredFloor(const mesh::PartModel& model,
+                                          const std::vector<Eigen::Isometry3d>& candidates) {
   const perception::StereoCamera camera = FloorCamera();
   perception::ImageF depth = perception::ImageF::Constant(120, 160, static_cast<float>(kFloor));
   for (int v = 0; v < 120; ++v) {
