@@ -41,6 +41,7 @@ from ._core.mesh import (  # noqa: F401
     example_part_description,
     example_part_names,
     extrude,
+    implausible_part_reason,
     make_conrod,
     prepare_solid,
     resting_poses,

@@ -126,36 +126,17 @@ def _print_info(info, out=sys.stdout):
         print("repair:         none needed (a closed, outward, manifold solid)", file=out)
 
 
-#: The plausible largest extent of a part [m], as generate checks it (kMinPartSize, kMaxPartSize of
-#: include/bestpick/quality/generate.hpp): outside it the unit is most likely wrong.
-PART_SIZE_RANGE = (1e-4, 10.0)
-
-
-def _core_length(metres):
-    """A length as the core's messages write it (FormatLength, src/core/units.cpp): '0.1 mm', '12 mm', '77.94 m'."""
-    mm = 1e3 * metres
-    if not abs(metres) < 10:
-        return f"{metres:.4g} m"
-    return f"{mm:.0f} mm" if abs(mm) >= 10 else f"{mm:.1f} mm" if abs(mm) >= 1 else f"{mm:.2g} mm"
-
-
-def unit_warning(extents, path):
-    """generate's refusal of an implausibly sized part, in its words, as a warning naming `path`; None when the
-    part's largest extent is plausible."""
-    size = max(extents, default=math.nan)
-    low, high = PART_SIZE_RANGE
-    if math.isfinite(size) and low <= size <= high:
-        return None
-    return (
-        f"{path}: the part is {_core_length(size)} across, outside the plausible {_core_length(low)} to "
-        f"{_core_length(high)} (is its unit right? a mesh in millimetres needs unit mm); generate refuses it"
-    )
+def plausibility_warning(mesh, path):
+    """generate's refusal of an implausible part (its size, its place, a few far vertices), in its words, as a
+    warning naming `path`; None when the part is plausible."""
+    reason = bestpick.implausible_part_reason(mesh)
+    return f"{path}: {reason}; generate refuses it" if reason else None
 
 
 def cmd_info(args):
     mesh = bestpick.Mesh.load(args.part, unit=args.unit)
     info = mesh_info(mesh, args.part, args.unit)
-    warning = unit_warning(info["extents"], args.part)
+    warning = plausibility_warning(mesh, args.part)
     if warning:
         logging.getLogger("bestpick").warning(warning)  # printed after the report, as the core's warnings are
     if args.json:

@@ -5,6 +5,7 @@
 
 #include "bestpick/mesh/example_parts.hpp"
 #include "bestpick/mesh/mass_properties.hpp"
+#include "bestpick/mesh/plausibility.hpp"
 #include "bestpick/mesh/resting_poses.hpp"
 #include "bestpick/mesh/shapes.hpp"
 #include "bestpick/mesh/solid_preparation.hpp"
@@ -68,6 +69,17 @@ void BindMeshShapes(py::module_& m) {
       py::arg("mesh"),
       "What the offline stage would have to repair in a mesh, without changing it: a dict of counts, 'planned' "
       "(the repairs, in order) and 'summary' (one line).");
+  m.def(
+      "implausible_part_reason",
+      [](const mesh::TriangleMesh& mesh) -> std::optional<std::string> {
+        std::string reason = mesh::ImplausiblePartReason(mesh);
+        if (reason.empty()) return std::nullopt;
+        return reason;
+      },
+      py::arg("mesh"),
+      "Why the mesh cannot be a part, in the words generate refuses it with (no triangles, a few vertices far "
+      "from the rest, a size outside 0.1 mm to 10 m, a place more than 10 m from "
+      "the origin), or None. Checked on the mesh as read, before any repair.");
   m.def(
       "prepare_solid",
       [](const mesh::TriangleMesh& mesh) {

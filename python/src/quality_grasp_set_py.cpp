@@ -81,6 +81,7 @@ py::dict AnalysisDict(const quality::GraspSetAnalysis& a) {
     poses.append(pose);
   }
   d["resting_poses"] = poses;
+  d["skipped"] = a.skipped;
   return d;
 }
 

@@ -241,12 +241,6 @@ Json ReadJsonFile(const std::string& path) {
   return ParseJson(text, path);
 }
 
-std::string ShortNumber(double x) {
-  char text[32];
-  std::snprintf(text, sizeof text, "%g", x);
-  return text;
-}
-
 std::string DumpJson(const Json& json) { return json.dump(2) + "\n"; }
 
 Json VectorToJson(const Eigen::Vector3d& v) { return Json::array({v.x(), v.y(), v.z()}); }

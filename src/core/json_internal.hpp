@@ -15,6 +15,8 @@
 #include <Eigen/Geometry>
 #include <nlohmann/json.hpp>
 
+#include "core/short_number_internal.hpp"
+
 namespace bestpick::internal {
 
 using Json = nlohmann::ordered_json;  // keeps fields in the order written
@@ -37,9 +39,6 @@ Json ParseJson(const std::string& text, const std::string& where);
 Json ReadJsonFile(const std::string& path);
 /// Pretty-printed text with a final newline (doubles printed round-trip exactly).
 std::string DumpJson(const Json& json);
-
-/// A number for messages, as printf's %g writes it ("0.5", "1e+30").
-std::string ShortNumber(double x);
 
 Json PoseToJsonValue(const Eigen::Isometry3d& pose);
 Json VectorToJson(const Eigen::Vector3d& v);

@@ -4,6 +4,7 @@
 #include <cstdio>
 
 #include "bestpick/core/error.hpp"
+#include "core/short_number_internal.hpp"
 
 namespace bestpick {
 
@@ -25,5 +26,15 @@ std::string FormatLength(double metres) {
   }
   return text;
 }
+
+namespace internal {
+
+std::string ShortNumber(double x) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%g", x);
+  return text;
+}
+
+}  // namespace internal
 
 }  // namespace bestpick

@@ -169,6 +169,7 @@ Json AnalysisToJson(const quality::GraspSetAnalysis& a) {
                      {"best_Q", r.pickable.best_Q},
                      {"best_grasp", r.pickable.best_grasp}});
   j["resting_poses"] = poses;
+  if (!a.skipped.empty()) j["skipped"] = StringsToJson(a.skipped);
   return j;
 }
 
@@ -178,6 +179,7 @@ quality::GraspSetAnalysis AnalysisFromJson(const internal::JsonView& j) {
   if (j.missing() || !j.json().is_object()) j.Fail("an object");
   a.preparation = StringsFromJson(j, "preparation");
   a.wireframe = StringsFromJson(j, "wireframe");
+  a.skipped = StringsFromJson(j, "skipped");
   if (j.has("coverage")) {
     const internal::JsonView c = j.field("coverage");
     quality::Coverage coverage;

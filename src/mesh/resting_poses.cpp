@@ -15,19 +15,13 @@
 #include "bestpick/core/error.hpp"
 #include "convex_hull_internal.hpp"
 #include "core/constants_internal.hpp"
+#include "core/short_number_internal.hpp"
 
 namespace bestpick::mesh {
 
 namespace {
 
 constexpr char kWhat[] = "resting poses";
-
-std::string Format(double value) {
-  std::ostringstream out;
-  out.precision(6);
-  out << value;
-  return out.str();
-}
 
 std::string Format(const Eigen::Vector3d& p) {
   std::ostringstream out;
@@ -249,7 +243,8 @@ std::vector<RestingPose> ComputeRestingPoses(const TriangleMesh& mesh, const Eig
                                              const RestingPoseOptions& options) {
   const double angle = options.coplanar_angle;
   if (!(std::isfinite(angle) && angle >= 1e-6 && angle <= 0.01))
-    throw InputError(std::string(kWhat) + ": the coplanar angle must be in [1e-6, 0.01] rad, got " + Format(angle));
+    throw InputError(std::string(kWhat) + ": the coplanar angle must be in [1e-6, 0.01] rad, got " +
+                     bestpick::internal::ShortNumber(angle));
   if (mesh.empty()) throw InputError(std::string(kWhat) + ": the mesh has no triangles");
   if (!center_of_mass.allFinite())
     throw InputError(std::string(kWhat) + ": the centre of mass must be finite, got " + Format(center_of_mass));
@@ -329,39 +324,42 @@ std::vector<RestingPose> ComputeRestingPoses(const TriangleMesh& mesh, const Eig
                   "the hull's solid angles sum to " + std::to_string(total_angle) + ", not 4π");
 
   // Toppling: roll over the worst edge onto the face across it (of several, the one the roll reaches first: the
-  // smallest rotation, i.e. the normal nearest this face's). The com height strictly decreases, so a chain visits
-  // each face at most once.
+  // smallest rotation, i.e. the normal nearest this face's). In exact arithmetic the com height strictly decreases
+  // at each roll. Merged near-coplanar faces and rounding can break that when the com lies over an edge (two faces
+  // that each roll onto the other), so a roll goes only to a lower face: every chain ends, within num_faces rolls.
+  // A face no roll leaves is where the part rests, balanced on that edge to rounding (its margin is taken as 0).
   auto stable = [&](int f) { return faces[f].margin > strict; };
+  std::vector<char> rests(num_faces, 0);
   std::vector<double> probability(num_faces, 0.0);
   for (int f = 0; f < num_faces; ++f) {
     int current = f;
-    for (int steps = 0; !stable(current); ++steps) {
-      BESTPICK_DEMAND(steps < num_faces, "toppling did not reach a stable face");
+    while (!stable(current)) {
       const Face& face = faces[current];
       int next = -1;
       double best = -2;
       for (int g : face.across[face.worst_edge]) {
         const double alignment = face.normal.dot(faces[g].normal);
-        if (alignment > best) {
+        if (faces[g].height < face.height && alignment > best) {
           best = alignment;
           next = g;
         }
       }
-      BESTPICK_DEMAND(next >= 0 && next != current, "no face to topple onto");
+      if (next < 0) break;
       current = next;
     }
+    rests[current] = 1;
     probability[current] += faces[f].solid_angle / total_angle;
   }
 
   std::vector<RestingPose> poses;
   for (int f = 0; f < num_faces; ++f) {
-    if (!stable(f)) continue;
+    if (!rests[f]) continue;
     const Face& face = faces[f];
     RestingPose pose;
     pose.down_P = face.normal;
     pose.height = face.height;
     pose.probability = probability[f];
-    pose.margin = face.margin;
+    pose.margin = std::max(face.margin, 0.0);
     size_t first = 0;
     for (size_t i = 1; i < face.corners.size(); ++i)
       if (LexLess(points[face.corners[i]], points[face.corners[first]])) first = i;

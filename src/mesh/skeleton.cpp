@@ -24,6 +24,7 @@
 #include <CGAL/exceptions.h>
 
 #include "bestpick/core/error.hpp"
+#include "bestpick/mesh/plausibility.hpp"
 #include "bestpick/mesh/topology.hpp"
 #include "mesh/medial_graph_internal.hpp"
 #include "mesh/shells_internal.hpp"
@@ -192,6 +193,7 @@ Wireframe ComputeSkeleton(const TriangleMesh& mesh, const SkeletonOptions& optio
   BESTPICK_CHECK_ARG(options.remesh_triangles >= 0,
                      "remesh_triangles must be >= 0, got " + std::to_string(options.remesh_triangles));
   CheckMesh(mesh, AnalyzeTopology(mesh));
+  CheckPartPlausible(mesh);
   const internal::MedialGraph graph =
       internal::CurveSkeletonGraph(mesh, options.max_iterations, options.remesh_triangles);
   internal::SimplifyOptions simplify;

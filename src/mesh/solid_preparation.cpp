@@ -31,6 +31,7 @@
 #include "bestpick/core/error.hpp"
 #include "bestpick/core/log.hpp"
 #include "bestpick/core/units.hpp"
+#include "bestpick/mesh/plausibility.hpp"
 #include "bestpick/mesh/repair.hpp"
 #include "bestpick/mesh/topology.hpp"
 #include "bestpick/mesh/triangle_bvh.hpp"
@@ -703,6 +704,7 @@ PreparedSolid PrepareSolid(const TriangleMesh& input, const SolidPreparationOpti
     throw InputError(
         "the part mesh has no triangles, so there is no solid to make (check that the file holds a "
         "surface mesh, not points or lines)");
+  CheckPartPlausible(input);  // on the mesh as read: a damaged coordinate would make the repair's work unbounded
   PreparedSolid result;
   try {
     // 1. As given: solid, intersection-free, and (several shells) consistently nested.

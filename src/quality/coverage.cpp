@@ -10,6 +10,7 @@
 #include <utility>
 
 #include "bestpick/core/error.hpp"
+#include "core/short_number_internal.hpp"
 
 namespace bestpick::quality {
 
@@ -20,13 +21,6 @@ constexpr int kMaxSamples = 10'000'000;
 constexpr double kMinRegionFraction = 0.02;
 constexpr double kAutoDistanceFraction = 0.1;  // of the bounding-box diagonal
 constexpr int kMaxGridCells = 1 << 21;
-
-std::string Format(double value) {
-  std::ostringstream out;
-  out.precision(6);
-  out << value;
-  return out.str();
-}
 
 // Area-uniform, deterministic surface samples (the scheme documented with ComputeCoverage()).
 std::vector<Eigen::Vector3d> SampleSurface(const mesh::TriangleMesh& part, int count, double area) {
@@ -274,7 +268,7 @@ Coverage ComputeCoverage(const mesh::TriangleMesh& part, const std::vector<Grasp
                          const CoverageOptions& options) {
   if (!(std::isfinite(options.distance) && options.distance >= 0))
     throw InputError("coverage: the distance D must be finite and > 0 [m] (or 0 for 10 % of the part's size), got " +
-                     Format(options.distance));
+                     bestpick::internal::ShortNumber(options.distance));
   if (options.samples < kMinSamples || options.samples > kMaxSamples)
     throw InputError("coverage: the number of samples must be in [100, 10000000], got " +
                      std::to_string(options.samples));

@@ -12,6 +12,7 @@
 
 #include "bestpick/core/content_hash.hpp"
 #include "bestpick/core/error.hpp"
+#include "bestpick/core/log.hpp"
 #include "bestpick/core/progress.hpp"
 #include "bestpick/core/units.hpp"
 #include "bestpick/grasp/cross_section.hpp"
@@ -22,6 +23,7 @@
 #include "bestpick/mesh/content_hash.hpp"
 #include "bestpick/mesh/mass_properties.hpp"
 #include "bestpick/mesh/part_model.hpp"
+#include "bestpick/mesh/plausibility.hpp"
 #include "bestpick/mesh/resting_poses.hpp"
 #include "bestpick/mesh/solid_preparation.hpp"
 #include "bestpick/mesh/topology.hpp"
@@ -33,21 +35,6 @@
 namespace bestpick::quality {
 
 namespace {
-
-// Refuses a part of implausible size or place (kMinPartSize, kMaxPartSize, kMaxPartOffset) before any work.
-void CheckPartPlausible(const mesh::TriangleMesh& part) {
-  if (part.empty()) throw InputError("the part mesh has no triangles");
-  const Eigen::AlignedBox3d box = part.bounds();
-  const double size = box.sizes().maxCoeff();
-  if (!std::isfinite(size) || size < kMinPartSize || size > kMaxPartSize)
-    throw InputError("the part is " + FormatLength(size) + " across, outside the plausible " +
-                     FormatLength(kMinPartSize) + " to " + FormatLength(kMaxPartSize) +
-                     " (is its unit right? a mesh in millimetres needs unit mm)");
-  const double offset = box.exteriorDistance(Eigen::Vector3d::Zero());
-  if (offset > kMaxPartOffset)
-    throw InputError("the part lies " + FormatLength(offset) + " from its frame's origin, more than " +
-                     FormatLength(kMaxPartOffset) + ": move it to its own frame");
-}
 
 // Refuses a wire-frame segment that lies so far from the part that no grasp along it can touch it: farther from the
 // part's bounding box than the gripper's contact region reaches from the grasp frame's origin.
@@ -241,16 +228,35 @@ GraspSet GraspSet::TopFraction(double fraction) const {
 namespace {
 
 // The report of a generated set: its coverage of the part, and what is pickable from above in each resting pose.
+// Runs one analysis of the set. The analyses report on a set already made: one that fails on the solid repair
+// handed on (a wrapped scan, a hull without volume) is skipped with a warning saying why, and the set is kept.
+template <typename Analysis>
+void RunAnalysis(const char* name, GraspSet& set, Analysis&& analysis) {
+  try {
+    analysis();
+  } catch (const Error& e) {
+    std::string line = std::string(name) + " skipped: " + e.what();
+    std::replace(line.begin(), line.end(), '\n', ' ');
+    LogWarning(line);
+    set.analysis.skipped.push_back(std::move(line));
+  }
+}
+
 void Analyse(const RatedPart& part, const gripper::Gripper& gripper, GraspSet& set) {
-  set.analysis.coverage = ComputeCoverage(part.model.surface(), set.grasps);
-  const std::vector<mesh::RestingPose> poses =
-      mesh::ComputeRestingPoses(part.model.solid(), part.model.center_of_mass());
-  PickabilityOptions from_above;
-  // The pads touch the part wherever they meet it: the gripper may stop short of a thin part's support plane.
-  if (set.parameters.contact_model == ContactModel::kPad) from_above.max_lift = gripper.params().tip;
-  const std::vector<PosePickability> pickable = PickableFromAbove(set, gripper, poses, from_above);
+  set.analysis.skipped.clear();
+  RunAnalysis("coverage", set, [&] { set.analysis.coverage = ComputeCoverage(part.model.surface(), set.grasps); });
   set.analysis.resting_poses.clear();
-  for (size_t i = 0; i < poses.size(); ++i) set.analysis.resting_poses.push_back({poses[i], pickable[i]});
+  RunAnalysis("resting poses", set, [&] {
+    const std::vector<mesh::RestingPose> poses =
+        mesh::ComputeRestingPoses(part.model.solid(), part.model.center_of_mass());
+    PickabilityOptions from_above;
+    // The pads touch the part wherever they meet it: the gripper may stop short of a thin part's support plane.
+    if (set.parameters.contact_model == ContactModel::kPad) from_above.max_lift = gripper.params().tip;
+    const std::vector<PosePickability> pickable = PickableFromAbove(set, gripper, poses, from_above);
+    std::vector<RestingPoseSummary> summaries;
+    for (size_t i = 0; i < poses.size(); ++i) summaries.push_back({poses[i], pickable[i]});
+    set.analysis.resting_poses = std::move(summaries);
+  });
 }
 
 }  // namespace
@@ -259,7 +265,7 @@ GraspSet GenerateGrasps(const mesh::PartModel& model, const mesh::Wireframe& wir
                         const GenerateOptions& options) {
   CheckGenerateOptions(options);
   const mesh::TriangleMesh& part_mesh = model.mesh();
-  CheckPartPlausible(part_mesh);
+  mesh::CheckPartPlausible(part_mesh);
   CheckWireframeNearPart(wireframe, part_mesh, gripper);
   const RatedPart part(model, gripper);
   GraspSet set;
@@ -373,20 +379,20 @@ GraspSet GenerateGrasps(const mesh::PartModel& model, const mesh::Wireframe& wir
 GraspSet GenerateGrasps(const mesh::TriangleMesh& part, const mesh::Wireframe& wireframe,
                         const gripper::Gripper& gripper, const GenerateOptions& options) {
   CheckGenerateOptions(options);
-  CheckPartPlausible(part);  // before the solid is prepared
+  mesh::CheckPartPlausible(part);  // before the solid is prepared
   return GenerateGrasps(mesh::PartModel(part), wireframe, gripper, options);
 }
 
 GraspSet GenerateGrasps(const mesh::TriangleMesh& part, const gripper::Gripper& gripper,
                         const GenerateOptions& options) {
   CheckGenerateOptions(options);
-  CheckPartPlausible(part);
+  mesh::CheckPartPlausible(part);
   return GenerateGrasps(mesh::PartModel(part), gripper, options);
 }
 
 GraspSet GenerateGrasps(const mesh::PartModel& part, const gripper::Gripper& gripper, const GenerateOptions& options) {
   CheckGenerateOptions(options);
-  CheckPartPlausible(part.mesh());
+  mesh::CheckPartPlausible(part.mesh());
   mesh::AutoWireframeOptions wire;
   wire.method = options.wireframe_method;
   wire.step = options.step;
@@ -420,7 +426,7 @@ GraspSet EvaluatePoses(const mesh::PartModel& model, const gripper::Gripper& gri
                        const std::vector<GraspPose>& poses, const GraspParameters& p, std::vector<double>& spread) {
   const GenerateOptions options = OptionsOf(p);
   CheckGenerateOptions(options);
-  CheckPartPlausible(model.mesh());
+  mesh::CheckPartPlausible(model.mesh());
   const RatedPart part(model, gripper);
   GraspSet set;
   set.part_hash = model.content_hash();
@@ -477,13 +483,13 @@ void AssignQualities(GraspSet& set, const std::vector<double>& spread) {
 
 GraspSet EvaluateGrasps(const mesh::TriangleMesh& part, const gripper::Gripper& gripper,
                         const std::vector<GraspPose>& poses, const GraspSet& reference) {
-  CheckPartPlausible(part);  // before the solid is prepared
+  mesh::CheckPartPlausible(part);  // before the solid is prepared
   return EvaluateGrasps(mesh::PartModel(part), gripper, poses, reference);
 }
 
 GraspSet EvaluateGrasps(const mesh::TriangleMesh& part, const gripper::Gripper& gripper,
                         const std::vector<GraspPose>& poses, const GenerateOptions& options) {
-  CheckPartPlausible(part);
+  mesh::CheckPartPlausible(part);
   return EvaluateGrasps(mesh::PartModel(part), gripper, poses, options);
 }
 

@@ -8,19 +8,13 @@
 
 #include "bestpick/core/error.hpp"
 #include "core/constants_internal.hpp"
+#include "core/short_number_internal.hpp"
 
 namespace bestpick::quality {
 
 namespace {
 
 constexpr double kTableTolerance = 1e-9;  // [m] a corner may touch the table, not go through it
-
-std::string Format(double value) {
-  std::ostringstream out;
-  out.precision(6);
-  out << value;
-  return out.str();
-}
 
 // A gripper box in the part frame: its centre and its half-edge vectors (columns).
 struct PlacedBox {
@@ -34,9 +28,11 @@ std::vector<PosePickability> PickableFromAbove(const GraspSet& set, const grippe
                                                const std::vector<mesh::RestingPose>& poses,
                                                const PickabilityOptions& options) {
   if (!(std::isfinite(options.max_tilt) && options.max_tilt >= 0 && options.max_tilt <= kPi))
-    throw InputError("pickability: the maximum tilt must be in [0, π] rad, got " + Format(options.max_tilt));
+    throw InputError("pickability: the maximum tilt must be in [0, π] rad, got " +
+                     bestpick::internal::ShortNumber(options.max_tilt));
   if (!(std::isfinite(options.max_lift) && options.max_lift >= 0))
-    throw InputError("pickability: the maximum lift must be finite and >= 0 m, got " + Format(options.max_lift));
+    throw InputError("pickability: the maximum lift must be finite and >= 0 m, got " +
+                     bestpick::internal::ShortNumber(options.max_lift));
   const std::vector<gripper::Box> bodies = gripper.Bodies(options.clearance);  // checks the clearance
 
   // Per pose: the table's normal (down) and plane offset in the part frame.
@@ -45,7 +41,8 @@ std::vector<PosePickability> PickableFromAbove(const GraspSet& set, const grippe
     const mesh::RestingPose& pose = poses[i];
     const std::string which = "pickability: resting pose " + std::to_string(i);
     if (!(pose.down_P.allFinite() && std::abs(pose.down_P.norm() - 1) <= 1e-6))
-      throw InputError(which + ": down_P must be a finite unit vector, got norm " + Format(pose.down_P.norm()));
+      throw InputError(which + ": down_P must be a finite unit vector, got norm " +
+                       bestpick::internal::ShortNumber(pose.down_P.norm()));
     if (pose.support_P.empty()) throw InputError(which + " has no support polygon, expected its corners");
     table[i] = -std::numeric_limits<double>::infinity();
     for (const Eigen::Vector3d& corner : pose.support_P) {

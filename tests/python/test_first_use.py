@@ -19,7 +19,7 @@ import pytest
 import bestpick
 from bestpick import _progress
 from bestpick._progress import ProgressBar
-from bestpick.cli import build_parser, unit_warning
+from bestpick.cli import build_parser, plausibility_warning
 
 CONROD = bestpick.data_path("conrod/conrod.ply")
 WIREFRAME = bestpick.data_path("conrod/wireframe.json")
@@ -292,7 +292,7 @@ def test_unit_warning_has_generates_limits(size, plausible):
         (1, 7, 5),
     ]
     cube = bestpick.Mesh(corners, faces)
-    warning = unit_warning(list(cube.extents), "cube.stl")
+    warning = plausibility_warning(cube, "cube.stl")
     assert (warning is None) == plausible
     if not plausible:
         with pytest.raises(bestpick.InputError) as refused:

@@ -26,7 +26,8 @@ struct RestingPose {
   Eigen::Vector3d down_P;
   double height = 0;       ///< distance from the centre of mass to the plane [m]
   double probability = 0;  ///< quasi-static probability of coming to rest in this pose (all poses sum to 1)
-  /// Distance from the com's projection onto the plane to the support polygon's boundary [m], > 0.
+  /// Distance from the com's projection onto the plane to the support polygon's boundary [m], > 0 (0 for a face
+  /// the part balances on, the com over an edge to rounding: see ComputeRestingPoses()).
   double margin = 0;
   /// Corners of the support polygon (the hull face), part frame [m], counter-clockwise seen from outside (about
   /// down_P; clockwise seen from above the table), starting at the lexicographically smallest (x, y, z) corner.
@@ -47,7 +48,9 @@ struct RestingPose {
 /// Oosterom–Strackee per triangle; normalised by the sum over the hull so that the poses sum to 1 to rounding). An
 /// unstable face passes its probability on by toppling: the part rolls over the face edge that the com projection
 /// lies farthest beyond onto the hull face across that edge, and so on until a stable face is reached (the com
-/// height strictly decreases at each roll). Only the stable faces are returned.
+/// height strictly decreases at each roll). A roll goes only to a lower face, so that every chain ends even
+/// where rounding and merged near-coplanar faces would let two faces roll onto each other (the com over their
+/// edge): the face such a chain stops on counts as a pose of margin 0. Only the faces chains end on are returned.
 ///
 /// Order: probability descending; probabilities equal within 1e-9 are ordered by down_P, comparing z, then y,
 /// then x (each rounded to 1e-9), smallest first, so that lying on the part's −z face comes first among equals.

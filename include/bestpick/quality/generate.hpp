@@ -9,6 +9,7 @@
 #include "bestpick/gripper/gripper.hpp"
 #include "bestpick/mesh/auto_wireframe.hpp"
 #include "bestpick/mesh/part_model.hpp"
+#include "bestpick/mesh/plausibility.hpp"
 #include "bestpick/mesh/triangle_mesh.hpp"
 #include "bestpick/mesh/wireframe.hpp"
 #include "bestpick/quality/generate_options.hpp"
@@ -16,12 +17,11 @@
 
 namespace bestpick::quality {
 
-/// The plausible part for grasp generation [m]: its largest extent between 0.1 mm and 10 m, and its bounding box
-/// within 10 m of the part frame's origin. Outside is a unit or frame error (a part in millimetres read as metres,
-/// a CAD export placed far from its origin) that would otherwise end in a grid of billions of samples.
-inline constexpr double kMinPartSize = 1e-4;
-inline constexpr double kMaxPartSize = 10.0;
-inline constexpr double kMaxPartOffset = 10.0;
+/// The plausible part for grasp generation (mesh/plausibility.hpp, checked before any work): its largest extent
+/// between 0.1 mm and 10 m, its bounding box within 10 m of the part frame's origin, no few vertices far from the rest.
+inline constexpr double kMinPartSize = mesh::kMinPartSize;
+inline constexpr double kMaxPartSize = mesh::kMaxPartSize;
+inline constexpr double kMaxPartOffset = mesh::kMaxPartOffset;
 /// The most edges of the linearised friction cone (GenerateOptions::cone_edges; GenerateParameters() has the range).
 inline constexpr int kMaxConeEdges = 32;
 
@@ -36,8 +36,8 @@ inline constexpr int kMaxConeEdges = 32;
 /// watertight wrap for feasibility and containment while contacts stay on the given surface), with a warning;
 /// GraspSet::analysis records what was done, the coverage of the part by the robust set and the resting poses with
 /// what is pickable from above in each.
-/// \throws InputError on bad options, an empty wire-frame, a part outside the plausible sizes (kMinPartSize ..
-///   kMaxPartSize, kMaxPartOffset), a segment farther from the part than the gripper reaches (naming the distance),
+/// \throws InputError on bad options, an empty wire-frame, an implausible part (mesh::ImplausiblePartReason(): size,
+///   place, far vertices), a segment farther from the part than the gripper reaches (naming the distance),
 ///   a grid of more than grasp::kMaxGridSamples samples, a mesh that cannot be made solid, when no sample is
 ///   feasible (naming the part's thinnest extent when it exceeds the gripper's opening), or when every
 ///   cross-section is empty (the wire-frame misses the part)

@@ -48,6 +48,9 @@ struct GraspSetAnalysis {
   std::vector<std::string> wireframe;    ///< how the automatic wire-frame was made, a line per solid (empty: given)
   std::optional<Coverage> coverage;      ///< of the part's surface by the robust set
   std::vector<RestingPoseSummary> resting_poses;  ///< most probable first, with the grasps usable from above
+  /// The analyses that could not be made on this part's solid, a line each naming the analysis and why (empty: none
+  /// skipped). A skipped analysis leaves its field empty; the grasps are unaffected.
+  std::vector<std::string> skipped;
 };
 
 }  // namespace bestpick::quality

@@ -384,6 +384,55 @@ TEST(RestingPoses, ConrodRestsOnItsBigFaces) {
   EXPECT_LT(poses[0].down_P.dot(poses[1].down_P), -0.999);
 }
 
+// Every chain of rolls ends on fine, nearly round hulls merged at the widest coplanar angle, with the com far off
+// the axis: the poses cover the whole sphere of directions and every margin is >= 0.
+TEST(RestingPoses, EveryRollEndsOnNearlyRoundHulls) {
+  std::mt19937 random(5);
+  std::uniform_real_distribution<double> unit(-1, 1);
+  RestingPoseOptions options;
+  options.coplanar_angle = 0.01;
+  for (int trial = 0; trial < 60; ++trial) {
+    SCOPED_TRACE("trial " + std::to_string(trial));
+    std::vector<Eigen::Vector3d> points;
+    const int n = 200 + 40 * trial;  // points on a flattened ellipsoid, jittered off the surface
+    for (int i = 0; i < n; ++i) {
+      const double z = 1 - 2 * (i + 0.5) / n, ring = std::sqrt(1 - z * z), angle = 2.399963229728653 * i;
+      const double jitter = 1 + 1e-4 * unit(random);
+      points.emplace_back(0.06 * ring * std::cos(angle) * jitter, 0.03 * ring * std::sin(angle) * jitter,
+                          0.01 * z * jitter);
+    }
+    Eigen::Vector3d com;  // inside, out to 95 % of the way to the surface
+    do {
+      com = Eigen::Vector3d(0.06 * unit(random), 0.03 * unit(random), 0.01 * unit(random));
+    } while (com.cwiseQuotient(Eigen::Vector3d(0.06, 0.03, 0.01)).norm() > 0.95);
+    const TriangleMesh hull = PointsOnly(points);
+    std::vector<RestingPose> poses;
+    ASSERT_NO_THROW(poses = ComputeRestingPoses(hull, com, options));
+    ASSERT_FALSE(poses.empty());
+    EXPECT_NEAR(Sum(poses), 1.0, 1e-9);
+    for (const RestingPose& p : poses) EXPECT_GE(p.margin, 0);
+  }
+}
+
+// Seven points of the solid wrapped around a damaged con-rod (one face index of data/conrod/conrod.ply changed),
+// reduced from its hull: four nearly coplanar points at z = 11.05 mm are merged into one face, and two faces rolled
+// onto each other (an internal error). Every roll now goes to a lower face.
+TEST(RestingPoses, TwoFacesThatRollOntoEachOtherEndTheChain) {
+  const std::vector<Eigen::Vector3d> points = {{-0.018005890368562493, -0.015789836727635415, -0.003759486931201985},
+                                               {0.11373788676721999, 0.00962260533374265, 0.011046397363623107},
+                                               {0.09092388135304573, -0.002585067938660201, 0.011046413247225386},
+                                               {-0.02286160423321458, 0.007421666238428329, 0.010397227705569284},
+                                               {0.09539264139604897, 0.006794627685623798, 0.011046510308897417},
+                                               {-0.02492966546967142, -0.004152985701284683, 0.011046510308897419},
+                                               {0.10073574739929232, 0.008980463109653228, -0.004987075401628647}};
+  const Eigen::Vector3d com(0.037409077946547166, 8.61879792905236e-07, 1.4871426002418888e-06);
+  std::vector<RestingPose> poses;
+  ASSERT_NO_THROW(poses = ComputeRestingPoses(PointsOnly(points), com));
+  ASSERT_FALSE(poses.empty());
+  EXPECT_NEAR(Sum(poses), 1.0, 1e-9);
+  for (const RestingPose& p : poses) EXPECT_GE(p.margin, 0);
+}
+
 TEST(RestingPoses, RejectsDegenerateInput) {
   const TriangleMesh cube = MakeBox();
   const Eigen::Vector3d centre(0.5, 0.5, 0.5);
