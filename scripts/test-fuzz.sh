@@ -1,7 +1,10 @@
 #!/usr/bin/env bash
 # Builds the fuzz targets (tests/fuzz: libFuzzer, ASan, UBSan) into build/fuzz, replays the saved regressions
 # (tests/fuzz/regressions/<target>/), then fuzzes every target for FUZZ_SECONDS (default 30), two at a time.
-# Fails on any crash, leak, timeout (an input that runs > 10 s), out-of-memory or sanitizer report; the inputs
+# The whole-pipeline target `generate` links the release library of scripts/test.sh (build/release, built here
+# when missing) and takes its seeds and regressions from tests/fuzz/make_generate_corpus.py (the venv's bestpick).
+# Fails on any crash, leak, timeout (an input that runs > 10 s, or a target's own -timeout), more than 2 GB, or a
+# sanitizer report; the inputs
 # that caused them are left in build/fuzz/artifacts/<target>/. The checked-in seed corpus is not modified: each run
 # starts from a scratch copy.
 #   FUZZ_SECONDS=600 FUZZ_TARGETS="mesh_ply mesh_stl" bash scripts/test-fuzz.sh
@@ -17,7 +20,16 @@ fuzz_dir=tests/fuzz
 build=build/fuzz
 start=$(date +%s)
 
-cmake -S "$fuzz_dir" -B "$build" -G Ninja -DCMAKE_CXX_COMPILER=clang++-14 >/dev/null
+# The release library the whole-pipeline target links (a no-op after scripts/test.sh), and its inputs.
+cmake -S . -B build/release -G Ninja -DCMAKE_BUILD_TYPE=Release -DBESTPICK_BUILD_TESTS=ON -DBESTPICK_BUILD_BENCH=ON \
+  >/dev/null
+cmake --build build/release -j "$jobs" --target bestpick
+[ -x .venv/bin/python ] || bash scripts/setup.sh
+generated=$build/generated
+rm -rf "$generated"
+.venv/bin/python "$fuzz_dir/make_generate_corpus.py" "$generated"
+cmake -S "$fuzz_dir" -B "$build" -G Ninja -DCMAKE_CXX_COMPILER=clang++-14 \
+  -DBESTPICK_LIBRARY="$PWD/build/release/src/libbestpick.so" >/dev/null
 cmake --build "$build" -j "$jobs"
 built=$(date +%s)
 echo "test-fuzz: build took $((built - start)) s"
@@ -47,8 +59,10 @@ failed=0
 for line in "${selected[@]}"; do
   read -r name _ _ _ extra <<<"$line"
   inputs=()
-  if [ -d "$fuzz_dir/regressions/$name" ]; then
-    mapfile -t inputs < <(find "$fuzz_dir/regressions/$name" -type f ! -name '*.md' ! -name '.gitkeep' | sort)
+  regressions=$fuzz_dir/regressions/$name
+  [ "$name" = generate ] && regressions=$generated/regressions
+  if [ -d "$regressions" ]; then
+    mapfile -t inputs < <(find "$regressions" -type f ! -name '*.md' ! -name '.gitkeep' | sort)
   fi
   [ ${#inputs[@]} -eq 0 ] && continue
   # shellcheck disable=SC2086  # $extra: the target's own libFuzzer flags (targets.txt), one word each
@@ -66,12 +80,15 @@ fuzz_one() {
   local name=$1 max_len=$2 dict=$3 extra=$4
   local corpus=$build/corpus-run/$name artifacts=$build/artifacts/$name/
   mkdir -p "$corpus" "$artifacts"
-  cp -r "$fuzz_dir/corpus/$name/." "$corpus/"
+  local seeds=$fuzz_dir/corpus/$name dictionary=()
+  [ "$name" = generate ] && seeds=$generated/corpus
+  [ "$dict" != "-" ] && dictionary=(-dict="$fuzz_dir/dict/$dict")
+  cp -r "$seeds/." "$corpus/"
   # timeout(1) as a backstop: libFuzzer stops itself after max_total_time, unless a loader hangs in a way it
-  # cannot interrupt.
-  timeout --signal=KILL $((seconds + 120)) "$build/fuzz_$name" "$corpus" \
+  # cannot interrupt (generous: the whole-pipeline target first runs all its seeds, a minute or two).
+  timeout --signal=KILL $((seconds + 600)) "$build/fuzz_$name" "$corpus" \
     -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 -detect_leaks=1 -max_len="$max_len" \
-    -dict="$fuzz_dir/dict/$dict" -artifact_prefix="$artifacts" -print_final_stats=1 $extra >"$logs/$name.log" 2>&1
+    "${dictionary[@]}" -artifact_prefix="$artifacts" -print_final_stats=1 $extra >"$logs/$name.log" 2>&1
 }
 
 pids=()

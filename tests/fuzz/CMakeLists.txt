@@ -61,19 +61,35 @@ target_link_libraries(bestpick_fuzz_support
          Threads::Threads PNG::PNG)
 
 # The harness (fuzz_loaders.cpp): sanitizers, no coverage (its own branches would only distract the fuzzer).
-add_library(bestpick_fuzz_harness STATIC ${CMAKE_CURRENT_SOURCE_DIR}/fuzz_loaders.cpp)
+add_library(bestpick_fuzz_harness STATIC ${CMAKE_CURRENT_SOURCE_DIR}/fuzz_loaders.cpp
+                                         ${CMAKE_CURRENT_SOURCE_DIR}/fuzz_contract.cpp)
 target_compile_options(bestpick_fuzz_harness PRIVATE ${SANITIZERS})
 target_link_libraries(bestpick_fuzz_harness PUBLIC bestpick_fuzz_support)
 
-# One executable per line of targets.txt: its name and the extension its input is saved with.
+# One executable per loader line of targets.txt: its name and the extension its input is saved with.
 file(STRINGS ${CMAKE_CURRENT_SOURCE_DIR}/targets.txt FUZZ_TARGET_LINES REGEX "^[a-z]")
 foreach(line IN LISTS FUZZ_TARGET_LINES)
   string(REGEX REPLACE "[ \t]+" ";" fields "${line}")
   list(GET fields 0 name)
   list(GET fields 1 extension)
+  if(name STREQUAL "generate")
+    continue()  # the whole-pipeline target, below
+  endif()
   add_executable(fuzz_${name} ${CMAKE_CURRENT_SOURCE_DIR}/fuzz_main.cpp)
   target_compile_definitions(fuzz_${name} PRIVATE BESTPICK_FUZZ_TARGET="${name}" BESTPICK_FUZZ_EXTENSION="${extension}")
   target_compile_options(fuzz_${name} PRIVATE ${SANITIZERS})
   target_link_options(fuzz_${name} PRIVATE -fsanitize=fuzzer,address,undefined)
   target_link_libraries(fuzz_${name} PRIVATE bestpick_fuzz_harness)
 endforeach()
+
+# The whole-pipeline target (fuzz_generate.cpp): generate on a mesh file's bytes. It links a release build of the
+# whole library, BESTPICK_LIBRARY (scripts/test-fuzz.sh passes build/release/src/libbestpick.so, which
+# scripts/test.sh builds), instead of compiling the CGAL-heavy modules once more; the harness alone is sanitized.
+set(BESTPICK_LIBRARY "" CACHE FILEPATH "libbestpick.so of a release build, for the whole-pipeline target")
+if(BESTPICK_LIBRARY)
+  add_executable(fuzz_generate ${CMAKE_CURRENT_SOURCE_DIR}/fuzz_generate.cpp ${CMAKE_CURRENT_SOURCE_DIR}/fuzz_contract.cpp)
+  target_include_directories(fuzz_generate PRIVATE ${BESTPICK_ROOT}/include)
+  target_compile_options(fuzz_generate PRIVATE ${SANITIZERS} -fsanitize=fuzzer-no-link)
+  target_link_options(fuzz_generate PRIVATE -fsanitize=fuzzer,address,undefined)
+  target_link_libraries(fuzz_generate PRIVATE ${BESTPICK_LIBRARY} Eigen3::Eigen)
+endif()

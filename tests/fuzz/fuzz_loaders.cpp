@@ -1,21 +1,10 @@
 #include "fuzz_loaders.hpp"
 
-#include <cxxabi.h>
-#include <unistd.h>
-
-#include <cstdio>
-#include <cstdlib>
-#include <exception>
-#include <filesystem>
-#include <fstream>
 #include <functional>
 #include <map>
-#include <typeinfo>
 
 #include <opencv2/core/utils/logger.hpp>
 
-#include "bestpick/core/error.hpp"
-#include "bestpick/core/log.hpp"
 #include "bestpick/io/bop_camera.hpp"
 #include "bestpick/io/bop_poses.hpp"
 #include "bestpick/io/grasp_set_json.hpp"
@@ -26,17 +15,10 @@
 #include "bestpick/io/wireframe_json.hpp"
 #include "bestpick/mesh/mesh_io.hpp"
 #include "bestpick/perception/image.hpp"
+#include "fuzz_contract.hpp"
 
 namespace bestpick::fuzz {
 namespace {
-
-namespace fs = std::filesystem;
-
-[[noreturn]] void Violation(const std::string& target, const std::string& what) {
-  std::fprintf(stderr, "\n==bestpick-fuzz== %s: contract violated: %s\n", target.c_str(), what.c_str());
-  std::fflush(stderr);
-  std::abort();
-}
 
 // A returned mesh must be usable: finite vertices, every corner an index of one.
 void CheckMesh(const std::string& target, const mesh::TriangleMesh& m) {
@@ -78,72 +60,17 @@ const std::map<std::string, Loader>& Loaders() {
   return *loaders;
 }
 
-// This process's scratch folder: $BESTPICK_FUZZ_SCRATCH (or /dev/shm, else the temp folder) / bestpick-fuzz-<pid>.
-// In memory, since every input is written once; per process, since two targets run at a time.
-const fs::path& ScratchFolder() {
-  static const fs::path folder = [] {
-    const char* base = std::getenv("BESTPICK_FUZZ_SCRATCH");
-    fs::path root = base != nullptr ? fs::path(base) : fs::path("/dev/shm");
-    std::error_code ec;
-    if (!fs::is_directory(root, ec)) root = fs::temp_directory_path();
-    fs::path dir = root / ("bestpick-fuzz-" + std::to_string(::getpid()));
-    fs::create_directories(dir);
-    return dir;
-  }();
-  return folder;
-}
-
-void RemoveScratchFolder() {
-  std::error_code ec;
-  fs::remove_all(ScratchFolder(), ec);
-}
-
-// BESTPICK_FUZZ_VERBOSE=1 prints each input's outcome (to check that the seeds load, or to read a refusal).
-bool Verbose() {
-  static const bool verbose = std::getenv("BESTPICK_FUZZ_VERBOSE") != nullptr;
-  return verbose;
-}
-
-std::string Demangled(const char* name) {
-  int status = 0;
-  char* text = abi::__cxa_demangle(name, nullptr, nullptr, &status);
-  std::string out = status == 0 && text != nullptr ? text : name;
-  std::free(text);
-  return out;
-}
-
 }  // namespace
 
 void Initialize(const std::string& target) {
   if (Loaders().count(target) == 0) Violation(target, "no such target (see tests/fuzz/targets.txt)");
-  // Thousands of inputs a second: warnings about them would drown the fuzzer's own output.
-  SetLogHandler([](LogLevel, const std::string&) {});
+  InitializeContract();
   cv::utils::logging::setLogLevel(cv::utils::logging::LOG_LEVEL_SILENT);
-  ScratchFolder();
-  std::atexit(RemoveScratchFolder);
 }
 
 void CheckLoader(const std::string& target, const std::string& extension, const std::uint8_t* data, std::size_t size) {
-  const std::string path = (ScratchFolder() / ("input" + extension)).string();
-  {
-    std::ofstream out(path, std::ios::binary | std::ios::trunc);
-    out.write(reinterpret_cast<const char*>(data), static_cast<std::streamsize>(size));
-    if (!out) Violation(target, "cannot write the scratch file " + path);
-  }
-  try {
-    Loaders().at(target)(target, path);
-    if (Verbose()) std::fprintf(stderr, "==bestpick-fuzz== %s: accepted\n", target.c_str());
-  } catch (const InputError& e) {
-    const std::string message = e.what();
-    if (Verbose()) std::fprintf(stderr, "==bestpick-fuzz== %s: refused: %s\n", target.c_str(), e.what());
-    if (message.empty()) Violation(target, "an InputError without a message");
-    if (message.find('\n') != std::string::npos)
-      Violation(target, "an InputError message of more than one line:\n" + message);
-  } catch (const std::exception& e) {
-    Violation(target, "a " + Demangled(typeid(e).name()) + " escaped, not an InputError: " + e.what());
-  } catch (...) {
-    Violation(target, "an exception that is not a std::exception escaped");
-  }
+  const std::string path = SaveScratchInput(target, extension, data, size);
+  CheckContract(target, [&] { Loaders().at(target)(target, path); });
 }
 
 }  // namespace bestpick::fuzz

@@ -108,8 +108,13 @@ def walk(target, extension):
     return loads, refusals, problems
 
 
+# The whole-pipeline target runs generate, not a loader; its seeds are made at run time, and its two regressions
+# run through the command line in test_damaged_meshes.py.
+PIPELINE_TARGETS = {"generate"}
+
+
 def test_every_target_has_a_python_loader():
-    assert set(_targets()) == set(LOADERS)
+    assert set(_targets()) - PIPELINE_TARGETS == set(LOADERS)
 
 
 @pytest.mark.parametrize("target", sorted(LOADERS))
