@@ -11,17 +11,6 @@ namespace bestpick::mesh {
 
 namespace {
 
-// The vertices the faces reference, once each (an unreferenced vertex takes no part in any step).
-std::vector<Eigen::Vector3d> ReferencedVertices(const TriangleMesh& mesh) {
-  std::vector<char> used(mesh.num_vertices(), 0);
-  for (int f = 0; f < mesh.num_faces(); ++f)
-    for (int c = 0; c < 3; ++c) used[mesh.faces()(f, c)] = 1;
-  std::vector<Eigen::Vector3d> points;
-  for (int v = 0; v < mesh.num_vertices(); ++v)
-    if (used[v]) points.push_back(mesh.vertices().row(v).transpose());
-  return points;
-}
-
 // The box from the 1st to the 99th percentile of the points on each axis.
 Eigen::AlignedBox3d Bulk(const std::vector<Eigen::Vector3d>& points) {
   const std::size_t n = points.size(), k = n / 100;
@@ -41,7 +30,7 @@ Eigen::AlignedBox3d Bulk(const std::vector<Eigen::Vector3d>& points) {
 
 std::string ImplausiblePartReason(const TriangleMesh& mesh) {
   if (mesh.empty()) return "the part mesh has no triangles";
-  const std::vector<Eigen::Vector3d> points = ReferencedVertices(mesh);
+  const std::vector<Eigen::Vector3d> points = mesh.referenced_vertices();
   const int n = static_cast<int>(points.size());
   if (n >= kMinVerticesForBulk) {
     const Eigen::AlignedBox3d bulk = Bulk(points);

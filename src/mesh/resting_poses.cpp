@@ -249,13 +249,7 @@ std::vector<RestingPose> ComputeRestingPoses(const TriangleMesh& mesh, const Eig
   if (!center_of_mass.allFinite())
     throw InputError(std::string(kWhat) + ": the centre of mass must be finite, got " + Format(center_of_mass));
 
-  // The vertices the triangles use, in index order.
-  std::vector<char> used(mesh.num_vertices(), 0);
-  for (int f = 0; f < mesh.num_faces(); ++f)
-    for (int c = 0; c < 3; ++c) used[mesh.faces()(f, c)] = 1;
-  std::vector<Eigen::Vector3d> points;
-  for (int v = 0; v < mesh.num_vertices(); ++v)
-    if (used[v]) points.push_back(mesh.vertices().row(v).transpose());
+  const std::vector<Eigen::Vector3d> points = mesh.referenced_vertices();
   const double size = mesh.bounds().diagonal().norm();
   const double tolerance = 1e-6 * size;  // planes and collinear corners
   const double strict = 1e-9 * size;     // "strictly inside": beyond rounding

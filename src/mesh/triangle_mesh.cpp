@@ -42,6 +42,16 @@ Eigen::AlignedBox3d TriangleMesh::bounds() const {
   return box;
 }
 
+std::vector<Eigen::Vector3d> TriangleMesh::referenced_vertices() const {
+  std::vector<char> used(num_vertices(), 0);
+  for (int f = 0; f < num_faces(); ++f)
+    for (int c = 0; c < 3; ++c) used[faces_(f, c)] = 1;
+  std::vector<Eigen::Vector3d> points;
+  for (int v = 0; v < num_vertices(); ++v)
+    if (used[v]) points.push_back(vertices_.row(v).transpose());
+  return points;
+}
+
 double TriangleMesh::surface_area() const {
   double area = 0;
   for (int f = 0; f < num_faces(); ++f) area += face_area(f);

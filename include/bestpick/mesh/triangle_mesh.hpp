@@ -3,6 +3,7 @@
 /// An indexed triangle mesh: float64 vertices and int32 faces, row-major so that numpy views them without a copy.
 
 #include <cstdint>
+#include <vector>
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
@@ -36,6 +37,8 @@ class TriangleMesh {
 
   /// Axis-aligned bounds of the vertices referenced by faces (empty box for an empty mesh).
   Eigen::AlignedBox3d bounds() const;
+  /// The vertices referenced by faces, each once, in index order (an unreferenced vertex takes part in nothing).
+  std::vector<Eigen::Vector3d> referenced_vertices() const;
   double surface_area() const;
 
   /// The mesh with every vertex mapped by `pose`.
