@@ -33,3 +33,13 @@ if(BUILD_SHARED_LIBS AND NOT BESTPICK_SANITIZE)
               -P ${CMAKE_CURRENT_SOURCE_DIR}/packaging/run_test.cmake)
   endif()
 endif()
+
+# The memory benchmark's child processes (bestpick-bench re-run with --child) work and the 50,000-triangle rows meet
+# the goal. Under the sanitizers the memory figures mean nothing: not there.
+if(BESTPICK_BUILD_BENCH AND NOT BESTPICK_SANITIZE)
+  add_test(NAME bench.generate_memory_quick
+    COMMAND bestpick-bench --filter generate-memory --quick WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+  set_tests_properties(bench.generate_memory_quick PROPERTIES
+    PASS_REGULAR_EXPRESSION "crossing shells .* united.*worst peak: [0-9.]+ GB, goal 4 GB: met"
+    FAIL_REGULAR_EXPRESSION "MISSED|error")
+endif()

@@ -4,6 +4,7 @@
 
 #include <functional>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace bestpick::bench {
@@ -25,6 +26,14 @@ std::vector<Benchmark>& Registry();
 
 struct Registration {
   Registration(const std::string& name, BenchFunction run) { Registry().push_back({name, std::move(run)}); }
+};
+
+/// A benchmark's child process: `bestpick-bench --child NAME ARGS...` runs the function registered under NAME with
+/// ARGS and exits with what it returns (for measurements that need a process of their own, e.g. peak memory).
+using ChildFunction = std::function<int(const std::vector<std::string>& args)>;
+std::vector<std::pair<std::string, ChildFunction>>& ChildRegistry();
+struct ChildRegistration {
+  ChildRegistration(const std::string& name, ChildFunction run) { ChildRegistry().emplace_back(name, std::move(run)); }
 };
 
 /// Median wall time [s] of `repeats` runs of `run`.

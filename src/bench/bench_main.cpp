@@ -15,6 +15,11 @@ std::vector<Benchmark>& Registry() {
   return registry;
 }
 
+std::vector<std::pair<std::string, ChildFunction>>& ChildRegistry() {
+  static std::vector<std::pair<std::string, ChildFunction>> registry;
+  return registry;
+}
+
 double MedianSeconds(const std::function<void()>& run, int repeats) {
   return AlternatingMedianSeconds({run}, repeats)[0];
 }
@@ -58,6 +63,18 @@ int main(int argc, char** argv) {
   using namespace bestpick::bench;
   BenchOptions options;
   std::string filter;
+  if (argc >= 3 && std::string(argv[1]) == "--child") {
+    for (const auto& [name, run] : ChildRegistry())
+      if (name == argv[2]) {
+        try {
+          return run(std::vector<std::string>(argv + 3, argv + argc));
+        } catch (const std::exception& e) {
+          std::fprintf(stderr, "bestpick-bench: child %s failed: %s\n", argv[2], e.what());
+          return 1;
+        }
+      }
+    return 2;
+  }
   for (int i = 1; i < argc; ++i) {
     const std::string arg = argv[i];
     if (arg == "--data" && i + 1 < argc) {

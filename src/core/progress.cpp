@@ -30,11 +30,15 @@ ProgressReporter::ProgressReporter(std::string stage, std::int64_t total)
     : stage_(std::move(stage)),
       total_(total < 0 ? 0 : total),
       owner_(std::this_thread::get_id()),
-      last_report_(std::chrono::steady_clock::now()) {
+      last_report_(std::chrono::steady_clock::now()),
+      uncaught_at_start_(std::uncaught_exceptions()) {
   Report(0);
 }
 
-ProgressReporter::~ProgressReporter() { Finish(); }
+ProgressReporter::~ProgressReporter() {
+  if (std::uncaught_exceptions() > uncaught_at_start_) return;  // cut short: the step is not done
+  Finish();
+}
 
 void ProgressReporter::Advance(std::int64_t amount) {
   const std::int64_t now_done = done_.fetch_add(amount, std::memory_order_relaxed) + amount;

@@ -17,7 +17,9 @@
 #include <CGAL/exceptions.h>
 
 #include "bestpick/core/error.hpp"
+#include "bestpick/core/progress.hpp"
 #include "bestpick/mesh/topology.hpp"
+#include "hole_fill_budget_internal.hpp"
 
 namespace bestpick::mesh {
 
@@ -127,7 +129,10 @@ TriangleMesh RepairMesh(const TriangleMesh& input, const RepairOptions& options,
     if (options.max_hole_edges > 0 && !CGAL::is_closed(sm)) {
       std::vector<SurfaceMesh::Halfedge_index> cycles;
       PMP::extract_boundary_cycles(sm, std::back_inserter(cycles));
+      internal::CubicHoleBudget budget;
+      ProgressReporter progress("filling holes", static_cast<std::int64_t>(cycles.size()));
       for (const auto h : cycles) {
+        progress.Advance();
         int length = 0;
         for (auto it = h;;) {
           ++length;
@@ -136,7 +141,8 @@ TriangleMesh RepairMesh(const TriangleMesh& input, const RepairOptions& options,
         }
         if (length > options.max_hole_edges) continue;
         std::vector<SurfaceMesh::Face_index> added;
-        PMP::triangulate_hole(sm, h, std::back_inserter(added));
+        PMP::triangulate_hole(sm, h, std::back_inserter(added),
+                              CGAL::parameters::do_not_use_cubic_algorithm(!budget.Allow(length)));
         if (!added.empty()) {
           ++report.filled_holes;
           report.added_faces += static_cast<int>(added.size());

@@ -43,6 +43,46 @@ std::vector<int> ShellLabels(const TriangleMesh& mesh, int* count) {
   return labels;
 }
 
+std::vector<TriangleMesh> SplitByLabel(const TriangleMesh& mesh, const std::vector<int>& labels, int count) {
+  BESTPICK_DEMAND(static_cast<int>(labels.size()) == mesh.num_faces(), "one label per face");
+  // The faces grouped by label, in order (a counting sort), then each group renumbered as SelectFaces() does, with
+  // one index array whose entries a group used are reset after it.
+  std::vector<int> first(count + 1, 0);
+  for (const int label : labels) {
+    BESTPICK_DEMAND(label >= 0 && label < count, "labels in [0, count)");
+    ++first[label + 1];
+  }
+  for (int s = 0; s < count; ++s) first[s + 1] += first[s];
+  std::vector<int> grouped(labels.size());
+  std::vector<int> next(first.begin(), first.end() - 1);
+  for (int f = 0; f < mesh.num_faces(); ++f) grouped[next[labels[f]]++] = f;
+
+  std::vector<std::int32_t> index(mesh.num_vertices(), -1);
+  std::vector<TriangleMesh> parts;
+  parts.reserve(count);
+  std::vector<std::int32_t> order;
+  for (int s = 0; s < count; ++s) {
+    Faces faces(first[s + 1] - first[s], 3);
+    order.clear();
+    for (int k = first[s]; k < first[s + 1]; ++k)
+      for (int c = 0; c < 3; ++c) {
+        const std::int32_t v = mesh.faces()(grouped[k], c);
+        if (index[v] < 0) {
+          index[v] = static_cast<std::int32_t>(order.size());
+          order.push_back(v);
+        }
+        faces(k - first[s], c) = index[v];
+      }
+    Vertices vertices(static_cast<Eigen::Index>(order.size()), 3);
+    for (size_t i = 0; i < order.size(); ++i) {
+      vertices.row(static_cast<Eigen::Index>(i)) = mesh.vertices().row(order[i]);
+      index[order[i]] = -1;
+    }
+    parts.emplace_back(std::move(vertices), std::move(faces));
+  }
+  return parts;
+}
+
 TriangleMesh SelectFaces(const TriangleMesh& mesh, const std::vector<int>& labels, int label) {
   BESTPICK_DEMAND(static_cast<int>(labels.size()) == mesh.num_faces(), "one label per face");
   std::vector<std::int32_t> index(mesh.num_vertices(), -1);
@@ -141,10 +181,7 @@ bool Inside(const ShellModel& inner, const ShellModel& outer) {
 std::vector<TriangleMesh> SplitShells(const TriangleMesh& mesh) {
   int count = 0;
   const std::vector<int> labels = internal::ShellLabels(mesh, &count);
-  std::vector<TriangleMesh> shells;
-  shells.reserve(count);
-  for (int s = 0; s < count; ++s) shells.push_back(internal::SelectFaces(mesh, labels, s));
-  return shells;
+  return internal::SplitByLabel(mesh, labels, count);
 }
 
 std::vector<TriangleMesh> GroupTouchingShells(const TriangleMesh& mesh, double tolerance) {

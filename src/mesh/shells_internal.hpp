@@ -14,6 +14,10 @@ std::vector<int> ShellLabels(const TriangleMesh& mesh, int* count);
 /// The faces f with labels[f] == label, in order, their vertices renumbered in order of first use.
 TriangleMesh SelectFaces(const TriangleMesh& mesh, const std::vector<int>& labels, int label);
 
+/// SelectFaces() of every label 0 … count − 1, in one pass over the mesh (looping SelectFaces over the labels costs
+/// count times the mesh: minutes for a mesh of many small shells).
+std::vector<TriangleMesh> SplitByLabel(const TriangleMesh& mesh, const std::vector<int>& labels, int count);
+
 /// The meshes side by side in one mesh (vertices and faces in the given order).
 TriangleMesh Concatenate(const std::vector<TriangleMesh>& parts);
 

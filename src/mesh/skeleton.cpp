@@ -169,10 +169,11 @@ MedialGraph CurveSkeletonGraph(const TriangleMesh& mesh, int max_iterations, int
   // pool their skeletons.
   int num_components = 0;
   const std::vector<int> labels = ShellLabels(mesh, &num_components);
+  const std::vector<TriangleMesh> components =
+      num_components == 1 ? std::vector<TriangleMesh>{mesh} : SplitByLabel(mesh, labels, num_components);
   MedialGraph graph;
   try {
-    for (int c = 0; c < num_components; ++c) {
-      const TriangleMesh component = num_components == 1 ? mesh : SelectFaces(mesh, labels, c);
+    for (const TriangleMesh& component : components) {
       const bool inward = AnalyzeTopology(component).signed_volume < 0;
       graph.Append(RunFlow(component, inward, center, scale, max_iterations, remesh_triangles));
     }

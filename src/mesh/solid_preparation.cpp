@@ -30,11 +30,13 @@
 
 #include "bestpick/core/error.hpp"
 #include "bestpick/core/log.hpp"
+#include "bestpick/core/progress.hpp"
 #include "bestpick/core/units.hpp"
 #include "bestpick/mesh/plausibility.hpp"
 #include "bestpick/mesh/repair.hpp"
 #include "bestpick/mesh/topology.hpp"
 #include "bestpick/mesh/triangle_bvh.hpp"
+#include "hole_fill_budget_internal.hpp"
 #include "shells_internal.hpp"
 
 namespace bestpick::mesh {
@@ -52,14 +54,23 @@ namespace {
 // alpha² output triangles, at 0.04 ms each on a box, 0.1 on the hex nut, 0.4 on the CAD con-rod and 3–5 on a
 // 20,000-triangle con-rod (the cost grows with the input triangles an alpha-ball meets); the budget keeps a typical
 // part at a few seconds.
-constexpr double kDefaultAlpha = 1e-3;          // [m] well below the contact tolerance ε = 3 mm
-constexpr double kAlphaPerDiagonal = 1.0 / 40;  // small parts: alpha relative to the bounding-box diagonal
-constexpr double kTrianglesPerArea = 2.0;       // wrap triangles ≈ kTrianglesPerArea · area / alpha²
-constexpr double kTriangleBudget = 20000;       // automatic alpha
-constexpr double kTriangleLimit = 2e6;          // explicit alpha: refuse beyond this (memory, minutes)
-constexpr double kOffsetPerAlpha = 1.0 / 30;    // CGAL's own default
-constexpr double kHoleAlphaMargin = 1.2;        // alpha over a hole's half-width so that the ball cannot pass
-constexpr std::size_t kMaxPairs = 100000;       // self-intersecting pairs PrepareSolid lists before it stops
+constexpr double kDefaultAlpha = 1e-3;               // [m] well below the contact tolerance ε = 3 mm
+constexpr double kAlphaPerDiagonal = 1.0 / 40;       // small parts: alpha relative to the bounding-box diagonal
+constexpr double kTrianglesPerArea = 2.0;            // wrap triangles ≈ kTrianglesPerArea · area / alpha²
+constexpr double kTriangleBudget = 20000;            // automatic alpha
+constexpr double kTriangleLimit = 2e6;               // explicit alpha: refuse beyond this (memory, minutes)
+constexpr double kOffsetPerAlpha = 1.0 / 30;         // CGAL's own default
+constexpr double kHoleAlphaMargin = 1.2;             // alpha over a hole's half-width so that the ball cannot pass
+constexpr std::size_t kMaxPairs = 100000;            // self-intersecting pairs PrepareSolid lists before it stops
+constexpr std::size_t kMaxNestingTests = 1000000;    // shell-in-shell containment tests (rays) before wrapping instead
+constexpr std::size_t kMaxNestingSweep = 200000000;  // box comparisons to find them (about a second)
+// The wrap is stopped when its Steiner points exceed kSteinerPointMargin times the triangles its area predicts
+// (4 · area / alpha², 2.5 times the points of the con-rods) plus kSteinerPointSlack. Most meshes wrap smaller than
+// their area predicts (inner layers and folds add area, not wrap); an open sheet wrapped on both sides reaches twice
+// the prediction.
+constexpr double kSteinerPointMargin = 2.0;
+constexpr double kWrapPointsPerArea = 1.6;  // wrap vertices ≈ kWrapPointsPerArea · area / alpha² (progress)
+constexpr std::int64_t kSteinerPointSlack = 10000;
 
 std::string Plural(long n, const std::string& one, const std::string& many) {
   return std::to_string(n) + " " + (n == 1 ? one : many);
@@ -298,14 +309,18 @@ bool CloseHoles(const TriangleMesh& mesh, TriangleMesh& closed, std::vector<int>
   std::vector<SurfaceMesh::Halfedge_index> cycles;
   PMP::extract_boundary_cycles(sm, std::back_inserter(cycles));
   std::vector<SurfaceMesh::Face_index> added;
+  internal::CubicHoleBudget budget;
+  ProgressReporter progress("closing holes", static_cast<std::int64_t>(cycles.size()));
   for (const auto h : cycles) {
+    progress.Advance();
     int length = 0;
     for (const auto he : CGAL::halfedges_around_face(h, sm)) {
       (void)he;
       ++length;
     }
     const size_t before = added.size();
-    PMP::triangulate_hole(sm, h, std::back_inserter(added));
+    PMP::triangulate_hole(sm, h, std::back_inserter(added),
+                          CGAL::parameters::do_not_use_cubic_algorithm(!budget.Allow(length)));
     if (added.size() == before) return false;
     hole_edges.push_back(length);
   }
@@ -362,7 +377,10 @@ std::vector<FacePair> SelfIntersectingPairs(const TriangleMesh& mesh, std::size_
 struct ShellPlan {
   std::vector<bool> flip, drop;
   int flipped = 0, dropped = 0;
-  bool nothing() const { return flipped == 0 && dropped == 0; }
+  /// The nesting was not worked out, as it would cost more than kMaxNestingTests containment tests or
+  /// kMaxNestingSweep box comparisons: the plan is empty and the mesh must be wrapped (which sees the outside only).
+  bool too_costly = false;
+  bool nothing() const { return flipped == 0 && dropped == 0 && !too_costly; }
 };
 
 ShellPlan PlanShells(const TriangleMesh& mesh, const std::vector<int>& labels, int count) {
@@ -383,17 +401,46 @@ ShellPlan PlanShells(const TriangleMesh& mesh, const std::vector<int>& labels, i
     if (some_vertex[s] < 0) some_vertex[s] = mesh.faces()(f, 0);
   }
 
+  // The pairs (t, s) where t's box contains s's: only there can s lie inside t. Found in a sweep along the axis on
+  // which the shells spread most, over their boxes sorted by lower end, and counted first: each costs a containment
+  // test (a ray through t's tree), and a mesh of many shells nested in one another has count² of them. The sweep
+  // itself is bounded too (shells lined up across the axis all overlap on it).
+  int axis = 0;
+  {
+    Eigen::Vector3d mean_extent = Eigen::Vector3d::Zero();
+    for (const auto& b : box) mean_extent += b.sizes() / count;
+    const Eigen::Vector3d spread = mesh.bounds().sizes().cwiseQuotient(mean_extent.cwiseMax(1e-300));
+    spread.maxCoeff(&axis);
+  }
+  std::vector<int> by_low(count);
+  std::iota(by_low.begin(), by_low.end(), 0);
+  std::stable_sort(by_low.begin(), by_low.end(), [&](int a, int b) { return box[a].min()[axis] < box[b].min()[axis]; });
+  std::vector<std::pair<int, int>> nested;  // (t, s): box[t] contains box[s]
+  std::size_t compared = 0;
+  for (const int t : by_low) {
+    const auto from = std::lower_bound(by_low.begin(), by_low.end(), box[t].min()[axis],
+                                       [&](int s, double low) { return box[s].min()[axis] < low; });
+    for (auto it = from; it != by_low.end() && box[*it].min()[axis] <= box[t].max()[axis]; ++it) {
+      if (*it != t && box[t].contains(box[*it])) nested.emplace_back(t, *it);
+      if (nested.size() > kMaxNestingTests || ++compared > kMaxNestingSweep) {
+        plan.too_costly = true;
+        return plan;
+      }
+    }
+  }
+  std::sort(nested.begin(), nested.end());
+
   // containers[s]: the shells s lies inside. Surfaces do not meet, so one vertex decides, and the containers of a
   // shell are nested in one another: the one with the most containers is its immediate parent.
   std::vector<std::vector<int>> containers(count);
-  if (count > 1) {
-    std::vector<std::unique_ptr<TriangleBvh>> bvh(count);
-    for (int t = 0; t < count; ++t)
-      for (int s = 0; s < count; ++s) {
-        if (s == t || !box[t].contains(box[s])) continue;
-        if (!bvh[t]) bvh[t] = std::make_unique<TriangleBvh>(internal::SelectFaces(mesh, labels, t));
-        if (bvh[t]->Contains(mesh.vertices().row(some_vertex[s]).transpose())) containers[s].push_back(t);
-      }
+  if (!nested.empty()) {
+    const std::vector<TriangleMesh> shells = internal::SplitByLabel(mesh, labels, count);
+    std::unique_ptr<TriangleBvh> bvh;
+    for (std::size_t k = 0; k < nested.size(); ++k) {
+      const auto [t, s] = nested[k];
+      if (k == 0 || nested[k - 1].first != t) bvh = std::make_unique<TriangleBvh>(shells[t]);
+      if (bvh->Contains(mesh.vertices().row(some_vertex[s]).transpose())) containers[s].push_back(t);
+    }
   }
   std::vector<int> order(count);
   std::iota(order.begin(), order.end(), 0);
@@ -439,6 +486,29 @@ void DescribePlan(const ShellPlan& plan, int count, std::vector<std::string>& ac
 
 // ---- union -------------------------------------------------------------------------------------------------------
 
+// Reports a union's progress: CGAL's corefinement filters the candidate face pairs (the first half here), then
+// splits the faces that intersect (the second half). Derived from CGAL's default visitor, which has every hook.
+class UnionVisitor : public PMP::Corefinement::Default_visitor<SurfaceMesh> {
+ public:
+  explicit UnionVisitor(std::shared_ptr<ProgressReporter> progress) : progress_(std::move(progress)) {}
+
+  void progress_filtering_intersections(double fraction) const { Reach(static_cast<std::int64_t>(500 * fraction)); }
+  void start_triangulating_faces(std::size_t faces) const {
+    *faces_ = std::max<std::size_t>(faces, 1);
+    *done_ = 0;
+    Reach(500);
+  }
+  void triangulating_faces_step() const { Reach(500 + static_cast<std::int64_t>(500 * ++*done_ / *faces_)); }
+
+ private:
+  void Reach(std::int64_t at) const {
+    if (at > progress_->done() && at <= progress_->total()) progress_->Advance(at - progress_->done());
+  }
+  std::shared_ptr<ProgressReporter> progress_;  // shared: CGAL copies the visitor
+  std::shared_ptr<std::size_t> faces_ = std::make_shared<std::size_t>(1);
+  std::shared_ptr<std::size_t> done_ = std::make_shared<std::size_t>(0);
+};
+
 // The boolean union of closed, individually intersection-free shells, each taken outward. False when CGAL cannot
 // make it (a union that would not be manifold, e.g. shells that touch along an edge only).
 bool Unite(const std::vector<TriangleMesh>& shells, TriangleMesh& united) {
@@ -450,7 +520,9 @@ bool Unite(const std::vector<TriangleMesh>& shells, TriangleMesh& united) {
     SurfaceMesh result = outward(shells[0]);
     for (size_t i = 1; i < shells.size(); ++i) {
       SurfaceMesh next = outward(shells[i]), out;
-      if (!PMP::corefine_and_compute_union(result, next, out)) return false;
+      const auto progress = std::make_shared<ProgressReporter>("uniting shells", 1000);
+      if (!PMP::corefine_and_compute_union(result, next, out, CGAL::parameters::visitor(UnionVisitor(progress))))
+        return false;
       result = std::move(out);
     }
     united = Canonical(ToTriangleMesh(result));
@@ -460,6 +532,38 @@ bool Unite(const std::vector<TriangleMesh>& shells, TriangleMesh& united) {
     return false;
   }
 }
+
+// ---- progress and bounds of the wrap ------------------------------------------------------------------------------
+
+struct WrapTooLarge {};
+
+// Reports the wrap's progress (Steiner points inserted against those its surface area predicts) and stops it when
+// it grows far past that prediction, which bounds its memory. Derived from CGAL's default visitor
+// so that hooks this code does not use keep their empty defaults.
+class WrapVisitor : public CGAL::Alpha_wraps_3::internal::Wrapping_default_visitor {
+ public:
+  WrapVisitor(std::int64_t expected_points, std::int64_t max_points)
+      : progress_(std::make_shared<ProgressReporter>("wrapping the part mesh", expected_points)),
+        max_points_(max_points) {}
+
+  template <typename Wrapper, typename Gate>
+  void before_facet_treatment(const Wrapper&, const Gate&) {
+    progress_->Advance(0);  // a gate is treated many times per point: keeps the report going
+  }
+  template <typename Wrapper, typename VertexHandle>
+  void after_Steiner_point_insertion(const Wrapper&, VertexHandle) {
+    if (++points_ > max_points_) throw WrapTooLarge();
+    if (points_ < progress_->total()) progress_->Advance();
+  }
+
+  std::int64_t max_points() const { return max_points_; }
+  std::int64_t expected_points() const { return progress_->total(); }
+
+ private:
+  std::shared_ptr<ProgressReporter> progress_;  // shared: CGAL may copy the visitor
+  std::int64_t max_points_;
+  std::int64_t points_ = 0;
+};
 
 // ---- surface orientation against a wrap -------------------------------------------------------------------------
 
@@ -526,6 +630,8 @@ void CheckOptions(const SolidPreparationOptions& o) {
                      "wrap_offset must be finite and >= 0 [m] (0: automatic), got " + std::to_string(o.wrap_offset));
   BESTPICK_CHECK_ARG(o.max_hole_edges >= 0, "max_hole_edges must be >= 0, got " + std::to_string(o.max_hole_edges));
 }
+
+std::string TooManyShells(int count) { return Plural(count, "shell") + ", too many nested in one another to sort out"; }
 
 std::string PairCount(std::size_t pairs) {
   return pairs >= kMaxPairs ? "at least " + std::to_string(kMaxPairs) + " self-intersecting face pairs"
@@ -611,8 +717,20 @@ TriangleMesh AlphaWrap(const TriangleMesh& mesh, double alpha, double offset) {
       polygons.push_back({static_cast<std::size_t>(mesh.faces()(f, 0)), static_cast<std::size_t>(mesh.faces()(f, 1)),
                           static_cast<std::size_t>(mesh.faces()(f, 2))});
   SurfaceMesh wrap;
+  // Almost every wrap vertex is a Steiner point: about 1.6 · area / alpha² of them on the con-rods (16,666 on the
+  // 1 mm con-rod of 200,000 triangles, dented, at 1.4 mm), the progress report's total.
+  WrapVisitor visitor(static_cast<std::int64_t>(kWrapPointsPerArea * area / (alpha * alpha)) + 1,
+                      static_cast<std::int64_t>(kSteinerPointMargin * triangles) + kSteinerPointSlack);
   try {
-    CGAL::alpha_wrap_3(Points(mesh), polygons, alpha, offset, wrap);
+    // CGAL 5.5 hands the wrapper the output's named parameters: the visitor goes there.
+    CGAL::alpha_wrap_3(Points(mesh), polygons, alpha, offset, wrap, CGAL::parameters::default_values(),
+                       CGAL::parameters::visitor(visitor));
+  } catch (const WrapTooLarge&) {
+    throw InputError("the alpha wrap at " + FormatLength(alpha) + " grew past " + std::to_string(visitor.max_points()) +
+                     " points, where the mesh's surface area predicts about " +
+                     std::to_string(visitor.expected_points()) +
+                     ", and was stopped to bound its memory; repair the mesh in a mesh editor or give a larger wrap "
+                     "alpha");
   } catch (const CGAL::Failure_exception& e) {
     Log(LogLevel::kDebug, std::string("alpha wrap failed: ") + e.what());
     throw InputError("the alpha wrap at " + FormatLength(alpha) +
@@ -654,8 +772,10 @@ SolidDiagnosis DiagnoseSolid(const TriangleMesh& input, const SolidPreparationOp
   std::vector<bool> sound(count);
   bool all_sound = true;
   std::vector<double> volume(count);
+  const std::vector<TriangleMesh> shells =
+      count == 1 ? std::vector<TriangleMesh>{mesh} : internal::SplitByLabel(mesh, labels, count);
   for (int s = 0; s < count; ++s) {
-    const TopologyReport ts = AnalyzeTopology(count == 1 ? mesh : internal::SelectFaces(mesh, labels, s));
+    const TopologyReport ts = AnalyzeTopology(shells[s]);
     sound[s] = ts.is_closed() && ts.is_oriented() && ts.degenerate_faces == 0 && ts.duplicate_faces == 0;
     volume[s] = ts.signed_volume;
     all_sound = all_sound && sound[s];
@@ -664,6 +784,7 @@ SolidDiagnosis DiagnoseSolid(const TriangleMesh& input, const SolidPreparationOp
   if (all_sound && pairs.empty()) {
     plan = PlanShells(mesh, labels, count);
     for (int s = 0; s < count; ++s) d.inward = d.inward || (plan.flip[s] && volume[s] < 0);
+    if (plan.too_costly) d.planned.push_back("wrap it (" + TooManyShells(count) + ")");
   } else {
     for (int s = 0; s < count; ++s) d.inward = d.inward || (sound[s] && volume[s] < 0);
   }
@@ -706,6 +827,9 @@ PreparedSolid PrepareSolid(const TriangleMesh& input, const SolidPreparationOpti
         "surface mesh, not points or lines)");
   CheckPartPlausible(input);  // on the mesh as read: a damaged coordinate would make the repair's work unbounded
   PreparedSolid result;
+  // Steps without a report of their own (checks, the soup repair, the self-intersection test) advance this one:
+  // on a mesh of a million triangles each takes a second or more.
+  ProgressReporter progress("preparing the part mesh", 4);
   try {
     // 1. As given: solid, intersection-free, and (several shells) consistently nested.
     const TopologyReport given = AnalyzeTopology(input);
@@ -719,6 +843,7 @@ PreparedSolid PrepareSolid(const TriangleMesh& input, const SolidPreparationOpti
       }
     }
 
+    progress.Advance();
     // 2. Exact repair of the surface.
     RepairReport report;
     RepairOptions repair_options;
@@ -736,6 +861,7 @@ PreparedSolid PrepareSolid(const TriangleMesh& input, const SolidPreparationOpti
     if (surface.empty())
       throw InputError("the part mesh has no usable triangles: every face is degenerate or a duplicate");
 
+    progress.Advance();
     TopologyReport t = AnalyzeTopology(surface);
     TriangleMesh candidate = surface;  // surface + the fills of the larger holes, when they work
     std::vector<int> closed_holes;
@@ -748,7 +874,9 @@ PreparedSolid PrepareSolid(const TriangleMesh& input, const SolidPreparationOpti
     std::string why;  // why a wrap is needed
     std::vector<FacePair> pairs;
     bool closed = t.is_closed() && t.is_oriented() && t.degenerate_faces == 0 && t.duplicate_faces == 0;
+    progress.Advance();
     if (closed) pairs = SelfIntersectingPairs(candidate, kMaxPairs);
+    progress.Advance();
     if (closed && filled) {
       // A fill that crosses the mesh is a wrong guess (it would cut through material or another shell): drop the
       // fills and let the wrap close the holes instead.
@@ -762,9 +890,11 @@ PreparedSolid PrepareSolid(const TriangleMesh& input, const SolidPreparationOpti
     if (closed) {
       int count = 0;
       const std::vector<int> labels = internal::ShellLabels(candidate, &count);
-      if (pairs.empty()) {
+      const ShellPlan plan = pairs.empty() ? PlanShells(candidate, labels, count) : ShellPlan();
+      if (plan.too_costly) {
+        why = TooManyShells(count);
+      } else if (pairs.empty()) {
         // 2b. Closed and intersection-free: orient the shells by their nesting, drop the redundant ones.
-        const ShellPlan plan = PlanShells(candidate, labels, count);
         const std::vector<std::string> before = result.actions;
         if (filled)
           result.actions.push_back(
@@ -786,7 +916,10 @@ PreparedSolid PrepareSolid(const TriangleMesh& input, const SolidPreparationOpti
       } else {
         bool between_shells = !filled;
         for (const auto& [f, g] : pairs) between_shells = between_shells && labels[f] != labels[g];
-        if (between_shells) {
+        // A union's cost grows with the crossing pairs; past the listed maximum the count is unknown: wrap instead.
+        if (between_shells && pairs.size() >= kMaxPairs) {
+          why = "its " + Plural(count, "shell") + " cross in " + PairCount(pairs.size()) + ", too many to unite";
+        } else if (between_shells) {
           // 3. Shells that cross one another: unite each group of crossing shells, keep the others as they are.
           std::vector<int> parent(count);
           std::iota(parent.begin(), parent.end(), 0);
@@ -799,7 +932,8 @@ PreparedSolid PrepareSolid(const TriangleMesh& input, const SolidPreparationOpti
             if (a != b) parent[std::max(a, b)] = std::min(a, b);
           }
           std::vector<std::vector<TriangleMesh>> groups(count);
-          for (int s = 0; s < count; ++s) groups[root(s)].push_back(internal::SelectFaces(candidate, labels, s));
+          std::vector<TriangleMesh> shells = internal::SplitByLabel(candidate, labels, count);
+          for (int s = 0; s < count; ++s) groups[root(s)].push_back(std::move(shells[s]));
           std::vector<TriangleMesh> parts;
           int united_shells = 0, unions = 0;
           bool ok = true;
@@ -822,7 +956,7 @@ PreparedSolid PrepareSolid(const TriangleMesh& input, const SolidPreparationOpti
             const ShellPlan plan = PlanShells(merged, merged_labels, merged_count);
             TriangleMesh solid =
                 plan.nothing() ? merged : Rebuild(merged, merged_labels, plan.flip, plan.drop, merged.num_faces());
-            if (AnalyzeTopology(solid).is_solid() && SelfIntersectingPairs(solid, 1).empty()) {
+            if (!plan.too_costly && AnalyzeTopology(solid).is_solid() && SelfIntersectingPairs(solid, 1).empty()) {
               result.actions.push_back("united " + Plural(united_shells, "overlapping shell") + " into " +
                                        Plural(unions, "solid") + " (their surfaces cross in " +
                                        (pairs.size() >= kMaxPairs ? "at least " : "") +

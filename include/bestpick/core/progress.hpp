@@ -6,21 +6,24 @@
 #include <atomic>
 #include <chrono>
 #include <cstdint>
+#include <exception>
 #include <functional>
 #include <string>
 #include <thread>
 
 namespace bestpick {
 
-/// Called with the step's name, the work done so far and the total (same unit). The last call of a step has
-/// done == total. Never called concurrently.
+/// Called with the step's name, the work done so far and the total (same unit). The last call of a step that
+/// ends has done == total; a step cut short by an exception just stops reporting (it is not done). Never called
+/// concurrently.
 using ProgressHandler = std::function<void(const std::string& stage, std::int64_t done, std::int64_t total)>;
 
 /// Replaces the handler; an empty one (the default) turns reports off.
 void SetProgressHandler(ProgressHandler handler);
 
 /// Counts the work of one step. Advance() may be called from any thread (an atomic add); the handler is called
-/// only on the thread that made the reporter, at most every 50 ms, and once at the end (Finish or destruction).
+/// only on the thread that made the reporter, at most every 50 ms, and once at the end (Finish, or destruction
+/// other than by an exception's unwinding).
 class ProgressReporter {
  public:
   ProgressReporter(std::string stage, std::int64_t total);
@@ -43,6 +46,7 @@ class ProgressReporter {
   std::atomic<std::int64_t> done_{0};
   std::thread::id owner_;
   std::chrono::steady_clock::time_point last_report_;
+  int uncaught_at_start_;  // std::uncaught_exceptions() when made: more at destruction means unwinding
   bool finished_ = false;
 };
 

@@ -1,4 +1,5 @@
 #include <cmath>
+#include <stdexcept>
 #include <thread>
 #include <vector>
 
@@ -130,6 +131,22 @@ TEST(Progress, ReportsFromOwnerThreadOnlyAndEndsAtTotal) {
   ASSERT_GE(done_seen.size(), 2u);
   EXPECT_EQ(done_seen.front(), 0);
   EXPECT_EQ(done_seen.back(), 1000);
+}
+
+TEST(Progress, AStepCutShortByAnExceptionIsNotReportedDone) {
+  std::vector<std::int64_t> done_seen;
+  SetProgressHandler([&](const std::string&, std::int64_t done, std::int64_t) { done_seen.push_back(done); });
+  try {
+    ProgressReporter progress("work", 10);
+    progress.Advance(3);
+    throw std::runtime_error("bad input");
+  } catch (const std::runtime_error&) {
+  }
+  {
+    ProgressReporter progress("work", 10);
+  }  // ended normally: reported done
+  SetProgressHandler(nullptr);
+  EXPECT_EQ(done_seen, (std::vector<std::int64_t>{0, 0, 10}));
 }
 
 TEST(Progress, FailingHandlerIsRemovedNotFatal) {
