@@ -62,6 +62,8 @@ constexpr double kTriangleLimit = 2e6;               // explicit alpha: refuse b
 constexpr double kOffsetPerAlpha = 1.0 / 30;         // CGAL's own default
 constexpr double kHoleAlphaMargin = 1.2;             // alpha over a hole's half-width so that the ball cannot pass
 constexpr std::size_t kMaxPairs = 100000;            // self-intersecting pairs PrepareSolid lists before it stops
+constexpr double kMaxBoxPairs = 3e8;                 // candidate pairs of the self-intersection test (about 20 s)
+constexpr int kBoxPairSamples = 64;                  // faces sampled to estimate them
 constexpr std::size_t kMaxNestingTests = 1000000;    // shell-in-shell containment tests (rays) before wrapping instead
 constexpr std::size_t kMaxNestingSweep = 200000000;  // box comparisons to find them (about a second)
 // The wrap is stopped when its Steiner points exceed kSteinerPointMargin times the triangles its area predicts
@@ -76,6 +78,19 @@ std::string Plural(long n, const std::string& one, const std::string& many) {
   return std::to_string(n) + " " + (n == 1 ? one : many);
 }
 std::string Plural(long n, const std::string& one) { return Plural(n, one, one + "s"); }
+
+// A large count in two or three significant figures: "4.2 billion", "380 million", "8400".
+std::string ShortCount(double n) {
+  char text[32];
+  if (n >= 1e9) {
+    std::snprintf(text, sizeof text, "%.2g billion", n / 1e9);
+  } else if (n >= 1e6) {
+    std::snprintf(text, sizeof text, "%.3g million", n / 1e6);
+  } else {
+    std::snprintf(text, sizeof text, "%.0f", n);
+  }
+  return text;
+}
 
 // ---- conversions ----------------------------------------------------------------------------------------------
 
@@ -342,8 +357,35 @@ bool CloseHoles(const TriangleMesh& mesh, TriangleMesh& closed, std::vector<int>
 
 struct EnoughPairs {};
 
+// The pairs of faces whose bounding boxes overlap: CGAL's self-intersection test checks each (about 70 ns a pair),
+// so its time is O(n log n) plus their number. Estimated from a fixed sample of faces, each compared with all:
+// n / (2 · samples) times the overlaps the samples have. A part's mesh has tens per face; faces that join far
+// vertices (a damaged index) overlap most of the mesh each.
+double EstimateOverlappingBoxPairs(const TriangleMesh& mesh) {
+  const int n = mesh.num_faces();
+  if (n < 2) return 0;
+  std::vector<Eigen::AlignedBox3f> boxes(n);
+  for (int f = 0; f < n; ++f)
+    for (int c = 0; c < 3; ++c) boxes[f].extend(mesh.corner(f, c).cast<float>());
+  const int samples = std::min(n, kBoxPairSamples);
+  double overlaps = 0;
+  for (int k = 0; k < samples; ++k) {
+    const Eigen::AlignedBox3f& a = boxes[static_cast<std::size_t>(k) * n / samples];
+    for (const Eigen::AlignedBox3f& b : boxes) overlaps += a.intersects(b);
+    overlaps -= 1;  // itself
+  }
+  return overlaps * n / (2.0 * samples);
+}
+
 // Sorted pairs (f < g) of faces of `mesh` that intersect other than along what they share, up to `limit`.
+// Throws InputError, before the test, when it would compare more than kMaxBoxPairs pairs of faces.
 std::vector<FacePair> SelfIntersectingPairs(const TriangleMesh& mesh, std::size_t limit) {
+  const double box_pairs = EstimateOverlappingBoxPairs(mesh);
+  if (box_pairs > kMaxBoxPairs)
+    throw InputError("the part mesh's triangles overlap in about " + ShortCount(box_pairs) +
+                     " pairs of bounding boxes (" + ShortCount(2 * box_pairs / mesh.num_faces()) +
+                     " a triangle, where a part's mesh has tens), too many to test for self-intersections in "
+                     "reasonable time: a damaged file (faces joining far vertices)?");
   const TriangleMesh welded = WeldVertices(mesh);
   std::vector<int> original;  // polygon -> face of mesh
   std::vector<Polygon> polygons;
@@ -749,13 +791,20 @@ SolidDiagnosis DiagnoseSolid(const TriangleMesh& input, const SolidPreparationOp
     d.planned.push_back("refuse the mesh (it has no triangles)");
     return d;
   }
+  ProgressReporter progress("checking the part mesh", 2);  // a few seconds on a million triangles
   int merged = 0;
   const TriangleMesh mesh = WeldVertices(input, 0.0, &merged);
   const TopologyReport t = AnalyzeTopology(mesh);
   const std::vector<Hole> holes = FindHoles(mesh);
+  progress.Advance();
   std::vector<FacePair> pairs;
   try {
     pairs = SelfIntersectingPairs(mesh, 1000);
+    progress.Advance();
+  } catch (const InputError& e) {  // too costly to test: PrepareSolid would refuse the mesh
+    d.self_intersections = -1;
+    d.planned.push_back(std::string("refuse the mesh (") + e.what() + ")");
+    return d;
   } catch (const CGAL::Failure_exception& e) {
     Log(LogLevel::kDebug, std::string("solid diagnosis: ") + e.what());
     throw InputError("solid diagnosis: the mesh cannot be read as a surface (a geometric step failed inside CGAL)");

@@ -80,7 +80,7 @@ struct SolidDiagnosis {
   int holes = 0;               ///< boundary loops (boundary edges joined at shared vertices)
   int boundary_edges = 0;      ///< edges with one face
   int non_manifold_edges = 0;  ///< edges with three or more faces
-  int self_intersections = 0;  ///< self-intersecting face pairs, counted up to 1000
+  int self_intersections = 0;  ///< self-intersecting face pairs, counted up to 1000; −1: too costly to count
   bool inward = false;         ///< a closed, consistently oriented shell inside no other faces inward (when shells
                                ///< cross, nesting is undefined: any closed shell facing inward)
   int shells = 0;              ///< connected components (faces sharing a vertex)
@@ -104,14 +104,18 @@ SolidDiagnosis DiagnoseSolid(const TriangleMesh& mesh, const SolidPreparationOpt
 /// 3. the boolean union of closed shells that cross each other (kUnited);
 /// 4. an alpha wrap of the repaired mesh at wrap_alpha (kWrapped).
 /// Logs one warning (LogWarning) with Summary() when anything was done. Deterministic.
+/// Each step's cost is bounded before it starts (docs/bad-input.md, "Memory and time"); what a bound turns away goes
+/// on to the wrap, or is refused.
 /// \throws InputError (in the user's terms: what was tried and what to do) when the mesh has no usable triangle,
-///   when the wrap fails or comes out degenerate, or on invalid options
+///   when the wrap fails, comes out degenerate or grows far past its prediction, when the self-intersection test
+///   would compare more than 3 · 10⁸ pairs of faces (faces joining far vertices), or on invalid options
 PreparedSolid PrepareSolid(const TriangleMesh& mesh, const SolidPreparationOptions& options = {});
 
 /// The number of pairs of faces that intersect other than along the edge or vertex they share (CGAL's exact
 /// self-intersection test, after merging coincident vertices), counting up to `max_pairs` (the count stops
 /// there). Faces that share no vertex and touch count; a face of zero area does not.
-/// \throws InputError when max_pairs < 1
+/// \throws InputError when max_pairs < 1, or when the test would compare more than 3 · 10⁸ pairs of faces whose
+///   bounding boxes overlap (estimated from a sample of faces beforehand: a part's mesh has tens per face)
 int CountSelfIntersections(const TriangleMesh& mesh, int max_pairs = 1000);
 
 /// A closed, outward, 2-manifold, self-intersection-free mesh that strictly contains every triangle of `mesh`

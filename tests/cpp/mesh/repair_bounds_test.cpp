@@ -11,6 +11,7 @@
 #include "bestpick/core/progress.hpp"
 #include "bestpick/mesh/shapes.hpp"
 #include "bestpick/mesh/solid_preparation.hpp"
+#include "bestpick/mesh/topology.hpp"
 #include "mesh/hole_fill_budget_internal.hpp"
 #include "mesh/shells_internal.hpp"
 #include "mesh/solid_test_meshes.hpp"
@@ -130,6 +131,44 @@ TriangleMesh ManyBoxes(int count, bool nested) {
     }
   }
   return CombineShells(boxes);
+}
+
+TEST(CountSelfIntersections, RefusesBeforehandATestOfTooManyCandidatePairs) {
+  // 30,000 parallel, tilted triangles stacked 0.3 µm apart: every pair's boxes overlap (450 million pairs, about half
+  // a minute for CGAL's test), none intersects.
+  const int n = 30000;
+  Vertices v(3 * n, 3);
+  Faces f(n, 3);
+  for (int i = 0; i < n; ++i) {
+    const double z = 1e-2 * i / n;
+    v.row(3 * i) << 0, 0, z;
+    v.row(3 * i + 1) << 0.1, 0, z + 0.05;
+    v.row(3 * i + 2) << 0, 0.1, z;
+    f.row(i) << 3 * i, 3 * i + 1, 3 * i + 2;
+  }
+  const TriangleMesh comb(v, f);
+  BESTPICK_EXPECT_THROWS_MESSAGE(CountSelfIntersections(comb), InputError,
+                                 "overlap in about 4[0-9]{2} million pairs of bounding boxes \\([0-9]+ a triangle");
+  // Open, the comb goes to the wrap without the test; closed (each tooth a flat tetrahedron: a solid of 8000 shells)
+  // it is tested as given, so refused.
+  std::vector<TriangleMesh> teeth;
+  for (int i = 0; i < 8000; ++i) {
+    Vertices t(4, 3);
+    t.topRows(3) = v.middleRows(3 * i, 3);
+    t.row(3) << 0.01, 0.01, v(3 * i, 2) + 1e-7;
+    Faces tf(4, 3);
+    tf << 0, 2, 1, 0, 1, 3, 1, 2, 3, 2, 0, 3;
+    teeth.emplace_back(t, tf);
+  }
+  const TriangleMesh closed_comb = CombineShells(teeth);
+  ASSERT_TRUE(AnalyzeTopology(closed_comb).is_closed());
+  BESTPICK_EXPECT_THROWS_MESSAGE(PrepareSolid(closed_comb), InputError, "too many to test for self-intersections");
+  const SolidDiagnosis d = DiagnoseSolid(comb);
+  EXPECT_EQ(d.self_intersections, -1);
+  ASSERT_EQ(d.planned.size(), 1u);
+  EXPECT_EQ(d.planned[0].rfind("refuse the mesh (the part mesh's triangles overlap in about", 0), 0u);
+  // A tenth as many: 4.5 million pairs, tested (and none found).
+  EXPECT_EQ(CountSelfIntersections(TriangleMesh(v.topRows(3 * n / 10), f.topRows(n / 10))), 0);
 }
 
 TEST(SplitByLabel, GivesWhatSelectFacesGivesForEveryLabel) {
