@@ -77,8 +77,7 @@ struct RatedPart {
   const mesh::PartModel& model;
   grasp::FeasibilityChecker checker;
 
-  RatedPart(const mesh::PartModel& part, const gripper::Gripper& gripper)
-      : model(part), checker(part.solid(), part.solid_bvh(), gripper) {}
+  RatedPart(const mesh::PartModel& part, const gripper::Gripper& gripper) : model(part), checker(part, gripper) {}
 };
 
 // The space the pads sweep when the fingers close (the pad contact model).
@@ -243,8 +242,10 @@ void RunAnalysis(const char* name, GraspSet& set, Analysis&& analysis) {
 }
 
 void Analyse(const RatedPart& part, const gripper::Gripper& gripper, GraspSet& set) {
+  ProgressReporter progress("analysing the grasp set", 2);  // a second or two on a million triangles
   set.analysis.skipped.clear();
   RunAnalysis("coverage", set, [&] { set.analysis.coverage = ComputeCoverage(part.model.surface(), set.grasps); });
+  progress.Advance();
   set.analysis.resting_poses.clear();
   RunAnalysis("resting poses", set, [&] {
     const std::vector<mesh::RestingPose> poses =

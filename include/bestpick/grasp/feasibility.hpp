@@ -8,6 +8,7 @@
 #include <Eigen/Geometry>
 
 #include "bestpick/gripper/gripper.hpp"
+#include "bestpick/mesh/part_model.hpp"
 #include "bestpick/mesh/triangle_bvh.hpp"
 #include "bestpick/mesh/triangle_mesh.hpp"
 
@@ -21,6 +22,9 @@ class FeasibilityChecker {
   /// \param part a closed mesh (containment needs one), part frame
   /// \param bvh the part's triangle BVH (kept by reference: it must outlive the checker)
   FeasibilityChecker(const mesh::TriangleMesh& part, const mesh::TriangleBvh& bvh, const gripper::Gripper& gripper,
+                     const gripper::Clearance& clearance = {});
+  /// On a part model's solid, with the collision tree the model has built (none is built again).
+  FeasibilityChecker(const mesh::PartModel& part, const gripper::Gripper& gripper,
                      const gripper::Clearance& clearance = {});
   ~FeasibilityChecker();
   FeasibilityChecker(const FeasibilityChecker&) = delete;

@@ -9,8 +9,10 @@
 #include "bestpick/grasp/pad_contacts.hpp"
 #include "bestpick/grasp/sampling_grid.hpp"
 #include "bestpick/mesh/conrod.hpp"
+#include "bestpick/mesh/part_model.hpp"
 #include "bestpick/mesh/triangle_bvh.hpp"
 #include "bestpick/quality/epsilon.hpp"
+#include "mesh/solid_test_meshes.hpp"
 #include "test_util.hpp"
 
 namespace bestpick::grasp {
@@ -367,6 +369,29 @@ TEST(Feasibility, OpenGripperAroundThinBoxIsFeasibleWideBoxIsNot) {
   in_palm.translation() = -gripper.Palm().X_GB.translation();  // the part at the palm's centre
   EXPECT_FALSE(tiny_check.IsFeasible(in_palm));
   EXPECT_TRUE(tiny_check.IsFeasible(X_PG));
+}
+
+TEST(Feasibility, OnAPartModelAgreesWithItsOwnTreeAndReusesTheModels) {
+  const auto gripper = gripper::Gripper::Default();
+  const mesh::TriangleMesh conrod = mesh::MakeConrod();
+  const mesh::PartModel model(conrod);
+  // A solid as given: one triangle tree serves surface and solid.
+  EXPECT_EQ(&model.surface_bvh(), &model.solid_bvh());
+  const FeasibilityChecker own(model.solid(), model.solid_bvh(), gripper, gripper::Clearance::Level(2));
+  const FeasibilityChecker shared(model, gripper, gripper::Clearance::Level(2));
+  const SamplingGrid grid(mesh::ConrodWireframe(), 0.006, 0.3);
+  int feasible = 0;
+  for (std::int64_t i = 0; i < grid.num_samples(); ++i) {
+    const Eigen::Isometry3d X_PG = grid.Pose(grid.Index(i));
+    ASSERT_EQ(own.IsFeasible(X_PG), shared.IsFeasible(X_PG)) << "sample " << i;
+    feasible += shared.IsFeasible(X_PG);
+  }
+  EXPECT_GT(feasible, 0);
+  EXPECT_LT(feasible, grid.num_samples());
+  // Holes closed in the solid only: the surface and the solid differ, and so do their trees.
+  const mesh::PartModel filled(testing::MakeFanBox(0.04, 0.04, 0.04, 80, 5));
+  EXPECT_EQ(filled.prepared().source, mesh::SolidSource::kFilled);
+  EXPECT_NE(&filled.surface_bvh(), &filled.solid_bvh());
 }
 
 }  // namespace
