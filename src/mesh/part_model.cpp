@@ -22,16 +22,18 @@ struct PartModel::Impl {
       : mesh(m), hash(ComputeContentHash(mesh)), prepared(PrepareSolid(mesh, options)) {
     // Each tree takes a second or more on a million triangles.
     ProgressReporter progress("building the part model", 3);
-    surface_bvh = std::make_shared<const TriangleBvh>(prepared.surface);
+    surface_bvh = RunWhileReporting(progress, [&] { return std::make_shared<const TriangleBvh>(prepared.surface); });
     progress.Advance();
     // The surface is the solid unless holes were closed in the solid only or it was wrapped: one tree serves both.
     const TriangleMesh& a = prepared.surface;
     const TriangleMesh& b = prepared.solid;
     const bool same = a.num_vertices() == b.num_vertices() && a.num_faces() == b.num_faces() &&
                       a.vertices() == b.vertices() && a.faces() == b.faces();
-    solid_bvh = same ? surface_bvh : std::make_shared<const TriangleBvh>(prepared.solid);
+    solid_bvh = same ? surface_bvh
+                     : RunWhileReporting(progress, [&] { return std::make_shared<const TriangleBvh>(prepared.solid); });
     progress.Advance();
-    collider = std::make_unique<const SolidCollider>(prepared.solid, *solid_bvh);
+    collider =
+        RunWhileReporting(progress, [&] { return std::make_unique<const SolidCollider>(prepared.solid, *solid_bvh); });
     progress.Advance();
     center_of_mass = ComputeMassProperties(prepared.solid).center_of_mass;
     rho = MaxRadius(prepared.surface, center_of_mass);

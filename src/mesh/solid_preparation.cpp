@@ -799,7 +799,7 @@ SolidDiagnosis DiagnoseSolid(const TriangleMesh& input, const SolidPreparationOp
   progress.Advance();
   std::vector<FacePair> pairs;
   try {
-    pairs = SelfIntersectingPairs(mesh, 1000);
+    pairs = RunWhileReporting(progress, [&] { return SelfIntersectingPairs(mesh, 1000); });
     progress.Advance();
   } catch (const InputError& e) {  // too costly to test: PrepareSolid would refuse the mesh
     d.self_intersections = -1;
@@ -882,7 +882,7 @@ PreparedSolid PrepareSolid(const TriangleMesh& input, const SolidPreparationOpti
   try {
     // 1. As given: solid, intersection-free, and (several shells) consistently nested.
     const TopologyReport given = AnalyzeTopology(input);
-    if (given.is_solid() && SelfIntersectingPairs(input, 1).empty()) {
+    if (given.is_solid() && RunWhileReporting(progress, [&] { return SelfIntersectingPairs(input, 1); }).empty()) {
       int count = 0;
       const std::vector<int> labels = internal::ShellLabels(input, &count);
       if (count == 1 || PlanShells(input, labels, count).nothing()) {
@@ -924,7 +924,7 @@ PreparedSolid PrepareSolid(const TriangleMesh& input, const SolidPreparationOpti
     std::vector<FacePair> pairs;
     bool closed = t.is_closed() && t.is_oriented() && t.degenerate_faces == 0 && t.duplicate_faces == 0;
     progress.Advance();
-    if (closed) pairs = SelfIntersectingPairs(candidate, kMaxPairs);
+    if (closed) pairs = RunWhileReporting(progress, [&] { return SelfIntersectingPairs(candidate, kMaxPairs); });
     progress.Advance();
     if (closed && filled) {
       // A fill that crosses the mesh is a wrong guess (it would cut through material or another shell): drop the

@@ -8,8 +8,10 @@
 #include <cstdint>
 #include <exception>
 #include <functional>
+#include <future>
 #include <string>
 #include <thread>
+#include <utility>
 
 namespace bestpick {
 
@@ -49,5 +51,16 @@ class ProgressReporter {
   int uncaught_at_start_;  // std::uncaught_exceptions() when made: more at destruction means unwinding
   bool finished_ = false;
 };
+
+/// Runs `step` on a thread of its own while the calling thread keeps `progress` reporting every 50 ms without
+/// advancing it, so that a progress bar's clock runs: for a long call into a library that reports nothing (CGAL's
+/// self-intersection test, FCL's tree). `step` must report no progress itself (its reporter would belong to the
+/// other thread). Returns what `step` returns and throws what it throws.
+template <typename Step>
+auto RunWhileReporting(ProgressReporter& progress, Step&& step) -> decltype(step()) {
+  auto result = std::async(std::launch::async, std::forward<Step>(step));
+  while (result.wait_for(std::chrono::milliseconds(50)) != std::future_status::ready) progress.Advance(0);
+  return result.get();
+}
 
 }  // namespace bestpick

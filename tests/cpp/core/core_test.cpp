@@ -1,3 +1,4 @@
+#include <chrono>
 #include <cmath>
 #include <stdexcept>
 #include <thread>
@@ -147,6 +148,24 @@ TEST(Progress, AStepCutShortByAnExceptionIsNotReportedDone) {
   }  // ended normally: reported done
   SetProgressHandler(nullptr);
   EXPECT_EQ(done_seen, (std::vector<std::int64_t>{0, 0, 10}));
+}
+
+TEST(Progress, RunWhileReportingKeepsTheStepReportingAndPassesResultsAndErrors) {
+  int reports = 0;
+  SetProgressHandler([&](const std::string&, std::int64_t, std::int64_t) { ++reports; });
+  const std::thread::id caller = std::this_thread::get_id();
+  {
+    ProgressReporter progress("library call", 1);
+    const std::thread::id ran_on = RunWhileReporting(progress, [] {
+      std::this_thread::sleep_for(std::chrono::milliseconds(300));
+      return std::this_thread::get_id();
+    });
+    EXPECT_NE(ran_on, caller);
+    EXPECT_GE(reports, 1 + 3);  // the start, then about one every 50 ms while the step ran
+    EXPECT_EQ(progress.done(), 0);
+    EXPECT_THROW(RunWhileReporting(progress, []() -> int { throw InputError("bad mesh"); }), InputError);
+  }
+  SetProgressHandler(nullptr);
 }
 
 TEST(Progress, FailingHandlerIsRemovedNotFatal) {
