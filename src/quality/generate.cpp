@@ -241,23 +241,31 @@ void RunAnalysis(const char* name, GraspSet& set, Analysis&& analysis) {
   }
 }
 
+// The resting poses of the part's solid and what is pickable from above in each (GraspSetAnalysis).
+void AnalyseRestingPoses(const RatedPart& part, const gripper::Gripper& gripper, GraspSet& set) {
+  const std::vector<mesh::RestingPose> poses =
+      mesh::ComputeRestingPoses(part.model.solid(), part.model.center_of_mass());
+  PickabilityOptions from_above;
+  // The pads touch the part wherever they meet it: the gripper may stop short of a thin part's support plane.
+  if (set.parameters.contact_model == ContactModel::kPad) from_above.max_lift = gripper.params().tip;
+  const std::vector<PosePickability> pickable = PickableFromAbove(set, gripper, poses, from_above);
+  std::vector<RestingPoseSummary> summaries;
+  for (size_t i = 0; i < poses.size(); ++i) summaries.push_back({poses[i], pickable[i]});
+  set.analysis.resting_poses = std::move(summaries);
+}
+
 void Analyse(const RatedPart& part, const gripper::Gripper& gripper, GraspSet& set) {
-  ProgressReporter progress("analysing the grasp set", 2);  // a second or two on a million triangles
+  // A second or two each on a million triangles, reporting nothing themselves.
+  ProgressReporter progress("analysing the grasp set", 2);
   set.analysis.skipped.clear();
-  RunAnalysis("coverage", set, [&] { set.analysis.coverage = ComputeCoverage(part.model.surface(), set.grasps); });
+  RunAnalysis("coverage", set, [&] {
+    set.analysis.coverage =
+        RunWhileReporting(progress, [&] { return ComputeCoverage(part.model.surface(), set.grasps); });
+  });
   progress.Advance();
   set.analysis.resting_poses.clear();
-  RunAnalysis("resting poses", set, [&] {
-    const std::vector<mesh::RestingPose> poses =
-        mesh::ComputeRestingPoses(part.model.solid(), part.model.center_of_mass());
-    PickabilityOptions from_above;
-    // The pads touch the part wherever they meet it: the gripper may stop short of a thin part's support plane.
-    if (set.parameters.contact_model == ContactModel::kPad) from_above.max_lift = gripper.params().tip;
-    const std::vector<PosePickability> pickable = PickableFromAbove(set, gripper, poses, from_above);
-    std::vector<RestingPoseSummary> summaries;
-    for (size_t i = 0; i < poses.size(); ++i) summaries.push_back({poses[i], pickable[i]});
-    set.analysis.resting_poses = std::move(summaries);
-  });
+  RunAnalysis("resting poses", set,
+              [&] { RunWhileReporting(progress, [&] { AnalyseRestingPoses(part, gripper, set); }); });
 }
 
 }  // namespace

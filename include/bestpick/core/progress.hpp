@@ -13,6 +13,8 @@
 #include <thread>
 #include <utility>
 
+#include "bestpick/core/parallel.hpp"
+
 namespace bestpick {
 
 /// Called with the step's name, the work done so far and the total (same unit). The last call of a step that
@@ -56,9 +58,13 @@ class ProgressReporter {
 /// advancing it, so that a progress bar's clock runs: for a long call into a library that reports nothing (CGAL's
 /// self-intersection test, FCL's tree). `step` must report no progress itself (its reporter would belong to the
 /// other thread). Returns what `step` returns and throws what it throws.
+/// The step's parallel loops use the caller's number of threads (SetNumThreads() is per thread).
 template <typename Step>
 auto RunWhileReporting(ProgressReporter& progress, Step&& step) -> decltype(step()) {
-  auto result = std::async(std::launch::async, std::forward<Step>(step));
+  auto result = std::async(std::launch::async, [&step, threads = GetNumThreads()] {
+    SetNumThreads(threads);
+    return step();
+  });
   while (result.wait_for(std::chrono::milliseconds(50)) != std::future_status::ready) progress.Advance(0);
   return result.get();
 }

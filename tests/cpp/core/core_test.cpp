@@ -9,6 +9,7 @@
 #include "bestpick/core/error.hpp"
 #include "bestpick/core/file_io.hpp"
 #include "bestpick/core/log.hpp"
+#include "bestpick/core/parallel.hpp"
 #include "bestpick/core/pose.hpp"
 #include "bestpick/core/progress.hpp"
 #include "bestpick/core/units.hpp"
@@ -161,6 +162,10 @@ TEST(Progress, RunWhileReportingKeepsTheStepReportingAndPassesResultsAndErrors) 
       return std::this_thread::get_id();
     });
     EXPECT_NE(ran_on, caller);
+    // With the caller's number of threads.
+    SetNumThreads(1);
+    EXPECT_EQ(RunWhileReporting(progress, [] { return GetNumThreads(); }), 1);
+    SetNumThreads(0);
     EXPECT_GE(reports, 1 + 3);  // the start, then about one every 50 ms while the step ran
     EXPECT_EQ(progress.done(), 0);
     EXPECT_THROW(RunWhileReporting(progress, []() -> int { throw InputError("bad mesh"); }), InputError);
