@@ -114,25 +114,32 @@ TriangleMesh RepairMesh(const TriangleMesh& input, const RepairOptions& options,
       polygons.push_back({static_cast<size_t>(mesh.faces()(f, 0)), static_cast<size_t>(mesh.faces()(f, 1)),
                           static_cast<size_t>(mesh.faces()(f, 2))});
 
+    // A second or more each on a million triangles; CGAL reports nothing meanwhile.
+    ProgressReporter steps("repairing the part mesh", 3);
     const size_t faces_before = polygons.size();
-    PMP::repair_polygon_soup(points, polygons);
+    RunWhileReporting(steps, [&] { PMP::repair_polygon_soup(points, polygons); });
     report.removed_faces = static_cast<int>(faces_before - polygons.size());
+    steps.Advance();
 
     const std::vector<Polygon> unoriented = polygons;
-    PMP::orient_polygon_soup(points, polygons);
+    RunWhileReporting(steps, [&] { PMP::orient_polygon_soup(points, polygons); });
     report.reoriented_faces = CountReversed(unoriented, polygons);
+    steps.Advance();
 
     SurfaceMesh sm;
-    PMP::polygon_soup_to_polygon_mesh(points, polygons, sm);
-    report.stitched_edges = static_cast<int>(PMP::stitch_borders(sm));
+    RunWhileReporting(steps, [&] {
+      PMP::polygon_soup_to_polygon_mesh(points, polygons, sm);
+      report.stitched_edges = static_cast<int>(PMP::stitch_borders(sm));
+    });
+    steps.Advance();
 
     if (options.max_hole_edges > 0 && !CGAL::is_closed(sm)) {
       std::vector<SurfaceMesh::Halfedge_index> cycles;
       PMP::extract_boundary_cycles(sm, std::back_inserter(cycles));
       internal::CubicHoleBudget budget;
-      ProgressReporter progress("filling holes", static_cast<std::int64_t>(cycles.size()));
+      ProgressReporter holes("filling holes", static_cast<std::int64_t>(cycles.size()));
       for (const auto h : cycles) {
-        progress.Advance();
+        holes.Advance();
         int length = 0;
         for (auto it = h;;) {
           ++length;
