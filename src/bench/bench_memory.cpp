@@ -21,6 +21,7 @@
 #include "bestpick/gripper/gripper.hpp"
 #include "bestpick/mesh/conrod.hpp"
 #include "bestpick/mesh/part_model.hpp"
+#include "bestpick/mesh/shapes.hpp"
 #include "bestpick/quality/generate.hpp"
 
 extern char** environ;
@@ -37,21 +38,13 @@ mesh::ConrodParams Params(double triangles) {
   return p;
 }
 
-mesh::TriangleMesh Concatenate(const mesh::TriangleMesh& a, const mesh::TriangleMesh& b) {
-  mesh::Vertices vertices(a.num_vertices() + b.num_vertices(), 3);
-  vertices << a.vertices(), b.vertices();
-  mesh::Faces faces(a.num_faces() + b.num_faces(), 3);
-  faces << a.faces(), (b.faces().array() + a.num_vertices()).matrix();
-  return mesh::TriangleMesh(std::move(vertices), std::move(faces));
-}
-
 // The con-rod of about `triangles` triangles, damaged as `kind` says.
 mesh::TriangleMesh MakeMesh(const std::string& kind, double triangles) {
   if (kind == "crossing shells") {
     // Two copies of half the triangles, the second shifted by a few millimetres: their surfaces cross everywhere.
     const mesh::TriangleMesh half = mesh::MakeConrod(Params(triangles / 2));
     const mesh::TriangleMesh shifted = half.Transformed(Eigen::Isometry3d(Eigen::Translation3d(0.003, 0.002, 0.001)));
-    return Concatenate(half, shifted);
+    return mesh::CombineShells({half, shifted});
   }
   const mesh::TriangleMesh part = mesh::MakeConrod(Params(triangles));
   if (kind == "as given") return part;
