@@ -304,6 +304,16 @@ def _length(low, high, zero=None):
     return parse
 
 
+def _length_or_auto(low, high):
+    """An argparse type: "auto" or a length in low..high."""
+    length = _length(low, high)
+
+    def parse(text):
+        return "auto" if text == "auto" else length(text)
+
+    return parse
+
+
 def _lengths(count, low, high):
     """An argparse type: `count` comma-separated lengths, each in low..high."""
     one = _length(low, high)
@@ -1061,6 +1071,7 @@ def cmd_pick(args):
         lift=args.lift,
         lift_axis=_lift_axis(scene_source, args.lift_along) if args.lift else None,
         opening_margin=args.opening_margin,
+        stop_short=args.stop_short,
         scene_path=recorded,
         pile_options=_pile_options(args),
         max_burial=args.max_burial,
@@ -1094,13 +1105,13 @@ def cmd_pick(args):
     for i, c in enumerate(scene.candidates):
         if picks["reason_per_candidate"][i]:
             print(f"candidate {c.id}: no pick: {picks['reason_per_candidate'][i]}")
-    print(" rank  candidate  grasp        Q        q        r  level  burial  opening")
+    print(" rank  candidate  grasp        Q        q        r  level  burial  opening    stop")
     for rank in range(min(args.top, n)):
         print(
             f" {rank:4d}  {scene.candidates[picks['candidate'][rank]].id:9d}  {picks['grasp'][rank]:5d}  "
             f"{picks['Q'][rank]:7.4f}  {picks['q'][rank]:7.4f}  {picks['r'][rank]:7.1f}"
             f"  {picks['clearance_level'][rank]:5d}  {_share(burial[picks['candidate'][rank]]):>6}"
-            f"  {1000 * picks['opening'][rank]:5.1f}mm"
+            f"  {1000 * picks['opening'][rank]:5.1f}mm  {1000 * picks['stop_short'][rank]:4.1f}mm"
         )
     _print_stages(cycle.stages, total)
     # Both files or neither: picks.json is renamed into place only once the picture is drawn.
@@ -1471,6 +1482,14 @@ def build_parser():
         default="10mm",
         help="the opening written per pick is the width at the contacts plus this, at most the gripper's "
         "opening, 0..100mm (default 10mm)",
+    )
+    p.add_argument(
+        "--stop-short",
+        type=_length_or_auto("0", "50mm"),
+        default="auto",
+        help="how far the gripper may stop short of a grasp whose fingertips meet something at its pose, backed "
+        "off along the approach while the contacts stay on the pads, 0..50mm or auto (default: the gripper's tip "
+        "for a set of pad contacts, 0 for the plane's)",
     )
     p.add_argument(
         "--approach-axis",

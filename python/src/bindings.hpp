@@ -45,7 +45,9 @@ picks::PickOptions PickOptionsArg(const pybind11::object& eta, const std::vector
                                   bool check_hashes, double pregrasp_distance, double max_burial,
                                   double burial_tolerance, double sweep_budget, double lift,
                                   const std::optional<Eigen::Vector3d>& lift_axis, double opening_margin,
-                                  const pybind11::object& spread);
+                                  const pybind11::object& spread, const pybind11::object& stop_short);
+/// "auto" (PickOptions::kStopShortAuto) or metres.
+double StopShortArg(const pybind11::object& stop_short);
 /// η as Python gives it: "auto" (by the sweep budget), None (the whole set) or a count >= 1.
 /// \throws InputError naming `eta` otherwise
 int EtaArg(const pybind11::object& eta);

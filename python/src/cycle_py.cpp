@@ -81,11 +81,11 @@ void DefineCycle(py::module_& m) {
          const pile::PileOptions& pile_options, const py::object& part, bool check_hashes, double pregrasp,
          const std::optional<std::string>& scene_path_recorded, double max_burial, double burial_tolerance,
          double sweep_budget, double lift, const std::optional<Eigen::Vector3d>& lift_axis, double opening_margin,
-         const py::object& spread) {
+         const py::object& spread, const py::object& stop_short) {
         cycle::CycleOptions options;
         options.picks = PickOptionsArg(eta, clearance, margin, approach_axis, approach_half_angle, workspace,
                                        check_hashes, pregrasp, max_burial, burial_tolerance, sweep_budget, lift,
-                                       lift_axis, opening_margin, spread);
+                                       lift_axis, opening_margin, spread, stop_short);
         options.pile = pile_options;
         options.picks.Validate();
         // The scene first, then the grasp file: a bad scene is named even when the grasp file is bad too.
@@ -133,7 +133,7 @@ void DefineCycle(py::module_& m) {
       py::arg("burial_tolerance") = picks::PickOptions().burial.tolerance,
       py::arg("sweep_budget") = picks::PickOptions().sweep_budget, py::arg("lift") = picks::PickOptions().lift_distance,
       py::arg("lift_axis") = py::none(), py::arg("opening_margin") = picks::PickOptions().opening_margin,
-      py::arg("spread") = "auto",
+      py::arg("spread") = "auto", py::arg("stop_short") = "auto",
       "One online cycle (C++ RunCycle): reads the scene file (or takes a Scene), builds its pile model (SGBM on the "
       "stereo pair, else "
       "the depth map), sweeps grasps (a GraspSet or a grasp file's path) over its candidates with the options of "

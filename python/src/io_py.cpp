@@ -126,8 +126,9 @@ void DefineIo(py::module_& m) {
          const std::string& grasps_path, const py::object& eta, const std::vector<int>& clearance,
          const std::optional<double>& margin, const std::optional<gripper::Gripper>& gripper, double max_burial,
          double burial_tolerance, double sweep_budget, double lift, const std::optional<Eigen::Vector3d>& lift_axis,
-         double opening_margin, double pregrasp) {
+         double opening_margin, double pregrasp, const py::object& stop_short) {
         picks::PickOptions options;
+        options.max_stop_short = StopShortArg(stop_short);
         options.lift_distance = lift;
         options.lift_axis = lift_axis;
         options.opening_margin = opening_margin;
@@ -155,7 +156,7 @@ void DefineIo(py::module_& m) {
       py::arg("burial_tolerance") = picks::PickOptions().burial.tolerance,
       py::arg("sweep_budget") = picks::PickOptions().sweep_budget, py::arg("lift") = picks::PickOptions().lift_distance,
       py::arg("lift_axis") = py::none(), py::arg("opening_margin") = picks::PickOptions().opening_margin,
-      py::arg("pregrasp") = picks::PickOptions().pregrasp_distance,
+      py::arg("pregrasp") = picks::PickOptions().pregrasp_distance, py::arg("stop_short") = "auto",
       "The picks file's text for plan_picks' dict on a scene's candidates (the C++ writer CycleResult.save uses); "
       "the options given are recorded as the sweep's.");
 }

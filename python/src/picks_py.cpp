@@ -38,6 +38,19 @@ double SpreadArg(const py::object& spread) {
   return metres;
 }
 
+// stop_short: "auto" or metres (PickOptions::Validate checks the range).
+double StopShortArg(const py::object& stop_short) {
+  const std::string expected = "stop_short: expected 'auto' or metres in [0, 0.05]";
+  if (py::isinstance<py::str>(stop_short)) {
+    if (stop_short.cast<std::string>() == "auto") return picks::PickOptions::kStopShortAuto;
+    throw InputError(expected + ", got '" + stop_short.cast<std::string>() + "'");
+  }
+  if (!py::isinstance<py::float_>(stop_short) && !py::isinstance<py::int_>(stop_short)) throw InputError(expected);
+  const double metres = stop_short.cast<double>();
+  if (metres == picks::PickOptions::kStopShortAuto) throw InputError(expected);
+  return metres;
+}
+
 picks::PickOptions PickOptionsArg(const py::object& eta, const std::vector<int>& clearance,
                                   const std::optional<double>& margin,
                                   const std::optional<Eigen::Vector3d>& approach_axis, double approach_half_angle,
@@ -45,9 +58,10 @@ picks::PickOptions PickOptionsArg(const py::object& eta, const std::vector<int>&
                                   bool check_hashes, double pregrasp_distance, double max_burial,
                                   double burial_tolerance, double sweep_budget, double lift,
                                   const std::optional<Eigen::Vector3d>& lift_axis, double opening_margin,
-                                  const py::object& spread) {
+                                  const py::object& spread, const py::object& stop_short) {
   picks::PickOptions options;
   options.spread = SpreadArg(spread);
+  options.max_stop_short = StopShortArg(stop_short);
   options.eta = EtaArg(eta);
   options.sweep_budget = sweep_budget;
   options.lift_distance = lift;
@@ -70,7 +84,7 @@ picks::PickOptions PickOptionsArg(const py::object& eta, const std::vector<int>&
 py::dict PicksDict(const picks::PickResult& result) {
   const py::ssize_t n = static_cast<py::ssize_t>(result.picks.size());
   py::array_t<int> candidate(n), grasp(n), level(n);
-  py::array_t<double> Q(n), q(n), r(n), opening(n), poses({n, py::ssize_t{4}, py::ssize_t{4}}),
+  py::array_t<double> Q(n), q(n), r(n), opening(n), stop_short(n), poses({n, py::ssize_t{4}, py::ssize_t{4}}),
       pregrasps({n, py::ssize_t{4}, py::ssize_t{4}}), lifts({n, py::ssize_t{4}, py::ssize_t{4}});
   for (py::ssize_t i = 0; i < n; ++i) {
     const picks::Pick& p = result.picks[i];
@@ -81,6 +95,7 @@ py::dict PicksDict(const picks::PickResult& result) {
     q.mutable_at(i) = p.q;
     r.mutable_at(i) = p.r;
     opening.mutable_at(i) = p.opening;
+    stop_short.mutable_at(i) = p.stop_short;
     for (int a = 0; a < 4; ++a) {
       for (int b = 0; b < 4; ++b) {
         poses.mutable_at(i, a, b) = p.camera_from_gripper.matrix()(a, b);
@@ -99,6 +114,7 @@ py::dict PicksDict(const picks::PickResult& result) {
   out["camera_from_pregrasp"] = pregrasps;
   out["camera_from_lift"] = lifts;
   out["opening"] = opening;
+  out["stop_short"] = stop_short;
   out["clearance_level"] = level;
   out["checks"] = result.checks;
   out["clear_per_candidate"] = result.clear_per_candidate;
@@ -125,6 +141,7 @@ py::dict PicksDict(const picks::PickResult& result) {
   out["eta"] = result.eta;
   out["whole_set"] = result.whole_set;
   out["spread"] = result.spread;
+  out["max_stop_short"] = result.max_stop_short;
   out["swept_per_candidate"] = result.swept_per_candidate;
   out["reason_per_candidate"] = result.reason_per_candidate;
   py::list blocked;
@@ -157,10 +174,11 @@ picks::PickResult PickResultArg(const py::object& picks) {
   const auto lifts = d.contains("camera_from_lift") ? d["camera_from_lift"].cast<std::vector<Eigen::Matrix4d>>()
                                                     : std::vector<Eigen::Matrix4d>{};
   const auto openings = d.contains("opening") ? column("opening") : std::vector<double>{};
+  const auto stops = d.contains("stop_short") ? column("stop_short") : std::vector<double>{};
   const size_t n = Q.size();
   if (q.size() != n || r.size() != n || candidate.size() != n || grasp.size() != n || level.size() != n ||
       poses.size() != n || (!pregrasps.empty() && pregrasps.size() != n) || (!lifts.empty() && lifts.size() != n) ||
-      (!openings.empty() && openings.size() != n))
+      (!openings.empty() && openings.size() != n) || (!stops.empty() && stops.size() != n))
     throw InputError("picks: expected the dict of plan_picks (its arrays differ in length)");
   picks::PickResult result;
   for (size_t i = 0; i < n; ++i) {
@@ -175,6 +193,7 @@ picks::PickResult PickResultArg(const py::object& picks) {
     pick.camera_from_pregrasp = pregrasps.empty() ? pick.camera_from_gripper : Eigen::Isometry3d(pregrasps[i]);
     pick.camera_from_lift = lifts.empty() ? pick.camera_from_gripper : Eigen::Isometry3d(lifts[i]);
     pick.opening = openings.empty() ? 0.0 : openings[i];
+    pick.stop_short = stops.empty() ? 0.0 : stops[i];
     result.picks.push_back(pick);
   }
   result.checks = d["checks"].cast<decltype(result.checks)>();
@@ -196,6 +215,7 @@ picks::PickResult PickResultArg(const py::object& picks) {
   if (d.contains("eta")) result.eta = d["eta"].cast<int>();
   if (d.contains("whole_set")) result.whole_set = d["whole_set"].cast<bool>();
   if (d.contains("spread")) result.spread = d["spread"].cast<double>();
+  if (d.contains("max_stop_short")) result.max_stop_short = d["max_stop_short"].cast<double>();
   if (d.contains("swept_per_candidate")) result.swept_per_candidate = d["swept_per_candidate"].cast<std::vector<int>>();
   if (d.contains("reason_per_candidate"))
     result.reason_per_candidate = d["reason_per_candidate"].cast<std::vector<std::string>>();
@@ -228,10 +248,10 @@ void DefinePicks(py::module_& m) {
          const std::optional<Eigen::Matrix<double, 2, 3, Eigen::RowMajor>>& workspace,
          const std::optional<std::vector<int>>& candidates, bool check_hashes, double pregrasp, double max_burial,
          double burial_tolerance, double sweep_budget, double lift, const std::optional<Eigen::Vector3d>& lift_axis,
-         double opening_margin, const py::object& spread) {
+         double opening_margin, const py::object& spread, const py::object& stop_short) {
         picks::PickOptions options = PickOptionsArg(eta, clearance, margin, approach_axis, approach_half_angle,
                                                     workspace, check_hashes, pregrasp, max_burial, burial_tolerance,
-                                                    sweep_budget, lift, lift_axis, opening_margin, spread);
+                                                    sweep_budget, lift, lift_axis, opening_margin, spread, stop_short);
         if (candidates) {
           if (candidates->empty()) {
             throw InputError("plan_picks: candidates must name at least one instance, or be None for all");
@@ -254,7 +274,7 @@ void DefinePicks(py::module_& m) {
       py::arg("burial_tolerance") = picks::PickOptions().burial.tolerance,
       py::arg("sweep_budget") = picks::PickOptions().sweep_budget, py::arg("lift") = picks::PickOptions().lift_distance,
       py::arg("lift_axis") = py::none(), py::arg("opening_margin") = picks::PickOptions().opening_margin,
-      py::arg("spread") = "auto",
+      py::arg("spread") = "auto", py::arg("stop_short") = "auto",
       "The clear picks of every candidate of the pile model with the top eta grasps ('auto': the whole set when its "
       "sweep fits sweep_budget seconds, counted in checks at SWEEP_CHECKS_PER_SECOND, else the most per candidate "
       "that fit; None: the whole set), ranked by Q (then candidate, then grasp): a dict of arrays (candidate, grasp, "
@@ -276,7 +296,11 @@ void DefinePicks(py::module_& m) {
       "along the approach, or along lift_axis, a camera-frame direction), both checked like the grasp. spread [m]: "
       "when eta leaves grasps out, skip near-duplicates of "
       "better grasps chosen (a tool centre point within spread and an approach within 45 degrees); 0: the best eta; "
-      "'auto': 10 mm when eta is 'auto', 0 for a given eta (the result's spread says which).");
+      "'auto': 10 mm when eta is 'auto', 0 for a given eta (the result's spread says which). stop_short [m]: how far "
+      "the gripper may stop short of a grasp whose first level meets something at its pose, backed off along the "
+      "approach in 1 mm steps while its contacts stay on the pads; 'auto': the gripper's tip for a set of pad "
+      "contacts, 0 for the plane's (max_stop_short in the result; each pick's stop_short, its camera_from_gripper "
+      "the stopped pose).");
   m.attr("SWEEP_CHECKS_PER_SECOND") = picks::PickOptions::kBudgetChecksPerSecond;
   m.attr("DEFAULT_SWEEP_BUDGET") = picks::PickOptions().sweep_budget;
   m.attr("BUDGET_SPREAD") = picks::PickOptions::kBudgetSpread;

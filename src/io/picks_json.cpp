@@ -96,7 +96,8 @@ std::string PicksToJson(const picks::PickResult& result, const picks::PickOption
                      {"clearance_level", pick.clearance_level},
                      {"camera_from_gripper", internal::PoseToJsonValue(pick.camera_from_gripper)},
                      {"contacts", {{"points", RowsToJson(points)}, {"normals", RowsToJson(normals)}}},
-                     {"opening", pick.opening}});
+                     {"opening", pick.opening},
+                     {"stop_short", pick.stop_short}});
     Json& written = picks.back();
     // The approach: the gripper's z (palm towards fingertips), the direction the robot moves in along.
     const Eigen::Vector3d approach = pick.camera_from_gripper.linear().col(2);
@@ -156,11 +157,14 @@ std::string PicksToJson(const picks::PickResult& result, const picks::PickOption
         {"lift_distance", options.lift_distance},
         {"lift_axis", options.lift_axis ? internal::VectorToJson(options.lift_axis->normalized()) : Json()},
         {"opening_margin", options.opening_margin},
+        {"max_stop_short",
+         options.max_stop_short == picks::PickOptions::kStopShortAuto ? Json("auto") : Json(options.max_stop_short)},
         {"max_burial", options.max_burial},
         {"burial_tolerance", options.burial.tolerance}}},
       {"eta", result.eta},
       {"whole_set", result.whole_set},
       {"spread", result.spread},
+      {"max_stop_short", result.max_stop_short},
       {"checks", result.checks},
       {"notes", context.notes},
       {"candidates", candidates},

@@ -20,6 +20,10 @@ void PickOptions::Validate(const std::string& what) const {
   if (!(sweep_budget > 0 && sweep_budget <= kMaxSweepBudget)) {
     throw InputError(what + ".sweep_budget: expected seconds in (0, 10], got " + std::to_string(sweep_budget));
   }
+  if (!(max_stop_short == kStopShortAuto || (max_stop_short >= 0 && max_stop_short <= kMaxStopShort))) {
+    throw InputError(what + ".max_stop_short: expected metres in [0, 0.05] or auto, got " +
+                     std::to_string(max_stop_short));
+  }
   if (margin) {
     if (!(std::isfinite(*margin) && *margin >= 0)) throw InputError(what + ".margin: expected metres >= 0");
   } else {
@@ -137,6 +141,20 @@ std::vector<int> ChooseGrasps(const quality::GraspSet& grasps, const std::vector
   std::sort(chosen.begin(), chosen.end());  // back in rank order: a set's indices are its ranks
   return chosen;
 }
+
+// How far the gripper may back off from the grasp and keep every contact on its pads: a contact at z of Ψ_g stays
+// on them while z + stop <= tip. At most `most`; 0 when a contact lies at the tip already.
+double StopShortLimit(const quality::Grasp& grasp, double tip, double most) {
+  const Eigen::Vector3d approach = grasp.X_PG.linear().col(2);
+  double limit = most;
+  for (Eigen::Index c = 0; c < grasp.points.rows(); ++c) {
+    limit = std::min(limit, tip - approach.dot(grasp.points.row(c).transpose() - grasp.X_PG.translation()));
+  }
+  return std::max(limit, 0.0);
+}
+
+// The steps a stop short of at most `limit` tries: kStopShortStep apart, the last one `limit` itself.
+int StopShortSteps(double limit) { return static_cast<int>(std::ceil(limit / PickOptions::kStopShortStep - 1e-9)); }
 
 std::string Degrees(double radians) {
   char text[32];
@@ -321,9 +339,14 @@ PickResult PlanPicks(const quality::GraspSet& grasps, const pile::PileModel& pil
   for (const int c : candidates) reachable_counts.push_back(result.reachable_per_candidate[c]);
   int most_reachable = 0;
   for (const int n : reachable_counts) most_reachable = std::max(most_reachable, n);
-  // The most checks a pair can cost: every level, for the grasp and for its pre-grasp and lift when asked for.
+  result.max_stop_short = options.max_stop_short != PickOptions::kStopShortAuto            ? options.max_stop_short
+                          : grasps.parameters.contact_model == quality::ContactModel::kPad ? gripper.params().tip
+                                                                                           : 0.0;
+  // The most checks a pair can cost: every level, for the grasp and for its pre-grasp and lift when asked for, and
+  // every step of a stop short.
   const int poses_per_pair = 1 + (options.pregrasp_distance > 0) + (options.lift_distance > 0);
-  const int checks_per_pair = poses_per_pair * static_cast<int>(options.margin ? 1 : options.clearance_levels.size());
+  const int checks_per_pair = poses_per_pair * static_cast<int>(options.margin ? 1 : options.clearance_levels.size()) +
+                              StopShortSteps(result.max_stop_short);
   int eta = set_size;
   if (options.eta == PickOptions::kEtaAuto) {
     const auto budget_checks = static_cast<std::int64_t>(options.sweep_budget * PickOptions::kBudgetChecksPerSecond);
@@ -355,6 +378,7 @@ PickResult PlanPicks(const quality::GraspSet& grasps, const pile::PileModel& pil
   const int num_pairs = static_cast<int>(pairs.size());
   std::vector<int> passed(num_pairs, 0);  // highest index into `levels` passed + 1
   std::vector<std::int64_t> checks(num_pairs, 0);
+  std::vector<double> stop_short(num_pairs, 0.0);
   // What the first level met first, for the pairs that are no pick, and where: 0 the grasp, 1 the pre-grasp, 2 the
   // lift.
   std::vector<pile::Obstacle> first_hit(num_pairs);
@@ -362,9 +386,6 @@ PickResult PlanPicks(const quality::GraspSet& grasps, const pile::PileModel& pil
 #pragma omp parallel for schedule(dynamic, 16)
   for (int k = 0; k < num_pairs; ++k) {
     const auto [c, g] = pairs[k];
-    const Eigen::Isometry3d camera_from_gripper = pile.camera_from_parts()[c] * grasps.grasps[g].X_PG;
-    const Eigen::Isometry3d camera_from_pregrasp = Moved(camera_from_gripper, options.pregrasp_distance, {});
-    const Eigen::Isometry3d camera_from_lift = Moved(camera_from_gripper, options.lift_distance, options.lift_axis);
     const auto hit_at = [&](const std::vector<gripper::Box>& bodies, const Eigen::Isometry3d& camera_from_g) {
       for (const gripper::Box& body : bodies) {
         const pile::Obstacle hit = pile.FirstHit(body.size, camera_from_g * body.X_GB);
@@ -372,9 +393,36 @@ PickResult PlanPicks(const quality::GraspSet& grasps, const pile::PileModel& pil
       }
       return pile::Obstacle{};
     };
+    // The grasp's pose, or the first step back from it at which the first level is clear (a stop short).
+    const Eigen::Isometry3d at_grasp = pile.camera_from_parts()[c] * grasps.grasps[g].X_PG;
+    ++checks[k];
+    pile::Obstacle grasp_hit = hit_at(levels[0], at_grasp);
+    if (grasp_hit && result.max_stop_short > 0) {
+      const double limit = StopShortLimit(grasps.grasps[g], gripper.params().tip, result.max_stop_short);
+      const int steps = StopShortSteps(limit);
+      for (int s = 1; s <= steps; ++s) {
+        const double stop = std::min(s * PickOptions::kStopShortStep, limit);
+        ++checks[k];
+        if (!hit_at(levels[0], Moved(at_grasp, stop, {}))) {
+          stop_short[k] = stop;
+          grasp_hit = {};
+          break;
+        }
+      }
+    }
+    if (grasp_hit) {  // what it met at the grasp's own pose
+      first_hit[k] = grasp_hit;
+      continue;
+    }
+    const Eigen::Isometry3d camera_from_gripper = Moved(at_grasp, stop_short[k], {});
+    const Eigen::Isometry3d camera_from_pregrasp = Moved(camera_from_gripper, options.pregrasp_distance, {});
+    const Eigen::Isometry3d camera_from_lift = Moved(camera_from_gripper, options.lift_distance, options.lift_axis);
     for (size_t l = 0; l < levels.size(); ++l) {
-      ++checks[k];
-      pile::Obstacle hit = hit_at(levels[l], camera_from_gripper);
+      pile::Obstacle hit;
+      if (l > 0) {
+        ++checks[k];
+        hit = hit_at(levels[l], camera_from_gripper);
+      }
       char where = 0;
       if (!hit && options.pregrasp_distance > 0) {
         hit = hit_at(levels[l], camera_from_pregrasp);
@@ -417,7 +465,8 @@ PickResult PlanPicks(const quality::GraspSet& grasps, const pile::PileModel& pil
     pick.Q = grasp.Q;
     pick.q = grasp.q;
     pick.r = grasp.r;
-    pick.camera_from_gripper = pile.camera_from_parts()[c] * grasp.X_PG;
+    pick.stop_short = stop_short[k];
+    pick.camera_from_gripper = Moved(pile.camera_from_parts()[c] * grasp.X_PG, stop_short[k], {});
     pick.camera_from_pregrasp = Moved(pick.camera_from_gripper, options.pregrasp_distance, {});
     pick.camera_from_lift = Moved(pick.camera_from_gripper, options.lift_distance, options.lift_axis);
     pick.opening = OpeningOf(grasp, options.opening_margin, gripper.opening());

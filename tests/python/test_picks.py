@@ -8,6 +8,7 @@ import numpy as np
 import pytest
 
 import bestpick
+from bestpick import cli
 
 DEMO_SCENE = Path(bestpick.data_path("demo_pile")) / "scene.json"
 
@@ -708,3 +709,43 @@ def test_picks_a_robot_programmer_can_use_as_they_are(demo, tmp_path):
     )
     assert refused.returncode == 2 and "--lift-along up: the scene gives no camera.world_from_camera" in refused.stderr
     assert not (tmp_path / "q.json").exists()
+
+
+@pytest.mark.parametrize("stop_short", ["far", -0.001, 0.06, math.nan, None])
+def test_a_bad_stop_short_is_refused_by_name(demo, stop_short):
+    grasps, pile, gripper = demo
+    with pytest.raises(bestpick.InputError, match="stop_short: expected"):
+        bestpick.plan_picks(grasps, pile, gripper, stop_short=stop_short)
+
+
+def test_the_plane_contacts_of_the_demo_set_do_not_stop_short(demo):
+    grasps, pile, gripper = demo
+    picks = bestpick.plan_picks(grasps, pile, gripper)
+    assert picks["max_stop_short"] == 0 and len(picks["Q"]) > 0 and not np.any(picks["stop_short"])
+    # Asked to, they do: a grasp that met the pile at its pose is a pick backed off, the others are unchanged.
+    allowed = bestpick.plan_picks(grasps, pile, gripper, stop_short=0.005)
+    assert allowed["max_stop_short"] == 0.005 and len(allowed["Q"]) >= len(picks["Q"])
+    stopped = np.asarray(allowed["stop_short"]) > 0
+    assert np.all(np.asarray(allowed["stop_short"]) <= 0.005 + 1e-12)
+    kept = {(c, g) for c, g, s in zip(allowed["candidate"], allowed["grasp"], stopped) if not s}
+    assert kept == set(zip(picks["candidate"], picks["grasp"]))
+
+
+@pytest.mark.parametrize("value", ["60mm", "-1mm", "far"])
+def test_a_bad_stop_short_option_exits_2(tmp_path, capsys, value):
+    status = cli.main(
+        [
+            "pick",
+            "--scene",
+            str(DEMO_SCENE),
+            "--grasps",
+            "g.json",
+            "-o",
+            str(tmp_path / "p.json"),
+            "--stop-short",
+            value,
+        ]
+    )
+    err = capsys.readouterr().err
+    assert status == 2 and "--stop-short" in err, err
+    assert not (tmp_path / "p.json").exists()

@@ -136,3 +136,32 @@ def test_a_retried_seed_is_recorded_and_gives_the_files_of_that_seed(parts, tmp_
     assert scenes[0] == scenes[1]
     for file in FILES[:-1]:
         assert (tmp_path / "a" / file).read_bytes() == (tmp_path / "b" / file).read_bytes(), file
+
+
+def test_a_bracket_lying_flat_is_picked_by_stopping_short(parts, cache, tmp_path):
+    """On a bin of L-brackets (`bestpick synth`, `generate` and `pick` at their defaults) the pad contacts let the
+    gripper stop short of what a bracket lies on; at the grasps' own poses every fingertip goes into it."""
+    out = tmp_path / "pile"
+    synthesize(parts["l-bracket"], out, parts=13, seed=1, cache_dir=cache)
+    mesh = bestpick.Mesh.load(str(parts["l-bracket"]))
+    gripper = bestpick.Gripper.default()
+    grasps = bestpick.generate_grasps(part=mesh, wireframe=None, gripper=gripper, contact_model="pad")
+    part = bestpick.PartModel(mesh)
+    stopped = bestpick.run_cycle(str(out / "scene.json"), grasps, gripper, part=part).picks
+    at_pose = bestpick.run_cycle(str(out / "scene.json"), grasps, gripper, part=part, stop_short=0).picks
+    assert stopped["max_stop_short"] == gripper.tip and at_pose["max_stop_short"] == 0
+    assert len(at_pose["Q"]) == 0
+    assert all(reason.startswith("every grasp swept collides") for reason in at_pose["reason_per_candidate"])
+    with_pick = [c for c, n in enumerate(stopped["clear_per_candidate"]) if n > 0]
+    assert len(with_pick) >= 2, stopped["reason_per_candidate"]
+    stops = np.asarray(stopped["stop_short"])
+    assert np.all((stops > 0) & (stops <= gripper.tip + 1e-12))
+    # Each pick's pose is its grasp's, backed off along the approach by its stop.
+    scene = bestpick.Scene.load(str(out / "scene.json"))
+    poses = grasps.poses
+    for k in range(len(stops)):
+        camera_from_part = np.asarray(scene.candidates[stopped["candidate"][k]].camera_from_part)
+        at_grasp = camera_from_part @ poses[int(stopped["grasp"][k])]
+        back = np.eye(4)
+        back[2, 3] = -stops[k]
+        np.testing.assert_allclose(stopped["camera_from_gripper"][k], at_grasp @ back, atol=1e-9)

@@ -34,6 +34,12 @@ struct PickOptions {
   /// pick to 1.87 candidates per pile against the top η's 1.37, at the same checks, and to fewer in no pile
   /// (docs/burial.md, "Eta by budget").
   static constexpr double kBudgetSpread = 0.010;
+  /// `max_stop_short` by the grasp set: the gripper's tip for a set of pad contacts, 0 for the plane's.
+  static constexpr double kStopShortAuto = -1;
+  /// The steps [m] by which a gripper that meets something at a grasp's pose backs off to stop short of it.
+  static constexpr double kStopShortStep = 0.001;
+  /// The largest `max_stop_short` [m].
+  static constexpr double kMaxStopShort = 0.05;
 
   /// The best η grasps per candidate that pass the approach cone and the workspace; 0 = every grasp that passes;
   /// kEtaAuto = by `sweep_budget`. The paper swept its top 120 (its experiments still do), because its sweep took
@@ -49,6 +55,15 @@ struct PickOptions {
   /// both), topped up with the best skipped ones. In [0, 0.1], or kSpreadAuto (the default); the same count of
   /// checks either way.
   double spread = kSpreadAuto;
+  /// How far the gripper may stop short of a grasp [m]: when the first clearance level meets something at the
+  /// grasp's pose (a plate lying flat puts the fingertips into what it lies on), the gripper backs off along its
+  /// approach in steps of kStopShortStep, and the first step at which that level is clear is the pick's pose
+  /// (Pick::stop_short), as long as every contact stays on the pads: a contact at z of Ψ_g stays on them while
+  /// z + stop <= the gripper's tip. The grasp keeps its ratings (the pads still touch where they did; they may
+  /// touch more). In [0, kMaxStopShort], or kStopShortAuto (the default): the tip for a set of pad contacts, which
+  /// touch wherever the pads meet the part (what the resting-pose analysis of a set assumes), 0 for the plane's,
+  /// whose contacts lie in the plane of the grasp only. Each step tried is a check.
+  double max_stop_short = kStopShortAuto;
   /// Clearance levels of Table 4.6, tested in ascending order (a pick clear at a level is clear at every lower one:
   /// each level's fingers contain the lower levels'). The first one decides whether a pick is clear at all.
   std::vector<int> clearance_levels = {1, 2, 3};
@@ -94,7 +109,8 @@ struct PickOptions {
   /// How the burial is measured (its depth tolerance).
   pile::BurialOptions burial;
 
-  /// \throws InputError naming the field: η < 0 other than kEtaAuto, a budget outside (0, 10 s], an unknown level,
+  /// \throws InputError naming the field: η < 0 other than kEtaAuto, a budget outside (0, 10 s], max_stop_short
+  /// outside [0, 0.05 m] other than kStopShortAuto, an unknown level,
   /// levels not ascending, a negative margin, a bad
   ///         cone, an empty workspace, a pre-grasp distance outside [0, 1 m], max_burial outside [0, 1] or a bad
   ///         burial tolerance
@@ -107,7 +123,11 @@ struct Pick {
                       ///< when PickOptions::candidates picks a subset
   int grasp = 0;      ///< index into the grasp set (its rank in {G_FULL})
   double Q = 0, q = 0, r = 0;
-  Eigen::Isometry3d camera_from_gripper = Eigen::Isometry3d::Identity();  ///< cHg = cHp · pHg
+  /// cHg = cHp · pHg, moved `stop_short` back along the approach when the gripper stops short
+  Eigen::Isometry3d camera_from_gripper = Eigen::Isometry3d::Identity();
+  /// [m] how far the gripper stops short of the grasp's pose, backed off along its approach (PickOptions::
+  /// max_stop_short); 0: at the pose.
+  double stop_short = 0;
   /// The pre-grasp: cHg moved PickOptions::pregrasp_distance back along the approach (cHg without one).
   Eigen::Isometry3d camera_from_pregrasp = Eigen::Isometry3d::Identity();
   /// The lift: cHg moved PickOptions::lift_distance back along the approach or along lift_axis (cHg without one).
@@ -140,6 +160,8 @@ struct PickResult {
   bool whole_set = false;
   /// The spread the η grasps were chosen with [m] (kSpreadAuto resolved).
   double spread = 0;
+  /// How far the gripper could stop short [m] (kStopShortAuto resolved).
+  double max_stop_short = 0;
   std::int64_t checks = 0;  ///< gripper placements tested (one per pick and clearance level tried)
   /// Clear picks per instance of the pile model (one entry per instance; 0 for an instance not among
   /// PickOptions::candidates).
@@ -172,8 +194,8 @@ std::string NoPickReason(const PickResult& result, int instance, const PickOptio
                          const std::vector<std::string>& labels = {});
 
 /// The sweep. The candidates' burial first (on a model with a surface), then η (by the budget with kEtaAuto, from
-/// the count of checks), then OpenMP over (candidate, grasp) pairs; the ranking, every count and every reason are
-/// the same for any number of threads. No candidate: no pick.
+/// the count of checks, a pair costing its stop-short steps too), then OpenMP over (candidate, grasp) pairs; the
+/// ranking, every count and every reason are the same for any number of threads. No candidate: no pick.
 /// \throws InputError for bad options (also a candidate index outside the pile model's instances, or one given
 ///         twice; max_burial < 1 on a model without a surface, which has no measured depth to judge burial by),
 ///         or a grasp set made for another part (the pile's) or another gripper (their content hashes differ)

@@ -64,14 +64,17 @@ def _mesh(name):
 
 def _part(ctx, name):
     """(mesh, part model, grasp set) of a part: the context's own for the con-rod, else the zoo part with its grasp
-    set generated at the run's μ on the wire-frame chosen from its shape (what `bestpick generate` does)."""
+    set generated at the run's μ on the wire-frame chosen from its shape, with pad contacts (what `bestpick
+    generate` does: the gripper may then stop short of what a plate lies on)."""
     key = f"oracle part {name}"
     if key not in ctx.memo:
         if name == "con-rod":
             ctx.memo[key] = (ctx.part, ctx.part_model, ctx.grasps)
         else:
             mesh = _mesh(name)
-            grasps = bestpick.generate_grasps(part=mesh, wireframe=None, gripper=ctx.gripper, mu=float(ctx.mu))
+            grasps = bestpick.generate_grasps(
+                part=mesh, wireframe=None, gripper=ctx.gripper, mu=float(ctx.mu), contact_model="pad"
+            )
             ctx.memo[key] = (mesh, bestpick.PartModel(mesh), grasps)
     return ctx.memo[key]
 
