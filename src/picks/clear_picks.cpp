@@ -153,7 +153,7 @@ double StopShortLimit(const quality::Grasp& grasp, double tip, double most) {
   return std::max(limit, 0.0);
 }
 
-// The steps a stop short of at most `limit` tries: kStopShortStep apart, the last one `limit` itself.
+// The steps a stop short tries up to `limit`: kStopShortStep apart, the last one `limit` itself.
 int StopShortSteps(double limit) { return static_cast<int>(std::ceil(limit / PickOptions::kStopShortStep - 1e-9)); }
 
 std::string Degrees(double radians) {
@@ -343,10 +343,11 @@ PickResult PlanPicks(const quality::GraspSet& grasps, const pile::PileModel& pil
                           : grasps.parameters.contact_model == quality::ContactModel::kPad ? gripper.params().tip
                                                                                            : 0.0;
   // The most checks a pair can cost: every level, for the grasp and for its pre-grasp and lift when asked for, and
-  // every step of a stop short.
+  // every step of a stop short and its clearance.
   const int poses_per_pair = 1 + (options.pregrasp_distance > 0) + (options.lift_distance > 0);
+  const double last_step = result.max_stop_short - PickOptions::kStopShortClearance;
   const int checks_per_pair = poses_per_pair * static_cast<int>(options.margin ? 1 : options.clearance_levels.size()) +
-                              StopShortSteps(result.max_stop_short);
+                              (last_step > 0 ? StopShortSteps(last_step) + 1 : 0);
   int eta = set_size;
   if (options.eta == PickOptions::kEtaAuto) {
     const auto budget_checks = static_cast<std::int64_t>(options.sweep_budget * PickOptions::kBudgetChecksPerSecond);
@@ -398,16 +399,22 @@ PickResult PlanPicks(const quality::GraspSet& grasps, const pile::PileModel& pil
     ++checks[k];
     pile::Obstacle grasp_hit = hit_at(levels[0], at_grasp);
     if (grasp_hit && result.max_stop_short > 0) {
+      // The first clear step, then kStopShortClearance further back, within the limit: the tips keep that much
+      // from what they met, which a measured surface places a millimetre or so off.
       const double limit = StopShortLimit(grasps.grasps[g], gripper.params().tip, result.max_stop_short);
-      const int steps = StopShortSteps(limit);
+      const double last = limit - PickOptions::kStopShortClearance;
+      const int steps = last > 0 ? StopShortSteps(last) : 0;
       for (int s = 1; s <= steps; ++s) {
-        const double stop = std::min(s * PickOptions::kStopShortStep, limit);
+        const double first_clear = std::min(s * PickOptions::kStopShortStep, last);
+        ++checks[k];
+        if (hit_at(levels[0], Moved(at_grasp, first_clear, {}))) continue;
+        const double stop = first_clear + PickOptions::kStopShortClearance;
         ++checks[k];
         if (!hit_at(levels[0], Moved(at_grasp, stop, {}))) {
           stop_short[k] = stop;
           grasp_hit = {};
-          break;
         }
+        break;
       }
     }
     if (grasp_hit) {  // what it met at the grasp's own pose

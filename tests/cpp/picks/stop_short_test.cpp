@@ -41,22 +41,20 @@ struct Floor {
 
 TEST(StopShort, AGraspWhoseTipsGoIntoTheFloorStopsShortOfIt) {
   const Floor floor;
-  // Centre 2 mm above the floor: the tips 3 mm into it. The contacts at the centre's height: 5 mm to spare.
-  const quality::GraspSet set = PadSet({Pinch(0, 0.002, 0.002, 0.5)});
+  // Centre 2.5 mm above the floor: the tips 2.5 mm into it. The contacts at the centre's height: 5 mm to spare.
+  const quality::GraspSet set = PadSet({Pinch(0, 0.0025, 0.0025, 0.5)});
   const PickResult result = PlanPicks(set, floor.pile, gripper::Gripper::Default());
   EXPECT_DOUBLE_EQ(result.max_stop_short, gripper::Gripper::Default().params().tip);
   ASSERT_EQ(result.picks.size(), 1u);
   const Pick& pick = result.picks[0];
-  // 3 mm puts the tips on the floor, 4 mm 1 mm above it: the first clear step is one of those.
-  EXPECT_GE(pick.stop_short, 0.003 - 1e-12);
-  EXPECT_LE(pick.stop_short, 0.004 + 1e-12);
+  // 3 mm is the first step that clears the floor (by 0.5 mm); the gripper stops 1 mm further back.
+  EXPECT_NEAR(pick.stop_short, 0.003 + PickOptions::kStopShortClearance, 1e-12);
   const Eigen::Isometry3d at_grasp = testing::CameraFromBox() * set.grasps[0].X_PG;
   const Eigen::Isometry3d stopped = at_grasp * Eigen::Translation3d(0, 0, -pick.stop_short);
   EXPECT_LT((pick.camera_from_gripper.matrix() - stopped.matrix()).norm(), 1e-12);
-  // The checks: the grasp's pose, each step back to the clear one, then the higher levels from there (one more
-  // when level 2 fails, two when it passes).
-  const int steps = static_cast<int>(std::lround(pick.stop_short / PickOptions::kStopShortStep));
-  EXPECT_EQ(result.checks, 1 + steps + (pick.clearance_level == 1 ? 1 : 2));
+  // The checks: the grasp's pose, the 3 steps back to the clear one, the stop 1 mm further, then the higher levels
+  // from there (one more when level 2 fails, two when it passes).
+  EXPECT_EQ(result.checks, 1 + 3 + 1 + (pick.clearance_level == 1 ? 1 : 2));
   EXPECT_TRUE(result.reason_per_candidate[0].empty());
 }
 
@@ -68,7 +66,7 @@ TEST(StopShort, NotFarEnoughOrNotAtAllForPlaneContactsTheFloorBlocks) {
       PlanPicks(PadSet({Pinch(0, 0.002, 0.002, 0.5)}), floor.pile, gripper::Gripper::Default(), at_most_2mm);
   EXPECT_TRUE(short_of_it.picks.empty());
   EXPECT_EQ(short_of_it.blocked_per_candidate[0].surface, 1);
-  EXPECT_EQ(short_of_it.checks, 1 + 2);
+  EXPECT_EQ(short_of_it.checks, 1 + 1);  // the pose and 1 mm: 2 mm would leave no clearance
   EXPECT_EQ(short_of_it.reason_per_candidate[0],
             "every grasp swept collides at clearance level 1: 1 with the measured surface");
   // The plane's contacts lie in Ψ_g only: auto does not stop short.
@@ -82,15 +80,17 @@ TEST(StopShort, NotFarEnoughOrNotAtAllForPlaneContactsTheFloorBlocks) {
 
 TEST(StopShort, ContactsThatWouldLeaveThePadsKeepTheGripperAtThePose) {
   const Floor floor;
-  // A contact 2 mm below the centre may back off only 3 mm before it leaves the pads' tips; the tips are 4 mm into
-  // the floor (centre 1 mm above it), so no step clears.
-  const PickResult result = PlanPicks(PadSet({Pinch(0, 0.001, -0.001, 0.5)}), floor.pile, gripper::Gripper::Default());
+  // A contact 2 mm below the centre may back off only 3 mm before it leaves the pads' tips; the tips are 3.5 mm
+  // into the floor (centre 1.5 mm above it), so no step up to 2 mm (3 less the clearance) clears.
+  const PickResult result =
+      PlanPicks(PadSet({Pinch(0, 0.0015, -0.0005, 0.5)}), floor.pile, gripper::Gripper::Default());
   EXPECT_TRUE(result.picks.empty());
-  EXPECT_EQ(result.checks, 1 + 3);
-  // The same pinch with its contacts at the centre's height may back off the whole tip, 5 mm, and clears.
-  const PickResult higher = PlanPicks(PadSet({Pinch(0, 0.001, 0.001, 0.5)}), floor.pile, gripper::Gripper::Default());
+  EXPECT_EQ(result.checks, 1 + 2);
+  // The same pinch with its contacts at the centre's height may back off the whole tip, 5 mm: clear at 4, stopped
+  // at 5.
+  const PickResult higher = PlanPicks(PadSet({Pinch(0, 0.0015, 0.0015, 0.5)}), floor.pile, gripper::Gripper::Default());
   ASSERT_EQ(higher.picks.size(), 1u);
-  EXPECT_GT(higher.picks[0].stop_short, 0.004 - 1e-12);
+  EXPECT_NEAR(higher.picks[0].stop_short, 0.005, 1e-12);
 }
 
 TEST(StopShort, TheBudgetCountsTheStepsAndThreadsDoNotChangeThePicks) {
@@ -100,7 +100,8 @@ TEST(StopShort, TheBudgetCountsTheStepsAndThreadsDoNotChangeThePicks) {
   PickOptions options;
   options.sweep_budget = 40 / PickOptions::kBudgetChecksPerSecond;  // 40 checks
   options.spread = 0;
-  // A pair costs its 3 levels and 5 steps: 5 grasps fit. The plane's set costs 3 a pair: all 10 fit.
+  // A pair costs its 3 levels, 4 steps and the stop 1 mm beyond: 5 grasps fit. The plane's set costs 3 a pair: all 10
+  // fit.
   const PickResult pad = PlanPicks(PadSet(grasps), floor.pile, gripper::Gripper::Default(), options);
   EXPECT_EQ(pad.eta, 5);
   EXPECT_FALSE(pad.whole_set);
