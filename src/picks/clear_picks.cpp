@@ -156,6 +156,12 @@ double StopShortLimit(const quality::Grasp& grasp, double tip, double most) {
 // The steps a stop short tries up to `limit`: kStopShortStep apart, the last one `limit` itself.
 int StopShortSteps(double limit) { return static_cast<int>(std::ceil(limit / PickOptions::kStopShortStep - 1e-9)); }
 
+std::string Millimetres(double metres) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%.3g mm", metres * 1000);
+  return text;
+}
+
 std::string Degrees(double radians) {
   char text[32];
   std::snprintf(text, sizeof text, "%.0f°", radians * 180 / M_PI);
@@ -188,8 +194,10 @@ std::string NoPickReason(const PickResult& result, int instance, const PickOptio
   const Blockers blocked = at(result.blocked_per_candidate);
   const int first_level = options.margin ? 1 : options.clearance_levels.front();
   std::string text = "every grasp swept collides at " +
-                     (options.margin ? std::string("the margin") : "clearance level " + std::to_string(first_level)) +
-                     ":";
+                     (options.margin ? std::string("the margin") : "clearance level " + std::to_string(first_level));
+  // With a stop short: also backed off, so that the reason does not read as if the pose alone were tried.
+  if (result.max_stop_short > 0) text += ", also stopped short (up to " + Millimetres(result.max_stop_short) + ")";
+  text += ":";
   const char* separator = " ";
   const auto add = [&](int count, const std::string& what) {
     if (count == 0) return;

@@ -193,7 +193,8 @@ struct PickResult {
 /// Why candidate `instance` of `result` has no pick, in one line, or "" when it has one: why it was skipped (its
 /// burial), that the approach cone or the workspace left it no grasp, that the set is empty, or what every swept
 /// grasp collided with, e.g. "every grasp swept collides at clearance level 1: 1411 with the measured surface, 386
-/// with the bin, 12 with instance 4". `labels` names the instances (e.g. "candidate 17" for a scene's ids);
+/// with the bin, 12 with instance 4" (", also stopped short (up to 5 mm)" after the level when the sweep could stop
+/// short). `labels` names the instances (e.g. "candidate 17" for a scene's ids);
 /// without one an instance is "instance i".
 std::string NoPickReason(const PickResult& result, int instance, const PickOptions& options,
                          const std::vector<std::string>& labels = {});

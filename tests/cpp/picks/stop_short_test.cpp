@@ -68,7 +68,8 @@ TEST(StopShort, NotFarEnoughOrNotAtAllForPlaneContactsTheFloorBlocks) {
   EXPECT_EQ(short_of_it.blocked_per_candidate[0].surface, 1);
   EXPECT_EQ(short_of_it.checks, 1 + 1);  // the pose and 1 mm: 2 mm would leave no clearance
   EXPECT_EQ(short_of_it.reason_per_candidate[0],
-            "every grasp swept collides at clearance level 1: 1 with the measured surface");
+            "every grasp swept collides at clearance level 1, also stopped short (up to 2 mm): 1 with the measured "
+            "surface");
   // The plane's contacts lie in Ψ_g only: auto does not stop short.
   quality::GraspSet plane = PadSet({Pinch(0, 0.002, 0.002, 0.5)});
   plane.parameters.contact_model = quality::ContactModel::kPlane;
