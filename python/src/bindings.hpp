@@ -6,6 +6,8 @@
 #include <vector>
 
 #include <pybind11/pybind11.h>
+// File paths are taken as std::filesystem::path: a str or any os.PathLike (pathlib.Path).
+#include <pybind11/stl/filesystem.h>
 #include <Eigen/Geometry>
 
 #include "bestpick/mesh/part_model.hpp"

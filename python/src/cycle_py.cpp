@@ -58,11 +58,11 @@ void DefineCycle(py::module_& m) {
           "its timing; grasps_path is recorded (default: the grasp file run_cycle read, else empty).")
       .def(
           "save",
-          [](const BoundCycle& c, const std::string& path,
+          [](const BoundCycle& c, const std::filesystem::path& file,
              const std::vector<std::pair<std::string, double>>& extra_stages,
              const std::optional<std::string>& grasps_path) {
             const quality::GraspSet& grasps = c.grasps.cast<const quality::GraspSet&>();
-            cycle::SaveCycle(c.result, c.options, grasps, grasps_path.value_or(c.grasps_path), path,
+            cycle::SaveCycle(c.result, c.options, grasps, grasps_path.value_or(c.grasps_path), file.string(),
                              StagesArg(extra_stages));
           },
           py::arg("path"), py::arg("extra_stages") = std::vector<std::pair<std::string, double>>{},

@@ -61,10 +61,12 @@ void DefineGripper(py::module_& m) {
            "A parametric gripper; dimensions in metres; flange_from_tcp (4x4, optional) is the pose of the TCP "
            "(frame g) in the robot's flange frame. Raises InputError on a dimension that is not > 0.")
       .def_static("default", &Gripper::Default, "The default gripper (80 mm opening), sized for the demo con-rod.")
-      .def_static("load", &io::LoadGripper, py::arg("path"), "Reads a gripper JSON file (format bestpick.gripper).")
+      .def_static(
+          "load", [](const std::filesystem::path& path) { return io::LoadGripper(path.string()); }, py::arg("path"),
+          "Reads a gripper JSON file (format bestpick.gripper).")
       .def(
-          "save", [](const Gripper& g, const std::string& path) { io::SaveGripper(g, path); }, py::arg("path"),
-          "Writes the gripper JSON file atomically.")
+          "save", [](const Gripper& g, const std::filesystem::path& path) { io::SaveGripper(g, path.string()); },
+          py::arg("path"), "Writes the gripper JSON file atomically.")
       .def("to_json", &io::GripperToJson, "The gripper file's JSON text.")
       .def_property_readonly("name", &Gripper::name)
       .def_property_readonly("opening", &Gripper::opening, "Full opening w [m].")

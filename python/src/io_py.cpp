@@ -47,9 +47,14 @@ void DefineIo(py::module_& m) {
                                "One cycle's input, the scene file (format bestpick.scene v1): camera, images, "
                                "candidate poses, bin, and for synthetic scenes the ground truth.")
       .def(py::init<>())
-      .def_static("load", &io::LoadScene, py::arg("path"))
+      .def_static(
+          "load", [](const std::filesystem::path& path) { return io::LoadScene(path.string()); }, py::arg("path"),
+          "Reads a scene file (format bestpick.scene).")
       .def_static("from_json", &io::SceneFromJson, py::arg("text"), py::arg("where") = "scene")
-      .def("save", &io::SaveScene, py::arg("path"), "Writes the scene file atomically.")
+      .def(
+          "save",
+          [](const SceneDescription& scene, const std::filesystem::path& path) { io::SaveScene(scene, path.string()); },
+          py::arg("path"), "Writes the scene file atomically.")
       .def("to_json", &io::SceneToJson)
       .def("resolve", &SceneDescription::Resolve, py::arg("path"),
            "A path of the file resolved against the scene file's folder.")

@@ -66,7 +66,8 @@ void DefineMesh(py::module_& m) {
            "A mesh from arrays (copied). Raises InputError on a non-finite vertex or an index out of range.")
       .def_static(
           "load",
-          [](const std::string& path, const std::string& unit, std::optional<double> scale, bool weld) {
+          [](const std::filesystem::path& file, const std::string& unit, std::optional<double> scale, bool weld) {
+            const std::string path = file.string();
             if (!scale) return mesh::LoadMesh(path, unit, weld);
             if (unit != "m") throw InputError(path + ": give either unit or scale, not both");
             mesh::MeshLoadOptions options;
@@ -78,8 +79,10 @@ void DefineMesh(py::module_& m) {
           py::call_guard<py::gil_scoped_release>(),
           "Loads STL (binary or ASCII), OBJ, PLY, OFF, ... through assimp, scaled to metres by unit ('m', 'cm', "
           "'mm', 'inch') or by an explicit scale, with equal vertices welded. Raises InputError naming the file.")
-      .def("save", &mesh::SaveMesh, py::arg("path"), py::call_guard<py::gil_scoped_release>(),
-           "Writes .ply (binary, float64), .stl (binary) or .obj, atomically.")
+      .def(
+          "save", [](const TriangleMesh& m, const std::filesystem::path& path) { mesh::SaveMesh(m, path.string()); },
+          py::arg("path"), py::call_guard<py::gil_scoped_release>(),
+          "Writes .ply (binary, float64), .stl (binary) or .obj, atomically.")
       .def_property_readonly(
           "vertices", [](py::object self) { return ReadOnlyView(self.cast<const TriangleMesh&>().vertices(), self); },
           "N x 3 float64 read-only view of the vertices [m] (no copy).")
@@ -164,9 +167,12 @@ void DefineMesh(py::module_& m) {
              return mesh::Wireframe(std::move(segments));
            }),
            py::arg("a"), py::arg("b"), "Segments from the N x 3 arrays of start points a and end points b.")
-      .def_static("load", &io::LoadWireframe, py::arg("path"), "Reads a wire-frame JSON file.")
+      .def_static(
+          "load", [](const std::filesystem::path& path) { return io::LoadWireframe(path.string()); }, py::arg("path"),
+          "Reads a wire-frame JSON file.")
       .def(
-          "save", [](const mesh::Wireframe& w, const std::string& path) { io::SaveWireframe(w, path); },
+          "save",
+          [](const mesh::Wireframe& w, const std::filesystem::path& path) { io::SaveWireframe(w, path.string()); },
           py::arg("path"), "Writes the wire-frame JSON file atomically.")
       .def_property_readonly(
           "a",

@@ -94,10 +94,13 @@ void BindGraspSet(py::module_& m) {
   py::class_<GraspSet>(m, "GraspSet",
                        "A ranked set of evaluated grasps of one part with one gripper (best first), with numpy views "
                        "of its poses and qualities.")
-      .def_static("load", &io::LoadGraspSet, py::arg("path"), py::call_guard<py::gil_scoped_release>(),
-                  "Reads a grasp set file (format bestpick.grasps); every field is checked.")
-      .def("save", &io::SaveGraspSet, py::arg("path"), py::call_guard<py::gil_scoped_release>(),
-           "Writes the grasp set file atomically.")
+      .def_static(
+          "load", [](const std::filesystem::path& path) { return io::LoadGraspSet(path.string()); }, py::arg("path"),
+          py::call_guard<py::gil_scoped_release>(),
+          "Reads a grasp set file (format bestpick.grasps); every field is checked.")
+      .def(
+          "save", [](const GraspSet& set, const std::filesystem::path& path) { io::SaveGraspSet(set, path.string()); },
+          py::arg("path"), py::call_guard<py::gil_scoped_release>(), "Writes the grasp set file atomically.")
       .def("top", &GraspSet::Top, py::arg("eta"), "The best eta grasps.")
       .def("top_fraction", &GraspSet::TopFraction, py::arg("f"), "The best ⌈f · len⌉ grasps, f in [0, 1].")
       .def("__len__", [](const GraspSet& s) { return s.grasps.size(); })
