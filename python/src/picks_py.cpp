@@ -25,30 +25,26 @@ int EtaArg(const py::object& eta) {
   return IntArgument(eta, "eta", 1, std::numeric_limits<int>::max());
 }
 
-// spread: "auto" or metres (PickOptions::Validate checks the range).
-double SpreadArg(const py::object& spread) {
-  if (py::isinstance<py::str>(spread)) {
-    if (spread.cast<std::string>() == "auto") return picks::PickOptions::kSpreadAuto;
-    throw InputError("spread: expected 'auto' or metres in [0, 0.1], got '" + spread.cast<std::string>() + "'");
+// An option that is "auto" (`automatic`, which a number may not stand for) or metres; PickOptions::Validate
+// checks the range, which `expected` names.
+static double AutoOrMetresArg(const py::object& value, double automatic, const std::string& expected) {
+  if (py::isinstance<py::str>(value)) {
+    if (value.cast<std::string>() == "auto") return automatic;
+    throw InputError(expected + ", got '" + value.cast<std::string>() + "'");
   }
-  if (!py::isinstance<py::float_>(spread) && !py::isinstance<py::int_>(spread))
-    throw InputError("spread: expected 'auto' or metres in [0, 0.1]");
-  const double metres = spread.cast<double>();
-  if (metres == picks::PickOptions::kSpreadAuto) throw InputError("spread: expected 'auto' or metres in [0, 0.1]");
+  if (!py::isinstance<py::float_>(value) && !py::isinstance<py::int_>(value)) throw InputError(expected);
+  const double metres = value.cast<double>();
+  if (metres == automatic) throw InputError(expected);
   return metres;
 }
 
-// stop_short: "auto" or metres (PickOptions::Validate checks the range).
+double SpreadArg(const py::object& spread) {
+  return AutoOrMetresArg(spread, picks::PickOptions::kSpreadAuto, "spread: expected 'auto' or metres in [0, 0.1]");
+}
+
 double StopShortArg(const py::object& stop_short) {
-  const std::string expected = "stop_short: expected 'auto' or metres in [0, 0.05]";
-  if (py::isinstance<py::str>(stop_short)) {
-    if (stop_short.cast<std::string>() == "auto") return picks::PickOptions::kStopShortAuto;
-    throw InputError(expected + ", got '" + stop_short.cast<std::string>() + "'");
-  }
-  if (!py::isinstance<py::float_>(stop_short) && !py::isinstance<py::int_>(stop_short)) throw InputError(expected);
-  const double metres = stop_short.cast<double>();
-  if (metres == picks::PickOptions::kStopShortAuto) throw InputError(expected);
-  return metres;
+  return AutoOrMetresArg(stop_short, picks::PickOptions::kStopShortAuto,
+                         "stop_short: expected 'auto' or metres in [0, 0.05]");
 }
 
 picks::PickOptions PickOptionsArg(const py::object& eta, const std::vector<int>& clearance,

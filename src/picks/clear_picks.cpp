@@ -9,6 +9,7 @@
 
 #include "bestpick/core/error.hpp"
 #include "bestpick/quality/generate.hpp"
+#include "bestpick/quality/pickability.hpp"
 
 namespace bestpick::picks {
 
@@ -140,17 +141,6 @@ std::vector<int> ChooseGrasps(const quality::GraspSet& grasps, const std::vector
   for (size_t k = 0; chosen.size() < count && k < skipped.size(); ++k) chosen.push_back(skipped[k]);
   std::sort(chosen.begin(), chosen.end());  // back in rank order: a set's indices are its ranks
   return chosen;
-}
-
-// How far the gripper may back off from the grasp and keep every contact on its pads: a contact at z of Ψ_g stays
-// on them while z + stop <= tip. At most `most`; 0 when a contact lies at the tip already.
-double StopShortLimit(const quality::Grasp& grasp, double tip, double most) {
-  const Eigen::Vector3d approach = grasp.X_PG.linear().col(2);
-  double limit = most;
-  for (Eigen::Index c = 0; c < grasp.points.rows(); ++c) {
-    limit = std::min(limit, tip - approach.dot(grasp.points.row(c).transpose() - grasp.X_PG.translation()));
-  }
-  return std::max(limit, 0.0);
 }
 
 // The steps a stop short tries up to `limit`: kStopShortStep apart, the last one `limit` itself.
@@ -409,7 +399,8 @@ PickResult PlanPicks(const quality::GraspSet& grasps, const pile::PileModel& pil
     if (grasp_hit && result.max_stop_short > 0) {
       // The first clear step, then kStopShortClearance further back, within the limit: the tips keep that much
       // from what they met, which a measured surface places a millimetre or so off.
-      const double limit = StopShortLimit(grasps.grasps[g], gripper.params().tip, result.max_stop_short);
+      const double limit =
+          std::min(result.max_stop_short, quality::PadBackoffLimit(grasps.grasps[g], gripper.params().tip));
       const double last = limit - PickOptions::kStopShortClearance;
       const int steps = last > 0 ? StopShortSteps(last) : 0;
       for (int s = 1; s <= steps; ++s) {

@@ -24,6 +24,14 @@ struct PlacedBox {
 
 }  // namespace
 
+double PadBackoffLimit(const Grasp& grasp, double tip) {
+  const Eigen::Vector3d approach = grasp.X_PG.linear().col(2);
+  double limit = std::numeric_limits<double>::infinity();
+  for (Eigen::Index c = 0; c < grasp.points.rows(); ++c)
+    limit = std::min(limit, tip - approach.dot(grasp.points.row(c).transpose() - grasp.X_PG.translation()));
+  return limit;
+}
+
 std::vector<PosePickability> PickableFromAbove(const GraspSet& set, const gripper::Gripper& gripper,
                                                const std::vector<mesh::RestingPose>& poses,
                                                const PickabilityOptions& options) {
@@ -66,12 +74,7 @@ std::vector<PosePickability> PickableFromAbove(const GraspSet& set, const grippe
       placed[b].half_axes = X_PB.linear() * (0.5 * bodies[b].size).asDiagonal();
     }
     const Eigen::Vector3d approach = grasp.X_PG.linear().col(2);
-    // How far the gripper may back off and keep every contact on its pads.
-    double lift_limit = options.max_lift;
-    for (Eigen::Index c = 0; c < grasp.points.rows(); ++c) {
-      const double z = approach.dot(grasp.points.row(c).transpose() - grasp.X_PG.translation());
-      lift_limit = std::min(lift_limit, gripper.params().tip - z);
-    }
+    const double lift_limit = std::min(options.max_lift, PadBackoffLimit(grasp, gripper.params().tip));
     for (size_t i = 0; i < poses.size(); ++i) {
       const Eigen::Vector3d& down = poses[i].down_P;
       const double descent = approach.dot(down);

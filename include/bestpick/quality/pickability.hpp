@@ -22,6 +22,12 @@ struct PickabilityOptions {
   double max_lift = 0;
 };
 
+/// How far a gripper may back off from `grasp` along its approach and keep every contact on its pads [m]: a contact
+/// at z of Ψ_g stays on them while z + d <= tip. Infinite for a grasp without contacts; negative when a contact lies
+/// past the tip already. Both the resting-pose analysis and the online sweep (picks::PickOptions::max_stop_short)
+/// stop short by this rule.
+double PadBackoffLimit(const Grasp& grasp, double tip);
+
 // PosePickability, the result, is in grasp_set_analysis.hpp: a grasp set records it per resting pose.
 
 /// One entry per resting pose (in the order of `poses`): the grasps of `set` that a gripper coming from above can
